@@ -1,20 +1,10 @@
 #include "firmware/msp/messages.hpp"
 
+#include "common/byte_io.hpp"
+
 namespace radavoid::fw::msp {
 namespace {
 
-std::uint16_t u16(std::span<const std::uint8_t> p, std::size_t at) noexcept {
-  return static_cast<std::uint16_t>(p[at] | (p[at + 1U] << 8U));
-}
-std::int16_t i16(std::span<const std::uint8_t> p, std::size_t at) noexcept {
-  return static_cast<std::int16_t>(u16(p, at));
-}
-std::int32_t i32(std::span<const std::uint8_t> p, std::size_t at) noexcept {
-  const std::uint32_t v = static_cast<std::uint32_t>(p[at]) | (static_cast<std::uint32_t>(p[at + 1U]) << 8U) |
-                          (static_cast<std::uint32_t>(p[at + 2U]) << 16U) |
-                          (static_cast<std::uint32_t>(p[at + 3U]) << 24U);
-  return static_cast<std::int32_t>(v);
-}
 char printable(std::uint8_t b) noexcept {
   return (b >= 0x20U && b < 0x7FU) ? static_cast<char>(b) : '?';
 }
@@ -58,22 +48,25 @@ DecodeStatus decode_fc_version(std::span<const std::uint8_t> p, FcVersion& out) 
 
 DecodeStatus decode_attitude(std::span<const std::uint8_t> p, Attitude& out) noexcept {
   if (p.size() < 6U) return DecodeStatus::kTooShort;
-  out.roll_deg = static_cast<float>(i16(p, 0)) * 0.1F;
-  out.pitch_deg = static_cast<float>(i16(p, 2)) * 0.1F;
-  out.yaw_deg = static_cast<float>(i16(p, 4));
+  ByteReader in(p);
+  out.roll_deg = static_cast<float>(in.i16()) * 0.1F;
+  out.pitch_deg = static_cast<float>(in.i16()) * 0.1F;
+  out.yaw_deg = static_cast<float>(in.i16());
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decode_altitude(std::span<const std::uint8_t> p, Altitude& out) noexcept {
   if (p.size() < 6U) return DecodeStatus::kTooShort;
-  out.altitude_m = static_cast<float>(i32(p, 0)) * 0.01F;
-  out.vario_mps = static_cast<float>(i16(p, 4)) * 0.01F;
+  ByteReader in(p);
+  out.altitude_m = static_cast<float>(in.i32()) * 0.01F;
+  out.vario_mps = static_cast<float>(in.i16()) * 0.01F;
   return DecodeStatus::kOk;
 }
 
 DecodeStatus decode_status_mode_flags(std::span<const std::uint8_t> p, std::uint32_t& flags) noexcept {
   if (p.size() < 10U) return DecodeStatus::kTooShort;
-  flags = static_cast<std::uint32_t>(i32(p, 6));
+  ByteReader in(p.subspan(6));
+  flags = in.u32();
   return DecodeStatus::kOk;
 }
 
@@ -99,7 +92,8 @@ DecodeStatus decode_rc(std::span<const std::uint8_t> p, RcChannels& out) noexcep
   std::size_t n = p.size() / 2U;
   if (n > kMaxRcChannels) n = kMaxRcChannels;
   out.us.fill(0);
-  for (std::size_t i = 0; i < n; ++i) out.us[i] = u16(p, 2U * i);
+  ByteReader in(p);
+  for (std::size_t i = 0; i < n; ++i) out.us[i] = in.u16();
   out.count = n;
   return DecodeStatus::kOk;
 }
@@ -107,19 +101,16 @@ DecodeStatus decode_rc(std::span<const std::uint8_t> p, RcChannels& out) noexcep
 std::size_t encode_raw_rc(std::span<const std::uint16_t> channels_us, std::span<std::uint8_t> out) noexcept {
   const std::size_t n = channels_us.size();
   if (n > kMaxRcChannels || out.size() < 2U * n) return 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    out[2U * i] = static_cast<std::uint8_t>(channels_us[i] & 0xFFU);
-    out[2U * i + 1U] = static_cast<std::uint8_t>(channels_us[i] >> 8U);
-  }
-  return 2U * n;
+  ByteWriter w(out);
+  for (const std::uint16_t us : channels_us) w.u16(us);
+  return w.size();
 }
 
 std::size_t encode_rangefinder(std::uint8_t quality, std::int32_t distance_mm, std::span<std::uint8_t> out) noexcept {
   if (out.size() < 5U) return 0;
-  const auto v = static_cast<std::uint32_t>(distance_mm);
-  out[0] = quality;
-  for (std::size_t i = 0; i < 4U; ++i) out[1U + i] = static_cast<std::uint8_t>((v >> (8U * i)) & 0xFFU);
-  return 5U;
+  ByteWriter w(out);
+  w.u8(quality).i32(distance_mm);
+  return w.size();
 }
 
 }  // namespace radavoid::fw::msp
