@@ -31,15 +31,6 @@ float slope_hz_per_s(const DetectorConfig& c) noexcept {
   return static_cast<float>(c.bandwidth_hz) / (static_cast<float>(c.chirp_time_us) * 1.0e-6F);
 }
 
-// Lane-wise multiply of a packed complex value by a real q15 coefficient,
-// with an extra right shift: (v * w) >> (15 + shift), shift 0..16
-// (SMULBB, SMULTB, two shifts, PKHBT on the target).
-inline u32 scale_q15(u32 v, u32 w, unsigned shift) noexcept {
-  const std::int32_t re = simd::smulbb(v, w);
-  const std::int32_t im = simd::portable::hi(v) * simd::portable::lo(w);
-  return simd::pack_q30(re >> shift, im >> shift);
-}
-
 // sin and cos of x, |x| <= 2.5, without a library call: Taylor series to
 // x^15 / x^16 (truncation error below 2.5^17 / 17! < 1.1e-8).
 inline SinCos sincos_small(float x) noexcept {
@@ -82,6 +73,15 @@ float log_parabola_offset(float left, float centre, float right) noexcept {
   if (!(den < 0.0F)) return 0.0F;
   const float d = 0.5F * (l - r) / den;
   return std::clamp(d, -0.5F, 0.5F);
+}
+
+// The bits of a float (a plain LDR): for non-negative, non-NaN values their
+// order as unsigned integers is the values' order, and an integer compare
+// is cheaper than VCMP + VMRS.
+inline std::uint32_t bits_of(const float* p) noexcept {
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 
 }  // namespace
@@ -195,6 +195,12 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
                      config.chebyshev_sidelobe_db)) {
     return DetectorStatus::kInvalidConfig;
   }
+  for (unsigned shift = kMinRangeShift; shift <= kMaxRangeShift; ++shift) {
+    std::int32_t* table = range_window_scaled_ + (shift - kMinRangeShift) * config.samples_per_chirp;
+    for (std::uint32_t k = 0; k < config.samples_per_chirp; ++k) {
+      table[k] = static_cast<std::int32_t>(range_window_[k]) * (std::int32_t{1} << (16U - shift));
+    }
+  }
   for (std::uint32_t b = 0; b < geom_.range_bins; ++b) {
     bin_position_[b] = static_cast<std::uint16_t>(bit_reverse_index(geom_.first_bin + b, range_log2_));
   }
@@ -250,15 +256,13 @@ inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
   u32 hi = 0U;
   u32 lo = 0xFFFFFFFFU;
   constexpr u32 kOnes = 0x00010001U;
-  for (std::uint32_t k = 0; k < n; k += 4) {
-    const u32 w0 = load_pair(p + k);
-    const u32 w1 = load_pair(p + k + 2);
-    sum = simd::smlad(w0, kOnes, sum);  // codes < 2^15: signed lanes are the codes (else rejected)
-    sum = simd::smlad(w1, kOnes, sum);
-    hi = simd::add16(hi, simd::uqsub16(w0, hi));
-    lo = simd::sub16(lo, simd::uqsub16(lo, w0));
-    hi = simd::add16(hi, simd::uqsub16(w1, hi));
-    lo = simd::sub16(lo, simd::uqsub16(lo, w1));
+  for (const std::uint16_t* const end = p + n; p < end; p += 8) {  // four words per iteration
+    const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
+    for (const u32 x : w) {
+      sum = simd::smlad(x, kOnes, sum);  // codes < 2^15: signed lanes are the codes (else rejected)
+      hi = simd::add16(hi, simd::uqsub16(x, hi));
+      lo = simd::sub16(lo, simd::uqsub16(lo, x));
+    }
   }
   return {static_cast<std::uint32_t>(sum), std::max(hi & 0xFFFFU, hi >> 16), std::min(lo & 0xFFFFU, lo >> 16)};
 }
@@ -295,6 +299,9 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
   const std::uint32_t dn = geom_.doppler_fft_points;
   const std::uint16_t* codes = frame.codes.data();
   u32* buf = fft_.data();
+  const std::uint32_t bins = geom_.range_bins;
+  const std::size_t cube_stride = static_cast<std::size_t>(kNumRx) * dn;
+  const bool window_in_range_stage = config_.clutter_removal == ClutterRemoval::kOff;
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* chirp = codes + static_cast<std::size_t>(c) * n * kNumAdcChannels;
     // A chirp with Doppler weight 0 (the first of the periodic Hann and
@@ -324,18 +331,20 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
         continue;
       }
       const unsigned b = bit_width(dev);
-      const unsigned shift = std::min(12U, b + 3U);
+      const unsigned shift = std::min(kMaxRangeShift, b + 3U);
       const u32 mean_i2 = mean_i | (mean_i << 16);
       const u32 mean_q2 = mean_q | (mean_q << 16);
-      const std::int16_t* win = range_window_;
+      // (d * w) >> shift as one SMULWB / SMULWT with the window scaled for this shift.
+      const std::int32_t* win =
+          range_window_scaled_ + (std::max(shift, kMinRangeShift) - kMinRangeShift) * static_cast<std::size_t>(n);
       for (std::uint32_t k = 0; k < n; k += 2) {
         // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
         const u32 ci = simd::sub16(load_pair(pi + k), mean_i2);
         const u32 cq = simd::sub16(load_pair(pq + k), mean_q2);
-        u32 w;
-        std::memcpy(&w, win + k, sizeof(w));
-        buf[k] = simd::pack_shr(simd::smulbb(ci, w), simd::smulbb(cq, w), shift);
-        buf[k + 1] = simd::pack_shr(simd::smultt(ci, w), simd::smultt(cq, w), shift);
+        const std::int32_t w0 = win[k];
+        const std::int32_t w1 = win[k + 1];
+        buf[k] = simd::pack16(simd::smulwb(w0, ci), simd::smulwb(w0, cq));
+        buf[k + 1] = simd::pack16(simd::smulwt(w1, ci), simd::smulwt(w1, cq));
       }
       for (std::uint32_t k = n; k < geom_.range_fft_points; ++k) buf[k] = 0U;
       int e = 0;
@@ -348,8 +357,20 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
         e -= static_cast<int>(12U - shift);
       }
       chirp_exponent_[c][rx] = static_cast<std::int8_t>(e);
-      for (std::uint32_t b2 = 0; b2 < geom_.range_bins; ++b2) {
-        dst[static_cast<std::size_t>(b2) * kNumRx * dn] = buf[bin_position_[b2]];
+      // The kept bins to the cube (bounds and strides in locals: the stores
+      // could alias the members otherwise, and the compiler reloads them).
+      // Without clutter removal the chirp's Doppler weight is applied here,
+      // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
+      const std::uint16_t* position = bin_position_;
+      const std::uint16_t* const position_end = position + bins;
+      if (window_in_range_stage) {
+        const std::int32_t w2 = 2 * static_cast<std::int32_t>(doppler_window_[c]);  // SMULW: (x * 2w) >> 16
+        for (; position < position_end; ++position, dst += cube_stride) {
+          const u32 x = buf[*position];
+          *dst = simd::pack16(simd::smulwb(w2, x), simd::smulwt(w2, x));
+        }
+      } else {
+        for (; position < position_end; ++position, dst += cube_stride) *dst = buf[*position];
       }
     }
   }
@@ -431,16 +452,20 @@ void Detector::doppler_stage() noexcept {
           row[c] = v;
           acc |= simd::magnitude_bits(v);
         }
-      } else if (aligned[rx]) {  // every chirp has the frame's exponent: window only
-        for (std::uint32_t c = 0; c < chirps; ++c) {
-          const u32 v = scale_q15(row[c], static_cast<u32>(doppler_window_[c]), 0U);
-          row[c] = v;
-          acc |= simd::magnitude_bits(v);
+      } else if (aligned[rx]) {
+        // Windowed in the range stage and every chirp has the frame's
+        // exponent: only the headroom.
+        for (std::uint32_t c = 0; c < chirps; c += 4) {  // chirps >= 8, a power of two
+          acc |= simd::magnitude_bits(row[c]) | simd::magnitude_bits(row[c + 1]) | simd::magnitude_bits(row[c + 2]) |
+                 simd::magnitude_bits(row[c + 3]);
         }
       } else {
+        // Windowed in the range stage, (x * w) >> 15: shifting that by d more
+        // gives (x * w) >> (15 + d), the same bits as one shift (floor of a
+        // floor); any d >= 15 leaves 0 or -1, as 15 does.
         for (std::uint32_t c = 0; c < chirps; ++c) {
           const auto d = static_cast<unsigned>(e_max - chirp_exponent_[c][rx]);
-          const u32 v = scale_q15(row[c], static_cast<u32>(doppler_window_[c]), d > 16U ? 16U : d);
+          const u32 v = simd::asr16(row[c], d > 15U ? 15U : d);
           row[c] = v;
           acc |= simd::magnitude_bits(v);
         }
@@ -660,15 +685,17 @@ void Detector::detect(DetectionList& out) noexcept {
     const u32* r1 = cube_.data() + static_cast<std::size_t>(b) * kNumRx * dn;
     const u32* r2 = r1 + dn;
     float* mrow = map_.data() + static_cast<std::size_t>(b) * dn;
+    float* srow = sort_.data() + static_cast<std::size_t>(b) * dn;  // the copy the median rearranges
     for (std::uint32_t m = 0; m < dn; ++m) {
       const std::uint32_t pos = doppler_position_[m];
       const auto p1 = static_cast<std::uint32_t>(simd::smuad(r1[pos], r1[pos]));
       const auto p2 = static_cast<std::uint32_t>(simd::smuad(r2[pos], r2[pos]));
-      mrow[m] = static_cast<float>(p1) * scale[0] + static_cast<float>(p2) * scale[1];
+      const float v = static_cast<float>(p1) * scale[0] + static_cast<float>(p2) * scale[1];
+      mrow[m] = v;
+      srow[m] = v;
     }
   }
   // Noise floor: median cell.
-  std::copy(map_.begin(), map_.end(), sort_.begin());
   const auto mid = sort_.begin() + static_cast<std::ptrdiff_t>(sort_.size() / 2U);
   std::nth_element(sort_.begin(), mid, sort_.end());
   out.stats.noise_floor_db = 10.0F * std::log10(std::max(*mid, 1.0e-30F));
@@ -687,11 +714,15 @@ void Detector::detect(DetectionList& out) noexcept {
     const float* above = row + dn;
     for (std::uint32_t m = 0; m < dn; ++m) {
       const float p = row[m];
-      // Local maximum over the 8 neighbours (ties go to the lower index).
+      // Local maximum over the 8 neighbours (ties go to the lower index),
+      // compared as bit patterns: the map's values are never negative or NaN,
+      // so their order as unsigned integers is their order as floats.
       const std::uint32_t mp = (m + 1U) & mask;
       const std::uint32_t mm = (m - 1U) & mask;
-      if (!(p > row[mp] && p >= row[mm] && p > above[m] && p >= below[m] && p > above[mp] && p > above[mm] &&
-            p >= below[mp] && p >= below[mm])) {
+      const std::uint32_t pb = bits_of(row + m);
+      if (!(pb > bits_of(row + mp) && pb >= bits_of(row + mm) && pb > bits_of(above + m) && pb >= bits_of(below + m) &&
+            pb > bits_of(above + mp) && pb > bits_of(above + mm) && pb >= bits_of(below + mp) &&
+            pb >= bits_of(below + mm))) {
         continue;
       }
       // Training cells: range (folded to the other side at the edges), Doppler (circular).

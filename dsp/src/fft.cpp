@@ -238,33 +238,31 @@ inline u32 twiddle(u32 y, u32 w) noexcept {
   return simd::pack_q30(simd::smlsd(y, w, kHalf), simd::smladx(y, w, kHalf));
 }
 
-// One twiddled radix-4 stage of sub-length L = 4q over the whole buffer;
-// returns the OR of magnitude bits of everything written.
-template <unsigned S>
-[[gnu::always_inline]] inline u32 radix4_stage(u32* d, std::uint32_t n, std::uint32_t q, const u32* tw) noexcept {
+// One twiddled radix-4 stage of sub-length L = 4Q over the whole buffer of N
+// words; returns the OR of magnitude bits of everything written. N and Q are
+// compile-time constants: the four legs of a butterfly are one pointer with
+// immediate offsets, which keeps the loop's state in registers.
+template <unsigned S, std::uint32_t N, std::uint32_t Q>
+[[gnu::always_inline]] inline u32 radix4_stage(u32* d, const u32* tw) noexcept {
   u32 acc = 0;
-  const std::uint32_t l = 4 * q;
-  for (u32* group = d; group < d + n; group += l) {
-    u32* p = group;
-    u32* p2 = group + 2 * q;
+  u32* const stop = d + N;
+  for (u32* group = d; group < stop; group += 4 * Q) {
     const u32* t = tw;
-    u32* const end = group + q;
-    while (p < end) {
+    u32* const end = group + Q;
+    for (u32* p = group; p < end; ++p) {
       u32 y0 = 0;
       u32 y1 = 0;
       u32 y2 = 0;
       u32 y3 = 0;
-      radix4_sums<S>(p[0], p[q], p2[0], p2[q], y0, y1, y2, y3);
+      radix4_sums<S>(p[0], p[Q], p[2 * Q], p[3 * Q], y0, y1, y2, y3);
       const u32 z1 = twiddle(y2, t[1]);
       const u32 z2 = twiddle(y1, t[0]);
       const u32 z3 = twiddle(y3, t[2]);
       t += 3;
       p[0] = y0;
-      p[q] = z1;
-      p2[0] = z2;
-      p2[q] = z3;
-      ++p;
-      ++p2;
+      p[Q] = z1;
+      p[2 * Q] = z2;
+      p[3 * Q] = z3;
       acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) |
              simd::magnitude_bits(z3);
     }
@@ -339,67 +337,85 @@ unsigned block_headroom(std::span<const std::uint32_t> data) noexcept {
 
 namespace {
 
-// The transform for one size: the size a compile-time constant, so the
-// stage loops are fully known to the compiler (unrolled for the small sizes).
-template <unsigned kLog2N>
-void cfft_q15_fixed(std::uint32_t* data, unsigned input_headroom, bool bit_reverse, int& block_exponent) noexcept {
-  constexpr unsigned log2n = kLog2N;
-  constexpr std::uint32_t n = 1U << log2n;
-  int exponent = 0;
-  unsigned headroom = input_headroom;
-  // Block floating point on the way in: a weak block (all-zero excepted) is
-  // shifted up to 3 bits of headroom, so the twiddles' rounding stays far
-  // below it; the exponent goes negative.
-  if (headroom > 3U && headroom < 15U) {
-    const unsigned up = headroom - 3U;
-    normalise_block(data, n, up);
-    exponent -= static_cast<int>(up);
-    headroom = 3U;
-  }
-  std::uint32_t q = n / 4;
-  unsigned stage_log2 = log2n;
-  // Twiddled radix-4 stages: while the sub-length is > 4 and more than the
-  // odd radix-2 stage remains.
-  constexpr unsigned radix4_stages = log2n / 2;  // includes the twiddle-free last one
-  constexpr bool odd = (log2n & 1U) != 0U;
-  constexpr unsigned twiddled = odd ? radix4_stages : radix4_stages - 1;
-  for (unsigned stage = 0; stage < twiddled; ++stage) {
+// The twiddled radix-4 stages of sub-length 2^kStageLog2 down to 16 (8 when
+// log2(N) is odd: a radix-2 stage follows instead of the twiddle-free
+// radix-4 one), each scaled from the headroom the previous one measured.
+template <unsigned kLog2N, unsigned kStageLog2>
+[[gnu::always_inline]] inline void twiddled_stages(u32* data, unsigned& headroom, int& exponent) noexcept {
+  constexpr unsigned kLastTwiddledLog2 = (kLog2N & 1U) != 0U ? 3U : 4U;
+  if constexpr (kStageLog2 >= kLastTwiddledLog2) {
+    constexpr std::uint32_t n = 1U << kLog2N;
+    constexpr std::uint32_t q = (1U << kStageLog2) / 4U;
     unsigned s = headroom >= 3 ? 0U : 3U - headroom;
     if (s == 3) {
       halve_block(data, n);
       exponent += 1;
       s = 2;
     }
+    const u32* tw = kStageTwiddles.data() + (kStageLog2 == 3 ? 0 : kStageOffset[kStageLog2]);
     u32 acc = 0;
-    const u32* tw = kStageTwiddles.data() + (stage_log2 == 3 ? 0 : kStageOffset[stage_log2]);
     switch (s) {
-      case 0: acc = radix4_stage<0>(data, n, q, tw); break;
-      case 1: acc = radix4_stage<1>(data, n, q, tw); break;
-      default: acc = radix4_stage<2>(data, n, q, tw); break;
+      case 0: acc = radix4_stage<0, n, q>(data, tw); break;
+      case 1: acc = radix4_stage<1, n, q>(data, tw); break;
+      default: acc = radix4_stage<2, n, q>(data, tw); break;
     }
     exponent += static_cast<int>(s);
     headroom = simd::headroom_bits(acc);
-    q /= 4;
-    stage_log2 -= 2;
+    twiddled_stages<kLog2N, kStageLog2 - 2U>(data, headroom, exponent);
   }
-  if constexpr (odd) {
-    const unsigned s = headroom >= 1 ? 0U : 1U;
+}
+
+// Block floating point on the way in, then the twiddled stages; returns the
+// headroom the last stage starts from.
+template <unsigned kLog2N>
+[[gnu::always_inline]] inline unsigned cfft_q15_front(std::uint32_t* data, unsigned input_headroom, int& exponent) noexcept {
+  constexpr std::uint32_t n = 1U << kLog2N;
+  unsigned headroom = input_headroom;
+  // A weak block (all-zero excepted) is shifted up to 3 bits of headroom, so
+  // the twiddles' rounding stays far below it; the exponent goes negative.
+  if (headroom > 3U && headroom < 15U) {
+    const unsigned up = headroom - 3U;
+    normalise_block(data, n, up);
+    exponent -= static_cast<int>(up);
+    headroom = 3U;
+  }
+  twiddled_stages<kLog2N, kLog2N>(data, headroom, exponent);
+  return headroom;
+}
+
+// Halvings of the last stage: radix-2 needs 1 bit of headroom, the
+// twiddle-free radix-4 stage 2 bits.
+template <unsigned kLog2N>
+constexpr unsigned last_stage_shift(unsigned headroom) noexcept {
+  if constexpr ((kLog2N & 1U) != 0U) {
+    return headroom >= 1 ? 0U : 1U;
+  } else {
+    return headroom >= 2 ? 0U : 2U - headroom;
+  }
+}
+
+// The transform for one size: the size a compile-time constant, so the
+// stage loops are fully known to the compiler (unrolled for the small sizes).
+template <unsigned kLog2N>
+void cfft_q15_fixed(std::uint32_t* data, unsigned input_headroom, bool bit_reverse, int& block_exponent) noexcept {
+  constexpr std::uint32_t n = 1U << kLog2N;
+  int exponent = 0;
+  const unsigned s = last_stage_shift<kLog2N>(cfft_q15_front<kLog2N>(data, input_headroom, exponent));
+  if constexpr ((kLog2N & 1U) != 0U) {
     if (s == 0) {
       radix2_last<0>(data, n);
     } else {
       radix2_last<1>(data, n);
     }
-    exponent += static_cast<int>(s);
   } else {
-    const unsigned s = headroom >= 2 ? 0U : 2U - headroom;
     switch (s) {
       case 0: (void)radix4_last<0>(data, n); break;
       case 1: (void)radix4_last<1>(data, n); break;
       default: (void)radix4_last<2>(data, n); break;
     }
-    exponent += static_cast<int>(s);
   }
-  if (bit_reverse) bit_reverse_permute(data, log2n);
+  exponent += static_cast<int>(s);
+  if (bit_reverse) bit_reverse_permute(data, kLog2N);
   block_exponent = exponent;
 }
 

@@ -49,6 +49,11 @@ void simd_shim_matches_portable() {
         const std::int32_t i = im >> (12U - s);
         QCHECK(pack_shr(r, i, s) == portable::pack(r >> s, i >> s));
       }
+      // The range window product: 32 x 16 bit, top 32 bits of 48 (any 32-bit a), and the packing.
+      const auto wa = static_cast<std::int32_t>(a);
+      QCHECK(smulwb(wa, b) == static_cast<std::int32_t>((static_cast<std::int64_t>(wa) * lo(b)) >> 16));
+      QCHECK(smulwt(wa, b) == static_cast<std::int32_t>((static_cast<std::int64_t>(wa) * hi(b)) >> 16));
+      QCHECK(pack16(wa, static_cast<std::int32_t>(b)) == ((a & 0xFFFFU) | (b << 16)));
     }
   }
 }

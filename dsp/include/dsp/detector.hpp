@@ -195,6 +195,12 @@ class Detector {
   std::span<float> sort_{};
   std::span<float> background_{};     ///< [bin][rx][re, im]
   std::int16_t range_window_[kMaxSamplesPerChirp]{};
+  /// The range window times 2^(16 - s) for each input shift s = 4..12 (s = 3
+  /// only for a constant chirp, whose products are 0 with any table):
+  /// SMULWB / SMULWT of these with a code difference give (d * w) >> s.
+  static constexpr unsigned kMinRangeShift = 4;
+  static constexpr unsigned kMaxRangeShift = 12;
+  std::int32_t range_window_scaled_[(kMaxRangeShift - kMinRangeShift + 1) * kMaxSamplesPerChirp]{};
   std::int16_t doppler_window_[kMaxChirpsPerFrame]{};
   std::uint16_t bin_position_[kMaxDetectorRangeBins]{};  ///< bit-reversed position of each kept bin
   std::uint8_t doppler_position_[kMaxChirpsPerFrame]{};  ///< bit-reversed position of each Doppler bin

@@ -186,6 +186,39 @@ namespace portable {
 }
 #endif
 
+/// 32 x 16 bit products, the top 32 bits of the 48-bit result:
+/// (a * b.lo) >> 16 and (a * b.hi) >> 16 (SMULWB / SMULWT).
+#if RADAVOID_DSP_INTRINSICS
+[[nodiscard]] inline std::int32_t smulwb(std::int32_t a, u32 b) noexcept {
+  std::int32_t r;
+  asm("smulwb %0, %1, %2" : "=r"(r) : "r"(a), "r"(b));
+  return r;
+}
+[[nodiscard]] inline std::int32_t smulwt(std::int32_t a, u32 b) noexcept {
+  std::int32_t r;
+  asm("smulwt %0, %1, %2" : "=r"(r) : "r"(a), "r"(b));
+  return r;
+}
+#else
+[[nodiscard]] constexpr std::int32_t smulwb(std::int32_t a, u32 b) noexcept {
+  return static_cast<std::int32_t>((static_cast<std::int64_t>(a) * portable::lo(b)) >> 16);
+}
+[[nodiscard]] constexpr std::int32_t smulwt(std::int32_t a, u32 b) noexcept {
+  return static_cast<std::int32_t>((static_cast<std::int64_t>(a) * portable::hi(b)) >> 16);
+}
+#endif
+
+/// Packs the low halves of re and im as one word (`PKHBT rd, re, im, LSL #16`).
+#if RADAVOID_DSP_INTRINSICS
+[[nodiscard]] inline u32 pack16(std::int32_t re, std::int32_t im) noexcept {
+  u32 r;
+  asm("pkhbt %0, %1, %2, lsl #16" : "=r"(r) : "r"(re), "r"(im));
+  return r;
+}
+#else
+[[nodiscard]] constexpr u32 pack16(std::int32_t re, std::int32_t im) noexcept { return portable::pack(re, im); }
+#endif
+
 /// Lane-wise shift left of both halves by s (the caller guarantees no overflow).
 [[nodiscard]] constexpr u32 lsl16(u32 x, unsigned s) noexcept {
   return portable::pack(portable::lo(x) * (1 << s), portable::hi(x) * (1 << s));
