@@ -247,9 +247,25 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
   u32 acc = 0;
   u32* const stop = d + N;
   for (u32* group = d; group < stop; group += 4 * Q) {
-    const u32* t = tw;
+    {
+      // k = 0: every twiddle is W^0 = 1. The rounded product by the table's
+      // 32767 returns every component v with |v| <= 2^14 unchanged, and the
+      // sums stay within that (the bound at the top): no product, same bits.
+      u32 y0 = 0;
+      u32 y1 = 0;
+      u32 y2 = 0;
+      u32 y3 = 0;
+      radix4_sums<S>(group[0], group[Q], group[2 * Q], group[3 * Q], y0, y1, y2, y3);
+      group[0] = y0;
+      group[Q] = y2;
+      group[2 * Q] = y1;
+      group[3 * Q] = y3;
+      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) |
+             simd::magnitude_bits(y3);
+    }
+    const u32* t = tw + 3;
     u32* const end = group + Q;
-    for (u32* p = group; p < end; ++p) {
+    for (u32* p = group + 1; p < end; ++p) {
       u32 y0 = 0;
       u32 y1 = 0;
       u32 y2 = 0;
