@@ -337,14 +337,21 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
       // (d * w) >> shift as one SMULWB / SMULWT with the window scaled for this shift.
       const std::int32_t* win =
           range_window_scaled_ + (std::max(shift, kMinRangeShift) - kMinRangeShift) * static_cast<std::size_t>(n);
-      for (std::uint32_t k = 0; k < n; k += 2) {
-        // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
-        const u32 ci = simd::sub16(load_pair(pi + k), mean_i2);
-        const u32 cq = simd::sub16(load_pair(pq + k), mean_q2);
-        const std::int32_t w0 = win[k];
-        const std::int32_t w1 = win[k + 1];
-        buf[k] = simd::pack16(simd::smulwb(w0, ci), simd::smulwb(w0, cq));
-        buf[k + 1] = simd::pack16(simd::smulwt(w1, ci), simd::smulwt(w1, cq));
+      {
+        const std::uint16_t* ci_codes = pi;
+        const std::uint16_t* cq_codes = pq;
+        u32* out = buf;
+        for (const std::int32_t* const win_end = win + n; win < win_end; win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
+          // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
+          const u32 ci0 = simd::sub16(load_pair(ci_codes), mean_i2);
+          const u32 cq0 = simd::sub16(load_pair(cq_codes), mean_q2);
+          const u32 ci1 = simd::sub16(load_pair(ci_codes + 2), mean_i2);
+          const u32 cq1 = simd::sub16(load_pair(cq_codes + 2), mean_q2);
+          out[0] = simd::pack16(simd::smulwb(win[0], ci0), simd::smulwb(win[0], cq0));
+          out[1] = simd::pack16(simd::smulwt(win[1], ci0), simd::smulwt(win[1], cq0));
+          out[2] = simd::pack16(simd::smulwb(win[2], ci1), simd::smulwb(win[2], cq1));
+          out[3] = simd::pack16(simd::smulwt(win[3], ci1), simd::smulwt(win[3], cq1));
+        }
       }
       for (std::uint32_t k = n; k < geom_.range_fft_points; ++k) buf[k] = 0U;
       int e = 0;
@@ -697,7 +704,8 @@ void Detector::detect(DetectionList& out) noexcept {
   }
   // Noise floor: median cell.
   const auto mid = sort_.begin() + static_cast<std::ptrdiff_t>(sort_.size() / 2U);
-  std::nth_element(sort_.begin(), mid, sort_.end());
+  // Compared as bit patterns (see bits_of): integer compares.
+  std::nth_element(sort_.begin(), mid, sort_.end(), [](const float& a, const float& b) { return bits_of(&a) < bits_of(&b); });
   out.stats.noise_floor_db = 10.0F * std::log10(std::max(*mid, 1.0e-30F));
 
   const unsigned gr = config_.cfar_guard_range;
