@@ -202,8 +202,15 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
     }
   }
   for (std::uint32_t b = 0; b < geom_.range_bins; ++b) {
-    bin_position_[b] = static_cast<std::uint16_t>(bit_reverse_index(geom_.first_bin + b, range_log2_));
+    // Into the cube at [b][rx][chirp]: the word offset from [0][rx][chirp].
+    static_assert(kMaxDetectorRangeBins * kNumRx * (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame
+                                                                                               : kMinDopplerFftPoints) <=
+                  65536U);
+    range_outputs_[b] = {static_cast<std::uint16_t>(bit_reverse_index(geom_.first_bin + b, range_log2_)),
+                         static_cast<std::uint16_t>(b * kNumRx * geom_.doppler_fft_points)};
   }
+  const FftOutputPlan plan = plan_pruned_outputs(std::span<FftOutput>(range_outputs_, geom_.range_bins), range_log2_);
+  std::copy(std::begin(plan.kind_end), std::end(plan.kind_end), std::begin(range_kind_end_));
   for (std::uint32_t m = 0; m < geom_.doppler_fft_points; ++m) {
     doppler_position_[m] = static_cast<std::uint8_t>(bit_reverse_index(m, doppler_log2_));
   }
@@ -302,6 +309,9 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
   const std::uint32_t bins = geom_.range_bins;
   const std::size_t cube_stride = static_cast<std::size_t>(kNumRx) * dn;
   const bool window_in_range_stage = config_.clutter_removal == ClutterRemoval::kOff;
+  FftOutputPlan plan{};
+  plan.outputs = std::span<const FftOutput>(range_outputs_, bins);
+  std::copy(std::begin(range_kind_end_), std::end(range_kind_end_), std::begin(plan.kind_end));
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* chirp = codes + static_cast<std::size_t>(c) * n * kNumAdcChannels;
     // A chirp with Doppler weight 0 (the first of the periodic Hann and
@@ -359,26 +369,16 @@ std::uint32_t Detector::range_stage(const FrameView& frame, std::uint32_t& ored,
       // never sets the frame's exponent.
       if (dev == 0U) {
         e = kNoExponent;
+        for (std::uint32_t b2 = 0; b2 < bins; ++b2) dst[b2 * cube_stride] = 0U;
       } else {
-        cfft_q15_known_headroom(buf, range_log2_, shift - std::min(b, shift), false, e);
-        e -= static_cast<int>(12U - shift);
+        // Only the kept bins leave the last stage, straight into the cube;
+        // without clutter removal times the chirp's Doppler weight,
+        // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
+        cfft_q15_pruned(buf, range_log2_, shift - std::min(b, shift), plan, window_in_range_stage ? doppler_window_[c] : 32768,
+                        dst, e);
+        e -= static_cast<int>(kMaxRangeShift - shift);
       }
       chirp_exponent_[c][rx] = static_cast<std::int8_t>(e);
-      // The kept bins to the cube (bounds and strides in locals: the stores
-      // could alias the members otherwise, and the compiler reloads them).
-      // Without clutter removal the chirp's Doppler weight is applied here,
-      // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
-      const std::uint16_t* position = bin_position_;
-      const std::uint16_t* const position_end = position + bins;
-      if (window_in_range_stage) {
-        const std::int32_t w2 = 2 * static_cast<std::int32_t>(doppler_window_[c]);  // SMULW: (x * 2w) >> 16
-        for (; position < position_end; ++position, dst += cube_stride) {
-          const u32 x = buf[*position];
-          *dst = simd::pack16(simd::smulwb(w2, x), simd::smulwt(w2, x));
-        }
-      } else {
-        for (; position < position_end; ++position, dst += cube_stride) *dst = buf[*position];
-      }
     }
   }
   return any;

@@ -435,6 +435,89 @@ void cfft_q15_fixed(std::uint32_t* data, unsigned input_headroom, bool bit_rever
   block_exponent = exponent;
 }
 
+// The last stage for the planned outputs only. Kinds (radix-4, position
+// p & 3): 0 y0 = s0 + s1, 1 y2 = s0 - s1, 2 y1 = d0 - j d1, 3 y3 = d0 + j d1
+// on the butterfly of words (p & ~3) .. (p | 3); radix-2 (p & 1): 0 a + b,
+// 1 a - b on words (p & ~1), (p | 1): the operations of radix4_last and
+// radix2_last, so the same bits. The plan holds p & ~3 (p & ~1). Then times gain / 32768 (SMULWB / SMULWT of
+// 2 gain: (x * 2 gain) >> 16).
+template <unsigned S, unsigned kKind, bool kGain>
+[[gnu::always_inline]] inline void pruned_outputs(const u32* d, const FftOutput* o, const FftOutput* end,
+                                                  std::int32_t gain2, u32* out, bool radix4) noexcept {
+  for (; o < end; ++o) {
+    const std::uint32_t p = o->position;
+    u32 v = 0;
+    if (radix4) {
+      const u32* g = d + p;
+      const u32 a = g[0];
+      const u32 b = g[1];
+      const u32 c = g[2];
+      const u32 e = g[3];
+      if constexpr (kKind < 2) {
+        const u32 s0 = S >= 1 ? simd::shadd16(a, c) : simd::qadd16(a, c);
+        const u32 s1 = S >= 1 ? simd::shadd16(b, e) : simd::qadd16(b, e);
+        if constexpr (kKind == 0) {
+          v = S >= 2 ? simd::shadd16(s0, s1) : simd::qadd16(s0, s1);
+        } else {
+          v = S >= 2 ? simd::shsub16(s0, s1) : simd::qsub16(s0, s1);
+        }
+      } else {
+        const u32 d0 = S >= 1 ? simd::shsub16(a, c) : simd::qsub16(a, c);
+        const u32 d1 = S >= 1 ? simd::shsub16(b, e) : simd::qsub16(b, e);
+        if constexpr (kKind == 2) {
+          v = S >= 2 ? simd::shsax(d0, d1) : simd::qsax(d0, d1);
+        } else {
+          v = S >= 2 ? simd::shasx(d0, d1) : simd::qasx(d0, d1);
+        }
+      }
+    } else {
+      const u32 a = d[p];
+      const u32 b = d[p + 1U];
+      if constexpr (kKind == 0) {
+        v = S >= 1 ? simd::shadd16(a, b) : simd::qadd16(a, b);
+      } else {
+        v = S >= 1 ? simd::shsub16(a, b) : simd::qsub16(a, b);
+      }
+    }
+    if constexpr (kGain) v = simd::pack16(simd::smulwb(gain2, v), simd::smulwt(gain2, v));
+    out[o->slot] = v;
+  }
+}
+
+template <unsigned S, bool kGain>
+void pruned_last(const u32* d, const FftOutputPlan& plan, std::int32_t gain2, u32* out, bool radix4) noexcept {
+  const FftOutput* o = plan.outputs.data();
+  pruned_outputs<S, 0, kGain>(d, o, o + plan.kind_end[0], gain2, out, radix4);
+  pruned_outputs<S, 1, kGain>(d, o + plan.kind_end[0], o + plan.kind_end[1], gain2, out, radix4);
+  if (radix4) {
+    pruned_outputs<S, 2, kGain>(d, o + plan.kind_end[1], o + plan.kind_end[2], gain2, out, true);
+    pruned_outputs<S, 3, kGain>(d, o + plan.kind_end[2], o + plan.kind_end[3], gain2, out, true);
+  }
+}
+
+template <unsigned kLog2N>
+void cfft_q15_pruned_fixed(std::uint32_t* data, unsigned input_headroom, const FftOutputPlan& plan, std::int32_t gain,
+                           std::uint32_t* out, int& block_exponent) noexcept {
+  int exponent = 0;
+  const unsigned s = last_stage_shift<kLog2N>(cfft_q15_front<kLog2N>(data, input_headroom, exponent));
+  constexpr bool kRadix4 = (kLog2N & 1U) == 0U;
+  const std::int32_t gain2 = 2 * gain;
+  if (gain == 32768) {
+    switch (s) {
+      case 0: pruned_last<0, false>(data, plan, gain2, out, kRadix4); break;
+      case 1: pruned_last<1, false>(data, plan, gain2, out, kRadix4); break;
+      default: pruned_last<2, false>(data, plan, gain2, out, kRadix4); break;
+    }
+  } else {
+    switch (s) {
+      case 0: pruned_last<0, true>(data, plan, gain2, out, kRadix4); break;
+      case 1: pruned_last<1, true>(data, plan, gain2, out, kRadix4); break;
+      default: pruned_last<2, true>(data, plan, gain2, out, kRadix4); break;
+    }
+  }
+  block_exponent = exponent + static_cast<int>(s);
+}
+
 }  // namespace
 
 void cfft_q15_known_headroom(std::uint32_t* data, unsigned log2n, unsigned input_headroom, bool bit_reverse,
@@ -447,6 +530,40 @@ void cfft_q15_known_headroom(std::uint32_t* data, unsigned log2n, unsigned input
     case 7: cfft_q15_fixed<7>(data, input_headroom, bit_reverse, block_exponent); break;
     case 8: cfft_q15_fixed<8>(data, input_headroom, bit_reverse, block_exponent); break;
     default: cfft_q15_fixed<9>(data, input_headroom, bit_reverse, block_exponent); break;
+  }
+}
+
+FftOutputPlan plan_pruned_outputs(std::span<FftOutput> outputs, unsigned log2n) noexcept {
+  RADAVOID_ASSERT(log2n >= kFftMinLog2 && log2n <= kFftMaxLog2 && outputs.size() <= (std::size_t{1} << log2n));
+  const std::uint32_t kind_mask = (log2n & 1U) == 0U ? 3U : 1U;
+  FftOutputPlan plan{};
+  plan.outputs = outputs;
+  // A stable partition by kind (at most N entries: a simple insertion pass per kind).
+  std::size_t done = 0;
+  for (std::uint32_t kind = 0; kind < 4U; ++kind) {
+    for (std::size_t i = done; i < outputs.size(); ++i) {
+      if ((outputs[i].position & kind_mask) != kind) continue;
+      const FftOutput moved = outputs[i];
+      for (std::size_t j = i; j > done; --j) outputs[j] = outputs[j - 1];
+      outputs[done++] = moved;
+    }
+    plan.kind_end[kind] = static_cast<std::uint16_t>(done);
+  }
+  for (FftOutput& o : outputs) o.position = static_cast<std::uint16_t>(o.position & ~kind_mask);
+  return plan;
+}
+
+void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
+                     std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept {
+  RADAVOID_ASSERT(log2n >= kFftMinLog2 && log2n <= kFftMaxLog2 && data != nullptr && out != nullptr &&
+                  input_headroom <= 15U && gain >= 0 && gain <= 32768 && plan.kind_end[3] <= plan.outputs.size());
+  switch (log2n) {
+    case 4: cfft_q15_pruned_fixed<4>(data, input_headroom, plan, gain, out, block_exponent); break;
+    case 5: cfft_q15_pruned_fixed<5>(data, input_headroom, plan, gain, out, block_exponent); break;
+    case 6: cfft_q15_pruned_fixed<6>(data, input_headroom, plan, gain, out, block_exponent); break;
+    case 7: cfft_q15_pruned_fixed<7>(data, input_headroom, plan, gain, out, block_exponent); break;
+    case 8: cfft_q15_pruned_fixed<8>(data, input_headroom, plan, gain, out, block_exponent); break;
+    default: cfft_q15_pruned_fixed<9>(data, input_headroom, plan, gain, out, block_exponent); break;
   }
 }
 

@@ -1,6 +1,7 @@
 // The q15 FFT against a double-precision DFT computed here.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdint>
@@ -213,3 +214,68 @@ TEST(FftQ31, RejectsBadSizeAndShortBuffer) {
   EXPECT_EQ(cfft_q31(buf, 6, true, e), FftStatus::kBufferTooSmall);  // 64 points need 128 words
 }
 }  // namespace
+
+// The pruned transform (only some outputs, times a gain) against the full
+// transform at the same positions: the same bits, the same exponent, and
+// nothing written outside the planned slots. Every size, every scaling path
+// (amplitudes from weak to full scale), contiguous bin ranges as the detector
+// uses and scattered bins.
+namespace {
+std::uint32_t times_gain(std::uint32_t x, std::int32_t gain) {
+  if (gain == 32768) return x;
+  const std::int32_t re = (simd::portable::lo(x) * gain) >> 15;
+  const std::int32_t im = (simd::portable::hi(x) * gain) >> 15;
+  return simd::portable::pack(re, im);
+}
+}  // namespace
+
+TEST(Fft, PrunedTransformGivesTheFullTransformsBits) {
+  std::mt19937 rng(7);
+  for (unsigned l = kFftMinLog2; l <= kFftMaxLog2; ++l) {
+    const std::uint32_t n = 1U << l;
+    for (const int amplitude : {3, 200, 4000, 32767}) {
+      for (int trial = 0; trial < 6; ++trial) {
+        std::uniform_int_distribution<int> v(-amplitude, amplitude);
+        std::vector<std::uint32_t> x(n);
+        for (auto& w : x) w = pack(v(rng), v(rng));
+        // The wanted bins: a contiguous range (trials 0..2) or a random subset.
+        std::vector<std::uint32_t> bins;
+        if (trial < 3) {
+          const std::uint32_t first = std::uniform_int_distribution<std::uint32_t>(0, n / 2)(rng);
+          const std::uint32_t count = std::uniform_int_distribution<std::uint32_t>(1, n - first)(rng);
+          for (std::uint32_t k = first; k < first + count; ++k) bins.push_back(k);
+        } else {
+          for (std::uint32_t k = 0; k < n; ++k) {
+            if (rng() % 3U == 0U) bins.push_back(k);
+          }
+        }
+        constexpr std::size_t kStride = 3;  // every third word of out is a slot
+        std::vector<FftOutput> outputs;
+        for (std::size_t i = 0; i < bins.size(); ++i) {
+          outputs.push_back({static_cast<std::uint16_t>(bit_reverse_index(bins[i], l)), static_cast<std::uint16_t>(i * kStride)});
+        }
+        const FftOutputPlan plan = plan_pruned_outputs(outputs, l);
+        ASSERT_EQ(plan.kind_end[3], outputs.size());
+        const std::int32_t gain = std::array<std::int32_t, 4>{32768, 32767, 12345, 0}[static_cast<std::size_t>(trial) % 4U];
+        std::vector<std::uint32_t> full = x;
+        int e_full = 0;
+        cfft_q15_known_headroom(full.data(), l, block_headroom(full), false, e_full);
+        constexpr std::uint32_t kGuard = 0xDEADBEEFU;
+        std::vector<std::uint32_t> out(bins.size() * kStride + 1, kGuard);
+        std::vector<std::uint32_t> work = x;
+        int e = 0;
+        cfft_q15_pruned(work.data(), l, block_headroom(x), plan, gain, out.data(), e);
+        EXPECT_EQ(e, e_full) << "N " << n;
+        for (std::size_t i = 0; i < bins.size(); ++i) {
+          EXPECT_EQ(out[i * kStride], times_gain(full[bit_reverse_index(bins[i], l)], gain))
+              << "N " << n << " bin " << bins[i] << " gain " << gain;
+          EXPECT_EQ(out[i * kStride + 1], kGuard);  // out has bins * stride + 1 words
+          if (i * kStride + 2 < out.size()) {
+            EXPECT_EQ(out[i * kStride + 2], kGuard);
+          }
+        }
+        EXPECT_EQ(out.back(), kGuard);
+      }
+    }
+  }
+}

@@ -30,6 +30,7 @@
 #include "common/capacities.hpp"
 #include "dsp/cfar.hpp"
 #include "dsp/detection.hpp"
+#include "dsp/fft.hpp"
 #include "dsp/window.hpp"
 
 namespace radavoid::dsp {
@@ -202,7 +203,9 @@ class Detector {
   static constexpr unsigned kMaxRangeShift = 12;
   std::int32_t range_window_scaled_[(kMaxRangeShift - kMinRangeShift + 1) * kMaxSamplesPerChirp]{};
   std::int16_t doppler_window_[kMaxChirpsPerFrame]{};
-  std::uint16_t bin_position_[kMaxDetectorRangeBins]{};  ///< bit-reversed position of each kept bin
+  FftOutput range_outputs_[kMaxDetectorRangeBins]{};     ///< the kept range bins, planned for cfft_q15_pruned
+  std::uint16_t range_kind_end_[4]{};                    ///< the plan's kind_end (the plan is rebuilt per frame:
+                                                         ///< it refers to range_outputs_, a copied Detector's own)
   std::uint8_t doppler_position_[kMaxChirpsPerFrame]{};  ///< bit-reversed position of each Doppler bin
   float value_scale_[kMaxDetectorRangeBins][kNumRx]{};     ///< 2^(Doppler exponent) per kept bin and RX
   std::int8_t chirp_exponent_[kMaxChirpsPerFrame][kNumRx]{};

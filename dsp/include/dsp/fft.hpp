@@ -46,6 +46,36 @@ FftStatus cfft_q15(std::span<std::uint32_t> data, unsigned log2n, bool bit_rever
 void cfft_q15_known_headroom(std::uint32_t* data, unsigned log2n, unsigned input_headroom, bool bit_reverse,
                              int& block_exponent) noexcept;
 
+/// One wanted output of cfft_q15_pruned: the output at bit-reversed index
+/// `position` (bit_reverse_index(bin, log2n)) goes to out[slot].
+struct FftOutput {
+  std::uint16_t position = 0;
+  std::uint16_t slot = 0;
+};
+
+/// The wanted outputs in the order cfft_q15_pruned needs (grouped by the
+/// output of the last butterfly each one is) and where each group ends.
+struct FftOutputPlan {
+  std::span<const FftOutput> outputs{};
+  std::uint16_t kind_end[4] = {};
+};
+
+/// Orders `outputs` (filled by the caller, every position < 2^log2n) for
+/// cfft_q15_pruned and returns the plan over them (which refers to `outputs`).
+/// Each position is replaced by its last butterfly's first word (the kind
+/// says which of its outputs it is): the entries are the plan's from then on.
+[[nodiscard]] FftOutputPlan plan_pruned_outputs(std::span<FftOutput> outputs, unsigned log2n) noexcept;
+
+/// The transform of cfft_q15_known_headroom (same input rules), but its last
+/// stage computes only the planned outputs, each times gain / 32768 per lane
+/// ((x * gain) >> 15, floor; gain 0..32768, 32768 leaves x unchanged), and
+/// writes them to out[slot] (outside data's first N words). Every output has
+/// the bits of the full transform's word at that position (times the gain),
+/// and `block_exponent` is the same. `data` holds intermediate values afterwards.
+/// Preconditions (asserted): 16 <= N <= 512, input_headroom <= 15, 0 <= gain <= 32768.
+void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
+                     std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept;
+
 /// Complex q31 FFT for where q15 is not precise enough: interleaved
 /// (re, im) int32 pairs, 2^log2n of them (data.size() >= 2 N), radix-2
 /// decimation in frequency with the same block-floating-point rule (a stage
