@@ -8,6 +8,7 @@
 #include "../dsp/fft_vectors.hpp"
 #include "common/physics.hpp"
 #include "dsp/detector.hpp"
+#include "dsp/fft.hpp"
 #include "dsp/simd.hpp"
 #include "qtest.hpp"
 
@@ -54,6 +55,39 @@ void simd_shim_matches_portable() {
       QCHECK(smulwb(wa, b) == static_cast<std::int32_t>((static_cast<std::int64_t>(wa) * lo(b)) >> 16));
       QCHECK(smulwt(wa, b) == static_cast<std::int32_t>((static_cast<std::int64_t>(wa) * hi(b)) >> 16));
       QCHECK(pack16(wa, static_cast<std::int32_t>(b)) == ((a & 0xFFFFU) | (b << 16)));
+    }
+  }
+}
+
+// The pruned transform on the target: every kept output has the full
+// transform's bits (times the gain), for an even and an odd size.
+std::uint32_t g_pruned_out[64];
+void pruned_fft_matches_full_transform() {
+  for (unsigned l : {6U, 7U}) {
+    const std::uint32_t n = 1U << l;
+    for (std::int32_t gain : {32768, 20000}) {
+      const std::span<std::uint32_t> full(g_fft_buffer, n);
+      fft_vectors::fill(full, 5U * l, 12U);
+      std::uint32_t input[128];
+      for (std::uint32_t i = 0; i < n; ++i) input[i] = full[i];
+      int e_full = 0;
+      dsp::cfft_q15_known_headroom(full.data(), l, dsp::block_headroom(full), false, e_full);
+      dsp::FftOutput outputs[22];  // bins 0..21, as the detector keeps them
+      for (std::uint16_t b = 0; b < 22U; ++b) {
+        outputs[b] = {static_cast<std::uint16_t>(dsp::bit_reverse_index(b, l)), static_cast<std::uint16_t>(2U * b)};
+      }
+      const dsp::FftOutputPlan plan = dsp::plan_pruned_outputs(outputs, l);
+      int e = 0;
+      dsp::cfft_q15_pruned(input, l, dsp::block_headroom({input, n}), plan, gain, g_pruned_out, e);
+      QCHECK(e == e_full);
+      for (std::uint32_t b = 0; b < 22U; ++b) {
+        const std::uint32_t x = full[dsp::bit_reverse_index(b, l)];
+        const std::uint32_t want =
+            gain == 32768 ? x
+                          : dsp::simd::portable::pack((dsp::simd::portable::lo(x) * gain) >> 15,
+                                                      (dsp::simd::portable::hi(x) * gain) >> 15);
+        QCHECK(g_pruned_out[2U * b] == want);
+      }
     }
   }
 }
@@ -115,6 +149,7 @@ void detector_finds_target() {
 extern "C" int app_main() {
   simd_shim_matches_portable();
   fft_bit_identical_to_host();
+  pruned_fft_matches_full_transform();
   detector_finds_target();
   radavoid::qtest::finish();
 }
