@@ -1,5 +1,6 @@
 # The host program build/host/bin/radavoid (interfaces.md).
-add_library(radavoid_tool_core STATIC cli.cpp config_file.cpp run_writer.cpp serial_tty.cpp capture.cpp config_command.cpp oda_csv.cpp replay.cpp sim_command.cpp plot_command.cpp)
+add_library(radavoid_tool_core STATIC cli.cpp config_file.cpp run_writer.cpp serial_tty.cpp capture.cpp config_command.cpp oda_csv.cpp replay.cpp sim_command.cpp plot_command.cpp
+  session.cpp rd_map.cpp)
 target_include_directories(radavoid_tool_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(radavoid_tool_core PUBLIC radavoid_firmware_core radavoid_sim PRIVATE radavoid_options)
 # PLplot (Debian's libplplot-dev; PNG through plplot-driver-cairo) for `plot`.
@@ -11,3 +12,9 @@ target_link_libraries(radavoid_tool_core PRIVATE ${RADAVOID_PLPLOT_CXX} ${RADAVO
 
 add_executable(radavoid main.cpp)
 target_link_libraries(radavoid PRIVATE radavoid_tool_core radavoid_options)
+
+# Host speed of replay (issue 8: 5 000 frames/s of 16 x 64): a benchmark program, not a timed test.
+add_executable(radavoid_replay_speed replay_speed.cpp)
+target_link_libraries(radavoid_replay_speed PRIVATE radavoid_tool_core radavoid_options)
+# the tool itself works (a smoke run; the figure is read from its output)
+add_test(NAME replay_speed_tool_runs COMMAND radavoid_replay_speed 20)

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
 #include "oda_csv.hpp"
+#include "rd_map.hpp"
 #include "run_writer.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/ifx_txt.hpp"
@@ -30,6 +32,10 @@ const std::vector<OptionSpec> kOptions = {
     {"config", true, "CFG", "key = value configuration (radavoid config --keys); geometry of ifx-txt files"},
     {"out", true, "DIR", "output directory: detections.csv, tracks.csv, commands.csv, msp.bin (created)"},
     {"fc", true, "KIND", "what answers on the FC port: inav (default), betaflight, none"},
+    {"session", true, "FILE",
+     "the session file of a `radavoid sim --frames-out` run (FILE.session.csv): frame times and the FC's bytes "
+     "from it, instead of an FC model; with the run's config.cfg this reproduces the run exactly"},
+    {"map-frame", true, "N", "also write rdmap.csv: the detector's range-Doppler power map of frame N (frame column)"},
 };
 
 enum class Format { kIfxTxt, kIfxFrames, kOdaCsv };
@@ -51,17 +57,6 @@ bool guess_format(const std::string& head, Format& out) {
   }
   return false;
 }
-
-// One source of frames, whatever the format: codes in the firmware's layout,
-// the geometry, and (when the format has one) a timestamp.
-class FrameSource {
- public:
-  virtual ~FrameSource() = default;
-  /// 1 frame, 0 end, -1 a bad frame (reported in error(), skipped).
-  virtual int next(std::vector<std::uint16_t>& codes, std::uint16_t& chirps, std::uint16_t& samples,
-                   std::uint64_t& t_us, bool& has_time) = 0;
-  std::string error;
-};
 
 class IfxTxtSource final : public FrameSource {
  public:
@@ -139,8 +134,195 @@ class OdaSource final : public FrameSource {
 
 }  // namespace
 
+
+int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const ReplayOptions& options,
+               ReplayResult& result, std::string& error) {
+  const std::clock_t cpu0 = std::clock();
+  result = ReplayResult{};
+  const bool use_session = options.fc == FcAnswer::kSession;
+  if (use_session && options.session == nullptr) {
+    error = "no session given";
+    return 2;
+  }
+  // The session: frame times in order, the end of the run.
+  std::vector<std::uint64_t> session_frames;
+  std::uint64_t session_end_us = 0;
+  if (use_session) {
+    for (const SessionEvent& e : *options.session) {
+      if (e.kind == SessionEvent::Kind::kFrame) session_frames.push_back(e.t_us);
+      if (e.kind == SessionEvent::Kind::kEnd) session_end_us = e.t_us;
+    }
+  }
+  std::unique_ptr<RunWriter> writer;
+  std::vector<std::uint8_t> sent_to_fc;
+  hal::emulated::EmulatedClock clock;
+  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  hal::emulated::EmulatedSerialPort fc_port(512, 512);
+  if (!options.out_dir.empty()) {
+    writer = std::make_unique<RunWriter>();
+    if (!writer->open(options.out_dir, error)) return 2;
+    fc_port.record_tx(&sent_to_fc);
+  }
+  std::unique_ptr<sim::FcModel> fc;
+  if (options.fc == FcAnswer::kInav || options.fc == FcAnswer::kBetaflight) {
+    fc = std::make_unique<sim::FcModel>(fc_port,
+                                        options.fc == FcAnswer::kInav ? sim::FcKind::kInav : sim::FcKind::kBetaflight);
+  }
+  auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, nullptr, clock, nullptr});
+
+  // The next frame to deliver, read ahead.
+  std::vector<std::uint16_t> codes;
+  std::uint16_t chirps = 0;
+  std::uint16_t samples = 0;
+  std::uint64_t frame_due_us = 0;
+  std::uint64_t frames_read = 0;
+  std::uint64_t first_time_us = 0;
+  bool have_first_time = false;
+  bool input_done = false;
+  const auto read_next = [&]() -> bool {
+    for (;;) {
+      bool has_time = false;
+      std::uint64_t rec_time_us = 0;
+      const int got = source.next(codes, chirps, samples, rec_time_us, has_time);
+      if (got == 0) {
+        if (!source.error.empty()) {
+          std::fprintf(stderr, "radavoid replay: %s: %s\n", options.input_name.c_str(), source.error.c_str());
+        }
+        return false;
+      }
+      if (got < 0) {
+        ++result.bad;
+        std::fprintf(stderr, "radavoid replay: %s: %s\n", options.input_name.c_str(), source.error.c_str());
+        source.error.clear();
+        if (got == -2) return false;
+        continue;
+      }
+      // Frame times: the session's, else the recording's own (ODA), else the
+      // configured frame period; 1 s in, so that the FC is identified first.
+      if (use_session) {
+        if (frames_read >= session_frames.size()) {
+          error = "the recording has more frames than the session lists (" + std::to_string(session_frames.size()) +
+                  ")";
+          return false;
+        }
+        frame_due_us = session_frames[frames_read];
+      } else if (has_time) {
+        if (!have_first_time) {
+          first_time_us = rec_time_us;
+          have_first_time = true;
+        }
+        // A time going back is delivered at once, never wrapped around.
+        frame_due_us = 1'000'000U + (rec_time_us > first_time_us ? rec_time_us - first_time_us : 0U);
+      } else {
+        frame_due_us = 1'000'000U + frames_read * config.radar.frame_period_ms * 1000ULL;
+      }
+      ++frames_read;
+      return true;
+    }
+  };
+  const auto configure = [&]() -> bool {
+    // A recording's geometry wins over the configuration's (ifx-frames carry it per frame).
+    config.radar.chirps_per_frame = chirps;
+    config.radar.samples_per_chirp = samples;
+    fw::config::ConfigError cerr;
+    if (app->init(config, cerr) != fw::AppStatus::kOk) {
+      std::array<char, 256> line{};
+      TextWriter w(line);
+      fw::config::describe_error(cerr, w);
+      error = "the recording's geometry " + std::to_string(chirps) + " x " + std::to_string(samples) +
+              " does not fit the configuration: " + line.data();
+      return false;
+    }
+    return true;
+  };
+  bool pending = read_next();
+  if (!error.empty()) return 2;
+  if (!pending) {
+    error = options.input_name + ": no frame could be read";
+    return 2;
+  }
+  if (!configure()) return 2;
+
+  std::uint64_t last_delivery_us = 0;
+  std::size_t event = 0;
+  for (std::uint64_t t = 1000;; t += 1000) {
+    // One main-loop turn, in the order of `radavoid sim`: the clock, the FC's
+    // side of the wire, the radar frame, then the firmware.
+    clock.set_us(t);
+    if (use_session) {
+      for (; event < options.session->size() && (*options.session)[event].t_us <= t; ++event) {
+        const SessionEvent& e = (*options.session)[event];
+        if (e.kind == SessionEvent::Kind::kFc) fc_port.inject_rx(e.bytes);
+      }
+      (void)fc_port.take_tx();  // the bytes leave (msp.bin keeps them)
+    } else if (fc) {
+      fc->tick(t);
+    } else {
+      (void)fc_port.take_tx();  // nothing listens: the bytes leave and are lost
+    }
+    if (pending && t >= frame_due_us) {
+      if (chirps != config.radar.chirps_per_frame || samples != config.radar.samples_per_chirp) {
+        if (!configure()) return 2;
+      }
+      if (radar->deliver(codes, t) == hal::RadarStatus::kOk) {
+        ++result.frames;
+      } else {
+        ++result.bad;
+      }
+      last_delivery_us = t;
+      pending = read_next();
+      if (!error.empty()) return 2;
+      input_done = !pending;
+    }
+    if (app->step()) {  // the frame just delivered
+      const fw::FrameResult& r = app->last();
+      if (writer) {
+        writer->detections(r.detections);
+        writer->tracks(r.detections.frame_sequence, r.tracks);
+        writer->command(r.detections.frame_sequence, r.sent);
+      }
+      if (options.map_frame && *options.map_frame == r.detections.frame_sequence && !options.out_dir.empty() &&
+          r.detector_status == dsp::DetectorStatus::kOk) {
+        if (!write_rd_map_csv(options.out_dir + "/rdmap.csv", r.detections.frame_sequence, app->detector(), error)) {
+          return 2;
+        }
+        result.map_written = true;
+      }
+      if (options.progress && result.frames % 100 == 0) {
+        std::fprintf(stderr, "\rradavoid replay: %llu frames", static_cast<unsigned long long>(result.frames));
+      }
+    }
+    if (use_session ? t >= session_end_us : (input_done && t >= last_delivery_us + 200'000U)) break;
+  }
+  if (use_session && frames_read < session_frames.size()) {
+    error = "the session lists " + std::to_string(session_frames.size()) + " frames, the recording has " +
+            std::to_string(frames_read);
+    return 2;
+  }
+  if (options.progress) std::fprintf(stderr, "\n");
+  if (result.frames == 0) {
+    error = options.input_name + ": no frame could be read";
+    return 2;
+  }
+  result.rejected = app->health().frames_rejected;
+  result.commands = app->health().commands;
+  if (writer) {
+    std::ofstream msp_bin(options.out_dir + "/msp.bin", std::ios::binary);
+    msp_bin.write(reinterpret_cast<const char*>(sent_to_fc.data()), static_cast<std::streamsize>(sent_to_fc.size()));
+    if (!msp_bin) {
+      error = options.out_dir + "/msp.bin: write failed";
+      return 2;
+    }
+    if (!writer->close(error)) return 2;
+  }
+  result.cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  return 0;
+}
+
 int replay_main(int argc, const char* const argv[]) {
-  const std::string synopsis = "radavoid replay --input FILE [--format F] [--config CFG] --out DIR [--fc KIND]";
+  const std::string synopsis =
+      "radavoid replay --input FILE [--format F] [--config CFG] --out DIR [--fc KIND | --session FILE] "
+      "[--map-frame N]";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
     std::fprintf(stderr, "radavoid replay: %s\n",
@@ -152,8 +334,9 @@ int replay_main(int argc, const char* const argv[]) {
     std::fputs(usage_text(synopsis,
                           "Feeds recorded frames through the firmware's application (detection, tracking, "
                           "avoidance, command shaping, the MSP link) exactly as the board would, with the "
-                          "flight-controller model answering on the FC port, and writes the CSV files and "
-                          "msp.bin (every byte sent to the FC).",
+                          "flight-controller model answering on the FC port (or the FC's recorded bytes of a "
+                          "session), and writes the CSV files and msp.bin (every byte sent to the FC). Prints "
+                          "the frames per CPU-second of the whole run.",
                           kOptions)
                    .c_str(),
                stdout);
@@ -163,6 +346,11 @@ int replay_main(int argc, const char* const argv[]) {
   const auto out = args.get("out");
   if (!input || !out) {
     std::fprintf(stderr, "radavoid replay: --input and --out are required (see --help)\n");
+    return 2;
+  }
+  unsigned long long map_frame = 0;
+  if (!args.get_u64("map-frame", 0, 0xFFFFFFFFULL, map_frame)) {
+    std::fprintf(stderr, "radavoid replay: %s\n", args.error().c_str());
     return 2;
   }
   auto config = std::make_unique<fw::config::FirmwareConfig>();
@@ -199,10 +387,35 @@ int replay_main(int argc, const char* const argv[]) {
       return 2;
     }
   }
-  std::string fc_kind = args.get("fc").value_or("inav");
-  if (fc_kind != "inav" && fc_kind != "betaflight" && fc_kind != "none") {
-    std::fprintf(stderr, "radavoid replay: --fc %s: expected inav, betaflight or none\n", fc_kind.c_str());
-    return 2;
+  ReplayOptions options;
+  options.out_dir = *out;
+  options.input_name = *input;
+  options.progress = ::isatty(STDERR_FILENO) != 0;
+  if (args.has("map-frame")) options.map_frame = static_cast<std::uint32_t>(map_frame);
+  std::vector<SessionEvent> session;
+  if (const auto s = args.get("session")) {
+    if (args.has("fc")) {
+      std::fprintf(stderr, "radavoid replay: --session and --fc exclude each other (the session has the FC's bytes)\n");
+      return 2;
+    }
+    if (!read_session(*s, session, error)) {
+      std::fprintf(stderr, "radavoid replay: %s\n", error.c_str());
+      return 2;
+    }
+    options.fc = FcAnswer::kSession;
+    options.session = &session;
+  } else {
+    const std::string fc_kind = args.get("fc").value_or("inav");
+    if (fc_kind == "inav") {
+      options.fc = FcAnswer::kInav;
+    } else if (fc_kind == "betaflight") {
+      options.fc = FcAnswer::kBetaflight;
+    } else if (fc_kind == "none") {
+      options.fc = FcAnswer::kNone;
+    } else {
+      std::fprintf(stderr, "radavoid replay: --fc %s: expected inav, betaflight or none\n", fc_kind.c_str());
+      return 2;
+    }
   }
 
   std::unique_ptr<FrameSource> source;
@@ -213,110 +426,18 @@ int replay_main(int argc, const char* const argv[]) {
   } else {
     source = std::make_unique<OdaSource>(in, config->radar.chirps_per_frame);
   }
-
-  RunWriter writer;
-  if (!writer.open(*out, error)) {
+  ReplayResult r;
+  if (run_replay(*source, *config, options, r, error) != 0) {
     std::fprintf(stderr, "radavoid replay: %s\n", error.c_str());
     return 2;
   }
-  std::ofstream msp_bin(*out + "/msp.bin", std::ios::binary);
-
-  hal::emulated::EmulatedClock clock;
-  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
-  hal::emulated::EmulatedSerialPort fc_port(512, 512);
-  std::unique_ptr<sim::FcModel> fc;
-  if (fc_kind != "none") {
-    fc = std::make_unique<sim::FcModel>(fc_port, fc_kind == "inav" ? sim::FcKind::kInav : sim::FcKind::kBetaflight);
-  }
-  auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, nullptr, clock, nullptr});
-
-  const bool progress = ::isatty(STDERR_FILENO) != 0;
-  std::vector<std::uint16_t> codes;
-  std::uint64_t frames = 0;
-  std::uint64_t bad = 0;
-  bool configured = false;
-  std::uint64_t t_us = 0;
-  std::uint64_t first_time_us = 0;
-  bool have_first_time = false;
-  std::vector<std::uint8_t> sent_to_fc;
-  fc_port.record_tx(&sent_to_fc);
-  // Time runs in 1 ms steps: the FC model's line and serial task, the
-  // application's main loop (link service, timeouts) between frames.
-  const auto run_until = [&](std::uint64_t until_us) {
-    while (clock.now_us() < until_us) {
-      clock.advance_us(1000);
-      if (fc) {
-        fc->tick(clock.now_us());
-      } else {
-        (void)fc_port.take_tx();  // nothing listens: the bytes leave and are lost
-      }
-      (void)app->step();
-    }
-  };
-  for (;;) {
-    std::uint16_t chirps = 0;
-    std::uint16_t samples = 0;
-    bool has_time = false;
-    std::uint64_t rec_time_us = 0;
-    const int got = source->next(codes, chirps, samples, rec_time_us, has_time);
-    if (got == 0) break;
-    if (got < 0) {
-      ++bad;
-      std::fprintf(stderr, "radavoid replay: %s: %s\n", input->c_str(), source->error.c_str());
-      if (got == -2) break;
-      continue;
-    }
-    if (!configured || chirps != config->radar.chirps_per_frame || samples != config->radar.samples_per_chirp) {
-      // A recording's geometry wins over the configuration's (ifx-frames carry it per frame).
-      config->radar.chirps_per_frame = chirps;
-      config->radar.samples_per_chirp = samples;
-      fw::config::ConfigError cerr;
-      if (app->init(*config, cerr) != fw::AppStatus::kOk) {
-        std::array<char, 256> line{};
-        TextWriter w(line);
-        fw::config::describe_error(cerr, w);
-        std::fprintf(stderr, "radavoid replay: the recording's geometry %u x %u does not fit the configuration: %s\n",
-                     chirps, samples, line.data());
-        return 2;
-      }
-      configured = true;
-    }
-    // Frame times: the recording's own (ODA), else the configured frame period.
-    if (has_time) {
-      if (!have_first_time) {
-        first_time_us = rec_time_us;
-        have_first_time = true;
-      }
-      t_us = 1'000'000U + (rec_time_us - first_time_us);
-    } else {
-      t_us = 1'000'000U + frames * config->radar.frame_period_ms * 1000ULL;
-    }
-    run_until(t_us);
-    if (radar->deliver(codes, clock.now_us()) != hal::RadarStatus::kOk) {
-      ++bad;
-      continue;
-    }
-    ++frames;
-    if (app->step()) {  // the frame just delivered
-      const fw::FrameResult& r = app->last();
-      writer.detections(r.detections);
-      writer.tracks(r.detections.frame_sequence, r.tracks);
-      writer.command(r.detections.frame_sequence, r.sent);
-    }
-    if (progress && frames % 100 == 0) std::fprintf(stderr, "\rradavoid replay: %llu frames", static_cast<unsigned long long>(frames));
-  }
-  run_until(clock.now_us() + 200'000);  // the link's last frames leave
-  msp_bin.write(reinterpret_cast<const char*>(sent_to_fc.data()), static_cast<std::streamsize>(sent_to_fc.size()));
-  if (!writer.close(error)) {
-    std::fprintf(stderr, "radavoid replay: %s\n", error.c_str());
-    return 2;
-  }
-  if (progress) std::fprintf(stderr, "\n");
-  std::printf("replay: %llu frames (%llu bad), %u rejected by the detector, %u commands; output in %s\n",
-              static_cast<unsigned long long>(frames), static_cast<unsigned long long>(bad),
-              app->health().frames_rejected, app->health().commands, out->c_str());
-  if (frames == 0) {
-    std::fprintf(stderr, "radavoid replay: %s: no frame could be read\n", input->c_str());
+  std::printf("replay: %llu frames (%llu bad), %u rejected by the detector, %u commands; %.0f frames per CPU-second; "
+              "output in %s\n",
+              static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.bad), r.rejected,
+              r.commands, r.cpu_s > 0.0 ? static_cast<double>(r.frames) / r.cpu_s : 0.0, out->c_str());
+  if (options.map_frame && !r.map_written) {
+    std::fprintf(stderr, "radavoid replay: --map-frame %u: no such frame, or the detector rejected it\n",
+                 *options.map_frame);
     return 2;
   }
   return 0;

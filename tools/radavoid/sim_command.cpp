@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,7 +18,9 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rd_map.hpp"
 #include "run_writer.hpp"
+#include "session.hpp"
 #include "sim/flight_plant.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/ifx_txt.hpp"
@@ -32,7 +35,10 @@ const std::vector<OptionSpec> kOptions = {
     {"scenario-set", true, "NAME", "paper (default), crossing or wall"},
     {"seed", true, "N", "seed of the radar noise and of the randomised trials (default 1)"},
     {"config", true, "CFG", "key = value configuration of the firmware"},
-    {"frames-out", true, "FILE", "also write every simulated frame in the ifx-txt format"},
+    {"frames-out", true, "FILE",
+     "also write every simulated frame in the ifx-txt format, and FILE.session.csv (the frame times and the FC's "
+     "bytes) for `radavoid replay --session`"},
+    {"map-frame", true, "N", "also write rdmap.csv: the detector's range-Doppler power map of frame N (frame column)"},
     {"out", true, "DIR", "output directory (created)"},
 };
 
@@ -44,7 +50,8 @@ struct TrialResult {
 // One closed-loop run. Writes the CSV files, truth.csv and summary.json to
 // `dir` when it is not empty.
 bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& base, std::uint64_t seed,
-               const std::string& dir, const std::string& frames_out, TrialResult& result, std::string& error) {
+               const std::string& dir, const std::string& frames_out, TrialResult& result, std::string& error,
+               std::optional<std::uint32_t> map_frame = std::nullopt) {
   fw::config::FirmwareConfig config = base;
   hal::emulated::EmulatedClock clock;
   auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
@@ -83,17 +90,43 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     truth = std::make_unique<sim::TruthCsvWriter>(*truth_file);
     fc_port.record_tx(&sent_to_fc);
   }
+  if (!dir.empty()) {
+    // The configuration the firmware ran with (scenario values included), for
+    // `radavoid replay --config DIR/config.cfg`.
+    std::array<char, kMaxConfigTextBytes> text{};
+    TextWriter w(text);
+    fw::config::write_config_text(config, w);
+    std::ofstream cfg(dir + "/config.cfg");
+    cfg.write(text.data(), static_cast<std::streamsize>(w.size()));
+  }
   std::unique_ptr<std::ofstream> frames_file;
-  if (!frames_out.empty()) frames_file = std::make_unique<std::ofstream>(frames_out);
+  std::unique_ptr<SessionWriter> session;
+  std::vector<std::uint8_t> fc_bytes;  // what the FC sent in this main-loop turn
+  if (!frames_out.empty()) {
+    frames_file = std::make_unique<std::ofstream>(frames_out);
+    if (!*frames_file) {
+      error = frames_out + ": cannot be written";
+      return false;
+    }
+    session = std::make_unique<SessionWriter>();
+    if (!session->open(frames_out + ".session.csv", error)) return false;
+    fc_port.record_rx(&fc_bytes);
+  }
   std::vector<std::uint16_t> codes;
 
   const std::uint64_t end_us = static_cast<std::uint64_t>(scenario.duration_s * 1e6);
   const std::uint64_t period_us = static_cast<std::uint64_t>(config.radar.frame_period_ms) * 1000U;
   std::uint64_t next_frame_us = period_us;
   std::int64_t frames = 0;
+  std::uint64_t last_turn_us = 0;
   for (std::uint64_t t = 1000; t <= end_us; t += 1000) {
+    last_turn_us = t;
     clock.set_us(t);
     plant->advance_to(t);
+    if (session) {
+      session->fc_bytes(t, fc_bytes);
+      fc_bytes.clear();
+    }
     if (t >= next_frame_us) {
       next_frame_us += period_us;
       const double t_s = static_cast<double>(t) * 1e-6;
@@ -103,6 +136,7 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
         if (synth.synthesize(scene, plant->vehicle().scene_state(), t_s, codes, stats) == sim::SimStatus::kOk) {
           (void)sim::write_ifx_txt_frame(*frames_file, codes);
           (void)radar->deliver(codes, t);
+          session->frame(t);
         }
       } else {
         (void)synth.deliver_frame(scene, plant->vehicle().scene_state(), t_s, *radar, stats);
@@ -118,9 +152,20 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
       writer->detections(r.detections);
       writer->tracks(r.detections.frame_sequence, r.tracks);
       writer->command(r.detections.frame_sequence, r.sent);
+      if (map_frame && *map_frame == r.detections.frame_sequence && r.detector_status == dsp::DetectorStatus::kOk &&
+          !write_rd_map_csv(dir + "/rdmap.csv", r.detections.frame_sequence, app->detector(), error)) {
+        return false;
+      }
     }
     if (plant->monitor().collided()) break;
     if (scenario.goal_reachable && plant->reached_goal()) break;
+  }
+  if (session) {
+    if (!frames_file->flush()) {
+      error = frames_out + ": write failed";
+      return false;
+    }
+    if (!session->finish(last_turn_us, error)) return false;
   }
   result.summary = plant->summary(frames);
   result.succeeded = plant->succeeded();
@@ -162,7 +207,9 @@ int sim_main(int argc, const char* const argv[]) {
   }
   unsigned long long seed = 1;
   unsigned long long batch = 0;
-  if (!args.get_u64("seed", 0, ~0ULL, seed) || !args.get_u64("batch", 1, 1'000'000, batch)) {
+  unsigned long long map_frame = 0;
+  if (!args.get_u64("seed", 0, ~0ULL, seed) || !args.get_u64("batch", 1, 1'000'000, batch) ||
+      !args.get_u64("map-frame", 0, 0xFFFFFFFFULL, map_frame)) {
     std::fprintf(stderr, "radavoid sim: %s\n", args.error().c_str());
     return 2;
   }
@@ -198,7 +245,9 @@ int sim_main(int argc, const char* const argv[]) {
       return 2;
     }
     TrialResult r;
-    if (!run_trial(scenario, *config, seed, *out, args.get("frames-out").value_or(""), r, error)) {
+    std::optional<std::uint32_t> map;
+    if (args.has("map-frame")) map = static_cast<std::uint32_t>(map_frame);
+    if (!run_trial(scenario, *config, seed, *out, args.get("frames-out").value_or(""), r, error, map)) {
       std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
       return 2;
     }

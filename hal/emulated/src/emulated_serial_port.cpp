@@ -41,6 +41,7 @@ void EmulatedSerialPort::inject_rx(std::span<const std::uint8_t> bytes) {
       ++stats_.rx_overflows;
     } else {
       rx_.push_back(b);
+      if (rx_record_ != nullptr) rx_record_->push_back(b);
     }
   }
 }

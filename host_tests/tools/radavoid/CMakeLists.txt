@@ -1,1 +1,2 @@
-radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp LIBS radavoid_tool_core)
+radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp
+  test_replay_reproduces_sim.cpp test_plot.cpp LIBS radavoid_tool_core)

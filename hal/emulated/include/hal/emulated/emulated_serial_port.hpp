@@ -32,6 +32,9 @@ class EmulatedSerialPort final : public SerialPort {
   /// Every byte accepted by write() is also appended to `sink` (nullptr: off),
   /// e.g. to keep a copy of everything sent to the flight controller.
   void record_tx(std::vector<std::uint8_t>* sink) noexcept { tx_record_ = sink; }
+  /// Every byte accepted by inject_rx() (not the overflowed ones) is also
+  /// appended to `sink` (nullptr: off): what the other end sent, for a replay.
+  void record_rx(std::vector<std::uint8_t>* sink) noexcept { rx_record_ = sink; }
 
  private:
   std::deque<std::uint8_t> tx_;
@@ -39,6 +42,7 @@ class EmulatedSerialPort final : public SerialPort {
   std::size_t tx_capacity_;
   std::size_t rx_capacity_;
   std::vector<std::uint8_t>* tx_record_ = nullptr;
+  std::vector<std::uint8_t>* rx_record_ = nullptr;
   SerialStats stats_{};
 };
 
