@@ -297,9 +297,12 @@ bool draw_rd_map(const std::string& dir, std::size_t& marked, std::string& error
     }
   }
   for (std::size_t m = 0; m < nv; ++m) rows[m] = z[m].data();
-  // Colour scale: from the median (the noise) to the peak.
+  // Colour scale: from the median (the noise) to the peak; cells below the
+  // median are drawn at its colour (PLplot leaves cells outside the range blank).
   std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(all.size() / 2), all.end());
   const double zmin = std::min(all[all.size() / 2], zmax - 1.0);
+  for (auto& column : z)
+    for (auto& v : column) v = std::max(v, zmin);
   const double dv = velocities[1] - velocities[0];
   const double dr = ranges[1] - ranges[0];
   const double vx0 = velocities.front() - 0.5 * dv, vx1 = velocities.back() + 0.5 * dv;
@@ -327,13 +330,14 @@ bool draw_rd_map(const std::string& dir, std::size_t& marked, std::string& error
   pls.scmap1l(true, 3, pos, rr, gg, bb);
   pls.env(vx0, vx1, ry0, ry1, 0, 0);
   char title[160];
-  std::snprintf(title, sizeof title, "range-Doppler power map, frame %.0f: %.0f dB (dark) to %.0f dB (bright); detections +",
-                frame, zmin, zmax);
+  std::snprintf(title, sizeof title, "range-Doppler map, frame %.0f: %.0f dB (dark) to %.0f dB; + detections", frame,
+                zmin, zmax);
   pls.lab("radial velocity (m/s, receding +)", "range (m)", title);
   pls.image(rows.data(), static_cast<PLINT>(nv), static_cast<PLINT>(nr), vx0, vx1, ry0, ry1, zmin, zmax, vx0, vx1,
             ry0, ry1);
   pls.col0(5);
   pls.width(2.0);
+  pls.ssym(0.0, 3.0);
   if (!dx.empty()) pls.poin(static_cast<PLINT>(dx.size()), dx.data(), dy.data(), 2);
   pls.col0(1);
   pls.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);

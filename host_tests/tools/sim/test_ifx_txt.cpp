@@ -86,5 +86,32 @@ TEST(IfxTxt, ReaderAcceptsCrLfBlanksAndAnyDecimalForm) {
   EXPECT_EQ(codes, (std::vector<std::uint16_t>{0, 4095, 2048, 1}));
 }
 
+// The reader takes the input in 64 KiB blocks: lines that straddle a block's
+// end, and a last line without its newline, read as any other.
+TEST(IfxTxt, ReaderGivesTheSameCodesAcrossItsReadBlocks) {
+  std::vector<std::uint16_t> frame(4096);
+  std::stringstream file;
+  std::vector<std::vector<std::uint16_t>> written;
+  for (int f = 0; f < 12; ++f) {  // about 130 KiB per 10 frames: several blocks
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      frame[i] = static_cast<std::uint16_t>((i * 2654435761U + static_cast<std::size_t>(f) * 977U) % 4096U);
+    }
+    written.push_back(frame);
+    ASSERT_TRUE(write_ifx_txt_frame(file, frame));
+  }
+  std::string text = file.str();
+  ASSERT_GT(text.size(), 3U * 65536U);
+  text.pop_back();  // no newline after the last value
+  std::istringstream in(text);
+  IfxTxtReader reader(in);
+  std::vector<std::uint16_t> got(frame.size());
+  for (const auto& w : written) {
+    ASSERT_EQ(reader.read_frame(got), IfxTxtStatus::kOk);
+    EXPECT_EQ(got, w);
+  }
+  EXPECT_EQ(reader.read_frame(got), IfxTxtStatus::kEndOfInput);
+  EXPECT_EQ(reader.line(), 12U * 4096U);
+}
+
 }  // namespace
 }  // namespace radavoid::sim::test

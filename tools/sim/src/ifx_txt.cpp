@@ -23,12 +23,38 @@ bool write_ifx_txt_frame(std::ostream& out, std::span<const std::uint16_t> codes
   return static_cast<bool>(out);
 }
 
+bool IfxTxtReader::next_line(std::string_view& line) {
+  constexpr std::size_t kBlock = 1U << 16;
+  for (;;) {
+    const std::size_t nl = buf_.find('\n', pos_);
+    if (nl != std::string::npos) {
+      line = std::string_view(buf_).substr(pos_, nl - pos_);
+      pos_ = nl + 1;
+      return true;
+    }
+    if (eof_) {
+      if (pos_ >= buf_.size()) return false;
+      line = std::string_view(buf_).substr(pos_);
+      pos_ = buf_.size();
+      return true;
+    }
+    buf_.erase(0, pos_);
+    pos_ = 0;
+    const std::size_t kept = buf_.size();
+    buf_.resize(kept + kBlock);
+    in_.read(buf_.data() + kept, static_cast<std::streamsize>(kBlock));
+    const auto got = static_cast<std::size_t>(in_.gcount());
+    buf_.resize(kept + got);
+    if (got < kBlock) eof_ = true;
+  }
+}
+
 IfxTxtStatus IfxTxtReader::read_frame(std::span<std::uint16_t> codes) {
-  std::string text;
+  std::string_view text;
   for (std::size_t i = 0; i < codes.size(); ++i) {
-    if (!std::getline(in_, text)) return i == 0 ? IfxTxtStatus::kEndOfInput : IfxTxtStatus::kTruncated;
+    if (!next_line(text)) return i == 0 ? IfxTxtStatus::kEndOfInput : IfxTxtStatus::kTruncated;
     ++line_;
-    if (!text.empty() && text.back() == '\r') text.pop_back();  // files written on Windows
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);  // files written on Windows
     // leading/trailing blanks are tolerated, anything else is not
     std::size_t b = 0;
     std::size_t e = text.size();

@@ -16,6 +16,8 @@
 #include <istream>
 #include <ostream>
 #include <span>
+#include <string>
+#include <string_view>
 
 namespace radavoid::sim {
 
@@ -42,7 +44,14 @@ class IfxTxtReader {
   [[nodiscard]] std::size_t frames_read() const noexcept { return frames_; }
 
  private:
+  /// The next line without its '\n' (as std::getline: a last line without one
+  /// counts); false at the end of the input. Valid until the next call.
+  bool next_line(std::string_view& line);
+
   std::istream& in_;
+  std::string buf_;      ///< read ahead in blocks (std::getline per value was most of replay's time)
+  std::size_t pos_ = 0;  ///< first unread byte of buf_
+  bool eof_ = false;
   std::size_t line_ = 0;
   std::size_t frames_ = 0;
 };
