@@ -90,5 +90,88 @@ TEST_F(EmulatedRadarFrontEndTest, NotifiesEveryFrame) {
   EXPECT_EQ(notified, 2);
 }
 
+// --- fault injection ---
+
+TEST_F(EmulatedRadarFrontEndTest, DroppedFramesNeverReachTheFirmware) {
+  start();
+  RadarFaults f;
+  f.drop_frames = 2;
+  fe->set_faults(f);
+  RawFrame out;
+  ASSERT_EQ(fe->deliver(frame_of(1), 0), RadarStatus::kOk);
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kNoFrame);
+  ASSERT_EQ(fe->deliver(frame_of(2), 1), RadarStatus::kOk);
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kNoFrame);
+  ASSERT_EQ(fe->deliver(frame_of(3), 2), RadarStatus::kOk);  // the fault has run out
+  ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
+  EXPECT_EQ(out.codes[0], 3);
+  EXPECT_EQ(out.sequence, 0U);  // lost frames take no sequence number, as on the board
+  EXPECT_EQ(fe->health().frames_delivered, 1U);
+}
+
+TEST_F(EmulatedRadarFrontEndTest, OverrunFramesAreReportedAndCountedNotHandedOut) {
+  start();
+  RadarFaults f;
+  f.overrun_frames = 1;
+  fe->set_faults(f);
+  RawFrame out;
+  ASSERT_EQ(fe->deliver(frame_of(1), 0), RadarStatus::kOk);
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kOverrun);
+  EXPECT_EQ(fe->health().overruns, 1U);
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kNoFrame);  // the overrun frame is gone
+  ASSERT_EQ(fe->deliver(frame_of(2), 1), RadarStatus::kOk);
+  ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
+  EXPECT_EQ(out.codes[0], 2);
+}
+
+TEST_F(EmulatedRadarFrontEndTest, StuckChannelReadsOneCodeEverywhereOthersUntouched) {
+  start();
+  RadarFaults f;
+  f.stuck_channel = 3;  // RX2 Q
+  f.stuck_code = 1234;
+  fe->set_faults(f);
+  std::vector<std::uint16_t> codes(n);
+  for (std::size_t i = 0; i < n; ++i) codes[i] = static_cast<std::uint16_t>(i % 4096U);
+  ASSERT_EQ(fe->deliver(codes, 0), RadarStatus::kOk);
+  RawFrame out;
+  ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
+  const std::size_t spc = config.samples_per_chirp;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t channel = (i / spc) % 4U;  // chirp-major, four blocks per chirp
+    ASSERT_EQ(out.codes[i], channel == 3U ? 1234U : codes[i]) << i;
+  }
+}
+
+TEST_F(EmulatedRadarFrontEndTest, SaturatedAdcDrivesEveryCodeToItsRail) {
+  start();
+  RadarFaults f;
+  f.saturated = true;
+  fe->set_faults(f);
+  std::vector<std::uint16_t> codes(n);
+  for (std::size_t i = 0; i < n; ++i) codes[i] = static_cast<std::uint16_t>(2040U + i % 16U);
+  ASSERT_EQ(fe->deliver(codes, 0), RadarStatus::kOk);
+  RawFrame out;
+  ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(out.codes[i], codes[i] >= 2048U ? 4095U : 0U) << i;
+}
+
+TEST_F(EmulatedRadarFrontEndTest, SilentChipResetIsReportedOnceAndClearedByReprogramming) {
+  start();
+  RawFrame out;
+  ASSERT_EQ(fe->deliver(frame_of(1), 0), RadarStatus::kOk);
+  fe->inject_chip_reset();
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kChipFault);
+  EXPECT_EQ(fe->health().chip_faults, 1U);
+  ASSERT_EQ(fe->deliver(frame_of(2), 1), RadarStatus::kOk);  // an unprogrammed PLL makes no chirps
+  EXPECT_EQ(fe->acquire_frame(out), RadarStatus::kNoFrame);
+  EXPECT_TRUE(fe->chip_reset());
+  start();  // the firmware programs the chips again
+  EXPECT_FALSE(fe->chip_reset());
+  ASSERT_EQ(fe->deliver(frame_of(3), 2), RadarStatus::kOk);
+  ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
+  EXPECT_EQ(out.codes[0], 3);
+  EXPECT_EQ(fe->health().chip_faults, 1U);
+}
+
 }  // namespace
 }  // namespace radavoid::hal::emulated

@@ -34,5 +34,19 @@ TEST(EmulatedSerialPort, ReceiveOverflowIsCountedNotSilent) {
   EXPECT_EQ(port.read(out), 0U);
 }
 
+TEST(EmulatedSerialPort, StalledTransmitterHoldsBytesThenRefusesWholeFrames) {
+  EmulatedSerialPort port(8, 8);
+  const std::array<std::uint8_t, 3> frame{1, 2, 3};
+  port.set_tx_stalled(true);
+  EXPECT_EQ(port.write(frame), SerialStatus::kOk);
+  EXPECT_TRUE(port.take_tx().empty());  // the line does not move
+  EXPECT_EQ(port.write(frame), SerialStatus::kOk);
+  EXPECT_EQ(port.write(frame), SerialStatus::kWouldBlock);  // 2 bytes left: never a partial frame
+  EXPECT_EQ(port.tx_queued(), 6U);
+  port.set_tx_stalled(false);
+  EXPECT_EQ(port.take_tx(), (std::vector<std::uint8_t>{1, 2, 3, 1, 2, 3}));  // queued bytes leave late
+  EXPECT_EQ(port.tx_queued(), 0U);
+}
+
 }  // namespace
 }  // namespace radavoid::hal::emulated

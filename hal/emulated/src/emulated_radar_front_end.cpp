@@ -9,6 +9,8 @@ RadarStatus EmulatedRadarFrontEnd::configure(const RadarConfig& config) noexcept
   stop();
   config_ = config;
   configured_ = true;
+  chip_reset_ = false;  // programmed again
+  chip_fault_pending_ = false;
   return RadarStatus::kOk;
 }
 
@@ -35,9 +37,27 @@ RadarStatus EmulatedRadarFrontEnd::deliver(std::span<const std::uint16_t> codes,
   if (std::any_of(codes.begin(), codes.end(), [](std::uint16_t c) { return c > kAdcMaxCode; })) {
     return RadarStatus::kInvalidConfig;
   }
+  // A missing frame, or chips without their programming: no frame completes.
+  if (faults_.drop_frames > 0U) {
+    --faults_.drop_frames;
+    return RadarStatus::kOk;
+  }
+  if (chip_reset_) return RadarStatus::kOk;
   // Never write into the buffer the firmware is reading.
   if (held_ && held_index_ == fill_index_) fill_index_ = static_cast<std::uint8_t>(1U - fill_index_);
-  std::copy(codes.begin(), codes.end(), buffers_[fill_index_].begin());
+  auto& buffer = buffers_[fill_index_];
+  std::copy(codes.begin(), codes.end(), buffer.begin());
+  if (faults_.saturated) {
+    for (std::size_t i = 0; i < codes.size(); ++i) buffer[i] = buffer[i] >= 2048U ? kAdcMaxCode : 0U;
+  }
+  if (faults_.stuck_channel >= 0 && faults_.stuck_channel < static_cast<std::int8_t>(kNumAdcChannels)) {
+    const std::size_t n = config_.samples_per_chirp;
+    const auto ch = static_cast<std::size_t>(faults_.stuck_channel);
+    for (std::size_t c = 0; c < config_.chirps_per_frame; ++c) {
+      std::fill_n(buffer.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + ch) * n),
+                  static_cast<std::ptrdiff_t>(n), static_cast<std::uint16_t>(faults_.stuck_code & kAdcMaxCode));
+    }
+  }
   if (ready_) ++health_.overruns;  // the previous ready frame is lost
   ready_ = true;
   ready_sequence_ = next_sequence_++;
@@ -48,8 +68,26 @@ RadarStatus EmulatedRadarFrontEnd::deliver(std::span<const std::uint16_t> codes,
   return RadarStatus::kOk;
 }
 
+void EmulatedRadarFrontEnd::inject_chip_reset() noexcept {
+  chip_reset_ = true;
+  chip_fault_pending_ = true;
+  ready_ = false;  // the frame being acquired is lost with the programming
+}
+
 RadarStatus EmulatedRadarFrontEnd::acquire_frame(RawFrame& out) noexcept {
+  if (chip_fault_pending_) {
+    chip_fault_pending_ = false;
+    ++health_.chip_faults;
+    return RadarStatus::kChipFault;
+  }
   if (!ready_) return RadarStatus::kNoFrame;
+  if (faults_.overrun_frames > 0U) {
+    // The buffer was written again while it was being taken: not one frame.
+    --faults_.overrun_frames;
+    ready_ = false;
+    ++health_.overruns;
+    return RadarStatus::kOverrun;
+  }
   const auto index = static_cast<std::uint8_t>(1U - fill_index_);
   out.codes = std::span<const std::uint16_t>(buffers_[index].data(), frame_code_count(config_));
   out.chirps_per_frame = config_.chirps_per_frame;

@@ -29,6 +29,7 @@ std::size_t EmulatedSerialPort::read(std::span<std::uint8_t> out) noexcept {
 }
 
 std::vector<std::uint8_t> EmulatedSerialPort::take_tx(std::size_t max_bytes) {
+  if (tx_stalled_) return {};
   const std::size_t n = std::min(max_bytes, tx_.size());
   std::vector<std::uint8_t> out(tx_.begin(), tx_.begin() + static_cast<std::ptrdiff_t>(n));
   tx_.erase(tx_.begin(), tx_.begin() + static_cast<std::ptrdiff_t>(n));

@@ -33,12 +33,22 @@ class EmulatedSerialPort final : public SerialPort {
   /// e.g. to keep a copy of everything sent to the flight controller.
   void record_tx(std::vector<std::uint8_t>* sink) noexcept { tx_record_ = sink; }
 
+  // --- fault injection (host only) ---
+  /// A stalled transmitter (the UART's interrupt or clock lost, a line held):
+  /// while set, take_tx() moves no byte, so the buffer fills and write()
+  /// refuses whole frames; what was queued goes out once it is cleared.
+  void set_tx_stalled(bool stalled) noexcept { tx_stalled_ = stalled; }
+  [[nodiscard]] bool tx_stalled() const noexcept { return tx_stalled_; }
+  /// Bytes written but not yet taken by the other end.
+  [[nodiscard]] std::size_t tx_queued() const noexcept { return tx_.size(); }
+
  private:
   std::deque<std::uint8_t> tx_;
   std::deque<std::uint8_t> rx_;
   std::size_t tx_capacity_;
   std::size_t rx_capacity_;
   std::vector<std::uint8_t>* tx_record_ = nullptr;
+  bool tx_stalled_ = false;
   SerialStats stats_{};
 };
 
