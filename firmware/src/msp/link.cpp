@@ -132,6 +132,10 @@ LinkStatus FcLink::init(const LinkConfig& c) noexcept {
   last_submit_us_ = now_us;
   last_rx_us_ = now_us;
   last_byte_us_ = now_us;
+  tx_free_max_ = port_.tx_free();
+  tx_free_last_ = tx_free_max_;
+  tx_progress_us_ = now_us;
+  port_stalled_ = false;
   parser_.reset();
   restart_handshake(now_us, 0);
   ready_ = true;
@@ -166,8 +170,10 @@ void FcLink::submit(const avoidance::StickCommand& command, std::uint8_t faults)
   submitted_ = true;
   if (faults != kFaultNone) {
     ++counters_.faults_reported;
-    enter_failsafe((faults & kFaultRadarTimeout) != 0U ? FailsafeReason::kRadarTimeout : FailsafeReason::kStageError,
-                   now_us);
+    const FailsafeReason why = (faults & kFaultRadarTimeout) != 0U ? FailsafeReason::kRadarTimeout
+                               : (faults & kFaultRadarFault) != 0U ? FailsafeReason::kRadarFault
+                                                                   : FailsafeReason::kStageError;
+    enter_failsafe(why, now_us);
     return;
   }
   if (!command.valid) {
@@ -218,8 +224,33 @@ void FcLink::service() noexcept {
     ++counters_.rx_gap_resets;
   }
   check_timeouts(now_us);
+  check_port(now_us);
   update_stream(now_us);
+  if (port_stalled_) return;  // writing more would only queue stale frames
   if (!try_send_rc(now_us)) (void)try_send_request(now_us);
+}
+
+void FcLink::check_port(std::uint64_t now_us) noexcept {
+  const std::size_t free = port_.tx_free();
+  if (free > tx_free_max_) tx_free_max_ = free;
+  const bool empty = free >= tx_free_max_;
+  if (empty || free > tx_free_last_) tx_progress_us_ = now_us;  // a byte left
+  tx_free_last_ = free;
+  if (!port_stalled_) {
+    if (!empty && now_us - tx_progress_us_ > kTxStallUs) {
+      port_stalled_ = true;
+      ++counters_.port_stalls;
+      enter_failsafe(FailsafeReason::kPortStalled, now_us);
+    }
+    return;
+  }
+  if (!empty) return;
+  // Moving again, and everything queued before the stall has left: whatever
+  // stale frame was among it is followed by a whole neutral period.
+  port_stalled_ = false;
+  if (telemetry_.stream == StreamState::kNeutral) {
+    neutral_until_us_ = now_us + static_cast<std::uint64_t>(config_.neutral_period_ms) * kUsPerMs;
+  }
 }
 
 void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noexcept {
@@ -227,16 +258,28 @@ void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noex
     ++counters_.unexpected_frames;
     return;
   }
-  last_rx_us_ = now_us;
-  telemetry_.fc_answering = true;
-  if (error) ++counters_.error_replies;
+  if (error) {
+    ++counters_.error_replies;
+  } else {
+    // Only a valid reply shows an FC that works: one that answers nothing but
+    // errors is "not answering" after fc_timeout_ms and is identified again.
+    last_rx_us_ = now_us;
+    telemetry_.fc_answering = true;
+  }
 
   if (telemetry_.stream == StreamState::kIdentifying) {
     handle_handshake_reply(f, error, now_us);
     return;
   }
   if (f.command == kMspSetRawRc) {
-    if (!error) ++counters_.acks;
+    if (!error) {
+      ++counters_.acks;
+      return;
+    }
+    // The FC refuses our RC frames (msp.md: too many channels, no MSP RC
+    // support): whatever it does with them, it is not what we meant.
+    ++counters_.rc_rejected;
+    enter_failsafe(FailsafeReason::kFcErrorReply, now_us);
     return;
   }
   int poll = -1;
@@ -440,7 +483,7 @@ void FcLink::check_timeouts(std::uint64_t now_us) noexcept {
 }
 
 void FcLink::update_stream(std::uint64_t now_us) noexcept {
-  if (telemetry_.stream == StreamState::kNeutral && now_us >= neutral_until_us_) {
+  if (telemetry_.stream == StreamState::kNeutral && now_us >= neutral_until_us_ && !port_stalled_) {
     telemetry_.stream = hs_step_ >= kHandshakeSteps ? StreamState::kSilent : StreamState::kIdentifying;
     verify_expect_count_ = 0;
     sent_count_ = 0;
@@ -569,6 +612,7 @@ bool FcLink::send(std::uint16_t command, std::span<const std::uint8_t> payload, 
     ++counters_.tx_refused;
     return false;
   }
+  tx_free_last_ = port_.tx_free();  // our own write is not a stall
   ++counters_.frames_sent;
   last_tx_us_ = now_us;
   any_tx_ = true;

@@ -115,6 +115,7 @@ enum LinkFault : std::uint8_t {
   kFaultNone = 0,
   kFaultRadarTimeout = 1U << 0U,  ///< no radar frame for two frame periods
   kFaultStageError = 1U << 1U,    ///< a pipeline stage reported an error
+  kFaultRadarFault = 1U << 2U,    ///< the front end reported a chip fault (silent reset) or an overrun
 };
 
 enum class HandshakeStatus : std::uint8_t {
@@ -170,6 +171,9 @@ enum class FailsafeReason : std::uint8_t {
   kCommandStale,    ///< no submit() for command_timeout_ms
   kNoCommand,       ///< StickCommand::valid == false (not a fault: avoidance has nothing to say)
   kFcNotAnswering,
+  kRadarFault,      ///< kFaultRadarFault from the application
+  kFcErrorReply,    ///< the FC answered MSP_SET_RAW_RC with an error reply: it refuses the values
+  kPortStalled,     ///< the FC port moved no byte for kTxStallUs with bytes queued
 };
 
 struct LinkCounters {
@@ -192,6 +196,8 @@ struct LinkCounters {
   std::uint32_t stale_commands = 0;
   std::uint32_t faults_reported = 0;  ///< submit() calls with fault bits set
   std::uint32_t fc_lost = 0;          ///< "FC not answering" events
+  std::uint32_t rc_rejected = 0;      ///< error replies to MSP_SET_RAW_RC (each a failsafe while streaming)
+  std::uint32_t port_stalls = 0;      ///< the FC port stopped moving bytes (counted once per stall)
 };
 
 /// What the application gets back.
@@ -216,6 +222,12 @@ struct Telemetry {
 /// A frame that stops for this long mid-way is dropped (a reply arrives in
 /// one burst: 200 bytes at 115200 baud take 17 ms, a byte 87 us).
 inline constexpr std::uint64_t kRxGapResetUs = 3000;
+/// The FC port is stalled when bytes are queued and none has left for this
+/// long (a byte takes 87 us at 115200 baud, 1 ms at 9600). While stalled the
+/// link writes nothing (a stalled UART would only pile up stale frames); at
+/// most the frames written before it was noticed leave late, and neutral
+/// frames for the whole neutral period follow them once the port moves again.
+inline constexpr std::uint64_t kTxStallUs = 10000;
 
 class FcLink {
  public:
@@ -245,6 +257,8 @@ class FcLink {
   [[nodiscard]] const ParserCounters& parser_counters() const noexcept { return parser_.counters(); }
   /// Channels in every MSP_SET_RAW_RC (up to the highest overridden one).
   [[nodiscard]] std::size_t channels_sent() const noexcept { return channel_count_; }
+  /// True while the FC port is stalled (kTxStallUs without progress).
+  [[nodiscard]] bool port_stalled() const noexcept { return port_stalled_; }
 
  private:
   struct Rpy {
@@ -259,6 +273,7 @@ class FcLink {
   void handle_handshake_reply(const Frame& f, bool error, std::uint64_t now_us) noexcept;
   void handle_rc_reply(std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept;
   void check_timeouts(std::uint64_t now_us) noexcept;
+  void check_port(std::uint64_t now_us) noexcept;
   void enter_failsafe(FailsafeReason why, std::uint64_t now_us) noexcept;
   void update_stream(std::uint64_t now_us) noexcept;
   bool try_send_rc(std::uint64_t now_us) noexcept;
@@ -318,6 +333,12 @@ class FcLink {
   std::array<Rpy, 2> verify_expect_{};
   std::size_t verify_expect_count_ = 0;
   std::uint8_t mismatches_ = 0;
+
+  // The FC port's progress (stall detection).
+  std::size_t tx_free_max_ = 0;     ///< the largest tx_free() seen: the empty queue
+  std::size_t tx_free_last_ = 0;    ///< tx_free() after the last check or write
+  std::uint64_t tx_progress_us_ = 0;  ///< last time a byte left (or the queue was empty)
+  bool port_stalled_ = false;
 
   std::int32_t rangefinder_mm_ = -1;
   std::uint8_t rangefinder_quality_ = 0;
