@@ -63,6 +63,10 @@ AppStatus Application::init(const config::FirmwareConfig& config, config::Config
   last_frame_us_ = now;
   last_health_us_ = now;
   radar_timed_out_ = false;
+  const hal::RadarHealth rh = ports_.radar.health();
+  seen_chip_faults_ = rh.chip_faults;
+  seen_overruns_ = rh.overruns;
+  radar_restart_pending_ = false;
   running_ = true;
   if (ports_.watchdog != nullptr) ports_.watchdog->start(500);
   return AppStatus::kOk;
@@ -74,7 +78,24 @@ bool Application::step() noexcept {
   const std::uint64_t now = ports_.clock.now_us();
   bool processed = false;
   hal::RawFrame frame;
-  if (ports_.radar.acquire_frame(frame) == hal::RadarStatus::kOk) {
+  const hal::RadarStatus acquired = ports_.radar.acquire_frame(frame);
+  // A chip fault (read-back mismatch, frame without ramp) or an overrun shows
+  // in the status or in the front end's counters (the board counts them from
+  // its interrupts): that control step gets no command.
+  const hal::RadarHealth rh = ports_.radar.health();
+  const bool chip_fault = acquired == hal::RadarStatus::kChipFault || rh.chip_faults != seen_chip_faults_;
+  const bool overrun = acquired == hal::RadarStatus::kOverrun || rh.overruns != seen_overruns_;
+  seen_chip_faults_ = rh.chip_faults;
+  seen_overruns_ = rh.overruns;
+  if (chip_fault || overrun) {
+    if (acquired == hal::RadarStatus::kOk) ports_.radar.release_frame();  // a frame of doubtful origin
+    radar_fault(chip_fault, now);
+    last_frame_us_ = now;
+  } else if (radar_restart_pending_) {
+    // Reprogramming was refused: try again every frame period.
+    if (now - radar_restart_us_ >= config_.radar.frame_period_ms * 1000ULL) radar_fault(true, now);
+    last_frame_us_ = now;
+  } else if (acquired == hal::RadarStatus::kOk) {
     process_frame(frame);
     ports_.radar.release_frame();
     last_frame_us_ = now;
@@ -104,15 +125,58 @@ bool Application::step() noexcept {
   return processed;
 }
 
+void Application::radar_fault(bool chip_fault, std::uint64_t now_us) noexcept {
+  if (!radar_restart_pending_ || !chip_fault) ++health_.radar_faults;
+  avoidance::StickCommand none{};
+  none.timestamp_us = now_us;
+  link_.submit(none, msp::kFaultRadarFault);
+  if (!chip_fault) return;  // an overrun: the next frame is a fresh one
+  // A chip that reset lost its programming: program it again (the front end
+  // stops, reprograms and restarts; TX is on only after a good read-back).
+  radar_restart_us_ = now_us;
+  if (ports_.radar.configure(config_.radar) == hal::RadarStatus::kOk &&
+      ports_.radar.start() == hal::RadarStatus::kOk) {
+    ++health_.radar_restarts;
+    radar_restart_pending_ = false;
+  } else {
+    ++health_.radar_restart_failures;
+    radar_restart_pending_ = true;
+  }
+  const hal::RadarHealth rh = ports_.radar.health();  // what reprogramming counted is not a new fault
+  seen_chip_faults_ = rh.chip_faults;
+  seen_overruns_ = rh.overruns;
+}
+
+void Application::nonfinite(FrameResult& r) noexcept {
+  ++health_.nonfinite_outputs;
+  r.nonfinite = true;
+  r.faults |= msp::kFaultStageError;
+}
+
 void Application::process_frame(const hal::RawFrame& frame) noexcept {
   ++health_.frames;
   FrameResult& r = last_;
   r.faults = 0;
+  r.stuck_channel = kNoStuckChannel;
+  r.nonfinite = false;
   r.detector_status = detector_.process(
       {frame.codes, frame.chirps_per_frame, frame.samples_per_chirp, frame.sequence, frame.timestamp_us}, r.detections);
   if (r.detector_status != dsp::DetectorStatus::kOk) {
     ++health_.frames_rejected;
     r.faults |= msp::kFaultStageError;
+  } else if ((r.stuck_channel = stuck_adc_channel(frame)) != kNoStuckChannel) {
+    // Valid codes, but one channel never moves: its detections (bearing
+    // from a dead receiver) would be silently wrong.
+    ++health_.stuck_channel_frames;
+    r.detections.count = 0;
+    r.faults |= msp::kFaultRadarFault;
+  }
+  if (ports_.stage_tap != nullptr) ports_.stage_tap->detections(r.detections);
+  if (!all_finite(r.detections)) {
+    nonfinite(r);
+    r.detections.count = 0;
+    // Its clutter background may hold the same values: start it afresh.
+    (void)detector_.init(config_.detector, {samples_, cells_});
   }
   r.detections.frame_sequence = frame.sequence;
   r.detections.timestamp_us = frame.timestamp_us;
@@ -120,6 +184,15 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   const float dt_s = last_frame_time_us_ != 0 && frame.timestamp_us > last_frame_time_us_
                          ? static_cast<float>(frame.timestamp_us - last_frame_time_us_) * 1e-6F
                          : static_cast<float>(config_.radar.frame_period_ms) * 1e-3F;
+  if (last_frame_time_us_ != 0 && frame.timestamp_us > last_frame_time_us_) {
+    // Frames that never arrived: the gap in whole frame periods, less one.
+    const std::uint64_t period_us = config_.radar.frame_period_ms * 1000ULL;
+    const std::uint64_t gap_us = frame.timestamp_us - last_frame_time_us_;
+    if (2U * gap_us > 3U * period_us) {
+      const std::uint64_t missed = (gap_us + period_us / 2U) / period_us - 1U;
+      health_.frames_missed += static_cast<std::uint32_t>(missed > 1000000U ? 1000000U : missed);
+    }
+  }
   last_frame_time_us_ = frame.timestamp_us;
 
   // Own motion: velocity from the radar itself (static objects' Doppler),
@@ -166,6 +239,13 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
     ++health_.stage_errors;
     r.faults |= msp::kFaultStageError;
   }
+  if (ports_.stage_tap != nullptr) ports_.stage_tap->tracks(r.tracks);
+  if (!all_finite(r.tracks)) {
+    // Its filters hold the value: every track starts again.
+    nonfinite(r);
+    r.tracks.count = 0;
+    (void)tracker_.init(config_.tracker);
+  }
 
   // Desired: straight ahead at the cruise speed, back onto the line the
   // vehicle was on when our commands took over (the paper's manoeuvre:
@@ -189,6 +269,14 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
     ++health_.stage_errors;
     r.faults |= msp::kFaultStageError;
   }
+  if (r.faults == 0) {
+    if (ports_.stage_tap != nullptr) ports_.stage_tap->velocity(velocity);
+    if (!all_finite(velocity)) {
+      // Its previous command (the acceleration limit's start) holds the value.
+      nonfinite(r);
+      (void)planner_.init(config_.planner);
+    }
+  }
   r.command = avoidance::StickCommand{};
   if (r.faults == 0) {
     const avoidance::ShaperInput in{velocity, own, t.attitude.yaw_deg, heading_fresh, dt_s};
@@ -196,6 +284,13 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
       ++health_.stage_errors;
       r.faults |= msp::kFaultStageError;
       r.command = avoidance::StickCommand{};
+    } else {
+      if (ports_.stage_tap != nullptr) ports_.stage_tap->sticks(r.command);
+      if (!all_finite(r.command)) {
+        nonfinite(r);
+        r.command = avoidance::StickCommand{};
+        shaper_.reset();
+      }
     }
   } else {
     shaper_.reset();
@@ -283,7 +378,18 @@ void Application::write_health(std::uint64_t now_us) noexcept {
       {kHealthMspFramesSent, link.frames_sent},
       {kHealthMspRepliesOk, link.replies},
       {kHealthMspFailsafes, link.failsafe_entries},
+      {kHealthFramesMissed, health_.frames_missed},
+      {kHealthStuckChannelFrames, health_.stuck_channel_frames},
+      {kHealthNonFiniteOutputs, health_.nonfinite_outputs},
+      {kHealthRadarFaults, health_.radar_faults},
+      {kHealthRadarRestarts, health_.radar_restarts},
+      {kHealthMspErrorReplies, link.error_replies},
+      {kHealthMspRcRejected, link.rc_rejected},
+      {kHealthMspFcLost, link.fc_lost},
+      {kHealthMspPortStalls, link.port_stalls},
+      {kHealthMspTxRefused, link.tx_refused},
   };
+  static_assert(sizeof(counters) / sizeof(counters[0]) <= kMaxHealthCounters);
   for (const auto& c : counters) h.counters[h.count++] = c;
   write_log_frame(log_.health(last_.detections.frame_sequence, now_us, h, log_buffer_));
 }

@@ -7,9 +7,13 @@
 /// the log stream to its own port (never the flight controller's).
 ///
 /// Faults never leave a stale or invalid command with the vehicle: a stage
-/// error, a frame that is rejected, or no frame for two frame periods gives
+/// error, a frame that is rejected (by the detector, or for a stuck ADC
+/// channel), a non-finite value in any stage's output, a chip fault or an
+/// overrun reported by the front end, or no frame for two frame periods gives
 /// the link "no command" with the fault bit, and the link sends neutral
-/// values, then stops streaming (firmware/msp/link.hpp).
+/// values, then stops streaming (firmware/msp/link.hpp). A chip fault also
+/// programs the front end again; a stage that produced a non-finite value is
+/// initialised again. Each is counted (AppHealth, the log's health records).
 ///
 /// The caller owns the object (a static on the board: about 150 KiB with the
 /// detector's workspace at full capacity) and calls step() from its main loop.
@@ -20,6 +24,7 @@
 #include "avoidance/command_shaper.hpp"
 #include "avoidance/planner.hpp"
 #include "dsp/detector.hpp"
+#include "firmware/app/stage_checks.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/log/log_records.hpp"
 #include "firmware/msp/link.hpp"
@@ -39,6 +44,7 @@ struct AppPorts {
   hal::SerialPort* log_port;        ///< the log stream; nullptr: no log
   const hal::Clock& clock;
   hal::Watchdog* watchdog;          ///< nullptr: none (host)
+  StageTap* stage_tap = nullptr;    ///< host fault injection only; nullptr on the board
 };
 
 enum class [[nodiscard]] AppStatus : std::uint8_t {
@@ -60,6 +66,12 @@ struct AppHealth {
   std::uint32_t log_records = 0;       ///< log records written
   std::uint32_t log_dropped = 0;       ///< log records dropped (the log port was full)
   std::uint32_t events = 0;            ///< event records made (handshake results)
+  std::uint32_t frames_missed = 0;     ///< frames missing between two frames' timestamps (> 1.5 periods apart)
+  std::uint32_t stuck_channel_frames = 0;  ///< frames rejected because an ADC channel was constant (stuck_adc_channel)
+  std::uint32_t nonfinite_outputs = 0;     ///< a stage's output held a NaN or infinity (that stage re-initialised)
+  std::uint32_t radar_faults = 0;      ///< chip faults or overruns the front end reported (each a faulted control step)
+  std::uint32_t radar_restarts = 0;    ///< the front end programmed again after a chip fault
+  std::uint32_t radar_restart_failures = 0;  ///< reprogramming refused (retried every frame period)
 };
 
 /// Health counter ids in the log's health records.
@@ -77,6 +89,16 @@ enum HealthId : std::uint8_t {
   kHealthMspFramesSent,
   kHealthMspRepliesOk,
   kHealthMspFailsafes,
+  kHealthFramesMissed,
+  kHealthStuckChannelFrames,
+  kHealthNonFiniteOutputs,
+  kHealthRadarFaults,
+  kHealthRadarRestarts,
+  kHealthMspErrorReplies,
+  kHealthMspRcRejected,
+  kHealthMspFcLost,
+  kHealthMspPortStalls,
+  kHealthMspTxRefused,
 };
 
 /// The results of the last processed frame (what replay writes to its CSVs).
@@ -86,6 +108,8 @@ struct FrameResult {
   tracking::TrackList tracks{};
   avoidance::StickCommand command{};
   std::uint8_t faults = 0;  ///< msp::LinkFault bits handed to the link with the command
+  std::int8_t stuck_channel = kNoStuckChannel;  ///< the ADC channel found stuck (the frame was rejected)
+  bool nonfinite = false;   ///< a stage's output was not finite (no command)
   log::CommandRecord sent{};  ///< the command and the RC channels last sent to the FC (none: not streaming)
 };
 
@@ -110,6 +134,8 @@ class Application {
 
  private:
   void process_frame(const hal::RawFrame& frame) noexcept;
+  void radar_fault(bool chip_fault, std::uint64_t now_us) noexcept;
+  void nonfinite(FrameResult& r) noexcept;
   void write_log(std::uint32_t frame) noexcept;
   void write_log_frame(std::size_t n) noexcept;
   void write_health(std::uint64_t now_us) noexcept;
@@ -140,6 +166,10 @@ class Application {
   avoidance::Vec2 own_velocity_mps_{};
   float lateral_offset_m_ = 0.0F;  ///< body y since our commands took over (dead-reckoned)
   bool radar_timed_out_ = false;
+  std::uint32_t seen_chip_faults_ = 0;   ///< the front end's counters last looked at
+  std::uint32_t seen_overruns_ = 0;
+  bool radar_restart_pending_ = false;   ///< reprogramming after a chip fault was refused
+  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
   std::uint32_t handshakes_logged_ = 0;   ///< handshakes already reported on the log
   msp::HandshakeStatus handshake_status_logged_ = msp::HandshakeStatus::kPending;
 };
