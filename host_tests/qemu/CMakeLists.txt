@@ -59,3 +59,8 @@ radavoid_qemu_image(qemu_tracking_on_m4 test_tracking_on_m4.cpp)
 target_link_libraries(qemu_tracking_on_m4 PRIVATE radavoid_qtest radavoid_tracking)
 radavoid_no_heap_test(qemu_tracking_on_m4)
 radavoid_qemu_test(qemu_tracking_on_m4 qemu_tracking_on_m4)
+# Reliability (issue 10): the application's stuck-channel and non-finite checks on the M4F.
+radavoid_qemu_image(qemu_faults_on_m4 test_faults_on_m4.cpp)
+target_link_libraries(qemu_faults_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core)
+radavoid_no_heap_test(qemu_faults_on_m4)
+radavoid_qemu_test(qemu_faults_on_m4 qemu_faults_on_m4)

@@ -22,6 +22,7 @@
 #include "sim/if_synthesizer.hpp"
 #include "sim/ifx_txt.hpp"
 #include "sim/scenario.hpp"
+#include "soak.hpp"
 
 namespace radavoid::tools {
 namespace {
@@ -34,6 +35,7 @@ const std::vector<OptionSpec> kOptions = {
     {"config", true, "CFG", "key = value configuration of the firmware"},
     {"frames-out", true, "FILE", "also write every simulated frame in the ifx-txt format"},
     {"out", true, "DIR", "output directory (created)"},
+    {"soak", true, "N", "N frames of back-to-back trials with injected faults and invariant checks (soak.txt)"},
 };
 
 struct TrialResult {
@@ -140,7 +142,7 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
 
 int sim_main(int argc, const char* const argv[]) {
   const std::string synopsis =
-      "radavoid sim (--scenario FILE.json | --batch N [--scenario-set NAME]) [--seed N] [--config CFG] "
+      "radavoid sim (--scenario FILE.json | --batch N [--scenario-set NAME] | --soak N) [--seed N] [--config CFG] "
       "[--frames-out FILE] --out DIR";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
@@ -167,8 +169,9 @@ int sim_main(int argc, const char* const argv[]) {
     return 2;
   }
   const auto out = args.get("out");
-  if (!out || (args.has("scenario") == args.has("batch"))) {
-    std::fprintf(stderr, "radavoid sim: --out and exactly one of --scenario or --batch are required (see --help)\n");
+  const int modes = (args.has("scenario") ? 1 : 0) + (args.has("batch") ? 1 : 0) + (args.has("soak") ? 1 : 0);
+  if (!out || modes != 1) {
+    std::fprintf(stderr, "radavoid sim: --out and exactly one of --scenario, --batch or --soak are required (see --help)\n");
     return 2;
   }
   auto config = std::make_unique<fw::config::FirmwareConfig>();
@@ -184,6 +187,35 @@ int sim_main(int argc, const char* const argv[]) {
   if (ec) {
     std::fprintf(stderr, "radavoid sim: %s: %s\n", out->c_str(), ec.message().c_str());
     return 2;
+  }
+  if (args.has("soak")) {
+    unsigned long long soak_frames = 0;
+    if (!args.get_u64("soak", 1, 1'000'000'000ULL, soak_frames)) {
+      std::fprintf(stderr, "radavoid sim: %s\n", args.error().c_str());
+      return 2;
+    }
+    SoakOptions options;
+    options.frames = soak_frames;
+    options.seed = seed;
+    const std::string set_name = args.get("scenario-set").value_or("paper");
+    if (!sim::parse_scenario_set(set_name, options.set)) {
+      std::fprintf(stderr, "radavoid sim: --scenario-set %s: expected paper, crossing or wall\n", set_name.c_str());
+      return 2;
+    }
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    SoakReport report;
+    if (!run_soak(options, *config, report, error, [&](std::uint64_t done) {
+          if (tty) std::fprintf(stderr, "\rradavoid sim: soak %llu/%llu frames", static_cast<unsigned long long>(done),
+                                soak_frames);
+        })) {
+      std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
+      return 2;
+    }
+    if (tty) std::fprintf(stderr, "\n");
+    const std::string text = format_soak_report(options, report);
+    std::ofstream(*out + "/soak.txt") << text;
+    std::fputs(text.c_str(), stdout);
+    return report.violations == 0U ? 0 : 1;
   }
   if (const auto path = args.get("scenario")) {
     std::string text;
