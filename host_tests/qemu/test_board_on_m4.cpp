@@ -1,7 +1,7 @@
 // The Position2Go drivers' arithmetic and interrupt paths on the emulated
 // Cortex-M4F (registers in a RAM bank): the LMX2491 ramp programme with the
 // M4's 64-bit division helpers, the UART divider, and one frame through the
-// acquisition's interrupt handlers.
+// DMA acquisition's interrupt handlers.
 #include <array>
 
 #include "hal/xmc4700/adc_acquisition.hpp"
@@ -38,32 +38,37 @@ void uart_divider_on_target() {
 }
 
 void acquisition_on_target() {
+  // Two chirps of 8 samples: the chirp interrupt's transfer-count check
+  // and the frame interrupt's copy from the DMA planes into the frame
+  // layout, with the DMA's writes and status played by the RAM bank.
   mmio_ram::reset();
-  static std::array<std::uint16_t, 4 * 8 * 2> a{}, b{};
+  static std::array<std::uint16_t, 4 * 8 * 2> a{}, b{}, landing{};
   FrameBuffers fb(a, b);
   AdcAcquisition acq;
   const AcquisitionConfig cfg{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
-  QCHECK(acq.init(cfg, fb) == AcquisitionStatus::kOk);
+  QCHECK(acq.init(cfg, landing, fb) == AcquisitionStatus::kOk);
   QCHECK(acq.arm(8, 2, 675U) == AcquisitionStatus::kOk);
-  acq.set_enabled(true);
-  // Results: group g holds 100 * (g + 1), valid.
-  for (unsigned g = 0; g < 4U; ++g) {
-    const unsigned ch = cfg.inputs[g].channel;
-    mmio_ram::poke(0x40004400U + 0x400U * g + 0x300U + 4U * ch, (1U << 31U) | (100U * (g + 1U)));
-  }
-  bool done = false;
-  for (int chirp = 0; chirp < 2; ++chirp) {
+  acq.begin_frame();
+  constexpr std::uintptr_t kDma = 0x50014000U;
+  for (unsigned chirp = 0; chirp < 2U; ++chirp) {
+    for (unsigned k = 0; k < 4U; ++k) mmio_ram::poke(kDma + 0x58U * k + 0x1CU, 8U * chirp);  // transfers so far
     acq.on_chirp_start();
-    for (int s = 0; s < 8; ++s) done = acq.on_sample_tick();
+    QCHECK(acq.frame_active());
+    // The DMA's writes: plane k (group k), chirp after chirp.
+    for (unsigned s = 0; s < 8U; ++s) {
+      for (unsigned k = 0; k < 4U; ++k) landing[k * 16U + chirp * 8U + s] = static_cast<std::uint16_t>(100U * (k + 1U) + chirp * 8U + s);
+    }
   }
-  QCHECK(done);
+  mmio_ram::poke(kDma + 0x2E8U, 0xFU);  // STATUSTFR: channels 0..3 done
+  QCHECK(acq.on_dma_interrupt());
   QCHECK(fb.complete() == FrameHandOver::kWaiting);
   const auto frame = fb.acquire();
   QCHECK(frame.size() == a.size());
   // Layout: chirp 1, RX2 I (k = 2), sample 7 -> (1 * 4 + 2) * 8 + 7.
-  QCHECK(frame[(1 * 4 + 2) * 8 + 7] == 300U);
+  QCHECK(frame[(1 * 4 + 2) * 8 + 7] == 300U + 8U + 7U);
   QCHECK(frame[0] == 100U);
-  QCHECK(acq.health().late_samples == 0U);
+  QCHECK(frame[8] == 200U);
+  QCHECK(acq.health().frames == 1U && acq.health().broken_chirps == 0U);
   QCHECK(mmio_ram::dropped_writes() == 0U);
 }
 

@@ -1,7 +1,7 @@
 // Instruction counts of the Position2Go drivers' hot paths on the emulated
 // Cortex-M4F (registers in a RAM bank, so peripheral wait states are not
-// included): the acquisition's per-sample interrupt body and the LMX2491
-// ramp planner.
+// included): the DMA acquisition's interrupts over one frame and the
+// LMX2491 ramp planner.
 #include <array>
 
 #include "bench.hpp"
@@ -16,42 +16,50 @@ namespace radavoid::bench {
 void run_board_benchmarks() noexcept {
   using namespace hal::xmc4700;
   mmio_ram::reset();
-  static std::array<std::uint16_t, 64U * 4U * 16U> a{}, b{};
+  // The DMA acquisition's interrupt work for the default 16 x 64 frame
+  // (registers in the RAM bank; the transfer counts the chirp interrupt
+  // checks and the DMA's completion status are poked in as the hardware
+  // would set them).
+  static std::array<std::uint16_t, 64U * 4U * 16U> a{}, b{}, landing{};
   FrameBuffers fb(a, b);
   AdcAcquisition acq;
   const AcquisitionConfig cfg{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
-  if (acq.init(cfg, fb) != AcquisitionStatus::kOk || acq.arm(64, 16, 675U) != AcquisitionStatus::kOk) return;
-  acq.set_enabled(true);
-  for (unsigned g = 0; g < 4U; ++g) {
-    mmio_ram::poke(0x40004400U + 0x400U * g + 0x300U + 4U * cfg.inputs[g].channel, (1U << 31U) | 2048U);
-  }
-  // One chirp: the flag-edge handler and 64 sample ticks.
+  if (acq.init(cfg, landing, fb) != AcquisitionStatus::kOk || acq.arm(64, 16, 675U) != AcquisitionStatus::kOk) return;
+  constexpr std::uintptr_t kDma = 0x50014000U;
+  const auto counts = [](std::uint32_t transfers) {
+    for (unsigned k = 0; k < 4U; ++k) mmio_ram::poke(kDma + 0x58U * k + 0x1CU, transfers);
+  };
+  volatile bool done = false;
+  const auto frame = [&] {
+    acq.begin_frame();
+    for (std::uint32_t c = 0; c < 16U; ++c) {
+      counts(c * 64U);
+      acq.on_chirp_start();
+    }
+    mmio_ram::poke(kDma + 0x2E8U, 0xFU);
+    done = acq.on_dma_interrupt();
+  };
   const std::uint32_t accesses_before = mmio_ram::accesses();
-  acq.on_chirp_start();
-  for (int s = 0; s < 64; ++s) (void)acq.on_sample_tick();
-  const std::uint32_t accesses_per_chirp = mmio_ram::accesses() - accesses_before;
-  const std::uint64_t chirp = instructions_per_call(
+  frame();
+  const std::uint32_t accesses_per_frame = mmio_ram::accesses() - accesses_before;
+  const std::uint64_t whole = instructions_per_call(frame, 20);
+  const std::uint64_t setup_only = instructions_per_call(
       [&] {
-        acq.on_chirp_start();
-        for (int s = 0; s < 64; ++s) (void)acq.on_sample_tick();
+        acq.begin_frame();
+        counts(0U);
       },
       50);
-  // The RAM bank's own cost: the same nine register accesses a sample tick
-  // makes (clear the period flag, read four results, start four
-  // conversions), which on the XMC4700 are one load or store each.
-  volatile std::uint32_t sink = 0;
-  const std::uint64_t bank = instructions_per_call(
+  const std::uint64_t setup_and_chirp = instructions_per_call(
       [&] {
-        mmio::write(0x480041B0U, 1U);
-        for (unsigned g = 0; g < 4U; ++g) sink = mmio::read(0x40004400U + 0x400U * g + 0x300U + 4U * cfg.inputs[g].channel);
-        for (unsigned g = 0; g < 4U; ++g) mmio::write(0x40004400U + 0x400U * g + 0x110U, cfg.inputs[g].channel);
+        acq.begin_frame();
+        counts(0U);
+        acq.on_chirp_start();
       },
-      1000);
-  (void)sink;
-  const std::uint64_t per_sample = chirp / 64U;
-  report("acq_chirp_64_samples_on_ram_bank", chirp, "instr");
-  report("acq_register_accesses_per_sample", accesses_per_chirp / 64U, "accesses");
-  report("acq_per_sample_without_register_accesses", per_sample > bank ? per_sample - bank : 0U, "instr");
+      50);
+  (void)done;
+  report("acq_chirp_interrupt_on_ram_bank", setup_and_chirp > setup_only ? setup_and_chirp - setup_only : 0U, "instr");
+  report("acq_frame_16x64_all_interrupts_on_ram_bank", whole, "instr");
+  report("acq_register_accesses_per_frame_16x64", accesses_per_frame, "accesses");
 
   RampProgramme p{};
   volatile unsigned status = 0;

@@ -94,11 +94,11 @@ inline constexpr std::size_t kMaxCcdChecksPerStep = 24;
 inline constexpr std::size_t kUartTxBufferBytes = 512;
 /// Software receive buffer of a USIC UART.
 inline constexpr std::size_t kUartRxBufferBytes = 256;
-/// ADC codes in each of the two acquisition frame buffers on the board
-/// (32 KiB each, in DSRAM2): e.g. 32 chirps x 128 samples x 4 channels. Two
-/// buffers of kMaxFrameCodes (128 KiB each) do not fit in the XMC4700's RAM,
-/// so configurations with more codes per frame are refused by the board's
-/// front end.
+/// ADC codes in each of the two acquisition frame buffers on the board and
+/// in the DMA landing buffer (32 KiB each, 96 KiB of DSRAM2's 128 KiB): e.g.
+/// 32 chirps x 128 samples x 4 channels. Buffers of kMaxFrameCodes (128 KiB
+/// each) do not fit in the XMC4700's RAM, so configurations with more codes
+/// per frame are refused by the board's front end.
 inline constexpr std::size_t kAcquisitionFrameCodes = 16384;
 static_assert(kAcquisitionFrameCodes <= kMaxFrameCodes);
 

@@ -29,8 +29,8 @@ constexpr std::uint32_t kWatchdogTimeout_ms = 500U;
 constexpr std::uint64_t kChipCheckPeriod_us = 100'000U;
 /// Frames are "arriving" while the last one is younger than this.
 constexpr std::uint64_t kAcquiringTimeout_us = 500'000U;
-constexpr std::uint8_t kSampleIrqPriority = 0U;  // highest: sample instants
-constexpr std::uint8_t kChirpIrqPriority = 1U;
+constexpr std::uint8_t kChirpIrqPriority = 0U;  // highest: starts the sample clock of every chirp
+constexpr std::uint8_t kDmaIrqPriority = 1U;    // block / frame completion, long before the next chirp
 constexpr std::uint8_t kFcUartIrqPriority = 8U;
 
 hal::xmc4700::SysTickClock g_clock;
@@ -40,8 +40,11 @@ BitBangSpi g_pll_spi{board::kPllSpi};
 BitBangSpi g_pga_spi{board::kPgaSpi};
 [[gnu::section(".dsram2")]] std::uint16_t g_frame_a[kAcquisitionFrameCodes];
 [[gnu::section(".dsram2")]] std::uint16_t g_frame_b[kAcquisitionFrameCodes];
+/// Where GPDMA0 writes a frame (one plane per VADC group) before the frame
+/// interrupt copies it into the frame layout.
+[[gnu::section(".dsram2")]] std::uint16_t g_dma_landing[kAcquisitionFrameCodes];
 hal::xmc4700::Xmc4700RadarFrontEnd<BitBangSpi, BitBangSpi, BitBangSpi> g_radar{
-    g_bgt_spi, g_pll_spi, g_pga_spi, board::kRfPins, g_clock, g_frame_a, g_frame_b};
+    g_bgt_spi, g_pll_spi, g_pga_spi, board::kRfPins, g_clock, g_frame_a, g_frame_b, g_dma_landing};
 hal::xmc4700::UsicUart g_fc_uart;
 volatile std::uint32_t g_frames_ready = 0;
 /// Last BGT24MTR12 temperature (for the log stream, once it exists).
@@ -65,10 +68,10 @@ bool bring_up_radar() noexcept {
 }  // namespace
 
 static_assert(board::kFcUartIrq == 90U, "IRQ90_Handler below serves the FC UART's service request");
-static_assert(hal::xmc4700::kChirpStartIrq == 7U && hal::xmc4700::kSampleTickIrq == 56U,
-              "IRQ7_Handler / IRQ56_Handler below serve the acquisition");
+static_assert(hal::xmc4700::kChirpStartIrq == 7U && hal::xmc4700::kDmaIrq == 105U,
+              "IRQ7_Handler / IRQ105_Handler below serve the acquisition");
 extern "C" void IRQ7_Handler() noexcept { g_radar.on_chirp_start(); }
-extern "C" void IRQ56_Handler() noexcept { g_radar.on_sample_tick(); }
+extern "C" void IRQ105_Handler() noexcept { g_radar.on_dma_interrupt(); }
 extern "C" void IRQ90_Handler() noexcept { g_fc_uart.on_interrupt(); }
 extern "C" void SysTick_Handler() noexcept { g_clock.on_tick(); }
 
@@ -91,7 +94,7 @@ extern "C" int app_main() {
   g_pga_spi.init();
   g_radar.set_frame_ready_callback(on_frame_ready, nullptr);
   bool radar_up = g_radar.init(board::kAcquisition) == hal::RadarStatus::kOk && bring_up_radar();
-  hal::xmc4700::nvic_enable(hal::xmc4700::kSampleTickIrq, kSampleIrqPriority);
+  hal::xmc4700::nvic_enable(hal::xmc4700::kDmaIrq, kDmaIrqPriority);
   hal::xmc4700::nvic_enable(hal::xmc4700::kChirpStartIrq, kChirpIrqPriority);
 
   if constexpr (board::kFcUartConfirmed) {

@@ -1,5 +1,7 @@
 #include "hal/xmc4700/adc_acquisition.hpp"
 
+#include <algorithm>
+
 #include "common/capacities.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/registers.hpp"
@@ -8,6 +10,7 @@
 namespace radavoid::hal::xmc4700 {
 namespace {
 
+// --- VADC ---------------------------------------------------------------------
 constexpr std::uintptr_t kVadc = 0x40004000U;
 constexpr std::uintptr_t kVadcClc = kVadc + 0x00U;
 constexpr std::uintptr_t kVadcGlobcfg = kVadc + 0x80U;
@@ -17,49 +20,140 @@ constexpr std::uint32_t kGlobcfgSucal = 1U << 31U;
 constexpr std::uintptr_t kArbcfg = 0x80U;
 constexpr std::uintptr_t kArbpr = 0x84U;
 constexpr std::uintptr_t kIclass0 = 0xA0U;
+constexpr std::uintptr_t kAlias = 0xB0U;
+constexpr std::uintptr_t kSynctr = 0xC0U;
+constexpr std::uintptr_t kQctrl0 = 0x100U;
 constexpr std::uintptr_t kQmr0 = 0x104U;
 constexpr std::uintptr_t kQinr0 = 0x110U;
+constexpr std::uintptr_t kRevnp0 = 0x1B0U;
 constexpr std::uintptr_t kChctr = 0x200U;
+constexpr std::uintptr_t kRcr = 0x280U;
 constexpr std::uintptr_t kRes = 0x300U;
 constexpr std::uint32_t kArbcfgCal = 1U << 28U;
 constexpr std::uint32_t kResValid = 1U << 31U;
+constexpr std::uint32_t kChctrSync = 1U << 10U;
+constexpr std::uint32_t kChctrResposRight = 1U << 21U;
+constexpr std::uint32_t kRcrSrgen = 1U << 31U;
+constexpr std::uint32_t kQinrRefill = 1U << 5U;
+constexpr std::uint32_t kQinrExternalTrigger = 1U << 7U;
+constexpr std::uint32_t kQmrEngtAlways = 1U;
+constexpr std::uint32_t kQmrEntr = 1U << 2U;
+constexpr std::uint32_t kQmrFlush = 1U << 10U;
+/// Request trigger input F: CCU43.SR3 (xmc4_vadc_map.h, XMC4 family).
+constexpr std::uint32_t kXtselCcu43Sr3 = 5U;
+constexpr std::uint32_t kXtmodeRising = 2U;
+constexpr std::uint32_t kQctrlXtwc = 1U << 15U;
+/// The logical channel every group converts in the synchronous conversion
+/// (ALIAS0 maps it to the group's physical input); its result register.
+constexpr unsigned kSyncChannel = 0U;
+constexpr unsigned kSyncResult = 0U;
+constexpr std::uint32_t kSynctrEvalAllSlaves = (1U << 4U) | (1U << 5U) | (1U << 6U);
+constexpr std::uint32_t kSynctrStselCi1 = 1U;  // slave: master on input CI1
 
+// --- ERU1 ---------------------------------------------------------------------
 constexpr std::uintptr_t kEru1 = 0x40044000U;
 constexpr std::uintptr_t kEru1Exisel = kEru1 + 0x00U;
 constexpr std::uintptr_t kEru1Exicon2 = kEru1 + 0x18U;
 constexpr std::uintptr_t kEru1Exocon2 = kEru1 + 0x28U;
 
+// --- CCU43 --------------------------------------------------------------------
 constexpr std::uintptr_t kCcu43 = 0x48004000U;
 constexpr std::uintptr_t kCcu43Gidlc = kCcu43 + 0x0CU;
 constexpr std::uintptr_t kCcu43Gcss = kCcu43 + 0x10U;
-constexpr std::uintptr_t kSlice0 = kCcu43 + 0x100U;
-constexpr std::uintptr_t kTcset = kSlice0 + 0x0CU;
-constexpr std::uintptr_t kTcclr = kSlice0 + 0x10U;
-constexpr std::uintptr_t kTc = kSlice0 + 0x14U;
-constexpr std::uintptr_t kPsc = kSlice0 + 0x24U;
-constexpr std::uintptr_t kPrs = kSlice0 + 0x34U;
-constexpr std::uintptr_t kInte = kSlice0 + 0xA4U;
-constexpr std::uintptr_t kSrs = kSlice0 + 0xA8U;
-constexpr std::uintptr_t kSwr = kSlice0 + 0xB0U;
+constexpr std::uintptr_t kCcu43Gcsc = kCcu43 + 0x14U;
+[[nodiscard]] constexpr std::uintptr_t slice(unsigned y) noexcept { return kCcu43 + 0x100U * (y + 1U); }
+constexpr std::uintptr_t kIns = 0x00U;
+constexpr std::uintptr_t kCmc = 0x04U;
+constexpr std::uintptr_t kTcset = 0x0CU;
+constexpr std::uintptr_t kTcclr = 0x10U;
+constexpr std::uintptr_t kTc = 0x14U;
+constexpr std::uintptr_t kPsc = 0x24U;
+constexpr std::uintptr_t kPrs = 0x34U;
+constexpr std::uintptr_t kCrs = 0x3CU;
+constexpr std::uintptr_t kTimer = 0x70U;
+constexpr std::uintptr_t kInte = 0xA4U;
+constexpr std::uintptr_t kSrs = 0xA8U;
+constexpr std::uint32_t kTcclrStopAndClear = 0x3U;  // TRBC | TCC
+constexpr std::uint32_t kTcSingleShot = 1U << 1U;
+/// Slice 0, event 1: input N = CCU43.ST1 (xmc4_ccu4_map.h), rising edge; ENDS = event 1.
+constexpr std::uint32_t kInsEv1St1Rising = (13U << 4U) | (1U << 18U);
+constexpr std::uint32_t kCmcEndsEvent1 = 2U << 2U;
+constexpr std::uint32_t kSrsPeriodToSr3 = 3U;
+constexpr std::uint32_t kGcssS0S1Shadow = (1U << 0U) | (1U << 4U);
+constexpr std::uint32_t kGcscS1StatusClear = 1U << 17U;
 constexpr std::uint32_t kClksetCcucen = 1U << 4U;
 
+// --- DLR and GPDMA0 -------------------------------------------------------------
+constexpr std::uintptr_t kDlr = 0x50004900U;
+constexpr std::uintptr_t kDlrOvrstat = kDlr + 0x00U;
+constexpr std::uintptr_t kDlrOvrclr = kDlr + 0x04U;
+constexpr std::uintptr_t kDlrSrsel0 = kDlr + 0x08U;
+constexpr std::uintptr_t kDlrLnen = kDlr + 0x10U;
+/// DMA line and DLR request select of each group's SR0 (xmc4_dma_map.h, XMC47).
+struct LineRoute {
+  std::uint8_t line;
+  std::uint8_t select;
+};
+constexpr std::array<LineRoute, 4> kGroupSr0Route{{{4U, 1U}, {1U, 3U}, {5U, 4U}, {6U, 13U}}};
+constexpr std::uint32_t kLineMask = (1U << 4U) | (1U << 1U) | (1U << 5U) | (1U << 6U);
+
+constexpr std::uintptr_t kDma = 0x50014000U;
+[[nodiscard]] constexpr std::uintptr_t dma_channel(unsigned c) noexcept { return kDma + 0x58U * c; }
+constexpr std::uintptr_t kSar = 0x00U;
+constexpr std::uintptr_t kDar = 0x08U;
+constexpr std::uintptr_t kLlp = 0x10U;
+constexpr std::uintptr_t kCtll = 0x18U;
+constexpr std::uintptr_t kCtlh = 0x1CU;
+constexpr std::uintptr_t kCfgl = 0x40U;
+constexpr std::uintptr_t kCfgh = 0x44U;
+constexpr std::uintptr_t kDmaStatusTfr = kDma + 0x2E8U;
+constexpr std::uintptr_t kDmaStatusErr = kDma + 0x308U;
+constexpr std::uintptr_t kDmaMaskTfr = kDma + 0x310U;
+constexpr std::uintptr_t kDmaMaskErr = kDma + 0x330U;
+constexpr std::uintptr_t kDmaClearTfr = kDma + 0x338U;
+constexpr std::uintptr_t kDmaClearErr = kDma + 0x358U;
+constexpr std::uintptr_t kDmaCfg = kDma + 0x398U;
+constexpr std::uintptr_t kDmaChEn = kDma + 0x3A0U;
+constexpr std::uint32_t kChannels = 0xFU;  // GPDMA0 channels 0..3 (group k on channel k)
+constexpr std::uint32_t kWriteEnable = kChannels << 8U;
+/// 16-bit peripheral-to-memory, source fixed (the result register),
+/// destination incrementing, DMA flow control, interrupt enabled.
+constexpr std::uint32_t kCtllResultToMemory = 1U | (1U << 1U) | (1U << 4U) | (2U << 9U) | (2U << 20U);
+constexpr std::uint32_t kCtlhBlockTsMask = 0xFFFU;
+constexpr std::uint32_t kCfglSoftwareDestinationHandshake = 1U << 10U;
+constexpr std::uint32_t kCfghProtctl = 1U << 2U;
+
 static_assert(group(3) == 0x40005000U, "VADC G3 (position2go.md)");
-static_assert(kSlice0 == 0x48004100U, "CCU43 slice 0 at +0x100 (position2go.md)");
+static_assert(slice(0) == 0x48004100U && slice(1) == 0x48004200U, "CCU43 slices at +0x100 (position2go.md)");
+static_assert(dma_channel(3) == 0x50014108U && kDmaChEn == 0x500143A0U, "GPDMA0 channel stride 0x58, CHENREG");
+static_assert(kDlrSrsel0 == 0x50004908U && kDlrLnen == 0x50004910U);
+static_assert(group(2) + kRes == 0x40004F00U);
 
 constexpr std::uint32_t kCalibrationPolls = 100'000U;
-/// Shortest sample period the interrupt path supports, in timer clocks.
-constexpr std::uint32_t kMinTicksPerSample = 144'000'000U / kMaxSampleRate_hz;
+
+[[nodiscard]] std::uint32_t bus_address(const std::uint16_t* p) noexcept {
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(p));
+}
 
 }  // namespace
 
-AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, FrameBuffers& buffers) noexcept {
+AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, std::span<std::uint16_t> landing,
+                                       FrameBuffers& buffers) noexcept {
   config_ = c;
+  landing_ = landing;
   buffers_ = &buffers;
-  sampling_ = false;
-  enabled_ = false;
+  active_ = false;
+  samples_ = 0;
+  chirps_ = 0;
+  blocks_ = 0;
+  std::uint32_t groups_seen = 0;
+  for (const AdcChannel& in : c.inputs) groups_seen |= 1U << (in.group & 3U);
+  if (groups_seen != 0xFU) return AcquisitionStatus::kInvalidInputs;
+
   mmio::write(reg::kScuClkClkset, kClksetCcucen);
   if (peripheral_enable(peripheral::kVadc) != ScuStatus::kOk || peripheral_enable(peripheral::kEru1) != ScuStatus::kOk ||
-      peripheral_enable(peripheral::kCcu43) != ScuStatus::kOk) {
+      peripheral_enable(peripheral::kCcu43) != ScuStatus::kOk ||
+      peripheral_enable(peripheral::kGpdma0) != ScuStatus::kOk) {
     return AcquisitionStatus::kPeripheralInReset;
   }
 
@@ -75,76 +169,176 @@ AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, FrameBuffers&
       if (++polls >= kCalibrationPolls) return AcquisitionStatus::kCalibrationTimeout;
     }
   }
+
+  // Synchronous conversion: the first input's group is the master; every
+  // group converts logical channel 0, aliased to its physical input, into
+  // result register 0, whose result event raises the group's SR0.
+  const unsigned master = c.inputs[0].group & 3U;
   for (const AdcChannel& in : c.inputs) {
-    const std::uintptr_t g = group(in.group & 3U);
-    mmio::write(g + kIclass0, c.sample_time_cycles & 0x1FU);        // 12-bit conversions
-    mmio::write(g + kQmr0, 1U | (1U << 10U));                       // ENGT = 1, FLUSH
-    mmio::write(g + kArbpr, 3U | (1U << 24U));                      // queue 0: priority 3, slot enabled
-    mmio::write(g + kChctr + 4U * (in.channel & 7U), (static_cast<std::uint32_t>(in.channel & 7U) << 16U) | (1U << 21U));
+    const unsigned gi = in.group & 3U;
+    const std::uintptr_t g = group(gi);
+    mmio::write(g + kIclass0, c.sample_time_cycles & 0x1FU);  // 12-bit conversions
+    mmio::write(g + kAlias, (in.channel & 7U) | (1U << 8U));   // ALIAS0 = input, ALIAS1 = 1 (reset value)
+    mmio::write(g + kChctr + 4U * kSyncChannel,
+                (gi == master ? kChctrSync : 0U) | (kSyncResult << 16U) | kChctrResposRight);
+    mmio::write(g + kRcr + 4U * kSyncResult, kRcrSrgen);
+    mmio::write(g + kRevnp0, 0U);  // result event 0 -> the group's SR0
+    mmio::write(g + kSynctr, gi == master ? kSynctrEvalAllSlaves : kSynctrStselCi1);
+    mmio::write(g + kQmr0, kQmrEngtAlways | kQmrFlush);
+    mmio::write(g + kArbpr, 3U | (1U << 24U));  // queue 0: priority 3, slot enabled
     const std::uintptr_t port = reg::port_base(in.pin.port);
     mmio::modify(port + 0x60U, 1U << in.pin.pin, 1U << in.pin.pin);  // PDISC: digital input off
   }
+  // The master's queue 0: one refilled entry of the sync channel that waits
+  // for trigger input F (CCU43.SR3, rising edge).
+  const std::uintptr_t m = group(master);
+  mmio::write(m + kQctrl0, kQctrlXtwc | (kXtmodeRising << 13U) | (kXtselCcu43Sr3 << 8U));
+  mmio::write(m + kQmr0, kQmrEngtAlways | kQmrEntr | kQmrFlush);
+  mmio::write(m + kQinr0, kSyncChannel | kQinrRefill | kQinrExternalTrigger);
 
   // ERU1: ETL2 on input A0 (P1.3), rising edge, trigger pulse to OGU2,
-  // which raises its service request on every trigger.
+  // which raises its service request on every trigger (the chirp interrupt).
   mmio::modify(kEru1Exisel, 0x3U << 8U, 0U);
   mmio::write(kEru1Exicon2, 1U | (1U << 2U) | (2U << 4U));
   mmio::write(kEru1Exocon2, 1U << 4U);
 
-  // CCU43 slice 0: prescaler run, slice out of idle, stopped; period
-  // interrupt on SR0.
-  mmio::write(kCcu43Gidlc, (1U << 8U) | 1U);
-  mmio::write(kTcclr, 0x3U);
-  mmio::write(kTc, 0U);   // edge-aligned, continuous
-  mmio::write(kPsc, 0U);  // fCCU / 1
-  mmio::write(kSrs, 0U);
-  mmio::write(kInte, 1U);
+  // CCU43: prescaler running, slices 0 and 1 out of idle and stopped.
+  // Slice 0 (sample clock): edge-aligned, period match -> SR3 (VADC
+  // trigger, no CPU interrupt), stopped by slice 1's ST1 rising edge.
+  // Slice 1 (window): single shot, no interrupt.
+  mmio::write(kCcu43Gidlc, (1U << 8U) | 0x3U);
+  mmio::write(slice(0) + kTcclr, kTcclrStopAndClear);
+  mmio::write(slice(1) + kTcclr, kTcclrStopAndClear);
+  mmio::write(slice(0) + kTc, 0U);
+  mmio::write(slice(0) + kPsc, 0U);
+  mmio::write(slice(0) + kIns, kInsEv1St1Rising);
+  mmio::write(slice(0) + kCmc, kCmcEndsEvent1);
+  mmio::write(slice(0) + kSrs, kSrsPeriodToSr3);
+  mmio::write(slice(0) + kInte, 1U);
+  mmio::write(slice(1) + kTc, kTcSingleShot);
+  mmio::write(slice(1) + kInte, 0U);
+
+  // DLR: each group's SR0 on its line; GPDMA0 on, channels 0..3 disabled,
+  // their transfer-complete and error interrupts unmasked.
+  std::uint32_t srsel = mmio::read(kDlrSrsel0);
+  for (const LineRoute& r : kGroupSr0Route) {
+    srsel = (srsel & ~(0xFU << (4U * r.line))) | (static_cast<std::uint32_t>(r.select) << (4U * r.line));
+  }
+  mmio::write(kDlrSrsel0, srsel);
+  mmio::write(kDlrOvrclr, kLineMask);
+  mmio::modify(kDlrLnen, kLineMask, kLineMask);
+  mmio::write(kDmaCfg, 1U);
+  mmio::write(kDmaChEn, kWriteEnable);
+  mmio::write(kDmaClearTfr, kChannels);
+  mmio::write(kDmaClearErr, kChannels);
+  mmio::write(kDmaMaskTfr, kWriteEnable | kChannels);
+  mmio::write(kDmaMaskErr, kWriteEnable | kChannels);
+  for (unsigned k = 0; k < 4U; ++k) {
+    const std::uintptr_t ch = dma_channel(k);
+    const LineRoute r = kGroupSr0Route[c.inputs[k].group & 3U];
+    mmio::write(ch + kSar, static_cast<std::uint32_t>(group(c.inputs[k].group & 3U) + kRes + 4U * kSyncResult));
+    mmio::write(ch + kLlp, 0U);
+    mmio::write(ch + kCfgl, ((3U - k) << 5U) | kCfglSoftwareDestinationHandshake);
+    mmio::write(ch + kCfgh, kCfghProtctl | (static_cast<std::uint32_t>(r.line) << 7U));
+  }
   return AcquisitionStatus::kOk;
 }
 
 AcquisitionStatus AdcAcquisition::arm(std::uint16_t samples, std::uint16_t chirps, std::uint32_t ticks) noexcept {
-  if (buffers_ == nullptr || samples == 0U || chirps == 0U || ticks < kMinTicksPerSample || ticks > 0x10000U) {
+  abort_frame();
+  samples_ = 0;
+  chirps_ = 0;
+  blocks_ = 0;
+  if (buffers_ == nullptr || samples == 0U || chirps == 0U || samples > kMaxDmaBlockTransfers ||
+      ticks < min_ticks_per_sample(config_) || ticks > 0x10000U) {
     return AcquisitionStatus::kInvalidGeometry;
   }
   const std::size_t codes = static_cast<std::size_t>(samples) * chirps * kNumAdcChannels;
-  if (codes > buffers_->fill_buffer().size()) return AcquisitionStatus::kBufferTooSmall;
-  mmio::write(kTcclr, 0x3U);
-  mmio::write(kPrs, ticks - 1U);
-  mmio::write(kCcu43Gcss, 1U);  // shadow transfer of the period
+  if (codes > buffers_->fill_buffer().size() || codes > landing_.size()) return AcquisitionStatus::kBufferTooSmall;
+  // Window of slice 1: from the start to half a period after the last
+  // sample, in slice-1 clocks of the smallest prescaler that fits 16 bits.
+  const std::uint64_t window = static_cast<std::uint64_t>(samples - 1U) * ticks + ticks / 2U;
+  std::uint32_t psc = 0;
+  while ((window >> psc) + 1U > 0xFFFFU) ++psc;
+  if ((1UL << psc) * 4U > ticks) return AcquisitionStatus::kInvalidGeometry;  // window edge too coarse
+  const auto window_clocks = static_cast<std::uint32_t>(window >> psc);
+  mmio::write(slice(0) + kPrs, ticks - 1U);
+  mmio::write(slice(1) + kPsc, psc);
+  mmio::write(slice(1) + kCrs, window_clocks);
+  mmio::write(slice(1) + kPrs, window_clocks + 1U);
+  mmio::write(kCcu43Gcss, kGcssS0S1Shadow);
   samples_ = samples;
   chirps_ = chirps;
-  restart_frame();
+  chirps_per_block_ = chirps_per_block(samples);
+  blocks_ = (chirps + chirps_per_block_ - 1U) / chirps_per_block_;
+  ticks_ = ticks;
   return AcquisitionStatus::kOk;
 }
 
-void AdcAcquisition::restart_frame() noexcept {
-  mmio::write(kTcclr, 0x3U);
-  sampling_ = false;
-  chirp_ = 0;
-  sample_ = 0;
+void AdcAcquisition::stop_hardware() noexcept {
+  mmio::write(slice(0) + kTcclr, kTcclrStopAndClear);
+  mmio::write(slice(1) + kTcclr, kTcclrStopAndClear);
+  mmio::write(kDmaChEn, kWriteEnable);  // channels 0..3 off
 }
 
-void AdcAcquisition::start_conversions() noexcept {
-  for (const AdcChannel& in : config_.inputs) mmio::write(group(in.group & 3U) + kQinr0, in.channel & 7U);
-}
-
-void AdcAcquisition::collect(std::uint16_t sample) noexcept {
-  const std::span<std::uint16_t> out = buffers_->fill_buffer();
-  const std::size_t chirp_base = static_cast<std::size_t>(chirp_) * kNumAdcChannels * samples_;
-  for (std::size_t k = 0; k < kNumAdcChannels; ++k) {
-    const AdcChannel& in = config_.inputs[k];
-    const std::uint32_t res = mmio::read(group(in.group & 3U) + kRes + 4U * (in.channel & 7U));
-    if ((res & kResValid) == 0U) ++health_.late_samples;
-    out[chirp_base + k * samples_ + sample] = static_cast<std::uint16_t>(res & 0xFFFU);
+void AdcAcquisition::program_block(std::uint32_t block) noexcept {
+  const std::uint32_t first = block * chirps_per_block_;
+  const std::uint32_t n = std::min<std::uint32_t>(chirps_per_block_, chirps_ - first);
+  const std::size_t plane = static_cast<std::size_t>(chirps_) * samples_;
+  for (unsigned k = 0; k < 4U; ++k) {
+    const std::uintptr_t ch = dma_channel(k);
+    mmio::write(ch + kDar, bus_address(landing_.data() + k * plane + static_cast<std::size_t>(first) * samples_));
+    mmio::write(ch + kCtll, kCtllResultToMemory);
+    mmio::write(ch + kCtlh, n * samples_);
   }
+  mmio::write(kDmaChEn, kWriteEnable | kChannels);
+}
+
+void AdcAcquisition::begin_frame() noexcept {
+  if (samples_ == 0U) return;
+  stop_hardware();
+  mmio::write(kDmaClearTfr, kChannels);
+  mmio::write(kDmaClearErr, kChannels);
+  (void)line_overrun();  // counted: a result arrived between frames
+  // A request still pending from between frames (a conversion after the
+  // last block ended) would shift this frame by one sample: disabling and
+  // enabling the lines resets it.
+  mmio::modify(kDlrLnen, kLineMask, 0U);
+  mmio::modify(kDlrLnen, kLineMask, kLineMask);
+  chirp_ = 0;
+  block_ = 0;
+  done_channels_ = 0;
+  program_block(0);
+  active_ = true;
+}
+
+void AdcAcquisition::abort_frame() noexcept {
+  active_ = false;
+  stop_hardware();
+}
+
+void AdcAcquisition::drop_frame() noexcept {
+  abort_frame();
+  ++dropped_;
+}
+
+bool AdcAcquisition::line_overrun() noexcept {
+  const std::uint32_t ov = mmio::read(kDlrOvrstat) & kLineMask;
+  if (ov == 0U) return false;
+  mmio::write(kDlrOvrclr, ov);
+  // The pending request is reset by disabling and enabling the line.
+  mmio::modify(kDlrLnen, ov, 0U);
+  mmio::modify(kDlrLnen, ov, ov);
+  ++health_.line_overruns;
+  return true;
 }
 
 bool AdcAcquisition::read_single(std::uint8_t group_index, std::uint8_t channel, std::uint16_t& code) noexcept {
   constexpr std::uint32_t kResultPolls = 10'000U;
-  if (sampling_ || buffers_ == nullptr) return false;
+  if (active_ || buffers_ == nullptr) return false;
   const std::uintptr_t g = group(group_index & 3U);
   const std::uint32_t ch = channel & 7U;
-  mmio::write(g + kChctr + 4U * ch, (ch << 16U) | (1U << 21U));
+  mmio::write(g + kChctr + 4U * ch, (ch << 16U) | kChctrResposRight);
   (void)mmio::read(g + kRes + 4U * ch);  // reading clears a stale valid flag
   mmio::write(g + kQinr0, ch);
   for (std::uint32_t i = 0; i < kResultPolls; ++i) {
@@ -158,35 +352,84 @@ bool AdcAcquisition::read_single(std::uint8_t group_index, std::uint8_t channel,
 }
 
 void AdcAcquisition::on_chirp_start() noexcept {
-  if (!enabled_ || samples_ == 0U) return;
-  if (sampling_) {
-    // The previous chirp is still being sampled: its data are incomplete.
-    ++health_.broken_chirps;
-    restart_frame();
+  if (!active_) return;
+  if (line_overrun()) {
+    drop_frame();
+    return;
   }
-  mmio::write(kTcclr, 0x2U);  // TCC: timer to 0
-  mmio::write(kTcset, 1U);    // TRBS: run
-  start_conversions();        // sample 0 at the flag edge
-  sample_ = 0;
-  sampling_ = true;
+  // Every chirp so far must have delivered exactly `samples` results to
+  // every channel, and a finished block must already have been replaced.
+  const std::uint32_t first = block_ * chirps_per_block_;
+  const std::uint32_t expected = (static_cast<std::uint32_t>(chirp_) - first) * samples_;
+  bool consistent = chirp_ >= first && chirp_ < chirps_ && chirp_ < first + chirps_per_block_ && done_channels_ == 0U;
+  for (unsigned k = 0; k < 4U && consistent; ++k) {
+    consistent = (mmio::read(dma_channel(k) + kCtlh) & kCtlhBlockTsMask) == expected;
+  }
+  if (!consistent) {
+    ++health_.broken_chirps;
+    drop_frame();
+    return;
+  }
+  // Window first, then the sample clock (a fixed skew of one bus write,
+  // far less than the half period the window leaves); the sample clock's
+  // counter starts at its period value, so sample 0 is taken one timer
+  // clock after the start.
+  mmio::write(slice(0) + kTcclr, kTcclrStopAndClear);
+  mmio::write(slice(1) + kTcclr, kTcclrStopAndClear);
+  mmio::write(kCcu43Gcsc, kGcscS1StatusClear);
+  mmio::write(slice(0) + kTimer, ticks_ - 1U);
+  mmio::write(slice(1) + kTcset, 1U);
+  mmio::write(slice(0) + kTcset, 1U);
+  ++chirp_;
+  ++health_.chirps;
 }
 
-bool AdcAcquisition::on_sample_tick() noexcept {
-  mmio::write(kSwr, 1U);  // RPM: clear the period-match flag
-  if (!sampling_) return false;
-  collect(sample_);
-  if (static_cast<std::uint16_t>(sample_ + 1U) < samples_) {
-    ++sample_;
-    start_conversions();
+void AdcAcquisition::copy_out() noexcept {
+  const std::span<std::uint16_t> out = buffers_->fill_buffer();
+  const std::size_t n = samples_;
+  const std::size_t plane = static_cast<std::size_t>(chirps_) * n;
+  for (std::size_t c = 0; c < chirps_; ++c) {
+    for (std::size_t k = 0; k < kNumAdcChannels; ++k) {
+      const std::uint16_t* src = landing_.data() + k * plane + c * n;
+      std::copy(src, src + n, out.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + k) * n));
+    }
+  }
+}
+
+bool AdcAcquisition::on_dma_interrupt() noexcept {
+  const std::uint32_t err = mmio::read(kDmaStatusErr) & kChannels;
+  const std::uint32_t tfr = mmio::read(kDmaStatusTfr) & kChannels;
+  if (err != 0U) mmio::write(kDmaClearErr, err);
+  if (tfr != 0U) mmio::write(kDmaClearTfr, tfr);
+  if (!active_) return false;
+  if (err != 0U) {
+    ++health_.dma_errors;
+    drop_frame();
     return false;
   }
-  mmio::write(kTcclr, 0x1U);  // TRBC: stop
-  sampling_ = false;
-  ++health_.chirps;
-  if (++chirp_ < chirps_) return false;
-  chirp_ = 0;
+  if (line_overrun()) {
+    drop_frame();
+    return false;
+  }
+  done_channels_ |= tfr;
+  if (done_channels_ != kChannels) return false;
+  done_channels_ = 0;
+  // The block may end only after the edge of its last chirp.
+  const std::uint32_t last = std::min<std::uint32_t>((block_ + 1U) * chirps_per_block_, chirps_);
+  if (chirp_ != last) {
+    ++health_.early_frames;
+    drop_frame();
+    return false;
+  }
+  if (block_ + 1U < blocks_) {
+    ++block_;
+    program_block(block_);
+    return false;
+  }
+  abort_frame();  // timers stopped, channels off
+  copy_out();
   ++health_.frames;
-  return true;  // the owner hands the fill buffer over (FrameBuffers::complete)
+  return true;
 }
 
 }  // namespace radavoid::hal::xmc4700

@@ -1,15 +1,18 @@
 #pragma once
 /// @file
 /// hal::RadarFrontEnd on the Position2Go: the RF chain (Position2GoRf), the
-/// chirp-synchronous acquisition (AdcAcquisition) and the double-buffered
-/// hand-over (FrameBuffers). Frames are started by poll() every
-/// frame_period_ms; the sample interrupt hands a complete frame over and
-/// calls the frame-ready callback; a frame that does not complete in time
-/// (no ramp flags: PLL unlocked, reset or absent) is abandoned and counted
-/// as a chip fault.
+/// chirp-synchronous DMA acquisition (AdcAcquisition, which owns the DMA
+/// landing buffer) and the double-buffered hand-over (FrameBuffers). Frames
+/// are started by poll() every frame_period_ms; the DMA interrupt that
+/// completes a frame hands it over and calls the frame-ready callback; a
+/// frame that does not complete in time (no ramp flags: PLL unlocked, reset
+/// or absent) is abandoned and counted as a chip fault; a frame the
+/// acquisition's checks dropped (wrong sample count, lost results, DMA
+/// error) is counted in acquisition_health() and the next one starts on
+/// schedule.
 ///
 /// Interrupt wiring (the board's handlers): ERU1.SR2 (node 7) ->
-/// on_chirp_start(), CCU43.SR0 (node 56) -> on_sample_tick().
+/// on_chirp_start(), GPDMA0 (node 105) -> on_dma_interrupt().
 
 #include <cstdint>
 #include <span>
@@ -30,13 +33,15 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
   static constexpr std::uint64_t kFirstChirpDelay_us = lmx2491::kRampDown_us + lmx2491::kHold_us;
 
   Xmc4700RadarFrontEnd(BgtBus& bgt, PllBus& pll, PgaBus& pga, const RfPins& pins, const Clock& clock,
-                       std::span<std::uint16_t> buffer_a, std::span<std::uint16_t> buffer_b) noexcept
-      : rf_(bgt, pll, pga, pins), clock_(clock), buffers_(buffer_a, buffer_b) {}
+                       std::span<std::uint16_t> buffer_a, std::span<std::uint16_t> buffer_b,
+                       std::span<std::uint16_t> dma_landing) noexcept
+      : rf_(bgt, pll, pga, pins), clock_(clock), buffers_(buffer_a, buffer_b), landing_(dma_landing) {}
 
   /// RF chain power-up and acquisition set-up (ADC calibration included).
   RadarStatus init(const AcquisitionConfig& acquisition) noexcept {
     timer_clock_hz_ = acquisition.timer_clock_hz;
-    if (acquisition_.init(acquisition, buffers_) != AcquisitionStatus::kOk) {
+    min_ticks_ = min_ticks_per_sample(acquisition);
+    if (acquisition_.init(acquisition, landing_, buffers_) != AcquisitionStatus::kOk) {
       ++acquisition_faults_;
       return RadarStatus::kChipFault;
     }
@@ -48,12 +53,15 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
       return RadarStatus::kInvalidConfig;
     }
     const std::uint32_t ticks = ticks_per_sample(timer_clock_hz_, config.sample_rate_hz);
+    if (ticks < min_ticks_) return RadarStatus::kInvalidConfig;  // faster than one VADC conversion
     // The sample instants with the rounded period must still lie in the chirp.
     const std::uint64_t window_ticks = static_cast<std::uint64_t>(config.samples_per_chirp - 1U) * ticks;
     if (window_ticks * 1'000'000ULL > static_cast<std::uint64_t>(config.chirp_time_us) * timer_clock_hz_) {
       return RadarStatus::kInvalidConfig;
     }
-    if (frame_code_count(config) > buffers_.fill_buffer().size()) return RadarStatus::kInvalidConfig;
+    if (frame_code_count(config) > buffers_.fill_buffer().size() || frame_code_count(config) > landing_.size()) {
+      return RadarStatus::kInvalidConfig;
+    }
     stop();
     const RadarStatus s = rf_.configure(config);
     if (s != RadarStatus::kOk) return s;
@@ -80,8 +88,7 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
     running_ = false;
     {
       const IrqLock lock;
-      acquisition_.set_enabled(false);
-      acquisition_.restart_frame();
+      acquisition_.abort_frame();
       frame_in_progress_ = false;
     }
     (void)rf_.stop_ramp();
@@ -92,12 +99,16 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
   void poll() noexcept {
     if (!running_) return;
     const std::uint64_t now = clock_.now_us();
+    {
+      const IrqLock lock;
+      if (acquisition_.take_dropped_frames() != 0U) frame_in_progress_ = false;  // counted by the acquisition
+    }
     if (frame_in_progress_) {
       const std::uint64_t active_us = static_cast<std::uint64_t>(config_.chirps_per_frame) * config_.chirp_repetition_us;
       if (now - frame_start_us_ <= 2U * (active_us + kFirstChirpDelay_us) + kFrameTimeoutMargin_us) return;
       {
         const IrqLock lock;
-        acquisition_.restart_frame();
+        acquisition_.abort_frame();
         frame_in_progress_ = false;
       }
       ++health_.chip_faults;
@@ -106,14 +117,14 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
     next_frame_us_ = now + static_cast<std::uint64_t>(config_.frame_period_ms) * 1000U;
     {
       const IrqLock lock;
-      acquisition_.restart_frame();
-      acquisition_.set_enabled(true);
+      acquisition_.begin_frame();
       frame_start_us_ = now;
       frame_in_progress_ = true;
     }
     if (rf_.start_frame() != RadarStatus::kOk) {
       ++health_.chip_faults;
       const IrqLock lock;
+      acquisition_.abort_frame();
       frame_in_progress_ = false;
     }
   }
@@ -172,8 +183,8 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
 
   // Interrupt handlers.
   void on_chirp_start() noexcept { acquisition_.on_chirp_start(); }
-  void on_sample_tick() noexcept {
-    if (!acquisition_.on_sample_tick()) return;
+  void on_dma_interrupt() noexcept {
+    if (!acquisition_.on_dma_interrupt()) return;
     frame_in_progress_ = false;
     const FrameHandOver h = buffers_.complete();
     if (h == FrameHandOver::kDroppedNew) return;
@@ -192,9 +203,11 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
   Position2GoRf<BgtBus, PllBus, PgaBus> rf_;
   const Clock& clock_;
   FrameBuffers buffers_;
+  std::span<std::uint16_t> landing_;
   AdcAcquisition acquisition_{};
   RadarConfig config_{};
   std::uint32_t timer_clock_hz_ = 144'000'000U;
+  std::uint32_t min_ticks_ = 0xFFFFFFFFU;
   bool configured_ = false;
   bool running_ = false;
   volatile bool frame_in_progress_ = false;
