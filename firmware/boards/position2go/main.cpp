@@ -2,16 +2,20 @@
 //
 // What runs: the reset cause, the 144 MHz clock tree, the SysTick time base,
 // the status LED, the power-on self-test, the watchdog, the RF chain powered
-// up in the documented order, and the radar front end acquiring frames of
-// the default configuration, which main counts and releases (the
-// application pipeline comes later). The power amplifier is switched on only
-// after the LMX2491 has been programmed and read back correctly; a failed
-// read-back (every 100 ms) switches the chain off and brings it up again.
+// up in the documented order, and the firmware application (fw::Application:
+// detect, track, plan, shape, stream) on the board's radar front end with the
+// default configuration. The power amplifier is switched on only after the
+// LMX2491 has been programmed and read back correctly; a failed read-back
+// (every 100 ms) switches the chain off and brings it up again.
 // The flight-controller UART is brought up only once its pins are confirmed
-// (board_config.hpp). Nothing is commanded.
+// (board_config.hpp); until then the application's MSP link talks to a port
+// that refuses every write, so nothing reaches any pin. The log stream has
+// no port on this board yet (no confirmed UART; USB CDC to come).
 #include "../cortex_m4/startup.hpp"
 #include "../cortex_m4/vectors.hpp"
 #include "board.hpp"
+#include "firmware/app/application.hpp"
+#include "firmware/config/config.hpp"
 #include "firmware/led_pattern.hpp"
 #include "firmware/self_test.hpp"
 #include "hal/xmc4700/clock_tree.hpp"
@@ -46,23 +50,25 @@ BitBangSpi g_pga_spi{board::kPgaSpi};
 hal::xmc4700::Xmc4700RadarFrontEnd<BitBangSpi, BitBangSpi, BitBangSpi> g_radar{
     g_bgt_spi, g_pll_spi, g_pga_spi, board::kRfPins, g_clock, g_frame_a, g_frame_b, g_dma_landing};
 hal::xmc4700::UsicUart g_fc_uart;
-volatile std::uint32_t g_frames_ready = 0;
+board::SilentPort g_silent_fc_port;
+/// The application's flight-controller port: the UART only once its pins are confirmed.
+hal::SerialPort& g_fc_port = board::kFcUartConfirmed ? static_cast<hal::SerialPort&>(g_fc_uart)
+                                                     : static_cast<hal::SerialPort&>(g_silent_fc_port);
+fw::Application g_app{fw::AppPorts{g_radar, g_fc_port, nullptr, g_clock, &g_watchdog}};
+const fw::config::FirmwareConfig g_config{};  // defaults (the configuration store's flash driver is not wired in yet)
 /// Last BGT24MTR12 temperature (for the log stream, once it exists).
 float g_bgt_temperature_c = 0.0f;
 constexpr std::uint32_t kTemperatureEveryNthCheck = 10U;
 
-void on_frame_ready(void* /*context*/) noexcept { g_frames_ready = g_frames_ready + 1U; }
-
-/// Programs the default configuration with the PA off, reads the PLL back,
-/// and only then switches the PA on and starts acquiring.
-bool bring_up_radar() noexcept {
-  hal::RadarConfig config;
+/// Programs the configuration with the PA off, reads the PLL back, and only
+/// then lets the application configure the radar (PA on) and start it.
+bool bring_up() noexcept {
+  hal::RadarConfig config = g_config.radar;
   config.tx_enabled = false;
   if (g_radar.configure(config) != hal::RadarStatus::kOk) return false;
   if (g_radar.check_chips() != hal::RadarStatus::kOk) return false;
-  config.tx_enabled = true;
-  if (g_radar.configure(config) != hal::RadarStatus::kOk) return false;
-  return g_radar.start() == hal::RadarStatus::kOk;
+  fw::config::ConfigError error{};
+  return g_app.init(g_config, error) == fw::AppStatus::kOk;
 }
 
 }  // namespace
@@ -92,45 +98,47 @@ extern "C" int app_main() {
   g_bgt_spi.init();
   g_pll_spi.init();
   g_pga_spi.init();
-  g_radar.set_frame_ready_callback(on_frame_ready, nullptr);
-  bool radar_up = g_radar.init(board::kAcquisition) == hal::RadarStatus::kOk && bring_up_radar();
-  hal::xmc4700::nvic_enable(hal::xmc4700::kDmaIrq, kDmaIrqPriority);
-  hal::xmc4700::nvic_enable(hal::xmc4700::kChirpStartIrq, kChirpIrqPriority);
-
   if constexpr (board::kFcUartConfirmed) {
     if (g_fc_uart.init(board::kFcUart) == hal::xmc4700::UartStatus::kOk) {
       hal::xmc4700::nvic_enable(board::kFcUartIrq, kFcUartIrqPriority);
     }
   }
+  const bool front_end_ok = g_radar.init(board::kAcquisition) == hal::RadarStatus::kOk;
+  hal::xmc4700::nvic_enable(hal::xmc4700::kDmaIrq, kDmaIrqPriority);
+  hal::xmc4700::nvic_enable(hal::xmc4700::kChirpStartIrq, kChirpIrqPriority);
+  bool radar_up = front_end_ok && bring_up();
 
   std::uint64_t next_check_us = g_clock.now_us() + kChipCheckPeriod_us;
   std::uint64_t last_frame_us = 0;
-  std::uint32_t frames_counted = 0;
+  std::uint64_t last_avoiding_us = 0;
+  std::uint32_t avoiding_frames = 0;
   std::uint32_t checks = 0;
   for (;;) {
     g_watchdog.kick();
     const std::uint64_t now_us = g_clock.now_us();
     g_radar.poll();
-    hal::RawFrame frame;
-    if (g_radar.acquire_frame(frame) == hal::RadarStatus::kOk) {
-      // The application pipeline will process the frame here.
-      ++frames_counted;
+    if (radar_up && g_app.step()) {
       last_frame_us = now_us;
-      g_radar.release_frame();
+      if (g_app.health().avoiding_frames != avoiding_frames) {
+        avoiding_frames = g_app.health().avoiding_frames;
+        last_avoiding_us = now_us;
+      }
     }
     if (now_us >= next_check_us) {
       next_check_us = now_us + kChipCheckPeriod_us;
-      if (!radar_up || g_radar.check_chips() != hal::RadarStatus::kOk) {
+      if (front_end_ok && (!radar_up || g_radar.check_chips() != hal::RadarStatus::kOk)) {
         // PA off first (stop, then the configure inside bring-up starts with TX off).
         g_radar.stop();
-        radar_up = bring_up_radar();
+        radar_up = bring_up();
       }
       if (++checks % kTemperatureEveryNthCheck == 0U) {
         (void)g_radar.read_temperature_c(board::kBgtAnalogOut, board::kAdcReference_mV, g_bgt_temperature_c);
       }
     }
     const bool acquiring = last_frame_us != 0U && now_us - last_frame_us < kAcquiringTimeout_us;
-    board::led_set(fw::led_on(acquiring ? fw::LedState::kAcquiring : fw::LedState::kIdle, now_us / 1000U));
+    const bool avoiding = last_avoiding_us != 0U && now_us - last_avoiding_us < kAcquiringTimeout_us;
+    const fw::LedState led = avoiding ? fw::LedState::kAvoiding : acquiring ? fw::LedState::kAcquiring : fw::LedState::kIdle;
+    board::led_set(fw::led_on(led, now_us / 1000U));
     asm volatile("wfi");
   }
 }

@@ -8,7 +8,11 @@
  * never hold code.
  * RAM: the stack at the bottom of PSRAM, so an overflow runs off the start of
  * RAM into unmapped memory and faults instead of corrupting data; .data/.bss
- * in DSRAM1; DSRAM2 for large buffers placed there by name (.dsram2). */
+ * from the start of DSRAM1, then the large buffers placed by name (.dsram2:
+ * the frame and DMA buffers). DSRAM1 and DSRAM2 are contiguous (0x2000_0000
+ * to 0x2003_FFFF) and used as one region: the application object alone
+ * (about 150 KiB, most of it the detector's workspace) is larger than
+ * either. GPDMA0 reaches both. */
 
 MEMORY
 {
@@ -16,8 +20,7 @@ MEMORY
   FLASH        (rx) : ORIGIN = 0x0C000000, LENGTH = 1536K
   CONFIG_STORE (r)  : ORIGIN = 0x0C180000, LENGTH = 512K
   PSRAM        (rwx): ORIGIN = 0x1FFE8000, LENGTH = 96K
-  DSRAM1       (rw) : ORIGIN = 0x20000000, LENGTH = 128K
-  DSRAM2       (rw) : ORIGIN = 0x20020000, LENGTH = 128K
+  DSRAM        (rw) : ORIGIN = 0x20000000, LENGTH = 256K
 }
 
 __stack_size = 16K;
@@ -28,7 +31,7 @@ REGION_ALIAS("REGION_VECTORS_TEXT", FLASH_CACHED);
 REGION_ALIAS("REGION_LOAD", FLASH);
 REGION_ALIAS("REGION_STACK", PSRAM);
 REGION_ALIAS("REGION_NOINIT", PSRAM);
-REGION_ALIAS("REGION_DATA", DSRAM1);
+REGION_ALIAS("REGION_DATA", DSRAM);
 
 INCLUDE sections.ld
 
@@ -37,7 +40,7 @@ SECTIONS
   .dsram2 (NOLOAD) : ALIGN(8)
   {
     *(.dsram2 .dsram2.*)
-  } > DSRAM2
+  } > DSRAM
 }
 
 ASSERT(__stack_top <= ORIGIN(PSRAM) + LENGTH(PSRAM), "stack does not fit in PSRAM")
