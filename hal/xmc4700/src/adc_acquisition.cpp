@@ -259,8 +259,11 @@ AcquisitionStatus AdcAcquisition::arm(std::uint16_t samples, std::uint16_t chirp
   // sample, in slice-1 clocks of the smallest prescaler that fits 16 bits.
   const std::uint64_t window = static_cast<std::uint64_t>(samples - 1U) * ticks + ticks / 2U;
   std::uint32_t psc = 0;
-  while ((window >> psc) + 1U > 0xFFFFU) ++psc;
-  if ((1UL << psc) * 4U > ticks) return AcquisitionStatus::kInvalidGeometry;  // window edge too coarse
+  constexpr std::uint32_t kMaxPrescaler = 15U;  // PSIV: fCCU / 2^15
+  while (psc < kMaxPrescaler && (window >> psc) + 1U > 0xFFFFU) ++psc;
+  if ((window >> psc) + 1U > 0xFFFFU || (1UL << psc) * 4U > ticks) {
+    return AcquisitionStatus::kInvalidGeometry;  // no 16-bit window, or its edge too coarse
+  }
   const auto window_clocks = static_cast<std::uint32_t>(window >> psc);
   mmio::write(slice(0) + kPrs, ticks - 1U);
   mmio::write(slice(1) + kPsc, psc);

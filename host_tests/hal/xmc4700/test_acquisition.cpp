@@ -638,6 +638,21 @@ TEST_F(FrontEnd, AcceptsOneMegasampleASecond) {
   EXPECT_EQ(RegisterFile::get().peek(kCcu43Slice0 + 0x34U), 143U);
 }
 
+TEST_F(FrontEnd, RefusesSamplesThatWouldFallAfterTheChirpOnceTheStartLatencyIsAdded) {
+  Xmc4700RadarFrontEnd fe(bgt, pll, pga, pins, clock, a, b, dma);
+  ASSERT_EQ(fe.init(kAcq), RadarStatus::kOk);
+  RadarConfig c;
+  c.tx_enabled = false;
+  // 63 periods of 685 clocks = 299.69 us of a 300 us chirp (valid for the
+  // hal contract); with 1 us from the flag edge to sample 0 the last sample
+  // would come 0.69 us after the chirp.
+  c.sample_rate_hz = 210'350;
+  ASSERT_EQ(validate(c), RadarStatus::kOk);
+  EXPECT_EQ(fe.configure(c), RadarStatus::kInvalidConfig);
+  c.sample_rate_hz = 212'000;  // 679 clocks: 63 x 679 + 144 = 42 921 <= 43 200
+  EXPECT_EQ(fe.configure(c), RadarStatus::kOk);
+}
+
 TEST_F(FrontEnd, DroppedFrameIsNotAChipFaultAndTheNextFrameStartsOnSchedule) {
   Xmc4700RadarFrontEnd fe(bgt, pll, pga, pins, clock, a, b, dma);
   ASSERT_EQ(fe.init(kAcq), RadarStatus::kOk);

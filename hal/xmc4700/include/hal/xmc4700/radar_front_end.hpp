@@ -54,8 +54,10 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
     }
     const std::uint32_t ticks = ticks_per_sample(timer_clock_hz_, config.sample_rate_hz);
     if (ticks < min_ticks_) return RadarStatus::kInvalidConfig;  // faster than one VADC conversion
-    // The sample instants with the rounded period must still lie in the chirp.
-    const std::uint64_t window_ticks = static_cast<std::uint64_t>(config.samples_per_chirp - 1U) * ticks;
+    // The sample instants with the rounded period, after the chirp
+    // interrupt's latency and checks, must still lie in the chirp.
+    const std::uint64_t window_ticks =
+        static_cast<std::uint64_t>(config.samples_per_chirp - 1U) * ticks + kChirpStartLatency_ticks;
     if (window_ticks * 1'000'000ULL > static_cast<std::uint64_t>(config.chirp_time_us) * timer_clock_hz_) {
       return RadarStatus::kInvalidConfig;
     }
@@ -199,6 +201,10 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
 
  private:
   static constexpr std::uint64_t kFrameTimeoutMargin_us = 10'000U;
+  /// Allowance (timer clocks, 1 us at 144 MHz) from the ramp flag's edge to
+  /// sample 0: interrupt entry, the overrun and transfer-count reads, and
+  /// the timer start (about 25 bus accesses; to be measured on a board).
+  static constexpr std::uint64_t kChirpStartLatency_ticks = 144U;
 
   Position2GoRf<BgtBus, PllBus, PgaBus> rf_;
   const Clock& clock_;
