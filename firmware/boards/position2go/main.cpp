@@ -42,10 +42,12 @@ hal::xmc4700::Xmc4700Watchdog g_watchdog;
 BitBangSpi g_bgt_spi{board::kBgtSpi};
 BitBangSpi g_pll_spi{board::kPllSpi};
 BitBangSpi g_pga_spi{board::kPgaSpi};
-[[gnu::section(".dsram2")]] std::uint16_t g_frame_a[kAcquisitionFrameCodes];
-[[gnu::section(".dsram2")]] std::uint16_t g_frame_b[kAcquisitionFrameCodes];
+/// The frame buffers are CPU-only (the frame interrupt's copy writes them,
+/// the detector reads them): PSRAM, next to the stack.
+[[gnu::section(".psram")]] std::uint16_t g_frame_a[kAcquisitionFrameCodes];
+[[gnu::section(".psram")]] std::uint16_t g_frame_b[kAcquisitionFrameCodes];
 /// Where GPDMA0 writes a frame (one plane per VADC group) before the frame
-/// interrupt copies it into the frame layout.
+/// interrupt copies it into the frame layout (DSRAM: reached by GPDMA0).
 [[gnu::section(".dsram2")]] std::uint16_t g_dma_landing[kAcquisitionFrameCodes];
 hal::xmc4700::Xmc4700RadarFrontEnd<BitBangSpi, BitBangSpi, BitBangSpi> g_radar{
     g_bgt_spi, g_pll_spi, g_pga_spi, board::kRfPins, g_clock, g_frame_a, g_frame_b, g_dma_landing};

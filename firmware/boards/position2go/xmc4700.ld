@@ -9,7 +9,8 @@
  * RAM: the stack at the bottom of PSRAM, so an overflow runs off the start of
  * RAM into unmapped memory and faults instead of corrupting data; .data/.bss
  * from the start of DSRAM1, then the large buffers placed by name (.dsram2:
- * the frame and DMA buffers). DSRAM1 and DSRAM2 are contiguous (0x2000_0000
+ * the DMA's landing buffer); large CPU-only buffers placed by name after
+ * the stack in PSRAM (.psram: the two frame buffers). DSRAM1 and DSRAM2 are contiguous (0x2000_0000
  * to 0x2003_FFFF) and used as one region: the application object alone
  * (about 150 KiB, most of it the detector's workspace) is larger than
  * either. GPDMA0 reaches both. */
@@ -41,6 +42,11 @@ SECTIONS
   {
     *(.dsram2 .dsram2.*)
   } > DSRAM
+
+  .psram (NOLOAD) : ALIGN(8)
+  {
+    *(.psram .psram.*)
+  } > PSRAM
 }
 
 ASSERT(__stack_top <= ORIGIN(PSRAM) + LENGTH(PSRAM), "stack does not fit in PSRAM")
