@@ -9,10 +9,13 @@ add_library(radavoid_firmware_core STATIC
   src/log/crc16.cpp
   src/log/log_records.cpp
   src/hostlink/ifx_frame_message.cpp
+  src/hostlink/host_command.cpp
+  src/hostlink/frame_record.cpp
   src/msp/codec.cpp
   src/msp/messages.cpp
   src/msp/link.cpp
-  src/app/application.cpp)
+  src/app/application.cpp
+  src/app/host_commands.cpp)
 target_include_directories(radavoid_firmware_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_firmware_core PUBLIC radavoid_hal radavoid_dsp radavoid_tracking radavoid_avoidance)
 radavoid_portable_library(radavoid_firmware_core)

@@ -1,6 +1,7 @@
 radavoid_gtest(firmware_tests
   SOURCES test_self_test.cpp test_led_pattern.cpp config/test_text_parse.cpp config/test_config.cpp config/test_config_store.cpp
           log/test_cobs_crc.cpp log/test_log_records.cpp hostlink/test_ifx_frame_message.cpp
+          hostlink/test_host_command.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated)
 # The flight-controller link: codec, messages, and the link manager against the
 # flight-controller model of tools/sim (sim/fc_model.hpp, its own decoder).
@@ -8,5 +9,5 @@ radavoid_gtest(firmware_msp_tests SOURCES msp/test_msp_codec.cpp msp/test_msp_li
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)
 # The application on the emulated HAL with frames from the scene simulator and
 # the flight-controller model on its FC port.
-radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp
+radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp app/test_host_commands.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)

@@ -102,6 +102,18 @@ inline constexpr std::size_t kUartRxBufferBytes = 256;
 inline constexpr std::size_t kAcquisitionFrameCodes = 16384;
 static_assert(kAcquisitionFrameCodes <= kMaxFrameCodes);
 
+// --- Host link: configuration command, raw-frame recording (firmware/hostlink)
+/// Longest command text from the host ("set " + one configuration line).
+inline constexpr std::size_t kMaxHostCommandChars = 200;
+/// Longest reply text to the host (the health reply is the longest).
+inline constexpr std::size_t kMaxHostReplyChars = 600;
+/// Bytes taken from the host-link port per main-loop turn (a command frame
+/// is at most about 210 bytes; the rest waits in the port's receive buffer).
+inline constexpr std::size_t kHostRxBytesPerStep = 256;
+/// Largest frame the raw-frame recorder sends (the board's acquisition
+/// buffers): 24 600 bytes of stock frame message per frame at most.
+inline constexpr std::size_t kMaxRecordedFrameCodes = kAcquisitionFrameCodes;
+
 static_assert((kMaxSamplesPerChirp & (kMaxSamplesPerChirp - 1)) == 0, "power of two");
 static_assert((kMaxChirpsPerFrame & (kMaxChirpsPerFrame - 1)) == 0, "power of two");
 static_assert(kMinChirpsPerFrame <= kMaxChirpsPerFrame);

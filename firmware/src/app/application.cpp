@@ -72,10 +72,17 @@ bool Application::step() noexcept {
   if (!running_) return false;
   if (ports_.watchdog != nullptr) ports_.watchdog->kick();
   const std::uint64_t now = ports_.clock.now_us();
+  service_host(now);
+  if (quiesce_ != Quiesce::kNone) {
+    // Re-configuring or saving: the link winds the stream down first.
+    quiesce_step(now);
+    return false;
+  }
   bool processed = false;
   hal::RawFrame frame;
   if (ports_.radar.acquire_frame(frame) == hal::RadarStatus::kOk) {
     process_frame(frame);
+    if (recording_) record_frame(frame);  // after the command went to the link
     ports_.radar.release_frame();
     last_frame_us_ = now;
     radar_timed_out_ = false;
@@ -264,6 +271,45 @@ void Application::log_handshake(const msp::HandshakeInfo& hs, std::uint64_t now_
   write_log_frame(log_.event(last_.detections.frame_sequence, now_us, severity, w.view(), log_buffer_));
 }
 
+void Application::log_event(log::Severity severity, std::string_view text, std::uint64_t now_us) noexcept {
+  ++health_.events;
+  write_log_frame(log_.event(last_.detections.frame_sequence, now_us, severity, text, log_buffer_));
+}
+
+AppStatus Application::init_from_store(config::ConfigError& error) noexcept {
+  std::array<char, kMaxLogEventChars + 1> text{};
+  TextWriter w(text);
+  config::FirmwareConfig loaded{};
+  config_source_ = config::LoadSource::kDefaults;
+  log::Severity severity = log::Severity::kWarning;
+  if (ports_.config_store == nullptr) {
+    w.text("configuration: defaults (no store)");
+  } else {
+    std::array<char, kMaxLogEventChars + 1> reason{};
+    TextWriter why(reason);
+    const config::LoadResult r = ports_.config_store->load(loaded, why);
+    config_source_ = r.source;
+    // The newest copy used with nothing wrong elsewhere is the normal case.
+    // Info only for the normal case: the newest copy, the other one older.
+    const bool normal = r.source != config::LoadSource::kDefaults &&
+                        why.view().find("older copy") != std::string_view::npos;
+    severity = normal ? log::Severity::kInfo : log::Severity::kWarning;
+    w.text("configuration: ").text(why.view());
+  }
+  AppStatus st = init(loaded, error);
+  if (st == AppStatus::kInvalidConfig && config_source_ != config::LoadSource::kDefaults) {
+    // Stored text that its rules accept but a stage refuses: run the defaults.
+    const config::ConfigError stored_error = error;
+    w = TextWriter(text);
+    w.text("configuration: stored copy refused (").text(stored_error.detail).text("), defaults");
+    severity = log::Severity::kError;
+    config_source_ = config::LoadSource::kDefaults;
+    st = init(config::FirmwareConfig{}, error);
+  }
+  log_event(severity, w.view(), ports_.clock.now_us());
+  return st;
+}
+
 void Application::write_health(std::uint64_t now_us) noexcept {
   if (ports_.log_port == nullptr) return;
   const hal::RadarHealth radar = ports_.radar.health();
@@ -283,6 +329,12 @@ void Application::write_health(std::uint64_t now_us) noexcept {
       {kHealthMspFramesSent, link.frames_sent},
       {kHealthMspRepliesOk, link.replies},
       {kHealthMspFailsafes, link.failsafe_entries},
+      {kHealthHostCommands, health_.host_commands},
+      {kHealthReconfigurations, health_.reconfigurations},
+      {kHealthReconfigureSkipped, health_.reconfigure_frames_skipped},
+      {kHealthFramesRecorded, health_.frames_recorded},
+      {kHealthRecordDropped, health_.record_dropped},
+      {kHealthRecordErrors, health_.record_errors},
   };
   for (const auto& c : counters) h.counters[h.count++] = c;
   write_log_frame(log_.health(last_.detections.frame_sequence, now_us, h, log_buffer_));

@@ -114,6 +114,17 @@ std::size_t LogEncoder::event(std::uint32_t frame, std::uint64_t timestamp_us, S
   return w.ok() ? finish(w.written(), out) : 0;
 }
 
+std::size_t LogEncoder::reply(std::uint32_t frame, std::uint64_t timestamp_us, std::uint16_t request_id,
+                              std::uint8_t status, std::string_view text, std::span<std::uint8_t> out) noexcept {
+  std::array<std::uint8_t, kMaxPayloadBytes> p{};
+  ByteWriter w(p);
+  write_header(w, RecordType::kReply, sequence_, frame, timestamp_us);
+  const std::size_t n = text.size() <= kMaxHostReplyChars ? text.size() : kMaxHostReplyChars;
+  w.u16(request_id).u8(status).u16(static_cast<std::uint16_t>(n));
+  for (std::size_t i = 0; i < n; ++i) w.u8(static_cast<std::uint8_t>(text[i]));
+  return w.ok() ? finish(w.written(), out) : 0;
+}
+
 bool LogDecoder::push(std::uint8_t byte, DecodedRecord& out) noexcept {
   ++stats_.bytes;
   if (byte != 0x00U) {
@@ -155,7 +166,7 @@ bool LogDecoder::push(std::uint8_t byte, DecodedRecord& out) noexcept {
   out.header.sequence = r.u16();
   out.header.frame = r.u32();
   out.header.timestamp_us = r.u64();
-  if (out.header.version != kLogVersion || type < 1U || type > 5U) {
+  if (out.header.version != kLogVersion || type < 1U || type > 7U || type == 6U) {
     ++stats_.unknown;
     return false;
   }
@@ -249,6 +260,19 @@ bool LogDecoder::push(std::uint8_t byte, DecodedRecord& out) noexcept {
       out.event.length = n_chars;
       break;
     }
+    case RecordType::kReply: {
+      out.reply.request_id = r.u16();
+      out.reply.status = r.u8();
+      const std::uint16_t n_chars = r.u16();
+      valid = n_chars <= kMaxHostReplyChars;
+      const auto chars = r.bytes(valid ? n_chars : 0U);
+      for (std::size_t i = 0; i < chars.size(); ++i) out.reply.text[i] = static_cast<char>(chars[i]);
+      out.reply.length = n_chars;
+      break;
+    }
+    case RecordType::kRawFrame:
+      valid = false;  // never reaches here (refused above as unknown)
+      break;
   }
   // Exactly the bytes of the record: nothing missing, nothing left over.
   if (!valid || !r.ok() || r.remaining() != 0U) {

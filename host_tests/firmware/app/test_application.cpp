@@ -198,6 +198,8 @@ TEST(Application, TheLogStreamDecodesAndStaysOffTheFlightControllerPort) {
         break;
       case log::RecordType::kHealth: ++health; break;
       case log::RecordType::kEvent: events += std::string(rec->event.text.data()) + "\n"; break;
+      case log::RecordType::kRawFrame:
+      case log::RecordType::kReply: break;  // the host link's records (not sent in this test)
     }
   }
   EXPECT_EQ(decoder.stats().crc_errors + decoder.stats().malformed + decoder.stats().cobs_errors, 0U);

@@ -21,6 +21,8 @@
 #include "avoidance/planner.hpp"
 #include "dsp/detector.hpp"
 #include "firmware/config/config.hpp"
+#include "firmware/config/config_store.hpp"
+#include "firmware/hostlink/host_command.hpp"
 #include "firmware/log/log_records.hpp"
 #include "firmware/msp/link.hpp"
 #include "hal/clock.hpp"
@@ -39,6 +41,9 @@ struct AppPorts {
   hal::SerialPort* log_port;        ///< the log stream; nullptr: no log
   const hal::Clock& clock;
   hal::Watchdog* watchdog;          ///< nullptr: none (host)
+  /// The configuration kept in flash (init_from_store, the `save` command);
+  /// nullptr: none (then `save` answers kNoStore).
+  config::ConfigStore* config_store = nullptr;
 };
 
 enum class [[nodiscard]] AppStatus : std::uint8_t {
@@ -59,7 +64,17 @@ struct AppHealth {
   std::uint32_t ego_from_radar = 0;    ///< frames whose own velocity came from the radar estimate
   std::uint32_t log_records = 0;       ///< log records written
   std::uint32_t log_dropped = 0;       ///< log records dropped (the log port was full)
-  std::uint32_t events = 0;            ///< event records made (handshake results)
+  std::uint32_t events = 0;            ///< event records made (handshake results, configuration source)
+  // The host link (commands and raw-frame recording on the log port).
+  std::uint32_t host_commands = 0;         ///< valid command frames handled
+  std::uint32_t host_bad_frames = 0;       ///< command frames ignored (CRC, COBS, type, overlong)
+  std::uint32_t host_replies_dropped = 0;  ///< replies the port never took
+  std::uint32_t reconfigurations = 0;      ///< configurations applied by `set` / `defaults`
+  std::uint32_t reconfigure_frames_skipped = 0;  ///< frames not processed while re-configuring or saving (no command to the FC meanwhile)
+  std::uint32_t saves = 0;                 ///< successful `save`s
+  std::uint32_t frames_recorded = 0;       ///< raw-frame records sent
+  std::uint32_t record_dropped = 0;        ///< frames not recorded: the port had no room (or a reply was waiting)
+  std::uint32_t record_errors = 0;         ///< frames not recorded: too large, bad, or a broken record
 };
 
 /// Health counter ids in the log's health records.
@@ -77,6 +92,12 @@ enum HealthId : std::uint8_t {
   kHealthMspFramesSent,
   kHealthMspRepliesOk,
   kHealthMspFailsafes,
+  kHealthHostCommands,
+  kHealthReconfigurations,
+  kHealthReconfigureSkipped,
+  kHealthFramesRecorded,
+  kHealthRecordDropped,
+  kHealthRecordErrors,
 };
 
 /// The results of the last processed frame (what replay writes to its CSVs).
@@ -98,6 +119,12 @@ class Application {
   /// Configures every stage and the radar, and starts acquisition. On an
   /// error nothing runs, and `error` says which key or rule.
   AppStatus init(const config::FirmwareConfig& config, config::ConfigError& error) noexcept;
+  /// Start-up on the board: the newest valid configuration in the store (the
+  /// other copy, or the defaults, when it is not usable), then init(). If the
+  /// stored configuration passes its rules but a stage refuses it, the
+  /// defaults. The outcome and its reason go to the log as an event. Without
+  /// a store: the defaults.
+  AppStatus init_from_store(config::ConfigError& error) noexcept;
   /// One turn of the main loop (bounded work): at most one frame through the
   /// pipeline, the link serviced, the radar watched, the watchdog kicked.
   /// Returns true when a frame was processed (then see last()).
@@ -107,6 +134,10 @@ class Application {
   [[nodiscard]] const AppHealth& health() const noexcept { return health_; }
   [[nodiscard]] const msp::FcLink& link() const noexcept { return link_; }
   [[nodiscard]] const dsp::Detector& detector() const noexcept { return detector_; }
+  [[nodiscard]] const config::FirmwareConfig& config() const noexcept { return config_; }
+  [[nodiscard]] bool recording() const noexcept { return recording_; }
+  /// Where init_from_store() took the configuration from.
+  [[nodiscard]] config::LoadSource config_source() const noexcept { return config_source_; }
 
  private:
   void process_frame(const hal::RawFrame& frame) noexcept;
@@ -114,6 +145,18 @@ class Application {
   void write_log_frame(std::size_t n) noexcept;
   void write_health(std::uint64_t now_us) noexcept;
   void log_handshake(const msp::HandshakeInfo& handshake, std::uint64_t now_us) noexcept;
+  void log_event(log::Severity severity, std::string_view text, std::uint64_t now_us) noexcept;
+
+  // The host link (firmware/src/app/host_commands.cpp).
+  enum class Quiesce : std::uint8_t { kNone, kApply, kSave };
+  void service_host(std::uint64_t now_us) noexcept;
+  void handle_command(std::uint16_t id, std::string_view text, std::uint64_t now_us) noexcept;
+  void quiesce_step(std::uint64_t now_us) noexcept;
+  void finish_quiesce(std::uint64_t now_us) noexcept;
+  void write_health_text(TextWriter& w) const noexcept;
+  void send_reply(std::uint16_t id, hostlink::CommandStatus status, std::string_view text,
+                  std::uint64_t now_us) noexcept;
+  void record_frame(const hal::RawFrame& frame) noexcept;
 
   AppPorts ports_;
   config::FirmwareConfig config_{};
@@ -142,6 +185,19 @@ class Application {
   bool radar_timed_out_ = false;
   std::uint32_t handshakes_logged_ = 0;   ///< handshakes already reported on the log
   msp::HandshakeStatus handshake_status_logged_ = msp::HandshakeStatus::kPending;
+
+  // Host link state.
+  hostlink::CommandDecoder commands_;
+  std::array<std::uint8_t, log::kMaxFrameBytes> reply_buffer_{};
+  std::size_t reply_length_ = 0;        ///< a reply waiting for room on the port (0: none)
+  std::uint32_t reply_attempts_ = 0;
+  Quiesce quiesce_ = Quiesce::kNone;    ///< re-configuring or saving: no frames processed, no command to the FC
+  std::uint64_t quiesce_start_us_ = 0;
+  std::uint16_t quiesce_request_id_ = 0;
+  config::FirmwareConfig pending_config_{};
+  bool recording_ = false;
+  std::uint16_t record_sequence_ = 0;
+  config::LoadSource config_source_ = config::LoadSource::kDefaults;
 };
 
 }  // namespace radavoid::fw

@@ -22,6 +22,13 @@
 ///             yaw_rate_cmd_dps, u8 n, n x u16 rc_us (as sent, channel order)
 ///   type 4 health: u8 n, n x {u8 counter id, u32 value}
 ///   type 5 event: u8 severity (0 info, 1 warning, 2 error), u8 n, n x char
+///   type 6 raw frame (the recording mode, firmware/hostlink/frame_record.hpp):
+///             the stock firmware's frame-data message, unchanged (0x5A ...
+///             0xDB 0xE0); sequence = the recorder's own count, frame = the
+///             radar frame number. Far larger than kMaxFrameBytes: LogDecoder
+///             counts it as overlong; `radavoid capture` takes it apart.
+///   type 7 reply (to a host command, firmware/hostlink/host_command.hpp):
+///             u16 request id, u8 status (hostlink::CommandStatus), u16 n, n x char
 /// A receiver resynchronises at every 0x00; a frame with a bad CRC, bad COBS,
 /// a wrong length or an unknown version/type is counted and skipped.
 
@@ -47,6 +54,8 @@ enum class RecordType : std::uint8_t {
   kCommand = 3,
   kHealth = 4,
   kEvent = 5,
+  kRawFrame = 6,
+  kReply = 7,
 };
 
 struct RecordHeader {
@@ -79,6 +88,13 @@ struct EventRecord {
   std::array<char, kMaxLogEventChars + 1> text{};  ///< NUL-terminated
 };
 
+struct ReplyRecord {
+  std::uint16_t request_id = 0;
+  std::uint8_t status = 0;  ///< hostlink::CommandStatus
+  std::uint16_t length = 0;
+  std::array<char, kMaxHostReplyChars + 1> text{};  ///< NUL-terminated
+};
+
 // Payload sizes of the largest record of each type.
 inline constexpr std::size_t kHeaderBytes = 16;
 inline constexpr std::size_t kDetectionBytes = 20;
@@ -89,8 +105,9 @@ inline constexpr std::size_t kMaxPayloadBytes = [] {
   const std::size_t command = kHeaderBytes + 2 + 12 + 1 + 2 * kMaxRcChannels;
   const std::size_t health = kHeaderBytes + 1 + 5 * kMaxHealthCounters;
   const std::size_t event = kHeaderBytes + 2 + kMaxLogEventChars;
+  const std::size_t reply = kHeaderBytes + 5 + kMaxHostReplyChars;
   std::size_t m = detections;
-  for (const std::size_t s : {tracks, command, health, event}) m = s > m ? s : m;
+  for (const std::size_t s : {tracks, command, health, event, reply}) m = s > m ? s : m;
   return m;
 }();
 /// Largest frame on the wire, delimiter included: what a sender's buffer needs.
@@ -108,6 +125,9 @@ class LogEncoder {
                      std::span<std::uint8_t> out) noexcept;
   std::size_t event(std::uint32_t frame, std::uint64_t timestamp_us, Severity severity, std::string_view text,
                     std::span<std::uint8_t> out) noexcept;
+  /// The reply to host command `request_id` (text cut at kMaxHostReplyChars).
+  std::size_t reply(std::uint32_t frame, std::uint64_t timestamp_us, std::uint16_t request_id, std::uint8_t status,
+                    std::string_view text, std::span<std::uint8_t> out) noexcept;
 
  private:
   std::size_t finish(std::span<const std::uint8_t> payload, std::span<std::uint8_t> out) noexcept;
@@ -122,6 +142,7 @@ struct DecodedRecord {
   CommandRecord command{};
   HealthRecord health{};
   EventRecord event{};
+  ReplyRecord reply{};
 };
 
 struct DecoderStats {
