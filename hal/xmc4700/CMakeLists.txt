@@ -12,16 +12,20 @@ add_library(radavoid_hal_xmc4700 STATIC
   src/watchdog.cpp
   src/nvic.cpp
   src/usic_uart.cpp
-  src/adc_acquisition.cpp)
+  src/adc_acquisition.cpp
+  src/config_flash.cpp)
 # On the host the library is built like hal/emulated (with RTTI, which
 # UBSan's vptr check needs); the target build applies the no-RTTI,
 # no-exception rules to it.
 # qemu-m4: the same drivers on a RAM register bank (mmio_ram.cpp), for
 # target tests and instruction counts on the Cortex-M4F.
 if(RADAVOID_PLATFORM STREQUAL "xmc4700")
-  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_target.cpp src/cpu_target.cpp)
+  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_target.cpp src/cpu_target.cpp src/flash_ram_target.cpp)
 elseif(RADAVOID_PLATFORM STREQUAL "qemu-m4")
-  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_ram.cpp src/cpu_target.cpp)
+  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_ram.cpp src/cpu_target.cpp src/flash_ram_mmio.cpp)
+else()
+  # Host: the flash sequences on the emulated register file.
+  target_sources(radavoid_hal_xmc4700 PRIVATE src/flash_ram_mmio.cpp)
 endif()
 target_include_directories(radavoid_hal_xmc4700 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_hal_xmc4700 PUBLIC radavoid_hal PRIVATE radavoid_options)

@@ -16,6 +16,7 @@ enum class [[nodiscard]] FlashStatus : std::uint8_t {
   kOk = 0,
   kOutOfRange,  ///< bank, offset or length outside the bank, or an unaligned page
   kFailed,      ///< the flash reported an error (verify failure, protection)
+  kTimeout,     ///< the operation did not finish within its time-out (the flash may still be busy)
 };
 
 class ConfigFlash {
