@@ -7,11 +7,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 
 #include "cli.hpp"
 #include "firmware/log/log_records.hpp"
+#include "link_stream.hpp"
 #include "run_writer.hpp"
 #include "serial_tty.hpp"
 
@@ -26,10 +28,13 @@ const std::vector<OptionSpec> kOptions = {
     {"baud", true, "B", "baud rate (default 115200)"},
     {"out", true, "DIR", "output directory for the CSV files (created if missing)"},
     {"duration-s", true, "S", "stop after S seconds (default: until the port closes or Ctrl-C)"},
+    {"frames-out", true, "FILE",
+     "write the raw frames of the board's recording mode to FILE (the stock firmware's frame messages: "
+     "`radavoid replay --format ifx-frames` reads it)"},
 };
 
 struct Counts {
-  std::uint64_t detections = 0, tracks = 0, commands = 0, health = 0, events = 0;
+  std::uint64_t detections = 0, tracks = 0, commands = 0, health = 0, events = 0, replies = 0;
 };
 
 void print_summary(const fw::log::DecoderStats& s, const Counts& c, std::FILE* to) {
@@ -42,10 +47,17 @@ void print_summary(const fw::log::DecoderStats& s, const Counts& c, std::FILE* t
                s.malformed, s.unknown, s.sequence_gaps);
 }
 
+void print_raw_summary(const RawFrameStats& r, std::FILE* to) {
+  std::fprintf(to, "capture: %llu raw frames; %llu bad, %llu overlong; %llu raw frames lost (sequence gaps)\n",
+               static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.bad),
+               static_cast<unsigned long long>(r.overlong), static_cast<unsigned long long>(r.sequence_gaps));
+}
+
 }  // namespace
 
 int capture_main(int argc, const char* const argv[]) {
-  const std::string synopsis = "radavoid capture --port DEV [--baud B] --out DIR [--duration-s S]";
+  const std::string synopsis =
+      "radavoid capture --port DEV [--baud B] --out DIR [--duration-s S] [--frames-out FILE]";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions)) {
     std::fprintf(stderr, "radavoid capture: %s\n", args.error().c_str());
@@ -54,7 +66,8 @@ int capture_main(int argc, const char* const argv[]) {
   if (args.has("help")) {
     std::fputs(usage_text(synopsis,
                           "Decodes the board's log stream (COBS frames with CRC-16) into detections.csv, "
-                          "tracks.csv, commands.csv, health.csv and events.csv. Frames with a bad CRC or "
+                          "tracks.csv, commands.csv, health.csv and events.csv, and the raw frames of the "
+                          "recording mode (`record on`) into --frames-out. Frames with a bad CRC or "
                           "layout are counted and skipped; the rest are kept.",
                           kOptions)
                    .c_str(),
@@ -89,15 +102,59 @@ int capture_main(int argc, const char* const argv[]) {
     ::close(fd);
     return 2;
   }
+  std::ofstream frames_out;
+  const auto frames_path = args.get("frames-out");
+  if (frames_path) {
+    frames_out.open(*frames_path, std::ios::binary | std::ios::trunc);
+    if (!frames_out) {
+      std::fprintf(stderr, "radavoid capture: cannot write %s\n", frames_path->c_str());
+      ::close(fd);
+      return 2;
+    }
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const bool progress = ::isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
-  fw::log::LogDecoder decoder;
-  auto record = std::make_unique<fw::log::DecodedRecord>();
   Counts counts;
+  LinkStreamReader reader(
+      [&](const fw::log::DecodedRecord& r) {
+        switch (r.header.type) {
+          case fw::log::RecordType::kDetections:
+            writer.detections(r.detections);
+            ++counts.detections;
+            break;
+          case fw::log::RecordType::kTracks:
+            writer.tracks(r.header.frame, r.tracks);
+            ++counts.tracks;
+            break;
+          case fw::log::RecordType::kCommand:
+            writer.command(r.header.frame, r.command);
+            ++counts.commands;
+            break;
+          case fw::log::RecordType::kHealth:
+            writer.health(r.header, r.health);
+            ++counts.health;
+            break;
+          case fw::log::RecordType::kEvent:
+            writer.event(r.header, r.event);
+            ++counts.events;
+            break;
+          case fw::log::RecordType::kReply:  // answers to `radavoid config --port` (another client)
+            ++counts.replies;
+            break;
+          case fw::log::RecordType::kRawFrame:  // handed to the raw-frame handler instead
+            break;
+        }
+      },
+      [&](const fw::log::RecordHeader&, std::span<const std::uint8_t> message) {
+        if (frames_out.is_open()) {
+          frames_out.write(reinterpret_cast<const char*>(message.data()),
+                           static_cast<std::streamsize>(message.size()));
+        }
+      });
   std::uint8_t chunk[512];
   int status = 0;
   while (g_stop == 0) {
@@ -110,37 +167,13 @@ int capture_main(int argc, const char* const argv[]) {
       }
       break;
     }
-    for (ssize_t i = 0; i < n; ++i) {
-      if (!decoder.push(chunk[i], *record)) continue;
-      switch (record->header.type) {
-        case fw::log::RecordType::kDetections:
-          writer.detections(record->detections);
-          ++counts.detections;
-          break;
-        case fw::log::RecordType::kTracks:
-          writer.tracks(record->header.frame, record->tracks);
-          ++counts.tracks;
-          break;
-        case fw::log::RecordType::kCommand:
-          writer.command(record->header.frame, record->command);
-          ++counts.commands;
-          break;
-        case fw::log::RecordType::kHealth:
-          writer.health(record->header, record->health);
-          ++counts.health;
-          break;
-        case fw::log::RecordType::kEvent:
-          writer.event(record->header, record->event);
-          ++counts.events;
-          break;
-      }
-    }
+    reader.feed(std::span<const std::uint8_t>(chunk, static_cast<std::size_t>(n)));
     const auto now = std::chrono::steady_clock::now();
     if (duration_s > 0.0 && std::chrono::duration<double>(now - start).count() >= duration_s) break;
     if (progress && now - last_progress >= std::chrono::seconds(1)) {
       last_progress = now;
       std::fprintf(stderr, "\r");
-      print_summary(decoder.stats(), counts, stderr);
+      print_summary(reader.log_stats(), counts, stderr);
     }
   }
   ::close(fd);
@@ -148,7 +181,15 @@ int capture_main(int argc, const char* const argv[]) {
     std::fprintf(stderr, "radavoid capture: %s\n", error.c_str());
     status = 2;
   }
-  print_summary(decoder.stats(), counts, stdout);
+  if (frames_out.is_open()) {
+    frames_out.close();
+    if (!frames_out) {
+      std::fprintf(stderr, "radavoid capture: writing %s failed\n", frames_path->c_str());
+      status = 2;
+    }
+  }
+  print_summary(reader.log_stats(), counts, stdout);
+  if (frames_path || reader.raw_stats().frames != 0) print_raw_summary(reader.raw_stats(), stdout);
   return status;
 }
 

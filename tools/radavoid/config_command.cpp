@@ -6,7 +6,9 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
 
+#include "board_command.hpp"
 #include "cli.hpp"
 #include "config_file.hpp"
 #include "firmware/config/config.hpp"
@@ -40,6 +42,10 @@ std::string allowed(const fw::config::KeyInfo& k) {
 }  // namespace
 
 int config_main(int argc, const char* const argv[]) {
+  // With --port: a command to the board over its host link.
+  for (int i = 2; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--port") return board_command_main(argc, argv);
+  }
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
     std::fprintf(stderr, "radavoid config: %s\n",

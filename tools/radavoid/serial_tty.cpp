@@ -30,12 +30,12 @@ speed_t speed_of(unsigned long baud) {
 
 bool is_supported_baud(unsigned long baud) { return speed_of(baud) != B0; }
 
-int open_serial(const std::string& path, unsigned long baud, std::string& error) {
+int open_serial(const std::string& path, unsigned long baud, std::string& error, bool read_write) {
   if (!is_supported_baud(baud)) {
     error = "baud rate " + std::to_string(baud) + " is not supported";
     return -1;
   }
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC);
+  const int fd = ::open(path.c_str(), (read_write ? O_RDWR : O_RDONLY) | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) {
     error = path + ": " + std::strerror(errno);
     return -1;

@@ -7,8 +7,9 @@
 
 namespace radavoid::tools {
 
-/// Returns a file descriptor, or -1 with `error` naming the device and the reason.
-int open_serial(const std::string& path, unsigned long baud, std::string& error);
+/// Returns a file descriptor, or -1 with `error` naming the device and the
+/// reason. Read-only unless `read_write` (the configuration client).
+int open_serial(const std::string& path, unsigned long baud, std::string& error, bool read_write = false);
 
 /// True when `baud` is one of the rates termios can set.
 bool is_supported_baud(unsigned long baud);

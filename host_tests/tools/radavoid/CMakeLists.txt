@@ -1,1 +1,1 @@
-radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp LIBS radavoid_tool_core)
+radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp test_host_link.cpp LIBS radavoid_tool_core)
