@@ -59,3 +59,8 @@ radavoid_qemu_image(qemu_tracking_on_m4 test_tracking_on_m4.cpp)
 target_link_libraries(qemu_tracking_on_m4 PRIVATE radavoid_qtest radavoid_tracking)
 radavoid_no_heap_test(qemu_tracking_on_m4)
 radavoid_qemu_test(qemu_tracking_on_m4 qemu_tracking_on_m4)
+# The host link (issue 11): command frames, raw-frame records, the flash driver's sequences.
+radavoid_qemu_image(qemu_hostlink_on_m4 test_hostlink_on_m4.cpp)
+target_link_libraries(qemu_hostlink_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_xmc4700)
+radavoid_no_heap_test(qemu_hostlink_on_m4)
+radavoid_qemu_test(qemu_hostlink_on_m4 qemu_hostlink_on_m4)

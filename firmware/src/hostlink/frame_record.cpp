@@ -2,12 +2,24 @@
 
 #include <array>
 
-#include "firmware/log/crc16.hpp"
 
 namespace radavoid::fw::hostlink {
 namespace {
 
 constexpr std::size_t kChannels = 4;  // RX1 I, RX1 Q, RX2 I, RX2 Q
+
+/// CRC-16/CCITT-FALSE one byte at a time from a table (the bitwise
+/// log::crc16_ccitt_false costs about 8 x 5 instructions a byte; a 16 x 64
+/// frame is 6 200 bytes). Checked against it in the tests.
+constexpr std::array<std::uint16_t, 256> kCrcTable = [] {
+  std::array<std::uint16_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256U; ++i) {
+    std::uint32_t c = i << 8U;
+    for (int bit = 0; bit < 8; ++bit) c = (c & 0x8000U) != 0U ? ((c << 1U) ^ 0x1021U) : (c << 1U);
+    t[i] = static_cast<std::uint16_t>(c & 0xFFFFU);
+  }
+  return t;
+}();
 
 /// COBS encoder that writes each finished block (code byte + up to 254 data
 /// bytes) to the port, and keeps the CRC-16 of every byte it was given.
@@ -16,8 +28,8 @@ class CobsBlockWriter {
  public:
   explicit CobsBlockWriter(hal::SerialPort& port) noexcept : port_(port) {}
 
-  void put(std::uint8_t b) noexcept {
-    crc_ = log::crc16_ccitt_false(std::span<const std::uint8_t>(&b, 1U), crc_);
+  [[gnu::always_inline]] void put(std::uint8_t b) noexcept {
+    crc_ = static_cast<std::uint16_t>((crc_ << 8U) ^ kCrcTable[((crc_ >> 8U) ^ b) & 0xFFU]);
     raw(b);
   }
   /// The CRC (not itself part of the CRC), the last block and the delimiter.
@@ -32,7 +44,7 @@ class CobsBlockWriter {
   }
 
  private:
-  void raw(std::uint8_t b) noexcept {
+  [[gnu::always_inline]] void raw(std::uint8_t b) noexcept {
     if (full_pending_) {
       // 254 non-zero bytes and more input: that block ends without a zero.
       flush(255U);
