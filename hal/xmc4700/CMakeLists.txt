@@ -20,7 +20,21 @@ add_library(radavoid_hal_xmc4700 STATIC
 # qemu-m4: the same drivers on a RAM register bank (mmio_ram.cpp), for
 # target tests and instruction counts on the Cortex-M4F.
 if(RADAVOID_PLATFORM STREQUAL "xmc4700")
-  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_target.cpp src/cpu_target.cpp src/flash_ram_target.cpp)
+  target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_target.cpp src/cpu_target.cpp)
+  # The flash sequences that run from RAM, as their own object so the image
+  # check can prove they reach nothing outside themselves.
+  add_library(radavoid_flash_ramfunc OBJECT src/flash_ram_target.cpp)
+  target_include_directories(radavoid_flash_ramfunc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_options)
+  target_sources(radavoid_hal_xmc4700 PRIVATE $<TARGET_OBJECTS:radavoid_flash_ramfunc>)
+  add_test(NAME xmc4700_flash_sequences_self_contained_in_ram
+    COMMAND ${CMAKE_COMMAND} -DOBJ=$<TARGET_OBJECTS:radavoid_flash_ramfunc> -DOBJDUMP=${CMAKE_OBJDUMP}
+            -P ${CMAKE_SOURCE_DIR}/toolchain/check_ramfunc.cmake)
+  add_library(radavoid_ramfunc_bad_sample OBJECT ${CMAKE_SOURCE_DIR}/host_tests/hal/xmc4700/ramfunc_calls_flash.cpp)
+  target_link_libraries(radavoid_ramfunc_bad_sample PRIVATE radavoid_options)
+  add_test(NAME ramfunc_check_catches_a_call_to_flash
+    COMMAND ${CMAKE_COMMAND} -DOBJ=$<TARGET_OBJECTS:radavoid_ramfunc_bad_sample> -DOBJDUMP=${CMAKE_OBJDUMP}
+            -DEXPECT_CALLS=1 -P ${CMAKE_SOURCE_DIR}/toolchain/check_ramfunc.cmake)
 elseif(RADAVOID_PLATFORM STREQUAL "qemu-m4")
   target_sources(radavoid_hal_xmc4700 PRIVATE src/mmio_ram.cpp src/cpu_target.cpp src/flash_ram_mmio.cpp)
 else()

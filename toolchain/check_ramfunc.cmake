@@ -1,0 +1,40 @@
+# cmake -DOBJ=<object> -DOBJDUMP=<objdump> [-DEXPECT_CALLS=1] -P check_ramfunc.cmake
+# Code that runs from RAM while the flash is busy (the XMC4700 flash command
+# sequences) must live in .data.ramfunc and reach nothing outside itself: no
+# call, no literal from flash. An object whose .data.ramfunc section has a
+# relocation would do that (a call, a jump table, a constant in .rodata).
+# With EXPECT_CALLS (the checker's own test on a deliberately bad object) it
+# passes only when such a relocation is found.
+cmake_minimum_required(VERSION 3.25)
+foreach(v OBJ OBJDUMP)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "check_ramfunc: -D${v}= is required")
+  endif()
+endforeach()
+execute_process(COMMAND ${OBJDUMP} -h ${OBJ} OUTPUT_VARIABLE headers RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "check_ramfunc: ${OBJDUMP} could not read ${OBJ}")
+endif()
+if(NOT headers MATCHES "\\.data\\.ramfunc")
+  message(FATAL_ERROR "check_ramfunc: ${OBJ} has no .data.ramfunc section")
+endif()
+string(REGEX MATCHALL "\\.text[^ \t\n]*[ \t]+[0-9a-fA-F]+" texts "${headers}")
+foreach(t IN LISTS texts)
+  string(REGEX REPLACE "^[^ \t]+[ \t]+" "" size "${t}")
+  if(NOT size MATCHES "^0+$")
+    message(FATAL_ERROR "check_ramfunc: ${OBJ} has code outside .data.ramfunc: ${t}")
+  endif()
+endforeach()
+execute_process(COMMAND ${OBJDUMP} -r -j .data.ramfunc ${OBJ} OUTPUT_VARIABLE relocs RESULT_VARIABLE rc)
+string(REGEX MATCHALL "R_ARM_[A-Z0-9_]+[ \t]+[^\n]+" found "${relocs}")
+if(DEFINED EXPECT_CALLS)
+  if(NOT found)
+    message(FATAL_ERROR "check_ramfunc: the bad object's call was not found")
+  endif()
+  message(STATUS "check_ramfunc: found, as expected: ${found}")
+  return()
+endif()
+if(found)
+  message(FATAL_ERROR "check_ramfunc: code in RAM refers outside itself: ${found}")
+endif()
+message(STATUS "check_ramfunc: ${OBJ}: .data.ramfunc self-contained")
