@@ -294,7 +294,8 @@ AppStatus Application::init_from_store(config::ConfigError& error) noexcept {
     const bool normal = r.source != config::LoadSource::kDefaults &&
                         why.view().find("older copy") != std::string_view::npos;
     severity = normal ? log::Severity::kInfo : log::Severity::kWarning;
-    w.text("configuration: ").text(why.view());
+    if (r.source == config::LoadSource::kDefaults) w.text("configuration: ");
+    w.text(why.view());
   }
   AppStatus st = init(loaded, error);
   if (st == AppStatus::kInvalidConfig && config_source_ != config::LoadSource::kDefaults) {

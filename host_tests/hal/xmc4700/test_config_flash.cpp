@@ -238,8 +238,8 @@ TEST_F(ConfigFlashTest, PageWriteEntersPageModeLoadsSixtyFourWordsAndWritesAtThe
   std::vector<std::pair<std::uintptr_t, std::uint32_t>> want = {{f::kCmd5554, 0xF5}, {f::kCmd5554, 0x50}};
   for (std::size_t i = 0; i < 256; i += 8) {
     const auto word = [&](std::size_t at) {
-      return static_cast<std::uint32_t>(page[at] | (page[at + 1] << 8) | (page[at + 2] << 16) |
-                                        (static_cast<std::uint32_t>(page[at + 3]) << 24));
+      return static_cast<std::uint32_t>(page[at]) | (static_cast<std::uint32_t>(page[at + 1]) << 8U) |
+             (static_cast<std::uint32_t>(page[at + 2]) << 16U) | (static_cast<std::uint32_t>(page[at + 3]) << 24U);
     };
     want.emplace_back(f::kLoadLow, word(i));
     want.emplace_back(f::kLoadHigh, word(i + 4));
