@@ -22,6 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(rec->command.rc_count <= kMaxRcChannels);
     FUZZ_CHECK(rec->health.count <= kMaxHealthCounters);
     FUZZ_CHECK(rec->event.length <= kMaxLogEventChars);
+    FUZZ_CHECK(rec->reply.length <= kMaxHostReplyChars);
     for (std::size_t k = 0; k < rec->detections.count; ++k) {
       FUZZ_CHECK(std::isfinite(rec->detections.items[k].range_m));
     }
