@@ -1,7 +1,8 @@
 # hal/include/hal : interfaces and plain types (no registers).
 # hal/emulated    : the host implementation.
 # hal/xmc4700     : Position2Go drivers (xmc4700 build; host: register-level tests; qemu-m4: target tests, bench).
-# hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only).
+# hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only);
+#                   heap-free ports (fed radar, ring serial ports, manual clock: host and qemu-m4).
 add_library(radavoid_hal STATIC src/radar_config.cpp)
 target_include_directories(radavoid_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 radavoid_portable_library(radavoid_hal)
@@ -9,6 +10,7 @@ radavoid_portable_library(radavoid_hal)
 if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(emulated)
   add_subdirectory(xmc4700)
+  add_subdirectory(qemu_mps2)
 elseif(RADAVOID_PLATFORM STREQUAL "xmc4700")
   add_subdirectory(xmc4700)
 else()

@@ -3,3 +3,4 @@ radavoid_gtest(hal_tests
           test_emulated_clock_watchdog.cpp
   LIBS radavoid_hal_emulated)
 add_subdirectory(xmc4700)
+add_subdirectory(qemu_mps2)
