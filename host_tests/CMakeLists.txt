@@ -25,6 +25,7 @@ if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(avoidance)
   add_subdirectory(firmware)
   add_subdirectory(tools)
+  add_subdirectory(qemu/host)   # the host's half of the QEMU application test
   if(RADAVOID_FUZZ)
     add_subdirectory(fuzz)
   endif()

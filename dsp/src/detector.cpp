@@ -7,6 +7,7 @@
 
 #include "common/physics.hpp"
 #include "dsp/fft.hpp"
+#include "dsp/portable_math.hpp"
 #include "dsp/simd.hpp"
 
 namespace radavoid::dsp {
@@ -72,12 +73,14 @@ inline float pow2f(int k) noexcept {
 
 // Sub-bin offset of a peak from the log powers of the peak cell and its two
 // neighbours (Gaussian fit), in [-0.5, 0.5]: for windows without an exact
-// three-point formula and for zero-padded spectra.
+// three-point formula and for zero-padded spectra. (The ratio does not depend
+// on the logarithm's base: log10 from dsp/portable_math.hpp, the same bits on
+// every platform.)
 float log_parabola_offset(float left, float centre, float right) noexcept {
   constexpr float kTiny = 1.0e-30F;
-  const float l = std::log(std::max(left, kTiny));
-  const float c = std::log(std::max(centre, kTiny));
-  const float r = std::log(std::max(right, kTiny));
+  const float l = repeatable::log10f(std::max(left, kTiny));
+  const float c = repeatable::log10f(std::max(centre, kTiny));
+  const float r = repeatable::log10f(std::max(right, kTiny));
   const float den = l - 2.0F * c + r;
   if (!(den < 0.0F)) return 0.0F;
   const float d = 0.5F * (l - r) / den;
@@ -642,9 +645,9 @@ float Detector::bearing_at(std::uint32_t b, std::uint32_t m) const noexcept {
   // X2 * conj(X1): its argument is psi_rx2 - psi_rx1 (interfaces.md).
   const auto re = static_cast<float>(lo(x2) * lo(x1) + hi(x2) * hi(x1));
   const auto im = static_cast<float>(hi(x2) * lo(x1) - lo(x2) * hi(x1));
-  const float dpsi = std::atan2(im, re);
+  const float dpsi = repeatable::atan2f(im, re);
   const float s = std::clamp(dpsi * geom_.wavelength_m / (2.0F * kPi * config_.rx_spacing_m), -1.0F, 1.0F);
-  return std::asin(s) - config_.angle_offset_deg * (kPi / 180.0F);
+  return repeatable::asinf(s) - config_.angle_offset_deg * (kPi / 180.0F);
 }
 
 void Detector::detect(DetectionList& out) noexcept {
@@ -671,7 +674,7 @@ void Detector::detect(DetectionList& out) noexcept {
   std::copy(map_.begin(), map_.end(), sort_.begin());
   const auto mid = sort_.begin() + static_cast<std::ptrdiff_t>(sort_.size() / 2U);
   std::nth_element(sort_.begin(), mid, sort_.end());
-  out.stats.noise_floor_db = 10.0F * std::log10(std::max(*mid, 1.0e-30F));
+  out.stats.noise_floor_db = 10.0F * repeatable::log10f(std::max(*mid, 1.0e-30F));
 
   const unsigned gr = config_.cfar_guard_range;
   const unsigned tr = config_.cfar_train_range;
@@ -730,7 +733,7 @@ void Detector::detect(DetectionList& out) noexcept {
                                                            : static_cast<std::int32_t>(m) - static_cast<std::int32_t>(dn));
       d.radial_velocity_mps = (signed_m + dd) * geom_.velocity_bin_mps;
       d.bearing_rad = bearing_at(b, m);
-      d.snr_db = 10.0F * std::log10(p / noise);
+      d.snr_db = 10.0F * repeatable::log10f(p / noise);
       d.range_bin = static_cast<std::uint16_t>(abs_bin);
       d.doppler_bin = static_cast<std::uint16_t>(m);
       if (out.count < kMaxDetections) {

@@ -59,3 +59,20 @@ radavoid_qemu_image(qemu_tracking_on_m4 test_tracking_on_m4.cpp)
 target_link_libraries(qemu_tracking_on_m4 PRIVATE radavoid_qtest radavoid_tracking)
 radavoid_no_heap_test(qemu_tracking_on_m4)
 radavoid_qemu_test(qemu_tracking_on_m4 qemu_tracking_on_m4)
+# Issue 8: the whole application on the Cortex-M4F (heap-free ports of
+# hal/qemu_mps2) against the host build on the same closed-loop frames. The
+# host half is build/host/bin/radavoid_app_vectors (host preset; tools/test.sh
+# builds it before any test runs).
+radavoid_qemu_image(qemu_app_on_m4 test_app_on_m4.cpp)
+target_link_libraries(qemu_app_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_qemu_ports)
+radavoid_no_heap_test(qemu_app_on_m4)
+set(RADAVOID_HOST_APP_VECTORS ${CMAKE_SOURCE_DIR}/build/host/bin/radavoid_app_vectors CACHE FILEPATH
+  "the host build's radavoid_app_vectors (host preset)")
+add_test(NAME qemu_app_matches_host
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${RADAVOID_HOST_APP_VECTORS} -DELF=$<TARGET_FILE:qemu_app_on_m4>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
+add_test(NAME qemu_app_difference_is_detected
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${RADAVOID_HOST_APP_VECTORS} -DELF=$<TARGET_FILE:qemu_app_on_m4>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence_perturbed -DPERTURB_FRAME=30
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
+set_tests_properties(qemu_app_matches_host qemu_app_difference_is_detected PROPERTIES TIMEOUT 300)

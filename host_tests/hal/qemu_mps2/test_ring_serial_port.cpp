@@ -39,7 +39,7 @@ TEST(RingSerialPort, BytesComeOutInOrderAcrossTheWrapOfTheRing) {
   std::array<std::uint8_t, 3> out{};
   // 5 bytes in, 3 out, repeatedly: head and tail wrap many times.
   for (std::uint8_t round = 0; round < 20; ++round) {
-    const auto bytes = counting(round % 2 == 0 ? 3 : 2, static_cast<std::uint8_t>(round * 7));
+    const auto bytes = counting(round % 2 == 0 ? std::size_t{3} : std::size_t{2}, static_cast<std::uint8_t>(round * 7));
     if (port.write(bytes) == SerialStatus::kOk) sent.insert(sent.end(), bytes.begin(), bytes.end());
     const std::size_t n = port.take_tx(out);
     got.insert(got.end(), out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
