@@ -9,6 +9,7 @@
 
 namespace radavoid::bench {
 
+void run_app_benchmarks() noexcept;
 void run_avoidance_benchmarks() noexcept;
 void run_board_benchmarks() noexcept;
 void run_msp_benchmarks() noexcept;
@@ -24,6 +25,7 @@ void report(const char* name, std::uint64_t value, const char* unit) noexcept {
 extern "C" int app_main() {
   using namespace radavoid;
   hal::qemu_mps2::instruction_counter_start();
+  bench::run_app_benchmarks();  // first: its stack high-water mark is the application's alone
 
   tracking::MeasurementMatrix s;
   s << 0.04F, 0.001F, 0.0F, 0.001F, 0.0025F, 0.0F, 0.0F, 0.0F, 0.09F;
