@@ -4,8 +4,10 @@
 # clock set by its owner.
 add_library(radavoid_hal_qemu_ports STATIC src/fed_radar_front_end.cpp)
 target_include_directories(radavoid_hal_qemu_ports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(radavoid_hal_qemu_ports PUBLIC radavoid_hal)
-radavoid_portable_library(radavoid_hal_qemu_ports)
+# Like the emulated HAL, not a radavoid_portable_library: on the host its
+# tests' UBSan vptr checks need the classes' typeinfo (the target builds
+# compile everything without RTTI anyway).
+target_link_libraries(radavoid_hal_qemu_ports PUBLIC radavoid_hal PRIVATE radavoid_options)
 
 if(RADAVOID_PLATFORM STREQUAL "qemu-m4")
   # Tiny board support for QEMU mps2-an386: semihosting console, exit status
