@@ -61,7 +61,7 @@ struct Rig {
   std::size_t line_bytes_per_ms = 1'000'000;  ///< what the host side drains per millisecond
 
   explicit Rig(std::size_t log_tx_bytes = 256 * 1024) : log_port(log_tx_bytes, 2048) {
-    app = std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr, &store});
+    app = std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr, nullptr, &store});
     scene.poles.push_back(sim::Pole{6.0, 0.0, 0.25});
     vehicle.position_m = {0.0, 0.0, 1.0};
   }

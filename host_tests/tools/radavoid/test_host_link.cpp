@@ -75,7 +75,7 @@ struct Board {
   hal::emulated::EmulatedConfigFlash flash{16384, 256};
   fw::config::ConfigStore store{flash};
   std::unique_ptr<fw::Application> app;
-  Board() { app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, &log_port, clock, nullptr, &store}); }
+  Board() { app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, &log_port, clock, nullptr, nullptr, &store}); }
 };
 
 std::string test_dir() {
