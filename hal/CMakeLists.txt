@@ -2,7 +2,7 @@
 # hal/emulated    : the host implementation.
 # hal/xmc4700     : Position2Go drivers (xmc4700 build; host: register-level tests; qemu-m4: target tests, bench).
 # hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only).
-add_library(radavoid_hal STATIC src/radar_config.cpp)
+add_library(radavoid_hal STATIC src/radar_config.cpp src/cdc_acm.cpp)
 target_include_directories(radavoid_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 radavoid_portable_library(radavoid_hal)
 

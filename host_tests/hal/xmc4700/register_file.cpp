@@ -21,6 +21,7 @@ void RegisterFile::reset() {
   peripherals_leave_reset = true;
   input_level = [](unsigned, unsigned) { return false; };
   read_hook = nullptr;
+  write_hook = nullptr;
   irq_saves = 0;
   irq_restores = 0;
   pllcon1_written_ = false;
@@ -84,6 +85,7 @@ std::uint32_t RegisterFile::read(std::uintptr_t address) {
 
 void RegisterFile::write(std::uintptr_t address, std::uint32_t value) {
   log.push_back({Access::Kind::kWrite, address, value});
+  if (write_hook && write_hook(address, value)) return;
   if (address == reg::kScuPllPllcon1) pllcon1_written_ = true;
   for (unsigned n = 0; n < 4U; ++n) {
     if (address == reg::scu_prclr(n)) {

@@ -49,6 +49,9 @@ class RegisterFile {
   std::function<bool(unsigned, unsigned)> input_level;
   /// Test-specific device model: a value for a read, or nullopt for the default.
   std::function<std::optional<std::uint32_t>(std::uintptr_t)> read_hook;
+  /// Test-specific device model for writes: true when it handled the write
+  /// (the value is then not stored).
+  std::function<bool(std::uintptr_t, std::uint32_t)> write_hook;
   /// Critical sections entered (irq_save) and left (irq_restore).
   int irq_saves = 0;
   int irq_restores = 0;
