@@ -13,7 +13,8 @@ add_library(radavoid_hal_xmc4700 STATIC
   src/nvic.cpp
   src/usic_uart.cpp
   src/adc_acquisition.cpp
-  src/usb0_device.cpp)
+  src/usb0_device.cpp
+  src/usb_clock.cpp)
 # On the host the library is built like hal/emulated (with RTTI, which
 # UBSan's vptr check needs); the target build applies the no-RTTI,
 # no-exception rules to it.

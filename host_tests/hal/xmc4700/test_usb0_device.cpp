@@ -8,11 +8,14 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "dwc2_model.hpp"
+#include "firmware/log/log_records.hpp"
 #include "hal/usb/cdc_acm.hpp"
 #include "hal/xmc4700/usb0_device.hpp"
+#include "hal/xmc4700/usb_clock.hpp"
 #include "register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
@@ -417,6 +420,83 @@ TEST_F(Usb0Test, WritesTakeTheInterruptLock) {
   ASSERT_EQ(cdc.write(msg), SerialStatus::kOk);
   EXPECT_EQ(rf.irq_saves, before + 1);
   EXPECT_EQ(rf.irq_restores, rf.irq_saves);
+}
+
+}  // namespace
+}  // namespace radavoid::hal::xmc4700
+
+// --- USB clock (USB PLL to 48 MHz) ------------------------------------------------
+
+namespace radavoid::hal::xmc4700 {
+namespace {
+
+TEST(UsbClock, PllFieldsGiveExactly48MHzFromThe40MHzReference) {
+  auto& rf = RegisterFile::get();
+  rf.reset();
+  rf.read_hook = [](std::uintptr_t a) -> std::optional<std::uint32_t> {
+    if (a == 0x50004720U) return 1U << 2;  // USBPLLSTAT.VCOLOCK
+    return std::nullopt;
+  };
+  ASSERT_EQ(usb_clock_init(), UsbClockStatus::kOk);
+  const std::uint32_t con = rf.peek(0x50004724U);
+  const std::uint32_t ndiv = (con >> 8) & 0x7FU;
+  const std::uint32_t pdiv = (con >> 24) & 0xFU;
+  const std::uint32_t usbdiv = rf.peek(0x50004618U) & 0x7U;
+  EXPECT_EQ(con & ((1U << 0) | (1U << 1) | (1U << 4) | (1U << 16)), 0U);  // not bypassed, powered, input connected
+  EXPECT_EQ(rf.peek(0x50004618U) & (1U << 16), 0U);                       // USBSEL: the USB PLL
+  const double vco_hz = 40e6 * (ndiv + 1) / (pdiv + 1);
+  EXPECT_GE(vco_hz, 260e6);
+  EXPECT_LE(vco_hz, 520e6);
+  EXPECT_DOUBLE_EQ(vco_hz / 2.0 / (usbdiv + 1), 48e6);
+  const auto clkset = rf.writes_to(0x50004604U);
+  ASSERT_FALSE(clkset.empty());
+  EXPECT_EQ(clkset.back() & 1U, 1U);  // USBCEN
+  // The lock was waited for before the clock was enabled.
+  EXPECT_LT(rf.first_write(0x50004724U), rf.first_write(0x50004604U));
+  rf.reset();
+}
+
+TEST(UsbClock, NoLockIsReportedAndTheClockStaysOff) {
+  auto& rf = RegisterFile::get();
+  rf.reset();
+  EXPECT_EQ(usb_clock_init(), UsbClockStatus::kPllNoLock);
+  EXPECT_TRUE(rf.writes_to(0x50004604U).empty());
+  rf.reset();
+}
+
+}  // namespace
+}  // namespace radavoid::hal::xmc4700
+
+// --- The firmware's log stream over the USB port, unchanged ----------------------------
+
+namespace radavoid::hal::xmc4700 {
+namespace {
+
+TEST_F(Usb0Test, LogStreamRecordsDecodeOnTheHostSide) {
+  enumerate_and_open();
+  fw::log::LogEncoder encoder;
+  std::array<std::uint8_t, fw::log::kMaxFrameBytes> frame{};
+  fw::log::LogDecoder decoder;
+  std::vector<std::string> received;
+  for (std::uint32_t i = 0; i < 40; ++i) {
+    const std::string text = "frame " + std::to_string(i) + " over usb";
+    const std::size_t n = encoder.event(i, 1000U * i, fw::log::Severity::kInfo, text, frame);
+    ASSERT_GT(n, 0U);
+    ASSERT_EQ(cdc.write(std::span<const std::uint8_t>(frame.data(), n)), SerialStatus::kOk);
+    if (i % 4U == 3U) {  // the host reads now and then
+      for (const auto& p : drain_in()) {
+        for (const std::uint8_t b : p) {
+          fw::log::DecodedRecord rec;
+          if (decoder.push(b, rec)) received.emplace_back(rec.event.text.data());
+        }
+      }
+    }
+  }
+  ASSERT_EQ(received.size(), 40U);
+  EXPECT_EQ(received.front(), "frame 0 over usb");
+  EXPECT_EQ(received.back(), "frame 39 over usb");
+  EXPECT_EQ(decoder.stats().crc_errors, 0U);
+  EXPECT_EQ(decoder.stats().sequence_gaps, 0U);
 }
 
 }  // namespace
