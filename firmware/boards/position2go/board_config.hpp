@@ -87,4 +87,15 @@ inline constexpr hal::xmc4700::UsicUartConfig kFcUart{
 /// Interrupt node of the FC UART's service request (USIC1 SR0 = node 90).
 inline constexpr unsigned kFcUartIrq = 90U;
 
+// --- USB host link (application-side connector) [V] -------------------------------
+/// USB0 on its dedicated pins (D+, D-, VBUS: no port configuration). The
+/// CDC-ACM port carries the log stream. Not tried on a board: the driver
+/// gives up (bounded) if the USB PLL does not lock or the core does not
+/// answer, and the radar runs on without it.
+inline constexpr bool kUsbHostLinkEnabled = true;
+/// USB0 interrupt node (position2go.md) and its priority: below acquisition
+/// (0, 1) and the FC UART (8).
+inline constexpr unsigned kUsbIrq = 107U;
+inline constexpr std::uint8_t kUsbIrqPriority = 12U;
+
 }  // namespace radavoid::board

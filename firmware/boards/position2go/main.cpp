@@ -8,16 +8,24 @@
 // after the LMX2491 has been programmed and read back correctly; a failed
 // read-back (every 100 ms) switches the chain off and brings it up again.
 // The flight-controller UART is brought up only once its pins are confirmed
-// (board_config.hpp). Nothing is commanded.
+// (board_config.hpp). Nothing is commanded. When the USB host link is
+// enabled, the application-side connector is a CDC-ACM port that carries a
+// health record of the log stream every second (not tried on a board).
 #include "../cortex_m4/startup.hpp"
 #include "../cortex_m4/vectors.hpp"
 #include "board.hpp"
+#include "firmware/app/application.hpp"
 #include "firmware/led_pattern.hpp"
+#include "firmware/log/log_records.hpp"
 #include "firmware/self_test.hpp"
+#include "hal/usb/cdc_acm.hpp"
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/radar_front_end.hpp"
 #include "hal/xmc4700/systick_clock.hpp"
+#include "hal/xmc4700/usb0_device.hpp"
+#include "hal/xmc4700/usb0_registers.hpp"
+#include "hal/xmc4700/usb_clock.hpp"
 #include "hal/xmc4700/watchdog.hpp"
 
 namespace {
@@ -48,6 +56,37 @@ volatile std::uint32_t g_frames_ready = 0;
 float g_bgt_temperature_c = 0.0f;
 constexpr std::uint32_t kTemperatureEveryNthCheck = 10U;
 
+// USB host link: CDC-ACM port on USB0 carrying the log stream.
+hal::usb::CdcAcm g_usb_port;
+hal::xmc4700::Usb0Device g_usb;
+bool g_usb_up = false;
+fw::log::LogEncoder g_log;
+std::uint8_t g_log_frame[fw::log::kMaxFrameBytes];
+constexpr std::uint64_t kHealthPeriod_us = 1'000'000U;
+
+bool bring_up_usb() noexcept {
+  if (hal::xmc4700::usb_clock_init() != hal::xmc4700::UsbClockStatus::kOk) return false;
+  if (g_usb_port.init(hal::usb::CdcAcmConfig{}, &g_usb) != hal::usb::CdcStatus::kOk) return false;
+  hal::xmc4700::Usb0Config cfg;
+  cfg.irq_priority = board::kUsbIrqPriority;
+  return g_usb.init(cfg, g_usb_port) == hal::xmc4700::Usb0Status::kOk;
+}
+
+/// A health record on the USB port (refused and dropped when no host reads).
+void log_health(std::uint32_t frames, std::uint64_t now_us) noexcept {
+  const hal::RadarHealth radar = g_radar.health();
+  fw::log::HealthRecord h;
+  const fw::log::HealthCounter counters[] = {
+      {fw::kHealthFrames, frames},
+      {fw::kHealthRadarOverruns, radar.overruns},
+      {fw::kHealthRadarChipFaults, radar.chip_faults},
+      {fw::kHealthLogDropped, g_usb_port.stats().writes_refused},
+  };
+  for (const auto& c : counters) h.counters[h.count++] = c;
+  const std::size_t n = g_log.health(frames, now_us, h, g_log_frame);
+  if (n > 0U) (void)g_usb_port.write(std::span<const std::uint8_t>(g_log_frame, n));
+}
+
 void on_frame_ready(void* /*context*/) noexcept { g_frames_ready = g_frames_ready + 1U; }
 
 /// Programs the default configuration with the PA off, reads the PLL back,
@@ -70,6 +109,9 @@ static_assert(hal::xmc4700::kChirpStartIrq == 7U && hal::xmc4700::kSampleTickIrq
 extern "C" void IRQ7_Handler() noexcept { g_radar.on_chirp_start(); }
 extern "C" void IRQ56_Handler() noexcept { g_radar.on_sample_tick(); }
 extern "C" void IRQ90_Handler() noexcept { g_fc_uart.on_interrupt(); }
+static_assert(board::kUsbIrq == 107U && hal::xmc4700::usb0::kUsbIrq == board::kUsbIrq,
+              "IRQ107_Handler below serves USB0");
+extern "C" void IRQ107_Handler() noexcept { g_usb.on_interrupt(); }
 extern "C" void SysTick_Handler() noexcept { g_clock.on_tick(); }
 
 extern "C" int app_main() {
@@ -100,7 +142,10 @@ extern "C" int app_main() {
     }
   }
 
+  if constexpr (board::kUsbHostLinkEnabled) g_usb_up = bring_up_usb();
+
   std::uint64_t next_check_us = g_clock.now_us() + kChipCheckPeriod_us;
+  std::uint64_t next_health_us = g_clock.now_us() + kHealthPeriod_us;
   std::uint64_t last_frame_us = 0;
   std::uint32_t frames_counted = 0;
   std::uint32_t checks = 0;
@@ -125,6 +170,10 @@ extern "C" int app_main() {
       if (++checks % kTemperatureEveryNthCheck == 0U) {
         (void)g_radar.read_temperature_c(board::kBgtAnalogOut, board::kAdcReference_mV, g_bgt_temperature_c);
       }
+    }
+    if (g_usb_up && now_us >= next_health_us) {
+      next_health_us = now_us + kHealthPeriod_us;
+      log_health(frames_counted, now_us);
     }
     const bool acquiring = last_frame_us != 0U && now_us - last_frame_us < kAcquiringTimeout_us;
     board::led_set(fw::led_on(acquiring ? fw::LedState::kAcquiring : fw::LedState::kIdle, now_us / 1000U));
