@@ -1,6 +1,7 @@
 #include "hal/usb/cdc_acm.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "common/assert.hpp"
 
@@ -58,6 +59,31 @@ class Writer {
 bool valid_string(std::string_view s) noexcept {
   if (s.empty() || s.size() > kUsbMaxStringChars) return false;
   return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7E; });
+}
+
+/// Ring buffer copies in at most two pieces (the caller checked the room).
+template <std::size_t N>
+void ring_put(std::array<std::uint8_t, N>& ring, std::size_t head, std::size_t& count,
+              std::span<const std::uint8_t> in) noexcept {
+  if (in.empty()) return;
+  const std::size_t tail = (head + count) % N;
+  const std::size_t first = std::min(in.size(), N - tail);
+  std::memcpy(ring.data() + tail, in.data(), first);
+  std::memcpy(ring.data(), in.data() + first, in.size() - first);
+  count += in.size();
+}
+
+template <std::size_t N>
+std::size_t ring_take(const std::array<std::uint8_t, N>& ring, std::size_t& head, std::size_t& count,
+                      std::span<std::uint8_t> out) noexcept {
+  const std::size_t n = std::min(out.size(), count);
+  if (n == 0U) return 0;
+  const std::size_t first = std::min(n, N - head);
+  std::memcpy(out.data(), ring.data() + head, first);
+  std::memcpy(out.data() + first, ring.data(), n - first);
+  head = (head + n) % N;
+  count -= n;
+  return n;
 }
 
 ControlReply stall() noexcept { return ControlReply{}; }
@@ -165,10 +191,7 @@ SerialStatus CdcAcm::write(std::span<const std::uint8_t> bytes) noexcept {
     unlock(s);
     return SerialStatus::kWouldBlock;
   }
-  for (const std::uint8_t b : bytes) {
-    tx_[(tx_head_ + tx_count_) % tx_.size()] = b;
-    ++tx_count_;
-  }
+  ring_put(tx_, tx_head_, tx_count_, bytes);
   stats_.bytes_written += static_cast<std::uint32_t>(bytes.size());
   if (hooks_ != nullptr && !bytes.empty()) hooks_->in_ready();
   unlock(s);
@@ -184,37 +207,20 @@ std::size_t CdcAcm::tx_free() const noexcept {
 
 std::size_t CdcAcm::read(std::span<std::uint8_t> out) noexcept {
   const std::uint32_t s = lock();
-  std::size_t n = 0;
-  while (n < out.size() && rx_count_ > 0U) {
-    out[n++] = rx_[rx_head_];
-    rx_head_ = (rx_head_ + 1U) % rx_.size();
-    --rx_count_;
-  }
+  const std::size_t n = ring_take(rx_, rx_head_, rx_count_, out);
   stats_.bytes_read += static_cast<std::uint32_t>(n);
   if (hooks_ != nullptr && n > 0U) hooks_->out_room_available();
   unlock(s);
   return n;
 }
 
-std::size_t CdcAcm::take_in(std::span<std::uint8_t> out) noexcept {
-  std::size_t n = 0;
-  while (n < out.size() && tx_count_ > 0U) {
-    out[n++] = tx_[tx_head_];
-    tx_head_ = (tx_head_ + 1U) % tx_.size();
-    --tx_count_;
-  }
-  return n;
-}
+std::size_t CdcAcm::take_in(std::span<std::uint8_t> out) noexcept { return ring_take(tx_, tx_head_, tx_count_, out); }
 
 void CdcAcm::put_out(std::span<const std::uint8_t> packet) noexcept {
-  for (const std::uint8_t b : packet) {
-    if (rx_count_ == rx_.size()) {
-      ++stats_.rx_overflows;
-      continue;
-    }
-    rx_[(rx_head_ + rx_count_) % rx_.size()] = b;
-    ++rx_count_;
-  }
+  const std::size_t room = rx_.size() - rx_count_;
+  const std::size_t n = std::min(room, packet.size());
+  ring_put(rx_, rx_head_, rx_count_, packet.first(n));
+  stats_.rx_overflows += static_cast<std::uint32_t>(packet.size() - n);
 }
 
 void CdcAcm::drop_tx() noexcept {

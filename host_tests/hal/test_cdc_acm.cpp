@@ -328,6 +328,35 @@ TEST_F(CdcAcmTest, WriteIsAllOrNothingWhenTheHostDoesNotRead) {
   EXPECT_EQ(cdc.in_pending(), 1872U);
 }
 
+TEST_F(CdcAcmTest, BytesSurviveTheRingBuffersWrapAround) {
+  configure();
+  open_port();
+  std::vector<std::uint8_t> first(1500, 0x11);
+  ASSERT_EQ(cdc.write(first), SerialStatus::kOk);
+  std::vector<std::uint8_t> sink(1500);
+  ASSERT_EQ(cdc.take_in(sink), 1500U);
+  std::vector<std::uint8_t> second(1000);
+  for (std::size_t i = 0; i < second.size(); ++i) second[i] = static_cast<std::uint8_t>(i * 13U + 1U);
+  ASSERT_EQ(cdc.write(second), SerialStatus::kOk);  // crosses the end of the 2048-byte ring
+  std::vector<std::uint8_t> got(1000);
+  ASSERT_EQ(cdc.take_in(std::span<std::uint8_t>(got).first(300)), 300U);
+  ASSERT_EQ(cdc.take_in(std::span<std::uint8_t>(got).subspan(300)), 700U);
+  EXPECT_EQ(got, second);
+  // Receive side: 400 + 300 bytes through the 512-byte ring.
+  std::vector<std::uint8_t> rx_a(400, 0x22), rx_b(300);
+  for (std::size_t i = 0; i < rx_b.size(); ++i) rx_b[i] = static_cast<std::uint8_t>(i * 5U);
+  cdc.put_out(rx_a);
+  std::vector<std::uint8_t> tmp(400);
+  ASSERT_EQ(cdc.read(tmp), 400U);
+  cdc.put_out(rx_b);
+  std::vector<std::uint8_t> rx_got(300);
+  ASSERT_EQ(cdc.read(rx_got), 300U);
+  EXPECT_EQ(rx_got, rx_b);
+  const std::array<std::uint8_t, 0> none{};
+  EXPECT_EQ(cdc.write(none), SerialStatus::kOk);
+  EXPECT_EQ(cdc.read(std::span<std::uint8_t>{}), 0U);
+}
+
 TEST_F(CdcAcmTest, ClosingResetOrUnplugDropsQueuedBytes) {
   configure();
   open_port();

@@ -14,6 +14,7 @@ void run_board_benchmarks() noexcept;
 void run_msp_benchmarks() noexcept;
 void run_dsp_benchmarks() noexcept;
 void run_tracking_benchmarks() noexcept;
+void run_usb_benchmarks() noexcept;
 
 void report(const char* name, std::uint64_t value, const char* unit) noexcept {
   hal::qemu_mps2::console() << "bench " << name << " " << value << " " << unit << "\n";
@@ -47,6 +48,7 @@ extern "C" int app_main() {
   bench::run_avoidance_benchmarks();
   bench::run_board_benchmarks();
   bench::run_msp_benchmarks();
+  bench::run_usb_benchmarks();
   // After every stage above ran: how deep the stack went (QEMU build, the
   // same code as the firmware's pipeline stages).
   bench::report("stack_high_water_bytes", board::stack_high_water_bytes(), "bytes");
