@@ -22,6 +22,8 @@ constexpr std::uint32_t kFifoStartTx2 = kFifoStartTx1 + kUsb0Fifos.tx1_words;
 constexpr unsigned kBulkEp = 1;
 constexpr unsigned kNotifyEp = 2;
 constexpr std::uint32_t kSetupBytes = 8;
+/// NVIC ISER word holding USB0's enable bit (ARMv7-M: ISER0 0xE000_E100).
+constexpr std::uintptr_t kNvicIserUsb = 0xE000E100U + (u::kUsbIrq / 32U) * 4U;
 
 bool wait_clear(std::uintptr_t address, std::uint32_t bits) noexcept {
   for (unsigned i = 0; i < kResetPolls; ++i) {
@@ -43,6 +45,7 @@ constexpr std::uint32_t fifo_size(std::uint32_t start, std::uint32_t depth) noex
 
 Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& function) noexcept {
   state_ = Usb0State::kOff;
+  irq_enabled_ = false;
   config_ = config;
   fn_ = &function;
   stats_ = Usb0Stats{};
@@ -96,12 +99,25 @@ Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& funct
   setup_valid_ = false;
   state_ = (mmio::read(u::kGotgctl) & u::kGotgctlBsesvld) != 0U ? Usb0State::kPowered : Usb0State::kDetached;
   mmio::write(u::kDctl, 0U);  // connect: the PHY applies the D+ pull-up
-  if (config.enable_irq) nvic_enable(u::kUsbIrq, config.irq_priority);
+  irq_enabled_ = config.enable_irq;
+  if (irq_enabled_) nvic_enable(u::kUsbIrq, config.irq_priority);
   return Usb0Status::kOk;
 }
 
-std::uint32_t Usb0Device::lock() noexcept { return irq_save(); }
-void Usb0Device::unlock(std::uint32_t s) noexcept { irq_restore(s); }
+// Only the USB0 interrupt is masked (NVIC), never the acquisition's: a
+// write from the main loop must not delay a sample tick. The read-back of
+// ISER completes the ICER write (strongly-ordered PPB) before the critical
+// section starts. In polling mode the caller and on_interrupt() share one
+// context and nothing needs masking.
+std::uint32_t Usb0Device::lock() noexcept {
+  if (!irq_enabled_) return 0U;
+  nvic_disable(u::kUsbIrq);
+  (void)mmio::read(kNvicIserUsb);
+  return 1U;
+}
+void Usb0Device::unlock(std::uint32_t s) noexcept {
+  if (s != 0U) nvic_enable(u::kUsbIrq, config_.irq_priority);
+}
 
 bool Usb0Device::flush_fifos(std::uint32_t tx_fifo_number, bool rx) noexcept {
   bool ok = true;

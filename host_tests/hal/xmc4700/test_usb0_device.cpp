@@ -412,14 +412,27 @@ TEST_F(Usb0Test, HaltedBulkInStallsUntilCleared) {
   EXPECT_EQ(packets[0], std::vector<std::uint8_t>(msg.begin(), msg.end()));
 }
 
-TEST_F(Usb0Test, WritesTakeTheInterruptLock) {
-  enumerate_and_open();
+TEST_F(Usb0Test, WritesMaskOnlyTheUsbInterrupt) {
   auto& rf = RegisterFile::get();
-  const int before = rf.irq_saves;
+  Usb0Config cfg;
+  cfg.enable_irq = true;
+  ASSERT_EQ(dev.init(cfg, cdc), Usb0Status::kOk);
+  enumerate_and_open();
+  rf.log.clear();
   const std::array<std::uint8_t, 1> msg{1};
   ASSERT_EQ(cdc.write(msg), SerialStatus::kOk);
-  EXPECT_EQ(rf.irq_saves, before + 1);
-  EXPECT_EQ(rf.irq_restores, rf.irq_saves);
+  // USB0 is node 107: bit 11 of the NVIC's fourth ICER / ISER word.
+  const long disable = rf.first_write(0xE000E18CU);
+  const long fifo = rf.first_write(0x50042000U);  // the byte reaches the bulk IN FIFO inside the section
+  const long enable = rf.first_write(0xE000E10CU);
+  ASSERT_NE(disable, -1);
+  ASSERT_NE(fifo, -1);
+  ASSERT_NE(enable, -1);
+  EXPECT_LT(disable, fifo);
+  EXPECT_LT(fifo, enable);
+  EXPECT_EQ(rf.writes_to(0xE000E18CU).back(), 1U << 11);
+  EXPECT_EQ(rf.writes_to(0xE000E10CU).back(), 1U << 11);
+  EXPECT_EQ(rf.irq_saves, 0);  // PRIMASK untouched: acquisition interrupts stay live
 }
 
 }  // namespace

@@ -113,6 +113,7 @@ class Usb0Device final : public usb::ControllerHooks {
   [[nodiscard]] Usb0Stats stats() const noexcept { return stats_; }
 
   // usb::ControllerHooks (called by the function from the main loop).
+  /// Masks the USB0 interrupt only (not the acquisition's); nothing in polling mode.
   [[nodiscard]] std::uint32_t lock() noexcept override;
   void unlock(std::uint32_t state) noexcept override;
   void in_ready() noexcept override { start_bulk_in(); }
@@ -141,6 +142,7 @@ class Usb0Device final : public usb::ControllerHooks {
   bool flush_fifos(std::uint32_t tx_fifo_number, bool rx) noexcept;
 
   Usb0Config config_{};
+  bool irq_enabled_ = false;
   usb::DeviceFunction* fn_ = nullptr;
   Usb0State state_ = Usb0State::kOff;
   Usb0State state_before_suspend_ = Usb0State::kOff;
