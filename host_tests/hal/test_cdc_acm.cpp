@@ -317,27 +317,29 @@ TEST_F(CdcAcmTest, WithoutRequireDtrConfiguredIsEnough) {
 TEST_F(CdcAcmTest, WriteIsAllOrNothingWhenTheHostDoesNotRead) {
   configure();
   open_port();
-  std::vector<std::uint8_t> chunk(1000, 0x55);
+  const std::size_t size = kUsbCdcTxBufferBytes * 2U / 5U;  // two fit, a third does not
+  std::vector<std::uint8_t> chunk(size, 0x55);
   EXPECT_EQ(cdc.write(chunk), SerialStatus::kOk);
   EXPECT_EQ(cdc.write(chunk), SerialStatus::kOk);
-  EXPECT_EQ(cdc.tx_free(), kUsbCdcTxBufferBytes - 2000U);
+  EXPECT_EQ(cdc.tx_free(), kUsbCdcTxBufferBytes - 2U * size);
   EXPECT_EQ(cdc.write(chunk), SerialStatus::kWouldBlock);  // no partial write
-  EXPECT_EQ(cdc.in_pending(), 2000U);
+  EXPECT_EQ(cdc.in_pending(), 2U * size);
   std::array<std::uint8_t, 128> pkt{};
   EXPECT_EQ(cdc.take_in(pkt), 128U);
-  EXPECT_EQ(cdc.in_pending(), 1872U);
+  EXPECT_EQ(cdc.in_pending(), 2U * size - 128U);
 }
 
 TEST_F(CdcAcmTest, BytesSurviveTheRingBuffersWrapAround) {
   configure();
   open_port();
-  std::vector<std::uint8_t> first(1500, 0x11);
+  const std::size_t lead = kUsbCdcTxBufferBytes - 548U;
+  std::vector<std::uint8_t> first(lead, 0x11);
   ASSERT_EQ(cdc.write(first), SerialStatus::kOk);
-  std::vector<std::uint8_t> sink(1500);
-  ASSERT_EQ(cdc.take_in(sink), 1500U);
+  std::vector<std::uint8_t> sink(lead);
+  ASSERT_EQ(cdc.take_in(sink), lead);
   std::vector<std::uint8_t> second(1000);
   for (std::size_t i = 0; i < second.size(); ++i) second[i] = static_cast<std::uint8_t>(i * 13U + 1U);
-  ASSERT_EQ(cdc.write(second), SerialStatus::kOk);  // crosses the end of the 2048-byte ring
+  ASSERT_EQ(cdc.write(second), SerialStatus::kOk);  // crosses the end of the ring (548 bytes before it)
   std::vector<std::uint8_t> got(1000);
   ASSERT_EQ(cdc.take_in(std::span<std::uint8_t>(got).first(300)), 300U);
   ASSERT_EQ(cdc.take_in(std::span<std::uint8_t>(got).subspan(300)), 700U);

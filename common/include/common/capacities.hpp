@@ -103,15 +103,18 @@ inline constexpr std::size_t kAcquisitionFrameCodes = 16384;
 static_assert(kAcquisitionFrameCodes <= kMaxFrameCodes);
 
 // --- USB CDC host link (hal/usb, hal/xmc4700 USB0) ------------------------------
-/// Bytes queued for the bulk IN endpoint (device to host): a few log lines or
-/// configuration replies; a full buffer refuses writes (counted), never blocks.
-inline constexpr std::size_t kUsbCdcTxBufferBytes = 2048;
+/// Bytes queued for the bulk IN endpoint (device to host); a full buffer
+/// refuses writes (counted), never blocks. Sized so that one whole raw-frame
+/// message of the default 16 x 64 frame (18-byte header + 4096 samples of 12
+/// bits + 6 framing bytes = 6 168 bytes) fits in one all-or-nothing write.
+inline constexpr std::size_t kUsbCdcTxBufferBytes = 8192;
 /// Bytes received from the bulk OUT endpoint and not yet read. The OUT
 /// endpoint is re-armed only while two packets fit (NAK flow control).
 inline constexpr std::size_t kUsbCdcRxBufferBytes = 512;
 /// Characters of one configurable string descriptor (ASCII; sent as UTF-16LE,
 /// 2 + 2 x 31 = 64 bytes: one full-speed control packet).
 inline constexpr std::size_t kUsbMaxStringChars = 31;
+static_assert(kUsbCdcTxBufferBytes >= 18U + (16U * 64U * 4U * 12U) / 8U + 6U, "a default raw frame in one write");
 
 static_assert((kMaxSamplesPerChirp & (kMaxSamplesPerChirp - 1)) == 0, "power of two");
 static_assert((kMaxChirpsPerFrame & (kMaxChirpsPerFrame - 1)) == 0, "power of two");

@@ -351,14 +351,35 @@ TEST_F(Usb0Test, HostNotReadingRefusesWritesWithoutBlocking) {
   enumerate_and_open();
   std::vector<std::uint8_t> chunk(512, 1);
   int accepted = 0;
-  for (int i = 0; i < 10; ++i) accepted += cdc.write(chunk) == SerialStatus::kOk ? 1 : 0;
-  // The IN FIFO holds 128 bytes the host has not fetched; the rest waits in the buffer.
-  EXPECT_EQ(static_cast<std::size_t>(accepted) * 512U, kUsbCdcTxBufferBytes + 0U);
-  EXPECT_EQ(cdc.stats().writes_refused, static_cast<std::uint32_t>(10 - accepted));
-  const auto packets = drain_in(200);
+  const int tries = static_cast<int>(kUsbCdcTxBufferBytes / 512U) + 10;
+  for (int i = 0; i < tries; ++i) accepted += cdc.write(chunk) == SerialStatus::kOk ? 1 : 0;
+  // 128 bytes wait in the IN FIFO for the host, the rest in the buffer: the
+  // 512-byte writes stop when fewer than 512 bytes are free.
+  const std::size_t fits = (kUsbCdcTxBufferBytes + 128U) / 512U;
+  EXPECT_EQ(static_cast<std::size_t>(accepted), fits);
+  EXPECT_EQ(cdc.stats().writes_refused, static_cast<std::uint32_t>(tries - accepted));
+  const auto packets = drain_in(static_cast<int>(kUsbCdcTxBufferBytes / 64U) + 10);
   std::size_t total = 0;
   for (const auto& p : packets) total += p.size();
   EXPECT_EQ(total, static_cast<std::size_t>(accepted) * 512U);
+}
+
+TEST_F(Usb0Test, AWholeDefaultRawFrameMessageGoesInOneWrite) {
+  enumerate_and_open();
+  // The stock firmware's frame-data message of a 16 x 64 frame, 2 RX, I/Q, 12 bits:
+  // 0x5A, endpoint, length u16, 18-byte header + 6144 sample bytes, 0xDB 0xE0.
+  const std::size_t payload = 18U + 16U * 64U * 4U * 12U / 8U;
+  std::vector<std::uint8_t> msg(4U + payload + 2U);
+  for (std::size_t i = 0; i < msg.size(); ++i) msg[i] = static_cast<std::uint8_t>((i * 31U) >> 3U);
+  ASSERT_EQ(cdc.write(msg), SerialStatus::kOk);
+  std::vector<std::uint8_t> got;
+  std::size_t packets = 0;
+  for (const auto& p : drain_in(200)) {
+    got.insert(got.end(), p.begin(), p.end());
+    ++packets;
+  }
+  EXPECT_EQ(got, msg);
+  EXPECT_EQ(packets, (msg.size() + 63U) / 64U);
 }
 
 TEST_F(Usb0Test, SuspendAndResume) {
