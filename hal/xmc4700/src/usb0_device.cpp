@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/scu.hpp"
@@ -22,6 +23,7 @@ constexpr std::uint32_t kFifoStartTx2 = kFifoStartTx1 + kUsb0Fifos.tx1_words;
 constexpr unsigned kBulkEp = 1;
 constexpr unsigned kNotifyEp = 2;
 constexpr std::uint32_t kSetupBytes = 8;
+constexpr std::uint32_t kForceModeDelay_us = 25'000U;
 /// NVIC ISER word holding USB0's enable bit (ARMv7-M: ISER0 0xE000_E100).
 constexpr std::uintptr_t kNvicIserUsb = 0xE000E100U + (u::kUsbIrq / 32U) * 4U;
 
@@ -68,6 +70,8 @@ Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& funct
   // Full-speed on-chip PHY, device mode forced (no ID pin), turnaround time.
   mmio::write(u::kGusbcfg, u::kGusbcfgPhysel | u::kGusbcfgForceDevMode |
                                mmio::field(config.turnaround, u::kGusbcfgTrdtPos, 4U) | 0x7U /* TOutCal */);
+  // The forced mode takes effect after 25 ms (DWC2 programming model): once, at start-up.
+  delay_us(kForceModeDelay_us);
   mmio::write(u::kDctl, u::kDctlSftdiscon);  // stay disconnected while configuring
   mmio::write(u::kDcfg, u::kDcfgDevspdFs48 | u::kDcfgNzstsouthshk);
 
@@ -212,7 +216,7 @@ void Usb0Device::handle_enum_done() noexcept {
   ++stats_.enumerations;
   mmio::modify(u::diepctl(0), 0x3U, 0U);  // EP0 MPS code 0: 64 bytes
   mmio::modify(u::kDctl, u::kDctlCgnpinnak, u::kDctlCgnpinnak);
-  if (state_ != Usb0State::kDefault) state_ = Usb0State::kDefault;
+  state_ = Usb0State::kDefault;
   ep0_arm_out(0);
 }
 

@@ -154,6 +154,13 @@ TEST_F(Usb0Test, InitResetsTheCoreAndForcesFullSpeedDeviceMode) {
   EXPECT_EQ(model.core_resets, 1U);
   EXPECT_EQ(rf.peek(0x5004000CU) & ((1U << 30) | (1U << 6)), (1U << 30) | (1U << 6));  // ForceDevMode, PHYSel
   EXPECT_EQ(rf.peek(0x50040800U) & 3U, 3U);                                         // DevSpd full speed 48 MHz
+  // 25 ms for the forced device mode to take effect, after GUSBCFG and before DCFG.
+  long gusbcfg = rf.first_write(0x5004000CU), dcfg = rf.first_write(0x50040800U), waited = -1;
+  for (long i = gusbcfg; i < dcfg && i >= 0; ++i) {
+    const auto& a = rf.log[static_cast<std::size_t>(i)];
+    if (a.kind == testing::Access::Kind::kDelay && a.value >= 25000U) waited = i;
+  }
+  EXPECT_NE(waited, -1);
   EXPECT_EQ(rf.peek(0x50040008U) & 1U, 1U);                                         // global interrupt mask
   EXPECT_EQ(rf.peek(0x50040008U) & (1U << 5), 0U);                                  // no DMA: slave mode
   EXPECT_TRUE(model.pulled_up());

@@ -103,7 +103,8 @@ class Usb0Device final : public usb::ControllerHooks {
   static constexpr unsigned kRxEntriesPerCall = 16;
 
   /// Releases USB0 from reset, powers the PHY and OTG comparators, resets
-  /// the core, sets device mode, FIFOs, interrupts, and connects (D+ pull-up).
+  /// the core, sets device mode (waits the 25 ms the forced mode needs: once,
+  /// at start-up), FIFOs, interrupts, and connects (D+ pull-up).
   Usb0Status init(const Usb0Config& config, usb::DeviceFunction& function) noexcept;
 
   /// The USB0 interrupt handler (or a poll): handles every pending event.
