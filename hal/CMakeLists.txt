@@ -2,9 +2,14 @@
 # hal/emulated    : the host implementation.
 # hal/xmc4700     : Position2Go drivers (xmc4700 build; host: register-level tests; qemu-m4: target tests, bench).
 # hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only).
-add_library(radavoid_hal STATIC src/radar_config.cpp src/cdc_acm.cpp)
+add_library(radavoid_hal STATIC src/radar_config.cpp)
 target_include_directories(radavoid_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 radavoid_portable_library(radavoid_hal)
+# The USB CDC-ACM function (portable: no registers). Polymorphic, so on the
+# host it is built with RTTI like hal/emulated (UBSan's vptr check needs the
+# type info); the target builds apply the no-RTTI, no-exception rules to it.
+add_library(radavoid_hal_usb STATIC src/cdc_acm.cpp)
+target_link_libraries(radavoid_hal_usb PUBLIC radavoid_hal PRIVATE radavoid_options)
 
 if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(emulated)

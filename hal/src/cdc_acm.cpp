@@ -326,11 +326,11 @@ ControlReply CdcAcm::standard_request(const SetupPacket& s, std::span<std::uint8
         } else if (configuration_ == 0U) {
           return stall();
         } else if (ep == kEpDataIn) {
-          scratch[0] = in_halted_ ? 1U : 0U;
+          scratch[0] = static_cast<std::uint8_t>(in_halted_ ? 1U : 0U);
         } else if (ep == kEpDataOut) {
-          scratch[0] = out_halted_ ? 1U : 0U;
+          scratch[0] = static_cast<std::uint8_t>(out_halted_ ? 1U : 0U);
         } else if (ep == kEpNotify) {
-          scratch[0] = notify_halted_ ? 1U : 0U;
+          scratch[0] = static_cast<std::uint8_t>(notify_halted_ ? 1U : 0U);
         } else {
           return stall();
         }

@@ -61,6 +61,6 @@ radavoid_no_heap_test(qemu_tracking_on_m4)
 radavoid_qemu_test(qemu_tracking_on_m4 qemu_tracking_on_m4)
 # USB CDC-ACM function (issue 11) on the M4F: descriptors, requests, SerialPort.
 radavoid_qemu_image(qemu_usb_on_m4 test_usb_on_m4.cpp)
-target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal)
+target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal_usb)
 radavoid_no_heap_test(qemu_usb_on_m4)
 radavoid_qemu_test(qemu_usb_on_m4 qemu_usb_on_m4)

@@ -4,5 +4,5 @@ radavoid_qemu_image(radavoid_bench bench_main.cpp bench_dsp.cpp bench_tracking.c
 # bench_msp.cpp runs the link against the loopback FC of the QEMU target test.
 target_include_directories(radavoid_bench PRIVATE ${CMAKE_SOURCE_DIR}/host_tests/qemu)
 target_link_libraries(radavoid_bench PRIVATE radavoid_firmware_core radavoid_tracking radavoid_avoidance)
-target_link_libraries(radavoid_bench PRIVATE radavoid_hal_xmc4700)
+target_link_libraries(radavoid_bench PRIVATE radavoid_hal_xmc4700 radavoid_hal_usb)
 radavoid_no_heap_test(radavoid_bench)
