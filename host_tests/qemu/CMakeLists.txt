@@ -86,3 +86,8 @@ add_test(NAME qemu_app_difference_is_detected
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence_perturbed -DPERTURB_FRAME=30
           -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
 set_tests_properties(qemu_app_matches_host qemu_app_difference_is_detected PROPERTIES TIMEOUT 300)
+# USB CDC-ACM function (issue 11) on the M4F: descriptors, requests, SerialPort.
+radavoid_qemu_image(qemu_usb_on_m4 test_usb_on_m4.cpp)
+target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal_usb)
+radavoid_no_heap_test(qemu_usb_on_m4)
+radavoid_qemu_test(qemu_usb_on_m4 qemu_usb_on_m4)

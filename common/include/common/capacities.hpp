@@ -113,6 +113,19 @@ inline constexpr std::size_t kHostRxBytesPerStep = 256;
 /// Largest frame the raw-frame recorder sends (the board's acquisition
 /// buffers): 24 600 bytes of stock frame message per frame at most.
 inline constexpr std::size_t kMaxRecordedFrameCodes = kAcquisitionFrameCodes;
+// --- USB CDC host link (hal/usb, hal/xmc4700 USB0) ------------------------------
+/// Bytes queued for the bulk IN endpoint (device to host); a full buffer
+/// refuses writes (counted), never blocks. Sized so that one whole raw-frame
+/// message of the default 16 x 64 frame (18-byte header + 4096 samples of 12
+/// bits + 6 framing bytes = 6 168 bytes) fits in one all-or-nothing write.
+inline constexpr std::size_t kUsbCdcTxBufferBytes = 8192;
+/// Bytes received from the bulk OUT endpoint and not yet read. The OUT
+/// endpoint is re-armed only while two packets fit (NAK flow control).
+inline constexpr std::size_t kUsbCdcRxBufferBytes = 512;
+/// Characters of one configurable string descriptor (ASCII; sent as UTF-16LE,
+/// 2 + 2 x 31 = 64 bytes: one full-speed control packet).
+inline constexpr std::size_t kUsbMaxStringChars = 31;
+static_assert(kUsbCdcTxBufferBytes >= 18U + (16U * 64U * 4U * 12U) / 8U + 6U, "a default raw frame in one write");
 
 static_assert((kMaxSamplesPerChirp & (kMaxSamplesPerChirp - 1)) == 0, "power of two");
 static_assert((kMaxChirpsPerFrame & (kMaxChirpsPerFrame - 1)) == 0, "power of two");

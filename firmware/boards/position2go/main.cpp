@@ -9,19 +9,28 @@
 // (every 100 ms) switches the chain off and brings it up again.
 // The flight-controller UART is brought up only once its pins are confirmed
 // (board_config.hpp); until then the application's MSP link talks to a port
-// that refuses every write, so nothing reaches any pin. The log stream has
-// no port on this board yet (no confirmed UART; USB CDC to come).
+// that refuses every write, so nothing reaches any pin. The log stream, the
+// configuration commands and the raw-frame recording run on the
+// application-side USB connector (CDC-ACM on USB0) when the USB host link is
+// enabled. The configuration comes from the flash store (sectors 14-15, two
+// copies), or the defaults, with the reason on the log. Not tried on a board.
 #include "../cortex_m4/startup.hpp"
 #include "../cortex_m4/vectors.hpp"
 #include "board.hpp"
 #include "firmware/app/application.hpp"
 #include "firmware/config/config.hpp"
+#include "firmware/config/config_store.hpp"
 #include "firmware/led_pattern.hpp"
 #include "firmware/self_test.hpp"
+#include "hal/usb/cdc_acm.hpp"
 #include "hal/xmc4700/clock_tree.hpp"
+#include "hal/xmc4700/config_flash.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/radar_front_end.hpp"
 #include "hal/xmc4700/systick_clock.hpp"
+#include "hal/xmc4700/usb0_device.hpp"
+#include "hal/xmc4700/usb0_registers.hpp"
+#include "hal/xmc4700/usb_clock.hpp"
 #include "hal/xmc4700/watchdog.hpp"
 
 namespace {
@@ -56,21 +65,40 @@ board::SilentPort g_silent_fc_port;
 /// The application's flight-controller port: the UART only once its pins are confirmed.
 hal::SerialPort& g_fc_port = board::kFcUartConfirmed ? static_cast<hal::SerialPort&>(g_fc_uart)
                                                      : static_cast<hal::SerialPort&>(g_silent_fc_port);
-fw::Application g_app{fw::AppPorts{g_radar, g_fc_port, nullptr, g_clock, &g_watchdog}};
-const fw::config::FirmwareConfig g_config{};  // defaults (the configuration store's flash driver is not wired in yet)
+/// The host link: CDC-ACM on USB0 (writes are refused, and counted, while no
+/// host has the port open), the application's log port.
+hal::usb::CdcAcm g_usb_port;
+hal::xmc4700::Usb0Device g_usb;
+hal::SerialPort* const g_log_port = board::kUsbHostLinkEnabled ? &g_usb_port : nullptr;
+/// The configuration in flash (sectors 14-15, reserved in xmc4700.ld).
+hal::xmc4700::Xmc4700ConfigFlash g_config_flash;
+fw::config::ConfigStore g_config_store{g_config_flash};
+fw::Application g_app{fw::AppPorts{g_radar, g_fc_port, g_log_port, g_clock, &g_watchdog, nullptr, &g_config_store}};
+/// The geometry the PLL is checked with before the application starts.
+const hal::RadarConfig g_check_config{};
 /// Last BGT24MTR12 temperature (for the log stream, once it exists).
 float g_bgt_temperature_c = 0.0f;
 constexpr std::uint32_t kTemperatureEveryNthCheck = 10U;
 
-/// Programs the configuration with the PA off, reads the PLL back, and only
-/// then lets the application configure the radar (PA on) and start it.
-bool bring_up() noexcept {
-  hal::RadarConfig config = g_config.radar;
+/// Programs a ramp with the PA off, reads the PLL back, and only then lets the
+/// application configure the radar (PA on) and start it: the first time with
+/// the stored configuration (or the defaults), later with the one running.
+bool bring_up(bool first) noexcept {
+  hal::RadarConfig config = g_check_config;
   config.tx_enabled = false;
   if (g_radar.configure(config) != hal::RadarStatus::kOk) return false;
   if (g_radar.check_chips() != hal::RadarStatus::kOk) return false;
   fw::config::ConfigError error{};
-  return g_app.init(g_config, error) == fw::AppStatus::kOk;
+  if (first) return g_app.init_from_store(error) == fw::AppStatus::kOk;
+  return g_app.init(g_app.config(), error) == fw::AppStatus::kOk;
+}
+
+bool bring_up_usb() noexcept {
+  if (hal::xmc4700::usb_clock_init() != hal::xmc4700::UsbClockStatus::kOk) return false;
+  if (g_usb_port.init(hal::usb::CdcAcmConfig{}, &g_usb) != hal::usb::CdcStatus::kOk) return false;
+  hal::xmc4700::Usb0Config cfg;
+  cfg.irq_priority = board::kUsbIrqPriority;
+  return g_usb.init(cfg, g_usb_port) == hal::xmc4700::Usb0Status::kOk;
 }
 
 }  // namespace
@@ -81,6 +109,9 @@ static_assert(hal::xmc4700::kChirpStartIrq == 7U && hal::xmc4700::kDmaIrq == 105
 extern "C" void IRQ7_Handler() noexcept { g_radar.on_chirp_start(); }
 extern "C" void IRQ105_Handler() noexcept { g_radar.on_dma_interrupt(); }
 extern "C" void IRQ90_Handler() noexcept { g_fc_uart.on_interrupt(); }
+static_assert(board::kUsbIrq == 107U && hal::xmc4700::usb0::kUsbIrq == board::kUsbIrq,
+              "IRQ107_Handler below serves USB0");
+extern "C" void IRQ107_Handler() noexcept { g_usb.on_interrupt(); }
 extern "C" void SysTick_Handler() noexcept { g_clock.on_tick(); }
 
 extern "C" int app_main() {
@@ -105,10 +136,14 @@ extern "C" int app_main() {
       hal::xmc4700::nvic_enable(board::kFcUartIrq, kFcUartIrqPriority);
     }
   }
+  // USB before the radar: the start-up's log events (where the configuration
+  // came from) find the port; a failure leaves the radar running without it.
+  if constexpr (board::kUsbHostLinkEnabled) (void)bring_up_usb();
   const bool front_end_ok = g_radar.init(board::kAcquisition) == hal::RadarStatus::kOk;
   hal::xmc4700::nvic_enable(hal::xmc4700::kDmaIrq, kDmaIrqPriority);
   hal::xmc4700::nvic_enable(hal::xmc4700::kChirpStartIrq, kChirpIrqPriority);
-  bool radar_up = front_end_ok && bring_up();
+  bool radar_up = front_end_ok && bring_up(true);
+  bool app_started = radar_up;
 
   std::uint64_t next_check_us = g_clock.now_us() + kChipCheckPeriod_us;
   std::uint64_t last_frame_us = 0;
@@ -131,7 +166,8 @@ extern "C" int app_main() {
       if (front_end_ok && (!radar_up || g_radar.check_chips() != hal::RadarStatus::kOk)) {
         // PA off first (stop, then the configure inside bring-up starts with TX off).
         g_radar.stop();
-        radar_up = bring_up();
+        radar_up = bring_up(!app_started);
+        app_started = app_started || radar_up;
       }
       if (++checks % kTemperatureEveryNthCheck == 0U) {
         (void)g_radar.read_temperature_c(board::kBgtAnalogOut, board::kAdcReference_mV, g_bgt_temperature_c);
