@@ -232,7 +232,8 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     auto rec = std::make_unique<fw::log::DecodedRecord>();
     std::map<std::uint8_t, std::uint32_t> last_health;
 
-    const std::uint64_t end_us = static_cast<std::uint64_t>(scenario.duration_s * 1e6);
+    const double trial_s = options.max_trial_s > 0.0 ? std::min(options.max_trial_s, scenario.duration_s) : scenario.duration_s;
+    const std::uint64_t end_us = static_cast<std::uint64_t>(trial_s * 1e6);
     const std::uint64_t period_us = static_cast<std::uint64_t>(c.radar.frame_period_ms) * 1000U;
     std::uint64_t next_frame_us = period_us;
     std::int64_t frames = 0;
@@ -413,7 +414,12 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     if (progress) progress(report.frames);
   }
   report.rss_end_kb = resident_kb();
-  if (report.rss_first_trial_kb > 0 && report.rss_end_kb - report.rss_first_trial_kb > 16 * 1024) {
+#if defined(__SANITIZE_ADDRESS__)
+  report.rss_checked = false;
+#else
+  report.rss_checked = report.rss_first_trial_kb > 0;
+#endif
+  if (report.rss_checked && report.rss_end_kb - report.rss_first_trial_kb > 16 * 1024) {
     check.violation(report.trials, 0, "resident memory grew by more than 16 MiB");
   }
   for (const auto& [name, value] : sums.v) report.health.emplace_back(name, value);
@@ -444,7 +450,7 @@ std::string format_soak_report(const SoakOptions& options, const SoakReport& r) 
   for (const auto& [name, value] : r.health) o << "  " << name << " = " << value << "\n";
   o << "bounds: FC serial queue max " << r.max_fc_backlog << " frames, FC port queue max " << r.max_fc_port_queue
     << " bytes, resident memory " << r.rss_first_trial_kb << " kB after the first trial, " << r.rss_end_kb
-    << " kB at the end\n";
+    << " kB at the end" << (r.rss_checked ? "" : " (not checked under AddressSanitizer)") << "\n";
   o << "invariant violations: " << r.violations << "\n";
   for (const auto& v : r.first_violations) o << "  " << v << "\n";
   return o.str();

@@ -51,6 +51,9 @@ struct SoakOptions {
   std::uint64_t seed = 1;
   sim::ScenarioSet set = sim::ScenarioSet::kPaper;
   bool inject_faults = true;
+  /// Longest trial in seconds (0: the scenario's duration); CI's short soak
+  /// uses 8 s so that every fault kind comes round in a few seconds.
+  double max_trial_s = 0.0;
   /// Checks the checker: writes one MSP_SET_RAW_RC frame with made-up values
   /// straight onto the FC port (bypassing the firmware) in the first trial;
   /// the run must report it as a violation.
@@ -78,6 +81,7 @@ struct SoakReport {
   std::size_t max_fc_port_queue = 0;
   long rss_first_trial_kb = 0;
   long rss_end_kb = 0;
+  bool rss_checked = false;  ///< not under AddressSanitizer (its quarantine keeps freed memory)
   std::uint64_t violations = 0;
   std::vector<std::string> first_violations;  ///< the first few, one line each
 };

@@ -19,7 +19,8 @@ fw::config::FirmwareConfig sim_config() {
 
 TEST(Soak, EveryFaultKindIsDetectedAndNoInvariantIsViolated) {
   SoakOptions o;
-  o.frames = 4200;  // about 12 trials: each fault kind at least once
+  o.frames = 1800;    // at most 160 frames per trial: every fault kind at least once
+  o.max_trial_s = 8.0;  // the fault is over by 5.7 s; streaming resumes within about 1.5 s
   o.seed = 3;
   SoakReport r;
   std::string error;
@@ -32,6 +33,7 @@ TEST(Soak, EveryFaultKindIsDetectedAndNoInvariantIsViolated) {
     EXPECT_EQ(r.detected[k], r.injected[k]) << name;
     EXPECT_EQ(r.resumed[k] + r.resume_not_checked[k], r.injected[k]) << name;
   }
+  EXPECT_GE(r.trials, kSoakFaultKinds);
   EXPECT_GT(r.rc_frames, 1000U);
   EXPECT_GT(r.neutral_frames, 0U);
 }
