@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,9 +30,11 @@ namespace {
 const std::vector<OptionSpec> kOptions = {
     {"scenario", true, "FILE.json", "one scenario (interfaces.md)"},
     {"batch", true, "N", "N randomised trials of --scenario-set instead of one scenario"},
+    {"trial", true, "I", "only trial I of --scenario-set and --seed (as in a batch), with every output file"},
     {"scenario-set", true, "NAME", "paper (default), crossing or wall"},
     {"seed", true, "N", "seed of the radar noise and of the randomised trials (default 1)"},
     {"config", true, "CFG", "key = value configuration of the firmware"},
+    {"mode", true, "MODE", "vo or sidestep: the avoid_mode key, after --config"},
     {"frames-out", true, "FILE", "also write every simulated frame in the ifx-txt format"},
     {"out", true, "DIR", "output directory (created)"},
 };
@@ -138,10 +141,50 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
 
 }  // namespace
 
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double pos = (static_cast<double>(values.size()) - 1.0) * std::clamp(p, 0.0, 100.0) / 100.0;
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+BatchStats batch_stats(const std::vector<TrialRow>& rows) {
+  BatchStats s;
+  std::vector<double> clearance;
+  clearance.reserve(rows.size());
+  for (const TrialRow& r : rows) {
+    ++s.trials;
+    s.succeeded += r.succeeded ? 1U : 0U;
+    s.collisions += r.collided ? 1U : 0U;
+    s.reached_goal += r.reached_goal ? 1U : 0U;
+    clearance.push_back(r.min_clearance_m);
+  }
+  s.clearance_min_m = percentile(clearance, 0.0);
+  s.clearance_p5_m = percentile(clearance, 5.0);
+  s.clearance_p50_m = percentile(clearance, 50.0);
+  s.clearance_p95_m = percentile(clearance, 95.0);
+  return s;
+}
+
+void write_batch_summary_json(std::ostream& os, const std::string& set, const std::string& mode,
+                              unsigned long long seed, const BatchStats& s) {
+  const double rate = s.trials == 0 ? 0.0 : 100.0 * static_cast<double>(s.succeeded) / static_cast<double>(s.trials);
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "{\"scenario_set\": \"%s\", \"mode\": \"%s\", \"seed\": %llu, \"trials\": %zu, \"succeeded\": %zu, "
+                "\"success_rate_pct\": %.2f, \"collisions\": %zu, \"reached_goal\": %zu, "
+                "\"min_clearance_m\": {\"min\": %.4f, \"p5\": %.4f, \"p50\": %.4f, \"p95\": %.4f}}\n",
+                set.c_str(), mode.c_str(), seed, s.trials, s.succeeded, rate, s.collisions, s.reached_goal,
+                s.clearance_min_m, s.clearance_p5_m, s.clearance_p50_m, s.clearance_p95_m);
+  os << b;
+}
+
 int sim_main(int argc, const char* const argv[]) {
   const std::string synopsis =
-      "radavoid sim (--scenario FILE.json | --batch N [--scenario-set NAME]) [--seed N] [--config CFG] "
-      "[--frames-out FILE] --out DIR";
+      "radavoid sim (--scenario FILE.json | (--batch N | --trial I) [--scenario-set NAME]) [--seed N] "
+      "[--config CFG] [--mode vo|sidestep] [--frames-out FILE] --out DIR";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
     std::fprintf(stderr, "radavoid sim: %s\n",
@@ -154,7 +197,9 @@ int sim_main(int argc, const char* const argv[]) {
                           "Closed loop: the scene simulator makes the IF samples, the firmware's application runs "
                           "on them, its MSP bytes drive the flight-controller model and the vehicle. One scenario "
                           "writes detections.csv, tracks.csv, commands.csv, truth.csv, summary.json and msp.bin; "
-                          "--batch writes one summary line per trial to trials.csv and prints the success rate.",
+                          "--batch writes one summary line per trial to trials.csv, the success rate, collisions and the "
+                          "minimum-clearance distribution (min, p5, p50, p95) to summary.json and prints them; "
+                          "--trial I runs trial I of the batch alone with every output file.",
                           kOptions)
                    .c_str(),
                stdout);
@@ -166,9 +211,16 @@ int sim_main(int argc, const char* const argv[]) {
     std::fprintf(stderr, "radavoid sim: %s\n", args.error().c_str());
     return 2;
   }
+  unsigned long long trial = 0;
+  if (!args.get_u64("trial", 0, ~0ULL, trial)) {
+    std::fprintf(stderr, "radavoid sim: %s\n", args.error().c_str());
+    return 2;
+  }
   const auto out = args.get("out");
-  if (!out || (args.has("scenario") == args.has("batch"))) {
-    std::fprintf(stderr, "radavoid sim: --out and exactly one of --scenario or --batch are required (see --help)\n");
+  const int sources = (args.has("scenario") ? 1 : 0) + (args.has("batch") ? 1 : 0) + (args.has("trial") ? 1 : 0);
+  if (!out || sources != 1) {
+    std::fprintf(stderr,
+                 "radavoid sim: --out and exactly one of --scenario, --batch or --trial are required (see --help)\n");
     return 2;
   }
   auto config = std::make_unique<fw::config::FirmwareConfig>();
@@ -178,6 +230,16 @@ int sim_main(int argc, const char* const argv[]) {
   if (const auto cfg = args.get("config"); cfg && !load_config_file(*cfg, *config, error)) {
     std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
     return 2;
+  }
+  if (const auto mode = args.get("mode")) {
+    if (*mode == "vo") {
+      config->planner.mode = avoidance::PlannerMode::kVelocityObstacle;
+    } else if (*mode == "sidestep") {
+      config->planner.mode = avoidance::PlannerMode::kSidestep;
+    } else {
+      std::fprintf(stderr, "radavoid sim: --mode %s: expected vo or sidestep\n", mode->c_str());
+      return 2;
+    }
   }
   std::error_code ec;
   std::filesystem::create_directories(*out, ec);
@@ -214,11 +276,28 @@ int sim_main(int argc, const char* const argv[]) {
     std::fprintf(stderr, "radavoid sim: --scenario-set %s: expected paper, crossing or wall\n", set_name.c_str());
     return 2;
   }
+  const std::string mode_name = config->planner.mode == avoidance::PlannerMode::kSidestep ? "sidestep" : "vo";
+  if (args.has("trial")) {
+    // Exactly trial I of the batch (same scenario, same radar seed), with
+    // every output file, to look at one outcome closely.
+    const sim::Scenario scenario = sim::make_scenario(set, seed, trial);
+    TrialResult r;
+    if (!run_trial(scenario, *config, seed + trial, *out, args.get("frames-out").value_or(""), r, error)) {
+      std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
+      return 2;
+    }
+    std::printf("sim: %s trial %llu (seed %llu, %s): %s, minimum clearance %.3f m, %s, %.1f s, %lld frames; output in %s\n",
+                set_name.c_str(), trial, seed, mode_name.c_str(), r.succeeded ? "success" : "failure",
+                r.summary.min_clearance_m, r.summary.collided ? "COLLIDED" : "no contact", r.summary.duration_s,
+                static_cast<long long>(r.summary.frames), out->c_str());
+    return 0;
+  }
   std::ofstream trials(*out + "/trials.csv");
   trials << "trial,succeeded,collided,reached_goal,min_clearance_m,duration_s,frames\n";
   const bool progress = ::isatty(STDERR_FILENO) != 0;
+  std::vector<TrialRow> rows;
+  rows.reserve(static_cast<std::size_t>(std::min(batch, 1'000'000ULL)));
   unsigned long long ok = 0;
-  double worst_clearance = 1e9;
   for (unsigned long long i = 0; i < batch; ++i) {
     const sim::Scenario scenario = sim::make_scenario(set, seed, i);
     TrialResult r;
@@ -227,16 +306,23 @@ int sim_main(int argc, const char* const argv[]) {
       return 2;
     }
     ok += r.succeeded ? 1U : 0U;
-    worst_clearance = std::fmin(worst_clearance, r.summary.min_clearance_m);
+    rows.push_back({r.succeeded, r.summary.collided, r.summary.reached_goal, r.summary.min_clearance_m});
     trials << i << ',' << (r.succeeded ? 1 : 0) << ',' << (r.summary.collided ? 1 : 0) << ','
            << (r.summary.reached_goal ? 1 : 0) << ',' << r.summary.min_clearance_m << ',' << r.summary.duration_s
            << ',' << r.summary.frames << '\n';
     if (progress) std::fprintf(stderr, "\rradavoid sim: %llu/%llu trials, %llu succeeded", i + 1, batch, ok);
   }
   if (progress) std::fprintf(stderr, "\n");
-  std::printf("sim: %s x %llu (seed %llu): %llu succeeded (%.1f %%), worst clearance %.3f m; trials in %s/trials.csv\n",
-              set_name.c_str(), batch, seed, ok, 100.0 * static_cast<double>(ok) / static_cast<double>(batch),
-              worst_clearance, out->c_str());
+  const BatchStats st = batch_stats(rows);
+  {
+    std::ofstream summary(*out + "/summary.json");
+    write_batch_summary_json(summary, set_name, mode_name, seed, st);
+  }
+  std::printf("sim: %s x %llu (seed %llu, %s): %zu succeeded (%.1f %%), %zu collisions; minimum clearance min %.3f / "
+              "p5 %.3f / p50 %.3f / p95 %.3f m; trials in %s/trials.csv, figures in %s/summary.json\n",
+              set_name.c_str(), batch, seed, mode_name.c_str(), st.succeeded,
+              100.0 * static_cast<double>(st.succeeded) / static_cast<double>(batch), st.collisions,
+              st.clearance_min_m, st.clearance_p5_m, st.clearance_p50_m, st.clearance_p95_m, out->c_str(), out->c_str());
   return 0;
 }
 
