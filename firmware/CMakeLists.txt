@@ -12,7 +12,8 @@ add_library(radavoid_firmware_core STATIC
   src/msp/codec.cpp
   src/msp/messages.cpp
   src/msp/link.cpp
-  src/app/application.cpp)
+  src/app/application.cpp
+  src/app/gain_control.cpp)
 target_include_directories(radavoid_firmware_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_firmware_core PUBLIC radavoid_hal radavoid_dsp radavoid_tracking radavoid_avoidance)
 radavoid_portable_library(radavoid_firmware_core)

@@ -8,5 +8,5 @@ radavoid_gtest(firmware_msp_tests SOURCES msp/test_msp_codec.cpp msp/test_msp_li
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)
 # The application on the emulated HAL with frames from the scene simulator and
 # the flight-controller model on its FC port.
-radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp
+radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp app/test_gain_control.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)

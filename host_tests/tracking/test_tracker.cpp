@@ -525,7 +525,8 @@ TEST(Tracker, IdsAreNotReusedAfterADeath) {
 }
 
 TEST(Tracker, TrackLeavingTheFieldOfViewDies) {
-  // A confirmed track on an object that walks out to the side at 2 m/s.
+  // A confirmed track on an object that walks out to the side at 2 m/s
+  // (default: no coasting outside the view).
   Tracker tr = make();
   TrackList out;
   std::uint64_t t = 1'000'000U;
@@ -544,6 +545,51 @@ TEST(Tracker, TrackLeavingTheFieldOfViewDies) {
   EXPECT_TRUE(confirmed);
   EXPECT_EQ(tr.counters().deaths_fov, 1U);
   EXPECT_EQ(tr.track_count(), 0);
+}
+
+TEST(Tracker, CoastingConfirmedTrackPassingOutOfTheViewIsPredictedWithTheEgoMotionThenDies) {
+  // The vehicle flies at 1 m/s past a static pole 0.8 m to its left (noise-
+  // free radar). Body frame: the pole is at (3 - t, 0.8); it leaves the 65
+  // degree view at x = 0.8 / tan(65 deg) = 0.37 m. Outside, no detections:
+  // the track goes on following the kinematics until its covariance grows
+  // past delete_pos_sigma_m.
+  TrackerConfig c{};
+  c.coast_outside_fov = true;
+  Tracker tr = make(c);
+  TrackList out;
+  const EgoMotion ego{1.0F, 0.0F, 0.0F, true};
+  const float fov = TrackerConfig{}.fov_half_angle_rad;
+  const float x_exit = 0.8F / std::tan(fov);
+  bool was_confirmed = false;
+  int frames_outside = 0;
+  int frames_kept_outside = 0;
+  for (int f = 0; f < 200; ++f) {
+    const float t = 0.05F * static_cast<float>(f);
+    const float x = 3.0F - t;
+    const float r = std::hypot(x, 0.8F);
+    const float b = std::atan2(0.8F, x);
+    dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, b, -x / r);
+    const bool outside = std::fabs(b) > fov;
+    if (outside) l.count = 0;
+    ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+    if (!outside) {
+      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) was_confirmed = true;
+      continue;
+    }
+    ++frames_outside;
+    if (out.count == 0) break;
+    ++frames_kept_outside;
+    EXPECT_LT(out.items[0].x_m, x_exit + 0.05F);
+    EXPECT_NEAR(out.items[0].x_m, x, 0.05F) << "frame " << f;
+    EXPECT_NEAR(out.items[0].y_m, 0.8F, 0.05F) << "frame " << f;
+  }
+  ASSERT_TRUE(was_confirmed);
+  EXPECT_GE(frames_kept_outside, 10);   // at least 0.5 s: the pole is beside the vehicle
+  EXPECT_LT(frames_kept_outside, 100);  // and it does not live forever
+  EXPECT_EQ(frames_kept_outside + 1, frames_outside);
+  EXPECT_EQ(tr.counters().deaths_fov, 0U);
+  EXPECT_EQ(tr.counters().deaths_covariance, 1U);
+  EXPECT_GE(tr.counters().coasting_outside_fov, static_cast<std::uint32_t>(frames_kept_outside));
 }
 
 TEST(Tracker, InvalidConfigurationIsRefusedAndProcessReportsIt) {

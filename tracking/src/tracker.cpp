@@ -309,9 +309,18 @@ void Tracker::manage() noexcept {
     const float bearing = std::atan2(s.x(1), s.x(0));
     const float pos_trace = s.P(0, 0) + s.P(1, 1);
     const float meas_trace = measurement_pos_trace(s, range, bearing);
-    if (!in_fov(range, bearing)) {
+    const bool coast = config_.coast_outside_fov && s.state == TrackState::kConfirmed && range <= config_.max_range_m;
+    if (!in_fov(range, bearing) && !coast) {
       bump(counters_.deaths_fov);
       keep[i] = false;
+    } else if (!in_fov(range, bearing)) {
+      // Unobservable, not gone: predicted until its covariance says otherwise.
+      if (pos_trace > delete_trace) {
+        bump(counters_.deaths_covariance);
+        keep[i] = false;
+      } else {
+        bump(counters_.coasting_outside_fov);
+      }
     } else if (pos_trace > delete_trace ||
                (s.state == TrackState::kTentative && pos_trace > config_.tentative_delete_cov_ratio * meas_trace)) {
       bump(counters_.deaths_covariance);

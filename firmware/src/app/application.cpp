@@ -1,6 +1,7 @@
 #include "firmware/app/application.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace radavoid::fw {
 namespace {
@@ -53,6 +54,10 @@ AppStatus Application::init(const config::FirmwareConfig& config, config::Config
   }
   if (link_.init(config_.link) != msp::LinkStatus::kOk) {
     error.detail = "the flight-controller link refused its configuration (msp_* and rc_* keys)";
+    return AppStatus::kInvalidConfig;
+  }
+  if (agc_.init(config_.app.agc) != GainControlStatus::kOk) {
+    error.detail = "the gain control refused its configuration (agc* keys)";
     return AppStatus::kInvalidConfig;
   }
   error = config::ConfigError{};
@@ -116,6 +121,7 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   }
   r.detections.frame_sequence = frame.sequence;
   r.detections.timestamp_us = frame.timestamp_us;
+  control_gain(r);
 
   const float dt_s = last_frame_time_us_ != 0 && frame.timestamp_us > last_frame_time_us_
                          ? static_cast<float>(frame.timestamp_us - last_frame_time_us_) * 1e-6F
@@ -213,6 +219,33 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   r.sent.rc_count = static_cast<std::uint8_t>(rc.size());
   for (std::size_t i = 0; i < rc.size(); ++i) r.sent.rc_us[i] = rc[i];
   write_log(frame.sequence);
+}
+
+void Application::control_gain(FrameResult& r) noexcept {
+  // Any clipped code distorts the spectrum, and past max_clipped_fraction
+  // the frame is lost: the gain steps down at the first clipped codes.
+  const bool accepted = r.detector_status == dsp::DetectorStatus::kOk;
+  const bool clipped = r.detector_status == dsp::DetectorStatus::kClippedFrame ||
+                       (accepted && r.detections.stats.clipped_samples > 0U);
+  float nearest_m = std::numeric_limits<float>::infinity();
+  if (accepted) {
+    for (std::uint8_t i = 0; i < r.detections.count; ++i) nearest_m = std::fmin(nearest_m, r.detections.items[i].range_m);
+  }
+  const std::uint8_t gain = agc_.update(clipped, nearest_m);
+  if (gain != config_.radar.pga_gain_code) {
+    hal::RadarConfig radar = config_.radar;
+    radar.pga_gain_code = gain;
+    if (ports_.radar.configure(radar) == hal::RadarStatus::kOk && ports_.radar.start() == hal::RadarStatus::kOk) {
+      config_.radar = radar;
+      ++health_.gain_changes;
+    } else {
+      // configure() keeps the previous configuration on an error: run on
+      // with it (the next clipped frame asks again).
+      (void)ports_.radar.start();
+      ++health_.stage_errors;
+    }
+  }
+  r.pga_gain_code = config_.radar.pga_gain_code;
 }
 
 void Application::write_log_frame(std::size_t n) noexcept {

@@ -144,6 +144,8 @@ constexpr KeyInfo kKeys[] = {
               RADAVOID_FIELD(tracker.confirm_cov_ratio)),
     float_key("tracker.delete_pos_sigma_m", 0.0F, true, 20.0F, false, "a track dies above this position sigma, m",
               RADAVOID_FIELD(tracker.delete_pos_sigma_m)),
+    bool_key("tracker.coast_outside_fov", "confirmed tracks leaving the view are predicted until too uncertain",
+             RADAVOID_FIELD(tracker.coast_outside_fov)),
     float_key("tracker.ego_velocity_sigma_mps", 0.0F, false, 5.0F, false, "sigma of a valid ego velocity, m/s",
               RADAVOID_FIELD(tracker.ego_velocity_sigma_mps)),
     float_key("tracker.max_dt_s", 0.0F, true, 10.0F, false, "a longer frame gap resets the tracker, s",
@@ -249,6 +251,12 @@ constexpr KeyInfo kKeys[] = {
               RADAVOID_FIELD(app.fc_velocity_lag_s)),
     float_key("track_return_gain_per_s", 0.0F, false, 5.0F, false, "return to the original line, m/s per m",
               RADAVOID_FIELD(app.track_return_gain_per_s)),
+    bool_key("agc", "lower the IF gain when ADC codes clip, raise it back when the echo moved away",
+             RADAVOID_FIELD(app.agc.enabled)),
+    integer_key("agc_min_gain_code", KeyType::kU8, 0, 7, false, "lowest PGA gain code the AGC may set",
+                RADAVOID_FIELD(app.agc.min_gain_code)),
+    integer_key("agc_hold_frames", KeyType::kU16, 1, 1000, false, "frames without clipping before the AGC raises",
+                RADAVOID_FIELD(app.agc.hold_frames)),
 };
 #undef RADAVOID_FIELD
 
@@ -414,6 +422,7 @@ FirmwareConfig FirmwareConfig::derived() const noexcept {
   d.shaper.rc_min_us = link.rc_min_us;
   d.shaper.rc_max_us = link.rc_max_us;
   d.shaper.rc_centre_us = link.neutral_us;
+  d.app.agc.max_gain_code = radar.pga_gain_code;
   return d;
 }
 
@@ -429,6 +438,9 @@ ConfigStatus validate_config(const FirmwareConfig& config, ConfigError& error) n
   }
   if (problem == nullptr && !(d.tracker.min_range_m < d.tracker.max_range_m)) {
     problem = "tracker.min_range_m must be below tracker.max_range_m";
+  }
+  if (problem == nullptr && d.app.agc.min_gain_code > d.radar.pga_gain_code) {
+    problem = "agc_min_gain_code must not exceed pga_gain_code";
   }
   if (problem == nullptr && !(d.shaper.bank_limit_deg <= d.shaper.fc_max_angle_deg)) {
     problem = "bank_limit_deg must not exceed fc_max_angle_deg";

@@ -168,6 +168,38 @@ TEST(Application, RejectedFramesStopTheCommandsAndAreCounted) {
   EXPECT_TRUE(r.rc_frames_between(from + 250'000, r.clock.now_us()).empty());
 }
 
+// Flying at 0.8 m/s toward a 0.5 m pole from 2.2 m (centre) to 0.8 m: the
+// echo grows as R^-4 and clips the ADC at the default gain x16 (about 0.6 m
+// from the surface in the simulator). Without the gain control frames are
+// lost to clipping; with it the gain steps down and the frames are used.
+TEST(Application, TheGainControlKeepsFramesOfACloseObstacleFromClipping) {
+  const auto fly = [](bool agc, std::uint32_t& rejected, std::uint8_t& gain, std::uint32_t& changes) {
+    Rig r;
+    r.scene.poles[0] = sim::Pole{2.2, 0.0, 0.25};
+    config::FirmwareConfig c{};
+    c.app.agc.enabled = agc;
+    ASSERT_TRUE(r.start(c));
+    r.run_ms(1750);  // x = 0.8 t: 1.4 m flown, the surface 0.55 m ahead
+    rejected = r.app->health().frames_rejected;
+    gain = r.app->last().pga_gain_code;
+    changes = r.app->health().gain_changes;
+  };
+  std::uint32_t rejected_off = 0, rejected_on = 0, changes_off = 0, changes_on = 0;
+  std::uint8_t gain_off = 0, gain_on = 0;
+  fly(false, rejected_off, gain_off, changes_off);
+  fly(true, rejected_on, gain_on, changes_on);
+  EXPECT_GT(rejected_off, 0U) << "the scene no longer clips at the default gain: the test proves nothing";
+  EXPECT_EQ(gain_off, config::FirmwareConfig{}.radar.pga_gain_code);
+  EXPECT_EQ(changes_off, 0U);
+  // One frame may still go from no clipped code to past the rejection
+  // threshold between two frames (the echo grows fast this close); after the
+  // first step down the rest are kept.
+  EXPECT_LE(rejected_on, 1U);
+  EXPECT_LT(rejected_on, rejected_off) << rejected_off;
+  EXPECT_LT(gain_on, config::FirmwareConfig{}.radar.pga_gain_code);
+  EXPECT_GE(changes_on, 1U);
+}
+
 TEST(Application, TheLogStreamDecodesAndStaysOffTheFlightControllerPort) {
   Rig r;
   config::FirmwareConfig c{};

@@ -78,6 +78,16 @@ struct TrackerConfig {
   float tentative_delete_cov_ratio = 2.0F;
   /// Any track dies when sqrt(trace(P_pos)) exceeds this, (0, 20] m. [tracker.delete_pos_sigma_m]
   float delete_pos_sigma_m = 1.0F;
+  /// A confirmed track whose object leaves the view (to the side, or closer
+  /// than min_range_m) is kept and predicted with the ego motion until its
+  /// position sigma passes delete_pos_sigma_m (with the default CV noise
+  /// about 2 s), instead of dying at once: the pole the vehicle is passing
+  /// still exists. Beyond max_range_m it dies. Tentative tracks die on
+  /// leaving the view either way. Off by default: in the closed loop it
+  /// helps VO on the crossing set but, with the application's return to the
+  /// line, makes the sidestep mode step again and again (README).
+  /// [tracker.coast_outside_fov]
+  bool coast_outside_fov = false;
   /// Two tracks whose (x, y, radial velocity) differ by a squared Mahalanobis
   /// distance (with P_a + P_b) at most this are one object: the tentative,
   /// else the younger, is dropped. [0, 100]; 0 disables. [tracker.merge_mahalanobis_sq]
@@ -125,6 +135,7 @@ struct TrackerCounters {
   std::uint32_t confirmations = 0;
   std::uint32_t deaths_covariance = 0;
   std::uint32_t deaths_fov = 0;
+  std::uint32_t coasting_outside_fov = 0;  ///< track-frames of confirmed tracks kept outside the view
   std::uint32_t deaths_merged = 0;              ///< duplicates of another track removed
   std::uint32_t numerical_failures = 0;         ///< update refused (S not PD / non-finite): treated as a miss or track dropped
 };

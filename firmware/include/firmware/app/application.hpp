@@ -20,6 +20,7 @@
 #include "avoidance/command_shaper.hpp"
 #include "avoidance/planner.hpp"
 #include "dsp/detector.hpp"
+#include "firmware/app/gain_control.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/log/log_records.hpp"
 #include "firmware/msp/link.hpp"
@@ -60,6 +61,7 @@ struct AppHealth {
   std::uint32_t log_records = 0;       ///< log records written
   std::uint32_t log_dropped = 0;       ///< log records dropped (the log port was full)
   std::uint32_t events = 0;            ///< event records made (handshake results)
+  std::uint32_t gain_changes = 0;      ///< IF gain changes by the AGC (radar reconfigured)
 };
 
 /// Health counter ids in the log's health records.
@@ -86,6 +88,7 @@ struct FrameResult {
   tracking::TrackList tracks{};
   avoidance::StickCommand command{};
   std::uint8_t faults = 0;  ///< msp::LinkFault bits handed to the link with the command
+  std::uint8_t pga_gain_code = 0;  ///< the IF gain code in force after this frame (the AGC's choice)
   log::CommandRecord sent{};  ///< the command and the RC channels last sent to the FC (none: not streaming)
 };
 
@@ -110,6 +113,7 @@ class Application {
 
  private:
   void process_frame(const hal::RawFrame& frame) noexcept;
+  void control_gain(FrameResult& r) noexcept;
   void write_log(std::uint32_t frame) noexcept;
   void write_log_frame(std::size_t n) noexcept;
   void write_health(std::uint64_t now_us) noexcept;
@@ -127,6 +131,7 @@ class Application {
   avoidance::Planner planner_;
   avoidance::CommandShaper shaper_;
   msp::FcLink link_;
+  GainControl agc_;
   log::LogEncoder log_;
   std::array<std::uint8_t, log::kMaxFrameBytes> log_buffer_{};
 

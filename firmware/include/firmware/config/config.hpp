@@ -19,6 +19,7 @@
 #include "common/capacities.hpp"
 #include "common/text_writer.hpp"
 #include "dsp/detector.hpp"
+#include "firmware/app/gain_control.hpp"
 #include "firmware/msp/link.hpp"
 #include "hal/radar_front_end.hpp"
 #include "tracking/ego_velocity.hpp"
@@ -39,6 +40,9 @@ struct AppConfig {
   /// [track_return_gain_per_s] [0, 5]: sideways speed back to the original line
   /// per metre of offset (0: keep flying parallel after an avoidance).
   float track_return_gain_per_s = 0.5F;
+  /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
+  /// (max_gain_code is the radar's pga_gain_code, set by derived()).
+  GainControlConfig agc{};
 };
 
 /// Every stage's configuration. Some values exist in two stages and have one
@@ -55,7 +59,8 @@ struct FirmwareConfig {
   AppConfig app{};
 
   /// The configuration each stage is given: the detector's geometry and
-  /// timing from `radar`, the shaper's RC limits from `link`.
+  /// timing from `radar`, the shaper's RC limits from `link`,
+  /// the AGC's highest gain from `radar`.
   [[nodiscard]] FirmwareConfig derived() const noexcept;
 };
 
