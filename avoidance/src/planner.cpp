@@ -380,9 +380,12 @@ void Planner::plan_sidestep(Vec2 desired, float dt_s, VelocityCommand& out) noex
     }
     if (nearest != nullptr) {
       const Vec2 w = own_ - nearest->vel_mps;
-      // Inside the grown disc (ttc 0) triggers too: the margin is violated.
+      // Inside the grown disc (ttc 0) triggers too unless moving away: the margin
+      // is violated. Inside but moving away (an obstacle passed, whose disc
+      // grew with its sigma) is no imminent collision.
       const float ttc = time_to_collision_s(nearest->pos_m, w, nearest->radius_outer_m);
-      if (ttc < config_.sidestep_trigger_s) {
+      const bool closing = ttc > 0.0F || closing_speed_mps(nearest->pos_m, w) >= 0.0F;
+      if (ttc < config_.sidestep_trigger_s && closing) {
         constexpr float kCentre_m = 0.05F;  // closer to the axis than this: the preferred side
         float side = config_.preferred_side == PreferredSide::kRight ? -1.0F : 1.0F;
         if (nearest->pos_m.y > kCentre_m) side = -1.0F;

@@ -667,6 +667,31 @@ TEST(PlannerSidestep, RecedingNearestObstacleNeverTriggers) {
   EXPECT_EQ(p.counters().sidesteps, 0U);
 }
 
+TEST(PlannerSidestep, InsideTheGrownDiscTriggersOnlyWhileClosing) {
+  // A static pole 0.5 m to the left, its grown disc 0.15 + 0.25 + 0.2 +
+  // 2 x 0.05 = 0.70 m: the vehicle is inside. Flying away from it (to the
+  // right) the closing speed is -0.5 m/s: no imminent collision. Flying
+  // toward it: +0.5 m/s, the margin is being violated: sidestep.
+  const Track pole = confirmed(1, 0.0F, 0.5F);
+  {
+    Planner p;
+    ASSERT_EQ(p.init(sidestep_config()), PlannerStatus::kOk);
+    VelocityCommand out;
+    ASSERT_EQ(p.process(list_of({pole}), {0.0F, -0.5F}, {0.0F, -0.5F}, kDt_s, out), PlannerStatus::kOk);
+    EXPECT_FALSE(out.avoiding);
+    EXPECT_EQ(p.counters().sidesteps, 0U);
+  }
+  {
+    Planner p;
+    ASSERT_EQ(p.init(sidestep_config()), PlannerStatus::kOk);
+    VelocityCommand out;
+    ASSERT_EQ(p.process(list_of({pole}), {0.0F, 0.5F}, {0.0F, 0.5F}, kDt_s, out), PlannerStatus::kOk);
+    EXPECT_TRUE(out.avoiding);
+    EXPECT_EQ(p.counters().sidesteps, 1U);
+    EXPECT_LT(out.vy_mps, 0.5F);  // away from the pole (to the right) from now on
+  }
+}
+
 TEST(PlannerSidestep, EndsOnTimeoutEvenIfTheVehicleDoesNotMove) {
   // The FC ignores the command (own velocity stays 0): the manoeuvre must end
   // after its timeout, 2 * 1 m / 0.5 m/s + 1 s = 5 s, never latch.
