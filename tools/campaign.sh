@@ -8,23 +8,37 @@
 #
 # Each run is `radavoid sim --batch N --seed SEED --scenario-set SET --mode MODE`;
 # its trials.csv and summary.json stay in OUT/SET-MODE/, the table goes to
-# OUT/table.md and stdout. Builds the host tools first when missing.
+# OUT/table.md and stdout. Builds the host tools first when missing
+# (RADAVOID_BIN=path runs another build of the tool).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 n="${1:-1000}"
 seed="${2:-1}"
 out="${3:-${repo}/build/campaign}"
-bin="${repo}/build/host/bin/radavoid"
+bin="${RADAVOID_BIN:-${repo}/build/host/bin/radavoid}"
 if [[ ! -x "${bin}" ]]; then
   bash "${repo}/tools/build_all.sh" host
 fi
 mkdir -p "${out}"
+# The three sets run side by side (one process each), the two modes of a set
+# one after the other; each batch's line goes to OUT/SET-MODE.txt.
+pids=()
 for set in paper crossing wall; do
-  for mode in vo sidestep; do
-    echo "== ${set} ${mode}: ${n} trials, seed ${seed}" >&2
-    "${bin}" sim --batch "${n}" --seed "${seed}" --scenario-set "${set}" --mode "${mode}" --out "${out}/${set}-${mode}" >&2
-  done
+  (
+    for mode in vo sidestep; do
+      "${bin}" sim --batch "${n}" --seed "${seed}" --scenario-set "${set}" --mode "${mode}" \
+        --out "${out}/${set}-${mode}" >"${out}/${set}-${mode}.txt" 2>&1
+      cat "${out}/${set}-${mode}.txt" >&2
+    done
+  ) &
+  pids+=("$!")
 done
+status=0
+for pid in "${pids[@]}"; do wait "${pid}" || status=1; done
+if ((status != 0)); then
+  echo "campaign: a batch failed (see ${out}/*.txt)" >&2
+  exit 1
+fi
 python3 - "${out}" "${n}" "${seed}" <<'PY' | tee "${out}/table.md"
 import json, sys
 out, n, seed = sys.argv[1], sys.argv[2], sys.argv[3]
