@@ -25,6 +25,7 @@
 #include "avoidance/planner.hpp"
 #include "dsp/detector.hpp"
 #include "firmware/app/stage_checks.hpp"
+#include "firmware/app/gain_control.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/config/config_store.hpp"
 #include "firmware/hostlink/host_command.hpp"
@@ -87,6 +88,7 @@ struct AppHealth {
   std::uint32_t frames_recorded = 0;       ///< raw-frame records sent
   std::uint32_t record_dropped = 0;        ///< frames not recorded: the port had no room (or a reply was waiting)
   std::uint32_t record_errors = 0;         ///< frames not recorded: too large, bad, or a broken record
+  std::uint32_t gain_changes = 0;      ///< IF gain changes by the AGC (radar reconfigured)
 };
 
 /// Health counter ids in the log's health records.
@@ -131,6 +133,7 @@ struct FrameResult {
   std::uint8_t faults = 0;  ///< msp::LinkFault bits handed to the link with the command
   std::int8_t stuck_channel = kNoStuckChannel;  ///< the ADC channel found stuck (the frame was rejected)
   bool nonfinite = false;   ///< a stage's output was not finite (no command)
+  std::uint8_t pga_gain_code = 0;  ///< the IF gain code in force after this frame (the AGC's choice)
   log::CommandRecord sent{};  ///< the command and the RC channels last sent to the FC (none: not streaming)
 };
 
@@ -167,6 +170,7 @@ class Application {
   void process_frame(const hal::RawFrame& frame) noexcept;
   void radar_fault(bool chip_fault, std::uint64_t now_us) noexcept;
   void nonfinite(FrameResult& r) noexcept;
+  void control_gain(FrameResult& r) noexcept;
   void write_log(std::uint32_t frame) noexcept;
   void write_log_frame(std::size_t n) noexcept;
   void write_health(std::uint64_t now_us) noexcept;
@@ -196,6 +200,7 @@ class Application {
   avoidance::Planner planner_;
   avoidance::CommandShaper shaper_;
   msp::FcLink link_;
+  GainControl agc_;
   log::LogEncoder log_;
   std::array<std::uint8_t, log::kMaxFrameBytes> log_buffer_{};
 
