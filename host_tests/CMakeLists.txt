@@ -10,12 +10,16 @@ if(RADAVOID_PLATFORM STREQUAL "host")
     cmake_parse_arguments(arg "" "" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${arg_SOURCES})
     target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main radavoid_options)
+    # Each build tree has its own scratch directory (gtest's TempDir()), so two
+    # build trees or worktrees testing at once never share files.
+    set(tmp ${CMAKE_BINARY_DIR}/test_tmp)
+    file(MAKE_DIRECTORY ${tmp})
     if(RADAVOID_SANITIZE)
       # Third-party libraries' own leaks (PLplot's font stack) are suppressed; ours are not.
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
-        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/toolchain/lsan_third_party.supp")
+        ENVIRONMENT "TEST_TMPDIR=${tmp}/;LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/toolchain/lsan_third_party.supp")
     else()
-      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${tmp}/")
     endif()
   endfunction()
   add_subdirectory(common)

@@ -1,7 +1,7 @@
 # cmake -DOBJ=<object> -DOBJDUMP=<objdump> [-DEXPECT_CALLS=1] -P check_ramfunc.cmake
 # Code that runs from RAM while the flash is busy (the XMC4700 flash command
-# sequences) must live in .data.ramfunc and reach nothing outside itself: no
-# call, no literal from flash. An object whose .data.ramfunc section has a
+# sequences) must live in .ramfunc and reach nothing outside itself: no
+# call, no literal from flash. An object whose .ramfunc section has a
 # relocation would do that (a call, a jump table, a constant in .rodata).
 # With EXPECT_CALLS (the checker's own test on a deliberately bad object) it
 # passes only when such a relocation is found.
@@ -15,17 +15,17 @@ execute_process(COMMAND ${OBJDUMP} -h ${OBJ} OUTPUT_VARIABLE headers RESULT_VARI
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "check_ramfunc: ${OBJDUMP} could not read ${OBJ}")
 endif()
-if(NOT headers MATCHES "\\.data\\.ramfunc")
-  message(FATAL_ERROR "check_ramfunc: ${OBJ} has no .data.ramfunc section")
+if(NOT headers MATCHES "\\.ramfunc")
+  message(FATAL_ERROR "check_ramfunc: ${OBJ} has no .ramfunc section")
 endif()
 string(REGEX MATCHALL "\\.text[^ \t\n]*[ \t]+[0-9a-fA-F]+" texts "${headers}")
 foreach(t IN LISTS texts)
   string(REGEX REPLACE "^[^ \t]+[ \t]+" "" size "${t}")
   if(NOT size MATCHES "^0+$")
-    message(FATAL_ERROR "check_ramfunc: ${OBJ} has code outside .data.ramfunc: ${t}")
+    message(FATAL_ERROR "check_ramfunc: ${OBJ} has code outside .ramfunc: ${t}")
   endif()
 endforeach()
-execute_process(COMMAND ${OBJDUMP} -r -j .data.ramfunc ${OBJ} OUTPUT_VARIABLE relocs RESULT_VARIABLE rc)
+execute_process(COMMAND ${OBJDUMP} -r -j .ramfunc ${OBJ} OUTPUT_VARIABLE relocs RESULT_VARIABLE rc)
 string(REGEX MATCHALL "R_ARM_[A-Z0-9_]+[ \t]+[^\n]+" found "${relocs}")
 if(DEFINED EXPECT_CALLS)
   if(NOT found)
@@ -37,4 +37,4 @@ endif()
 if(found)
   message(FATAL_ERROR "check_ramfunc: code in RAM refers outside itself: ${found}")
 endif()
-message(STATUS "check_ramfunc: ${OBJ}: .data.ramfunc self-contained")
+message(STATUS "check_ramfunc: ${OBJ}: .ramfunc self-contained")

@@ -50,6 +50,7 @@ SECTIONS
   {
     __data_start = .;
     *(.data .data.* .gnu.linkonce.d.*)
+    *(.ramfunc .ramfunc.*)  /* code that must run from RAM (flash programming), copied with .data */
     . = ALIGN(4);
     __data_end = .;
   } > REGION_DATA AT > REGION_LOAD

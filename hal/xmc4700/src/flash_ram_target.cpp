@@ -1,11 +1,11 @@
 // The flash command sequences on the XMC4700 itself, in RAM: both functions
-// go to .data.ramfunc, which the linker script's .data rule collects (copied
+// go to .ramfunc, which the linker script's .data rule collects (copied
 // from flash to RAM at start-up), and are called with a long call (RAM is
 // beyond a BL's reach from flash). Everything they use is inlined: no call
 // back into flash while it is busy.
 #include "hal/xmc4700/flash_sequences.hpp"
 
-#define RADAVOID_RAMFUNC __attribute__((section(".data.ramfunc"), noinline, long_call))
+#define RADAVOID_RAMFUNC __attribute__((section(".ramfunc"), noinline, long_call))
 
 namespace radavoid::hal::xmc4700::flash {
 namespace {

@@ -4,6 +4,6 @@
 
 std::uint32_t somewhere_in_flash(std::uint32_t) noexcept;
 
-__attribute__((section(".data.ramfunc"), noinline, long_call)) std::uint32_t bad_ram_function(std::uint32_t x) noexcept {
+__attribute__((section(".ramfunc"), noinline, long_call)) std::uint32_t bad_ram_function(std::uint32_t x) noexcept {
   return somewhere_in_flash(x) + 1U;
 }

@@ -16,7 +16,7 @@
 /// wait loop in flash could neither time out nor service the watchdog. The
 /// sequences are therefore templates on their register access: the board
 /// instantiates them with plain volatile accesses inside functions placed in
-/// RAM (flash_ram_target.cpp, section .data.ramfunc, copied at start-up like
+/// RAM (flash_ram_target.cpp, section .ramfunc, copied at start-up like
 /// .data); host tests and QEMU instantiate them on mmio::read/write
 /// (flash_ram_mmio.cpp), so the same sequence is checked write by write.
 /// Nothing in them calls out of line: every helper is a template member.
