@@ -17,9 +17,11 @@ if(RADAVOID_PLATFORM STREQUAL "host")
     if(RADAVOID_SANITIZE)
       # Third-party libraries' own leaks (PLplot's font stack) are suppressed; ours are not.
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
-        ENVIRONMENT "TEST_TMPDIR=${tmp}/;LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/toolchain/lsan_third_party.supp")
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/toolchain/lsan_third_party.supp"
+        ENVIRONMENT_MODIFICATION "TEST_TMPDIR=set:${tmp}/")
     else()
-      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${tmp}/")
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+        ENVIRONMENT_MODIFICATION "TEST_TMPDIR=set:${tmp}/")
     endif()
   endfunction()
   add_subdirectory(common)
