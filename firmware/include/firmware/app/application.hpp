@@ -15,7 +15,7 @@
 /// programs the front end again; a stage that produced a non-finite value is
 /// initialised again. Each is counted (AppHealth, the log's health records).
 ///
-/// The caller owns the object (a static on the board: about 150 KiB with the
+/// The caller owns the object (a static on the board: about 160 KiB with the
 /// detector's workspace at full capacity) and calls step() from its main loop.
 
 #include <array>
