@@ -545,12 +545,12 @@ float Detector::range_periodogram(const Value (&y)[kNumRx][2 * kRangeTaps + 1], 
     const Value c = tap_phase_[j + taps];
     const float inv = 1.0F / (sd * c.re - cd * c.im);
     for (std::size_t rx = 0; rx < kNumRx; ++rx) {
-      zr[rx] += y[rx][j + taps].re * inv;
-      zi[rx] += y[rx][j + taps].im * inv;
+      zr[rx] = repeatable::fmadd(y[rx][j + taps].re, inv, zr[rx]);
+      zi[rx] = repeatable::fmadd(y[rx][j + taps].im, inv, zi[rx]);
     }
   }
   float total = 0.0F;
-  for (std::size_t rx = 0; rx < kNumRx; ++rx) total += zr[rx] * zr[rx] + zi[rx] * zi[rx];
+  for (std::size_t rx = 0; rx < kNumRx; ++rx) total = repeatable::fmadd(zr[rx], zr[rx], repeatable::fmadd(zi[rx], zi[rx], total));
   const float s = sincos_small(kPi * std::clamp(d, -0.75F, 0.75F)).sin;  // |d| <= 0.7 here
   return s * s * total;
 }
@@ -623,8 +623,10 @@ float Detector::range_offset(std::uint32_t b, std::uint32_t m, float doppler_off
         const u32 x = row[pos[l]];
         const auto vr = static_cast<float>(simd::portable::lo(x));
         const auto vi = static_cast<float>(simd::portable::hi(x));
-        acc.re += vr * wr[l] - vi * wi[l];
-        acc.im += vr * wi[l] + vi * wr[l];
+        acc.re = repeatable::fmadd(vr, wr[l], acc.re);
+        acc.re = repeatable::fmadd(-vi, wi[l], acc.re);
+        acc.im = repeatable::fmadd(vr, wi[l], acc.im);
+        acc.im = repeatable::fmadd(vi, wr[l], acc.im);
       }
       const float scale = value_scale_[bj][rx];
       acc.re *= scale;
@@ -700,7 +702,7 @@ void Detector::detect(DetectionList& out) noexcept {
       const std::uint32_t pos = doppler_position_[m];
       const auto p1 = static_cast<std::uint32_t>(simd::smuad(r1[pos], r1[pos]));
       const auto p2 = static_cast<std::uint32_t>(simd::smuad(r2[pos], r2[pos]));
-      const float v = static_cast<float>(p1) * scale[0] + static_cast<float>(p2) * scale[1];
+      const float v = repeatable::fmadd(static_cast<float>(p1), scale[0], static_cast<float>(p2) * scale[1]);
       mrow[m] = v;
       srow[m] = v;
     }

@@ -21,6 +21,12 @@ namespace radavoid::dsp::repeatable {
 
 inline constexpr float kPiF = 3.14159265358979323846F;
 
+/// a * b + c rounded once (IEEE fusedMultiplyAdd): VFMA on the Cortex-M4F,
+/// the C library's correctly rounded fmaf on the host, so the same bits on
+/// both. The detector's hot loops use it explicitly where GCC would have fused
+/// on the target only (the library is built with -ffp-contract=off).
+[[nodiscard]] inline float fmadd(float a, float b, float c) noexcept { return std::fma(a, b, c); }
+
 /// log10(x); -inf for +-0, NaN for x < 0 or NaN, +inf for +inf.
 [[nodiscard]] inline float log10f(float x) noexcept {
   if (!(x > 0.0F)) return x == 0.0F ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
