@@ -34,7 +34,9 @@ namespace {
 const std::vector<OptionSpec> kOptions = {
     {"scenario", true, "FILE.json", "one scenario (interfaces.md)"},
     {"batch", true, "N", "N randomised trials of --scenario-set instead of one scenario"},
-    {"trial", true, "I", "only trial I of --scenario-set and --seed (as in a batch), with every output file"},
+    {"trial", true, "I",
+     "only trial I of --scenario-set and --seed (as in a batch), with every output file; with --soak, only trial I "
+     "of the soak run (same scenario, fault and schedule), at most N frames of it"},
     {"scenario-set", true, "NAME", "paper (default), crossing or wall"},
     {"seed", true, "N", "seed of the radar noise and of the randomised trials (default 1)"},
     {"config", true, "CFG", "key = value configuration of the firmware"},
@@ -230,7 +232,7 @@ void write_batch_summary_json(std::ostream& os, const std::string& set, const st
 
 int sim_main(int argc, const char* const argv[]) {
   const std::string synopsis =
-      "radavoid sim (--scenario FILE.json | (--batch N | --trial I) [--scenario-set NAME] | --soak N) [--seed N] "
+      "radavoid sim (--scenario FILE.json | (--batch N | --trial I) [--scenario-set NAME] | --soak N [--trial I]) [--seed N] "
       "[--config CFG] [--mode vo|sidestep] [--frames-out FILE] --out DIR";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
@@ -266,8 +268,8 @@ int sim_main(int argc, const char* const argv[]) {
     return 2;
   }
   const auto out = args.get("out");
-  const int modes = (args.has("scenario") ? 1 : 0) + (args.has("batch") ? 1 : 0) + (args.has("trial") ? 1 : 0) +
-                    (args.has("soak") ? 1 : 0);
+  const int modes = (args.has("scenario") ? 1 : 0) + (args.has("batch") ? 1 : 0) +
+                    (args.has("trial") && !args.has("soak") ? 1 : 0) + (args.has("soak") ? 1 : 0);
   if (!out || modes != 1) {
     std::fprintf(stderr,
                  "radavoid sim: --out and exactly one of --scenario, --batch, --trial or --soak are required (see --help)\n");
@@ -306,6 +308,7 @@ int sim_main(int argc, const char* const argv[]) {
     SoakOptions options;
     options.frames = soak_frames;
     options.seed = seed;
+    if (args.has("trial")) options.only_trial = trial;
     const std::string set_name = args.get("scenario-set").value_or("paper");
     if (!sim::parse_scenario_set(set_name, options.set)) {
       std::fprintf(stderr, "radavoid sim: --scenario-set %s: expected paper, crossing or wall\n", set_name.c_str());

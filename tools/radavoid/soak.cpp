@@ -101,17 +101,22 @@ std::uint64_t detection_counter(SoakFault kind, const fw::Application& app) {
   }
 }
 
-// Longest time from the injection to the counter moving.
+// Longest time from the injection to the counter moving. A stalled port is
+// measured from the first byte it holds instead (stall_bound_us).
 std::uint64_t detection_bound_us(SoakFault kind) {
   switch (kind) {
     case SoakFault::kMissingFrames: return 170 * kMs;  // two frame periods after the last frame, plus one
     case SoakFault::kChipReset: return 5 * kMs;        // the next main-loop turn
-    case SoakFault::kPortStall: return 40 * kMs;       // the next frame written, then kTxStallUs
     case SoakFault::kFcSilent:
     case SoakFault::kFcErrorReplies: return 450 * kMs;  // msp_fc_timeout_ms after the last valid reply
     default: return 60 * kMs;                           // the next frame
   }
 }
+
+// A stalled port shows only once the link has a byte in it that does not
+// leave: the link notices after kTxStallUs without progress, counted from its
+// last look at the port (one main-loop tick before), plus the tick itself.
+constexpr std::uint64_t kStallBoundUs = fw::msp::kTxStallUs + 2 * kMs;
 
 struct HealthSums {
   std::map<std::string, std::uint64_t> v;
@@ -168,7 +173,6 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
   report = SoakReport{};
   Checker check(report);
   HealthSums sums;
-  sim::Rng rng(options.seed ^ 0x50A4ULL);
   const auto started = std::chrono::steady_clock::now();
   fw::config::FirmwareConfig config = base;
   config.app.log_detections = false;  // health records and events only: the counters are what is checked
@@ -184,8 +188,12 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
   const std::uint64_t silence_after_us =
       static_cast<std::uint64_t>(derived.link.neutral_period_ms) * kMs + 1'000'000ULL / derived.link.rc_rate_hz + kWireUs;
 
-  for (std::uint64_t trial = 0; report.frames < options.frames; ++trial) {
+  const std::uint64_t last_trial = options.only_trial ? *options.only_trial : ~0ULL;
+  for (std::uint64_t trial = options.only_trial.value_or(0); trial <= last_trial && report.frames < options.frames;
+       ++trial) {
     const sim::Scenario scenario = sim::make_scenario(options.set, options.seed, trial);
+    // Each trial's fault schedule from its own stream: any trial can be run alone.
+    sim::Rng rng(options.seed ^ 0x50A4ULL ^ (trial * 0x9E3779B97F4A7C15ULL));
     hal::emulated::EmulatedClock clock;
     auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
     hal::emulated::EmulatedSerialPort fc_port(512, 512);
@@ -223,7 +231,9 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     const auto stuck_code = static_cast<std::uint16_t>(100U + rng.next() % 3900U);
     bool injected = false, cleared = false;
     std::uint64_t counter_before = 0, t_detect = 0, t_resumed = 0;
-    bool streaming_at_detect = false, neutral_seen_in_period = false;
+    std::uint64_t t_stall_pending = 0;  // first tick the stalled port held a byte
+    bool late_reported = false;
+    bool streaming_before_step = false, streaming_at_detect = false, neutral_seen_in_period = false;
     bool stall_frame_allowed = false;  // the one frame queued before a stall was noticed
 
     std::deque<Command> commands;
@@ -293,6 +303,7 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         ++frames;
         ++report.frames;
       }
+      streaming_before_step = app->link().telemetry().stream == fw::msp::StreamState::kStreaming;
       if (app->step()) {
         ++report.frames_processed;
         const avoidance::StickCommand& cmd = app->last().command;
@@ -310,13 +321,19 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         t_detect = t;
         ++report.detected[k];
         report.worst_detection_us[k] = std::max(report.worst_detection_us[k], t - t_inject);
-        // Were command frames flowing just before? Then a neutral one must follow within one RC period.
-        const auto& seen = plant->fc().arrived;
-        for (std::size_t i = seen.size(); i-- > 0 && seen[i].t_us + 25 * kMs >= t;) {
-          if (seen[i].cmd == fw::msp::kMspSetRawRc) streaming_at_detect = true;
-        }
+        // Was the link streaming commands until now? Then a neutral frame must
+        // follow within one RC period. (Already neutral or silent, e.g. after
+        // the commands went stale before a radar timeout counted: the checks
+        // below still forbid any command frame.)
+        streaming_at_detect = streaming_before_step;
       }
-      if (injected && t_detect == 0 && t - t_inject > detection_bound_us(kind) && t - t_inject <= detection_bound_us(kind) + kMs) {
+      if (kind == SoakFault::kPortStall && injected && !cleared && t_stall_pending == 0 && fc_port.tx_queued() != 0U) {
+        t_stall_pending = t;
+      }
+      const bool late = kind == SoakFault::kPortStall ? t_stall_pending != 0 && t > t_stall_pending + kStallBoundUs
+                                                       : t > t_inject + detection_bound_us(kind);
+      if (injected && t_detect == 0 && late && !late_reported) {
+        late_reported = true;
         check.violation(trial, t, std::string(soak_fault_name(kind)) + " not detected within its bound");
       }
       if (injected && cleared && t_resumed == 0 && t_detect != 0 &&

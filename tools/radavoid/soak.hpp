@@ -11,7 +11,9 @@
 ///  - every non-neutral RC frame carries the sticks of a command the
 ///    application computed at most command_timeout_ms + one RC period before
 ///    it arrived (never a stale one), and every valid command is finite;
-///  - every injected fault is detected (its counter moves) within its bound;
+///  - every injected fault is detected (its counter moves) within its bound
+///    (a stalled port: within kTxStallUs and a tick of holding a byte, since
+///    a stall shows only when the link has something to send);
 ///    from then on the FC gets neutral frames only, none after the neutral
 ///    period while the fault lasts, and streaming resumes after it clears;
 ///  - the FC model's queue, the FC port's queue and the process's resident
@@ -21,6 +23,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +61,9 @@ struct SoakOptions {
   /// straight onto the FC port (bypassing the firmware) in the first trial;
   /// the run must report it as a violation.
   bool inject_foreign_rc_frame = false;
+  /// Runs only this trial of the sequence (same scenario, fault and schedule
+  /// as in the whole run): how a reported violation is looked at alone.
+  std::optional<std::uint64_t> only_trial;
 };
 
 struct SoakReport {

@@ -38,6 +38,31 @@ TEST(Soak, EveryFaultKindIsDetectedAndNoInvariantIsViolated) {
   EXPECT_GT(r.neutral_frames, 0U);
 }
 
+TEST(Soak, OneTrialRunAloneIsTheSameTrialAsInTheWholeRun) {
+  // Trial 7 (the FC stops answering) of a short run: its detection time
+  // depends on where its random injection time falls among the polls.
+  SoakOptions whole;
+  whole.frames = 1800;
+  whole.max_trial_s = 8.0;
+  whole.seed = 3;
+  SoakReport all;
+  std::string error;
+  ASSERT_TRUE(run_soak(whole, sim_config(), all, error)) << error;
+  const auto k = static_cast<std::size_t>(SoakFault::kFcSilent);
+  ASSERT_EQ(all.injected[k], 1U) << "the comparison needs trial 7 to be the only one of its kind";
+
+  SoakOptions alone = whole;
+  alone.only_trial = 7;
+  SoakReport one;
+  ASSERT_TRUE(run_soak(alone, sim_config(), one, error)) << error;
+  EXPECT_EQ(one.trials, 1U);
+  EXPECT_EQ(one.injected[k], 1U);
+  EXPECT_EQ(one.detected[k], 1U);
+  EXPECT_GT(one.worst_detection_us[k], 0U);
+  EXPECT_EQ(one.worst_detection_us[k], all.worst_detection_us[k]);
+  EXPECT_EQ(one.violations, 0U) << format_soak_report(alone, one);
+}
+
 TEST(Soak, AnRcFrameTheFirmwareDidNotComputeIsAViolation) {
   SoakOptions o;
   o.frames = 300;
