@@ -1,2 +1,3 @@
 radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp
-  test_replay_reproduces_sim.cpp test_plot.cpp test_soak.cpp test_host_link.cpp LIBS radavoid_tool_core)
+  test_replay_reproduces_sim.cpp test_plot.cpp test_soak.cpp test_host_link.cpp LIBS radavoid_tool_core
+  radavoid_tool_test_support)

@@ -1,15 +1,11 @@
 // `radavoid capture` through a pseudo-terminal: the board's side writes a
 // log stream with injected corruption into the pty master; capture reads the
 // slave like a real serial port and must keep exactly the good frames.
-#include <fcntl.h>
-#include <termios.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <array>
+#include <chrono>
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -17,43 +13,18 @@
 
 #include "capture.hpp"
 #include "firmware/log/log_records.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-struct Pty {
-  int master = -1;
-  int slave = -1;
-  std::string slave_path;
-  Pty() {
-    master = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) return;
-    slave_path = ::ptsname(master);
-    // Raw before any byte flows: no echo, no line editing, no signals from 0x03.
-    slave = ::open(slave_path.c_str(), O_RDWR | O_NOCTTY);
-    termios t{};
-    ::tcgetattr(slave, &t);
-    ::cfmakeraw(&t);
-    ::tcsetattr(slave, TCSANOW, &t);
-  }
-  ~Pty() {
-    if (slave >= 0) ::close(slave);
-    if (master >= 0) ::close(master);
-  }
-};
+using test::lines;
+using test::slurp;
 
 TEST(Capture, DecodesACorruptedStreamFromAPtyAndKeepsTheGoodFrames) {
-  Pty pty;
-  ASSERT_GE(pty.slave, 0);
-  const std::string out = ::testing::TempDir() + "/radavoid_capture_test";
-  std::filesystem::remove_all(out);
+  test::Pty pty;
+  ASSERT_TRUE(pty.ok());
+  const std::string out = test::fresh_test_dir() + "/capture";
 
   // The stream: 30 frames of detections, each with one detection whose range
   // is the frame number; every 5th frame is corrupted (one byte changed).
@@ -80,23 +51,17 @@ TEST(Capture, DecodesACorruptedStreamFromAPtyAndKeepsTheGoodFrames) {
   }
 
   std::thread capture([&] {
-    const std::string port = pty.slave_path;
+    const std::string port = pty.slave_path();
     const char* argv[] = {"radavoid", "capture", "--port", port.c_str(), "--out", out.c_str(), "--duration-s", "20"};
     EXPECT_EQ(capture_main(8, argv), 0);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // capture opens and configures the port
-  for (std::size_t i = 0; i < stream.size(); i += 64) {
-    const std::size_t n = std::min<std::size_t>(64, stream.size() - i);
-    ASSERT_EQ(::write(pty.master, stream.data() + i, n), static_cast<ssize_t>(n));
-  }
+  EXPECT_TRUE(pty.write_all(stream, 64));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ::close(pty.slave);
-  pty.slave = -1;
-  ::close(pty.master);  // hang up: capture sees EIO and finishes
-  pty.master = -1;
+  pty.hang_up();  // capture sees EIO and finishes
   capture.join();
 
-  const auto rows = lines_of(out + "/detections.csv");
+  const auto rows = lines(slurp(out + "/detections.csv"));
   ASSERT_EQ(rows.size(), good.size() + 1);
   EXPECT_EQ(rows[0], "frame,t_s,range_m,bearing_deg,radial_velocity_mps,snr_db");
   for (std::size_t i = 0; i < good.size(); ++i) {
@@ -109,17 +74,18 @@ TEST(Capture, DecodesACorruptedStreamFromAPtyAndKeepsTheGoodFrames) {
     EXPECT_DOUBLE_EQ(std::stod(t), good[i] * 0.05);
     EXPECT_DOUBLE_EQ(std::stod(range), good[i]);
   }
-  EXPECT_EQ(lines_of(out + "/tracks.csv").size(), 1U);  // header only
+  EXPECT_EQ(lines(slurp(out + "/tracks.csv")).size(), 1U);  // header only
 }
 
 TEST(Capture, BadArgumentsAndUnopenablePortsExitWithTwo) {
-  const char* no_port[] = {"radavoid", "capture", "--out", "/tmp/x"};
+  const std::string out = test::fresh_test_dir() + "/x";
+  const char* no_port[] = {"radavoid", "capture", "--out", out.c_str()};
   EXPECT_EQ(capture_main(4, no_port), 2);
-  const char* bad_baud[] = {"radavoid", "capture", "--port", "/dev/null", "--baud", "12", "--out", "/tmp/x"};
+  const char* bad_baud[] = {"radavoid", "capture", "--port", "/dev/null", "--baud", "12", "--out", out.c_str()};
   EXPECT_EQ(capture_main(8, bad_baud), 2);
-  const char* missing[] = {"radavoid", "capture", "--port", "/nonexistent/tty", "--out", "/tmp/x"};
+  const char* missing[] = {"radavoid", "capture", "--port", "/nonexistent/tty", "--out", out.c_str()};
   EXPECT_EQ(capture_main(6, missing), 2);
-  const char* not_a_tty[] = {"radavoid", "capture", "--port", "/dev/null", "--out", "/tmp/x"};
+  const char* not_a_tty[] = {"radavoid", "capture", "--port", "/dev/null", "--out", out.c_str()};
   EXPECT_EQ(capture_main(6, not_a_tty), 2);
   const char* unknown[] = {"radavoid", "capture", "--colour"};
   EXPECT_EQ(capture_main(3, unknown), 2);

@@ -4,12 +4,16 @@
 #include <string>
 
 #include "config_command.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
+// A file in the running test's own directory (made by its first call).
 std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  static std::string dir;
+  if (dir != test::test_dir_name()) dir = test::fresh_test_dir();
+  const std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
 }

@@ -5,55 +5,24 @@
 // bearing of the obstacle (computed here from truth.csv and the scenario).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "plot_command.hpp"
 #include "replay.hpp"
-#include "sim/if_synthesizer.hpp"
-#include "sim/ifx_txt.hpp"
 #include "sim/scene.hpp"
 #include "sim_command.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(slurp(path));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::istringstream s(line);
-    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    rows.push_back(f);
-  }
-  return rows;
-}
-
-int call(int (*fn)(int, const char* const[]), const std::vector<std::string>& a) {
-  std::vector<const char*> argv;
-  for (const auto& s : a) argv.push_back(s.c_str());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int rc = fn(static_cast<int>(argv.size()), argv.data());
-  (void)testing::internal::GetCapturedStdout();
-  (void)testing::internal::GetCapturedStderr();
-  return rc;
-}
+using test::csv_rows;
+using test::slurp;
 
 std::uint32_t be32(const std::string& s, std::size_t at) {
   return (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at])) << 24) |
@@ -82,18 +51,10 @@ void expect_png(const std::string& path, std::uint32_t width, std::uint32_t heig
   EXPECT_EQ(last, "IEND") << path;
 }
 
-std::string test_dir() {
-  const std::string d = ::testing::TempDir() + "/radavoid_plot_" +
-                        ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
-
 // A point target 6 range cells away, receding at 2 Doppler cells, seen by a
 // hovering radar (no floor, so the target is the only echo).
 TEST(Plot, TheRangeDopplerMapPeaksAtTheTargetsRangeAndSpeed) {
-  const std::string dir = test_dir();
+  const std::string dir = test::fresh_test_dir();
   const hal::RadarConfig radar{};  // the defaults: 16 x 64, 213 333 S/s, 200 MHz in 300 us, 500 us repetition
   // FMCW: a beat of 2 R S / c; one range FFT cell is fs / N of beat.
   const double c = 299792458.0;
@@ -104,24 +65,17 @@ TEST(Plot, TheRangeDopplerMapPeaksAtTheTargetsRangeAndSpeed) {
   const double velocity_cell_mps = lambda_m / (2.0 * 16.0 * 500e-6);
   const double range_m = 6.0 * range_cell_m;
   const double speed_mps = 2.0 * velocity_cell_mps;
-  sim::SimParams params{};
-  params.clutter.floor_enabled = false;
-  sim::IfSynthesizer synth;
-  ASSERT_EQ(synth.configure(radar, params, 11), sim::SimStatus::kOk);
-  sim::Scene scene;
-  scene.points.push_back({{range_m, 0.0, 1.0}, {speed_mps, 0.0, 0.0}, 1.0});
-  sim::VehicleState vehicle;  // at the origin, 1 m up, facing +x
-  {
-    std::ofstream frames(dir + "/frames.txt");
-    std::vector<std::uint16_t> codes(hal::frame_code_count(radar));
-    for (int f = 0; f < 3; ++f) {
-      sim::FrameStats stats;
-      ASSERT_EQ(synth.synthesize(scene, vehicle, 0.05 * f, codes, stats), sim::SimStatus::kOk);
-      ASSERT_TRUE(sim::write_ifx_txt_frame(frames, codes));
-    }
-  }
-  ASSERT_EQ(call(replay_main, {"radavoid", "replay", "--input", dir + "/frames.txt", "--fc", "none", "--map-frame",
-                               "0", "--out", dir}),
+  test::SceneFrames spec;
+  spec.radar = radar;
+  spec.params.clutter.floor_enabled = false;
+  spec.seed = 11;
+  spec.scene.points.push_back({{range_m, 0.0, 1.0}, {speed_mps, 0.0, 0.0}, 1.0});
+  // spec.vehicle: at the origin, 1 m up, facing +x
+  std::vector<std::vector<std::uint16_t>> frames;
+  ASSERT_TRUE(test::synthesize_frames(spec, 3, frames));
+  ASSERT_TRUE(test::write_ifx_txt_file(dir + "/frames.txt", frames));
+  ASSERT_EQ(test::run_quietly(replay_main, {"radavoid", "replay", "--input", dir + "/frames.txt", "--fc", "none",
+                                            "--map-frame", "0", "--out", dir}),
             0);
   const auto cells = csv_rows(dir + "/rdmap.csv");
   ASSERT_FALSE(cells.empty());
@@ -132,55 +86,47 @@ TEST(Plot, TheRangeDopplerMapPeaksAtTheTargetsRangeAndSpeed) {
     EXPECT_EQ(cells[i][0], "0");  // frame 0
     if (std::stod(cells[i][5]) > std::stod(cells[peak][5])) peak = i;
   }
-  EXPECT_EQ(std::stoul(cells[peak][1]), 6U);                     // range bin
-  EXPECT_NEAR(std::stod(cells[peak][3]), range_m, 0.01);         // its range
-  EXPECT_EQ(std::stoul(cells[peak][2]), 2U);                     // Doppler FFT index: +2 cells (receding)
-  EXPECT_NEAR(std::stod(cells[peak][4]), speed_mps, 0.01);       // its velocity
+  EXPECT_EQ(std::stoul(cells[peak][1]), 6U);                // range bin
+  EXPECT_NEAR(std::stod(cells[peak][3]), range_m, 0.01);    // its range
+  EXPECT_EQ(std::stoul(cells[peak][2]), 2U);                // Doppler FFT index: +2 cells (receding)
+  EXPECT_NEAR(std::stod(cells[peak][4]), speed_mps, 0.01);  // its velocity
   // Far above the map's median (the noise).
   std::vector<double> db;
   for (const auto& r : cells) db.push_back(std::stod(r[5]));
   std::nth_element(db.begin(), db.begin() + static_cast<std::ptrdiff_t>(db.size() / 2), db.end());
   EXPECT_GT(std::stod(cells[peak][5]) - db[db.size() / 2], 30.0);
 
-  ASSERT_EQ(call(plot_main, {"radavoid", "plot", dir}), 0);
+  ASSERT_EQ(test::run_quietly(plot_main, {"radavoid", "plot", dir}), 0);
   expect_png(dir + "/rdmap.png", 900, 800);
   EXPECT_FALSE(std::filesystem::exists(dir + "/trajectory.png"));  // a replay has no scenario
 }
 
 TEST(Plot, AMapFrameThatIsNotInTheRecordingIsAnError) {
-  const std::string dir = test_dir();
-  const hal::RadarConfig radar{};
-  sim::IfSynthesizer synth;
-  ASSERT_EQ(synth.configure(radar, sim::SimParams{}, 2), sim::SimStatus::kOk);
-  sim::Scene scene;
-  scene.points.push_back({{3.0, 0.0, 1.0}, {0.0, 0.0, 0.0}, 1.0});
-  {
-    std::ofstream frames(dir + "/frames.txt");
-    std::vector<std::uint16_t> codes(hal::frame_code_count(radar));
-    sim::FrameStats stats;
-    ASSERT_EQ(synth.synthesize(scene, sim::VehicleState{}, 0.0, codes, stats), sim::SimStatus::kOk);
-    ASSERT_TRUE(sim::write_ifx_txt_frame(frames, codes));
-  }
-  EXPECT_EQ(call(replay_main, {"radavoid", "replay", "--input", dir + "/frames.txt", "--fc", "none", "--map-frame",
-                               "5", "--out", dir}),
+  const std::string dir = test::fresh_test_dir();
+  test::SceneFrames spec;
+  spec.seed = 2;
+  spec.scene.points.push_back({{3.0, 0.0, 1.0}, {0.0, 0.0, 0.0}, 1.0});
+  std::vector<std::vector<std::uint16_t>> frames;
+  ASSERT_TRUE(test::synthesize_frames(spec, 1, frames));
+  ASSERT_TRUE(test::write_ifx_txt_file(dir + "/frames.txt", frames));
+  EXPECT_EQ(test::run_quietly(replay_main, {"radavoid", "replay", "--input", dir + "/frames.txt", "--fc", "none",
+                                            "--map-frame", "5", "--out", dir}),
             2);
   EXPECT_FALSE(std::filesystem::exists(dir + "/rdmap.csv"));
-  EXPECT_EQ(call(plot_main, {"radavoid", "plot", dir}), 2);  // nothing to draw
+  EXPECT_EQ(test::run_quietly(plot_main, {"radavoid", "plot", dir}), 2);  // nothing to draw
 }
 
 // A sim run past one static pole: trajectory.png, tracks.png and rdmap.png of
 // the chosen frame, and tracks_truth.csv right against an independent
 // computation of where the pole's near surface is from the vehicle.
 TEST(Plot, ASimRunGivesTheThreePicturesAndTheTruthOfEveryConfirmedTrack) {
-  const std::string dir = test_dir();
-  std::ofstream(dir + "/scenario_in.json")
-      << R"({"arena": {"x_min": -4.5, "x_max": 4.5, "y_min": -4.5, "y_max": 4.5},
-      "vehicle": {"x": -3.0, "y": 0.0, "yaw_deg": 0.0, "speed_mps": 0.8, "radius_m": 0.15},
-      "goal": {"x": 4.0, "y": 0.0}, "obstacles": [{"x": 1.0, "y": 1.2, "radius_m": 0.25}], "duration_s": 3.0})";
-  ASSERT_EQ(call(sim_main, {"radavoid", "sim", "--scenario", dir + "/scenario_in.json", "--map-frame", "30", "--out",
-                            dir + "/run"}),
+  const std::string dir = test::fresh_test_dir();
+  const test::OnePoleScenario scenario{.start_x_m = -3.0, .pole_x_m = 1.0, .pole_y_m = 1.2, .duration_s = 3.0};
+  ASSERT_TRUE(test::write_scenario_file(dir + "/scenario_in.json", scenario));
+  ASSERT_EQ(test::run_quietly(sim_main, {"radavoid", "sim", "--scenario", dir + "/scenario_in.json", "--map-frame",
+                                         "30", "--out", dir + "/run"}),
             0);
-  ASSERT_EQ(call(plot_main, {"radavoid", "plot", dir + "/run"}), 0);
+  ASSERT_EQ(test::run_quietly(plot_main, {"radavoid", "plot", dir + "/run"}), 0);
   expect_png(dir + "/run/trajectory.png", 900, 900);
   expect_png(dir + "/run/tracks.png", 1000, 800);
   expect_png(dir + "/run/rdmap.png", 900, 800);
@@ -199,19 +145,19 @@ TEST(Plot, ASimRunGivesTheThreePicturesAndTheTruthOfEveryConfirmedTrack) {
     }
     ASSERT_NE(v, nullptr) << "no truth row at t = " << t;
     const double yaw = std::stod((*v)[5]) * M_PI / 180.0;
-    const double dx = 1.0 - std::stod((*v)[1]);
-    const double dy = 1.2 - std::stod((*v)[2]);
-    // The near surface, 0.25 m in from the centre toward the vehicle.
+    const double dx = scenario.pole_x_m - std::stod((*v)[1]);
+    const double dy = scenario.pole_y_m - std::stod((*v)[2]);
+    // The near surface, the pole's radius in from the centre toward the vehicle.
     const double centre_m = std::hypot(dx, dy);
     const double bearing_deg = (std::atan2(dy, dx) - yaw) * 180.0 / M_PI;
     EXPECT_EQ(r[5], "0");  // the only obstacle
-    EXPECT_NEAR(std::stod(r[6]), centre_m - 0.25, 1e-5);
+    EXPECT_NEAR(std::stod(r[6]), centre_m - test::kOnePoleRadiusM, 1e-5);
     EXPECT_NEAR(std::stod(r[7]), bearing_deg, 1e-4);
     // Each row's error is the distance between the track and that point.
     const double tr = std::stod(r[3]), tb = std::stod(r[4]) * M_PI / 180.0;
-    const double sr = centre_m - 0.25, sb = bearing_deg * M_PI / 180.0;
-    EXPECT_NEAR(std::stod(r[8]), std::hypot(tr * std::cos(tb) - sr * std::cos(sb), tr * std::sin(tb) - sr * std::sin(sb)),
-                1e-4);
+    const double sr = centre_m - test::kOnePoleRadiusM, sb = bearing_deg * M_PI / 180.0;
+    EXPECT_NEAR(std::stod(r[8]),
+                std::hypot(tr * std::cos(tb) - sr * std::cos(sb), tr * std::sin(tb) - sr * std::sin(sb)), 1e-4);
     if (std::stod(r[8]) < 0.3) ++near;
   }
   // And the tracker does follow the pole (most confirmed points within 0.3 m).

@@ -4,58 +4,36 @@
 // to the FC port is in msp.bin.
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <cmath>
 #include <fstream>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "firmware/hostlink/ifx_frame_message.hpp"
 #include "replay.hpp"
-#include "sim/if_synthesizer.hpp"
-#include "sim/ifx_txt.hpp"
 #include "sim/scene.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
+// 40 frames of one pole, as ifx-txt and as ifx-frames, in the test's own
+// directory (ctest runs the tests in parallel).
 struct Recording {
-  // One directory per test: ctest runs the tests in parallel.
-  std::string dir = ::testing::TempDir() + "/radavoid_replay_" +
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::string dir = test::fresh_test_dir();
   std::string txt = dir + "/frames.txt";
   std::string bin = dir + "/frames.bin";
   Recording() {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    hal::RadarConfig radar{};
-    sim::IfSynthesizer synth;
-    EXPECT_EQ(synth.configure(radar, sim::SimParams{}, 3), sim::SimStatus::kOk);
-    sim::Scene scene;
-    scene.poles.push_back(sim::Pole{5.0, 0.5, 0.25});
-    sim::VehicleState vehicle;
-    vehicle.position_m = {0.0, 0.0, 1.0};
-    std::ofstream t(txt);
-    std::ofstream b(bin, std::ios::binary);
-    std::vector<std::uint16_t> codes(hal::frame_code_count(radar));
-    std::vector<std::uint8_t> message(fw::hostlink::frame_message_bytes(codes.size()));
-    for (int f = 0; f < 40; ++f) {
-      sim::FrameStats stats;
-      EXPECT_EQ(synth.synthesize(scene, vehicle, 0.05 * f, codes, stats), sim::SimStatus::kOk);
-      EXPECT_TRUE(sim::write_ifx_txt_frame(t, codes));
-      std::size_t n = 0;
-      EXPECT_EQ(fw::hostlink::encode_frame_message(codes, {16, 64}, static_cast<std::uint32_t>(f), 3, message, n),
-                fw::hostlink::MessageStatus::kOk);
-      b.write(reinterpret_cast<const char*>(message.data()), static_cast<std::streamsize>(n));
-    }
+    test::SceneFrames spec;
+    spec.seed = 3;
+    spec.scene.poles.push_back(sim::Pole{5.0, 0.5, 0.25});
+    spec.vehicle.position_m = {0.0, 0.0, 1.0};
+    std::vector<std::vector<std::uint16_t>> frames;
+    EXPECT_TRUE(test::synthesize_frames(spec, 40, frames));
+    EXPECT_TRUE(test::write_ifx_txt_file(txt, frames));
+    EXPECT_TRUE(test::write_ifx_frames_file(bin, spec.radar, frames, 3));
   }
 };
 
@@ -65,17 +43,12 @@ int replay(const std::string& input, const std::string& out, const char* format 
     a.push_back("--format");
     a.push_back(format);
   }
-  std::vector<const char*> argv;
-  for (const auto& s : a) argv.push_back(s.c_str());
-  testing::internal::CaptureStdout();
-  const int rc = replay_main(static_cast<int>(argv.size()), argv.data());
-  (void)testing::internal::GetCapturedStdout();
-  return rc;
+  return test::run_quietly(replay_main, a);
 }
 
 TEST(Replay, BothRecordingFormatsGiveTheSameDetectionsOfThePole) {
   Recording rec;
-  ASSERT_EQ(replay(rec.txt, rec.dir + "/out_txt"), 0);                 // format guessed: ifx-txt
+  ASSERT_EQ(replay(rec.txt, rec.dir + "/out_txt"), 0);  // format guessed: ifx-txt
   ASSERT_EQ(replay(rec.bin, rec.dir + "/out_bin", "ifx-frames"), 0);
   const std::string a = slurp(rec.dir + "/out_txt/detections.csv");
   EXPECT_EQ(a, slurp(rec.dir + "/out_bin/detections.csv"));

@@ -11,42 +11,21 @@
 // comparison is exact (byte for byte), for the tracks as for the detections.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "replay.hpp"
 #include "sim_command.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream s(text);
-  for (std::string l; std::getline(s, l);) out.push_back(l);
-  return out;
-}
-
-int call(int (*fn)(int, const char* const[]), const std::vector<std::string>& a) {
-  std::vector<const char*> argv;
-  for (const auto& s : a) argv.push_back(s.c_str());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int rc = fn(static_cast<int>(argv.size()), argv.data());
-  (void)testing::internal::GetCapturedStdout();
-  (void)testing::internal::GetCapturedStderr();
-  return rc;
-}
+using test::lines;
+using test::run_quietly;
+using test::slurp;
 
 // One closed-loop run per test (ctest runs the tests in parallel, each in its
 // own directory): a pole 2.2 m
@@ -55,19 +34,13 @@ int call(int (*fn)(int, const char* const[]), const std::vector<std::string>& a)
 class ReplayOfSim : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::filesystem::remove_all(dir());
-    std::filesystem::create_directories(dir());
-    std::ofstream(dir() + "/scenario_in.json")
-        << R"({"arena": {"x_min": -4.5, "x_max": 4.5, "y_min": -4.5, "y_max": 4.5},
-      "vehicle": {"x": -2.0, "y": 0.0, "yaw_deg": 0.0, "speed_mps": 0.8, "radius_m": 0.15},
-      "goal": {"x": 4.0, "y": 0.0}, "obstacles": [{"x": 0.2, "y": 0.3, "radius_m": 0.25}], "duration_s": 3.0})";
-    sim_rc_ = call(sim_main, {"radavoid", "sim", "--scenario", dir() + "/scenario_in.json", "--seed", "7", "--out",
-                              run(), "--frames-out", frames()});
+    (void)test::fresh_test_dir();
+    ASSERT_TRUE(test::write_scenario_file(dir() + "/scenario_in.json",
+                                          {.start_x_m = -2.0, .pole_x_m = 0.2, .pole_y_m = 0.3, .duration_s = 3.0}));
+    sim_rc_ = run_quietly(sim_main, {"radavoid", "sim", "--scenario", dir() + "/scenario_in.json", "--seed", "7",
+                                     "--out", run(), "--frames-out", frames()});
   }
-  static std::string dir() {
-    return ::testing::TempDir() + "/radavoid_replay_of_sim_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  }
+  static std::string dir() { return test::test_dir_name(); }
   static std::string run() { return dir() + "/run"; }
   static std::string frames() { return dir() + "/frames.txt"; }
   static std::string session() { return frames() + ".session.csv"; }
@@ -77,8 +50,8 @@ class ReplayOfSim : public ::testing::Test {
 TEST_F(ReplayOfSim, TheSessionReplayGivesTheSameDetectionsTracksCommandsAndMspBytes) {
   ASSERT_EQ(sim_rc_, 0);
   const std::string out = dir() + "/replayed";
-  ASSERT_EQ(call(replay_main, {"radavoid", "replay", "--input", frames(), "--config", run() + "/config.cfg",
-                               "--session", session(), "--out", out}),
+  ASSERT_EQ(run_quietly(replay_main, {"radavoid", "replay", "--input", frames(), "--config", run() + "/config.cfg",
+                                      "--session", session(), "--out", out}),
             0);
   const std::string detections = slurp(run() + "/detections.csv");
   const std::string tracks = slurp(run() + "/tracks.csv");
@@ -103,8 +76,8 @@ TEST_F(ReplayOfSim, TheSessionReplayGivesTheSameDetectionsTracksCommandsAndMspBy
 TEST_F(ReplayOfSim, WithoutTheSessionTheDetectionsStillAgreeButForTheirTimes) {
   ASSERT_EQ(sim_rc_, 0);
   const std::string out = dir() + "/replayed_fc_model";
-  ASSERT_EQ(call(replay_main, {"radavoid", "replay", "--input", frames(), "--config", run() + "/config.cfg", "--out",
-                               out}),
+  ASSERT_EQ(run_quietly(replay_main,
+                        {"radavoid", "replay", "--input", frames(), "--config", run() + "/config.cfg", "--out", out}),
             0);
   const auto drop_time = [](const std::string& row) {
     const auto a = row.find(',');
@@ -126,18 +99,17 @@ TEST_F(ReplayOfSim, ASessionThatDoesNotMatchTheRecordingIsRefused) {
     std::ofstream shorter(dir() + "/frames59.txt");
     for (std::size_t i = 0; i < 59U * 4096U; ++i) shorter << all[i] << '\n';
   }
-  EXPECT_EQ(call(replay_main, {"radavoid", "replay", "--input", dir() + "/frames59.txt", "--config",
-                               run() + "/config.cfg", "--session", session(), "--out", dir() + "/x"}),
+  EXPECT_EQ(run_quietly(replay_main, {"radavoid", "replay", "--input", dir() + "/frames59.txt", "--config",
+                                      run() + "/config.cfg", "--session", session(), "--out", dir() + "/x"}),
             2);
   // --session and --fc exclude each other.
-  EXPECT_EQ(call(replay_main, {"radavoid", "replay", "--input", frames(), "--session", session(), "--fc", "inav",
-                               "--out", dir() + "/y"}),
+  EXPECT_EQ(run_quietly(replay_main, {"radavoid", "replay", "--input", frames(), "--session", session(), "--fc", "inav",
+                                      "--out", dir() + "/y"}),
             2);
 }
 
 TEST(ReplaySession, MalformedSessionFilesAreRefusedNamingTheLine) {
-  const std::string dir = ::testing::TempDir() + "/radavoid_session_bad";
-  std::filesystem::create_directories(dir);
+  const std::string dir = test::fresh_test_dir();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"no_header.csv", "1000,frame,\n1000,end,\n"},
       {"bad_hex.csv", "t_us,event,data\n1000,fc,24zz\n2000,end,\n"},

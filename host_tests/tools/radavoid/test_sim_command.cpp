@@ -12,33 +12,22 @@
 
 #include "plot_command.hpp"
 #include "sim_command.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::tools {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
-int run(std::vector<std::string> a) {
-  std::vector<const char*> argv;
-  for (const auto& s : a) argv.push_back(s.c_str());
-  testing::internal::CaptureStdout();
-  const int rc = sim_main(static_cast<int>(argv.size()), argv.data());
-  (void)testing::internal::GetCapturedStdout();
-  return rc;
+int run(const std::vector<std::string>& args) {
+  return test::run_quietly(sim_main, args);
 }
 
 TEST(SimCommand, OneScenarioWritesEveryOutputFile) {
-  const std::string dir = ::testing::TempDir() + "/radavoid_sim_one";
-  std::filesystem::remove_all(dir);
-  const std::string scenario = dir + ".json";
-  std::ofstream(scenario) << R"({"arena": {"x_min": -4.5, "x_max": 4.5, "y_min": -4.5, "y_max": 4.5},
-    "vehicle": {"x": -4.0, "y": 0.0, "yaw_deg": 0.0, "speed_mps": 0.8, "radius_m": 0.15},
-    "goal": {"x": 4.0, "y": 0.0}, "obstacles": [{"x": 0.0, "y": 1.5, "radius_m": 0.25}], "duration_s": 4.0})";
+  const std::string dir = test::fresh_test_dir() + "/run";
+  const std::string scenario = test::test_dir_name() + "/scenario.json";
+  ASSERT_TRUE(
+      test::write_scenario_file(scenario, {.start_x_m = -4.0, .pole_x_m = 0.0, .pole_y_m = 1.5, .duration_s = 4.0}));
   ASSERT_EQ(run({"radavoid", "sim", "--scenario", scenario, "--out", dir, "--frames-out", dir + "/frames.txt"}), 0);
   for (const char* f : {"detections.csv", "tracks.csv", "commands.csv", "truth.csv", "summary.json", "msp.bin"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
@@ -68,7 +57,7 @@ TEST(SimCommand, OneScenarioWritesEveryOutputFile) {
 }
 
 TEST(SimCommand, BatchWritesOneLinePerTrialAndBadInputExitsWithTwo) {
-  const std::string dir = ::testing::TempDir() + "/radavoid_sim_batch";
+  const std::string dir = test::fresh_test_dir();
   ASSERT_EQ(run({"radavoid", "sim", "--batch", "3", "--scenario-set", "paper", "--seed", "5", "--out", dir}), 0);
   std::istringstream trials(slurp(dir + "/trials.csv"));
   int lines = 0;
@@ -78,6 +67,35 @@ TEST(SimCommand, BatchWritesOneLinePerTrialAndBadInputExitsWithTwo) {
   EXPECT_EQ(run({"radavoid", "sim", "--out", dir}), 2);
   std::ofstream(dir + "/bad.json") << R"({"arena": {"x_min": -4.5}, "colour": 1})";
   EXPECT_EQ(run({"radavoid", "sim", "--scenario", dir + "/bad.json", "--out", dir}), 2);
+}
+
+// What the user sees for a bad scenario file: exit status 2 and one line
+// naming the command, the file, the line and the field (the same reader
+// serves `sim --scenario` and `plot` of a run's scenario.json).
+TEST(SimCommand, ABadScenarioFileIsRefusedNamingTheFileTheLineAndTheField) {
+  const std::string dir = test::fresh_test_dir();
+  const std::string path = dir + "/scenario.json";
+  ASSERT_TRUE(
+      test::write_scenario_file(path, {.start_x_m = -4.0, .pole_x_m = 0.0, .pole_y_m = 1.5, .duration_s = 4.0}));
+  std::string text = slurp(path);
+  const std::string pole_x = "\"obstacles\": [{\"x\": 0,";
+  ASSERT_NE(text.find(pole_x), std::string::npos) << text;
+  text.replace(text.find(pole_x), pole_x.size(), "\"obstacles\": [{\"x\": 150,");  // line 4
+  std::ofstream(path) << text;
+  const std::string expected = path + ": line 4: key 'obstacles[0].x' = 150: out of range, allowed [-100..100]";
+  test::ToolRun r = test::run_tool(sim_main, {"radavoid", "sim", "--scenario", path, "--out", dir + "/run"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.err, "radavoid sim: " + expected + "\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run/summary.json"));
+  r = test::run_tool(plot_main, {"radavoid", "plot", dir});  // dir holds scenario.json as a run would
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.err, "radavoid plot: " + expected + "\n");
+
+  std::ofstream(path) << text.substr(0, text.size() / 2);  // cut off in the middle
+  r = test::run_tool(sim_main, {"radavoid", "sim", "--scenario", path, "--out", dir + "/run"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(r.err.rfind("radavoid sim: " + path + ": line ", 0), 0U) << r.err;
+  EXPECT_NE(r.err.find("the text ends inside a value"), std::string::npos) << r.err;
 }
 
 // Percentiles by linear interpolation between order statistics: for 1..101
@@ -114,9 +132,9 @@ TEST(SimCommand, BatchStatsCountOutcomesAndClearance) {
 // the same outcome, now with every output file; the batch's summary.json
 // agrees with its trials.csv.
 TEST(SimCommand, TrialReproducesTheBatchTrialAndSummaryAgreesWithTrials) {
-  const std::string dir = ::testing::TempDir() + "/radavoid_sim_trial";
-  ASSERT_EQ(run({"radavoid", "sim", "--batch", "2", "--scenario-set", "crossing", "--seed", "7", "--mode",
-                 "sidestep", "--out", dir + "/batch"}),
+  const std::string dir = test::fresh_test_dir();
+  ASSERT_EQ(run({"radavoid", "sim", "--batch", "2", "--scenario-set", "crossing", "--seed", "7", "--mode", "sidestep",
+                 "--out", dir + "/batch"}),
             0);
   std::istringstream trials(slurp(dir + "/batch/trials.csv"));
   std::string line;

@@ -6,4 +6,4 @@ radavoid_gtest(sim_tests
 radavoid_gtest(sim_loop_tests
   SOURCES test_fc_model.cpp test_vehicle_model.cpp test_collision_truth.cpp test_scenario.cpp
           test_flight_plant.cpp
-  LIBS radavoid_sim radavoid_firmware_core radavoid_hal_emulated)
+  LIBS radavoid_sim radavoid_firmware_core radavoid_hal_emulated radavoid_tool_test_support)
