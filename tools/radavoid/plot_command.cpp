@@ -372,14 +372,10 @@ int plot_main(int argc, const char* const argv[]) {
   std::string error;
   bool drew = false;
   if (exists(dir + "/scenario.json")) {
-    std::ifstream scen_in(dir + "/scenario.json");
-    std::ostringstream scen_text;
-    scen_text << scen_in.rdbuf();
     sim::Scenario scenario;
-    const sim::ScenarioResult parsed = sim::parse_scenario_json(scen_text.str(), scenario);
-    if (!scen_in || parsed.status != sim::ScenarioStatus::kOk) {
-      std::fprintf(stderr, "radavoid plot: %s/scenario.json: %s\n", dir.c_str(),
-                   scen_in ? parsed.message.c_str() : "cannot be read");
+    const sim::ScenarioResult parsed = sim::load_scenario_file(dir + "/scenario.json", scenario);
+    if (parsed.status != sim::ScenarioStatus::kOk) {
+      std::fprintf(stderr, "radavoid plot: %s\n", parsed.message.c_str());
       return 2;
     }
     std::vector<Row> truth;

@@ -327,15 +327,10 @@ int sim_main(int argc, const char* const argv[]) {
     return report.violations == 0U ? 0 : 1;
   }
   if (const auto path = args.get("scenario")) {
-    std::string text;
-    if (!read_text_file(*path, text, error)) {
-      std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
-      return 2;
-    }
     sim::Scenario scenario;
-    const sim::ScenarioResult parsed = sim::parse_scenario_json(text, scenario);
+    const sim::ScenarioResult parsed = sim::load_scenario_file(*path, scenario);
     if (parsed.status != sim::ScenarioStatus::kOk) {
-      std::fprintf(stderr, "radavoid sim: %s: %s\n", path->c_str(), parsed.message.c_str());
+      std::fprintf(stderr, "radavoid sim: %s\n", parsed.message.c_str());
       return 2;
     }
     TrialResult r;

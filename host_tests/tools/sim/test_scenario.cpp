@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sim/scenario.hpp"
+#include "tool_test_support.hpp"
 
 namespace radavoid::sim {
 namespace {
@@ -118,6 +121,73 @@ TEST(ScenarioReader, NumbersOutsideTheirRangeAreNamedWithTheRange) {
   EXPECT_EQ(r.status, ScenarioStatus::kOutOfRange);
 }
 
+// Every kind of field error, each message naming the field in full with the
+// line of the offending text (kExample's lines: 2 arena, 3 vehicle, 4 goal,
+// 6 and 7 the obstacles, 9 duration_s).
+TEST(ScenarioReader, EveryFieldErrorNamesTheFieldAndItsLine) {
+  struct Case {
+    std::string from, to;
+    ScenarioStatus status;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"\"speed_mps\": 0.8", "\"speed_mps\": 12", ScenarioStatus::kOutOfRange,
+       "line 3: key 'vehicle.speed_mps' = 12: out of range, allowed (0..10]"},
+      {"\"speed_mps\": 0.8", "\"speed_mps\": \"fast\"", ScenarioStatus::kWrongType,
+       "line 3: key 'vehicle.speed_mps' must be a number, not a string"},
+      {"\"goal\": {\"x\": 4.0, \"y\": 0.0}", "\"goal\": {\"x\": 4.0}", ScenarioStatus::kMissingKey,
+       "line 4: missing key 'goal.y'"},
+      {"\"arena\": {\"x_min\": -4.5, \"x_max\": 4.5, \"y_min\": -4.5, \"y_max\": 4.5},", "",
+       ScenarioStatus::kMissingKey, "line 1: missing key 'arena'"},
+      {"\"goal\": {\"x\": 4.0, \"y\": 0.0}", "\"goal\": [4.0, 0.0]", ScenarioStatus::kWrongType,
+       "line 4: 'goal' must be an object, not an array"},
+      {"\"x_min\": -4.5", "\"x_min\": 4.5", ScenarioStatus::kInconsistent,
+       "line 2: arena: x_min < x_max and y_min < y_max required"},
+      {"\"vy_mps\": 0.0}", "\"vy_mps\": 0.0, \"kind\": \"car\"}", ScenarioStatus::kOutOfRange,
+       "line 7: key 'obstacles[1].kind' = \"car\": allowed \"pole\" or \"person\""},
+      {"\"vy_mps\": 0.0}", "\"vy_mps\": 0.0, \"kind\": 2}", ScenarioStatus::kWrongType,
+       "line 7: key 'obstacles[1].kind' must be a string, not a number"},
+      {"\"vy_mps\": 0.0}", "\"vy_mps\": 11}", ScenarioStatus::kOutOfRange,
+       "line 7: key 'obstacles[1].vy_mps' = 11: out of range, allowed [-10..10]"},
+      {"\"duration_s\": 20.0", "\"goal_reachable\": 1, \"duration_s\": 20.0", ScenarioStatus::kWrongType,
+       "line 9: key 'goal_reachable' must be true or false, not a number"},
+      {"\"duration_s\": 20.0", "\"walls\": 3, \"duration_s\": 20.0", ScenarioStatus::kWrongType,
+       "line 9: key 'walls' must be an array, not a number"},
+      {"\"duration_s\": 20.0", "\"walls\": [1], \"duration_s\": 20.0", ScenarioStatus::kWrongType,
+       "line 9: 'walls[0]' must be an object, not a number"},
+      {"\"duration_s\": 20.0", "\"walls\": [{\"x0\": 1, \"y0\": 1, \"x1\": 1, \"y1\": 1}], \"duration_s\": 20.0",
+       ScenarioStatus::kInconsistent, "line 9: walls[0]: the ends must be at least 0.01 m apart"},
+      {"\"duration_s\": 20.0", "\"walls\": [{\"x0\": 1, \"y0\": 1, \"x\": 1}], \"duration_s\": 20.0",
+       ScenarioStatus::kUnknownKey, "line 9: unknown key 'walls[0].x'"},
+  };
+  for (const auto& c : cases) {
+    Scenario s;
+    s.speed_mps = 1.234;
+    const auto r = parse(replaced(kExample, c.from, c.to), s);
+    EXPECT_EQ(r.status, c.status) << c.to << ": " << r.message;
+    EXPECT_EQ(r.message, c.message) << c.to;
+    EXPECT_EQ(s.speed_mps, 1.234) << c.to;  // nothing changed
+  }
+  Scenario s;
+  const auto r = parse("[]", s);
+  EXPECT_EQ(r.status, ScenarioStatus::kWrongType);
+  EXPECT_EQ(r.message, "line 1: the top level must be an object, not an array");
+}
+
+TEST(ScenarioReader, EscapesInKeysAndStringsAreDecoded) {
+  Scenario s;
+  auto r = parse(replaced(kExample, "\"vy_mps\": 0.0}", "\"\\u0076y_mps\": 1.0, \"kind\": \"p\\u0065rson\"}"), s);
+  ASSERT_EQ(r.status, ScenarioStatus::kOk) << r.message;
+  EXPECT_EQ(s.obstacles[1].disc.vy_mps, 1.0);
+  EXPECT_EQ(s.obstacles[1].type, ObstacleType::kPerson);
+  r = parse(replaced(kExample, "\"vy_mps\": 0.0}", "\"vy_mps\": 0.0, \"kind\": \"\\\"pole\\\"\\t\"}"), s);
+  EXPECT_EQ(r.status, ScenarioStatus::kOutOfRange);
+  EXPECT_EQ(r.message, "line 7: key 'obstacles[1].kind' = \"\"pole\"\t\": allowed \"pole\" or \"person\"");
+  r = parse(replaced(kExample, "\"vy_mps\": 0.0}", "\"vy_mps\": 0.0, \"kind\": \"po\\le\"}"), s);
+  EXPECT_EQ(r.status, ScenarioStatus::kSyntax);
+  EXPECT_EQ(r.message, "line 7: bad escape in a string");
+}
+
 TEST(ScenarioReader, MalformedNumbersAreSyntaxErrors) {
   for (const char* bad : {"01", "1.", "1.e3", "+1", ".5", "1e", "1e+", "--1", "NaN", "Infinity", "0x10", "1,5"}) {
     Scenario s;
@@ -170,6 +240,62 @@ TEST(ScenarioReader, BoundsAreEnforced) {
   EXPECT_EQ(parse(head + "\"obstacles\": " + many + "}", s).status, ScenarioStatus::kTooLarge);
   EXPECT_EQ(parse(std::string(100, '[') + std::string(100, ']'), s).status, ScenarioStatus::kTooLarge);
   EXPECT_EQ(parse(kExample + std::string(kScenarioMaxBytes, ' '), s).status, ScenarioStatus::kTooLarge);
+}
+
+TEST(ScenarioReader, TooManyObstaclesNamesTheKeyAndTheLimit) {
+  std::string many = "[";
+  for (std::size_t i = 0; i <= kScenarioMaxObstacles; ++i)
+    many += std::string(i == 0 ? "" : ",") + "{\"x\": 0, \"y\": 1}";
+  const std::string head = kExample.substr(0, kExample.find("\"obstacles\""));
+  Scenario s;
+  const auto r = parse(head + "\"obstacles\": " + many + "]}", s);
+  EXPECT_EQ(r.status, ScenarioStatus::kTooLarge);
+  EXPECT_EQ(r.message, "line 5: key 'obstacles' has more than " + std::to_string(kScenarioMaxObstacles) + " entries");
+}
+
+// A scenario file's errors name the file first, then the line and the field.
+TEST(ScenarioFile, ErrorsNameTheFileTheLineAndTheField) {
+  const std::string dir = tools::test::fresh_test_dir();
+  Scenario s;
+  s.speed_mps = 1.234;
+
+  const std::string out_of_range = dir + "/fast.json";
+  std::ofstream(out_of_range) << replaced(kExample, "\"speed_mps\": 0.8", "\"speed_mps\": 12");
+  auto r = load_scenario_file(out_of_range, s);
+  EXPECT_EQ(r.status, ScenarioStatus::kOutOfRange);
+  EXPECT_EQ(r.message, out_of_range + ": line 3: key 'vehicle.speed_mps' = 12: out of range, allowed (0..10]");
+
+  const std::string malformed = dir + "/cut.json";
+  std::ofstream(malformed) << kExample.substr(0, kExample.find("\"goal\""));
+  r = load_scenario_file(malformed, s);
+  EXPECT_EQ(r.status, ScenarioStatus::kTruncated);
+  EXPECT_EQ(r.message, malformed + ": line 4: the text ends inside a value");
+
+  const std::string syntax = dir + "/syntax.json";
+  std::ofstream(syntax) << replaced(kExample, "\"speed_mps\": 0.8,", "\"speed_mps\": 0.8;");
+  r = load_scenario_file(syntax, s);
+  EXPECT_EQ(r.status, ScenarioStatus::kSyntax);
+  EXPECT_EQ(r.message, syntax + ": line 3: expected ',' or '}'");
+
+  const std::string large = dir + "/large.json";
+  std::ofstream(large) << kExample << std::string(kScenarioMaxBytes, ' ');
+  r = load_scenario_file(large, s);
+  EXPECT_EQ(r.status, ScenarioStatus::kTooLarge);
+  EXPECT_EQ(r.message, large + ": line 1: the file is larger than " + std::to_string(kScenarioMaxBytes) + " bytes");
+
+  const std::string missing = dir + "/none.json";
+  r = load_scenario_file(missing, s);
+  EXPECT_EQ(r.status, ScenarioStatus::kUnreadable);
+  EXPECT_EQ(r.message, missing + ": cannot be read");
+  EXPECT_EQ(s.speed_mps, 1.234);  // no failed read changed it
+
+  const std::string good = dir + "/good.json";
+  std::ofstream(good) << kExample;
+  r = load_scenario_file(good, s);
+  ASSERT_EQ(r.status, ScenarioStatus::kOk) << r.message;
+  EXPECT_TRUE(r.message.empty());
+  EXPECT_EQ(s.speed_mps, 0.8);
+  EXPECT_EQ(s.obstacles.size(), 2U);
 }
 
 void expect_same(const Scenario& a, const Scenario& b) {

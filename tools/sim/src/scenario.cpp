@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <optional>
 #include <ostream>
@@ -174,95 +176,74 @@ class JsonParser {
       }
       if (at_end()) return truncated();
       const char e = t_[pos_++];
-      switch (e) {
-        case '"':
-          out.push_back('"');
-          break;
-        case '\\':
-          out.push_back('\\');
-          break;
-        case '/':
-          out.push_back('/');
-          break;
-        case 'b':
-          out.push_back('\b');
-          break;
-        case 'f':
-          out.push_back('\f');
-          break;
-        case 'n':
-          out.push_back('\n');
-          break;
-        case 'r':
-          out.push_back('\r');
-          break;
-        case 't':
-          out.push_back('\t');
-          break;
-        case 'u': {
-          if (t_.size() - pos_ < 4) return truncated();
-          unsigned v = 0;
-          for (int i = 0; i < 4; ++i) {
-            const char h = t_[pos_++];
-            v <<= 4U;
-            if (h >= '0' && h <= '9') {
-              v |= static_cast<unsigned>(h - '0');
-            } else if (h >= 'a' && h <= 'f') {
-              v |= static_cast<unsigned>(h - 'a' + 10);
-            } else if (h >= 'A' && h <= 'F') {
-              v |= static_cast<unsigned>(h - 'A' + 10);
-            } else {
-              return fail(ScenarioStatus::kSyntax, "bad \\u escape");
-            }
-          }
-          // Keys and kinds are ASCII; anything else is kept as '?'.
-          out.push_back(v < 0x80 && v >= 0x20 ? static_cast<char>(v) : '?');
-          break;
-        }
-        default:
-          return fail(ScenarioStatus::kSyntax, "bad escape in a string");
+      constexpr std::string_view kEscapes = "\"\\/bfnrt";  // \" \\ \/ \b \f \n \r \t
+      constexpr std::string_view kMeanings = "\"\\/\b\f\n\r\t";
+      if (const auto k = kEscapes.find(e); k != std::string_view::npos) {
+        out.push_back(kMeanings[k]);
+        continue;
       }
+      if (e != 'u') return fail(ScenarioStatus::kSyntax, "bad escape in a string");
+      if (t_.size() - pos_ < 4) return truncated();
+      unsigned v = 0;
+      for (int i = 0; i < 4; ++i) {
+        const char h = t_[pos_++];
+        v <<= 4U;
+        if (h >= '0' && h <= '9') {
+          v |= static_cast<unsigned>(h - '0');
+        } else if (h >= 'a' && h <= 'f') {
+          v |= static_cast<unsigned>(h - 'a' + 10);
+        } else if (h >= 'A' && h <= 'F') {
+          v |= static_cast<unsigned>(h - 'A' + 10);
+        } else {
+          return fail(ScenarioStatus::kSyntax, "bad \\u escape");
+        }
+      }
+      // Keys and kinds are ASCII; anything else is kept as '?'.
+      out.push_back(v < 0x80 && v >= 0x20 ? static_cast<char>(v) : '?');
     }
+  }
+
+  // The opening bracket of an array or an object; `done` when it is empty.
+  bool open(char close, bool& done) {
+    ++pos_;
+    skip_ws();
+    if (at_end()) return truncated();
+    done = t_[pos_] == close;
+    if (done) ++pos_;
+    return true;
+  }
+  // After an item of an array or an object: ',' (another follows) or the
+  // closing bracket (`done`); anything else is an error.
+  bool after_item(char close, bool& done) {
+    skip_ws();
+    if (at_end()) return truncated();
+    if (t_[pos_] != ',' && t_[pos_] != close) {
+      return fail(ScenarioStatus::kSyntax, std::string("expected ',' or '") + close + "'");
+    }
+    done = t_[pos_] == close;
+    ++pos_;
+    return true;
   }
 
   bool array(std::size_t index, std::size_t depth) {
     pool_[index].type = JValue::Type::kArray;
-    ++pos_;
-    skip_ws();
-    if (at_end()) return truncated();
-    if (t_[pos_] == ']') {
-      ++pos_;
-      return true;
-    }
-    for (;;) {
+    bool done = false;
+    if (!open(']', done)) return false;
+    while (!done) {  // every item consumes text: bounded by the text's length
       skip_ws();
       std::size_t item = 0;
       if (!value(item, depth + 1)) return false;
       pool_[index].items.push_back(item);
-      skip_ws();
-      if (at_end()) return truncated();
-      if (t_[pos_] == ',') {
-        ++pos_;
-        continue;
-      }
-      if (t_[pos_] == ']') {
-        ++pos_;
-        return true;
-      }
-      return fail(ScenarioStatus::kSyntax, "expected ',' or ']'");
+      if (!after_item(']', done)) return false;
     }
+    return true;
   }
 
   bool object(std::size_t index, std::size_t depth) {
     pool_[index].type = JValue::Type::kObject;
-    ++pos_;
-    skip_ws();
-    if (at_end()) return truncated();
-    if (t_[pos_] == '}') {
-      ++pos_;
-      return true;
-    }
-    for (;;) {
+    bool done = false;
+    if (!open('}', done)) return false;
+    while (!done) {  // every member consumes text: bounded by the text's length
       skip_ws();
       if (at_end()) return truncated();
       if (t_[pos_] != '"') return fail(ScenarioStatus::kSyntax, "expected a key in quotes");
@@ -282,18 +263,9 @@ class JsonParser {
       pool_[index].keys.push_back(std::move(key));
       pool_[index].key_lines.push_back(key_line);
       pool_[index].items.push_back(item);
-      skip_ws();
-      if (at_end()) return truncated();
-      if (t_[pos_] == ',') {
-        ++pos_;
-        continue;
-      }
-      if (t_[pos_] == '}') {
-        ++pos_;
-        return true;
-      }
-      return fail(ScenarioStatus::kSyntax, "expected ',' or '}'");
+      if (!after_item('}', done)) return false;
     }
+    return true;
   }
 
   std::string_view t_;
@@ -303,90 +275,169 @@ class JsonParser {
   ScenarioResult err_;
 };
 
-// --- the schema ----------------------------------------------------------------
+// --- the schema: one reader for the fields of every object -----------------------
 
+/// The allowed values of a number field: [lo, hi], or (lo, hi] when lo_open.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool lo_open = false;
+
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && v <= hi; }
+  std::string text() const {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s%g..%g]", lo_open ? "(" : "[", lo, hi);
+    return b;
+  }
+};
+
+enum class Need : std::uint8_t { kOptional, kRequired };
+
+/// One reading of a file's values, and its first error: once an error is
+/// recorded every later read does nothing, so a reader is a plain sequence of
+/// field reads and the message is about the first bad field.
 class Schema {
  public:
   explicit Schema(const std::vector<JValue>& pool) : pool_(pool) {}
 
-  bool failed() const { return err_.status != ScenarioStatus::kOk; }
-  ScenarioResult error() const { return err_; }
-
-  bool fail(ScenarioStatus s, std::size_t line, const std::string& what) {
-    if (!failed()) {
+  bool ok() const { return err_.status == ScenarioStatus::kOk; }
+  const ScenarioResult& error() const { return err_; }
+  const JValue& at(std::size_t v) const { return pool_[v]; }
+  void fail(ScenarioStatus s, std::size_t line, const std::string& what) {
+    if (ok()) {
       err_.status = s;
       err_.message = "line " + std::to_string(line) + ": " + what;
     }
-    return false;
   }
 
-  // The object must be an object with only the allowed keys.
-  bool object(std::size_t v, const std::string& path, std::initializer_list<std::string_view> allowed) {
-    const JValue& o = pool_[v];
+ private:
+  const std::vector<JValue>& pool_;
+  ScenarioResult err_;
+};
+
+/// One object of the file, named by its path ("" for the top level,
+/// "vehicle", "obstacles[2]"). Opening it checks that it is an object with
+/// only the allowed keys; each field read checks presence, JSON type and
+/// value, stores the value only when all are right, and otherwise records
+/// the error with the line of the offending text and the field's full name
+/// ("vehicle.speed_mps"). A missing optional field leaves its output alone.
+class Fields {
+ public:
+  Fields(Schema& schema, std::size_t value, std::string path, std::initializer_list<std::string_view> allowed)
+      : schema_(schema), value_(value), path_(std::move(path)) {
+    if (!schema_.ok()) return;
+    const JValue& o = schema_.at(value_);
     if (o.type != JValue::Type::kObject) {
-      return fail(ScenarioStatus::kWrongType, o.line, "'" + path + "' must be an object, not " + type_name(o.type));
+      schema_.fail(ScenarioStatus::kWrongType, o.line,
+                   (path_.empty() ? std::string("the top level") : "'" + path_ + "'") + " must be an object, not " +
+                       type_name(o.type));
+      return;
     }
     for (std::size_t i = 0; i < o.keys.size(); ++i) {
       bool known = false;
       for (const auto a : allowed) known = known || a == o.keys[i];
       if (!known) {
-        return fail(ScenarioStatus::kUnknownKey, o.key_lines[i],
-                    "unknown key '" + (path.empty() ? o.keys[i] : path + "." + o.keys[i]) + "'");
+        schema_.fail(ScenarioStatus::kUnknownKey, o.key_lines[i], "unknown key '" + name(o.keys[i]) + "'");
+        return;
       }
     }
-    return true;
+    open_ = true;
   }
 
-  std::optional<std::size_t> find(std::size_t obj, std::string_view key) const {
-    const JValue& o = pool_[obj];
+  bool ok() const { return open_ && schema_.ok(); }
+
+  void number(std::string_view key, Need need, const Range& range, double& out) {
+    const JValue* n = typed(key, need, JValue::Type::kNumber, "a number");
+    if (n == nullptr) return;
+    if (!range.contains(n->number)) {
+      schema_.fail(ScenarioStatus::kOutOfRange, n->line,
+                   "key '" + name(key) + "' = " + n->text + ": out of range, allowed " + range.text());
+      return;
+    }
+    out = n->number;
+  }
+
+  void boolean(std::string_view key, bool& out) {
+    const JValue* b = typed(key, Need::kOptional, JValue::Type::kBool, "true or false");
+    if (b != nullptr) out = b->boolean;
+  }
+
+  /// A string that must be one of `choices`; `index` is its place among them.
+  void choice(std::string_view key, std::initializer_list<std::string_view> choices, std::size_t& index) {
+    const JValue* s = typed(key, Need::kOptional, JValue::Type::kString, "a string");
+    if (s == nullptr) return;
+    std::string allowed;
+    std::size_t i = 0;
+    for (const auto c : choices) {
+      if (c == s->text) {
+        index = i;
+        return;
+      }
+      allowed += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("\"" + std::string(c) + "\"");
+      ++i;
+    }
+    schema_.fail(ScenarioStatus::kOutOfRange, s->line,
+                 "key '" + name(key) + "' = \"" + s->text + "\": allowed " + allowed);
+  }
+
+  /// A required nested object.
+  Fields object(std::string_view key, std::initializer_list<std::string_view> allowed) {
+    const auto v = find(key, Need::kRequired);
+    if (!v) return Fields(schema_);
+    return Fields(schema_, *v, name(key), allowed);
+  }
+
+  /// An optional array of at most max_items objects: read_item(Fields&) for each.
+  template <typename ReadItem>
+  void objects(std::string_view key, std::size_t max_items, std::initializer_list<std::string_view> allowed,
+               ReadItem&& read_item) {
+    const JValue* a = typed(key, Need::kOptional, JValue::Type::kArray, "an array");
+    if (a == nullptr) return;
+    if (a->items.size() > max_items) {
+      schema_.fail(ScenarioStatus::kTooLarge, a->line,
+                   "key '" + name(key) + "' has more than " + std::to_string(max_items) + " entries");
+      return;
+    }
+    for (std::size_t i = 0; i < a->items.size() && schema_.ok(); ++i) {
+      Fields item(schema_, a->items[i], name(key) + "[" + std::to_string(i) + "]", allowed);
+      read_item(item);
+    }
+  }
+
+  /// A condition between this object's fields (kInconsistent, "path: what").
+  void require(bool condition, const std::string& what) {
+    if (ok() && !condition) schema_.fail(ScenarioStatus::kInconsistent, schema_.at(value_).line, path_ + ": " + what);
+  }
+
+ private:
+  explicit Fields(Schema& schema) : schema_(schema) {}  // a required object that is missing
+
+  std::string name(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  std::optional<std::size_t> find(std::string_view key, Need need) {
+    if (!ok()) return std::nullopt;
+    const JValue& o = schema_.at(value_);
     for (std::size_t i = 0; i < o.keys.size(); ++i) {
       if (o.keys[i] == key) return o.items[i];
     }
+    if (need == Need::kRequired) schema_.fail(ScenarioStatus::kMissingKey, o.line, "missing key '" + name(key) + "'");
     return std::nullopt;
   }
-
-  // A number in [lo, hi] (open ends when lo_open / hi_open); a missing
-  // optional key keeps out unchanged.
-  bool number(std::size_t obj, const std::string& path, std::string_view key, bool required, double lo, double hi,
-              double& out, bool lo_open = false) {
-    const std::string name = path.empty() ? std::string(key) : path + "." + std::string(key);
-    const auto v = find(obj, key);
-    if (!v) {
-      if (required) return fail(ScenarioStatus::kMissingKey, pool_[obj].line, "missing key '" + name + "'");
-      return true;
-    }
-    const JValue& n = pool_[*v];
-    if (n.type != JValue::Type::kNumber) {
-      return fail(ScenarioStatus::kWrongType, n.line, "key '" + name + "' must be a number, not " + type_name(n.type));
-    }
-    const bool below = lo_open ? !(n.number > lo) : !(n.number >= lo);
-    if (below || !(n.number <= hi)) {
-      char range[96];
-      std::snprintf(range, sizeof range, "%s%g..%g]", lo_open ? "(" : "[", lo, hi);
-      return fail(ScenarioStatus::kOutOfRange, n.line,
-                  "key '" + name + "' = " + n.text + ": out of range, allowed " + range);
-    }
-    out = n.number;
-    return true;
+  const JValue* typed(std::string_view key, Need need, JValue::Type type, const char* expected) {
+    const auto v = find(key, need);
+    if (!v) return nullptr;
+    const JValue& j = schema_.at(*v);
+    if (j.type == type) return &j;
+    schema_.fail(ScenarioStatus::kWrongType, j.line,
+                 "key '" + name(key) + "' must be " + expected + ", not " + type_name(j.type));
+    return nullptr;
   }
 
-  bool boolean(std::size_t obj, const std::string& path, std::string_view key, bool& out) {
-    const auto v = find(obj, key);
-    if (!v) return true;
-    const JValue& b = pool_[*v];
-    if (b.type != JValue::Type::kBool) {
-      return fail(ScenarioStatus::kWrongType, b.line,
-                  "key '" + path + std::string(key) + "' must be true or false, not " + type_name(b.type));
-    }
-    out = b.boolean;
-    return true;
-  }
-
-  const JValue& at(std::size_t v) const { return pool_[v]; }
-
- private:
-  const std::vector<JValue>& pool_;
-  ScenarioResult err_;
+  Schema& schema_;
+  std::size_t value_ = 0;
+  std::string path_;
+  bool open_ = false;
 };
 
 bool inside(const Scenario& s, double x, double y) {
@@ -394,121 +445,67 @@ bool inside(const Scenario& s, double x, double y) {
 }
 
 ScenarioResult read_scenario(const std::vector<JValue>& pool, std::size_t root, Scenario& s) {
-  Schema sc(pool);
-  const double c = kScenarioMaxCoordM;
-  const double v = kScenarioMaxSpeedMps;
-  if (!sc.object(root, "", {"arena", "vehicle", "goal", "obstacles", "walls", "duration_s", "goal_reachable"})) {
-    return sc.error();
-  }
-  // arena
-  const auto arena = sc.find(root, "arena");
-  if (!arena) return (sc.fail(ScenarioStatus::kMissingKey, pool[root].line, "missing key 'arena'"), sc.error());
-  if (!sc.object(*arena, "arena", {"x_min", "x_max", "y_min", "y_max"}) ||
-      !sc.number(*arena, "arena", "x_min", true, -c, c, s.x_min) ||
-      !sc.number(*arena, "arena", "x_max", true, -c, c, s.x_max) ||
-      !sc.number(*arena, "arena", "y_min", true, -c, c, s.y_min) ||
-      !sc.number(*arena, "arena", "y_max", true, -c, c, s.y_max)) {
-    return sc.error();
-  }
-  if (!(s.x_min < s.x_max) || !(s.y_min < s.y_max)) {
-    sc.fail(ScenarioStatus::kInconsistent, sc.at(*arena).line, "arena: x_min < x_max and y_min < y_max required");
-    return sc.error();
-  }
-  // vehicle
-  const auto veh = sc.find(root, "vehicle");
-  if (!veh) return (sc.fail(ScenarioStatus::kMissingKey, pool[root].line, "missing key 'vehicle'"), sc.error());
-  if (!sc.object(*veh, "vehicle", {"x", "y", "yaw_deg", "speed_mps", "radius_m"}) ||
-      !sc.number(*veh, "vehicle", "x", true, -c, c, s.start_x_m) ||
-      !sc.number(*veh, "vehicle", "y", true, -c, c, s.start_y_m) ||
-      !sc.number(*veh, "vehicle", "yaw_deg", false, -360.0, 360.0, s.start_yaw_deg) ||
-      !sc.number(*veh, "vehicle", "speed_mps", false, 0.0, v, s.speed_mps, true) ||
-      !sc.number(*veh, "vehicle", "radius_m", false, 0.0, kScenarioMaxRadiusM, s.radius_m, true)) {
-    return sc.error();
-  }
-  if (!inside(s, s.start_x_m, s.start_y_m)) {
-    sc.fail(ScenarioStatus::kInconsistent, sc.at(*veh).line, "vehicle: the start lies outside the arena");
-    return sc.error();
-  }
-  // goal
-  const auto goal = sc.find(root, "goal");
-  if (!goal) return (sc.fail(ScenarioStatus::kMissingKey, pool[root].line, "missing key 'goal'"), sc.error());
-  if (!sc.object(*goal, "goal", {"x", "y"}) || !sc.number(*goal, "goal", "x", true, -c, c, s.goal_x_m) ||
-      !sc.number(*goal, "goal", "y", true, -c, c, s.goal_y_m)) {
-    return sc.error();
-  }
-  if (!inside(s, s.goal_x_m, s.goal_y_m)) {
-    sc.fail(ScenarioStatus::kInconsistent, sc.at(*goal).line, "goal: lies outside the arena");
-    return sc.error();
-  }
-  // obstacles
+  constexpr Need kRequired = Need::kRequired;
+  constexpr Need kOptional = Need::kOptional;
+  const Range coord_m{-kScenarioMaxCoordM, kScenarioMaxCoordM};
+  const Range cruise_mps{0.0, kScenarioMaxSpeedMps, true};
+  const Range velocity_mps{-kScenarioMaxSpeedMps, kScenarioMaxSpeedMps};
+  const Range size_m{0.0, kScenarioMaxRadiusM, true};  // radii and thicknesses
+  const Range yaw_deg{-360.0, 360.0};
+  const Range duration_s{0.0, kScenarioMaxDurationS, true};
+
+  Schema schema(pool);
+  Fields top(schema, root, "", {"arena", "vehicle", "goal", "obstacles", "walls", "duration_s", "goal_reachable"});
+
+  Fields arena = top.object("arena", {"x_min", "x_max", "y_min", "y_max"});
+  arena.number("x_min", kRequired, coord_m, s.x_min);
+  arena.number("x_max", kRequired, coord_m, s.x_max);
+  arena.number("y_min", kRequired, coord_m, s.y_min);
+  arena.number("y_max", kRequired, coord_m, s.y_max);
+  arena.require(s.x_min < s.x_max && s.y_min < s.y_max, "x_min < x_max and y_min < y_max required");
+
+  Fields vehicle = top.object("vehicle", {"x", "y", "yaw_deg", "speed_mps", "radius_m"});
+  vehicle.number("x", kRequired, coord_m, s.start_x_m);
+  vehicle.number("y", kRequired, coord_m, s.start_y_m);
+  vehicle.number("yaw_deg", kOptional, yaw_deg, s.start_yaw_deg);
+  vehicle.number("speed_mps", kOptional, cruise_mps, s.speed_mps);
+  vehicle.number("radius_m", kOptional, size_m, s.radius_m);
+  vehicle.require(inside(s, s.start_x_m, s.start_y_m), "the start lies outside the arena");
+
+  Fields goal = top.object("goal", {"x", "y"});
+  goal.number("x", kRequired, coord_m, s.goal_x_m);
+  goal.number("y", kRequired, coord_m, s.goal_y_m);
+  goal.require(inside(s, s.goal_x_m, s.goal_y_m), "lies outside the arena");
+
   s.obstacles.clear();
-  if (const auto obs = sc.find(root, "obstacles")) {
-    const JValue& a = sc.at(*obs);
-    if (a.type != JValue::Type::kArray) {
-      sc.fail(ScenarioStatus::kWrongType, a.line,
-              std::string("'obstacles' must be an array, not ") + type_name(a.type));
-      return sc.error();
-    }
-    if (a.items.size() > kScenarioMaxObstacles) {
-      sc.fail(ScenarioStatus::kTooLarge, a.line, "more than " + std::to_string(kScenarioMaxObstacles) + " obstacles");
-      return sc.error();
-    }
-    for (std::size_t i = 0; i < a.items.size(); ++i) {
-      const std::string path = "obstacles[" + std::to_string(i) + "]";
-      const std::size_t o = a.items[i];
-      ScenarioObstacle ob;
-      if (!sc.object(o, path, {"x", "y", "radius_m", "vx_mps", "vy_mps", "kind"}) ||
-          !sc.number(o, path, "x", true, -c, c, ob.disc.x_m) || !sc.number(o, path, "y", true, -c, c, ob.disc.y_m) ||
-          !sc.number(o, path, "radius_m", false, 0.0, kScenarioMaxRadiusM, ob.disc.radius_m, true) ||
-          !sc.number(o, path, "vx_mps", false, -v, v, ob.disc.vx_mps) ||
-          !sc.number(o, path, "vy_mps", false, -v, v, ob.disc.vy_mps)) {
-        return sc.error();
-      }
-      if (const auto k = sc.find(o, "kind")) {
-        const JValue& kv = sc.at(*k);
-        if (kv.type != JValue::Type::kString || (kv.text != "pole" && kv.text != "person")) {
-          sc.fail(ScenarioStatus::kOutOfRange, kv.line, "key '" + path + ".kind': allowed \"pole\" or \"person\"");
-          return sc.error();
-        }
-        ob.type = kv.text == "person" ? ObstacleType::kPerson : ObstacleType::kPole;
-      }
-      s.obstacles.push_back(ob);
-    }
-  }
-  // walls
+  top.objects("obstacles", kScenarioMaxObstacles, {"x", "y", "radius_m", "vx_mps", "vy_mps", "kind"}, [&](Fields& o) {
+    ScenarioObstacle ob;
+    o.number("x", kRequired, coord_m, ob.disc.x_m);
+    o.number("y", kRequired, coord_m, ob.disc.y_m);
+    o.number("radius_m", kOptional, size_m, ob.disc.radius_m);
+    o.number("vx_mps", kOptional, velocity_mps, ob.disc.vx_mps);
+    o.number("vy_mps", kOptional, velocity_mps, ob.disc.vy_mps);
+    std::size_t kind = 0;
+    o.choice("kind", {"pole", "person"}, kind);
+    ob.type = kind == 1U ? ObstacleType::kPerson : ObstacleType::kPole;
+    if (o.ok()) s.obstacles.push_back(ob);
+  });
+
   s.walls.clear();
-  if (const auto ws = sc.find(root, "walls")) {
-    const JValue& a = sc.at(*ws);
-    if (a.type != JValue::Type::kArray) {
-      sc.fail(ScenarioStatus::kWrongType, a.line, std::string("'walls' must be an array, not ") + type_name(a.type));
-      return sc.error();
-    }
-    if (a.items.size() > kScenarioMaxWalls) {
-      sc.fail(ScenarioStatus::kTooLarge, a.line, "more than " + std::to_string(kScenarioMaxWalls) + " walls");
-      return sc.error();
-    }
-    for (std::size_t i = 0; i < a.items.size(); ++i) {
-      const std::string path = "walls[" + std::to_string(i) + "]";
-      const std::size_t o = a.items[i];
-      WallObstacle w;
-      if (!sc.object(o, path, {"x0", "y0", "x1", "y1", "thickness_m"}) ||
-          !sc.number(o, path, "x0", true, -c, c, w.x0_m) || !sc.number(o, path, "y0", true, -c, c, w.y0_m) ||
-          !sc.number(o, path, "x1", true, -c, c, w.x1_m) || !sc.number(o, path, "y1", true, -c, c, w.y1_m) ||
-          !sc.number(o, path, "thickness_m", false, 0.0, kScenarioMaxRadiusM, w.thickness_m, true)) {
-        return sc.error();
-      }
-      if (std::hypot(w.x1_m - w.x0_m, w.y1_m - w.y0_m) < 0.01) {
-        sc.fail(ScenarioStatus::kInconsistent, sc.at(o).line, path + ": the ends must be at least 0.01 m apart");
-        return sc.error();
-      }
-      s.walls.push_back(w);
-    }
-  }
-  if (!sc.number(root, "", "duration_s", false, 0.0, kScenarioMaxDurationS, s.duration_s, true) ||
-      !sc.boolean(root, "", "goal_reachable", s.goal_reachable)) {
-    return sc.error();
-  }
-  return {};
+  top.objects("walls", kScenarioMaxWalls, {"x0", "y0", "x1", "y1", "thickness_m"}, [&](Fields& o) {
+    WallObstacle w;
+    o.number("x0", kRequired, coord_m, w.x0_m);
+    o.number("y0", kRequired, coord_m, w.y0_m);
+    o.number("x1", kRequired, coord_m, w.x1_m);
+    o.number("y1", kRequired, coord_m, w.y1_m);
+    o.number("thickness_m", kOptional, size_m, w.thickness_m);
+    o.require(std::hypot(w.x1_m - w.x0_m, w.y1_m - w.y0_m) >= 0.01, "the ends must be at least 0.01 m apart");
+    if (o.ok()) s.walls.push_back(w);
+  });
+
+  top.number("duration_s", kOptional, duration_s, s.duration_s);
+  top.boolean("goal_reachable", s.goal_reachable);
+  return schema.error();
 }
 
 }  // namespace
@@ -524,6 +521,17 @@ ScenarioResult parse_scenario_json(std::string_view text, Scenario& out) {
   Scenario s;
   ScenarioResult r = read_scenario(p.pool(), root, s);
   if (r.status == ScenarioStatus::kOk) out = std::move(s);
+  return r;
+}
+
+ScenarioResult load_scenario_file(const std::string& path, Scenario& out) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text(kScenarioMaxBytes + 1U, '\0');  // one byte more than allowed: too large shows
+  if (in) in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!in.is_open() || in.bad()) return {ScenarioStatus::kUnreadable, path + ": cannot be read"};
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  ScenarioResult r = parse_scenario_json(text, out);
+  if (r.status != ScenarioStatus::kOk) r.message = path + ": " + r.message;
   return r;
 }
 

@@ -71,6 +71,7 @@ enum class [[nodiscard]] ScenarioStatus : std::uint8_t{
     kWrongType,     ///< a value of the wrong JSON type
     kOutOfRange,    ///< a number outside its allowed range (message names key and range)
     kInconsistent,  ///< e.g. x_min >= x_max, vehicle or goal outside the arena
+    kUnreadable,    ///< load_scenario_file: the file cannot be opened or read
 };
 
 struct ScenarioResult {
@@ -80,6 +81,10 @@ struct ScenarioResult {
 
 /// Parses a scenario file's text into out (changed only when kOk).
 ScenarioResult parse_scenario_json(std::string_view text, Scenario& out);
+/// Reads and parses the scenario file at `path` (at most kScenarioMaxBytes are
+/// read; a longer file is kTooLarge); the message starts with the path:
+/// "PATH: line L: key 'k': reason", or "PATH: cannot be read" (kUnreadable).
+ScenarioResult load_scenario_file(const std::string& path, Scenario& out);
 /// Writes a scenario as JSON that parse_scenario_json reads back identically
 /// (numbers with 17 significant digits).
 void write_scenario_json(std::ostream& os, const Scenario& s);
