@@ -27,7 +27,7 @@ if(RADAVOID_TARGET_BUILD)
   # Start-up, fault handling and core vectors shared by both Cortex-M4F boards.
   add_library(radavoid_board_cortex_m4 OBJECT
     boards/cortex_m4/startup.cpp boards/cortex_m4/fault.cpp)
-  target_link_libraries(radavoid_board_cortex_m4 PUBLIC radavoid_common PRIVATE radavoid_options)
+  target_link_libraries(radavoid_board_cortex_m4 PUBLIC radavoid_common radavoid_hal PRIVATE radavoid_options)
   target_include_directories(radavoid_board_cortex_m4 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/boards)
   if(RADAVOID_PLATFORM STREQUAL "xmc4700")
     add_subdirectory(boards/position2go)

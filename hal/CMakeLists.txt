@@ -1,8 +1,7 @@
 # hal/include/hal : interfaces and plain types (no registers).
-# hal/emulated    : the host implementation.
+# hal/emulated    : the emulated implementation: heap-free core (host and qemu-m4), host-only part.
 # hal/xmc4700     : Position2Go drivers (xmc4700 build; host: register-level tests; qemu-m4: target tests, bench).
-# hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only);
-#                   heap-free ports (fed radar, ring serial ports, manual clock: host and qemu-m4).
+# hal/qemu_mps2   : console, instruction counter, semihosting (qemu-m4 build only).
 add_library(radavoid_hal STATIC src/radar_config.cpp)
 target_include_directories(radavoid_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 radavoid_portable_library(radavoid_hal)
@@ -15,10 +14,10 @@ target_link_libraries(radavoid_hal_usb PUBLIC radavoid_hal PRIVATE radavoid_opti
 if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(emulated)
   add_subdirectory(xmc4700)
-  add_subdirectory(qemu_mps2)
 elseif(RADAVOID_PLATFORM STREQUAL "xmc4700")
   add_subdirectory(xmc4700)
 else()
+  add_subdirectory(emulated)
   add_subdirectory(qemu_mps2)
   add_subdirectory(xmc4700)
 endif()

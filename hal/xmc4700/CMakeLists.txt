@@ -27,7 +27,7 @@ if(RADAVOID_PLATFORM STREQUAL "xmc4700")
   # check can prove they reach nothing outside themselves.
   add_library(radavoid_flash_ramfunc OBJECT src/flash_ram_target.cpp)
   target_include_directories(radavoid_flash_ramfunc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_options)
+  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_hal radavoid_options)  # radavoid_hal: hal/volatile_reg.hpp
   target_sources(radavoid_hal_xmc4700 PRIVATE $<TARGET_OBJECTS:radavoid_flash_ramfunc>)
   add_test(NAME xmc4700_flash_sequences_self_contained_in_ram
     COMMAND ${CMAKE_COMMAND} -DOBJ=$<TARGET_OBJECTS:radavoid_flash_ramfunc> -DOBJDUMP=${CMAKE_OBJDUMP}

@@ -1,6 +1,7 @@
 // The emulated front end behaves like the board's double-buffered acquisition.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -171,6 +172,71 @@ TEST_F(EmulatedRadarFrontEndTest, SilentChipResetIsReportedOnceAndClearedByRepro
   ASSERT_EQ(fe->acquire_frame(out), RadarStatus::kOk);
   EXPECT_EQ(out.codes[0], 3);
   EXPECT_EQ(fe->health().chip_faults, 1U);
+}
+
+// FedRadarFrontEnd: the same front end on its owner's buffers (the QEMU images').
+constexpr std::size_t kDefaultCodes = 16U * 64U * kNumAdcChannels;  // RadarConfig{}'s geometry
+
+TEST(FedRadarFrontEnd, RefusesAGeometryLargerThanItsBuffersAndKeepsTheOldOne) {
+  std::array<std::uint16_t, kDefaultCodes> a{};
+  std::array<std::uint16_t, kDefaultCodes> b{};
+  FedRadarFrontEnd radar(a, b);
+  ASSERT_EQ(radar.configure(RadarConfig{}), RadarStatus::kOk);
+  ASSERT_EQ(radar.start(), RadarStatus::kOk);
+  RadarConfig big{};
+  big.samples_per_chirp = 128;  // valid for the radar, twice the buffers
+  big.sample_rate_hz = 500'000;
+  ASSERT_EQ(validate(big), RadarStatus::kOk);
+  EXPECT_EQ(radar.configure(big), RadarStatus::kInvalidConfig);
+  EXPECT_EQ(radar.config().samples_per_chirp, 64U);
+  EXPECT_TRUE(radar.running());
+}
+
+TEST(FedRadarFrontEnd, AFrameAndItsFaultsStayInsideTheFramesPartOfALargerBuffer) {
+  constexpr std::uint16_t kGuard = 0x0ABC;
+  std::vector<std::uint16_t> a(kDefaultCodes + 8U, kGuard);
+  std::vector<std::uint16_t> b(kDefaultCodes + 8U, kGuard);
+  FedRadarFrontEnd radar(a, b);
+  ASSERT_EQ(radar.configure(RadarConfig{}), RadarStatus::kOk);
+  ASSERT_EQ(radar.start(), RadarStatus::kOk);
+  RadarFaults faults{};
+  faults.stuck_channel = 3;  // RX2 Q: the last samples of every chirp
+  faults.stuck_code = 4095;
+  faults.saturated = true;
+  radar.set_faults(faults);
+  for (std::uint64_t t = 0; t < 2U; ++t) {  // fills both buffers
+    ASSERT_EQ(radar.deliver(std::vector<std::uint16_t>(kDefaultCodes, 100), t), RadarStatus::kOk);
+    RawFrame f;
+    ASSERT_EQ(radar.acquire_frame(f), RadarStatus::kOk);
+    ASSERT_EQ(f.codes.size(), kDefaultCodes);
+    EXPECT_EQ(f.codes[0], 0U);                  // saturated to the low rail
+    EXPECT_EQ(f.codes[kDefaultCodes - 1], 4095U);  // stuck
+    radar.release_frame();
+  }
+  for (std::size_t i = kDefaultCodes; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], kGuard);
+    EXPECT_EQ(b[i], kGuard);
+  }
+}
+
+TEST(EmulatedRadarFrontEnd, OwnsBuffersForTheLargestValidGeometry) {
+  auto fe = std::make_unique<EmulatedRadarFrontEnd>();
+  RadarConfig largest{};
+  largest.chirps_per_frame = static_cast<std::uint16_t>(kMaxChirpsPerFrame);
+  largest.samples_per_chirp = static_cast<std::uint16_t>(kMaxSamplesPerChirp);
+  largest.sample_rate_hz = 1'000'000;
+  largest.chirp_time_us = 300;
+  largest.chirp_repetition_us = 500;
+  largest.frame_period_ms = 50;
+  ASSERT_EQ(validate(largest), RadarStatus::kOk);
+  ASSERT_EQ(frame_code_count(largest), kMaxFrameCodes);
+  ASSERT_EQ(fe->configure(largest), RadarStatus::kOk);
+  ASSERT_EQ(fe->start(), RadarStatus::kOk);
+  ASSERT_EQ(fe->deliver(std::vector<std::uint16_t>(kMaxFrameCodes, 7), 1), RadarStatus::kOk);
+  RawFrame f;
+  ASSERT_EQ(fe->acquire_frame(f), RadarStatus::kOk);
+  EXPECT_EQ(f.codes.size(), kMaxFrameCodes);
+  EXPECT_EQ(f.codes[kMaxFrameCodes - 1], 7U);
 }
 
 }  // namespace

@@ -48,5 +48,30 @@ TEST(EmulatedSerialPort, StalledTransmitterHoldsBytesThenRefusesWholeFrames) {
   EXPECT_EQ(port.tx_queued(), 0U);
 }
 
+TEST(EmulatedSerialPort, RecordsOnlyTheBytesItAccepted) {
+  EmulatedSerialPort port(4, 3);
+  std::vector<std::uint8_t> sent;
+  std::vector<std::uint8_t> received;
+  port.record_tx(&sent);
+  port.record_rx(&received);
+  const std::array<std::uint8_t, 3> frame{1, 2, 3};
+  EXPECT_EQ(port.write(frame), SerialStatus::kOk);
+  EXPECT_EQ(port.write(frame), SerialStatus::kWouldBlock);  // refused: not recorded
+  EXPECT_EQ(sent, (std::vector<std::uint8_t>{1, 2, 3}));
+  const std::array<std::uint8_t, 5> in{7, 8, 9, 10, 11};
+  EXPECT_EQ(port.inject_rx(in), 3U);
+  EXPECT_EQ(received, (std::vector<std::uint8_t>{7, 8, 9}));  // the overflowed 10, 11 are not
+}
+
+TEST(EmulatedSerialPort, TakesIntoASpanLikeTheRingPort) {
+  EmulatedSerialPort port(8, 8);
+  const std::array<std::uint8_t, 5> frame{1, 2, 3, 4, 5};
+  ASSERT_EQ(port.write(frame), SerialStatus::kOk);
+  std::array<std::uint8_t, 3> out{};
+  EXPECT_EQ(port.take_tx(std::span<std::uint8_t>(out)), 3U);
+  EXPECT_EQ(out, (std::array<std::uint8_t, 3>{1, 2, 3}));
+  EXPECT_EQ(port.take_tx(), (std::vector<std::uint8_t>{4, 5}));
+}
+
 }  // namespace
 }  // namespace radavoid::hal::emulated

@@ -69,12 +69,12 @@ radavoid_qemu_image(qemu_hostlink_on_m4 test_hostlink_on_m4.cpp)
 target_link_libraries(qemu_hostlink_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_xmc4700)
 radavoid_no_heap_test(qemu_hostlink_on_m4)
 radavoid_qemu_test(qemu_hostlink_on_m4 qemu_hostlink_on_m4)
-# Issue 8: the whole application on the Cortex-M4F (heap-free ports of
-# hal/qemu_mps2) against the host build on the same closed-loop frames. The
+# Issue 8: the whole application on the Cortex-M4F (on the heap-free core of
+# hal/emulated) against the host build on the same closed-loop frames. The
 # host half is build/host/bin/radavoid_app_vectors (host preset; tools/test.sh
 # builds it before any test runs).
 radavoid_qemu_image(qemu_app_on_m4 test_app_on_m4.cpp)
-target_link_libraries(qemu_app_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_qemu_ports)
+target_link_libraries(qemu_app_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_emulated_core)
 radavoid_no_heap_test(qemu_app_on_m4)
 set(RADAVOID_HOST_APP_VECTORS ${CMAKE_SOURCE_DIR}/build/host/bin/radavoid_app_vectors CACHE FILEPATH
   "the host build's radavoid_app_vectors (host preset)")

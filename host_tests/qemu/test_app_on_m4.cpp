@@ -1,6 +1,6 @@
 // The whole firmware application (detect, track, avoid, shape, MSP link, log
-// stream) on the emulated Cortex-M4F, on the heap-free ports of
-// hal/qemu_mps2: it reads the stimulus app_stimulus.bin (frames and the
+// stream) on the emulated Cortex-M4F, on the heap-free core of the emulated
+// HAL (hal/emulated, as the host build runs it): it reads the stimulus app_stimulus.bin (frames and the
 // flight controller's bytes of a closed-loop run, made on the host) from
 // QEMU's working directory over semihosting and writes app_results_m4.bin,
 // which the host compares with its own build's results
@@ -11,10 +11,10 @@
 
 #include "app_vectors.hpp"
 #include "cortex_m4/startup.hpp"
+#include "hal/emulated/emulated_clock.hpp"
+#include "hal/emulated/emulated_radar_front_end.hpp"
+#include "hal/emulated/ring_serial_port.hpp"
 #include "hal/qemu_mps2/console.hpp"
-#include "hal/qemu_mps2/fed_radar_front_end.hpp"
-#include "hal/qemu_mps2/manual_clock.hpp"
-#include "hal/qemu_mps2/ring_serial_port.hpp"
 #include "hal/qemu_mps2/semihosting.hpp"
 #include "qtest.hpp"
 
@@ -25,15 +25,15 @@ namespace av = radavoid::test::app_vectors;
 using hal::qemu_mps2::console;
 
 // The same port sizes as the host's run (radavoid_app_vectors run).
-using FcPort = hal::qemu_mps2::RingSerialPort<512, 512>;
-using LogPort = hal::qemu_mps2::RingSerialPort<4096, 16>;
+using FcPort = hal::emulated::RingSerialPort<512, 512>;
+using LogPort = hal::emulated::RingSerialPort<4096, 16>;
 
 std::array<std::uint16_t, kMaxFrameCodes> g_frame_a;
 std::array<std::uint16_t, kMaxFrameCodes> g_frame_b;
-hal::qemu_mps2::FedRadarFrontEnd g_radar(g_frame_a, g_frame_b);
+hal::emulated::FedRadarFrontEnd g_radar(g_frame_a, g_frame_b);
 FcPort g_fc_port;
 LogPort g_log_port;
-hal::qemu_mps2::ManualClock g_clock;
+hal::emulated::EmulatedClock g_clock;
 fw::Application g_app(fw::AppPorts{g_radar, g_fc_port, &g_log_port, g_clock, nullptr});
 av::Workspace g_workspace;
 

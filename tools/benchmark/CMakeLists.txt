@@ -5,5 +5,5 @@ radavoid_qemu_image(radavoid_bench bench_main.cpp bench_dsp.cpp bench_tracking.c
 target_include_directories(radavoid_bench PRIVATE ${CMAKE_SOURCE_DIR}/host_tests/qemu)
 target_link_libraries(radavoid_bench PRIVATE radavoid_firmware_core radavoid_tracking radavoid_avoidance)
 target_link_libraries(radavoid_bench PRIVATE radavoid_hal_xmc4700 radavoid_hal_usb)
-target_link_libraries(radavoid_bench PRIVATE radavoid_hal_qemu_ports)  # bench_app.cpp: the application's ports
+target_link_libraries(radavoid_bench PRIVATE radavoid_hal_emulated_core)  # bench_app.cpp: the application's ports
 radavoid_no_heap_test(radavoid_bench)

@@ -1,5 +1,5 @@
 // The whole application per frame on the emulated Cortex-M4F (issue 8):
-// fw::Application on the heap-free ports of hal/qemu_mps2, the loopback FC
+// fw::Application on the heap-free core of hal/emulated, the loopback FC
 // of the QEMU MSP test answering on the FC port, the log stream on a ring.
 //
 //  frame_total_16x64         one 50 ms frame period of the main loop, averaged
@@ -28,9 +28,9 @@
 #include "common/physics.hpp"
 #include "cortex_m4/startup.hpp"
 #include "firmware/app/application.hpp"
-#include "hal/qemu_mps2/fed_radar_front_end.hpp"
-#include "hal/qemu_mps2/manual_clock.hpp"
-#include "hal/qemu_mps2/ring_serial_port.hpp"
+#include "hal/emulated/emulated_clock.hpp"
+#include "hal/emulated/emulated_radar_front_end.hpp"
+#include "hal/emulated/ring_serial_port.hpp"
 #include "msp_loopback_fc.hpp"
 
 namespace radavoid::bench {
@@ -43,10 +43,10 @@ std::array<std::uint16_t, kCodes> g_buffer_a;
 std::array<std::uint16_t, kCodes> g_buffer_b;
 std::array<std::uint16_t, kCodes> g_codes;
 std::array<float, 64U * 2U * 2U> g_acc;  // one chirp: RX1 re/im, RX2 re/im
-hal::qemu_mps2::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
+hal::emulated::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
 test::LoopbackFcPort g_fc;
-hal::qemu_mps2::RingSerialPort<4096, 16> g_log;
-hal::qemu_mps2::ManualClock g_clock;
+hal::emulated::RingSerialPort<4096, 16> g_log;
+hal::emulated::EmulatedClock g_clock;
 fw::Application g_app(fw::AppPorts{g_radar, g_fc, &g_log, g_clock, nullptr});
 fw::config::FirmwareConfig g_config;
 fw::config::FirmwareConfig g_derived;

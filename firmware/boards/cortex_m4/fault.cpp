@@ -4,14 +4,13 @@
 #include <cstdint>
 
 #include "common/assert.hpp"
+#include "hal/volatile_reg.hpp"
 #include "startup.hpp"
 
 namespace radavoid::board {
 namespace {
 
-inline std::uint32_t read_reg(std::uintptr_t address) noexcept {
-  return *reinterpret_cast<volatile const std::uint32_t*>(address);
-}
+using hal::reg;
 constexpr std::uintptr_t kScbCfsr = 0xE000ED28U;
 constexpr std::uintptr_t kScbHfsr = 0xE000ED2CU;
 constexpr std::uintptr_t kScbMmfar = 0xE000ED34U;
@@ -31,10 +30,10 @@ void fault(FaultKind kind, std::uint32_t pc, std::uint32_t lr, std::uint32_t lin
   const std::uint32_t count = g_fault_record.magic == kFaultMagic ? g_fault_record.count + 1U : 1U;
   g_fault_record = FaultRecord{kFaultMagic,
                                static_cast<std::uint32_t>(kind),
-                               read_reg(kScbCfsr),
-                               read_reg(kScbHfsr),
-                               read_reg(kScbMmfar),
-                               read_reg(kScbBfar),
+                               reg(kScbCfsr),
+                               reg(kScbHfsr),
+                               reg(kScbMmfar),
+                               reg(kScbBfar),
                                pc,
                                lr,
                                ipsr,

@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hal/volatile_reg.hpp"
+
 // Symbols from the board's linker script.
 extern "C" {
 extern std::uint32_t __data_load_start[];
@@ -20,9 +22,7 @@ namespace radavoid::board {
 namespace {
 
 // Architectural addresses of the Cortex-M4 system control block (ARMv7-M ARM).
-inline volatile std::uint32_t& reg(std::uintptr_t address) noexcept {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+using hal::reg;
 constexpr std::uintptr_t kScbVtor = 0xE000ED08U;
 constexpr std::uintptr_t kScbCpacr = 0xE000ED88U;
 constexpr std::uintptr_t kScbCcr = 0xE000ED14U;

@@ -4,8 +4,10 @@
 
 namespace radavoid::hal::emulated {
 
-RadarStatus EmulatedRadarFrontEnd::configure(const RadarConfig& config) noexcept {
+RadarStatus FedRadarFrontEndBase::configure(const RadarConfig& config) noexcept {
   if (validate(config) != RadarStatus::kOk) return RadarStatus::kInvalidConfig;
+  const std::size_t codes = frame_code_count(config);
+  if (codes > buffers_[0].size() || codes > buffers_[1].size()) return RadarStatus::kInvalidConfig;
   stop();
   config_ = config;
   configured_ = true;
@@ -14,50 +16,34 @@ RadarStatus EmulatedRadarFrontEnd::configure(const RadarConfig& config) noexcept
   return RadarStatus::kOk;
 }
 
-RadarStatus EmulatedRadarFrontEnd::start() noexcept {
+RadarStatus FedRadarFrontEndBase::start() noexcept {
   if (!configured_) return RadarStatus::kNotConfigured;
   running_ = true;
   return RadarStatus::kOk;
 }
 
-void EmulatedRadarFrontEnd::stop() noexcept {
+void FedRadarFrontEndBase::stop() noexcept {
   running_ = false;
   ready_ = false;
 }
 
-void EmulatedRadarFrontEnd::set_frame_ready_callback(FrameReadyCallback callback, void* context) noexcept {
+void FedRadarFrontEndBase::set_frame_ready_callback(FrameReadyCallback callback, void* context) noexcept {
   callback_ = callback;
   callback_context_ = context;
 }
 
-RadarStatus EmulatedRadarFrontEnd::deliver(std::span<const std::uint16_t> codes,
-                                           std::uint64_t timestamp_us) noexcept {
+RadarStatus FedRadarFrontEndBase::deliver(std::span<const std::uint16_t> codes, std::uint64_t timestamp_us) noexcept {
   if (!running_) return RadarStatus::kNotConfigured;
   if (codes.size() != frame_code_count(config_)) return RadarStatus::kInvalidConfig;
-  if (std::any_of(codes.begin(), codes.end(), [](std::uint16_t c) { return c > kAdcMaxCode; })) {
-    return RadarStatus::kInvalidConfig;
+  for (const std::uint16_t c : codes) {
+    if (c > kAdcMaxCode) return RadarStatus::kInvalidConfig;
   }
-  // A missing frame, or chips without their programming: no frame completes.
-  if (faults_.drop_frames > 0U) {
-    --faults_.drop_frames;
-    return RadarStatus::kOk;
-  }
-  if (chip_reset_) return RadarStatus::kOk;
+  if (fault_effects_ != nullptr && fault_effects_->frame_lost(*this)) return RadarStatus::kOk;
   // Never write into the buffer the firmware is reading.
   if (held_ && held_index_ == fill_index_) fill_index_ = static_cast<std::uint8_t>(1U - fill_index_);
-  auto& buffer = buffers_[fill_index_];
-  std::copy(codes.begin(), codes.end(), buffer.begin());
-  if (faults_.saturated) {
-    for (std::size_t i = 0; i < codes.size(); ++i) buffer[i] = buffer[i] >= 2048U ? kAdcMaxCode : 0U;
-  }
-  if (faults_.stuck_channel >= 0 && faults_.stuck_channel < static_cast<std::int8_t>(kNumAdcChannels)) {
-    const std::size_t n = config_.samples_per_chirp;
-    const auto ch = static_cast<std::size_t>(faults_.stuck_channel);
-    for (std::size_t c = 0; c < config_.chirps_per_frame; ++c) {
-      std::fill_n(buffer.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + ch) * n),
-                  static_cast<std::ptrdiff_t>(n), static_cast<std::uint16_t>(faults_.stuck_code & kAdcMaxCode));
-    }
-  }
+  const std::span<std::uint16_t> frame = buffers_[fill_index_].first(codes.size());
+  for (std::size_t i = 0; i < codes.size(); ++i) frame[i] = codes[i];
+  if (fault_effects_ != nullptr) fault_effects_->corrupt(*this, frame);
   if (ready_) ++health_.overruns;  // the previous ready frame is lost
   ready_ = true;
   ready_sequence_ = next_sequence_++;
@@ -68,26 +54,12 @@ RadarStatus EmulatedRadarFrontEnd::deliver(std::span<const std::uint16_t> codes,
   return RadarStatus::kOk;
 }
 
-void EmulatedRadarFrontEnd::inject_chip_reset() noexcept {
-  chip_reset_ = true;
-  chip_fault_pending_ = true;
-  ready_ = false;  // the frame being acquired is lost with the programming
-}
-
-RadarStatus EmulatedRadarFrontEnd::acquire_frame(RawFrame& out) noexcept {
-  if (chip_fault_pending_) {
-    chip_fault_pending_ = false;
-    ++health_.chip_faults;
-    return RadarStatus::kChipFault;
+RadarStatus FedRadarFrontEndBase::acquire_frame(RawFrame& out) noexcept {
+  if (fault_effects_ != nullptr) {
+    const RadarStatus st = fault_effects_->acquire(*this);
+    if (st != RadarStatus::kOk) return st;
   }
   if (!ready_) return RadarStatus::kNoFrame;
-  if (faults_.overrun_frames > 0U) {
-    // The buffer was written again while it was being taken: not one frame.
-    --faults_.overrun_frames;
-    ready_ = false;
-    ++health_.overruns;
-    return RadarStatus::kOverrun;
-  }
   const auto index = static_cast<std::uint8_t>(1U - fill_index_);
   out.codes = std::span<const std::uint16_t>(buffers_[index].data(), frame_code_count(config_));
   out.chirps_per_frame = config_.chirps_per_frame;
@@ -100,6 +72,62 @@ RadarStatus EmulatedRadarFrontEnd::acquire_frame(RawFrame& out) noexcept {
   return RadarStatus::kOk;
 }
 
-void EmulatedRadarFrontEnd::release_frame() noexcept { held_ = false; }
+void FedRadarFrontEndBase::release_frame() noexcept { held_ = false; }
+
+// --- fault injection ---
+
+const FedRadarFrontEndBase::FaultEffects FedRadarFrontEndBase::kFaultEffects{
+    // A missing frame, or chips without their programming: no frame completes.
+    [](FedRadarFrontEndBase& fe) noexcept {
+      if (fe.faults_.drop_frames > 0U) {
+        --fe.faults_.drop_frames;
+        return true;
+      }
+      return fe.chip_reset_;
+    },
+    [](const FedRadarFrontEndBase& fe, std::span<std::uint16_t> frame) noexcept {
+      const RadarFaults& f = fe.faults_;
+      if (f.saturated) {
+        for (std::uint16_t& code : frame) code = code >= 2048U ? kAdcMaxCode : 0U;
+      }
+      if (f.stuck_channel >= 0 && f.stuck_channel < static_cast<std::int8_t>(kNumAdcChannels)) {
+        const std::size_t n = fe.config_.samples_per_chirp;
+        const auto ch = static_cast<std::size_t>(f.stuck_channel);
+        const auto stuck = static_cast<std::uint16_t>(f.stuck_code & kAdcMaxCode);
+        for (std::size_t c = 0; c < fe.config_.chirps_per_frame; ++c) {
+          std::fill_n(frame.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + ch) * n),
+                      static_cast<std::ptrdiff_t>(n), stuck);
+        }
+      }
+    },
+    [](FedRadarFrontEndBase& fe) noexcept {
+      if (fe.chip_fault_pending_) {
+        fe.chip_fault_pending_ = false;
+        ++fe.health_.chip_faults;
+        return RadarStatus::kChipFault;
+      }
+      if (!fe.ready_) return RadarStatus::kNoFrame;
+      if (fe.faults_.overrun_frames > 0U) {
+        // The buffer was written again while it was being taken: not one frame.
+        --fe.faults_.overrun_frames;
+        fe.ready_ = false;
+        ++fe.health_.overruns;
+        return RadarStatus::kOverrun;
+      }
+      return RadarStatus::kOk;
+    },
+};
+
+void FedRadarFrontEndBase::set_faults(const RadarFaults& faults) noexcept {
+  faults_ = faults;
+  fault_effects_ = &kFaultEffects;
+}
+
+void FedRadarFrontEndBase::inject_chip_reset() noexcept {
+  chip_reset_ = true;
+  chip_fault_pending_ = true;
+  ready_ = false;  // the frame being acquired is lost with the programming
+  fault_effects_ = &kFaultEffects;
+}
 
 }  // namespace radavoid::hal::emulated

@@ -1,11 +1,11 @@
 #include "hal/qemu_mps2/instruction_counter.hpp"
 
+#include "hal/volatile_reg.hpp"
+
 namespace radavoid::hal::qemu_mps2 {
 namespace {
 
-inline volatile std::uint32_t& reg(std::uintptr_t address) noexcept {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+using hal::reg;
 // ARMv7-M SysTick registers.
 constexpr std::uintptr_t kSystCsr = 0xE000E010U;
 constexpr std::uintptr_t kSystRvr = 0xE000E014U;

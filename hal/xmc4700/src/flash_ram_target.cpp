@@ -3,6 +3,7 @@
 // from flash to RAM at start-up), and are called with a long call (RAM is
 // beyond a BL's reach from flash). Everything they use is inlined: no call
 // back into flash while it is busy.
+#include "hal/volatile_reg.hpp"
 #include "hal/xmc4700/flash_sequences.hpp"
 
 #define RADAVOID_RAMFUNC __attribute__((section(".ramfunc"), noinline, long_call))
@@ -12,10 +13,10 @@ namespace {
 
 struct VolatileIo {
   [[gnu::always_inline]] static inline std::uint32_t read(std::uintptr_t a) noexcept {
-    return *reinterpret_cast<volatile const std::uint32_t*>(a);
+    return hal::reg(a);
   }
   [[gnu::always_inline]] static inline void write(std::uintptr_t a, std::uint32_t v) noexcept {
-    *reinterpret_cast<volatile std::uint32_t*>(a) = v;
+    hal::reg(a) = v;
   }
 };
 

@@ -1,16 +1,16 @@
-// RingSerialPort: the heap-free serial port of the QEMU images must behave as
-// the board's UART and the host's EmulatedSerialPort do: all-or-nothing
-// writes, reads oldest first, overflow counted, across the rings' wrap.
+// RingSerialPort: the heap-free serial port (the QEMU images', and the core of
+// the host's EmulatedSerialPort) must behave as the board's UART does:
+// all-or-nothing writes, reads oldest first, overflow counted, across the
+// rings' wrap.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
-#include "hal/qemu_mps2/manual_clock.hpp"
-#include "hal/qemu_mps2/ring_serial_port.hpp"
+#include "hal/emulated/ring_serial_port.hpp"
 
-namespace radavoid::hal::qemu_mps2 {
+namespace radavoid::hal::emulated {
 namespace {
 
 std::vector<std::uint8_t> counting(std::size_t n, std::uint8_t first) {
@@ -62,14 +62,28 @@ TEST(RingSerialPort, ReceivedBytesBeyondTheRingAreLostAndCounted) {
   EXPECT_EQ(port.read(out), 0U);
 }
 
-TEST(ManualClock, TimeNeverGoesBack) {
-  ManualClock clock;
-  clock.set_us(5000);
-  clock.set_us(4000);
-  EXPECT_EQ(clock.now_us(), 5000U);
-  clock.advance_us(1000);
-  EXPECT_EQ(clock.now_us(), 6000U);
+TEST(RingSerialPort, AStalledTransmitterMovesNothingUntilCleared) {
+  RingSerialPort<4, 4> port;
+  port.set_tx_stalled(true);
+  ASSERT_EQ(port.write(counting(3, 1)), SerialStatus::kOk);
+  std::array<std::uint8_t, 4> out{};
+  EXPECT_EQ(port.take_tx(out), 0U);
+  EXPECT_EQ(port.tx_queued(), 3U);
+  EXPECT_EQ(port.write(counting(2, 9)), SerialStatus::kWouldBlock);  // 1 byte left: never a partial frame
+  port.set_tx_stalled(false);
+  ASSERT_EQ(port.take_tx(out), 3U);
+  EXPECT_EQ(std::vector<std::uint8_t>(out.begin(), out.begin() + 3), counting(3, 1));
+}
+
+TEST(RingSerialPort, AZeroByteRingRefusesEveryByteButAcceptsEmptyWrites) {
+  RingSerialPort<0, 0> port;
+  EXPECT_EQ(port.write({}), SerialStatus::kOk);
+  EXPECT_EQ(port.write(counting(1, 0)), SerialStatus::kWouldBlock);
+  EXPECT_EQ(port.inject_rx(counting(2, 0)), 0U);
+  EXPECT_EQ(port.stats().rx_overflows, 2U);
+  std::array<std::uint8_t, 1> out{};
+  EXPECT_EQ(port.read(out), 0U);
 }
 
 }  // namespace
-}  // namespace radavoid::hal::qemu_mps2
+}  // namespace radavoid::hal::emulated
