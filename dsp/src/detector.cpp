@@ -241,6 +241,12 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
   return DetectorStatus::kOk;
 }
 
+void Detector::reset() noexcept {
+  // The only state that outlives a frame (see the header): the background
+  // is read only while valid, and the next accepted frame writes it whole.
+  background_valid_ = false;
+}
+
 std::span<const float> Detector::power_map() const noexcept { return map_; }
 
 // Two codes as one word (the blocks start at even offsets; the load is a

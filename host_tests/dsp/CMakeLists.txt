@@ -6,3 +6,7 @@ set_source_files_properties(test_fft.cpp test_window_cfar.cpp test_detector.cpp
 radavoid_gtest(dsp_portable_math_tests SOURCES test_portable_math.cpp LIBS radavoid_dsp)
 set_source_files_properties(test_portable_math.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")
+# Detector::reset() against a fresh init() (the application's recovery after a non-finite output).
+radavoid_gtest(dsp_reset_tests SOURCES test_detector_reset.cpp LIBS radavoid_dsp)
+set_source_files_properties(test_detector_reset.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")

@@ -147,6 +147,21 @@ class Detector {
   /// (numerical for OS-CFAR: a few ms on the target) and takes the workspace.
   DetectorStatus init(const DetectorConfig& config, DetectorWorkspace workspace) noexcept;
 
+  /// Forgets what earlier frames left behind, cheaply (a few instructions),
+  /// for recovery inside the frame loop: the exponential clutter background
+  /// (ClutterRemoval::kExponential) is marked empty, so the next accepted frame
+  /// starts it afresh from its own means, exactly as the first frame after
+  /// init() does. Nothing else carries over from one frame to the next (every
+  /// other buffer is rewritten by each frame before it is read), so after
+  /// reset() the same frames give the same detections and power map, bit for
+  /// bit, as after a fresh init() with the same configuration and workspace.
+  /// What stays: the configuration, the workspace, everything init() designed
+  /// or computed (windows and their scaled tables, the CFAR factor, the FFT
+  /// output plan, interpolation phases) and the counters (still since init()).
+  /// Before a successful init() it does nothing (process() still answers
+  /// kNotInitialised).
+  void reset() noexcept;
+
   /// Processes one frame. On any status but kOk `out` holds no detections
   /// (count 0) and its stats say what was seen; never allocates.
   DetectorStatus process(const FrameView& frame, DetectionList& out) noexcept;
