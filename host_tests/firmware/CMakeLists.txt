@@ -11,3 +11,6 @@ radavoid_gtest(firmware_msp_tests SOURCES msp/test_msp_codec.cpp msp/test_msp_li
 # the flight-controller model on its FC port.
 radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp app/test_fault_injection.cpp app/test_host_commands.cpp app/test_gain_control.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)
+# The application's recovery after a non-finite stage output (the detector started afresh).
+radavoid_gtest(firmware_recovery_tests SOURCES app/test_stage_recovery.cpp
+  LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)

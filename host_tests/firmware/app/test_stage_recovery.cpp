@@ -1,0 +1,150 @@
+// The application's recovery after a non-finite value in the detections
+// (firmware/src/app/application.cpp): the detector is started afresh, so the
+// frames after the fault give exactly the detections (bit for bit) and the
+// power map of a detector freshly initialised with the application's
+// configuration and fed those frames only. With exponential clutter removal
+// (the background is what a frame leaves behind) and OS-CFAR (whose init()
+// is the expensive one). Frames from the scene simulator; the reference
+// detectors have their own workspace.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "firmware/app/application.hpp"
+#include "hal/emulated/emulated_clock.hpp"
+#include "hal/emulated/emulated_radar_front_end.hpp"
+#include "hal/emulated/emulated_serial_port.hpp"
+#include "sim/if_synthesizer.hpp"
+#include "sim/scene.hpp"
+
+namespace radavoid::fw {
+namespace {
+
+struct DetectionNanTap final : StageTap {
+  bool armed = false;
+  void detections(dsp::DetectionList& out) noexcept override {
+    if (!armed) return;
+    if (out.count == 0) out.count = 1;
+    out.items[0].bearing_rad = NAN;
+    armed = false;  // this frame only
+  }
+};
+
+struct ReferenceDetector {
+  dsp::Detector detector;
+  std::vector<std::uint32_t> samples;
+  std::vector<float> cells;
+  explicit ReferenceDetector(const dsp::DetectorConfig& c)
+      : samples(dsp::required_sample_words(c)), cells(dsp::required_cells(c)) {
+    EXPECT_EQ(detector.init(c, {samples, cells}), dsp::DetectorStatus::kOk);
+  }
+  dsp::DetectionList process(const dsp::DetectorConfig& c, const std::vector<std::uint16_t>& codes, std::uint32_t seq) {
+    dsp::DetectionList out;
+    EXPECT_EQ(detector.process({codes, c.chirps_per_frame, c.samples_per_chirp, seq, 0}, out), dsp::DetectorStatus::kOk);
+    return out;
+  }
+};
+
+bool same_bits(const dsp::DetectionList& a, const dsp::DetectionList& b) {
+  if (a.count != b.count) return false;
+  const auto f = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const dsp::Detection& x = a.items[i];
+    const dsp::Detection& y = b.items[i];
+    if (f(x.range_m) != f(y.range_m) || f(x.bearing_rad) != f(y.bearing_rad) ||
+        f(x.radial_velocity_mps) != f(y.radial_velocity_mps) || f(x.snr_db) != f(y.snr_db) ||
+        x.range_bin != y.range_bin || x.doppler_bin != y.doppler_bin) {
+      return false;
+    }
+  }
+  return f(a.stats.noise_floor_db) == f(b.stats.noise_floor_db) && a.stats.overflow_events == b.stats.overflow_events &&
+         a.stats.clipped_samples == b.stats.clipped_samples;
+}
+
+bool same_bits(std::span<const float> a, std::span<const float> b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::bit_cast<std::uint32_t>(a[i]) != std::bit_cast<std::uint32_t>(b[i])) return false;
+  }
+  return true;
+}
+
+void detector_starts_afresh(dsp::CfarKind cfar) {
+  hal::emulated::EmulatedClock clock;
+  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  hal::emulated::EmulatedSerialPort fc_port{512, 512};
+  DetectionNanTap tap;
+  auto app = std::make_unique<Application>(AppPorts{*radar, fc_port, nullptr, clock, nullptr, &tap});
+  config::FirmwareConfig c{};
+  c.detector.clutter_removal = dsp::ClutterRemoval::kExponential;
+  c.detector.clutter_alpha = 0.2F;
+  c.detector.cfar_kind = cfar;
+  config::ConfigError error;
+  ASSERT_EQ(app->init(c, error), AppStatus::kOk) << error.detail;
+  const dsp::DetectorConfig dc = app->config().detector;
+  sim::IfSynthesizer synth;
+  ASSERT_EQ(synth.configure(radar->config(), sim::SimParams{}, 5), sim::SimStatus::kOk);
+  sim::Scene scene;
+  scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
+  scene.poles.push_back(sim::Pole{7.0, -1.0, 0.25});
+  sim::VehicleState vehicle;
+  vehicle.position_m = {0.0, 0.0, 1.0};
+  vehicle.velocity_mps = {0.4, 0.0, 0.0};
+
+  constexpr int kFaultFrame = 8;
+  constexpr int kFrames = 14;
+  ReferenceDetector continuous(dc);  // every frame: what the detector would give without a fresh start
+  std::unique_ptr<ReferenceDetector> fresh;  // from the frame after the fault
+  std::vector<std::uint16_t> codes(hal::frame_code_count(radar->config()));
+  int compared = 0;
+  int told_apart = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const double t_s = 0.1 + 0.05 * k;
+    vehicle.position_m.x = vehicle.velocity_mps.x * t_s;
+    clock.set_us(static_cast<std::uint64_t>(std::llround(t_s * 1e6)));
+    sim::FrameStats stats;
+    ASSERT_EQ(synth.synthesize(scene, vehicle, t_s, codes, stats), sim::SimStatus::kOk);
+    ASSERT_EQ(radar->deliver(codes, clock.now_us()), hal::RadarStatus::kOk);
+    tap.armed = k == kFaultFrame;
+    ASSERT_TRUE(app->step()) << "frame " << k;
+    const auto seq = static_cast<std::uint32_t>(k);
+    const dsp::DetectionList cont = continuous.process(dc, codes, seq);
+    if (k == kFaultFrame) {
+      EXPECT_TRUE(app->last().nonfinite);
+      EXPECT_EQ(app->last().detections.count, 0U);
+      EXPECT_EQ(app->health().nonfinite_outputs, 1U);
+      fresh = std::make_unique<ReferenceDetector>(dc);
+      continue;
+    }
+    EXPECT_FALSE(app->last().nonfinite) << "frame " << k;
+    if (k < kFaultFrame) {
+      // Before the fault the application's detector is the continuous one.
+      EXPECT_TRUE(same_bits(app->last().detections, cont)) << "frame " << k;
+      EXPECT_TRUE(same_bits(app->detector().power_map(), continuous.detector.power_map())) << "frame " << k;
+      continue;
+    }
+    const dsp::DetectionList ref = fresh->process(dc, codes, seq);
+    EXPECT_TRUE(same_bits(app->last().detections, ref)) << "frame " << k;
+    EXPECT_TRUE(same_bits(app->detector().power_map(), fresh->detector.power_map())) << "frame " << k;
+    ++compared;
+    // The comparison can fail: the background kept through the fault would
+    // give another power map.
+    if (!same_bits(app->detector().power_map(), continuous.detector.power_map())) ++told_apart;
+  }
+  EXPECT_EQ(compared, kFrames - kFaultFrame - 1);
+  EXPECT_GT(told_apart, 0);
+  EXPECT_EQ(app->health().nonfinite_outputs, 1U);
+}
+
+TEST(StageRecovery, NanInTheDetectionsStartsTheDetectorAfreshCaCfar) {
+  detector_starts_afresh(dsp::CfarKind::kCellAveraging);
+}
+TEST(StageRecovery, NanInTheDetectionsStartsTheDetectorAfreshOsCfar) {
+  detector_starts_afresh(dsp::CfarKind::kOrderedStatistic);
+}
+
+}  // namespace
+}  // namespace radavoid::fw
