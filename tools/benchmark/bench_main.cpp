@@ -18,6 +18,7 @@ void run_tracking_benchmarks() noexcept;
 void run_faults_benchmarks() noexcept;
 void run_hostlink_benchmarks() noexcept;
 void run_usb_benchmarks() noexcept;
+void run_recovery_benchmarks() noexcept;
 
 void report(const char* name, std::uint64_t value, const char* unit) noexcept {
   hal::qemu_mps2::console() << "bench " << name << " " << value << " " << unit << "\n";
@@ -55,6 +56,7 @@ extern "C" int app_main() {
   bench::run_faults_benchmarks();
   bench::run_hostlink_benchmarks();
   bench::run_usb_benchmarks();
+  bench::run_recovery_benchmarks();
   // After every stage above ran: how deep the stack went (QEMU build, the
   // same code as the firmware's pipeline stages).
   bench::report("stack_high_water_bytes", board::stack_high_water_bytes(), "bytes");
