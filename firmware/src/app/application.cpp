@@ -188,7 +188,9 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
     nonfinite(r);
     r.detections.count = 0;
     // Its clutter background may hold the same values: start it afresh.
-    (void)detector_.init(config_.detector, {samples_, cells_});
+    // reset() leaves the detector as a fresh init() would (bit for bit), without
+    // designing its tables again (init() with OS-CFAR: about 7.9 M instructions).
+    detector_.reset();
   }
   r.detections.frame_sequence = frame.sequence;
   r.detections.timestamp_us = frame.timestamp_us;
@@ -285,9 +287,11 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   if (r.faults == 0) {
     if (ports_.stage_tap != nullptr) ports_.stage_tap->velocity(velocity);
     if (!all_finite(velocity)) {
-      // Its previous command (the acceleration limit's start) holds the value.
+      // Its previous command (the acceleration limit's start) holds the value:
+      // reset() forgets it with the remembered sides and any sidestep, as init()
+      // does, and keeps the configuration, its direction table and counters.
       nonfinite(r);
-      (void)planner_.init(config_.planner);
+      planner_.reset();
     }
   }
   r.command = avoidance::StickCommand{};

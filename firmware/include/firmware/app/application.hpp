@@ -13,7 +13,10 @@
 /// the link "no command" with the fault bit, and the link sends neutral
 /// values, then stops streaming (firmware/msp/link.hpp). A chip fault also
 /// programs the front end again; a stage that produced a non-finite value is
-/// initialised again. Each is counted (AppHealth, the log's health records).
+/// started afresh within that frame: the detector and the planner by their
+/// reset() (the state init() would clear, bit for bit, without designing the
+/// detector's tables again), the tracker by init() (it only clears state), the
+/// shaper by reset(). Each is counted (AppHealth, the log's health records).
 ///
 /// The caller owns the object (a static on the board: about 160 KiB with the
 /// detector's workspace at full capacity) and calls step() from its main loop.
@@ -74,7 +77,7 @@ struct AppHealth {
   std::uint32_t events = 0;            ///< event records made (handshake results, configuration source)
   std::uint32_t frames_missed = 0;     ///< frames missing between two frames' timestamps (> 1.5 periods apart)
   std::uint32_t stuck_channel_frames = 0;  ///< frames rejected because an ADC channel was constant (stuck_adc_channel)
-  std::uint32_t nonfinite_outputs = 0;     ///< a stage's output held a NaN or infinity (that stage re-initialised)
+  std::uint32_t nonfinite_outputs = 0;     ///< a stage's output held a NaN or infinity (that stage started afresh)
   std::uint32_t radar_faults = 0;      ///< chip faults or overruns the front end reported (each a faulted control step)
   std::uint32_t radar_restarts = 0;    ///< the front end programmed again after a chip fault
   std::uint32_t radar_restart_failures = 0;  ///< reprogramming refused (retried every frame period)
