@@ -256,10 +256,13 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   }
   if (ports_.stage_tap != nullptr) ports_.stage_tap->tracks(r.tracks);
   if (!all_finite(r.tracks)) {
-    // Its filters hold the value: every track starts again.
+    // Its filters hold the value: every track starts again. Track ids start
+    // again too, so the planner's per-id side memory would belong to other
+    // obstacles: it starts afresh with them.
     nonfinite(r);
     r.tracks.count = 0;
     (void)tracker_.init(config_.tracker);
+    planner_.reset();
   }
 
   // Desired: straight ahead at the cruise speed, back onto the line the
