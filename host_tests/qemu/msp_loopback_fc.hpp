@@ -12,16 +12,9 @@
 
 #include "firmware/msp/codec.hpp"
 #include "firmware/msp/messages.hpp"
-#include "hal/clock.hpp"
 #include "hal/serial_port.hpp"
 
 namespace radavoid::test {
-
-class StepClock final : public hal::Clock {
- public:
-  [[nodiscard]] std::uint64_t now_us() const noexcept override { return t_us; }
-  std::uint64_t t_us = 0;
-};
 
 class LoopbackFcPort final : public hal::SerialPort {
  public:

@@ -5,6 +5,7 @@
 
 #include "firmware/msp/codec.hpp"
 #include "firmware/msp/link.hpp"
+#include "hal/emulated/emulated_clock.hpp"
 #include "msp_loopback_fc.hpp"
 #include "qtest.hpp"
 
@@ -46,7 +47,7 @@ void codec_on_target() {
 }
 
 void link_on_target() {
-  test::StepClock clock;
+  hal::emulated::EmulatedClock clock;
   test::LoopbackFcPort port;
   FcLink link(port, clock);
   QCHECK(link.init(LinkConfig{}) == LinkStatus::kOk);
@@ -57,8 +58,8 @@ void link_on_target() {
   cmd.yaw_us = 1500;
   const auto run_ms = [&](std::uint32_t ms, std::uint8_t faults) {
     for (std::uint32_t i = 0; i < ms; ++i) {
-      clock.t_us += 1000U;
-      if (clock.t_us % 50000U == 0U) link.submit(cmd, faults);
+      clock.advance_us(1000U);
+      if (clock.now_us() % 50000U == 0U) link.submit(cmd, faults);
       link.service();
     }
   };

@@ -7,13 +7,14 @@
 #include "bench.hpp"
 #include "firmware/msp/codec.hpp"
 #include "firmware/msp/link.hpp"
+#include "hal/emulated/emulated_clock.hpp"
 #include "msp_loopback_fc.hpp"
 
 namespace radavoid::bench {
 
 void run_msp_benchmarks() noexcept {
   using namespace radavoid::fw::msp;
-  static test::StepClock clock;
+  static hal::emulated::EmulatedClock clock;
   static test::LoopbackFcPort port;
   static FcLink link(port, clock);
   if (link.init(LinkConfig{}) != LinkStatus::kOk) return;
@@ -26,7 +27,7 @@ void run_msp_benchmarks() noexcept {
   const auto step = [&] {
     link.submit(cmd, kFaultNone);
     for (int ms = 0; ms < 50; ++ms) {
-      clock.t_us += 1000U;
+      clock.advance_us(1000U);
       link.service();
     }
   };

@@ -35,9 +35,9 @@
 #include "common/physics.hpp"
 #include "firmware/app/application.hpp"
 #include "firmware/app/stage_checks.hpp"
-#include "hal/qemu_mps2/fed_radar_front_end.hpp"
-#include "hal/qemu_mps2/manual_clock.hpp"
-#include "hal/qemu_mps2/ring_serial_port.hpp"
+#include "hal/emulated/emulated_clock.hpp"
+#include "hal/emulated/emulated_radar_front_end.hpp"
+#include "hal/emulated/ring_serial_port.hpp"
 #include "msp_loopback_fc.hpp"
 
 namespace radavoid::bench {
@@ -72,10 +72,10 @@ std::array<std::uint16_t, kCodes> g_buffer_a;
 std::array<std::uint16_t, kCodes> g_buffer_b;
 std::array<std::uint16_t, kCodes> g_codes;
 std::array<float, kCodes> g_signal;  // the static scene's codes around 0, before noise
-hal::qemu_mps2::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
+hal::emulated::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
 test::LoopbackFcPort g_fc;
-hal::qemu_mps2::RingSerialPort<4096, 16> g_log;
-hal::qemu_mps2::ManualClock g_clock;
+hal::emulated::RingSerialPort<4096, 16> g_log;
+hal::emulated::EmulatedClock g_clock;
 NanTap g_tap;
 fw::Application g_app(fw::AppPorts{g_radar, g_fc, &g_log, g_clock, nullptr, &g_tap});
 std::array<std::uint8_t, 4096> g_drain;
