@@ -299,6 +299,119 @@ TEST(HostCommands, HealthReportsTheApplicationsCounters) {
   EXPECT_NE(h.text.find("stream="), std::string::npos);
 }
 
+const char* stream_text(msp::StreamState s) {
+  switch (s) {
+    case msp::StreamState::kIdentifying: return "identifying";
+    case msp::StreamState::kSilent: return "silent";
+    case msp::StreamState::kStreaming: return "streaming";
+    case msp::StreamState::kNeutral: return "neutral";
+  }
+  return "?";
+}
+
+const char* source_text(config::LoadSource s) {
+  switch (s) {
+    case config::LoadSource::kBank0: return "flash_bank0";
+    case config::LoadSource::kBank1: return "flash_bank1";
+    case config::LoadSource::kDefaults: return "defaults";
+  }
+  return "?";
+}
+
+/// The health reply's documented text ("name=value " per counter, then the
+/// stream state and the configuration's source) from the public accessors.
+/// `commands_ahead`: host commands counted before the reply is written.
+std::string expected_health_text(const Rig& r, std::uint32_t commands_ahead) {
+  const AppHealth& h = r.app->health();
+  const hal::RadarHealth radar = r.radar->health();
+  const msp::LinkCounters& link = r.app->link().counters();
+  std::string s;
+  const auto pair = [&s](const char* name, std::uint64_t v) { s += std::string(name) + "=" + std::to_string(v) + " "; };
+  pair("frames", h.frames);
+  pair("rejected", h.frames_rejected);
+  pair("stage_errors", h.stage_errors);
+  pair("radar_timeouts", h.radar_timeouts);
+  pair("radar_overruns", radar.overruns);
+  pair("chip_faults", radar.chip_faults);
+  pair("commands", h.commands);
+  pair("no_commands", h.no_commands);
+  pair("avoiding", h.avoiding_frames);
+  pair("log_records", h.log_records);
+  pair("log_dropped", h.log_dropped);
+  pair("msp_sent", link.frames_sent);
+  pair("msp_replies", link.replies);
+  pair("msp_failsafes", link.failsafe_entries);
+  pair("host_commands", h.host_commands + commands_ahead);
+  pair("host_bad_frames", h.host_bad_frames);
+  pair("replies_dropped", h.host_replies_dropped);
+  pair("reconfigurations", h.reconfigurations);
+  pair("reconfig_skipped", h.reconfigure_frames_skipped);
+  pair("saves", h.saves);
+  pair("recording", r.app->recording() ? 1U : 0U);
+  pair("recorded", h.frames_recorded);
+  pair("record_dropped", h.record_dropped);
+  pair("record_errors", h.record_errors);
+  return s + "stream=" + stream_text(r.app->link().telemetry().stream) + " config=" +
+         source_text(r.app->config_source());
+}
+
+/// Sends "health" and runs one main-loop turn with no frame arriving: the
+/// reply is written first in that turn, so the counters read just before it
+/// (plus the command itself) are the ones it reports.
+std::pair<Reply, std::string> health_now(Rig& r) {
+  const std::uint16_t id = r.send("health");
+  r.clock.advance_us(1000);
+  r.fc.tick(r.clock.now_us());
+  std::string expect = expected_health_text(r, 1);
+  (void)r.app->step();
+  r.drain();
+  for (const auto& rep : r.replies) {
+    if (rep.id == id) return {rep, expect};
+  }
+  ADD_FAILURE() << "no reply to 'health' in one turn";
+  return {};
+}
+
+TEST(HostCommands, HealthTextIsEveryCounterInItsDocumentedOrder) {
+  Rig r;
+  ASSERT_TRUE(r.start());
+  ASSERT_EQ(r.command("record on").status, 0);
+  r.run_ms(1000);
+  std::array<std::uint8_t, hostlink::kMaxCommandFrameBytes> buf{};
+  const std::size_t n = hostlink::encode_command(99, "health", buf);
+  buf[2] ^= 0x01U;  // one corrupt frame: host_bad_frames moves too
+  r.log_port.inject_rx(std::span<const std::uint8_t>(buf.data(), n));
+  r.run_ms(20);
+  ASSERT_GT(r.app->health().frames, 10U);
+  ASSERT_GT(r.app->health().frames_recorded, 10U);
+  ASSERT_GT(r.app->link().counters().frames_sent, 0U);
+  ASSERT_EQ(r.app->health().host_bad_frames, 1U);
+  const auto [reply, expect] = health_now(r);
+  EXPECT_EQ(reply.status, 0);
+  EXPECT_EQ(reply.text, expect);
+  EXPECT_NE(reply.text.find(" recording=1 "), std::string::npos);
+  EXPECT_NE(reply.text.find(" host_commands=2 "), std::string::npos);
+}
+
+TEST(HostCommands, HealthTextNamesTheFlashBankTheConfigurationCameFrom) {
+  Rig r;
+  ASSERT_TRUE(r.start());
+  ASSERT_EQ(r.command("save").status, 0);  // bank 0
+  ASSERT_EQ(r.command("save").status, 0);  // bank 1, the newest
+  for (const bool corrupt_newest : {false, true}) {
+    Rig again;
+    again.flash.bank(0) = r.flash.bank(0);
+    again.flash.bank(1) = r.flash.bank(1);
+    if (corrupt_newest) again.flash.bank(1)[300] ^= 0x5AU;
+    ASSERT_TRUE(again.start_from_store());
+    const auto [reply, expect] = health_now(again);
+    EXPECT_EQ(reply.text, expect);
+    const std::string tail = corrupt_newest ? " config=flash_bank0" : " config=flash_bank1";
+    ASSERT_GE(reply.text.size(), tail.size());
+    EXPECT_EQ(reply.text.substr(reply.text.size() - tail.size()), tail) << reply.text;
+  }
+}
+
 TEST(HostCommands, RecordingSendsEachFrameAsTheStockMessageOfTheSameCodes) {
   Rig r;
   ASSERT_TRUE(r.start());

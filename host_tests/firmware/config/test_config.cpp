@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "firmware/config/config.hpp"
 
@@ -224,6 +226,150 @@ TEST(ConfigStages, EveryDefaultIsInsideItsOwnRange) {
   ASSERT_EQ(load_config_text(text_of(defaults), c, report), ConfigStatus::kOk) << describe(report.errors[0]);
   EXPECT_EQ(report.keys_set, keys().size());
   EXPECT_TRUE(same(c, defaults));
+}
+
+}  // namespace
+}  // namespace radavoid::fw::config
+
+namespace radavoid::fw::config {
+namespace {
+
+// describe_error's sentences, pinned: the expected text is assembled here from
+// the documented wording and each key's own KeyInfo (numbers as TextWriter
+// writes them, which test_text_writer.cpp pins), so a change of wording,
+// order, punctuation or truncation in describe_error fails.
+
+ConfigError error_of(ConfigErrorKind kind, std::uint16_t line, int key_index, std::string_view key,
+                     std::string_view value, const char* detail = "") {
+  ConfigError e;
+  e.kind = kind;
+  e.line = line;
+  e.key_index = static_cast<std::int16_t>(key_index);
+  const std::size_t nk = std::min(key.size(), e.key.size() - 1U);
+  const std::size_t nv = std::min(value.size(), e.value.size() - 1U);
+  std::memcpy(e.key.data(), key.data(), nk);
+  std::memcpy(e.value.data(), value.data(), nv);
+  e.detail = detail;
+  return e;
+}
+
+std::string number(float v) {
+  std::array<char, 32> buf{};
+  TextWriter w(buf);
+  w.f32(v);
+  return std::string(w.view());
+}
+
+/// ", allowed ..." as config.hpp documents each key type.
+std::string allowed(const KeyInfo& k) {
+  switch (k.type) {
+    case KeyType::kBool:
+      return ", allowed true or false";
+    case KeyType::kF32:
+      return std::string(", allowed ") + (k.min_exclusive ? "(" : "[") + number(k.min_f32) + ", " +
+             number(k.max_f32) + (k.max_exclusive ? ")" : "]");
+    case KeyType::kEnum: {
+      std::string s = ", allowed ";
+      for (std::size_t i = 0; i < k.names.size(); ++i) s += (i == 0 ? "" : " | ") + std::string(k.names[i]);
+      return s;
+    }
+    case KeyType::kChannelOrder:
+      return ", allowed a permutation of AETR";
+    case KeyType::kU8:
+    case KeyType::kU16:
+    case KeyType::kU32:
+    case KeyType::kU64:
+      break;
+  }
+  return ", allowed " + std::to_string(k.min_int) + ".." + std::to_string(k.max_int) +
+         (k.power_of_two ? ", a power of two" : "");
+}
+
+TEST(ConfigErrorText, MalformedLineGivesTheLineAndTheLimit) {
+  FirmwareConfig c{};
+  ConfigReport report;
+  ASSERT_EQ(load_config_text("chirps_per_frame = 16\n\nchirps_per_frame 16\n", c, report), ConfigStatus::kRejected);
+  ASSERT_EQ(report.count, 1U);
+  EXPECT_EQ(describe(report.errors[0]), "line 3: not a 'key = value' line (or longer than " +
+                                            std::to_string(kMaxConfigLineChars) + " characters)");
+}
+
+TEST(ConfigErrorText, DuplicateKeyIsNamedWithItsSecondLine) {
+  FirmwareConfig c{};
+  ConfigReport report;
+  ASSERT_EQ(load_config_text("chirps_per_frame = 16\nchirps_per_frame = 32\n", c, report), ConfigStatus::kRejected);
+  EXPECT_EQ(describe(report.errors[0]), "line 2: key 'chirps_per_frame' given twice");
+}
+
+TEST(ConfigErrorText, UnknownKeyWithoutALineHasNoLinePrefix) {
+  FirmwareConfig c{};
+  ConfigError error;
+  ASSERT_EQ(set_config_value(c, "no_such_key", "1", error), ConfigStatus::kRejected);
+  EXPECT_EQ(describe(error), "unknown key 'no_such_key'");
+}
+
+TEST(ConfigErrorText, TooLongTextGivesTheLimitInBytes) {
+  FirmwareConfig c{};
+  ConfigReport report;
+  ASSERT_EQ(load_config_text(std::string(kMaxConfigTextBytes + 1, '\n'), c, report), ConfigStatus::kRejected);
+  EXPECT_EQ(describe(report.errors[0]),
+            "configuration text longer than " + std::to_string(kMaxConfigTextBytes) + " bytes");
+}
+
+TEST(ConfigErrorText, InconsistentGivesTheRuleItBroke) {
+  FirmwareConfig c{};
+  ConfigReport report;
+  ASSERT_EQ(load_config_text("samples_per_chirp = 128\n", c, report), ConfigStatus::kRejected);
+  ASSERT_EQ(report.errors[0].kind, ConfigErrorKind::kInconsistent);
+  ASSERT_NE(report.errors[0].detail[0], '\0');
+  EXPECT_EQ(describe(report.errors[0]), std::string("inconsistent configuration: ") + report.errors[0].detail);
+}
+
+TEST(ConfigErrorText, InclusiveFloatRangeHasSquareBrackets) {
+  // config.hpp: [cruise_speed_mps] [0, 20].
+  FirmwareConfig c{};
+  ConfigReport report;
+  ASSERT_EQ(load_config_text("cruise_speed_mps = 30\n", c, report), ConfigStatus::kRejected);
+  EXPECT_EQ(describe(report.errors[0]), "line 1: cruise_speed_mps = 30: out of range, allowed [0, 20]");
+}
+
+TEST(ConfigErrorText, EveryKeyBadOrOutOfRangeNamesItsAllowedValues) {
+  ASSERT_FALSE(keys().empty());
+  for (std::size_t i = 0; i < keys().size(); ++i) {
+    const KeyInfo& k = keys()[i];
+    const std::string key(k.name.substr(0, ConfigError{}.key.size() - 1U));  // as kept in the error
+    const std::string head = "line 65535: " + key + " = 12x: ";
+    EXPECT_EQ(describe(error_of(ConfigErrorKind::kBadValue, 65535, static_cast<int>(i), key, "12x")),
+              head + "not a valid value" + allowed(k));
+    EXPECT_EQ(describe(error_of(ConfigErrorKind::kOutOfRange, 65535, static_cast<int>(i), key, "12x")),
+              head + "out of range" + allowed(k));
+  }
+}
+
+TEST(ConfigErrorText, ValueErrorWithoutAKnownKeyHasNoAllowedPart) {
+  const auto n = static_cast<int>(keys().size());
+  EXPECT_EQ(describe(error_of(ConfigErrorKind::kOutOfRange, 0, n, "x", "1")), "x = 1: out of range");
+  EXPECT_EQ(describe(error_of(ConfigErrorKind::kBadValue, 4, -1, "x", "1")), "line 4: x = 1: not a valid value");
+}
+
+TEST(ConfigErrorText, ASmallBufferGetsThePrefixOfTheWholeSentence) {
+  const ConfigError errors[] = {
+      error_of(ConfigErrorKind::kOutOfRange, 12, 0, std::string(keys()[0].name), "300"),
+      error_of(ConfigErrorKind::kMalformedLine, 1, -1, "", ""),
+      error_of(ConfigErrorKind::kInconsistent, 0, -1, "", "", "a rule"),
+  };
+  for (const ConfigError& e : errors) {
+    const std::string whole = describe(e);
+    for (std::size_t n = 1; n <= whole.size() + 1U; ++n) {
+      std::vector<char> buf(n + 1U, 'x');
+      TextWriter w(std::span<char>(buf.data(), n));
+      describe_error(e, w);
+      EXPECT_EQ(std::string(w.view()), whole.substr(0, n - 1U)) << n;
+      EXPECT_EQ(w.truncated(), whole.size() > n - 1U) << n;
+      EXPECT_EQ(buf[n - 1U], '\0');
+      EXPECT_EQ(buf[n], 'x');  // untouched guard
+    }
+  }
 }
 
 }  // namespace
