@@ -228,31 +228,39 @@ void Application::finish_quiesce(std::uint64_t now_us) noexcept {
 void Application::write_health_text(TextWriter& w) const noexcept {
   const hal::RadarHealth radar = ports_.radar.health();
   const msp::LinkCounters& link = link_.counters();
-  const auto pair = [&w](std::string_view name, std::uint64_t v) { w.text(name).text("=").u64(v).text(" "); };
-  pair("frames", health_.frames);
-  pair("rejected", health_.frames_rejected);
-  pair("stage_errors", health_.stage_errors);
-  pair("radar_timeouts", health_.radar_timeouts);
-  pair("radar_overruns", radar.overruns);
-  pair("chip_faults", radar.chip_faults);
-  pair("commands", health_.commands);
-  pair("no_commands", health_.no_commands);
-  pair("avoiding", health_.avoiding_frames);
-  pair("log_records", health_.log_records);
-  pair("log_dropped", health_.log_dropped);
-  pair("msp_sent", link.frames_sent);
-  pair("msp_replies", link.replies);
-  pair("msp_failsafes", link.failsafe_entries);
-  pair("host_commands", health_.host_commands);
-  pair("host_bad_frames", health_.host_bad_frames);
-  pair("replies_dropped", health_.host_replies_dropped);
-  pair("reconfigurations", health_.reconfigurations);
-  pair("reconfig_skipped", health_.reconfigure_frames_skipped);
-  pair("saves", health_.saves);
-  pair("recording", recording_ ? 1U : 0U);
-  pair("recorded", health_.frames_recorded);
-  pair("record_dropped", health_.record_dropped);
-  pair("record_errors", health_.record_errors);
+  // "name=value " per counter, in this order (the host tools read it), from
+  // one table and one loop: as a chain of inlined calls it took 13.6 KB of flash.
+  struct Counter {
+    std::string_view name;  ///< with its '='
+    std::uint32_t value;
+  };
+  const Counter counters[] = {
+      {"frames=", health_.frames},
+      {"rejected=", health_.frames_rejected},
+      {"stage_errors=", health_.stage_errors},
+      {"radar_timeouts=", health_.radar_timeouts},
+      {"radar_overruns=", radar.overruns},
+      {"chip_faults=", radar.chip_faults},
+      {"commands=", health_.commands},
+      {"no_commands=", health_.no_commands},
+      {"avoiding=", health_.avoiding_frames},
+      {"log_records=", health_.log_records},
+      {"log_dropped=", health_.log_dropped},
+      {"msp_sent=", link.frames_sent},
+      {"msp_replies=", link.replies},
+      {"msp_failsafes=", link.failsafe_entries},
+      {"host_commands=", health_.host_commands},
+      {"host_bad_frames=", health_.host_bad_frames},
+      {"replies_dropped=", health_.host_replies_dropped},
+      {"reconfigurations=", health_.reconfigurations},
+      {"reconfig_skipped=", health_.reconfigure_frames_skipped},
+      {"saves=", health_.saves},
+      {"recording=", recording_ ? 1U : 0U},
+      {"recorded=", health_.frames_recorded},
+      {"record_dropped=", health_.record_dropped},
+      {"record_errors=", health_.record_errors},
+  };
+  for (const Counter& c : counters) w.text(c.name).u64(c.value).text(" ");
   w.text("stream=").text(stream_name(link_.telemetry().stream));
   w.text(" config=").text(source_name(config_source_));
 }
