@@ -91,3 +91,8 @@ radavoid_qemu_image(qemu_usb_on_m4 test_usb_on_m4.cpp)
 target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal_usb)
 radavoid_no_heap_test(qemu_usb_on_m4)
 radavoid_qemu_test(qemu_usb_on_m4 qemu_usb_on_m4)
+# The text code (TextWriter out of line, describe_error) on the M4F as the board builds it.
+radavoid_qemu_image(qemu_text_on_m4 test_text_on_m4.cpp)
+target_link_libraries(qemu_text_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core)
+radavoid_no_heap_test(qemu_text_on_m4)
+radavoid_qemu_test(qemu_text_on_m4 qemu_text_on_m4)
