@@ -66,5 +66,22 @@ TEST(TextWriter, NeverWritesPastItsBuffer) {
   EXPECT_EQ(buf[5], 'x');  // untouched guard
 }
 
+TEST(TextWriter, ACutFloatIsThePrefixOfTheWholeText) {
+  // f32 collects its characters before writing them: cut anywhere, the
+  // output must still be the prefix of the whole text, flagged as cut.
+  for (const float v : {-1.25e-5F, 213333.0F, -INFINITY, 0.00622F, -2.4025e10F}) {
+    const std::string whole = f32(v, 9);
+    for (std::size_t n = 1; n <= whole.size() + 1U; ++n) {
+      std::array<char, 40> buf{};
+      buf.fill('x');
+      TextWriter w(std::span<char>(buf.data(), n));
+      w.f32(v, 9);
+      EXPECT_EQ(std::string(w.view()), whole.substr(0, n - 1U)) << whole << " in " << n;
+      EXPECT_EQ(w.truncated(), whole.size() > n - 1U) << whole << " in " << n;
+      EXPECT_EQ(buf[n], 'x');  // untouched guard
+    }
+  }
+}
+
 }  // namespace
 }  // namespace radavoid
