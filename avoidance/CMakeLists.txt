@@ -8,3 +8,5 @@ add_library(radavoid_avoidance STATIC
 target_include_directories(radavoid_avoidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_avoidance PUBLIC radavoid_tracking PRIVATE radavoid_ccd)
 radavoid_portable_library(radavoid_avoidance)
+# Commands bit-identical on the host and the Cortex-M4F (see tracking/).
+target_compile_options(radavoid_avoidance PRIVATE -ffp-contract=off)

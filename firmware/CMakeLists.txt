@@ -21,6 +21,9 @@ add_library(radavoid_firmware_core STATIC
 target_include_directories(radavoid_firmware_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_firmware_core PUBLIC radavoid_hal radavoid_dsp radavoid_tracking radavoid_avoidance)
 radavoid_portable_library(radavoid_firmware_core)
+# The application's float code (gain control, velocity filter, sidestep
+# offset) bit-identical on the host and the Cortex-M4F: no contraction.
+target_compile_options(radavoid_firmware_core PRIVATE -ffp-contract=off)
 
 if(RADAVOID_TARGET_BUILD)
   include(${CMAKE_SOURCE_DIR}/toolchain/firmware_image.cmake)

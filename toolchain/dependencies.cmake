@@ -40,7 +40,9 @@ if(RADAVOID_TARGET_BUILD)
     ${RADAVOID_CCD_SOURCE_DIR}/src/vec3.c)
   target_include_directories(ccd_m4 SYSTEM PUBLIC "${CMAKE_BINARY_DIR}/ccd_config" "${RADAVOID_CCD_SOURCE_DIR}/src")
   target_compile_definitions(ccd_m4 PUBLIC CCD_STATIC_DEFINE)
-  target_compile_options(ccd_m4 PRIVATE -O2 -ffunction-sections -fdata-sections -w)
+  # -ffp-contract=off: no VFMA fusing (the host links Debian's double-precision libccd:
+  # its contact answers can differ from the M4F's only at the boundary).
+  target_compile_options(ccd_m4 PRIVATE -O2 -ffunction-sections -fdata-sections -w -ffp-contract=off)
   target_link_libraries(radavoid_ccd INTERFACE ccd_m4)
 else()
   find_package(ccd REQUIRED CONFIG)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/physics.hpp"
+#include "common/portable_math.hpp"
 
 namespace radavoid::avoidance {
 namespace {
@@ -106,8 +107,8 @@ ShaperStatus CommandShaper::process(const ShaperInput& in, StickCommand& out) no
     // roll right gives -y.
     const float ax = config_.velocity_gain_per_s * (in.velocity.vx_mps - in.own_velocity_mps.x);
     const float ay = config_.velocity_gain_per_s * (in.velocity.vy_mps - in.own_velocity_mps.y);
-    float pitch = std::atan(ax / kGravity_mps2) * kDegPerRad;
-    float roll = std::atan(-ay / kGravity_mps2) * kDegPerRad;
+    float pitch = repeatable::atanf(ax / kGravity_mps2) * kDegPerRad;
+    float roll = repeatable::atanf(-ay / kGravity_mps2) * kDegPerRad;
     const float tilt = std::sqrt(pitch * pitch + roll * roll);
     if (tilt > config_.bank_limit_deg) {
       const float s = config_.bank_limit_deg / tilt;

@@ -4,6 +4,7 @@
 
 #include "avoidance/swept_disc_check.hpp"
 #include "common/physics.hpp"
+#include "common/portable_math.hpp"
 
 namespace radavoid::avoidance {
 namespace {
@@ -56,7 +57,10 @@ PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
   config_ = c;
   for (std::size_t k = 0; k < kAvoidanceRingSamples; ++k) {
     const float a = 2.0F * kPi * static_cast<float>(k) / static_cast<float>(kAvoidanceRingSamples);
-    ring_dirs_[k] = {std::cos(a), std::sin(a)};
+    float sin_a = 0.0F;
+    float cos_a = 1.0F;
+    repeatable::sincosf(a, sin_a, cos_a);
+    ring_dirs_[k] = {cos_a, sin_a};
   }
   counters_ = {};
   reset();

@@ -7,7 +7,7 @@
 
 #include "common/physics.hpp"
 #include "dsp/fft.hpp"
-#include "dsp/portable_math.hpp"
+#include "common/portable_math.hpp"
 #include "dsp/simd.hpp"
 
 namespace radavoid::dsp {
@@ -65,7 +65,7 @@ inline float pow2f(int k) noexcept {
 // Sub-bin offset of a peak from the log powers of the peak cell and its two
 // neighbours (Gaussian fit), in [-0.5, 0.5]: for windows without an exact
 // three-point formula and for zero-padded spectra. (The ratio does not depend
-// on the logarithm's base: log10 from dsp/portable_math.hpp, the same bits on
+// on the logarithm's base: log10 from common/portable_math.hpp, the same bits on
 // every platform.)
 float log_parabola_offset(float left, float centre, float right) noexcept {
   constexpr float kTiny = 1.0e-30F;

@@ -2,7 +2,3 @@ radavoid_gtest(dsp_tests SOURCES test_fft.cpp test_window_cfar.cpp test_detector
 # The references in these tests are computed in double precision on purpose.
 set_source_files_properties(test_fft.cpp test_window_cfar.cpp test_detector.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")
-# dsp/portable_math.hpp (issue 8: bit-identical detections on host and M4F).
-radavoid_gtest(dsp_portable_math_tests SOURCES test_portable_math.cpp LIBS radavoid_dsp)
-set_source_files_properties(test_portable_math.cpp
-  PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")

@@ -91,3 +91,10 @@ radavoid_qemu_image(qemu_usb_on_m4 test_usb_on_m4.cpp)
 target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal_usb)
 radavoid_no_heap_test(qemu_usb_on_m4)
 radavoid_qemu_test(qemu_usb_on_m4 qemu_usb_on_m4)
+# The portable elementary functions (common/portable_math.hpp) on the M4F: the
+# host's result bits, compiled without contraction as the libraries are.
+radavoid_qemu_image(qemu_portable_math_on_m4 test_portable_math_on_m4.cpp)
+target_link_libraries(qemu_portable_math_on_m4 PRIVATE radavoid_qtest radavoid_common)
+set_source_files_properties(test_portable_math_on_m4.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+radavoid_no_heap_test(qemu_portable_math_on_m4)
+radavoid_qemu_test(qemu_portable_math_on_m4 qemu_portable_math_on_m4)

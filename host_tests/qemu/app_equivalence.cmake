@@ -3,8 +3,8 @@
 # The application on the emulated Cortex-M4F against the host build, on the
 # same frames: the host tool makes a closed-loop stimulus and runs it through
 # the host's application; the QEMU image runs it through the M4F's; the tool
-# compares the two (detections bit for bit, tracks and commands within the
-# tolerance, FC bytes and health counters exactly). With PERTURB_FRAME the
+# compares the two: detections, tracks and commands bit for bit, the FC bytes
+# with their times, the log stream and the health counters byte for byte. With PERTURB_FRAME the
 # image gets a copy in which frame k differs, and the test passes only when
 # the comparison FAILS (the check can see a difference).
 cmake_minimum_required(VERSION 3.25)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/portable_math.hpp"
+
 namespace radavoid::tracking {
 namespace {
 
@@ -57,8 +59,7 @@ EgoVelocityStatus EgoVelocityEstimator::estimate(const dsp::DetectionList& detec
       bump(counters_.detections_rejected);
       continue;
     }
-    cos_[n] = std::cos(d.bearing_rad);
-    sin_[n] = std::sin(d.bearing_rad);
+    repeatable::sincosf(d.bearing_rad, sin_[n], cos_[n]);
     vr_[n] = d.radial_velocity_mps;
     ++n;
   }

@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "common/portable_math.hpp"
+
 namespace radavoid::tracking {
 namespace {
 
@@ -24,8 +26,9 @@ void predict_state(StateVector<N>& x, StateMatrix<N>& P, float dt_s, const EgoMo
   // operations (a fraction of the dense 6x6 products).
   const float angle = -ego.yaw_rate_rps * dt;
   const bool turning = angle != 0.0F;
-  const float c = turning ? std::cos(angle) : 1.0F;
-  const float s = turning ? std::sin(angle) : 0.0F;
+  float c = 1.0F;
+  float s = 0.0F;
+  if (turning) repeatable::sincosf(angle, s, c);
   const float half_dt2 = 0.5F * dt2;
   // State: x <- Rot (F_kin x - v_ego dt).
   StateVector<N> xk = x;
@@ -127,7 +130,7 @@ bool predict_measurement(const StateVector<N>& x, const EgoMotion& ego, Measurem
   const float ux = px * inv_r;
   const float uy = py * inv_r;
   const float vr = ux * vrx + uy * vry;
-  z_hat << r, std::atan2(py, px), vr;
+  z_hat << r, repeatable::atan2f(py, px), vr;
   H.setZero();
   H(0, 0) = ux;
   H(0, 1) = uy;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/assert.hpp"
+#include "common/portable_math.hpp"
 
 namespace radavoid::tracking {
 namespace {
@@ -85,7 +86,7 @@ MeasurementMatrix Tracker::measurement_noise(const dsp::Detection& d, float& noi
   // Variance scale 10^((ref - snr)/10), at least 1 (no power function for
   // the usual strong returns).
   float scale = 1.0F;
-  if (d.snr_db < config_.snr_reference_db) scale = std::exp(0.230258509F * (config_.snr_reference_db - d.snr_db));
+  if (d.snr_db < config_.snr_reference_db) scale = repeatable::expf(0.230258509F * (config_.snr_reference_db - d.snr_db));
   if (scale > config_.max_noise_scale) scale = config_.max_noise_scale;
   noise_scale = scale;
   const float sb = config_.bearing_sigma_rad + config_.bearing_sigma_slope * std::fabs(d.bearing_rad);
@@ -242,7 +243,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
 
   // Cost matrix (method.md section 3): association block, then the
   // missed-detection diagonal; +inf for gated pairs and off the diagonal.
-  const float miss_cost = -std::log(1.0F - config_.detection_probability);
+  const float miss_cost = -repeatable::logf(1.0F - config_.detection_probability);
   const float gate = config_.gate_mahalanobis_sq;
   const float outer = gate > config_.birth_exclusion_mahalanobis_sq ? gate : config_.birth_exclusion_mahalanobis_sq;
   const std::size_t cols = static_cast<std::size_t>(det_count_) + count_;
@@ -306,7 +307,7 @@ void Tracker::manage() noexcept {
       continue;
     }
     const float range = std::sqrt(s.x(0) * s.x(0) + s.x(1) * s.x(1));
-    const float bearing = std::atan2(s.x(1), s.x(0));
+    const float bearing = repeatable::atan2f(s.x(1), s.x(0));
     const float pos_trace = s.P(0, 0) + s.P(1, 1);
     const float meas_trace = measurement_pos_trace(s, range, bearing);
     const bool coast = config_.coast_outside_fov && s.state == TrackState::kConfirmed && range <= config_.max_range_m;
@@ -381,8 +382,9 @@ void Tracker::birth(std::uint8_t det, const EgoMotion& ego) noexcept {
   const dsp::Detection& d = dets_[det];
   float scale = 1.0F;
   const MeasurementMatrix R = measurement_noise(d, scale);
-  const float c = std::cos(d.bearing_rad);
-  const float s = std::sin(d.bearing_rad);
+  float c = 1.0F;
+  float s = 0.0F;
+  repeatable::sincosf(d.bearing_rad, s, c);
   const float r = d.range_m;
   Slot& t = slots_[count_];
   t = Slot{};

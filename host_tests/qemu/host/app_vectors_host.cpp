@@ -114,7 +114,7 @@ bool parse_results(const std::vector<std::uint8_t>& bytes, std::vector<Record>& 
 
 class Comparer {
  public:
-  Comparer(const Tolerance& tol, CompareReport& report) : tol_(tol), rep_(report) {}
+  explicit Comparer(CompareReport& report) : rep_(report) {}
 
   void mismatch(const std::string& what) {
     rep_.equal = false;
@@ -125,12 +125,11 @@ class Comparer {
       mismatch(where + ": host " + std::to_string(a) + ", m4 " + std::to_string(b) + " (must be bit-identical)");
     }
   }
-  void near(const std::string& where, float a, float b, float& max_diff) {
+  // Bit for bit, and the size of a difference kept for the report.
+  void exact(const std::string& where, float a, float b, float& max_diff) {
     if (std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b)) return;
+    bits(where, a, b);
     const float d = std::fabs(a - b);
-    if (!std::isfinite(d) || d > tol_.abs + tol_.rel * std::fmax(std::fabs(a), std::fabs(b))) {
-      mismatch(where + ": host " + std::to_string(a) + ", m4 " + std::to_string(b) + " (beyond the tolerance)");
-    }
     if (std::isfinite(d)) max_diff = std::fmax(max_diff, d);
   }
   template <class T>
@@ -138,8 +137,7 @@ class Comparer {
     if (a != b) mismatch(where + ": host " + std::to_string(a) + ", m4 " + std::to_string(b));
   }
   void stick(const std::string& where, std::uint16_t a, std::uint16_t b) {
-    const int d = a > b ? a - b : b - a;
-    if (d > tol_.stick_us) mismatch(where + ": host " + std::to_string(a) + " us, m4 " + std::to_string(b) + " us");
+    if (a != b) mismatch(where + ": host " + std::to_string(a) + " us, m4 " + std::to_string(b) + " us");
   }
   void command(const std::string& where, const avoidance::StickCommand& a, const avoidance::StickCommand& b) {
     stick(where + " roll", a.roll_us, b.roll_us);
@@ -148,9 +146,9 @@ class Comparer {
     same(where + " valid", static_cast<int>(a.valid), static_cast<int>(b.valid));
     same(where + " avoiding", static_cast<int>(a.avoiding), static_cast<int>(b.avoiding));
     same(where + " mode", static_cast<int>(a.mode), static_cast<int>(b.mode));
-    near(where + " vx", a.vx_cmd_mps, b.vx_cmd_mps, rep_.max_command_diff);
-    near(where + " vy", a.vy_cmd_mps, b.vy_cmd_mps, rep_.max_command_diff);
-    near(where + " yaw rate", a.yaw_rate_cmd_dps, b.yaw_rate_cmd_dps, rep_.max_command_diff);
+    exact(where + " vx", a.vx_cmd_mps, b.vx_cmd_mps, rep_.max_command_diff);
+    exact(where + " vy", a.vy_cmd_mps, b.vy_cmd_mps, rep_.max_command_diff);
+    exact(where + " yaw rate", a.yaw_rate_cmd_dps, b.yaw_rate_cmd_dps, rep_.max_command_diff);
     same(where + " timestamp", a.timestamp_us, b.timestamp_us);
   }
 
@@ -179,7 +177,7 @@ class Comparer {
       same(d + " doppler_bin", x.doppler_bin, y.doppler_bin);
     }
     rep_.detections += a.detections.count;
-    // Tracks: the same tracks, floats within the tolerance.
+    // Tracks: the same tracks, bit for bit.
     same(f + " tracks timestamp", a.tracks.timestamp_us, b.tracks.timestamp_us);
     same(f + " tracks", static_cast<int>(a.tracks.count), static_cast<int>(b.tracks.count));
     const std::size_t nt = std::min(a.tracks.count, b.tracks.count);
@@ -203,7 +201,7 @@ class Comparer {
                                            "vel_cov_xx", "vel_cov_xy", "vel_cov_yx", "vel_cov_yy"};
       for (std::size_t k = 0; k < std::size(xa); ++k) {
         if (std::bit_cast<std::uint32_t>(xa[k]) != std::bit_cast<std::uint32_t>(ya[k])) ++rep_.track_floats_not_bitwise;
-        near(t + " " + kNames[k], xa[k], ya[k], rep_.max_track_diff);
+        exact(t + " " + kNames[k], xa[k], ya[k], rep_.max_track_diff);
       }
       if (x.state == tracking::TrackState::kConfirmed) ++rep_.confirmed_track_frames;
     }
@@ -219,7 +217,6 @@ class Comparer {
   }
 
  private:
-  const Tolerance& tol_;
   CompareReport& rep_;
 };
 
@@ -370,11 +367,10 @@ bool perturb_frame(const std::vector<std::uint8_t>& stimulus, std::uint32_t fram
   return false;
 }
 
-CompareReport compare_results(const std::vector<std::uint8_t>& expected, const std::vector<std::uint8_t>& actual,
-                              const Tolerance& tol) {
+CompareReport compare_results(const std::vector<std::uint8_t>& expected, const std::vector<std::uint8_t>& actual) {
   CompareReport rep;
   rep.equal = true;
-  Comparer c(tol, rep);
+  Comparer c(rep);
   std::vector<Record> a;
   std::vector<Record> b;
   std::string error;
@@ -414,13 +410,14 @@ CompareReport compare_results(const std::vector<std::uint8_t>& expected, const s
     rep.fc_bytes += ma[i]->payload.size() - 8;
     if (ma[i]->payload != mb[i]->payload) c.mismatch("FC bytes of write record " + std::to_string(i) + " differ");
   }
-  // The log stream: reported (it carries the track floats, which may differ in the last bits).
+  // The log stream (detections, tracks, commands, health as the board logs them): identical.
   std::vector<std::uint8_t> la;
   std::vector<std::uint8_t> lb;
   for (const Record* r : split(a, RecordKind::kLogTx)) la.insert(la.end(), r->payload.begin() + 8, r->payload.end());
   for (const Record* r : split(b, RecordKind::kLogTx)) lb.insert(lb.end(), r->payload.begin() + 8, r->payload.end());
   rep.log_bytes = la.size();
   rep.log_identical = la == lb;
+  if (!rep.log_identical) c.mismatch("the log streams differ");
   const auto ha = split(a, RecordKind::kHealth);
   const auto hb = split(b, RecordKind::kHealth);
   if (ha.size() != 1 || hb.size() != 1) {

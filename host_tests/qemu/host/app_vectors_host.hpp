@@ -30,12 +30,6 @@ bool run_on_host(const std::vector<std::uint8_t>& stimulus, std::vector<std::uin
 bool perturb_frame(const std::vector<std::uint8_t>& stimulus, std::uint32_t frame_index,
                    std::vector<std::uint8_t>& perturbed, std::string& error);
 
-/// Tolerances of the comparison (detections have none: bit for bit).
-struct Tolerance {
-  float abs = 1e-4F;  ///< |a - b| <= abs + rel * max(|a|, |b|) for track and command floats
-  float rel = 1e-4F;
-  std::uint16_t stick_us = 0;  ///< stick and RC values, microseconds
-};
 
 struct CompareReport {
   bool equal = false;
@@ -48,16 +42,16 @@ struct CompareReport {
   std::uint64_t fc_bytes = 0;
   std::uint64_t log_bytes = 0;
   bool log_identical = false;
-  float max_track_diff = 0.0F;    ///< largest |a - b| of any track float
-  float max_command_diff = 0.0F;  ///< largest |a - b| of any command float
+  float max_track_diff = 0.0F;    ///< largest |a - b| of any track float (0 when they agree)
+  float max_command_diff = 0.0F;  ///< largest |a - b| of any command float (0 when they agree)
   std::uint32_t track_floats_not_bitwise = 0;
 };
 
 /// Compares the host's results (`expected`) with the target's (`actual`):
-/// every frame record, detections bit for bit, tracks and commands within
-/// `tol`, the FC bytes byte for byte, the health counters exactly. The log
-/// stream (which carries the track floats) is reported, not required.
-CompareReport compare_results(const std::vector<std::uint8_t>& expected, const std::vector<std::uint8_t>& actual,
-                              const Tolerance& tol);
+/// every frame record; detections, tracks and commands bit for bit (no
+/// tolerance: the libraries compute the same IEEE operations on both); the FC
+/// bytes with their times, the log stream and the health counters byte for
+/// byte.
+CompareReport compare_results(const std::vector<std::uint8_t>& expected, const std::vector<std::uint8_t>& actual);
 
 }  // namespace radavoid::test::app_vectors

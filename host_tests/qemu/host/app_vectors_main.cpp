@@ -108,18 +108,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "compare: cannot read %s or %s\n", argv[2], argv[3]);
       return 1;
     }
-    const Tolerance tol;
-    const CompareReport r = compare_results(a, b, tol);
+    const CompareReport r = compare_results(a, b);
     std::printf(
         "compare: %u frames, %u detections, %u confirmed-track frames, %u valid commands, %u avoiding frames, "
         "%llu bytes to the FC, %llu log bytes (log %s)\n",
         r.frames, r.detections, r.confirmed_track_frames, r.valid_commands, r.avoiding_frames,
         static_cast<unsigned long long>(r.fc_bytes), static_cast<unsigned long long>(r.log_bytes),
         r.log_identical ? "identical" : "differs");
-    std::printf("compare: largest difference: tracks %.3g, commands %.3g (tolerance %.0e + %.0e x |value|); "
+    std::printf("compare: largest difference (must be 0): tracks %.3g, commands %.3g; "
                 "%u track values not bit-identical\n",
                 static_cast<double>(r.max_track_diff), static_cast<double>(r.max_command_diff),
-                static_cast<double>(tol.abs), static_cast<double>(tol.rel), r.track_floats_not_bitwise);
+                r.track_floats_not_bitwise);
     for (const std::string& m : r.mismatches) std::printf("MISMATCH %s\n", m.c_str());
     if (!r.equal) {
       std::printf("compare: the Cortex-M4F build DIFFERS from the host build\n");

@@ -1,5 +1,6 @@
 // The comparison behind the host-versus-Cortex-M4F test must see every kind of
-// difference it claims to check, and must accept what it claims to tolerate.
+// difference it claims to check (every float bit for bit, every byte), and
+// accept identical results.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,10 +26,11 @@ void put_record(std::vector<std::uint8_t>& out, RecordKind kind, std::span<const
 }
 
 // A results file of one frame (two detections, one confirmed track, a
-// command), one FC write and the health record.
+// command), one FC write, one log write and the health record.
 struct Results {
   std::unique_ptr<fw::FrameResult> frame = std::make_unique<fw::FrameResult>();
   std::vector<std::uint8_t> fc = {0, 0, 0, 0, 0, 0, 0, 0, '$', 'M', '<', 0, 108, 108};
+  std::vector<std::uint8_t> log = {0, 0, 0, 0, 0, 0, 0, 0, 0x05, 0x11, 0x22, 0x00};
   fw::AppHealth health{};
   Results() {
     fw::FrameResult& r = *frame;
@@ -58,6 +60,7 @@ struct Results {
     encode_frame_result(*frame, w);
     put_record(out, RecordKind::kFrameResult, w.bytes());
     put_record(out, RecordKind::kFcTx, fc);
+    put_record(out, RecordKind::kLogTx, log);
     Writer h(buf);
     encode_health(health, h);
     put_record(out, RecordKind::kHealth, h.bytes());
@@ -81,7 +84,7 @@ TEST(AppVectorsCompare, AFrameRecordDecodesToWhatWasEncoded) {
 
 TEST(AppVectorsCompare, IdenticalResultsAgree) {
   Results a;
-  const CompareReport r = compare_results(a.bytes(), a.bytes(), Tolerance{});
+  const CompareReport r = compare_results(a.bytes(), a.bytes());
   EXPECT_TRUE(r.equal);
   EXPECT_EQ(r.frames, 1U);
   EXPECT_EQ(r.detections, 2U);
@@ -92,39 +95,66 @@ TEST(AppVectorsCompare, ADetectionOneUlpApartIsAMismatch) {
   Results a;
   Results b;
   b.frame->detections.items[1].bearing_rad = std::nextafter(-0.3F, 0.0F);
-  EXPECT_FALSE(compare_results(a.bytes(), b.bytes(), Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), b.bytes()).equal);
 }
 
-TEST(AppVectorsCompare, TrackFloatsWithinTheToleranceAgreeAndBeyondDoNot) {
+TEST(AppVectorsCompare, ATrackFloatOneUlpApartIsAMismatch) {
   Results a;
-  Results near;
-  near.frame->tracks.items[0].x_m = 2.9F + 2e-4F;  // tolerance at 2.9 m: 1e-4 + 2.9e-4
-  EXPECT_TRUE(compare_results(a.bytes(), near.bytes(), Tolerance{}).equal);
-  Results far;
-  far.frame->tracks.items[0].x_m = 2.9F + 1e-3F;
-  EXPECT_FALSE(compare_results(a.bytes(), far.bytes(), Tolerance{}).equal);
+  Results b;
+  b.frame->tracks.items[0].x_m = std::nextafter(2.9F, 3.0F);
+  const CompareReport r = compare_results(a.bytes(), b.bytes());
+  EXPECT_FALSE(r.equal);
+  EXPECT_EQ(r.track_floats_not_bitwise, 1U);
+  EXPECT_GT(r.max_track_diff, 0.0F);
+}
+
+TEST(AppVectorsCompare, ACommandFloatOneUlpApartIsAMismatch) {
+  Results a;
+  Results b;
+  b.frame->command.vy_cmd_mps = std::nextafter(-0.4F, 0.0F);
+  const CompareReport r = compare_results(a.bytes(), b.bytes());
+  EXPECT_FALSE(r.equal);
+  EXPECT_GT(r.max_command_diff, 0.0F);
+}
+
+TEST(AppVectorsCompare, NegativeZeroAgainstZeroIsAMismatch) {
+  Results a;
+  Results b;
+  a.frame->tracks.items[0].vx_mps = 0.0F;
+  b.frame->tracks.items[0].vx_mps = -0.0F;
+  EXPECT_FALSE(compare_results(a.bytes(), b.bytes()).equal);
 }
 
 TEST(AppVectorsCompare, ADifferentTrackStateStickOrFcByteIsAMismatch) {
   Results a;
   Results state;
   state.frame->tracks.items[0].state = tracking::TrackState::kTentative;
-  EXPECT_FALSE(compare_results(a.bytes(), state.bytes(), Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), state.bytes()).equal);
   Results stick;
   stick.frame->command.roll_us = 1621;
-  EXPECT_FALSE(compare_results(a.bytes(), stick.bytes(), Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), stick.bytes()).equal);
   Results fc;
   fc.fc.back() = 109;
-  EXPECT_FALSE(compare_results(a.bytes(), fc.bytes(), Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), fc.bytes()).equal);
+}
+
+TEST(AppVectorsCompare, ADifferentLogByteIsAMismatch) {
+  Results a;
+  Results b;
+  b.log[9] = 0x12;
+  const CompareReport r = compare_results(a.bytes(), b.bytes());
+  EXPECT_FALSE(r.equal);
+  EXPECT_FALSE(r.log_identical);
+  EXPECT_TRUE(compare_results(a.bytes(), a.bytes()).log_identical);
 }
 
 TEST(AppVectorsCompare, AnUnfinishedRunIsAMismatch) {
   Results a;
   std::vector<std::uint8_t> cut = a.bytes();
   cut.resize(cut.size() - 8 - 44);  // without the health record
-  EXPECT_FALSE(compare_results(a.bytes(), cut, Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), cut).equal);
   cut.resize(cut.size() - 3);  // and a truncated record
-  EXPECT_FALSE(compare_results(a.bytes(), cut, Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(a.bytes(), cut).equal);
 }
 
 TEST(AppVectorsHost, TheHostRunIsDeterministicAndSeesAPerturbedFrame) {
@@ -137,7 +167,7 @@ TEST(AppVectorsHost, TheHostRunIsDeterministicAndSeesAPerturbedFrame) {
   std::vector<std::uint8_t> second;
   ASSERT_TRUE(run_on_host(stimulus, first, error)) << error;
   ASSERT_TRUE(run_on_host(stimulus, second, error)) << error;
-  const CompareReport same = compare_results(first, second, Tolerance{});
+  const CompareReport same = compare_results(first, second);
   EXPECT_TRUE(same.equal);
   EXPECT_EQ(same.frames, 24U);
   EXPECT_GT(same.detections, 0U);
@@ -145,7 +175,7 @@ TEST(AppVectorsHost, TheHostRunIsDeterministicAndSeesAPerturbedFrame) {
   ASSERT_TRUE(perturb_frame(stimulus, 10, perturbed, error)) << error;
   std::vector<std::uint8_t> third;
   ASSERT_TRUE(run_on_host(perturbed, third, error)) << error;
-  EXPECT_FALSE(compare_results(first, third, Tolerance{}).equal);
+  EXPECT_FALSE(compare_results(first, third).equal);
 }
 
 }  // namespace
