@@ -230,11 +230,15 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
   clutter_shift_ = config.clutter_removal == ClutterRemoval::kOff ? 0 : 1;
   for (std::int32_t j = -static_cast<std::int32_t>(kRangeTaps); j <= static_cast<std::int32_t>(kRangeTaps); ++j) {
     const float a = kPi * static_cast<float>(j) / static_cast<float>(geom_.range_fft_points);
-    tap_phase_[j + static_cast<std::int32_t>(kRangeTaps)] = {std::cos(a), std::sin(a)};
+    float sin_a = 0.0F, cos_a = 0.0F;
+    repeatable::sincosf(a, sin_a, cos_a);  // used as they are in every frame's sums: the same bits on host and M4F
+    tap_phase_[j + static_cast<std::int32_t>(kRangeTaps)] = {cos_a, sin_a};
   }
   for (std::int32_t l = -kDopplerTaps; l <= kDopplerTaps; ++l) {
     const float a = kPi * static_cast<float>(l) / static_cast<float>(geom_.doppler_fft_points);
-    doppler_tap_phase_[l + kDopplerTaps] = {std::cos(a), std::sin(a)};
+    float sin_a = 0.0F, cos_a = 0.0F;
+    repeatable::sincosf(a, sin_a, cos_a);
+    doppler_tap_phase_[l + kDopplerTaps] = {cos_a, sin_a};
   }
   counters_ = {};
   ready_ = true;
