@@ -72,6 +72,7 @@ AppStatus Application::init(const config::FirmwareConfig& config, config::Config
   seen_chip_faults_ = rh.chip_faults;
   seen_overruns_ = rh.overruns;
   radar_restart_pending_ = false;
+  detector_recovery_ = DetectorRecovery::kNone;
   running_ = true;
   if (ports_.watchdog != nullptr) ports_.watchdog->start(500);
   return AppStatus::kOk;
@@ -190,7 +191,22 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
     // Its clutter background may hold the same values: start it afresh.
     // reset() leaves the detector as a fresh init() would (bit for bit), without
     // designing its tables again (init() with OS-CFAR: about 7.9 M instructions).
-    detector_.reset();
+    // Non-finite again in the very next frame: the tables themselves may be
+    // damaged, so init() designs them again, once.
+    switch (detector_recovery_) {
+      case DetectorRecovery::kNone:
+        detector_.reset();
+        detector_recovery_ = DetectorRecovery::kReset;
+        break;
+      case DetectorRecovery::kReset:
+        (void)detector_.init(config_.detector, {samples_, cells_});
+        detector_recovery_ = DetectorRecovery::kInit;
+        break;
+      case DetectorRecovery::kInit:
+        break;
+    }
+  } else if (r.detector_status == dsp::DetectorStatus::kOk) {
+    detector_recovery_ = DetectorRecovery::kNone;
   }
   r.detections.frame_sequence = frame.sequence;
   r.detections.timestamp_us = frame.timestamp_us;

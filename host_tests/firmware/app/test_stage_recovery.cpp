@@ -146,5 +146,53 @@ TEST(StageRecovery, NanInTheDetectionsStartsTheDetectorAfreshOsCfar) {
   detector_starts_afresh(dsp::CfarKind::kOrderedStatistic);
 }
 
+// A NaN in the very next frame after a reset: the detector's tables may be
+// what is damaged, so it is initialised again (its counters start from zero,
+// which reset() keeps) -- once: more non-finite frames do not cost an init()
+// each, and a finite frame ends the recovery (the next NaN is a reset again).
+TEST(StageRecovery, RepeatedNanEscalatesToOneInitThenWaitsForAFiniteFrame) {
+  struct FramesTap final : StageTap {
+    std::uint32_t frame = 0;
+    std::uint32_t nan_mask = 0;  // bit k: NaN in frame k
+    void detections(dsp::DetectionList& out) noexcept override {
+      if (((nan_mask >> frame) & 1U) != 0U) {
+        if (out.count == 0) out.count = 1;
+        out.items[0].bearing_rad = NAN;
+      }
+      ++frame;
+    }
+  };
+  hal::emulated::EmulatedClock clock;
+  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  hal::emulated::EmulatedSerialPort fc_port{512, 512};
+  FramesTap tap;
+  // NaN in frames 3, 4, 5, 6, then 8.
+  tap.nan_mask = (1U << 3U) | (1U << 4U) | (1U << 5U) | (1U << 6U) | (1U << 8U);
+  auto app = std::make_unique<Application>(AppPorts{*radar, fc_port, nullptr, clock, nullptr, &tap});
+  config::ConfigError error;
+  ASSERT_EQ(app->init(config::FirmwareConfig{}, error), AppStatus::kOk) << error.detail;
+  sim::IfSynthesizer synth;
+  ASSERT_EQ(synth.configure(radar->config(), sim::SimParams{}, 9), sim::SimStatus::kOk);
+  sim::Scene scene;
+  scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
+  sim::VehicleState vehicle;
+  vehicle.position_m = {0.0, 0.0, 1.0};
+  std::vector<std::uint16_t> codes(hal::frame_code_count(radar->config()));
+  // The detector's frame counter after each frame: it counts on through a
+  // reset() and starts again at init() (which runs after that frame's process()).
+  const std::uint32_t expected_frames_processed[] = {1, 2, 3, 4, 0, 1, 2, 3, 4, 5};
+  for (std::uint32_t k = 0; k < 10; ++k) {
+    const double t_s = 0.1 + 0.05 * k;
+    clock.set_us(static_cast<std::uint64_t>(std::llround(t_s * 1e6)));
+    sim::FrameStats stats;
+    ASSERT_EQ(synth.synthesize(scene, vehicle, t_s, codes, stats), sim::SimStatus::kOk);
+    ASSERT_EQ(radar->deliver(codes, clock.now_us()), hal::RadarStatus::kOk);
+    ASSERT_TRUE(app->step()) << "frame " << k;
+    EXPECT_EQ(app->last().nonfinite, ((tap.nan_mask >> k) & 1U) != 0U) << "frame " << k;
+    EXPECT_EQ(app->detector().counters().frames_processed, expected_frames_processed[k]) << "frame " << k;
+  }
+  EXPECT_EQ(app->health().nonfinite_outputs, 5U);
+}
+
 }  // namespace
 }  // namespace radavoid::fw
