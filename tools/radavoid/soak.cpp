@@ -102,7 +102,7 @@ std::uint64_t detection_counter(SoakFault kind, const fw::Application& app) {
 }
 
 // Longest time from the injection to the counter moving. A stalled port is
-// measured from the first byte it holds instead (stall_bound_us).
+// measured from the first byte it holds instead (kStallBoundUs).
 std::uint64_t detection_bound_us(SoakFault kind) {
   switch (kind) {
     case SoakFault::kMissingFrames: return 170 * kMs;  // two frame periods after the last frame, plus one
@@ -188,9 +188,9 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
   const std::uint64_t silence_after_us =
       static_cast<std::uint64_t>(derived.link.neutral_period_ms) * kMs + 1'000'000ULL / derived.link.rc_rate_hz + kWireUs;
 
-  const std::uint64_t last_trial = options.only_trial ? *options.only_trial : ~0ULL;
-  for (std::uint64_t trial = options.only_trial.value_or(0); trial <= last_trial && report.frames < options.frames;
-       ++trial) {
+  const std::uint64_t trials_to_run = options.only_trial ? 1U : ~0ULL;
+  for (std::uint64_t run = 0, trial = options.only_trial.value_or(0); run < trials_to_run && report.frames < options.frames;
+       ++run, ++trial) {
     const sim::Scenario scenario = sim::make_scenario(options.set, options.seed, trial);
     // Each trial's fault schedule from its own stream: any trial can be run alone.
     sim::Rng rng(options.seed ^ 0x50A4ULL ^ (trial * 0x9E3779B97F4A7C15ULL));
