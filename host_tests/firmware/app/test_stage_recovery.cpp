@@ -23,13 +23,57 @@
 namespace radavoid::fw {
 namespace {
 
+// A NaN in the detections of the frames whose bit is set (bit k: frame k).
 struct DetectionNanTap final : StageTap {
-  bool armed = false;
+  std::uint32_t frame = 0;
+  std::uint32_t nan_mask = 0;
   void detections(dsp::DetectionList& out) noexcept override {
-    if (!armed) return;
-    if (out.count == 0) out.count = 1;
-    out.items[0].bearing_rad = NAN;
-    armed = false;  // this frame only
+    if (((nan_mask >> frame) & 1U) != 0U) {
+      if (out.count == 0) out.count = 1;
+      out.items[0].bearing_rad = NAN;
+    }
+    ++frame;
+  }
+};
+
+// The application on the emulated HAL, fed simulator frames of `scene` one
+// by one (frame k at 0.1 + 0.05 k s), with `tap` on its stages.
+struct FrameRig {
+  hal::emulated::EmulatedClock clock;
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  hal::emulated::EmulatedSerialPort fc_port{512, 512};
+  std::unique_ptr<Application> app;
+  sim::IfSynthesizer synth;
+  sim::Scene scene;
+  sim::VehicleState vehicle;
+  std::vector<std::uint16_t> codes;  // the last frame's
+
+  explicit FrameRig(StageTap& tap)
+      : app(std::make_unique<Application>(AppPorts{*radar, fc_port, nullptr, clock, nullptr, &tap})) {
+    vehicle.position_m = {0.0, 0.0, 1.0};
+  }
+  ::testing::AssertionResult start(const config::FirmwareConfig& c, std::uint64_t seed) {
+    config::ConfigError error;
+    if (app->init(c, error) != AppStatus::kOk) return ::testing::AssertionFailure() << error.detail;
+    if (synth.configure(radar->config(), sim::SimParams{}, seed) != sim::SimStatus::kOk) {
+      return ::testing::AssertionFailure() << "the simulator refused the configuration";
+    }
+    codes.assign(hal::frame_code_count(radar->config()), 0);
+    return ::testing::AssertionSuccess();
+  }
+  ::testing::AssertionResult frame(int k) {
+    const double t_s = 0.1 + 0.05 * k;
+    vehicle.position_m.x = vehicle.velocity_mps.x * t_s;
+    clock.set_us(static_cast<std::uint64_t>(std::llround(t_s * 1e6)));
+    sim::FrameStats stats;
+    if (synth.synthesize(scene, vehicle, t_s, codes, stats) != sim::SimStatus::kOk) {
+      return ::testing::AssertionFailure() << "frame " << k << " not synthesised";
+    }
+    if (radar->deliver(codes, clock.now_us()) != hal::RadarStatus::kOk) {
+      return ::testing::AssertionFailure() << "frame " << k << " refused by the front end";
+    }
+    if (!app->step()) return ::testing::AssertionFailure() << "frame " << k << " not processed";
+    return ::testing::AssertionSuccess();
   }
 };
 
@@ -73,43 +117,29 @@ bool same_bits(std::span<const float> a, std::span<const float> b) {
 }
 
 void detector_starts_afresh(dsp::CfarKind cfar) {
-  hal::emulated::EmulatedClock clock;
-  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
-  hal::emulated::EmulatedSerialPort fc_port{512, 512};
+  constexpr int kFaultFrame = 8;
+  constexpr int kFrames = 14;
   DetectionNanTap tap;
-  auto app = std::make_unique<Application>(AppPorts{*radar, fc_port, nullptr, clock, nullptr, &tap});
+  tap.nan_mask = 1U << kFaultFrame;
+  FrameRig rig(tap);
+  rig.scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
+  rig.scene.poles.push_back(sim::Pole{7.0, -1.0, 0.25});
+  rig.vehicle.velocity_mps = {0.4, 0.0, 0.0};
   config::FirmwareConfig c{};
   c.detector.clutter_removal = dsp::ClutterRemoval::kExponential;
   c.detector.clutter_alpha = 0.2F;
   c.detector.cfar_kind = cfar;
-  config::ConfigError error;
-  ASSERT_EQ(app->init(c, error), AppStatus::kOk) << error.detail;
+  ASSERT_TRUE(rig.start(c, 5));
+  const auto& app = rig.app;
   const dsp::DetectorConfig dc = app->config().detector;
-  sim::IfSynthesizer synth;
-  ASSERT_EQ(synth.configure(radar->config(), sim::SimParams{}, 5), sim::SimStatus::kOk);
-  sim::Scene scene;
-  scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
-  scene.poles.push_back(sim::Pole{7.0, -1.0, 0.25});
-  sim::VehicleState vehicle;
-  vehicle.position_m = {0.0, 0.0, 1.0};
-  vehicle.velocity_mps = {0.4, 0.0, 0.0};
 
-  constexpr int kFaultFrame = 8;
-  constexpr int kFrames = 14;
   ReferenceDetector continuous(dc);  // every frame: what the detector would give without a fresh start
   std::unique_ptr<ReferenceDetector> fresh;  // from the frame after the fault
-  std::vector<std::uint16_t> codes(hal::frame_code_count(radar->config()));
+  const std::vector<std::uint16_t>& codes = rig.codes;
   int compared = 0;
   int told_apart = 0;
   for (int k = 0; k < kFrames; ++k) {
-    const double t_s = 0.1 + 0.05 * k;
-    vehicle.position_m.x = vehicle.velocity_mps.x * t_s;
-    clock.set_us(static_cast<std::uint64_t>(std::llround(t_s * 1e6)));
-    sim::FrameStats stats;
-    ASSERT_EQ(synth.synthesize(scene, vehicle, t_s, codes, stats), sim::SimStatus::kOk);
-    ASSERT_EQ(radar->deliver(codes, clock.now_us()), hal::RadarStatus::kOk);
-    tap.armed = k == kFaultFrame;
-    ASSERT_TRUE(app->step()) << "frame " << k;
+    ASSERT_TRUE(rig.frame(k));
     const auto seq = static_cast<std::uint32_t>(k);
     const dsp::DetectionList cont = continuous.process(dc, codes, seq);
     if (k == kFaultFrame) {
@@ -151,43 +181,18 @@ TEST(StageRecovery, NanInTheDetectionsStartsTheDetectorAfreshOsCfar) {
 // which reset() keeps) -- once: more non-finite frames do not cost an init()
 // each, and a finite frame ends the recovery (the next NaN is a reset again).
 TEST(StageRecovery, RepeatedNanEscalatesToOneInitThenWaitsForAFiniteFrame) {
-  struct FramesTap final : StageTap {
-    std::uint32_t frame = 0;
-    std::uint32_t nan_mask = 0;  // bit k: NaN in frame k
-    void detections(dsp::DetectionList& out) noexcept override {
-      if (((nan_mask >> frame) & 1U) != 0U) {
-        if (out.count == 0) out.count = 1;
-        out.items[0].bearing_rad = NAN;
-      }
-      ++frame;
-    }
-  };
-  hal::emulated::EmulatedClock clock;
-  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
-  hal::emulated::EmulatedSerialPort fc_port{512, 512};
-  FramesTap tap;
+  DetectionNanTap tap;
   // NaN in frames 3, 4, 5, 6, then 8.
   tap.nan_mask = (1U << 3U) | (1U << 4U) | (1U << 5U) | (1U << 6U) | (1U << 8U);
-  auto app = std::make_unique<Application>(AppPorts{*radar, fc_port, nullptr, clock, nullptr, &tap});
-  config::ConfigError error;
-  ASSERT_EQ(app->init(config::FirmwareConfig{}, error), AppStatus::kOk) << error.detail;
-  sim::IfSynthesizer synth;
-  ASSERT_EQ(synth.configure(radar->config(), sim::SimParams{}, 9), sim::SimStatus::kOk);
-  sim::Scene scene;
-  scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
-  sim::VehicleState vehicle;
-  vehicle.position_m = {0.0, 0.0, 1.0};
-  std::vector<std::uint16_t> codes(hal::frame_code_count(radar->config()));
+  FrameRig rig(tap);
+  rig.scene.poles.push_back(sim::Pole{4.0, 0.4, 0.25});
+  ASSERT_TRUE(rig.start(config::FirmwareConfig{}, 9));
+  const auto& app = rig.app;
   // The detector's frame counter after each frame: it counts on through a
   // reset() and starts again at init() (which runs after that frame's process()).
   const std::uint32_t expected_frames_processed[] = {1, 2, 3, 4, 0, 1, 2, 3, 4, 5};
-  for (std::uint32_t k = 0; k < 10; ++k) {
-    const double t_s = 0.1 + 0.05 * k;
-    clock.set_us(static_cast<std::uint64_t>(std::llround(t_s * 1e6)));
-    sim::FrameStats stats;
-    ASSERT_EQ(synth.synthesize(scene, vehicle, t_s, codes, stats), sim::SimStatus::kOk);
-    ASSERT_EQ(radar->deliver(codes, clock.now_us()), hal::RadarStatus::kOk);
-    ASSERT_TRUE(app->step()) << "frame " << k;
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_TRUE(rig.frame(k));
     EXPECT_EQ(app->last().nonfinite, ((tap.nan_mask >> k) & 1U) != 0U) << "frame " << k;
     EXPECT_EQ(app->detector().counters().frames_processed, expected_frames_processed[k]) << "frame " << k;
   }

@@ -15,8 +15,9 @@
 /// programs the front end again; a stage that produced a non-finite value is
 /// started afresh within that frame: the detector and the planner by their
 /// reset() (the state init() would clear, bit for bit, without designing the
-/// detector's tables again), the tracker by init() (it only clears state), the
-/// shaper by reset(). Each is counted (AppHealth, the log's health records).
+/// detector's tables again; init() once if the very next frame is non-finite
+/// too), the tracker by init() (it only clears state), the shaper by reset().
+/// Each is counted (AppHealth, the log's health records).
 ///
 /// The caller owns the object (a static on the board: about 160 KiB with the
 /// detector's workspace at full capacity) and calls step() from its main loop.
@@ -220,13 +221,13 @@ class Application {
   std::uint32_t seen_chip_faults_ = 0;   ///< the front end's counters last looked at
   std::uint32_t seen_overruns_ = 0;
   bool radar_restart_pending_ = false;   ///< reprogramming after a chip fault was refused
+  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
   /// How far the detector's recovery from non-finite detections has gone:
   /// reset() first; init() (its tables designed again) when the very next
   /// frame is non-finite too; nothing more until a finite frame (a fault the
   /// detector's own memory does not explain must not cost init() per frame).
   enum class DetectorRecovery : std::uint8_t { kNone, kReset, kInit };
   DetectorRecovery detector_recovery_ = DetectorRecovery::kNone;
-  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
   std::uint32_t handshakes_logged_ = 0;   ///< handshakes already reported on the log
   msp::HandshakeStatus handshake_status_logged_ = msp::HandshakeStatus::kPending;
 
