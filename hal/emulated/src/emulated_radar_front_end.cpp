@@ -38,12 +38,12 @@ RadarStatus FedRadarFrontEndBase::deliver(std::span<const std::uint16_t> codes, 
   for (const std::uint16_t c : codes) {
     if (c > kAdcMaxCode) return RadarStatus::kInvalidConfig;
   }
-  if (fault_effects_ != nullptr && fault_effects_->frame_lost(*this)) return RadarStatus::kOk;
+  if (fault_loses_frame()) return RadarStatus::kOk;
   // Never write into the buffer the firmware is reading.
   if (held_ && held_index_ == fill_index_) fill_index_ = static_cast<std::uint8_t>(1U - fill_index_);
   const std::span<std::uint16_t> frame = buffers_[fill_index_].first(codes.size());
   for (std::size_t i = 0; i < codes.size(); ++i) frame[i] = codes[i];
-  if (fault_effects_ != nullptr) fault_effects_->corrupt(*this, frame);
+  fault_corrupt(frame);
   if (ready_) ++health_.overruns;  // the previous ready frame is lost
   ready_ = true;
   ready_sequence_ = next_sequence_++;
@@ -55,10 +55,7 @@ RadarStatus FedRadarFrontEndBase::deliver(std::span<const std::uint16_t> codes, 
 }
 
 RadarStatus FedRadarFrontEndBase::acquire_frame(RawFrame& out) noexcept {
-  if (fault_effects_ != nullptr) {
-    const RadarStatus st = fault_effects_->acquire(*this);
-    if (st != RadarStatus::kOk) return st;
-  }
+  if (const RadarStatus st = fault_acquire(); st != RadarStatus::kOk) return st;
   if (!ready_) return RadarStatus::kNoFrame;
   const auto index = static_cast<std::uint8_t>(1U - fill_index_);
   out.codes = std::span<const std::uint16_t>(buffers_[index].data(), frame_code_count(config_));
@@ -76,58 +73,54 @@ void FedRadarFrontEndBase::release_frame() noexcept { held_ = false; }
 
 // --- fault injection ---
 
-const FedRadarFrontEndBase::FaultEffects FedRadarFrontEndBase::kFaultEffects{
-    // A missing frame, or chips without their programming: no frame completes.
-    [](FedRadarFrontEndBase& fe) noexcept {
-      if (fe.faults_.drop_frames > 0U) {
-        --fe.faults_.drop_frames;
-        return true;
-      }
-      return fe.chip_reset_;
-    },
-    [](const FedRadarFrontEndBase& fe, std::span<std::uint16_t> frame) noexcept {
-      const RadarFaults& f = fe.faults_;
-      if (f.saturated) {
-        for (std::uint16_t& code : frame) code = code >= 2048U ? kAdcMaxCode : 0U;
-      }
-      if (f.stuck_channel >= 0 && f.stuck_channel < static_cast<std::int8_t>(kNumAdcChannels)) {
-        const std::size_t n = fe.config_.samples_per_chirp;
-        const auto ch = static_cast<std::size_t>(f.stuck_channel);
-        const auto stuck = static_cast<std::uint16_t>(f.stuck_code & kAdcMaxCode);
-        for (std::size_t c = 0; c < fe.config_.chirps_per_frame; ++c) {
-          std::fill_n(frame.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + ch) * n),
-                      static_cast<std::ptrdiff_t>(n), stuck);
-        }
-      }
-    },
-    [](FedRadarFrontEndBase& fe) noexcept {
-      if (fe.chip_fault_pending_) {
-        fe.chip_fault_pending_ = false;
-        ++fe.health_.chip_faults;
-        return RadarStatus::kChipFault;
-      }
-      if (!fe.ready_) return RadarStatus::kNoFrame;
-      if (fe.faults_.overrun_frames > 0U) {
-        // The buffer was written again while it was being taken: not one frame.
-        --fe.faults_.overrun_frames;
-        fe.ready_ = false;
-        ++fe.health_.overruns;
-        return RadarStatus::kOverrun;
-      }
-      return RadarStatus::kOk;
-    },
-};
+// A missing frame, or chips without their programming: no frame completes.
+bool FedRadarFrontEndBase::fault_loses_frame() noexcept {
+  if (faults_.drop_frames > 0U) {
+    --faults_.drop_frames;
+    return true;
+  }
+  return chip_reset_;
+}
+
+void FedRadarFrontEndBase::fault_corrupt(std::span<std::uint16_t> frame) const noexcept {
+  if (faults_.saturated) {
+    for (std::uint16_t& code : frame) code = code >= 2048U ? kAdcMaxCode : 0U;
+  }
+  if (faults_.stuck_channel >= 0 && faults_.stuck_channel < static_cast<std::int8_t>(kNumAdcChannels)) {
+    const std::size_t n = config_.samples_per_chirp;
+    const auto ch = static_cast<std::size_t>(faults_.stuck_channel);
+    const auto stuck = static_cast<std::uint16_t>(faults_.stuck_code & kAdcMaxCode);
+    for (std::size_t c = 0; c < config_.chirps_per_frame; ++c) {
+      std::fill_n(frame.begin() + static_cast<std::ptrdiff_t>((c * kNumAdcChannels + ch) * n),
+                  static_cast<std::ptrdiff_t>(n), stuck);
+    }
+  }
+}
+
+RadarStatus FedRadarFrontEndBase::fault_acquire() noexcept {
+  if (chip_fault_pending_) {
+    chip_fault_pending_ = false;
+    ++health_.chip_faults;
+    return RadarStatus::kChipFault;
+  }
+  if (ready_ && faults_.overrun_frames > 0U) {
+    // The buffer was written again while it was being taken: not one frame.
+    --faults_.overrun_frames;
+    ready_ = false;
+    ++health_.overruns;
+    return RadarStatus::kOverrun;
+  }
+  return RadarStatus::kOk;
+}
 
 void FedRadarFrontEndBase::set_faults(const RadarFaults& faults) noexcept {
   faults_ = faults;
-  fault_effects_ = &kFaultEffects;
 }
 
 void FedRadarFrontEndBase::inject_chip_reset() noexcept {
   chip_reset_ = true;
   chip_fault_pending_ = true;
   ready_ = false;  // the frame being acquired is lost with the programming
-  fault_effects_ = &kFaultEffects;
 }
 
 }  // namespace radavoid::hal::emulated

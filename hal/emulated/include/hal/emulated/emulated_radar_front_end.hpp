@@ -25,10 +25,7 @@
 /// or a saturated ADC channel; inject_chip_reset() makes the chips "silently
 /// reset" as a supply glitch would. Each knob acts on what the firmware sees
 /// through the HAL interface, exactly where the board's acquisition would
-/// show it. Their code is reached only through a table that the first
-/// set_faults() or inject_chip_reset() installs, so an image that never
-/// calls them links none of it (--gc-sections) and pays one null-pointer
-/// test per deliver() and acquire_frame().
+/// show it.
 
 #include <array>
 #include <cstdint>
@@ -101,21 +98,16 @@ class FedRadarFrontEndBase : public RadarFrontEnd {
   ~FedRadarFrontEndBase() = default;
 
  private:
-  /// The faults' effects (emulated_radar_front_end.cpp), installed by
-  /// set_faults() and inject_chip_reset().
-  struct FaultEffects {
-    /// deliver(): true when the frame never completes (dropped, chips reset).
-    bool (*frame_lost)(FedRadarFrontEndBase& fe) noexcept;
-    /// deliver(): what the faults do to the codes of a completed frame.
-    void (*corrupt)(const FedRadarFrontEndBase& fe, std::span<std::uint16_t> frame) noexcept;
-    /// acquire_frame(): kChipFault, kNoFrame or kOverrun when the faults
-    /// decide the outcome, kOk when they leave it to the normal path.
-    RadarStatus (*acquire)(FedRadarFrontEndBase& fe) noexcept;
-  };
-  static const FaultEffects kFaultEffects;
+  // The faults' effects (emulated_radar_front_end.cpp).
+  /// deliver(): true when the frame never completes (dropped, chips reset).
+  bool fault_loses_frame() noexcept;
+  /// deliver(): what the faults do to the codes of a completed frame.
+  void fault_corrupt(std::span<std::uint16_t> frame) const noexcept;
+  /// acquire_frame(): kChipFault or kOverrun when a fault decides the
+  /// outcome, kOk when it leaves it to the normal path.
+  RadarStatus fault_acquire() noexcept;
 
   std::span<std::uint16_t> buffers_[2];
-  const FaultEffects* fault_effects_ = nullptr;  ///< nullptr until a fault knob is used
   RadarConfig config_{};
   RadarHealth health_{};
   FrameReadyCallback callback_ = nullptr;
