@@ -220,14 +220,14 @@ class Application {
   bool radar_timed_out_ = false;
   std::uint32_t seen_chip_faults_ = 0;   ///< the front end's counters last looked at
   std::uint32_t seen_overruns_ = 0;
-  bool radar_restart_pending_ = false;   ///< reprogramming after a chip fault was refused
-  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
   /// How far the detector's recovery from non-finite detections has gone:
   /// reset() first; init() (its tables designed again) when the very next
   /// frame is non-finite too; nothing more until a finite frame (a fault the
   /// detector's own memory does not explain must not cost init() per frame).
   enum class DetectorRecovery : std::uint8_t { kNone, kReset, kInit };
   DetectorRecovery detector_recovery_ = DetectorRecovery::kNone;
+  bool radar_restart_pending_ = false;   ///< reprogramming after a chip fault was refused
+  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
   std::uint32_t handshakes_logged_ = 0;   ///< handshakes already reported on the log
   msp::HandshakeStatus handshake_status_logged_ = msp::HandshakeStatus::kPending;
 
