@@ -38,3 +38,5 @@ if(RADAVOID_PLATFORM STREQUAL "host")
 elseif(RADAVOID_PLATFORM STREQUAL "qemu-m4")
   add_subdirectory(qemu)
 endif()
+# The generated benchmark page against the build (each platform its part).
+add_subdirectory(docs)
