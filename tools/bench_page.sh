@@ -132,17 +132,29 @@ if [[ "${1:-}" == "--check" ]]; then
     status=1
   fi
   # The figures stand on the benchmark page only: no other page quotes a
-  # figure's value next to its name.
-  while read -r _ name _ _; do
-    for doc in "${root}/README.md" "${root}"/docs/*.md; do
-      [[ "${doc}" == "${page}" || ! -f "${doc}" ]] && continue
-      [[ "$(basename "${doc}")" == "benchmarks.md" ]] && continue
-      if grep -nE "\`${name}\`[^|]*[0-9]{3}|\`${name}\`[^|]*[0-9] [0-9]{3}" "${doc}" >"${tmp}/hits.txt"; then
-        sed "s|^|bench_page: ${doc#"${root}"/}:|; s|\$| (quotes ${name}: link to docs/benchmarks.md instead)|" "${tmp}/hits.txt" >&2
-        status=1
-      fi
-    done
-  done <"${tmp}/bench.txt"
+  # figure's value next to its name (in the same table cell or sentence).
+  docs=()
+  for doc in "${root}/README.md" "${root}"/docs/*.md; do
+    [[ -f "${doc}" && "$(basename "${doc}")" != "benchmarks.md" ]] && docs+=("${doc}")
+  done
+  if ((${#docs[@]} > 0)) && ! awk -v root="${root}/" '
+      FNR == NR { names[$2] = 1; next }
+      {
+        for (name in names) {
+          at = index($0, "`" name "`")
+          if (at == 0) continue
+          rest = substr($0, at + length(name) + 2)
+          cut = index(rest, "|"); if (cut > 0) rest = substr(rest, 1, cut - 1)
+          if (rest ~ /[0-9][0-9][0-9]|[0-9] [0-9][0-9][0-9]/) {
+            file = FILENAME; sub("^" root, "", file)
+            print "bench_page: " file ":" FNR ": " $0 " (quotes " name ": link to docs/benchmarks.md instead)" > "/dev/stderr"
+            bad = 1
+          }
+        }
+      }
+      END { exit bad }' "${tmp}/bench.txt" "${docs[@]}"; then
+    status=1
+  fi
   exit "${status}"
 fi
 
