@@ -8,20 +8,11 @@
 /// sub-bin interpolation in range and Doppler, bearing by phase monopulse at
 /// the peak cell.
 ///
-/// Interpolation (Hann or rectangular windows, no zero padding): an exact
-/// three-point formula on the complex cells, then, in range, two parabolic
-/// steps towards the maximum of the windowed periodogram interpolated from
-/// +-6 range bins at the peak's (interpolated) Doppler frequency. Other windows
-/// and zero-padded spectra: Gaussian (log-parabolic) fit. Bins 0 and 1 carry
-/// the per-chirp DC removal: below about 3 m (bin 4) the range is biased by up
-/// to 2.4 cm (measured from 1.5 m).
-///
-/// Signal convention (interfaces.md): x = I + jQ, beat frequency f_b = 2RS/c
-/// at positive frequency, the phase of an approaching target decreases from
-/// chirp to chirp (positive radial velocity = receding), and
-/// psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda with theta positive to the
-/// left. The monopulse therefore uses arg(X2 * conj(X1)) (method.md writes
-/// arg(X1 * conj(X2)), the opposite sign; interfaces.md is the contract).
+/// Each stage has its own header and source file, and Detector composes them
+/// in this order: range_stage.hpp, doppler_stage.hpp, power_map.hpp, the
+/// scan in cfar.hpp, interpolation.hpp (sub-bin range and Doppler; the
+/// range bias below about 3 m is described there), monopulse.hpp (the bearing
+/// and its sign convention). Detector holds their tables and buffers.
 
 #include <cstddef>
 #include <cstdint>
@@ -30,7 +21,12 @@
 #include "common/capacities.hpp"
 #include "dsp/cfar.hpp"
 #include "dsp/detection.hpp"
+#include "dsp/doppler_stage.hpp"
 #include "dsp/fft.hpp"
+#include "dsp/interpolation.hpp"
+#include "dsp/monopulse.hpp"
+#include "dsp/power_map.hpp"
+#include "dsp/range_stage.hpp"
 #include "dsp/window.hpp"
 
 namespace radavoid::dsp {
@@ -173,25 +169,9 @@ class Detector {
   [[nodiscard]] std::span<const float> power_map() const noexcept;
 
  private:
-  /// Returns non-zero unless every channel of every chirp is constant; ORs the
-  /// largest codes into `ored`, counts clipped codes.
-  std::uint32_t range_stage(const FrameView& frame, std::uint32_t& ored, std::uint32_t& clipped) noexcept;
-  void doppler_stage() noexcept;
+  /// The stages after the Doppler stage (power map, CFAR scan, interpolation,
+  /// monopulse) for one accepted frame.
   void detect(DetectionList& out) noexcept;
-  struct Value {
-    float re = 0.0F;
-    float im = 0.0F;
-  };
-  [[nodiscard]] Value value_at(std::uint32_t bin_index, std::uint32_t rx, std::uint32_t doppler_bin) const noexcept;
-  [[nodiscard]] static float three_point_offset(WindowKind window, const Value (&lo)[kNumRx],
-                                                const Value (&mid)[kNumRx], const Value (&hi)[kNumRx]) noexcept;
-  static constexpr std::size_t kRangeTaps = 6;  ///< bins each side used to interpolate the range spectrum
-  [[nodiscard]] float range_periodogram(const Value (&y)[kNumRx][2 * kRangeTaps + 1], std::int32_t j_first,
-                                        std::int32_t j_last, float offset) const noexcept;
-  [[nodiscard]] bool tap_usable(std::uint32_t bin_index, std::int32_t tap) const noexcept;
-  [[nodiscard]] float range_offset(std::uint32_t bin_index, std::uint32_t doppler_bin, float doppler_offset) const noexcept;
-  [[nodiscard]] float doppler_offset(std::uint32_t bin_index, std::uint32_t doppler_bin) const noexcept;
-  [[nodiscard]] float bearing_at(std::uint32_t bin_index, std::uint32_t doppler_bin) const noexcept;
 
   DetectorConfig config_{};
   DetectorGeometry geom_{};
@@ -211,12 +191,8 @@ class Detector {
   std::span<float> sort_{};
   std::span<float> background_{};     ///< [bin][rx][re, im]
   std::int16_t range_window_[kMaxSamplesPerChirp]{};
-  /// The range window times 2^(16 - s) for each input shift s = 4..12 (s = 3
-  /// only for a constant chirp, whose products are 0 with any table):
-  /// SMULWB / SMULWT of these with a code difference give (d * w) >> s.
-  static constexpr unsigned kMinRangeShift = 4;
-  static constexpr unsigned kMaxRangeShift = 12;
-  std::int32_t range_window_scaled_[(kMaxRangeShift - kMinRangeShift + 1) * kMaxSamplesPerChirp]{};
+  /// The range window times 2^(16 - s) for each input shift s (range_stage.hpp).
+  std::int32_t range_window_scaled_[kRangeWindowShifts * kMaxSamplesPerChirp]{};
   std::int16_t doppler_window_[kMaxChirpsPerFrame]{};
   FftOutput range_outputs_[kMaxDetectorRangeBins]{};     ///< the kept range bins, planned for cfft_q15_pruned
   std::uint16_t range_kind_end_[4]{};                    ///< the plan's kind_end (the plan is rebuilt per frame:
@@ -225,9 +201,8 @@ class Detector {
   float value_scale_[kMaxDetectorRangeBins][kNumRx]{};     ///< 2^(Doppler exponent) per kept bin and RX
   std::int8_t chirp_exponent_[kMaxChirpsPerFrame][kNumRx]{};
   std::int8_t doppler_exponent_[kMaxDetectorRangeBins][kNumRx]{};
-  Value tap_phase_[2 * kRangeTaps + 1]{};
-  static constexpr std::int32_t kDopplerTaps = 2;  ///< Doppler cells each side used to interpolate at the peak
-  Value doppler_tap_phase_[2 * kDopplerTaps + 1]{};  ///< cos, sin of pi l / Doppler points
+  CellValue tap_phase_[2 * kRangeTaps + 1]{};          ///< cos, sin of pi j / range points
+  CellValue doppler_tap_phase_[2 * kDopplerTaps + 1]{};  ///< cos, sin of pi l / Doppler points
   int frame_exponent_ = 0;
   std::uint32_t overflow_events_ = 0;  ///< saturations in this frame (FFTs cannot saturate; see fft.cpp)
   int clutter_shift_ = 0;

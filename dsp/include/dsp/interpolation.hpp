@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The detector's sub-bin interpolation of a CFAR hit in range and Doppler
+/// (dsp::Detector composes the stages), on the Doppler stage's cube.
+///
+/// Hann or rectangular windows, no zero padding: an exact three-point formula
+/// on the complex cells, then, in range, two parabolic steps towards the
+/// maximum of the windowed periodogram interpolated from +-kRangeTaps range
+/// bins at the peak's (interpolated) Doppler frequency. Other windows and
+/// zero-padded spectra: Gaussian (log-parabolic) fit on the power map. Bins 0
+/// and 1 carry the per-chirp DC removal and are left out of the range
+/// spectrum (a peak at bin 1 or 2 uses an exact two-point ratio instead):
+/// below about 3 m (bin 4) the range is biased by up to 2.4 cm (measured from
+/// 1.5 m).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "common/capacities.hpp"
+#include "dsp/window.hpp"
+
+namespace radavoid::dsp {
+
+struct DetectorConfig;
+struct DetectorGeometry;
+
+/// A complex value (a cube cell in the map's unit, or a phase cos + j sin).
+struct CellValue {
+  float re = 0.0F;
+  float im = 0.0F;
+};
+
+inline constexpr std::size_t kRangeTaps = 6;     ///< bins each side used to interpolate the range spectrum
+inline constexpr std::int32_t kDopplerTaps = 2;  ///< Doppler cells each side used to interpolate at the peak
+
+/// The Doppler stage's output and the phases Detector::init computed.
+struct SpectrumView {
+  const std::uint32_t* cube = nullptr;             ///< [kept bin][rx][bit-reversed Doppler point]
+  const float* map = nullptr;                      ///< [kept bin][Doppler bin] (power_map())
+  const std::uint8_t* doppler_position = nullptr;  ///< bit-reversed position of each Doppler bin
+  const float (*value_scale)[kNumRx] = nullptr;    ///< cube word to the map's unit, per kept bin and RX
+  const CellValue* range_tap_phase = nullptr;      ///< e^{j pi j / range points}, j = -kRangeTaps..kRangeTaps
+  const CellValue* doppler_tap_phase = nullptr;    ///< e^{j pi l / Doppler points}, l = -kDopplerTaps..kDopplerTaps
+};
+
+/// Sub-bin offset of a peak in [-0.5, 0.5] from the powers of the peak cell
+/// and its two neighbours (Gaussian fit: a parabola through their logarithms);
+/// 0 unless the centre is a strict maximum of the parabola.
+[[nodiscard]] float log_parabola_offset(float left, float centre, float right) noexcept;
+
+/// Exact three-point estimators on the complex values (both RX combined by
+/// least squares), from the windows' transforms (large-N limit):
+///   Hann:        d = 2 Re[(X(-1) - X(+1)) / (2 X(0) - X(-1) - X(+1))]   (exact)
+///   rectangular: d =   Re[(X(-1) - X(+1)) / (2 X(0) - X(-1) - X(+1))]   (Jacobsen)
+/// clamped to [-0.5, 0.5]; 0 for an all-zero denominator.
+[[nodiscard]] float three_point_offset(WindowKind window, const CellValue (&lo)[kNumRx],
+                                       const CellValue (&mid)[kNumRx], const CellValue (&hi)[kNumRx]) noexcept;
+
+/// Doppler offset in [-0.5, 0.5] of the hit at kept bin b, Doppler bin m.
+[[nodiscard]] float doppler_offset(const DetectorConfig& config, const DetectorGeometry& geometry,
+                                   const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m) noexcept;
+
+/// Range offset in [-0.5, 0.5] of the hit at kept bin b (1..range_bins - 2),
+/// Doppler bin m, whose Doppler offset is `doppler_offset`.
+[[nodiscard]] float range_offset(const DetectorConfig& config, const DetectorGeometry& geometry,
+                                 const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m,
+                                 float doppler_offset) noexcept;
+
+}  // namespace radavoid::dsp

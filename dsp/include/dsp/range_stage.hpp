@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// The detector's first stage (dsp::Detector composes the stages): per chirp
+/// and RX, DC removal, range window, q15 conversion and the pruned range FFT,
+/// whose kept bins go straight into the range-Doppler cube; on the way it
+/// checks the codes (12 bit, clipping, a dead front end).
+///
+/// Scaling: with d the largest |code - mean| of the chirp's I and Q (d < 2^b),
+/// (code - mean) * w >> s with s = min(12, b + 3) is below 2^(b + 15 - s), so
+/// the FFT input has at least s - b bits of headroom (3 for every b <= 9, a
+/// weak chirp keeps its precision without a normalising pass); the chirp's
+/// exponent counts the 12 - s bits it was scaled up by. The cube word of a
+/// kept bin is then X / 2^(chirp exponent), X the windowed DFT of the codes
+/// minus their mean (times the chirp's Doppler weight / 32768 when no clutter
+/// removal is configured: the Doppler stage then has nothing left to weight).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "common/capacities.hpp"
+#include "dsp/fft.hpp"
+
+namespace radavoid::dsp {
+
+struct DetectorConfig;
+struct DetectorGeometry;
+
+/// The range window is kept times 2^(16 - s) for each input shift
+/// s = kMinRangeShift..kMaxRangeShift (s = 3 only for a constant chirp, whose
+/// products are 0 with any table): SMULWB / SMULWT of these with a code
+/// difference give (d * w) >> s.
+inline constexpr unsigned kMinRangeShift = 4;
+inline constexpr unsigned kMaxRangeShift = 12;
+inline constexpr std::size_t kRangeWindowShifts = kMaxRangeShift - kMinRangeShift + 1;
+
+/// The exponent of a chirp that is all zeros (constant, or left out): below any real one.
+inline constexpr int kNoChirpExponent = -100;
+
+/// What Detector::init designed for the range stage.
+struct RangeStageTables {
+  const std::int32_t* window_scaled = nullptr;   ///< kRangeWindowShifts tables of samples_per_chirp
+  const std::int16_t* doppler_window = nullptr;  ///< chirps_per_frame q15 weights
+  FftOutputPlan plan{};                          ///< the kept range bins, slots into the cube
+  unsigned range_log2 = 0;                       ///< log2 of the range FFT points
+};
+
+/// What the range stage saw in the codes.
+struct RangeStageResult {
+  std::uint32_t signal = 0;   ///< non-zero unless every channel of every chirp is constant
+  std::uint32_t ored = 0;     ///< the largest codes OR-ed (a bit above 11 means an invalid code)
+  std::uint32_t clipped = 0;  ///< codes at 0 or 4095
+};
+
+/// Runs the range stage over one frame of config.chirps_per_frame x
+/// samples_per_chirp x 4 codes (the layout of FrameView). `fft_buffer` holds
+/// geometry.range_fft_points words; `cube` is [range bin][rx][Doppler point],
+/// chirp c of each row written (the Doppler points past the chirps are not
+/// touched); chirp_exponent[c][rx] receives each chirp's exponent
+/// (kNoChirpExponent for an all-zero one). A chirp with an invalid code is
+/// skipped (the frame is rejected), as is the transform of a chirp of Doppler
+/// weight 0 when no clutter mean needs it (its bins are written as 0).
+RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometry& geometry,
+                             const RangeStageTables& tables, const std::uint16_t* codes, std::uint32_t* fft_buffer,
+                             std::uint32_t* cube, std::int8_t (*chirp_exponent)[kNumRx]) noexcept;
+
+}  // namespace radavoid::dsp

@@ -1,0 +1,146 @@
+#include "dsp/range_stage.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+
+#include "dsp/detector.hpp"
+#include "dsp/simd.hpp"
+
+namespace radavoid::dsp {
+namespace {
+
+using simd::u32;
+
+// Two codes as one word (the blocks start at even offsets; the load is a
+// plain LDR, which the Cortex-M4 allows unaligned).
+inline u32 load_pair(const std::uint16_t* p) noexcept {
+  u32 w;
+  std::memcpy(&w, p, sizeof(w));
+  return w;
+}
+
+// Sum, largest and smallest code of one block of n codes (n a multiple of
+// 32), two codes per word: per lane max(a, b) = b + (a -sat b) and
+// min(a, b) = a - (a -sat b) (UQSUB16, UADD16, USUB16 on the target).
+struct BlockScan {
+  std::uint32_t sum;
+  std::uint32_t max_code;
+  std::uint32_t min_code;
+};
+inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
+  std::int32_t sum = 0;
+  u32 hi = 0U;
+  u32 lo = 0xFFFFFFFFU;
+  constexpr u32 kOnes = 0x00010001U;
+  for (const std::uint16_t* const end = p + n; p < end; p += 8) {  // four words per iteration
+    const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
+    for (const u32 x : w) {
+      sum = simd::smlad(x, kOnes, sum);  // codes < 2^15: signed lanes are the codes (else rejected)
+      hi = simd::add16(hi, simd::uqsub16(x, hi));
+      lo = simd::sub16(lo, simd::uqsub16(lo, x));
+    }
+  }
+  return {static_cast<std::uint32_t>(sum), std::max(hi & 0xFFFFU, hi >> 16), std::min(lo & 0xFFFFU, lo >> 16)};
+}
+
+// Exact count of codes at 0 or 4095 in one block.
+inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noexcept {
+  std::uint32_t clipped = 0;
+  for (std::uint32_t k = 0; k < n; ++k) clipped += (static_cast<std::uint32_t>(p[k]) - 1U) >= 4094U ? 1U : 0U;
+  return clipped;
+}
+
+// Bits needed for v: v < 2^bits.
+inline unsigned bit_width(std::uint32_t v) noexcept { return static_cast<unsigned>(std::bit_width(v)); }
+
+}  // namespace
+
+// Scaling: see the header.
+RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometry& geom, const RangeStageTables& tables,
+                             const std::uint16_t* codes, std::uint32_t* fft_buffer, std::uint32_t* cube,
+                             std::int8_t (*chirp_exponent)[kNumRx]) noexcept {
+  std::uint32_t any = 0;
+  std::uint32_t ored = 0;
+  std::uint32_t clipped = 0;
+  const std::uint32_t n = config.samples_per_chirp;
+  const auto log2n = static_cast<unsigned>(std::countr_zero(n));  // n is a power of two
+  const std::uint32_t chirps = config.chirps_per_frame;
+  const std::uint32_t dn = geom.doppler_fft_points;
+  u32* buf = fft_buffer;
+  const std::uint32_t bins = geom.range_bins;
+  const std::size_t cube_stride = static_cast<std::size_t>(kNumRx) * dn;
+  const bool window_in_range_stage = config.clutter_removal == ClutterRemoval::kOff;
+  for (std::uint32_t c = 0; c < chirps; ++c) {
+    const std::uint16_t* chirp = codes + static_cast<std::size_t>(c) * n * kNumAdcChannels;
+    // A chirp with Doppler weight 0 (the first of the periodic Hann and
+    // Blackman windows) only needs its codes checked when no clutter mean is taken.
+    const bool unused_chirp = tables.doppler_window[c] == 0 && config.clutter_removal == ClutterRemoval::kOff;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const std::uint32_t phys_rx = config.rx_swap ? 1U - rx : rx;
+      const std::uint16_t* pi = chirp + (2U * phys_rx + (config.iq_swap ? 1U : 0U)) * n;
+      const std::uint16_t* pq = chirp + (2U * phys_rx + (config.iq_swap ? 0U : 1U)) * n;
+      const BlockScan si = scan_block(pi, n);
+      const BlockScan sq = scan_block(pq, n);
+      ored |= si.max_code | sq.max_code;
+      if (si.min_code == 0U || si.max_code >= 4095U) clipped += count_clipped(pi, n);
+      if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
+      const u32 mean_i = (si.sum + n / 2U) >> log2n;
+      const u32 mean_q = (sq.sum + n / 2U) >> log2n;
+      if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
+      const std::uint32_t dev = std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q,
+                                          mean_q - sq.min_code});
+      any |= dev;
+      u32* dst = cube + static_cast<std::size_t>(rx) * dn + c;
+      if (unused_chirp) {
+        // Its Doppler weight is 0 and no clutter mean needs it: no transform
+        // (the lowest exponent, so it never sets the frame's exponent).
+        for (std::uint32_t b2 = 0; b2 < geom.range_bins; ++b2) dst[static_cast<std::size_t>(b2) * kNumRx * dn] = 0U;
+        chirp_exponent[c][rx] = kNoChirpExponent;
+        continue;
+      }
+      const unsigned b = bit_width(dev);
+      const unsigned shift = std::min(kMaxRangeShift, b + 3U);
+      const u32 mean_i2 = mean_i | (mean_i << 16);
+      const u32 mean_q2 = mean_q | (mean_q << 16);
+      // (d * w) >> shift as one SMULWB / SMULWT with the window scaled for this shift.
+      const std::int32_t* win =
+          tables.window_scaled + (std::max(shift, kMinRangeShift) - kMinRangeShift) * static_cast<std::size_t>(n);
+      {
+        const std::uint16_t* ci_codes = pi;
+        const std::uint16_t* cq_codes = pq;
+        u32* out = buf;
+        for (const std::int32_t* const win_end = win + n; win < win_end; win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
+          // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
+          const u32 ci0 = simd::sub16(load_pair(ci_codes), mean_i2);
+          const u32 cq0 = simd::sub16(load_pair(cq_codes), mean_q2);
+          const u32 ci1 = simd::sub16(load_pair(ci_codes + 2), mean_i2);
+          const u32 cq1 = simd::sub16(load_pair(cq_codes + 2), mean_q2);
+          out[0] = simd::pack16(simd::smulwb(win[0], ci0), simd::smulwb(win[0], cq0));
+          out[1] = simd::pack16(simd::smulwt(win[1], ci0), simd::smulwt(win[1], cq0));
+          out[2] = simd::pack16(simd::smulwb(win[2], ci1), simd::smulwb(win[2], cq1));
+          out[3] = simd::pack16(simd::smulwt(win[3], ci1), simd::smulwt(win[3], cq1));
+        }
+      }
+      for (std::uint32_t k = n; k < geom.range_fft_points; ++k) buf[k] = 0U;
+      int e = 0;
+      // A constant chirp (dev 0) is all zeros: the lowest exponent, so it
+      // never sets the frame's exponent.
+      if (dev == 0U) {
+        e = kNoChirpExponent;
+        for (std::uint32_t b2 = 0; b2 < bins; ++b2) dst[b2 * cube_stride] = 0U;
+      } else {
+        // Only the kept bins leave the last stage, straight into the cube;
+        // without clutter removal times the chirp's Doppler weight,
+        // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
+        cfft_q15_pruned(buf, tables.range_log2, shift - std::min(b, shift), tables.plan,
+                        window_in_range_stage ? tables.doppler_window[c] : 32768, dst, e);
+        e -= static_cast<int>(kMaxRangeShift - shift);
+      }
+      chirp_exponent[c][rx] = static_cast<std::int8_t>(e);
+    }
+  }
+  return {any, ored, clipped};
+}
+
+}  // namespace radavoid::dsp
