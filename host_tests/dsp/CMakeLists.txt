@@ -6,3 +6,9 @@ set_source_files_properties(test_fft.cpp test_window_cfar.cpp test_detector.cpp
 radavoid_gtest(dsp_reset_tests SOURCES test_detector_reset.cpp LIBS radavoid_dsp)
 set_source_files_properties(test_detector_reset.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")
+# The detector's stages one by one, each against a float reference written in its test.
+set(dsp_stage_tests test_range_stage.cpp test_doppler_stage.cpp test_cfar_scan.cpp test_interpolation.cpp
+  test_monopulse.cpp)
+radavoid_gtest(dsp_stage_tests SOURCES ${dsp_stage_tests} LIBS radavoid_dsp)
+set_source_files_properties(${dsp_stage_tests}
+  PROPERTIES COMPILE_OPTIONS "-Wno-double-promotion;-Wno-conversion;-Wno-sign-conversion")

@@ -44,8 +44,8 @@ struct SpectrumView {
 };
 
 /// Sub-bin offset of a peak in [-0.5, 0.5] from the powers of the peak cell
-/// and its two neighbours (Gaussian fit: a parabola through their logarithms);
-/// 0 unless the centre is a strict maximum of the parabola.
+/// and its two neighbours (Gaussian fit: the vertex of the parabola through
+/// their logarithms); 0 when that parabola is not concave.
 [[nodiscard]] float log_parabola_offset(float left, float centre, float right) noexcept;
 
 /// Exact three-point estimators on the complex values (both RX combined by
