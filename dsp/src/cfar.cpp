@@ -84,15 +84,15 @@ void cfar_scan(const DetectorConfig& config, const DetectorGeometry& geom, const
     const float* above = row + dn;
     for (std::uint32_t m = 0; m < dn; ++m) {
       const float p = row[m];
-      // Local maximum over the 8 neighbours (ties go to the lower index),
+      // Local maximum over the 8 neighbours (ties go to the higher row, then the higher Doppler bin),
       // compared as bit patterns: the map's values are never negative or NaN,
       // so their order as unsigned integers is their order as floats.
       const std::uint32_t mp = (m + 1U) & mask;
       const std::uint32_t mm = (m - 1U) & mask;
       const std::uint32_t pb = detail::bits_of(row + m);
-      if (!(pb > detail::bits_of(row + mp) && pb >= detail::bits_of(row + mm) && pb > detail::bits_of(above + m) && pb >= detail::bits_of(below + m) &&
-            pb > detail::bits_of(above + mp) && pb > detail::bits_of(above + mm) && pb >= detail::bits_of(below + mp) &&
-            pb >= detail::bits_of(below + mm))) {
+      if (!(pb > detail::bits_of(row + mp) && pb >= detail::bits_of(row + mm) && pb > detail::bits_of(above + m) &&
+            pb >= detail::bits_of(below + m) && pb > detail::bits_of(above + mp) && pb > detail::bits_of(above + mm) &&
+            pb >= detail::bits_of(below + mp) && pb >= detail::bits_of(below + mm))) {
         continue;
       }
       // Training cells: range (folded to the other side at the edges), Doppler (circular).

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "common/physics.hpp"
-#include "dsp/fft.hpp"
 #include "common/portable_math.hpp"
+#include "dsp/fft.hpp"
 
 namespace radavoid::dsp {
 namespace {
@@ -195,7 +195,12 @@ void Detector::detect(DetectionList& out) noexcept {
                  sort_, value_scale_);
   out.stats.noise_floor_db = noise_floor_db(sort_);
   cfar_scan(config_, geom_, {alpha_, os_rank_, cut_first_, cut_last_}, map_, out);
-  const SpectrumView spectrum{cube_.data(), map_.data(), doppler_position_, value_scale_, tap_phase_, doppler_tap_phase_};
+  const SpectrumView spectrum{.cube = cube_.data(),
+                              .map = map_.data(),
+                              .doppler_position = doppler_position_,
+                              .value_scale = value_scale_,
+                              .range_tap_phase = tap_phase_,
+                              .doppler_tap_phase = doppler_tap_phase_};
   const std::uint32_t dn = geom_.doppler_fft_points;
   for (std::size_t i = 0; i < out.count; ++i) {
     Detection& d = out.items[i];
@@ -204,8 +209,8 @@ void Detector::detect(DetectionList& out) noexcept {
     const float dd = doppler_offset(config_, geom_, spectrum, b, m);
     const float dr = range_offset(config_, geom_, spectrum, b, m, dd);
     d.range_m = (static_cast<float>(d.range_bin) + dr) * geom_.range_bin_m;
-    const auto signed_m = static_cast<float>(m < dn / 2U ? static_cast<std::int32_t>(m)
-                                                         : static_cast<std::int32_t>(m) - static_cast<std::int32_t>(dn));
+    const auto signed_m = static_cast<float>(
+        m < dn / 2U ? static_cast<std::int32_t>(m) : static_cast<std::int32_t>(m) - static_cast<std::int32_t>(dn));
     d.radial_velocity_mps = (signed_m + dd) * geom_.velocity_bin_mps;
     const std::size_t cell = static_cast<std::size_t>(b) * kNumRx * dn + doppler_position_[m];  // RX1; RX2 dn later
     d.bearing_rad = monopulse_bearing_rad(cube_[cell], cube_[cell + dn], geom_.wavelength_m, config_.rx_spacing_m,

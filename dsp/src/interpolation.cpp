@@ -122,7 +122,8 @@ float range_periodogram(const CellValue* tap_phase, std::uint32_t range_fft_poin
     }
   }
   float total = 0.0F;
-  for (std::size_t rx = 0; rx < kNumRx; ++rx) total = repeatable::fmadd(zr[rx], zr[rx], repeatable::fmadd(zi[rx], zi[rx], total));
+  for (std::size_t rx = 0; rx < kNumRx; ++rx)
+    total = repeatable::fmadd(zr[rx], zr[rx], repeatable::fmadd(zi[rx], zi[rx], total));
   const float s = sincos_small(kPi * std::clamp(d, -0.75F, 0.75F)).sin;  // |d| <= 0.7 here
   return s * s * total;
 }
@@ -187,7 +188,8 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
   // each tap's scale 2^(Doppler exponent) is applied once to its sum.
   std::uint32_t pos[2 * kDopplerTaps + 1];
   for (std::int32_t l = -kDopplerTaps; l <= kDopplerTaps; ++l) {
-    pos[l + kDopplerTaps] = s.doppler_position[(m + dn + static_cast<std::uint32_t>(l + static_cast<std::int32_t>(dn))) & (dn - 1U)];
+    pos[l + kDopplerTaps] =
+        s.doppler_position[(m + dn + static_cast<std::uint32_t>(l + static_cast<std::int32_t>(dn))) & (dn - 1U)];
   }
   for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
     for (std::int32_t j = j_first; j <= j_last; ++j) {

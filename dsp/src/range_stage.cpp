@@ -52,7 +52,9 @@ inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noex
 }
 
 // Bits needed for v: v < 2^bits.
-inline unsigned bit_width(std::uint32_t v) noexcept { return static_cast<unsigned>(std::bit_width(v)); }
+inline unsigned bit_width(std::uint32_t v) noexcept {
+  return static_cast<unsigned>(std::bit_width(v));
+}
 
 }  // namespace
 
@@ -88,8 +90,8 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       const u32 mean_i = (si.sum + n / 2U) >> log2n;
       const u32 mean_q = (sq.sum + n / 2U) >> log2n;
       if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
-      const std::uint32_t dev = std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q,
-                                          mean_q - sq.min_code});
+      const std::uint32_t dev =
+          std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
       any |= dev;
       u32* dst = cube + static_cast<std::size_t>(rx) * dn + c;
       if (unused_chirp) {
@@ -110,7 +112,8 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
         const std::uint16_t* ci_codes = pi;
         const std::uint16_t* cq_codes = pq;
         u32* out = buf;
-        for (const std::int32_t* const win_end = win + n; win < win_end; win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
+        for (const std::int32_t* const win_end = win + n; win < win_end;
+             win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
           // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
           const u32 ci0 = simd::sub16(load_pair(ci_codes), mean_i2);
           const u32 cq0 = simd::sub16(load_pair(cq_codes), mean_q2);

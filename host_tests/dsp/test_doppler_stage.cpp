@@ -57,7 +57,8 @@ struct DopplerRig {
       }
     }
     for (std::uint32_t c = 0; c < config.chirps_per_frame; ++c) {
-      for (std::uint32_t rx = 0; rx < kNumRx; ++rx) chirp_exponent[c][rx] = static_cast<std::int8_t>(exponents[c % exponents.size()]);
+      for (std::uint32_t rx = 0; rx < kNumRx; ++rx)
+        chirp_exponent[c][rx] = static_cast<std::int8_t>(exponents[c % exponents.size()]);
     }
     input = cube;
   }

@@ -28,7 +28,9 @@ cd windowed_tone(WindowKind w, std::uint32_t len, double f, double k, double pha
   return sum;
 }
 
-CellValue as_cell(cd v) { return {static_cast<float>(v.real()), static_cast<float>(v.imag())}; }
+CellValue as_cell(cd v) {
+  return {static_cast<float>(v.real()), static_cast<float>(v.imag())};
+}
 
 TEST(Interpolation, LogParabolaIsExactOnAGaussianPeak) {
   for (double d = -0.45; d <= 0.45; d += 0.05) {
@@ -114,7 +116,8 @@ struct Spectrum {
       }
     }
     for (int j = -static_cast<int>(kRangeTaps); j <= static_cast<int>(kRangeTaps); ++j) {
-      range_phase[j + kRangeTaps] = {static_cast<float>(std::cos(M_PI * j / nr)), static_cast<float>(std::sin(M_PI * j / nr))};
+      range_phase[j + kRangeTaps] = {static_cast<float>(std::cos(M_PI * j / nr)),
+                                     static_cast<float>(std::sin(M_PI * j / nr))};
     }
     for (int l = -kDopplerTaps; l <= kDopplerTaps; ++l) {
       doppler_phase[l + kDopplerTaps] = {static_cast<float>(std::cos(M_PI * l / dn)),
@@ -122,8 +125,8 @@ struct Spectrum {
     }
   }
   [[nodiscard]] SpectrumView view() const {
-    return {cube.data(), map.data(), position, reinterpret_cast<const float(*)[kNumRx]>(value_scale.data()), range_phase,
-            doppler_phase};
+    return {cube.data(), map.data(),   position, reinterpret_cast<const float(*)[kNumRx]>(value_scale.data()),
+            range_phase, doppler_phase};
   }
 };
 

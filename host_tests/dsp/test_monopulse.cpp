@@ -35,7 +35,8 @@ TEST(Monopulse, MatchesTheReferenceAndRecoversTheBearing) {
         const double dpsi = 2.0 * M_PI * kSpacing * std::sin(theta) / kLambda;
         const std::uint32_t x1 = cell(amplitude, phase1);
         const std::uint32_t x2 = cell(0.9 * amplitude, phase1 + dpsi);
-        const float got = monopulse_bearing_rad(x1, x2, static_cast<float>(kLambda), static_cast<float>(kSpacing), 0.0F);
+        const float got =
+            monopulse_bearing_rad(x1, x2, static_cast<float>(kLambda), static_cast<float>(kSpacing), 0.0F);
         EXPECT_NEAR(got, reference(x1, x2, kLambda, kSpacing, 0.0), 2e-6) << theta;
         // The quantised phases: 1 / amplitude rad each, times about 1 / (cos(theta) 3.15).
         EXPECT_NEAR(got, theta, 4.0 / (amplitude * std::cos(theta))) << theta << " " << amplitude;

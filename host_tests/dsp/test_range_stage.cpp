@@ -77,7 +77,8 @@ cd reference(const RangeRig& rig, const std::vector<std::uint16_t>& codes, std::
   cd x{};
   for (std::uint32_t k = 0; k < n; ++k) {
     const double w = window_value(rig.config.range_window, k, n);
-    x += w * cd(i_codes[k] - mean_i, q_codes[k] - mean_q) * std::polar(1.0, -2.0 * M_PI * bin * k / rig.geom.range_fft_points);
+    x += w * cd(i_codes[k] - mean_i, q_codes[k] - mean_q) *
+         std::polar(1.0, -2.0 * M_PI * bin * k / rig.geom.range_fft_points);
   }
   return x * static_cast<double>(window_value(rig.config.doppler_window, c, rig.config.chirps_per_frame));
 }

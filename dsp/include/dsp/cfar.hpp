@@ -47,16 +47,17 @@ struct CfarThreshold {
 
 /// Scans `map` ([kept bin][Doppler bin], geometry.range_bins x
 /// doppler_fft_points, never negative or NaN) for local maxima over their 8
-/// neighbours (Doppler circular; ties go to the lower index) above alpha times
-/// the noise of their training cells: config.cfar_train_range cells each side
-/// in range past cfar_guard_range, counted in unpadded bins (stride
+/// neighbours (Doppler circular; a cell wins a tie with the row below and the
+/// Doppler bin before, and loses it to the row above and the bin after) above
+/// alpha times the noise of their training cells: config.cfar_train_range cells
+/// each side in range past cfar_guard_range, counted in unpadded bins (stride
 /// range_zero_padding) and folded to the other side at the edges, and
 /// cfar_train_doppler each side in Doppler past cfar_guard_doppler (circular);
-/// the noise is their mean (CA) or their os_rank-th smallest (OS). Each hit
-/// is appended to `out` (which the caller cleared) with range_bin
-/// (first_bin + row), doppler_bin and snr_db = 10 log10(cell / noise), the
-/// other fields left 0; beyond kMaxDetections a hit replaces the weakest one
-/// if it is stronger, and out.stats.detections_dropped counts each such hit.
+/// the noise is their mean (CA) or their os_rank-th smallest (OS). Each hit is
+/// appended to `out` (which the caller cleared) with range_bin (first_bin +
+/// row), doppler_bin and snr_db = 10 log10(cell / noise), the other fields left
+/// 0; beyond kMaxDetections a hit replaces the weakest one if it is stronger,
+/// and out.stats.detections_dropped counts each such hit.
 void cfar_scan(const DetectorConfig& config, const DetectorGeometry& geometry, const CfarThreshold& threshold,
                std::span<const float> map, DetectionList& out) noexcept;
 

@@ -201,7 +201,7 @@ class Detector {
   float value_scale_[kMaxDetectorRangeBins][kNumRx]{};     ///< 2^(Doppler exponent) per kept bin and RX
   std::int8_t chirp_exponent_[kMaxChirpsPerFrame][kNumRx]{};
   std::int8_t doppler_exponent_[kMaxDetectorRangeBins][kNumRx]{};
-  CellValue tap_phase_[2 * kRangeTaps + 1]{};          ///< cos, sin of pi j / range points
+  CellValue tap_phase_[2 * kRangeTaps + 1]{};            ///< cos, sin of pi j / range points
   CellValue doppler_tap_phase_[2 * kDopplerTaps + 1]{};  ///< cos, sin of pi l / Doppler points
   int frame_exponent_ = 0;
   std::uint32_t overflow_events_ = 0;  ///< saturations in this frame (FFTs cannot saturate; see fft.cpp)

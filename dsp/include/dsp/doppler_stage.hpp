@@ -28,8 +28,8 @@ struct DopplerStageTables {
 };
 
 struct DopplerStageResult {
-  int frame_exponent = 0;            ///< the largest chirp exponent
-  std::uint32_t overflow_events = 0; ///< saturations (only a far-off exponential background can cause them)
+  int frame_exponent = 0;             ///< the largest chirp exponent
+  std::uint32_t overflow_events = 0;  ///< saturations (only a far-off exponential background can cause them)
 };
 
 /// Runs the Doppler stage on `cube` ([range bin][rx][Doppler point], the

@@ -53,8 +53,8 @@ struct SpectrumView {
 ///   Hann:        d = 2 Re[(X(-1) - X(+1)) / (2 X(0) - X(-1) - X(+1))]   (exact)
 ///   rectangular: d =   Re[(X(-1) - X(+1)) / (2 X(0) - X(-1) - X(+1))]   (Jacobsen)
 /// clamped to [-0.5, 0.5]; 0 for an all-zero denominator.
-[[nodiscard]] float three_point_offset(WindowKind window, const CellValue (&lo)[kNumRx],
-                                       const CellValue (&mid)[kNumRx], const CellValue (&hi)[kNumRx]) noexcept;
+[[nodiscard]] float three_point_offset(WindowKind window, const CellValue (&lo)[kNumRx], const CellValue (&mid)[kNumRx],
+                                       const CellValue (&hi)[kNumRx]) noexcept;
 
 /// Doppler offset in [-0.5, 0.5] of the hit at kept bin b, Doppler bin m.
 [[nodiscard]] float doppler_offset(const DetectorConfig& config, const DetectorGeometry& geometry,

@@ -17,8 +17,8 @@ struct DetectorGeometry;
 
 /// The Doppler stage's output as the power map reads it.
 struct PowerMapInput {
-  const std::uint32_t* cube = nullptr;             ///< [range bin][rx][bit-reversed Doppler point]
-  const std::uint8_t* doppler_position = nullptr;  ///< bit-reversed position of each Doppler bin
+  const std::uint32_t* cube = nullptr;                      ///< [range bin][rx][bit-reversed Doppler point]
+  const std::uint8_t* doppler_position = nullptr;           ///< bit-reversed position of each Doppler bin
   const std::int8_t (*doppler_exponent)[kNumRx] = nullptr;  ///< per kept bin and RX
   int frame_exponent = 0;
   int clutter_shift = 0;
