@@ -14,6 +14,10 @@ add_library(radavoid_firmware_core STATIC
   src/msp/codec.cpp
   src/msp/messages.cpp
   src/msp/link.cpp
+  src/msp/handshake.cpp
+  src/msp/rc_stream.cpp
+  src/msp/poll_scheduler.cpp
+  src/msp/apply_check.cpp
   src/app/application.cpp
   src/app/stage_checks.cpp
   src/app/host_commands.cpp

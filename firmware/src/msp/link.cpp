@@ -7,16 +7,7 @@
 namespace radavoid::fw::msp {
 namespace {
 
-constexpr std::uint64_t kNever = UINT64_MAX;
-constexpr std::uint64_t kUsPerS = 1000000U;
-constexpr std::uint64_t kUsPerMs = 1000U;
 constexpr std::size_t kMaxBytesPerService = 256;  // bounded work per call
-
-constexpr std::array<std::uint16_t, 4> kHandshakeCommands = {kMspApiVersion, kMspFcVariant, kMspFcVersion, kMspBoxIds};
-
-std::uint16_t distance_from(std::uint16_t a, std::uint16_t b) noexcept {
-  return static_cast<std::uint16_t>(a > b ? a - b : b - a);
-}
 
 }  // namespace
 
@@ -94,48 +85,49 @@ LinkStatus FcLink::init(const LinkConfig& c) noexcept {
   }
   if (c.verify_mismatches < 1U || c.verify_mismatches > 20U) return fail("msp_verify_mismatches");
 
-  config_ = c;
-  rc_period_us_ = rc_period_us;
-  const auto period = [](std::uint16_t hz) { return hz == 0U ? kNever : kUsPerS / hz; };
-  poll_period_us_ = {period(c.attitude_poll_hz), period(c.altitude_poll_hz), period(c.rc_poll_hz),
-                     period(c.status_poll_hz), period(c.rangefinder_hz)};
-  request_budget_ = static_cast<std::size_t>(c.frame_budget_per_s - c.rc_rate_hz);
-  request_interval_us_ = kUsPerS / request_budget_;
-  roll_index_ = index[0];
-  pitch_index_ = index[1];
-  throttle_index_ = index[2];
-  yaw_index_ = index[3];
-  std::size_t highest = roll_index_;
-  if (pitch_index_ > highest) highest = pitch_index_;
-  if (yaw_index_ > highest) highest = yaw_index_;
-  if (c.throttle_policy == ThrottlePolicy::kFixed && throttle_index_ > highest) highest = throttle_index_;
-  channel_count_ = highest + 1U;
+  version_ = c.version;
+  min_frame_gap_us_ = c.min_frame_gap_us;
+  fc_timeout_ms_ = c.fc_timeout_ms;
+  // Channels up to the highest overridden one.
+  std::size_t highest = index[0];
+  if (index[1] > highest) highest = index[1];
+  if (index[3] > highest) highest = index[3];
+  if (c.throttle_policy == ThrottlePolicy::kFixed && index[2] > highest) highest = index[2];
+  const std::size_t channel_count = highest + 1U;
+
+  const std::uint64_t now_us = clock_.now_us();
+  handshake_.configure({c.reply_timeout_ms, c.handshake_retry_ms, c.handshake_retries, c.override_box_id});
+  RcStreamParams stream{};
+  stream.rc_period_us = rc_period_us;
+  stream.neutral_period_ms = c.neutral_period_ms;
+  stream.command_timeout_ms = c.command_timeout_ms;
+  stream.min_frame_gap_us = c.min_frame_gap_us;
+  stream.rc_min_us = c.rc_min_us;
+  stream.rc_max_us = c.rc_max_us;
+  stream.neutral_us = c.neutral_us;
+  stream.throttle_us = c.throttle_us;
+  stream.resume_good_commands = c.resume_good_commands;
+  stream.roll_index = index[0];
+  stream.pitch_index = index[1];
+  stream.throttle_index = index[2];
+  stream.yaw_index = index[3];
+  stream.channel_count = channel_count;
+  stream_.configure(stream, now_us);
+  polls_.configure({{c.attitude_poll_hz, c.altitude_poll_hz, c.rc_poll_hz, c.status_poll_hz, c.rangefinder_hz},
+                    static_cast<std::uint16_t>(c.frame_budget_per_s - c.rc_rate_hz),
+                    c.reply_timeout_ms});
+  apply_.configure({c.verify_tolerance_us, c.verify_min_deflection_us, c.neutral_us, c.throttle_us, c.verify_mismatches,
+                    c.throttle_policy == ThrottlePolicy::kFixed, index[2] < channel_count});
 
   parser_ = Parser{};
-  handshake_ = HandshakeInfo{};
   telemetry_ = Telemetry{};
   counters_ = LinkCounters{};
-  command_ = {c.neutral_us, c.neutral_us, c.neutral_us};
-  good_commands_ = 0;
-  submitted_ = false;
-  sent_count_ = 0;
-  verify_expect_count_ = 0;
-  mismatches_ = 0;
-  request_head_ = 0;
-  request_times_us_.fill(kNever);
-  poll_pending_since_us_.fill(kNever);
   any_tx_ = false;
-  any_request_ = false;
   rangefinder_mm_ = -1;
   rangefinder_quality_ = 0;
-  const std::uint64_t now_us = clock_.now_us();
-  last_submit_us_ = now_us;
   last_rx_us_ = now_us;
   last_byte_us_ = now_us;
-  tx_free_max_ = port_.tx_free();
-  tx_free_last_ = tx_free_max_;
-  tx_progress_us_ = now_us;
-  port_stalled_ = false;
+  port_watch_.reset(port_.tx_free(), now_us);
   parser_.reset();
   restart_handshake(now_us, 0);
   ready_ = true;
@@ -143,51 +135,16 @@ LinkStatus FcLink::init(const LinkConfig& c) noexcept {
 }
 
 void FcLink::restart_handshake(std::uint64_t now_us, std::uint64_t delay_us) noexcept {
-  hs_step_ = 0;
-  hs_attempts_ = 0;
-  hs_sent_us_ = kNever;
-  hs_next_us_ = now_us + delay_us;
+  handshake_.restart(now_us, delay_us);
   telemetry_.stream = StreamState::kIdentifying;
   telemetry_.applied = ApplyState::kUnknown;
   telemetry_.override_switch = OverrideSwitch::kUnknown;
-  poll_pending_since_us_.fill(kNever);
-}
-
-void FcLink::enter_failsafe(FailsafeReason why, std::uint64_t now_us) noexcept {
-  good_commands_ = 0;
-  if (telemetry_.stream == StreamState::kStreaming) {
-    telemetry_.stream = StreamState::kNeutral;
-    telemetry_.last_failsafe = why;
-    neutral_until_us_ = now_us + static_cast<std::uint64_t>(config_.neutral_period_ms) * kUsPerMs;
-    ++counters_.failsafe_entries;
-  }
+  polls_.clear_pending();
 }
 
 void FcLink::submit(const avoidance::StickCommand& command, std::uint8_t faults) noexcept {
   if (!ready_) return;
-  const std::uint64_t now_us = clock_.now_us();
-  last_submit_us_ = now_us;
-  submitted_ = true;
-  if (faults != kFaultNone) {
-    ++counters_.faults_reported;
-    const FailsafeReason why = (faults & kFaultRadarTimeout) != 0U ? FailsafeReason::kRadarTimeout
-                               : (faults & kFaultRadarFault) != 0U ? FailsafeReason::kRadarFault
-                                                                   : FailsafeReason::kStageError;
-    enter_failsafe(why, now_us);
-    return;
-  }
-  if (!command.valid) {
-    enter_failsafe(FailsafeReason::kNoCommand, now_us);
-    return;
-  }
-  const auto inside = [&](std::uint16_t v) { return v >= config_.rc_min_us && v <= config_.rc_max_us; };
-  if (!inside(command.roll_us) || !inside(command.pitch_us) || !inside(command.yaw_us)) {
-    ++counters_.invalid_commands;
-    enter_failsafe(FailsafeReason::kInvalidCommand, now_us);
-    return;
-  }
-  command_ = {command.roll_us, command.pitch_us, command.yaw_us};
-  if (good_commands_ < UINT16_MAX) ++good_commands_;
+  stream_.submit(command, faults, clock_.now_us(), telemetry_, counters_);
 }
 
 void FcLink::set_rangefinder(float distance_m, std::uint8_t quality) noexcept {
@@ -200,10 +157,19 @@ void FcLink::set_rangefinder(float distance_m, std::uint8_t quality) noexcept {
   rangefinder_quality_ = quality;
 }
 
+// One turn: read, the timeouts, the port, the stream's state, then at most one frame (RC first).
 void FcLink::service() noexcept {
   if (!ready_) return;
   const std::uint64_t now_us = clock_.now_us();
+  receive(now_us);
+  check_timeouts(now_us);
+  check_port(now_us);
+  update_stream(now_us);
+  if (port_watch_.stalled()) return;  // writing more would only queue stale frames
+  if (!try_send_rc(now_us)) (void)try_send_request(now_us);
+}
 
+void FcLink::receive(std::uint64_t now_us) noexcept {
   std::array<std::uint8_t, 64> chunk;  // filled by read() before use
   std::size_t total = 0;
   while (total < kMaxBytesPerService) {
@@ -218,38 +184,24 @@ void FcLink::service() noexcept {
       }
     }
   }
-
   if (total == 0U && parser_.in_frame() && now_us - last_byte_us_ > kRxGapResetUs) {
     parser_.reset();
     ++counters_.rx_gap_resets;
   }
-  check_timeouts(now_us);
-  check_port(now_us);
-  update_stream(now_us);
-  if (port_stalled_) return;  // writing more would only queue stale frames
-  if (!try_send_rc(now_us)) (void)try_send_request(now_us);
 }
 
 void FcLink::check_port(std::uint64_t now_us) noexcept {
-  const std::size_t free = port_.tx_free();
-  if (free > tx_free_max_) tx_free_max_ = free;
-  const bool empty = free >= tx_free_max_;
-  if (empty || free > tx_free_last_) tx_progress_us_ = now_us;  // a byte left
-  tx_free_last_ = free;
-  if (!port_stalled_) {
-    if (!empty && now_us - tx_progress_us_ > kTxStallUs) {
-      port_stalled_ = true;
+  switch (port_watch_.check(port_.tx_free(), now_us)) {
+    case PortEvent::kStalled:
       ++counters_.port_stalls;
-      enter_failsafe(FailsafeReason::kPortStalled, now_us);
-    }
-    return;
-  }
-  if (!empty) return;
-  // Moving again, and everything queued before the stall has left: whatever
-  // stale frame was among it is followed by a whole neutral period.
-  port_stalled_ = false;
-  if (telemetry_.stream == StreamState::kNeutral) {
-    neutral_until_us_ = now_us + static_cast<std::uint64_t>(config_.neutral_period_ms) * kUsPerMs;
+      stream_.enter_failsafe(FailsafeReason::kPortStalled, now_us, telemetry_, counters_);
+      break;
+    case PortEvent::kMoving:
+      // Whatever stale frame was queued is followed by a whole neutral period.
+      stream_.restart_neutral_period(now_us, telemetry_);
+      break;
+    default:
+      break;
   }
 }
 
@@ -268,7 +220,17 @@ void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noex
   }
 
   if (telemetry_.stream == StreamState::kIdentifying) {
-    handle_handshake_reply(f, error, now_us);
+    switch (handshake_.on_reply(f, error, counters_)) {
+      case HandshakeStep::kFailed:
+        restart_handshake(now_us, handshake_.retry_delay_us());
+        break;
+      case HandshakeStep::kComplete:
+        telemetry_.stream = StreamState::kSilent;
+        polls_.start(now_us);
+        break;
+      default:
+        break;
+    }
     return;
   }
   if (f.command == kMspSetRawRc) {
@@ -279,62 +241,40 @@ void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noex
     // The FC refuses our RC frames (msp.md: too many channels, no MSP RC
     // support): whatever it does with them, it is not what we meant.
     ++counters_.rc_rejected;
-    enter_failsafe(FailsafeReason::kFcErrorReply, now_us);
+    stream_.enter_failsafe(FailsafeReason::kFcErrorReply, now_us, telemetry_, counters_);
     return;
   }
-  int poll = -1;
-  switch (f.command) {
-    case kMspAttitude:
-      poll = kPollAttitude;
-      break;
-    case kMspAltitude:
-      poll = kPollAltitude;
-      break;
-    case kMspRc:
-      poll = kPollRc;
-      break;
-    case kMspStatus:
-      poll = kPollStatus;
-      break;
-    case kMsp2SensorRangefinder:
-      poll = kPollRangefinder;
-      break;
-    default:
-      break;
-  }
-  if (poll < 0) {
+  const std::size_t poll = poll_for(f.command);
+  if (poll == kNumPolls) {
     ++counters_.unexpected_frames;  // for example a late handshake reply
     return;
   }
-  poll_pending_since_us_[static_cast<std::size_t>(poll)] = kNever;
+  polls_.answered(poll);
   if (error) return;
   ++counters_.replies;
+  handle_poll_reply(poll, f.payload, now_us);
+}
+
+void FcLink::handle_poll_reply(std::size_t poll, std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept {
   bool ok = true;
   switch (poll) {
     case kPollAttitude:
-      ok = decode_attitude(f.payload, telemetry_.attitude) == DecodeStatus::kOk;
+      ok = decode_attitude(payload, telemetry_.attitude) == DecodeStatus::kOk;
       if (ok) telemetry_.attitude_us = now_us;
       break;
     case kPollAltitude:
-      ok = decode_altitude(f.payload, telemetry_.altitude) == DecodeStatus::kOk;
+      ok = decode_altitude(payload, telemetry_.altitude) == DecodeStatus::kOk;
       if (ok) telemetry_.altitude_us = now_us;
       break;
     case kPollRc:
-      handle_rc_reply(f.payload, now_us);
+      apply_.on_rc_reply(payload, now_us, telemetry_, counters_);
       break;
     case kPollStatus: {
       std::uint32_t flags = 0;
-      ok = decode_status_mode_flags(f.payload, flags) == DecodeStatus::kOk;
+      ok = decode_status_mode_flags(payload, flags) == DecodeStatus::kOk;
       if (!ok) break;
       telemetry_.status_us = now_us;
-      bool active = false;
-      if (handshake_.override_box_index == HandshakeInfo::kNoBox ||
-          decode_status_box_active(f.payload, handshake_.override_box_index,
-                                   handshake_.variant == FcVariant::kBetaflight, active) != DecodeStatus::kOk) {
-        telemetry_.override_switch = OverrideSwitch::kUnknown;
-      } else {
-        telemetry_.override_switch = active ? OverrideSwitch::kOn : OverrideSwitch::kOff;
-      }
+      telemetry_.override_switch = handshake_.override_switch(payload);
       break;
     }
     default:
@@ -343,276 +283,92 @@ void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noex
   if (!ok) ++counters_.malformed_replies;
 }
 
-void FcLink::handle_handshake_reply(const Frame& f, bool error, std::uint64_t now_us) noexcept {
-  if (hs_sent_us_ == kNever || f.command != kHandshakeCommands[hs_step_]) {
-    ++counters_.unexpected_frames;  // a stray ack or a reply from before a restart
-    return;
-  }
-  if (error) {
-    handshake_.status = HandshakeStatus::kErrorReply;
-    restart_handshake(now_us, static_cast<std::uint64_t>(config_.handshake_retry_ms) * kUsPerMs);
-    return;
-  }
-  ++counters_.replies;
-  DecodeStatus s = DecodeStatus::kOk;
-  switch (f.command) {
-    case kMspApiVersion:
-      s = decode_api_version(f.payload, handshake_.api);
-      break;
-    case kMspFcVariant:
-      s = decode_fc_variant(f.payload, handshake_.variant, handshake_.variant_text);
-      break;
-    case kMspFcVersion:
-      s = decode_fc_version(f.payload, handshake_.version);
-      break;
-    case kMspBoxIds: {
-      handshake_.override_box_present = false;
-      handshake_.override_box_index = HandshakeInfo::kNoBox;
-      const std::size_t n = f.payload.size();  // <= kMaxMspPayload (the parser's bound)
-      handshake_.box_count = static_cast<std::uint8_t>(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (f.payload[i] == config_.override_box_id && !handshake_.override_box_present) {
-          handshake_.override_box_present = true;
-          handshake_.override_box_index = static_cast<std::uint8_t>(i);
-        }
-      }
-      break;
-    }
-    default:
-      break;
-  }
-  if (s != DecodeStatus::kOk) {
-    ++counters_.malformed_replies;
-    handshake_.status = HandshakeStatus::kMalformedReply;
-    restart_handshake(now_us, static_cast<std::uint64_t>(config_.handshake_retry_ms) * kUsPerMs);
-    return;
-  }
-  ++hs_step_;
-  hs_attempts_ = 0;
-  hs_sent_us_ = kNever;
-  if (hs_step_ < kHandshakeSteps) return;
-  handshake_.status = handshake_.override_box_present ? HandshakeStatus::kOk : HandshakeStatus::kOverrideBoxMissing;
-  ++handshake_.completed;
-  telemetry_.stream = StreamState::kSilent;
-  for (std::size_t p = 0; p < kNumPolls; ++p) poll_due_us_[p] = now_us;
-}
-
-void FcLink::handle_rc_reply(std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept {
-  if (decode_rc(payload, telemetry_.fc_rc) != DecodeStatus::kOk) {
-    ++counters_.malformed_replies;
-    return;
-  }
-  telemetry_.fc_rc_us = now_us;
-  if (verify_expect_count_ == 0U) return;  // nothing was being sent when the poll went out
-  bool mismatch = false;
-  bool conclusive = false;
-  if (telemetry_.fc_rc.count < 3U) {
-    mismatch = true;  // no RC source at all, or fewer channels than roll, pitch, yaw
-  } else {
-    const auto& rc = telemetry_.fc_rc.us;
-    const std::uint16_t tol = config_.verify_tolerance_us;
-    bool match = false;
-    for (std::size_t k = 0; k < verify_expect_count_; ++k) {
-      const Rpy& e = verify_expect_[k];
-      // MSP_RC is in the FC's internal order: roll, pitch, yaw, throttle.
-      if (distance_from(rc[0], e.roll_us) <= tol && distance_from(rc[1], e.pitch_us) <= tol &&
-          distance_from(rc[2], e.yaw_us) <= tol) {
-        match = true;
-        const std::uint16_t n = config_.neutral_us;
-        const std::uint16_t d = config_.verify_min_deflection_us;
-        if (distance_from(e.roll_us, n) >= d || distance_from(e.pitch_us, n) >= d || distance_from(e.yaw_us, n) >= d) {
-          conclusive = true;
-        }
-      }
-    }
-    if (match && config_.throttle_policy == ThrottlePolicy::kFixed && telemetry_.fc_rc.count >= 4U &&
-        distance_from(rc[3], config_.throttle_us) > tol) {
-      match = false;
-    }
-    mismatch = !match;
-    if (match && config_.throttle_policy == ThrottlePolicy::kNotCommanded && telemetry_.fc_rc.count >= 4U &&
-        throttle_index_ < channel_count_) {
-      telemetry_.throttle_placeholder_seen = conclusive && rc[3] == config_.throttle_us;
-    }
-  }
-  if (mismatch) {
-    if (mismatches_ < UINT8_MAX) ++mismatches_;
-    if (mismatches_ >= config_.verify_mismatches) telemetry_.applied = ApplyState::kNotApplied;
-  } else if (conclusive) {
-    mismatches_ = 0;
-    telemetry_.applied = ApplyState::kApplied;
-  }
-}
-
 void FcLink::check_timeouts(std::uint64_t now_us) noexcept {
-  const std::uint64_t reply_timeout_us = static_cast<std::uint64_t>(config_.reply_timeout_ms) * kUsPerMs;
   if (telemetry_.stream == StreamState::kIdentifying) {
-    if (hs_sent_us_ != kNever && now_us - hs_sent_us_ > reply_timeout_us) {
-      ++counters_.reply_timeouts;
-      hs_sent_us_ = kNever;
-      if (hs_attempts_ >= config_.handshake_retries) {
-        handshake_.status = HandshakeStatus::kNoReply;
-        telemetry_.fc_answering = false;
-        restart_handshake(now_us, static_cast<std::uint64_t>(config_.handshake_retry_ms) * kUsPerMs);
-      }
+    if (handshake_.check_timeout(now_us, counters_)) {
+      telemetry_.fc_answering = false;
+      restart_handshake(now_us, handshake_.retry_delay_us());
     }
   } else {
-    for (std::size_t p = 0; p < kNumPolls; ++p) {
-      if (poll_pending_since_us_[p] != kNever && now_us - poll_pending_since_us_[p] > reply_timeout_us) {
-        ++counters_.reply_timeouts;
-        poll_pending_since_us_[p] = kNever;
-      }
-    }
-    if (hs_step_ >= kHandshakeSteps &&
-        now_us - last_rx_us_ > static_cast<std::uint64_t>(config_.fc_timeout_ms) * kUsPerMs) {
+    polls_.check_timeouts(now_us, counters_);
+    if (handshake_.complete() && now_us - last_rx_us_ > static_cast<std::uint64_t>(fc_timeout_ms_) * kUsPerMs) {
       ++counters_.fc_lost;
       telemetry_.fc_answering = false;
-      enter_failsafe(FailsafeReason::kFcNotAnswering, now_us);
+      stream_.enter_failsafe(FailsafeReason::kFcNotAnswering, now_us, telemetry_, counters_);
       const StreamState s = telemetry_.stream;
-      handshake_.status = HandshakeStatus::kPending;
+      handshake_.lost();
       restart_handshake(now_us, 0);
       // Neutral frames still go out (harmless if the FC cannot hear them).
       if (s == StreamState::kNeutral) telemetry_.stream = StreamState::kNeutral;
     }
   }
-  if (submitted_ && now_us - last_submit_us_ > static_cast<std::uint64_t>(config_.command_timeout_ms) * kUsPerMs) {
-    ++counters_.stale_commands;
-    submitted_ = false;  // counted once per silence of the application
-    enter_failsafe(FailsafeReason::kCommandStale, now_us);
-  }
+  stream_.check_stale(now_us, telemetry_, counters_);
 }
 
 void FcLink::update_stream(std::uint64_t now_us) noexcept {
-  if (telemetry_.stream == StreamState::kNeutral && now_us >= neutral_until_us_ && !port_stalled_) {
-    telemetry_.stream = hs_step_ >= kHandshakeSteps ? StreamState::kSilent : StreamState::kIdentifying;
-    verify_expect_count_ = 0;
-    sent_count_ = 0;
+  if (stream_.update(now_us, handshake_.complete(), port_watch_.stalled(), any_tx_, last_tx_us_, telemetry_)) {
+    apply_.clear();  // nothing sent any more
   }
-  if (telemetry_.stream == StreamState::kSilent && good_commands_ >= config_.resume_good_commands && submitted_ &&
-      now_us - last_submit_us_ <= static_cast<std::uint64_t>(config_.command_timeout_ms) * kUsPerMs) {
-    telemetry_.stream = StreamState::kStreaming;
-    // At once, but never closer than the minimum gap to the frame before.
-    next_rc_due_us_ =
-        any_tx_ && last_tx_us_ + config_.min_frame_gap_us > now_us ? last_tx_us_ + config_.min_frame_gap_us : now_us;
-  }
-}
-
-void FcLink::build_channels(const Rpy& v, std::array<std::uint16_t, kMaxRcChannels>& out) const noexcept {
-  out.fill(config_.neutral_us);
-  out[roll_index_] = v.roll_us;
-  out[pitch_index_] = v.pitch_us;
-  out[yaw_index_] = v.yaw_us;
-  out[throttle_index_] = config_.throttle_us;
 }
 
 bool FcLink::try_send_rc(std::uint64_t now_us) noexcept {
-  const StreamState s = telemetry_.stream;
-  if (s != StreamState::kStreaming && s != StreamState::kNeutral) return false;
-  if (now_us < next_rc_due_us_) return false;
-  // A steady rate: never catch up missed slots with a burst.
-  next_rc_due_us_ += rc_period_us_;
-  if (next_rc_due_us_ <= now_us) next_rc_due_us_ = now_us + rc_period_us_;
-  const bool neutral = s == StreamState::kNeutral;
-  const Rpy values = neutral ? Rpy{config_.neutral_us, config_.neutral_us, config_.neutral_us} : command_;
-  std::array<std::uint16_t, kMaxRcChannels> channels{};
-  build_channels(values, channels);
+  if (!stream_.due(now_us, telemetry_)) return false;
+  RcFrame frame;
+  stream_.next_frame(now_us, telemetry_, frame);
   std::array<std::uint8_t, 2U * kMaxRcChannels> payload{};
-  const std::size_t n = encode_raw_rc(std::span<const std::uint16_t>(channels.data(), channel_count_), payload);
-  if (!send(kMspSetRawRc, std::span<const std::uint8_t>(payload.data(), n), now_us)) return true;
-  if (neutral) {
-    ++counters_.neutral_frames_sent;
-  } else {
-    ++counters_.rc_frames_sent;
-  }
-  sent_history_[1] = sent_history_[0];
-  sent_history_[0] = values;
-  last_rc_ = channels;
-  if (sent_count_ < 2U) ++sent_count_;
+  const std::size_t n =
+      encode_raw_rc(std::span<const std::uint16_t>(frame.channels.data(), stream_.channel_count()), payload);
+  if (send(kMspSetRawRc, std::span<const std::uint8_t>(payload.data(), n), now_us))
+    stream_.frame_sent(frame, counters_);
   return true;
 }
 
 bool FcLink::request_allowed(std::uint64_t now_us) noexcept {
-  if (any_tx_ && now_us - last_tx_us_ < config_.min_frame_gap_us) return false;
-  const StreamState s = telemetry_.stream;
-  if ((s == StreamState::kStreaming || s == StreamState::kNeutral) &&
-      next_rc_due_us_ < now_us + config_.min_frame_gap_us) {
-    return false;  // keep the RC slot clear
-  }
-  // Requests evenly spread (never a burst of polls), and a sliding one-second
-  // window over the last request_budget_ requests as the hard limit.
-  if (any_request_ && now_us - last_request_us_ < request_interval_us_) return false;
-  const std::uint64_t oldest = request_times_us_[request_head_];
-  if (oldest != kNever && now_us - oldest < kUsPerS) {
-    ++counters_.budget_deferrals;
-    return false;
-  }
-  return true;
+  if (any_tx_ && now_us - last_tx_us_ < min_frame_gap_us_) return false;
+  if (stream_.slot_near(now_us, telemetry_)) return false;  // keep the RC slot clear
+  return polls_.budget_allows(now_us, counters_);
 }
 
 bool FcLink::try_send_request(std::uint64_t now_us) noexcept {
-  if (telemetry_.stream == StreamState::kIdentifying && hs_step_ < kHandshakeSteps) {
-    if (hs_sent_us_ != kNever || now_us < hs_next_us_) return false;
-    if (!request_allowed(now_us)) return false;
-    ++hs_attempts_;
-    if (send(kHandshakeCommands[hs_step_], {}, now_us)) {
-      ++counters_.requests_sent;
-      hs_sent_us_ = now_us;
-    } else {
-      hs_sent_us_ = now_us;  // a refused write times out like a lost one
-    }
+  if (telemetry_.stream == StreamState::kIdentifying) {
+    if (!handshake_.request_due(now_us) || !request_allowed(now_us)) return false;
+    if (send(handshake_.request(), {}, now_us)) ++counters_.requests_sent;
+    handshake_.request_tried(now_us);
     return true;
   }
-  if (telemetry_.stream == StreamState::kIdentifying) return false;
-  // The most overdue poll.
-  std::size_t best = kNumPolls;
-  for (std::size_t p = 0; p < kNumPolls; ++p) {
-    if (poll_period_us_[p] == kNever || poll_due_us_[p] > now_us) continue;
-    if (best == kNumPolls || poll_due_us_[p] < poll_due_us_[best]) best = p;
-  }
+  const std::size_t best = polls_.most_overdue(now_us);
   if (best == kNumPolls || !request_allowed(now_us)) return false;
-  poll_due_us_[best] += poll_period_us_[best];
-  if (poll_due_us_[best] <= now_us) poll_due_us_[best] = now_us + poll_period_us_[best];
-  bool ok = false;
+  polls_.advance(best, now_us);
   if (best == kPollRangefinder) {
     std::array<std::uint8_t, 5> payload{};
     const std::size_t n = encode_rangefinder(rangefinder_quality_, rangefinder_mm_, payload);
-    ok = send(kMsp2SensorRangefinder, std::span<const std::uint8_t>(payload.data(), n), now_us);
-    if (ok) ++counters_.rangefinder_sent;
-  } else {
-    static constexpr std::array<std::uint16_t, 4> kPollCommands = {kMspAttitude, kMspAltitude, kMspRc, kMspStatus};
-    ok = send(kPollCommands[best], {}, now_us);
-    if (ok) {
-      ++counters_.requests_sent;
-      poll_pending_since_us_[best] = now_us;
-      if (best == kPollRc) {
-        const StreamState s = telemetry_.stream;
-        verify_expect_count_ = (s == StreamState::kStreaming || s == StreamState::kNeutral) ? sent_count_ : 0U;
-        verify_expect_ = sent_history_;
-      }
+    if (send(kMsp2SensorRangefinder, std::span<const std::uint8_t>(payload.data(), n), now_us)) {
+      ++counters_.rangefinder_sent;
     }
+    return true;
+  }
+  if (send(kPollCommands[best], {}, now_us)) {
+    ++counters_.requests_sent;
+    polls_.sent(best, now_us);
+    if (best == kPollRc)
+      apply_.expect(stream_.sent_history(), RcStream::sending(telemetry_) ? stream_.sent_count() : 0U);
   }
   return true;
 }
 
 bool FcLink::send(std::uint16_t command, std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept {
-  Version v = config_.version;
+  Version v = version_;
   if (v == Version::kV1 && command >= kV1V2Marker) v = Version::kV2;
   std::array<std::uint8_t, kMaxMspTxFrame> frame{};
   const EncodeResult r = encode_request(v, command, payload, frame);
   RADAVOID_ASSERT(r.status == EncodeStatus::kOk);  // every request the link builds fits kMaxMspTxFrame
-  const bool is_request = command != kMspSetRawRc;
-  if (is_request) {
-    // The request occupies a budget slot even when the port refuses it.
-    request_times_us_[request_head_] = now_us;
-    request_head_ = (request_head_ + 1U) % request_budget_;
-    last_request_us_ = now_us;
-    any_request_ = true;
-  }
+  // A request occupies a budget slot even when the port refuses it.
+  if (command != kMspSetRawRc) polls_.record_request(now_us);
   if (port_.write(std::span<const std::uint8_t>(frame.data(), r.size)) != hal::SerialStatus::kOk) {
     ++counters_.tx_refused;
     return false;
   }
-  tx_free_last_ = port_.tx_free();  // our own write is not a stall
+  port_watch_.wrote(port_.tx_free());  // our own write is not a stall
   ++counters_.frames_sent;
   last_tx_us_ = now_us;
   any_tx_ = true;

@@ -7,6 +7,14 @@
 /// short time, then silence) on any fault. Only whole MSP frames are ever
 /// written to the port (SerialPort::write is all-or-nothing).
 ///
+/// FcLink composes separately tested pieces and owns what they share (the
+/// port, the parser, the telemetry, the counters): the handshake
+/// (handshake.hpp), the RC stream with its failsafe (rc_stream.hpp), the poll
+/// scheduler with its request budget (poll_scheduler.hpp), the applied-values
+/// check against MSP_RC (apply_check.hpp) and the port's stall watch
+/// (port_watch.hpp). Its own rules: the minimum gap between any two frames,
+/// "FC not answering", and one frame per turn with RC before requests.
+///
 /// Use: init(config) once; submit(command, faults) once per control step (each
 /// radar frame); service() as often as the main loop runs (at least every
 /// millisecond or two: it reads replies and writes at most one frame per call).
@@ -17,8 +25,14 @@
 
 #include "avoidance/command.hpp"
 #include "common/capacities.hpp"
+#include "firmware/msp/apply_check.hpp"
 #include "firmware/msp/codec.hpp"
+#include "firmware/msp/handshake.hpp"
+#include "firmware/msp/link_types.hpp"
 #include "firmware/msp/messages.hpp"
+#include "firmware/msp/poll_scheduler.hpp"
+#include "firmware/msp/port_watch.hpp"
+#include "firmware/msp/rc_stream.hpp"
 #include "hal/clock.hpp"
 #include "hal/serial_port.hpp"
 
@@ -110,125 +124,6 @@ enum class [[nodiscard]] LinkStatus : std::uint8_t{
     kInvalidConfig,  ///< a field out of range: FcLink::invalid_field() names it; the link stays inert
 };
 
-/// Fault indications the application passes with each command (bit set).
-enum LinkFault : std::uint8_t {
-  kFaultNone = 0,
-  kFaultRadarTimeout = 1U << 0U,  ///< no radar frame for two frame periods
-  kFaultStageError = 1U << 1U,    ///< a pipeline stage reported an error
-  kFaultRadarFault = 1U << 2U,    ///< the front end reported a chip fault (silent reset) or an overrun
-};
-
-enum class HandshakeStatus : std::uint8_t {
-  kPending = 0,         ///< in progress (or waiting to retry)
-  kOk,                  ///< identified, override box found in MSP_BOXIDS
-  kOverrideBoxMissing,  ///< identified, but MSP_BOXIDS lacks override_box_id (Betaflight with a zero mask)
-  kNoReply,             ///< a request went unanswered handshake_retries times
-  kErrorReply,          ///< the FC answered a handshake request with an error reply
-  kMalformedReply,      ///< a reply too short for its message
-};
-
-struct HandshakeInfo {
-  HandshakeStatus status = HandshakeStatus::kPending;
-  ApiVersion api{};
-  FcVariant variant = FcVariant::kUnknown;
-  std::array<char, 5> variant_text{};
-  FcVersion version{};
-  bool override_box_present = false;
-  std::uint8_t box_count = 0;  ///< permanent ids in MSP_BOXIDS
-  /// Position of override_box_id in MSP_BOXIDS (its bit in MSP_STATUS); kNoBox when absent.
-  std::uint8_t override_box_index = 0xFF;
-  static constexpr std::uint8_t kNoBox = 0xFF;
-  std::uint32_t completed = 0;  ///< handshakes completed since init (more than 1: the FC was lost and found)
-};
-
-enum class StreamState : std::uint8_t {
-  kIdentifying = 0,  ///< handshake not complete: nothing but handshake requests
-  kSilent,           ///< not streaming RC (no command, fault, or waiting for good commands)
-  kStreaming,        ///< sending the submitted stick values at rc_rate_hz
-  kNeutral,          ///< failsafe: sending neutral values until the neutral period ends
-};
-
-/// Does the FC apply the values (checked against MSP_RC)?
-enum class ApplyState : std::uint8_t {
-  kUnknown = 0,  ///< no conclusive MSP_RC yet (or not streaming)
-  kApplied,      ///< MSP_RC echoed deflected values: override on (or MSP is the receiver)
-  kNotApplied,   ///< MSP_RC contradicts what was sent: "FC not using MSP" (override switch off or FC not configured)
-};
-
-/// The pilot's override switch as the FC reports it (MSP_STATUS mode flags).
-enum class OverrideSwitch : std::uint8_t {
-  kUnknown = 0,  ///< no MSP_STATUS yet, no override box, or its bit not in MSP_STATUS (iNav: beyond 32 boxes)
-  kOn,
-  kOff,
-};
-
-/// Why the link last left kStreaming.
-enum class FailsafeReason : std::uint8_t {
-  kNone = 0,
-  kRadarTimeout,
-  kStageError,
-  kInvalidCommand,  ///< a value outside [rc_min_us, rc_max_us]
-  kCommandStale,    ///< no submit() for command_timeout_ms
-  kNoCommand,       ///< StickCommand::valid == false (not a fault: avoidance has nothing to say)
-  kFcNotAnswering,
-  kRadarFault,      ///< kFaultRadarFault from the application
-  kFcErrorReply,    ///< the FC answered MSP_SET_RAW_RC with an error reply: it refuses the values
-  kPortStalled,     ///< the FC port moved no byte for kTxStallUs with bytes queued
-};
-
-struct LinkCounters {
-  std::uint32_t frames_sent = 0;          ///< every frame written
-  std::uint32_t rc_frames_sent = 0;       ///< MSP_SET_RAW_RC with command values
-  std::uint32_t neutral_frames_sent = 0;  ///< MSP_SET_RAW_RC with neutral values
-  std::uint32_t requests_sent = 0;        ///< handshake requests and polls
-  std::uint32_t rangefinder_sent = 0;
-  std::uint32_t acks = 0;               ///< MSP_SET_RAW_RC acks (prove nothing by themselves)
-  std::uint32_t replies = 0;            ///< other valid replies
-  std::uint32_t error_replies = 0;      ///< '!' frames
-  std::uint32_t unexpected_frames = 0;  ///< requests from the FC, replies nobody asked for
-  std::uint32_t rx_gap_resets = 0;      ///< partial frames dropped after a line gap of kRxGapResetUs
-  std::uint32_t malformed_replies = 0;  ///< replies too short or odd for their message
-  std::uint32_t reply_timeouts = 0;
-  std::uint32_t tx_refused = 0;        ///< a frame the port could not take whole (skipped, never split)
-  std::uint32_t budget_deferrals = 0;  ///< polls postponed by the frame budget
-  std::uint32_t failsafe_entries = 0;  ///< kStreaming -> kNeutral transitions
-  std::uint32_t invalid_commands = 0;
-  std::uint32_t stale_commands = 0;
-  std::uint32_t faults_reported = 0;  ///< submit() calls with fault bits set
-  std::uint32_t fc_lost = 0;          ///< "FC not answering" events
-  std::uint32_t rc_rejected = 0;      ///< error replies to MSP_SET_RAW_RC (each a failsafe while streaming)
-  std::uint32_t port_stalls = 0;      ///< the FC port stopped moving bytes (counted once per stall)
-};
-
-/// What the application gets back.
-struct Telemetry {
-  Attitude attitude{};
-  std::uint64_t attitude_us = 0;  ///< receive time; 0 = never
-  Altitude altitude{};
-  std::uint64_t altitude_us = 0;
-  RcChannels fc_rc{};  ///< last MSP_RC, the FC's internal order (roll, pitch, yaw, throttle, aux...)
-  std::uint64_t fc_rc_us = 0;
-  OverrideSwitch override_switch = OverrideSwitch::kUnknown;
-  std::uint64_t status_us = 0;
-  StreamState stream = StreamState::kIdentifying;
-  ApplyState applied = ApplyState::kUnknown;
-  FailsafeReason last_failsafe = FailsafeReason::kNone;
-  bool fc_answering = false;
-  /// kNotCommanded policy only: MSP_RC's throttle equals the placeholder while
-  /// roll/pitch/yaw are applied: the FC's mask may include throttle (check it).
-  bool throttle_placeholder_seen = false;
-};
-
-/// A frame that stops for this long mid-way is dropped (a reply arrives in
-/// one burst: 200 bytes at 115200 baud take 17 ms, a byte 87 us).
-inline constexpr std::uint64_t kRxGapResetUs = 3000;
-/// The FC port is stalled when bytes are queued and none has left for this
-/// long (a byte takes 87 us at 115200 baud, 1 ms at 9600). While stalled the
-/// link writes nothing (a stalled UART would only pile up stale frames); at
-/// most the frames written before it was noticed leave late, and neutral
-/// frames for the whole neutral period follow them once the port moves again.
-inline constexpr std::uint64_t kTxStallUs = 10000;
-
 class FcLink {
  public:
   FcLink(hal::SerialPort& port, const hal::Clock& clock) noexcept : port_(port), clock_(clock) {}
@@ -249,99 +144,55 @@ class FcLink {
   /// The channels of the last MSP_SET_RAW_RC sent, in the configured channel
   /// order; empty while the link is not streaming (or neutral).
   [[nodiscard]] std::span<const std::uint16_t> last_rc_sent() const noexcept {
-    const bool sending = telemetry_.stream == StreamState::kStreaming || telemetry_.stream == StreamState::kNeutral;
-    return {last_rc_.data(), sending && sent_count_ > 0U ? channel_count_ : 0U};
+    return stream_.last_rc_sent(telemetry_);
   }
-  [[nodiscard]] const HandshakeInfo& handshake() const noexcept { return handshake_; }
+  [[nodiscard]] const HandshakeInfo& handshake() const noexcept { return handshake_.info(); }
   [[nodiscard]] const LinkCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const ParserCounters& parser_counters() const noexcept { return parser_.counters(); }
   /// Channels in every MSP_SET_RAW_RC (up to the highest overridden one).
-  [[nodiscard]] std::size_t channels_sent() const noexcept { return channel_count_; }
+  [[nodiscard]] std::size_t channels_sent() const noexcept { return stream_.channel_count(); }
   /// True while the FC port is stalled (kTxStallUs without progress).
-  [[nodiscard]] bool port_stalled() const noexcept { return port_stalled_; }
+  [[nodiscard]] bool port_stalled() const noexcept { return port_watch_.stalled(); }
 
  private:
-  struct Rpy {
-    std::uint16_t roll_us = 0;
-    std::uint16_t pitch_us = 0;
-    std::uint16_t yaw_us = 0;
-  };
-  enum Poll : std::uint8_t { kPollAttitude = 0, kPollAltitude, kPollRc, kPollStatus, kPollRangefinder, kNumPolls };
-  static constexpr std::size_t kHandshakeSteps = 4;
-
+  void receive(std::uint64_t now_us) noexcept;
   void handle_frame(const Frame& f, bool error, std::uint64_t now_us) noexcept;
-  void handle_handshake_reply(const Frame& f, bool error, std::uint64_t now_us) noexcept;
-  void handle_rc_reply(std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept;
+  void handle_poll_reply(std::size_t poll, std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept;
   void check_timeouts(std::uint64_t now_us) noexcept;
   void check_port(std::uint64_t now_us) noexcept;
-  void enter_failsafe(FailsafeReason why, std::uint64_t now_us) noexcept;
   void update_stream(std::uint64_t now_us) noexcept;
   bool try_send_rc(std::uint64_t now_us) noexcept;
   bool try_send_request(std::uint64_t now_us) noexcept;
   bool request_allowed(std::uint64_t now_us) noexcept;
   bool send(std::uint16_t command, std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept;
   void restart_handshake(std::uint64_t now_us, std::uint64_t delay_us) noexcept;
-  void build_channels(const Rpy& v, std::array<std::uint16_t, kMaxRcChannels>& out) const noexcept;
 
   hal::SerialPort& port_;
   const hal::Clock& clock_;
-  LinkConfig config_{};
-  bool ready_ = false;
   const char* invalid_field_ = nullptr;
 
-  // Derived from the config.
-  std::uint64_t rc_period_us_ = 0;
-  std::array<std::uint64_t, kNumPolls> poll_period_us_{};
-  std::size_t request_budget_ = 0;         // requests per sliding second (budget - rc rate)
-  std::uint64_t request_interval_us_ = 0;  // requests evenly spaced: 1 s / request_budget_
-  std::size_t channel_count_ = 0;
-  std::size_t roll_index_ = 0, pitch_index_ = 0, yaw_index_ = 0, throttle_index_ = 0;
-
   Parser parser_{};
-  HandshakeInfo handshake_{};
   Telemetry telemetry_{};
   LinkCounters counters_{};
 
-  // Handshake.
-  std::size_t hs_step_ = 0;
-  std::uint8_t hs_attempts_ = 0;
-  std::uint64_t hs_sent_us_ = 0;  // 0 = step not yet sent
-  std::uint64_t hs_next_us_ = 0;  // earliest time for the next handshake request
+  // The pieces.
+  Handshake handshake_{};
+  RcStream stream_{};
+  PollScheduler polls_{};
+  ApplyCheck apply_{};
+  PortWatch port_watch_{};
 
-  // Stream.
-  Rpy command_{};
-  std::uint16_t good_commands_ = 0;
-  std::uint64_t last_submit_us_ = 0;
-  bool submitted_ = false;
-  std::uint64_t next_rc_due_us_ = 0;
-  std::array<std::uint16_t, kMaxRcChannels> last_rc_{};  ///< channels of the last RC frame sent
-  std::uint64_t neutral_until_us_ = 0;
-  std::array<Rpy, 2> sent_history_{};  // [0] newest RC values written, [1] the one before
-  std::size_t sent_count_ = 0;
-
-  // Polls and the request budget.
-  std::array<std::uint64_t, kNumPolls> poll_due_us_{};
-  std::array<std::uint64_t, kNumPolls> poll_pending_since_us_{};  // 0 = no reply awaited
-  std::array<std::uint64_t, kMaxMspFramesPerSecond> request_times_us_{};
-  std::size_t request_head_ = 0;
-  std::uint64_t last_tx_us_ = 0;
-  bool any_tx_ = false;
-  std::uint64_t last_request_us_ = 0;
-  bool any_request_ = false;
-  std::uint64_t last_rx_us_ = 0;
-  std::uint64_t last_byte_us_ = 0;
-  std::array<Rpy, 2> verify_expect_{};
-  std::size_t verify_expect_count_ = 0;
-  std::uint8_t mismatches_ = 0;
-
-  // The FC port's progress (stall detection).
-  std::size_t tx_free_max_ = 0;     ///< the largest tx_free() seen: the empty queue
-  std::size_t tx_free_last_ = 0;    ///< tx_free() after the last check or write
-  std::uint64_t tx_progress_us_ = 0;  ///< last time a byte left (or the queue was empty)
-  bool port_stalled_ = false;
-
+  // The link's own: what goes out, what comes in.
+  std::uint64_t last_tx_us_ = 0;    // the last frame written (any kind)
+  std::uint64_t last_rx_us_ = 0;    // the last valid reply
+  std::uint64_t last_byte_us_ = 0;  // the last byte read
+  std::uint32_t min_frame_gap_us_ = 0;
+  std::uint32_t fc_timeout_ms_ = 0;
   std::int32_t rangefinder_mm_ = -1;
   std::uint8_t rangefinder_quality_ = 0;
+  Version version_ = Version::kV1;
+  bool any_tx_ = false;
+  bool ready_ = false;
 };
 
 }  // namespace radavoid::fw::msp
