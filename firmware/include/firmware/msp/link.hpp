@@ -155,12 +155,15 @@ class FcLink {
   [[nodiscard]] bool port_stalled() const noexcept { return port_watch_.stalled(); }
 
  private:
-  void receive(std::uint64_t now_us) noexcept;
-  void handle_frame(const Frame& f, bool error, std::uint64_t now_us) noexcept;
-  void handle_poll_reply(std::size_t poll, std::span<const std::uint8_t> payload, std::uint64_t now_us) noexcept;
+  // Parts of the turn inlined into service() as when it was one function
+  // (tools/bench: frame_msp_step, msp_service_idle); defined in link.cpp, used only there.
+  [[gnu::always_inline]] inline void receive(std::uint64_t now_us) noexcept;
+  [[gnu::always_inline]] inline void handle_frame(const Frame& f, bool error, std::uint64_t now_us) noexcept;
+  [[gnu::always_inline]] inline void handle_poll_reply(std::size_t poll, std::span<const std::uint8_t> payload,
+                                                       std::uint64_t now_us) noexcept;
   void check_timeouts(std::uint64_t now_us) noexcept;
   void check_port(std::uint64_t now_us) noexcept;
-  void update_stream(std::uint64_t now_us) noexcept;
+  [[gnu::always_inline]] inline void update_stream(std::uint64_t now_us) noexcept;
   bool try_send_rc(std::uint64_t now_us) noexcept;
   bool try_send_request(std::uint64_t now_us) noexcept;
   bool request_allowed(std::uint64_t now_us) noexcept;
@@ -170,17 +173,6 @@ class FcLink {
   hal::SerialPort& port_;
   const hal::Clock& clock_;
   const char* invalid_field_ = nullptr;
-
-  Parser parser_{};
-  Telemetry telemetry_{};
-  LinkCounters counters_{};
-
-  // The pieces.
-  Handshake handshake_{};
-  RcStream stream_{};
-  PollScheduler polls_{};
-  ApplyCheck apply_{};
-  PortWatch port_watch_{};
 
   // The link's own: what goes out, what comes in.
   std::uint64_t last_tx_us_ = 0;    // the last frame written (any kind)
@@ -193,6 +185,18 @@ class FcLink {
   Version version_ = Version::kV1;
   bool any_tx_ = false;
   bool ready_ = false;
+
+  Telemetry telemetry_{};
+  LinkCounters counters_{};
+
+  // The pieces (the poll scheduler, with its budget window, last: the
+  // fields used every turn stay near the start of the object).
+  PortWatch port_watch_{};
+  RcStream stream_{};
+  Handshake handshake_{};
+  ApplyCheck apply_{};
+  Parser parser_{};
+  PollScheduler polls_{};
 };
 
 }  // namespace radavoid::fw::msp

@@ -115,16 +115,16 @@ class PollScheduler {
   [[nodiscard]] std::uint64_t request_interval_us() const noexcept { return request_interval_us_; }
 
  private:
-  std::array<std::uint64_t, kNumPolls> period_us_{};  // kNeverUs: off
-  std::array<std::uint64_t, kNumPolls> due_us_{};
-  std::array<std::uint64_t, kNumPolls> pending_since_us_{};               // kNeverUs: no reply awaited
-  std::array<std::uint64_t, kMaxMspFramesPerSecond> request_times_us_{};  // ring of the last request_budget_ requests
   std::uint64_t request_interval_us_ = 0;  // requests evenly spaced: 1 s / request_budget_
   std::uint64_t last_request_us_ = 0;
   std::size_t request_budget_ = 1;  // requests per sliding second
   std::size_t request_head_ = 0;
   std::uint32_t reply_timeout_ms_ = 100;
   bool any_request_ = false;
+  std::array<std::uint64_t, kNumPolls> period_us_{};  // kNeverUs: off
+  std::array<std::uint64_t, kNumPolls> due_us_{};
+  std::array<std::uint64_t, kNumPolls> pending_since_us_{};               // kNeverUs: no reply awaited
+  std::array<std::uint64_t, kMaxMspFramesPerSecond> request_times_us_{};  // ring of the last request_budget_ requests
 };
 
 }  // namespace radavoid::fw::msp

@@ -37,11 +37,11 @@ struct RcStreamParams {
   std::size_t channel_count = 4;
 };
 
-/// One MSP_SET_RAW_RC's content.
+/// One MSP_SET_RAW_RC's content (every field set by RcStream::next_frame()).
 struct RcFrame {
-  StickValues values{};                                  ///< roll, pitch, yaw sent
-  std::array<std::uint16_t, kMaxRcChannels> channels{};  ///< in the raw channel order; the first channel_count go out
-  bool neutral = false;                                  ///< neutral values of the failsafe
+  StickValues values;                                 ///< roll, pitch, yaw sent
+  std::array<std::uint16_t, kMaxRcChannels> channels;  ///< in the raw channel order; the first channel_count go out
+  bool neutral;                                       ///< neutral values of the failsafe
 };
 
 class RcStream {
@@ -57,7 +57,15 @@ class RcStream {
               LinkCounters& counters) noexcept;
   /// Streaming -> neutral for the neutral period, with the reason; in any
   /// state the good commands start counting again.
-  void enter_failsafe(FailsafeReason why, std::uint64_t now_us, Telemetry& t, LinkCounters& counters) noexcept;
+  void enter_failsafe(FailsafeReason why, std::uint64_t now_us, Telemetry& t, LinkCounters& counters) noexcept {
+    good_commands_ = 0;
+    if (t.stream == StreamState::kStreaming) {
+      t.stream = StreamState::kNeutral;
+      t.last_failsafe = why;
+      neutral_until_us_ = now_us + static_cast<std::uint64_t>(params_.neutral_period_ms) * kUsPerMs;
+      ++counters.failsafe_entries;
+    }
+  }
   /// No submit() for the command timeout: a failsafe, counted once per silence.
   void check_stale(std::uint64_t now_us, Telemetry& t, LinkCounters& counters) noexcept {
     if (submitted_ && now_us - last_submit_us_ > static_cast<std::uint64_t>(params_.command_timeout_ms) * kUsPerMs) {
@@ -113,9 +121,31 @@ class RcStream {
   /// The due frame (after due()): fills `frame` (neutral values while
   /// neutral) and moves the schedule one period on (a steady rate: missed
   /// slots are skipped, never caught up). It counts as sent only after frame_sent().
-  void next_frame(std::uint64_t now_us, const Telemetry& t, RcFrame& frame) noexcept;
+  void next_frame(std::uint64_t now_us, const Telemetry& t, RcFrame& frame) noexcept {
+    const bool neutral = t.stream == StreamState::kNeutral;
+    // A steady rate: never catch up missed slots with a burst.
+    next_rc_due_us_ += params_.rc_period_us;
+    if (next_rc_due_us_ <= now_us) next_rc_due_us_ = now_us + params_.rc_period_us;
+    frame.neutral = neutral;
+    frame.values = neutral ? StickValues{params_.neutral_us, params_.neutral_us, params_.neutral_us} : command_;
+    frame.channels.fill(params_.neutral_us);
+    frame.channels[params_.roll_index] = frame.values.roll_us;
+    frame.channels[params_.pitch_index] = frame.values.pitch_us;
+    frame.channels[params_.yaw_index] = frame.values.yaw_us;
+    frame.channels[params_.throttle_index] = params_.throttle_us;
+  }
   /// The port took `frame` (from take_due()).
-  void frame_sent(const RcFrame& frame, LinkCounters& counters) noexcept;
+  void frame_sent(const RcFrame& frame, LinkCounters& counters) noexcept {
+    if (frame.neutral) {
+      ++counters.neutral_frames_sent;
+    } else {
+      ++counters.rc_frames_sent;
+    }
+    sent_history_[1] = sent_history_[0];
+    sent_history_[0] = frame.values;
+    last_rc_ = frame.channels;
+    if (sent_count_ < 2U) ++sent_count_;
+  }
 
   /// The last two frames' values sent ([0] newest) and how many of them are valid (0..2).
   [[nodiscard]] const std::array<StickValues, 2>& sent_history() const noexcept { return sent_history_; }
