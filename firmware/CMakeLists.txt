@@ -17,7 +17,13 @@ add_library(radavoid_firmware_core STATIC
   src/app/application.cpp
   src/app/stage_checks.cpp
   src/app/host_commands.cpp
-  src/app/gain_control.cpp)
+  src/app/gain_control.cpp
+  src/app/radar_supervisor.cpp
+  src/app/own_motion.cpp
+  src/app/mission.cpp
+  src/app/stage_guard.cpp
+  src/app/log_writer.cpp
+  src/app/host_link.cpp)
 target_include_directories(radavoid_firmware_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_firmware_core PUBLIC radavoid_hal radavoid_dsp radavoid_tracking radavoid_avoidance)
 radavoid_portable_library(radavoid_firmware_core)

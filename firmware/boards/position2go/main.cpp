@@ -38,8 +38,6 @@ using namespace radavoid;
 using hal::xmc4700::BitBangSpi;
 
 constexpr std::uint32_t kWatchdogTimeout_ms = 500U;
-/// PLL read-back period: a silently reset PLL keeps the PA on at most this long.
-constexpr std::uint64_t kChipCheckPeriod_us = 100'000U;
 /// Frames are "arriving" while the last one is younger than this.
 constexpr std::uint64_t kAcquiringTimeout_us = 500'000U;
 constexpr std::uint8_t kChirpIrqPriority = 0U;  // highest: starts the sample clock of every chirp
@@ -74,24 +72,15 @@ hal::SerialPort* const g_log_port = board::kUsbHostLinkEnabled ? &g_usb_port : n
 hal::xmc4700::Xmc4700ConfigFlash g_config_flash;
 fw::config::ConfigStore g_config_store{g_config_flash};
 fw::Application g_app{fw::AppPorts{g_radar, g_fc_port, g_log_port, g_clock, &g_watchdog, nullptr, &g_config_store}};
-/// The geometry the PLL is checked with before the application starts.
-const hal::RadarConfig g_check_config{};
+/// The chips' read-back (the PLL's lock among it) for the application's radar
+/// supervisor, which also brings the RF chain up again when it fails.
+struct RadarChipCheck final : fw::ChipCheck {
+  hal::RadarStatus check_chips() noexcept override { return g_radar.check_chips(); }
+};
+RadarChipCheck g_chip_check;
 /// Last BGT24MTR12 temperature (for the log stream, once it exists).
 float g_bgt_temperature_c = 0.0f;
 constexpr std::uint32_t kTemperatureEveryNthCheck = 10U;
-
-/// Programs a ramp with the PA off, reads the PLL back, and only then lets the
-/// application configure the radar (PA on) and start it: the first time with
-/// the stored configuration (or the defaults), later with the one running.
-bool bring_up(bool first) noexcept {
-  hal::RadarConfig config = g_check_config;
-  config.tx_enabled = false;
-  if (g_radar.configure(config) != hal::RadarStatus::kOk) return false;
-  if (g_radar.check_chips() != hal::RadarStatus::kOk) return false;
-  fw::config::ConfigError error{};
-  if (first) return g_app.init_from_store(error) == fw::AppStatus::kOk;
-  return g_app.init(g_app.config(), error) == fw::AppStatus::kOk;
-}
 
 bool bring_up_usb() noexcept {
   if (hal::xmc4700::usb_clock_init() != hal::xmc4700::UsbClockStatus::kOk) return false;
@@ -142,10 +131,10 @@ extern "C" int app_main() {
   const bool front_end_ok = g_radar.init(board::kAcquisition) == hal::RadarStatus::kOk;
   hal::xmc4700::nvic_enable(hal::xmc4700::kDmaIrq, kDmaIrqPriority);
   hal::xmc4700::nvic_enable(hal::xmc4700::kChirpStartIrq, kChirpIrqPriority);
-  bool radar_up = front_end_ok && bring_up(true);
-  bool app_started = radar_up;
+  // A ramp programmed with the PA off and the chips read back, and only then
+  // the application configures the radar (PA on) and starts it.
+  (void)g_app.start_checked(g_chip_check, front_end_ok);
 
-  std::uint64_t next_check_us = g_clock.now_us() + kChipCheckPeriod_us;
   std::uint64_t last_frame_us = 0;
   std::uint64_t last_avoiding_us = 0;
   std::uint32_t avoiding_frames = 0;
@@ -154,21 +143,14 @@ extern "C" int app_main() {
     g_watchdog.kick();
     const std::uint64_t now_us = g_clock.now_us();
     g_radar.poll();
-    if (radar_up && g_app.step()) {
+    if (g_app.step()) {
       last_frame_us = now_us;
       if (g_app.health().avoiding_frames != avoiding_frames) {
         avoiding_frames = g_app.health().avoiding_frames;
         last_avoiding_us = now_us;
       }
     }
-    if (now_us >= next_check_us) {
-      next_check_us = now_us + kChipCheckPeriod_us;
-      if (front_end_ok && (!radar_up || g_radar.check_chips() != hal::RadarStatus::kOk)) {
-        // PA off first (stop, then the configure inside bring-up starts with TX off).
-        g_radar.stop();
-        radar_up = bring_up(!app_started);
-        app_started = app_started || radar_up;
-      }
+    if (g_app.check_chips(now_us)) {  // every 100 ms: the chips read back, brought up again if needed
       if (++checks % kTemperatureEveryNthCheck == 0U) {
         (void)g_radar.read_temperature_c(board::kBgtAnalogOut, board::kAdcReference_mV, g_bgt_temperature_c);
       }

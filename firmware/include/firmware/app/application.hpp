@@ -19,6 +19,19 @@
 /// too), the tracker by init() (it only clears state), the shaper by reset().
 /// Each is counted (AppHealth, the log's health records).
 ///
+/// The pieces, in the order a frame meets them (step(), process_frame()):
+///   RadarSupervisor  frames, chip faults, restarts, timeouts, the gain control,
+///                    the board's chip read-back
+///   Detector         (+ stuck_adc_channel)   -> StageGuard::detections
+///   OwnMotion        the frame interval and the own velocity and yaw rate
+///   Tracker                                  -> StageGuard::tracks
+///   Mission          the desired velocity
+///   Planner                                  -> StageGuard::velocity
+///   CommandShaper                            -> StageGuard::sticks
+///   FcLink           the command (or "no command" with the fault bits)
+///   LogWriter        the frame's records, events, the health record
+///   HostLink         the command channel and the recording on the log port
+///
 /// The caller owns the object (a static on the board: about 160 KiB with the
 /// detector's workspace at full capacity) and calls step() from its main loop.
 
@@ -28,8 +41,14 @@
 #include "avoidance/command_shaper.hpp"
 #include "avoidance/planner.hpp"
 #include "dsp/detector.hpp"
-#include "firmware/app/stage_checks.hpp"
 #include "firmware/app/gain_control.hpp"
+#include "firmware/app/host_link.hpp"
+#include "firmware/app/log_writer.hpp"
+#include "firmware/app/mission.hpp"
+#include "firmware/app/own_motion.hpp"
+#include "firmware/app/radar_supervisor.hpp"
+#include "firmware/app/stage_checks.hpp"
+#include "firmware/app/stage_guard.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/config/config_store.hpp"
 #include "firmware/hostlink/host_command.hpp"
@@ -39,7 +58,6 @@
 #include "hal/radar_front_end.hpp"
 #include "hal/serial_port.hpp"
 #include "hal/watchdog.hpp"
-#include "tracking/ego_velocity.hpp"
 #include "tracking/tracker.hpp"
 
 namespace radavoid::fw {
@@ -161,88 +179,74 @@ class Application {
   /// Returns true when a frame was processed (then see last()).
   bool step() noexcept;
 
+  /// The board's start-up with its chip read-back (RadarSupervisor): the
+  /// chips programmed with the power amplifier off and read back, then
+  /// init_from_store(). Unless `front_end_ok`, nothing starts. Returns true
+  /// when the radar is up; step() does nothing while it is down.
+  bool start_checked(ChipCheck& chips, bool front_end_ok) noexcept;
+  /// Once per main-loop turn after start_checked(): every kChipCheckPeriod_us
+  /// the chips are read back, and when the radar is down or a chip lost its
+  /// programming, the radar is stopped (power amplifier off) and brought up
+  /// again (the stored configuration until a first start succeeded, then the
+  /// one running). Returns true when a check was due this turn.
+  bool check_chips(std::uint64_t now_us) noexcept;
+
   [[nodiscard]] const FrameResult& last() const noexcept { return last_; }
   [[nodiscard]] const AppHealth& health() const noexcept { return health_; }
   [[nodiscard]] const msp::FcLink& link() const noexcept { return link_; }
   [[nodiscard]] const dsp::Detector& detector() const noexcept { return detector_; }
   [[nodiscard]] const config::FirmwareConfig& config() const noexcept { return config_; }
-  [[nodiscard]] bool recording() const noexcept { return recording_; }
+  [[nodiscard]] bool recording() const noexcept { return host_.recording(); }
   /// Where init_from_store() took the configuration from.
   [[nodiscard]] config::LoadSource config_source() const noexcept { return config_source_; }
 
  private:
-  void process_frame(const hal::RawFrame& frame) noexcept;
-  void radar_fault(bool chip_fault, std::uint64_t now_us) noexcept;
-  void nonfinite(FrameResult& r) noexcept;
-  void control_gain(FrameResult& r) noexcept;
-  void write_log(std::uint32_t frame) noexcept;
-  void write_log_frame(std::size_t n) noexcept;
-  void write_health(std::uint64_t now_us) noexcept;
-  void log_handshake(const msp::HandshakeInfo& handshake, std::uint64_t now_us) noexcept;
-  void log_event(log::Severity severity, std::string_view text, std::uint64_t now_us) noexcept;
+  /// The `health` reply's text (write_health_text), for the host link.
+  struct HealthReply final : HealthText {
+    explicit HealthReply(const Application& app) noexcept : app_(app) {}
+    void write_health_text(TextWriter& w) const noexcept override { app_.write_health_text(w); }
+    const Application& app_;
+  };
 
-  // The host link (firmware/src/app/host_commands.cpp).
-  enum class Quiesce : std::uint8_t { kNone, kApply, kSave };
-  void service_host(std::uint64_t now_us) noexcept;
-  void handle_command(std::uint16_t id, std::string_view text, std::uint64_t now_us) noexcept;
+  void process_frame(const hal::RawFrame& frame) noexcept;
+  void detect(const hal::RawFrame& frame, FrameResult& r) noexcept;
+  void stage_error(FrameResult& r) noexcept;
+  void nonfinite(FrameResult& r) noexcept;
+  void hand_over(FrameResult& r) noexcept;
+  void no_command(std::uint64_t now_us) noexcept;
+  bool bring_up() noexcept;
+  void write_health(std::uint64_t now_us) noexcept;
+
+  // The host link's requests (firmware/src/app/host_commands.cpp).
   void quiesce_step(std::uint64_t now_us) noexcept;
   void finish_quiesce(std::uint64_t now_us) noexcept;
   void write_health_text(TextWriter& w) const noexcept;
-  void send_reply(std::uint16_t id, hostlink::CommandStatus status, std::string_view text,
-                  std::uint64_t now_us) noexcept;
-  void record_frame(const hal::RawFrame& frame) noexcept;
 
   AppPorts ports_;
   config::FirmwareConfig config_{};
   bool running_ = false;
+  config::LoadSource config_source_ = config::LoadSource::kDefaults;
 
+  // The stages.
   dsp::Detector detector_;
   std::array<std::uint32_t, dsp::kMaxDetectorSampleWords> samples_{};
   std::array<float, dsp::kMaxDetectorCells> cells_{};
   tracking::Tracker tracker_;
-  tracking::EgoVelocityEstimator ego_;
   avoidance::Planner planner_;
   avoidance::CommandShaper shaper_;
   msp::FcLink link_;
-  GainControl agc_;
-  log::LogEncoder log_;
-  std::array<std::uint8_t, log::kMaxFrameBytes> log_buffer_{};
 
   FrameResult last_{};
   AppHealth health_{};
-  std::uint64_t last_frame_us_ = 0;     ///< arrival (clock) of the last frame
-  std::uint64_t last_frame_time_us_ = 0;  ///< the last frame's own timestamp
-  std::uint64_t last_health_us_ = 0;
-  float last_yaw_deg_ = 0.0F;
-  std::uint64_t last_yaw_us_ = 0;
-  avoidance::Vec2 own_velocity_mps_{};
-  float lateral_offset_m_ = 0.0F;  ///< body y since our commands took over (dead-reckoned)
-  bool radar_timed_out_ = false;
-  std::uint32_t seen_chip_faults_ = 0;   ///< the front end's counters last looked at
-  std::uint32_t seen_overruns_ = 0;
-  /// How far the detector's recovery from non-finite detections has gone:
-  /// reset() first; init() (its tables designed again) when the very next
-  /// frame is non-finite too; nothing more until a finite frame (a fault the
-  /// detector's own memory does not explain must not cost init() per frame).
-  enum class DetectorRecovery : std::uint8_t { kNone, kReset, kInit };
-  DetectorRecovery detector_recovery_ = DetectorRecovery::kNone;
-  bool radar_restart_pending_ = false;   ///< reprogramming after a chip fault was refused
-  std::uint64_t radar_restart_us_ = 0;   ///< last attempt
-  std::uint32_t handshakes_logged_ = 0;   ///< handshakes already reported on the log
-  msp::HandshakeStatus handshake_status_logged_ = msp::HandshakeStatus::kPending;
 
-  // Host link state.
-  hostlink::CommandDecoder commands_;
-  std::array<std::uint8_t, log::kMaxFrameBytes> reply_buffer_{};
-  std::size_t reply_length_ = 0;        ///< a reply waiting for room on the port (0: none)
-  std::uint32_t reply_attempts_ = 0;
-  Quiesce quiesce_ = Quiesce::kNone;    ///< re-configuring or saving: no frames processed, no command to the FC
-  std::uint64_t quiesce_start_us_ = 0;
-  std::uint16_t quiesce_request_id_ = 0;
-  config::FirmwareConfig pending_config_{};
-  bool recording_ = false;
-  std::uint16_t record_sequence_ = 0;
-  config::LoadSource config_source_ = config::LoadSource::kDefaults;
+  // Around the stages (the application's diagram).
+  RadarSupervisor supervisor_{ports_.radar, config_.radar, link_, health_};
+  OwnMotion own_motion_{config_, health_};
+  Mission mission_{config_.app};
+  StageGuard guard_{{detector_, {samples_, cells_}, tracker_, planner_, shaper_}, config_, ports_.stage_tap, health_};
+  LogWriter log_{ports_.log_port, config_.app, health_};
+  HealthReply health_reply_{*this};
+  HostLink host_{ports_.log_port, ports_.config_store != nullptr, log_.encoder(), config_, health_reply_, health_};
 };
 
 }  // namespace radavoid::fw

@@ -1,0 +1,151 @@
+#include "firmware/app/radar_supervisor.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "firmware/app/application.hpp"
+
+namespace radavoid::fw {
+
+void RadarSupervisor::start(std::uint64_t now_us) noexcept {
+  last_frame_us_ = now_us;
+  timed_out_ = false;
+  note_counters();
+  restart_pending_ = false;
+}
+
+void RadarSupervisor::note_counters() noexcept {
+  const hal::RadarHealth rh = radar_.health();
+  seen_chip_faults_ = rh.chip_faults;
+  seen_overruns_ = rh.overruns;
+}
+
+bool RadarSupervisor::acquire(hal::RawFrame& frame, std::uint64_t now_us) noexcept {
+  const hal::RadarStatus acquired = radar_.acquire_frame(frame);
+  // A chip fault (read-back mismatch, frame without ramp) or an overrun shows
+  // in the status or in the front end's counters (the board counts them from
+  // its interrupts): that control step gets no command.
+  const hal::RadarHealth rh = radar_.health();
+  const bool chip_fault = acquired == hal::RadarStatus::kChipFault || rh.chip_faults != seen_chip_faults_;
+  const bool overrun = acquired == hal::RadarStatus::kOverrun || rh.overruns != seen_overruns_;
+  seen_chip_faults_ = rh.chip_faults;
+  seen_overruns_ = rh.overruns;
+  if (chip_fault || overrun) {
+    if (acquired == hal::RadarStatus::kOk) radar_.release_frame();  // a frame of doubtful origin
+    fault(chip_fault, now_us);
+    last_frame_us_ = now_us;
+    return false;
+  }
+  if (restart_pending_) {
+    // Reprogramming was refused: try again every frame period.
+    if (now_us - restart_us_ >= frame_period_us()) fault(true, now_us);
+    last_frame_us_ = now_us;
+    return false;
+  }
+  if (acquired == hal::RadarStatus::kOk) return true;
+  if (now_us - last_frame_us_ > 2ULL * config_.frame_period_ms * 1000ULL) {
+    // No frame for two frame periods: the vehicle must not keep a command
+    // computed from an old picture of the world.
+    if (!timed_out_) ++health_.radar_timeouts;
+    timed_out_ = true;
+    avoidance::StickCommand none{};
+    none.timestamp_us = now_us;
+    link_.submit(none, msp::kFaultRadarTimeout);
+    last_frame_us_ = now_us;  // once per frame period while the outage lasts
+  }
+  return false;
+}
+
+void RadarSupervisor::release(std::uint64_t now_us) noexcept {
+  radar_.release_frame();
+  last_frame_us_ = now_us;
+  timed_out_ = false;
+}
+
+bool RadarSupervisor::skip_frame(std::uint64_t now_us) noexcept {
+  hal::RawFrame frame;
+  if (radar_.acquire_frame(frame) != hal::RadarStatus::kOk) return false;
+  radar_.release_frame();
+  last_frame_us_ = now_us;
+  return true;
+}
+
+void RadarSupervisor::fault(bool chip_fault, std::uint64_t now_us) noexcept {
+  if (!restart_pending_ || !chip_fault) ++health_.radar_faults;
+  avoidance::StickCommand none{};
+  none.timestamp_us = now_us;
+  link_.submit(none, msp::kFaultRadarFault);
+  if (!chip_fault) return;  // an overrun: the next frame is a fresh one
+  // A chip that reset lost its programming: program it again (the front end
+  // stops, reprograms and restarts; TX is on only after a good read-back).
+  restart_us_ = now_us;
+  if (radar_.configure(config_) == hal::RadarStatus::kOk && radar_.start() == hal::RadarStatus::kOk) {
+    ++health_.radar_restarts;
+    restart_pending_ = false;
+  } else {
+    ++health_.radar_restart_failures;
+    restart_pending_ = true;
+  }
+  note_counters();  // what reprogramming counted is not a new fault
+}
+
+std::uint8_t RadarSupervisor::control_gain(dsp::DetectorStatus status, const dsp::DetectionList& detections) noexcept {
+  // Any clipped code distorts the spectrum, and past max_clipped_fraction
+  // the frame is lost: the gain steps down at the first clipped codes.
+  const bool accepted = status == dsp::DetectorStatus::kOk;
+  const bool clipped =
+      status == dsp::DetectorStatus::kClippedFrame || (accepted && detections.stats.clipped_samples > 0U);
+  float nearest_m = std::numeric_limits<float>::infinity();
+  if (accepted) {
+    for (std::uint8_t i = 0; i < detections.count; ++i) nearest_m = std::fmin(nearest_m, detections.items[i].range_m);
+  }
+  const std::uint8_t gain = agc_.update(clipped, nearest_m);
+  if (gain != config_.pga_gain_code) {
+    hal::RadarConfig radar = config_;
+    radar.pga_gain_code = gain;
+    if (radar_.configure(radar) == hal::RadarStatus::kOk && radar_.start() == hal::RadarStatus::kOk) {
+      config_ = radar;
+      ++health_.gain_changes;
+    } else {
+      // configure() keeps the previous configuration on an error: run on
+      // with it (the next clipped frame asks again).
+      (void)radar_.start();
+      ++health_.stage_errors;
+    }
+  }
+  return config_.pga_gain_code;
+}
+
+void RadarSupervisor::watch_chips(ChipCheck& chips, bool front_end_ok) noexcept {
+  chips_ = &chips;
+  check_chips_ = front_end_ok;
+  radar_up_ = false;
+  started_once_ = false;
+}
+
+bool RadarSupervisor::chips_ready() noexcept {
+  if (chips_ == nullptr) return false;
+  hal::RadarConfig check{};  // the default geometry, the power amplifier off
+  check.tx_enabled = false;
+  if (radar_.configure(check) != hal::RadarStatus::kOk) return false;
+  return chips_->check_chips() == hal::RadarStatus::kOk;
+}
+
+void RadarSupervisor::brought_up(bool up, std::uint64_t now_us) noexcept {
+  radar_up_ = up;
+  started_once_ = started_once_ || up;
+  next_check_us_ = now_us + kChipCheckPeriod_us;
+}
+
+ChipCheckTurn RadarSupervisor::check_chips(std::uint64_t now_us) noexcept {
+  if (chips_ == nullptr || now_us < next_check_us_) return ChipCheckTurn::kNotDue;
+  next_check_us_ = now_us + kChipCheckPeriod_us;
+  if (check_chips_ && (!radar_up_ || chips_->check_chips() != hal::RadarStatus::kOk)) {
+    // PA off first (stop, then chips_ready() programs with TX off).
+    radar_.stop();
+    return ChipCheckTurn::kBringUp;
+  }
+  return ChipCheckTurn::kChecked;
+}
+
+}  // namespace radavoid::fw
