@@ -11,6 +11,11 @@ radavoid_gtest(firmware_msp_tests SOURCES msp/test_msp_codec.cpp msp/test_msp_li
 # the flight-controller model on its FC port.
 radavoid_gtest(firmware_app_tests SOURCES app/test_application.cpp app/test_fault_injection.cpp app/test_host_commands.cpp app/test_gain_control.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)
+# The application's collaborators, each on its own (firmware/app/*.hpp).
+radavoid_gtest(firmware_app_parts_tests
+  SOURCES app/test_radar_supervisor.cpp app/test_own_motion.cpp app/test_mission.cpp app/test_stage_guard.cpp
+          app/test_log_writer.cpp app/test_host_link_service.cpp
+  LIBS radavoid_firmware_core radavoid_hal_emulated)
 # The application's recovery after a non-finite stage output (the detector started afresh).
 radavoid_gtest(firmware_recovery_tests SOURCES app/test_stage_recovery.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated radavoid_sim)

@@ -7,12 +7,6 @@
 
 namespace radavoid::fw {
 
-bool LogWriter::health_due(std::uint64_t now_us) noexcept {
-  if (now_us - last_health_us_ < static_cast<std::uint64_t>(config_.log_health_period_ms) * 1000ULL) return false;
-  last_health_us_ = now_us;
-  return true;
-}
-
 void LogWriter::write(std::size_t n) noexcept {
   if (port_ == nullptr || n == 0) return;
   // All or nothing: a full log port drops the record, never a part of it, and
@@ -32,12 +26,7 @@ void LogWriter::frame(std::uint32_t frame, const dsp::DetectionList& detections,
   if (config_.log_commands) write(encoder_.command(frame, sent, buffer_));
 }
 
-void LogWriter::handshake(const msp::HandshakeInfo& hs, std::uint32_t frame, std::uint64_t now_us) noexcept {
-  // Each new outcome once: a completed handshake, or a failure.
-  if (hs.completed == handshakes_logged_ &&
-      (hs.status == msp::HandshakeStatus::kPending || hs.status == handshake_status_logged_)) {
-    return;
-  }
+void LogWriter::report_handshake(const msp::HandshakeInfo& hs, std::uint32_t frame, std::uint64_t now_us) noexcept {
   // One line for the log: which flight controller answered, and whether it
   // lists the override mode (msp.md: without it the commands go nowhere).
   std::array<char, kMaxLogEventChars + 1> text{};

@@ -20,46 +20,13 @@ void RadarSupervisor::note_counters() noexcept {
   seen_overruns_ = rh.overruns;
 }
 
-bool RadarSupervisor::acquire(hal::RawFrame& frame, std::uint64_t now_us) noexcept {
-  const hal::RadarStatus acquired = radar_.acquire_frame(frame);
-  // A chip fault (read-back mismatch, frame without ramp) or an overrun shows
-  // in the status or in the front end's counters (the board counts them from
-  // its interrupts): that control step gets no command.
-  const hal::RadarHealth rh = radar_.health();
-  const bool chip_fault = acquired == hal::RadarStatus::kChipFault || rh.chip_faults != seen_chip_faults_;
-  const bool overrun = acquired == hal::RadarStatus::kOverrun || rh.overruns != seen_overruns_;
-  seen_chip_faults_ = rh.chip_faults;
-  seen_overruns_ = rh.overruns;
-  if (chip_fault || overrun) {
-    if (acquired == hal::RadarStatus::kOk) radar_.release_frame();  // a frame of doubtful origin
-    fault(chip_fault, now_us);
-    last_frame_us_ = now_us;
-    return false;
-  }
-  if (restart_pending_) {
-    // Reprogramming was refused: try again every frame period.
-    if (now_us - restart_us_ >= frame_period_us()) fault(true, now_us);
-    last_frame_us_ = now_us;
-    return false;
-  }
-  if (acquired == hal::RadarStatus::kOk) return true;
-  if (now_us - last_frame_us_ > 2ULL * config_.frame_period_ms * 1000ULL) {
-    // No frame for two frame periods: the vehicle must not keep a command
-    // computed from an old picture of the world.
-    if (!timed_out_) ++health_.radar_timeouts;
-    timed_out_ = true;
-    avoidance::StickCommand none{};
-    none.timestamp_us = now_us;
-    link_.submit(none, msp::kFaultRadarTimeout);
-    last_frame_us_ = now_us;  // once per frame period while the outage lasts
-  }
-  return false;
-}
-
-void RadarSupervisor::release(std::uint64_t now_us) noexcept {
-  radar_.release_frame();
-  last_frame_us_ = now_us;
-  timed_out_ = false;
+void RadarSupervisor::time_out(std::uint64_t now_us) noexcept {
+  if (!timed_out_) ++health_.radar_timeouts;
+  timed_out_ = true;
+  avoidance::StickCommand none{};
+  none.timestamp_us = now_us;
+  link_.submit(none, msp::kFaultRadarTimeout);
+  last_frame_us_ = now_us;  // once per frame period while the outage lasts
 }
 
 bool RadarSupervisor::skip_frame(std::uint64_t now_us) noexcept {

@@ -39,14 +39,24 @@ class LogWriter {
   /// The health period starts at `now_us`.
   void start(std::uint64_t now_us) noexcept { last_health_us_ = now_us; }
   /// True once per log_health_period_ms (the period then starts again).
-  [[nodiscard]] bool health_due(std::uint64_t now_us) noexcept;
+  /// Inline, as the outcome check in handshake(): every main-loop turn asks.
+  [[nodiscard]] bool health_due(std::uint64_t now_us) noexcept {
+    if (now_us - last_health_us_ < static_cast<std::uint64_t>(config_.log_health_period_ms) * 1000ULL) return false;
+    last_health_us_ = now_us;
+    return true;
+  }
 
   /// Frame `frame`'s records, each when its key is on.
   void frame(std::uint32_t frame, const dsp::DetectionList& detections, const tracking::TrackList& tracks,
              const log::CommandRecord& sent) noexcept;
   /// The handshake's outcome as an event, once per new outcome (a completed
   /// handshake, or a failure); nothing when it is not new.
-  void handshake(const msp::HandshakeInfo& handshake, std::uint32_t frame, std::uint64_t now_us) noexcept;
+  void handshake(const msp::HandshakeInfo& handshake, std::uint32_t frame, std::uint64_t now_us) noexcept {
+    if (handshake.completed != handshakes_logged_ ||
+        (handshake.status != msp::HandshakeStatus::kPending && handshake.status != handshake_status_logged_)) {
+      report_handshake(handshake, frame, now_us);
+    }
+  }
   void event(log::Severity severity, std::string_view text, std::uint32_t frame, std::uint64_t now_us) noexcept;
   void health(const log::HealthRecord& record, std::uint32_t frame, std::uint64_t now_us) noexcept;
 
@@ -55,6 +65,7 @@ class LogWriter {
 
  private:
   void write(std::size_t n) noexcept;
+  void report_handshake(const msp::HandshakeInfo& handshake, std::uint32_t frame, std::uint64_t now_us) noexcept;
 
   hal::SerialPort* port_;
   const config::AppConfig& config_;

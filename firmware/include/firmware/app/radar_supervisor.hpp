@@ -69,9 +69,41 @@ class RadarSupervisor {
 
   /// One main-loop turn: true when `frame` holds a frame to process (then
   /// release() it). Otherwise faults, restarts and timeouts were handled.
-  bool acquire(hal::RawFrame& frame, std::uint64_t now_us) noexcept;
+  /// (Inline: every main-loop turn takes this path.)
+  bool acquire(hal::RawFrame& frame, std::uint64_t now_us) noexcept {
+    const hal::RadarStatus acquired = radar_.acquire_frame(frame);
+    // A chip fault (read-back mismatch, frame without ramp) or an overrun shows
+    // in the status or in the front end's counters (the board counts them from
+    // its interrupts): that control step gets no command.
+    const hal::RadarHealth rh = radar_.health();
+    const bool chip_fault = acquired == hal::RadarStatus::kChipFault || rh.chip_faults != seen_chip_faults_;
+    const bool overrun = acquired == hal::RadarStatus::kOverrun || rh.overruns != seen_overruns_;
+    seen_chip_faults_ = rh.chip_faults;
+    seen_overruns_ = rh.overruns;
+    if (chip_fault || overrun) {
+      if (acquired == hal::RadarStatus::kOk) radar_.release_frame();  // a frame of doubtful origin
+      fault(chip_fault, now_us);
+      last_frame_us_ = now_us;
+      return false;
+    }
+    if (restart_pending_) {
+      // Reprogramming was refused: try again every frame period.
+      if (now_us - restart_us_ >= frame_period_us()) fault(true, now_us);
+      last_frame_us_ = now_us;
+      return false;
+    }
+    if (acquired == hal::RadarStatus::kOk) return true;
+    // No frame for two frame periods: the vehicle must not keep a command
+    // computed from an old picture of the world.
+    if (now_us - last_frame_us_ > 2ULL * config_.frame_period_ms * 1000ULL) time_out(now_us);
+    return false;
+  }
   /// The frame from acquire() is processed: back to the front end.
-  void release(std::uint64_t now_us) noexcept;
+  void release(std::uint64_t now_us) noexcept {
+    radar_.release_frame();
+    last_frame_us_ = now_us;
+    timed_out_ = false;
+  }
   /// While re-configuring: a frame that arrived is released unprocessed (true
   /// when there was one); it still counts as "the radar delivers".
   bool skip_frame(std::uint64_t now_us) noexcept;
@@ -105,6 +137,7 @@ class RadarSupervisor {
 
  private:
   void fault(bool chip_fault, std::uint64_t now_us) noexcept;
+  void time_out(std::uint64_t now_us) noexcept;
   void note_counters() noexcept;
   [[nodiscard]] std::uint64_t frame_period_us() const noexcept { return config_.frame_period_ms * 1000ULL; }
 
