@@ -25,12 +25,21 @@ radavoid_portable_library(radavoid_firmware_core)
 # offset) bit-identical on the host and the Cortex-M4F: no contraction.
 target_compile_options(radavoid_firmware_core PRIVATE -ffp-contract=off)
 
+# The Position2Go board composition (header-only: the RF chain of chip
+# drivers and the radar front end on the XMC4700 drivers), for the image and
+# the host's board tests.
+if(RADAVOID_PLATFORM MATCHES "^(host|xmc4700)$")
+  add_library(radavoid_position2go_composition INTERFACE)
+  target_include_directories(radavoid_position2go_composition INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/boards/position2go/include)
+  target_link_libraries(radavoid_position2go_composition INTERFACE radavoid_hal_xmc4700 radavoid_hal_chips)
+endif()
+
 if(RADAVOID_TARGET_BUILD)
   include(${CMAKE_SOURCE_DIR}/toolchain/firmware_image.cmake)
   # Start-up, fault handling and core vectors shared by both Cortex-M4F boards.
   add_library(radavoid_board_cortex_m4 OBJECT
     boards/cortex_m4/startup.cpp boards/cortex_m4/fault.cpp)
-  target_link_libraries(radavoid_board_cortex_m4 PUBLIC radavoid_common radavoid_hal PRIVATE radavoid_options)
+  target_link_libraries(radavoid_board_cortex_m4 PUBLIC radavoid_common radavoid_hal radavoid_cortex_m PRIVATE radavoid_options)
   target_include_directories(radavoid_board_cortex_m4 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/boards)
   if(RADAVOID_PLATFORM STREQUAL "xmc4700")
     add_subdirectory(boards/position2go)

@@ -1,4 +1,4 @@
-# Position2Go / XMC4700 drivers. Registers are reached only through
+# XMC4700 MCU drivers (the chips on the board are in hal/chips). Registers are reached only through
 # mmio::read/write, so host tests can run the same code on an emulated
 # register file (host_tests/hal/xmc4700/register_file.cpp, which also
 # provides delay_us); the target links mmio_target.cpp and cpu_target.cpp.
@@ -8,7 +8,6 @@ add_library(radavoid_hal_xmc4700 STATIC
   src/gpio.cpp
   src/scu.cpp
   src/bitbang_spi.cpp
-  src/lmx2491_ramp.cpp
   src/watchdog.cpp
   src/nvic.cpp
   src/usic_uart.cpp
@@ -27,7 +26,7 @@ if(RADAVOID_PLATFORM STREQUAL "xmc4700")
   # check can prove they reach nothing outside themselves.
   add_library(radavoid_flash_ramfunc OBJECT src/flash_ram_target.cpp)
   target_include_directories(radavoid_flash_ramfunc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_hal radavoid_options)  # radavoid_hal: hal/volatile_reg.hpp
+  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_hal radavoid_cortex_m radavoid_options)  # radavoid_hal: hal/volatile_reg.hpp
   target_sources(radavoid_hal_xmc4700 PRIVATE $<TARGET_OBJECTS:radavoid_flash_ramfunc>)
   add_test(NAME xmc4700_flash_sequences_self_contained_in_ram
     COMMAND ${CMAKE_COMMAND} -DOBJ=$<TARGET_OBJECTS:radavoid_flash_ramfunc> -DOBJDUMP=${CMAKE_OBJDUMP}
@@ -44,4 +43,7 @@ else()
   target_sources(radavoid_hal_xmc4700 PRIVATE src/flash_ram_mmio.cpp)
 endif()
 target_include_directories(radavoid_hal_xmc4700 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(radavoid_hal_xmc4700 PUBLIC radavoid_hal PRIVATE radavoid_options)
+target_link_libraries(radavoid_hal_xmc4700 PUBLIC radavoid_hal radavoid_hal_chips radavoid_cortex_m PRIVATE radavoid_options)
+if(RADAVOID_PLATFORM STREQUAL "host")
+  add_subdirectory(emulator)
+endif()

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "common/assert.hpp"
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/volatile_reg.hpp"
 #include "startup.hpp"
 
@@ -11,10 +12,10 @@ namespace radavoid::board {
 namespace {
 
 using hal::reg;
-constexpr std::uintptr_t kScbCfsr = 0xE000ED28U;
-constexpr std::uintptr_t kScbHfsr = 0xE000ED2CU;
-constexpr std::uintptr_t kScbMmfar = 0xE000ED34U;
-constexpr std::uintptr_t kScbBfar = 0xE000ED38U;
+using hal::cortex_m::kScbBfar;
+using hal::cortex_m::kScbCfsr;
+using hal::cortex_m::kScbHfsr;
+using hal::cortex_m::kScbMmfar;
 
 // In .noinit: not zeroed at start-up, so a record survives a reset.
 [[gnu::section(".noinit")]] FaultRecord g_fault_record;

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/volatile_reg.hpp"
 
 // Symbols from the board's linker script.
@@ -21,15 +22,8 @@ extern void (*__init_array_end[])();
 namespace radavoid::board {
 namespace {
 
-// Architectural addresses of the Cortex-M4 system control block (ARMv7-M ARM).
 using hal::reg;
-constexpr std::uintptr_t kScbVtor = 0xE000ED08U;
-constexpr std::uintptr_t kScbCpacr = 0xE000ED88U;
-constexpr std::uintptr_t kScbCcr = 0xE000ED14U;
-constexpr std::uintptr_t kScbShcsr = 0xE000ED24U;
-constexpr std::uint32_t kCpacrCp10Cp11Full = 0xFU << 20U;
-constexpr std::uint32_t kCcrDiv0Trap = 1U << 4U;
-constexpr std::uint32_t kShcsrMemBusUsageEnable = (1U << 16U) | (1U << 17U) | (1U << 18U);
+using namespace hal::cortex_m;  // the system control block's addresses and bits
 /// Written over the unused stack at reset; the deepest overwritten word is the high-water mark.
 constexpr std::uint32_t kStackPaint = 0x5AC3A55CU;
 /// Words left unpainted below the reset handler's own frame.

@@ -1,7 +1,8 @@
 # The flashable Position2Go image: bin/radavoid.elf, .hex, .bin (and .map).
 add_executable(radavoid_position2go main.cpp board.cpp vectors.cpp)
 target_link_libraries(radavoid_position2go PRIVATE
-  radavoid_board_cortex_m4 radavoid_firmware_core radavoid_hal_xmc4700 radavoid_hal_usb radavoid_options)
+  radavoid_board_cortex_m4 radavoid_firmware_core radavoid_position2go_composition radavoid_hal_xmc4700 radavoid_hal_usb
+  radavoid_options)
 set_target_properties(radavoid_position2go PROPERTIES OUTPUT_NAME radavoid)
 radavoid_firmware_image(radavoid_position2go LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/xmc4700.ld HEX_BIN)
 radavoid_no_heap_test(radavoid_position2go)

@@ -1,17 +1,18 @@
 #include "hal/qemu_mps2/instruction_counter.hpp"
 
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/volatile_reg.hpp"
 
 namespace radavoid::hal::qemu_mps2 {
 namespace {
 
 using hal::reg;
-// ARMv7-M SysTick registers.
-constexpr std::uintptr_t kSystCsr = 0xE000E010U;
-constexpr std::uintptr_t kSystRvr = 0xE000E014U;
-constexpr std::uintptr_t kSystCvr = 0xE000E018U;
-constexpr std::uint32_t kReload = 0x00FFFFFFU;
-constexpr std::uint32_t kCsrEnableTickintProcessorClock = 0x7U;
+using cortex_m::kSystCsr;
+using cortex_m::kSystCvr;
+using cortex_m::kSystRvr;
+constexpr std::uint32_t kReload = cortex_m::kSystReloadMax;
+constexpr std::uint32_t kCsrEnableTickintProcessorClock =
+    cortex_m::kSystCsrEnable | cortex_m::kSystCsrTickint | cortex_m::kSystCsrClksourceCpu;
 
 volatile std::uint32_t g_wraps = 0;
 

@@ -5,130 +5,30 @@
 #include "common/capacities.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/registers.hpp"
+#include "hal/xmc4700/regs/ccu4.hpp"
+#include "hal/xmc4700/regs/eru.hpp"
+#include "hal/xmc4700/regs/gpdma.hpp"
+#include "hal/xmc4700/regs/vadc.hpp"
 #include "hal/xmc4700/scu.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
 
-// --- VADC ---------------------------------------------------------------------
-constexpr std::uintptr_t kVadc = 0x40004000U;
-constexpr std::uintptr_t kVadcClc = kVadc + 0x00U;
-constexpr std::uintptr_t kVadcGlobcfg = kVadc + 0x80U;
-constexpr std::uint32_t kGlobcfgDivwc = 1U << 15U;
-constexpr std::uint32_t kGlobcfgSucal = 1U << 31U;
-[[nodiscard]] constexpr std::uintptr_t group(unsigned g) noexcept { return 0x40004400U + 0x400U * g; }
-constexpr std::uintptr_t kArbcfg = 0x80U;
-constexpr std::uintptr_t kArbpr = 0x84U;
-constexpr std::uintptr_t kIclass0 = 0xA0U;
-constexpr std::uintptr_t kAlias = 0xB0U;
-constexpr std::uintptr_t kSynctr = 0xC0U;
-constexpr std::uintptr_t kQctrl0 = 0x100U;
-constexpr std::uintptr_t kQmr0 = 0x104U;
-constexpr std::uintptr_t kQinr0 = 0x110U;
-constexpr std::uintptr_t kRevnp0 = 0x1B0U;
-constexpr std::uintptr_t kChctr = 0x200U;
-constexpr std::uintptr_t kRcr = 0x280U;
-constexpr std::uintptr_t kRes = 0x300U;
-constexpr std::uint32_t kArbcfgCal = 1U << 28U;
-constexpr std::uint32_t kResValid = 1U << 31U;
-constexpr std::uint32_t kChctrSync = 1U << 10U;
-constexpr std::uint32_t kChctrResposRight = 1U << 21U;
-constexpr std::uint32_t kRcrSrgen = 1U << 31U;
-constexpr std::uint32_t kQinrRefill = 1U << 5U;
-constexpr std::uint32_t kQinrExternalTrigger = 1U << 7U;
-constexpr std::uint32_t kQmrEngtAlways = 1U;
-constexpr std::uint32_t kQmrEntr = 1U << 2U;
-constexpr std::uint32_t kQmrFlush = 1U << 10U;
-/// Request trigger input F: CCU43.SR3 (xmc4_vadc_map.h, XMC4 family).
-constexpr std::uint32_t kXtselCcu43Sr3 = 5U;
-constexpr std::uint32_t kXtmodeRising = 2U;
-constexpr std::uint32_t kQctrlXtwc = 1U << 15U;
+// The register maps (regs/*.hpp); what follows are this driver's choices.
+using namespace reg::vadc;
+using namespace reg::eru1;
+using namespace reg::ccu43;
+using namespace reg::gpdma;
+
 /// The logical channel every group converts in the synchronous conversion
 /// (ALIAS0 maps it to the group's physical input); its result register.
 constexpr unsigned kSyncChannel = 0U;
 constexpr unsigned kSyncResult = 0U;
-constexpr std::uint32_t kSynctrEvalAllSlaves = (1U << 4U) | (1U << 5U) | (1U << 6U);
-constexpr std::uint32_t kSynctrStselCi1 = 1U;  // slave: master on input CI1
-
-// --- ERU1 ---------------------------------------------------------------------
-constexpr std::uintptr_t kEru1 = 0x40044000U;
-constexpr std::uintptr_t kEru1Exisel = kEru1 + 0x00U;
-constexpr std::uintptr_t kEru1Exicon2 = kEru1 + 0x18U;
-constexpr std::uintptr_t kEru1Exocon2 = kEru1 + 0x28U;
-
-// --- CCU43 --------------------------------------------------------------------
-constexpr std::uintptr_t kCcu43 = 0x48004000U;
-constexpr std::uintptr_t kCcu43Gidlc = kCcu43 + 0x0CU;
-constexpr std::uintptr_t kCcu43Gcss = kCcu43 + 0x10U;
-constexpr std::uintptr_t kCcu43Gcsc = kCcu43 + 0x14U;
-[[nodiscard]] constexpr std::uintptr_t slice(unsigned y) noexcept { return kCcu43 + 0x100U * (y + 1U); }
-constexpr std::uintptr_t kIns = 0x00U;
-constexpr std::uintptr_t kCmc = 0x04U;
-constexpr std::uintptr_t kTcset = 0x0CU;
-constexpr std::uintptr_t kTcclr = 0x10U;
-constexpr std::uintptr_t kTc = 0x14U;
-constexpr std::uintptr_t kPsc = 0x24U;
-constexpr std::uintptr_t kPrs = 0x34U;
-constexpr std::uintptr_t kCrs = 0x3CU;
-constexpr std::uintptr_t kTimer = 0x70U;
-constexpr std::uintptr_t kInte = 0xA4U;
-constexpr std::uintptr_t kSrs = 0xA8U;
-constexpr std::uint32_t kTcclrStopAndClear = 0x3U;  // TRBC | TCC
-constexpr std::uint32_t kTcSingleShot = 1U << 1U;
-/// Slice 0, event 1: input N = CCU43.ST1 (xmc4_ccu4_map.h), rising edge; ENDS = event 1.
-constexpr std::uint32_t kInsEv1St1Rising = (13U << 4U) | (1U << 18U);
-constexpr std::uint32_t kCmcEndsEvent1 = 2U << 2U;
-constexpr std::uint32_t kSrsPeriodToSr3 = 3U;
-constexpr std::uint32_t kGcssS0S1Shadow = (1U << 0U) | (1U << 4U);
-constexpr std::uint32_t kGcscS1StatusClear = 1U << 17U;
-constexpr std::uint32_t kClksetCcucen = 1U << 4U;
-
-// --- DLR and GPDMA0 -------------------------------------------------------------
-constexpr std::uintptr_t kDlr = 0x50004900U;
-constexpr std::uintptr_t kDlrOvrstat = kDlr + 0x00U;
-constexpr std::uintptr_t kDlrOvrclr = kDlr + 0x04U;
-constexpr std::uintptr_t kDlrSrsel0 = kDlr + 0x08U;
-constexpr std::uintptr_t kDlrLnen = kDlr + 0x10U;
-/// DMA line and DLR request select of each group's SR0 (xmc4_dma_map.h, XMC47).
-struct LineRoute {
-  std::uint8_t line;
-  std::uint8_t select;
-};
-constexpr std::array<LineRoute, 4> kGroupSr0Route{{{4U, 1U}, {1U, 3U}, {5U, 4U}, {6U, 13U}}};
-constexpr std::uint32_t kLineMask = (1U << 4U) | (1U << 1U) | (1U << 5U) | (1U << 6U);
-
-constexpr std::uintptr_t kDma = 0x50014000U;
-[[nodiscard]] constexpr std::uintptr_t dma_channel(unsigned c) noexcept { return kDma + 0x58U * c; }
-constexpr std::uintptr_t kSar = 0x00U;
-constexpr std::uintptr_t kDar = 0x08U;
-constexpr std::uintptr_t kLlp = 0x10U;
-constexpr std::uintptr_t kCtll = 0x18U;
-constexpr std::uintptr_t kCtlh = 0x1CU;
-constexpr std::uintptr_t kCfgl = 0x40U;
-constexpr std::uintptr_t kCfgh = 0x44U;
-constexpr std::uintptr_t kDmaStatusTfr = kDma + 0x2E8U;
-constexpr std::uintptr_t kDmaStatusErr = kDma + 0x308U;
-constexpr std::uintptr_t kDmaMaskTfr = kDma + 0x310U;
-constexpr std::uintptr_t kDmaMaskErr = kDma + 0x330U;
-constexpr std::uintptr_t kDmaClearTfr = kDma + 0x338U;
-constexpr std::uintptr_t kDmaClearErr = kDma + 0x358U;
-constexpr std::uintptr_t kDmaCfg = kDma + 0x398U;
-constexpr std::uintptr_t kDmaChEn = kDma + 0x3A0U;
 constexpr std::uint32_t kChannels = 0xFU;  // GPDMA0 channels 0..3 (group k on channel k)
 constexpr std::uint32_t kWriteEnable = kChannels << 8U;
 /// 16-bit peripheral-to-memory, source fixed (the result register),
 /// destination incrementing, DMA flow control, interrupt enabled.
 constexpr std::uint32_t kCtllResultToMemory = 1U | (1U << 1U) | (1U << 4U) | (2U << 9U) | (2U << 20U);
-constexpr std::uint32_t kCtlhBlockTsMask = 0xFFFU;
-constexpr std::uint32_t kCfglSoftwareDestinationHandshake = 1U << 10U;
-constexpr std::uint32_t kCfghProtctl = 1U << 2U;
-
-static_assert(group(3) == 0x40005000U, "VADC G3 (position2go.md)");
-static_assert(slice(0) == 0x48004100U && slice(1) == 0x48004200U, "CCU43 slices at +0x100 (position2go.md)");
-static_assert(dma_channel(3) == 0x50014108U && kDmaChEn == 0x500143A0U, "GPDMA0 channel stride 0x58, CHENREG");
-static_assert(kDlrSrsel0 == 0x50004908U && kDlrLnen == 0x50004910U);
-static_assert(group(2) + kRes == 0x40004F00U);
-
 constexpr std::uint32_t kCalibrationPolls = 100'000U;
 
 [[nodiscard]] std::uint32_t bus_address(const std::uint16_t* p) noexcept {
@@ -150,7 +50,7 @@ AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, std::span<std
   for (const AdcChannel& in : c.inputs) groups_seen |= 1U << (in.group & 3U);
   if (groups_seen != 0xFU) return AcquisitionStatus::kInvalidInputs;
 
-  mmio::write(reg::kScuClkClkset, kClksetCcucen);
+  mmio::write(reg::kScuClkClkset, reg::kClksetCcucen);
   if (peripheral_enable(peripheral::kVadc) != ScuStatus::kOk || peripheral_enable(peripheral::kEru1) != ScuStatus::kOk ||
       peripheral_enable(peripheral::kCcu43) != ScuStatus::kOk ||
       peripheral_enable(peripheral::kGpdma0) != ScuStatus::kOk) {

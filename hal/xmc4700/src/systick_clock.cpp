@@ -1,5 +1,6 @@
 #include "hal/xmc4700/systick_clock.hpp"
 
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/registers.hpp"
 
@@ -8,10 +9,10 @@ namespace radavoid::hal::xmc4700 {
 void SysTickClock::start(std::uint32_t cpu_hz) noexcept {
   ticks_per_us_ = cpu_hz / 1'000'000U;
   reload_ = cpu_hz / 1000U - 1U;
-  mmio::write(reg::kSystCsr, 0U);
-  mmio::write(reg::kSystRvr, reload_);
-  mmio::write(reg::kSystCvr, 0U);
-  mmio::write(reg::kSystCsr, 0x7U);  // ENABLE | TICKINT | CLKSOURCE = processor clock
+  mmio::write(cortex_m::kSystCsr, 0U);
+  mmio::write(cortex_m::kSystRvr, reload_);
+  mmio::write(cortex_m::kSystCvr, 0U);
+  mmio::write(cortex_m::kSystCsr, cortex_m::kSystCsrEnable | cortex_m::kSystCsrTickint | cortex_m::kSystCsrClksourceCpu);
 }
 
 std::uint64_t SysTickClock::now_us() const noexcept {
@@ -21,7 +22,7 @@ std::uint64_t SysTickClock::now_us() const noexcept {
   std::uint64_t ms_after = 0;
   do {
     ms_before = milliseconds_;
-    counter = mmio::read(reg::kSystCvr);
+    counter = mmio::read(cortex_m::kSystCvr);
     ms_after = milliseconds_;
   } while (ms_before != ms_after);
   return ms_after * 1000U + (reload_ - counter) / ticks_per_us_;

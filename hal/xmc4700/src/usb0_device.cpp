@@ -2,11 +2,12 @@
 
 #include <algorithm>
 
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/scu.hpp"
-#include "hal/xmc4700/usb0_registers.hpp"
+#include "hal/xmc4700/regs/usb0.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
@@ -24,8 +25,8 @@ constexpr unsigned kBulkEp = 1;
 constexpr unsigned kNotifyEp = 2;
 constexpr std::uint32_t kSetupBytes = 8;
 constexpr std::uint32_t kForceModeDelay_us = 25'000U;
-/// NVIC ISER word holding USB0's enable bit (ARMv7-M: ISER0 0xE000_E100).
-constexpr std::uintptr_t kNvicIserUsb = 0xE000E100U + (u::kUsbIrq / 32U) * 4U;
+/// NVIC ISER word holding USB0's enable bit.
+constexpr std::uintptr_t kNvicIserUsb = cortex_m::nvic_iser(u::kUsbIrq);
 
 bool wait_clear(std::uintptr_t address, std::uint32_t bits) noexcept {
   for (unsigned i = 0; i < kResetPolls; ++i) {

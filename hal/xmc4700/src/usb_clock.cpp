@@ -7,11 +7,11 @@
 namespace radavoid::hal::xmc4700 {
 namespace {
 
-constexpr std::uint32_t kVcobyp = 1U << 0U;
-constexpr std::uint32_t kFindis = 1U << 4U;
-constexpr std::uint32_t kOscdiscdis = 1U << 6U;
-constexpr std::uint32_t kResld = 1U << 18U;
-constexpr std::uint32_t kClksetUsbcen = 1U << 0U;
+constexpr std::uint32_t kVcobyp = reg::kUsbpllconVcobyp;
+constexpr std::uint32_t kFindis = reg::kUsbpllconFindis;
+constexpr std::uint32_t kOscdiscdis = reg::kUsbpllconOscdiscdis;
+constexpr std::uint32_t kResld = reg::kUsbpllconResld;
+constexpr std::uint32_t kClksetUsbcen = reg::kClksetUsbcen;
 /// Lock polls, 10 us apart: 20 ms, far more than the PLL's lock time.
 constexpr unsigned kLockPolls = 2000U;
 

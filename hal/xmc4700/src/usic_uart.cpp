@@ -2,31 +2,13 @@
 
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/mmio.hpp"
+#include "hal/xmc4700/regs/usic.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
 
-constexpr std::uintptr_t kKscfg = 0x0CU;
-constexpr std::uintptr_t kFdr = 0x10U;
-constexpr std::uintptr_t kBrg = 0x14U;
-constexpr std::uintptr_t kDx0cr = 0x1CU;
-constexpr std::uintptr_t kSctr = 0x34U;
-constexpr std::uintptr_t kTcsr = 0x38U;
-constexpr std::uintptr_t kPcr = 0x3CU;
-constexpr std::uintptr_t kCcr = 0x40U;
-constexpr std::uintptr_t kPsr = 0x48U;
-constexpr std::uintptr_t kPscr = 0x4CU;
-constexpr std::uintptr_t kTbctr = 0x108U;
-constexpr std::uintptr_t kRbctr = 0x10CU;
-constexpr std::uintptr_t kTrbsr = 0x114U;
-constexpr std::uintptr_t kOutr = 0x11CU;
-constexpr std::uintptr_t kIn0 = 0x180U;
-
-constexpr std::uint32_t kTrbsrRempty = 1U << 3U;
-constexpr std::uint32_t kTrbsrTfull = 1U << 12U;
-constexpr std::uint32_t kPsrDlif = 1U << 11U;
-constexpr std::uint32_t kFifoSize16 = 4U;  // SIZE code: 2^4 entries
-constexpr std::uint32_t kModuleFifoEntries = 64U;
+// The register map: regs/usic.hpp.
+using namespace reg::usic;
 
 }  // namespace
 

@@ -8,182 +8,24 @@
 #include <vector>
 
 #include "hal/xmc4700/adc_acquisition.hpp"
-#include "hal/xmc4700/frame_buffers.hpp"
-#include "hal/xmc4700/radar_front_end.hpp"
+#include "hal/frame_buffers.hpp"
+#include "position2go/radar_front_end.hpp"
 #include "mock_bus.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
+#include "hal/xmc4700/emulator/vadc_dma_model.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::Access;
-using testing::RegisterFile;
+using emulator::Access;
+using emulator::RegisterFile;
 
 const AcquisitionConfig kAcq{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
 
 constexpr std::uintptr_t group_base(unsigned g) { return 0x40004400U + 0x400U * g; }
 
-// --- FrameBuffers ------------------------------------------------------------
-TEST(FrameBuffers, CompleteFrameWaitsAndTheOtherBufferFills) {
-  std::array<std::uint16_t, 4> a{}, b{};
-  FrameBuffers fb(a, b);
-  EXPECT_EQ(fb.fill_buffer().data(), a.data());
-  EXPECT_EQ(fb.complete(), FrameHandOver::kWaiting);
-  EXPECT_EQ(fb.fill_buffer().data(), b.data());
-  EXPECT_EQ(fb.acquire().data(), a.data());
-  EXPECT_EQ(fb.overruns(), 0U);
-}
-
-TEST(FrameBuffers, UnreadFrameIsReplacedByTheNewerOneAndCounted) {
-  std::array<std::uint16_t, 4> a{}, b{};
-  FrameBuffers fb(a, b);
-  (void)fb.complete();                                    // a waits
-  EXPECT_EQ(fb.complete(), FrameHandOver::kReplacedOlder);  // b waits, a dropped
-  EXPECT_EQ(fb.acquire().data(), b.data());
-  EXPECT_EQ(fb.fill_buffer().data(), a.data());
-  EXPECT_EQ(fb.overruns(), 1U);
-}
-
-TEST(FrameBuffers, HeldFrameIsNeverOverwritten) {
-  std::array<std::uint16_t, 4> a{}, b{};
-  FrameBuffers fb(a, b);
-  (void)fb.complete();
-  ASSERT_EQ(fb.acquire().data(), a.data());  // held
-  EXPECT_EQ(fb.complete(), FrameHandOver::kDroppedNew);
-  EXPECT_EQ(fb.complete(), FrameHandOver::kDroppedNew);
-  EXPECT_EQ(fb.fill_buffer().data(), b.data());
-  EXPECT_EQ(fb.overruns(), 2U);
-  fb.release();
-  EXPECT_TRUE(fb.acquire().empty());
-  EXPECT_EQ(fb.complete(), FrameHandOver::kWaiting);
-  EXPECT_EQ(fb.acquire().data(), b.data());
-}
-
 // --- AdcAcquisition -------------------------------------------------------------
-// Register addresses as the reference manual and the XMC Peripheral
-// Library's routing tables give them, written out independently of the driver.
-constexpr std::uintptr_t kDmaBase = 0x50014000U;
-constexpr std::uintptr_t dma_ch(unsigned c) { return kDmaBase + 0x58U * c; }
-constexpr std::uintptr_t kChEnReg = kDmaBase + 0x3A0U;
-constexpr std::uintptr_t kStatusTfr = kDmaBase + 0x2E8U;
-constexpr std::uintptr_t kStatusErr = kDmaBase + 0x308U;
-constexpr std::uintptr_t kClearTfr = kDmaBase + 0x338U;
-constexpr std::uintptr_t kClearErr = kDmaBase + 0x358U;
-constexpr std::uintptr_t kDlrOvrstat = 0x50004900U;
-constexpr std::uintptr_t kDlrOvrclr = 0x50004904U;
-constexpr std::uintptr_t kDlrSrsel0 = 0x50004908U;
-constexpr std::uintptr_t kDlrLnen = 0x50004910U;
-constexpr std::uintptr_t kCcu43Slice0 = 0x48004100U;
-constexpr std::uintptr_t kCcu43Slice1 = 0x48004200U;
-/// DMA line of each group's SR0 (xmc4_dma_map.h, XMC47: G0SR0 line 4, G1SR0 line 1, G2SR0 line 5, G3SR0 line 6).
-constexpr std::array<unsigned, 4> kLine{4, 1, 5, 6};
-
-/// A model of the synchronous VADC conversion, the DLR and GPDMA0 channels
-/// 0..3 as the driver uses them: every convert() is one synchronous
-/// conversion of the four groups; the result of group g is routed to DMA
-/// channel g (whose SRC_PER the driver set to g's line), which writes it at
-/// DAR + 2 x (transfers so far) while enabled and until BLOCK_TS transfers,
-/// then disables itself and raises its transfer-complete status. A request
-/// that finds its channel off stays pending in the DLR (one per line); a
-/// second one is an overrun. Register reads of CTLH return the transfers
-/// done, as the DW AHB DMA does while it is the flow controller.
-class DmaModel {
- public:
-  explicit DmaModel(std::span<std::uint16_t> landing) : landing_(landing) {}
-
-  void sync() {
-    auto& log = RegisterFile::get().log;
-    for (; seen_ < log.size(); ++seen_) {
-      const Access& x = log[seen_];
-      if (x.kind != Access::Kind::kWrite) continue;
-      for (unsigned c = 0; c < 4U; ++c) {
-        if (x.address == dma_ch(c) + 0x08U) dar_[c] = x.value;
-        if (x.address == dma_ch(c) + 0x1CU) {
-          block_ts_[c] = x.value & 0xFFFU;
-          done_[c] = 0;
-        }
-      }
-      if (x.address == kChEnReg) {
-        for (unsigned c = 0; c < 4U; ++c) {
-          if ((x.value >> (8U + c)) & 1U) enabled_[c] = ((x.value >> c) & 1U) != 0U;
-        }
-        for (unsigned c = 0; c < 4U; ++c) {
-          if (enabled_[c] && pending_[kLine[c]]) {
-            pending_[kLine[c]] = false;
-            transfer(c, last_value_[c]);
-          }
-        }
-      }
-      if (x.address == kClearTfr) tfr_ &= ~x.value;
-      if (x.address == kClearErr) err_ &= ~x.value;
-      if (x.address == kDlrOvrclr) overrun_ &= ~x.value;
-      if (x.address == kDlrLnen) {
-        for (unsigned line = 0; line < 8U; ++line) {
-          if (((x.value >> line) & 1U) == 0U) pending_[line] = false;
-        }
-      }
-    }
-  }
-  std::optional<std::uint32_t> read(std::uintptr_t a) {
-    sync();
-    for (unsigned c = 0; c < 4U; ++c) {
-      if (a == dma_ch(c) + 0x1CU) return done_[c];
-    }
-    if (a == kChEnReg) {
-      std::uint32_t v = 0;
-      for (unsigned c = 0; c < 4U; ++c) v |= enabled_[c] ? 1U << c : 0U;
-      return v;
-    }
-    if (a == kStatusTfr) return tfr_;
-    if (a == kStatusErr) return err_;
-    if (a == kDlrOvrstat) return overrun_;
-    return std::nullopt;
-  }
-  /// One synchronous conversion: group g converts code(g, n), n its count.
-  void convert() {
-    sync();
-    for (unsigned c = 0; c < 4U; ++c) {
-      const auto value = static_cast<std::uint16_t>(code(c, conversions_[c]++));
-      last_value_[c] = value;
-      const unsigned line = kLine[c];
-      if (enabled_[c]) {
-        transfer(c, value);
-      } else if (pending_[line]) {
-        overrun_ |= 1U << line;
-      } else {
-        pending_[line] = true;
-      }
-    }
-  }
-  void raise_error(unsigned c) { err_ |= 1U << c; }
-  [[nodiscard]] bool interrupt_pending() {
-    sync();
-    return tfr_ != 0U || err_ != 0U;
-  }
-  static std::uint32_t code(unsigned g, unsigned n) { return (g * 1000U + n) & 0xFFFU; }
-
- private:
-  void transfer(unsigned c, std::uint16_t value) {
-    const auto base = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(landing_.data()));
-    const std::uint32_t offset = (dar_[c] - base) / 2U + done_[c];
-    if (offset >= landing_.size()) {
-      ADD_FAILURE() << "DMA write outside the landing buffer";
-      return;
-    }
-    landing_[offset] = value;
-    if (++done_[c] == block_ts_[c]) {
-      enabled_[c] = false;
-      tfr_ |= 1U << c;
-    }
-  }
-  std::span<std::uint16_t> landing_;
-  std::size_t seen_ = 0;
-  std::array<std::uint32_t, 4> dar_{}, block_ts_{}, done_{};
-  std::array<bool, 4> enabled_{};
-  std::array<bool, 8> pending_{};
-  std::array<std::uint16_t, 4> last_value_{};
-  std::array<unsigned, 4> conversions_{};
-  std::uint32_t tfr_ = 0, err_ = 0, overrun_ = 0;
-};
+using namespace emulator::vadc_dma;
+using DmaModel = emulator::VadcDmaModel;
 
 class Acquisition : public ::testing::Test {
  protected:
@@ -191,7 +33,10 @@ class Acquisition : public ::testing::Test {
     RegisterFile::get().reset();
     RegisterFile::get().read_hook = [this](std::uintptr_t a) { return model.read(a); };
   }
-  void TearDown() override { RegisterFile::get().read_hook = nullptr; }
+  void TearDown() override {
+    RegisterFile::get().read_hook = nullptr;
+    EXPECT_EQ(model.stray_writes(), 0U) << "DMA writes outside the landing buffer";
+  }
   /// Drives one chirp: the flag edge, then `samples` synchronous
   /// conversions, entering the DMA interrupt whenever it is pending.
   /// True when the DMA interrupt reported a complete frame.

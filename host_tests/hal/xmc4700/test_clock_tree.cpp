@@ -5,11 +5,11 @@
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "hal/xmc4700/scu.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::RegisterFile;
+using emulator::RegisterFile;
 
 class ClockTree : public ::testing::Test {
  protected:
@@ -65,9 +65,9 @@ TEST_F(ClockTree, StepsTheFrequencyUpAtMostDoublingWith50usSettling) {
   const long sys = rf().first_write(reg::kScuClkSysclkcr);
   for (std::size_t i = static_cast<std::size_t>(sys); i < rf().log.size(); ++i) {
     const auto& a = rf().log[i];
-    if (a.kind == testing::Access::Kind::kWrite && a.address == reg::kScuPllPllcon1) {
+    if (a.kind == emulator::Access::Kind::kWrite && a.address == reg::kScuPllPllcon1) {
       ASSERT_LT(i + 1U, rf().log.size());
-      EXPECT_EQ(rf().log[i + 1U].kind, testing::Access::Kind::kDelay);
+      EXPECT_EQ(rf().log[i + 1U].kind, emulator::Access::Kind::kDelay);
       EXPECT_GE(rf().log[i + 1U].value, 50U);
     }
   }

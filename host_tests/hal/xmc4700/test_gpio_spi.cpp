@@ -8,11 +8,12 @@
 #include "hal/xmc4700/bitbang_spi.hpp"
 #include "hal/xmc4700/gpio.hpp"
 #include "hal/xmc4700/registers.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::RegisterFile;
+using chips::BusStatus;
+using emulator::RegisterFile;
 
 constexpr SpiPins kPins{{8, 5}, {8, 7}, {8, 6}, {1, 0}, true};
 
@@ -32,7 +33,7 @@ Wire decode(const RegisterFile& rf) {
   unsigned bits = 0;
   std::uint8_t cur = 0;
   for (const auto& a : rf.log) {
-    if (a.kind != testing::Access::Kind::kWrite || a.address != reg::port_base(8) + reg::kPortOmr) continue;
+    if (a.kind != emulator::Access::Kind::kWrite || a.address != reg::port_base(8) + reg::kPortOmr) continue;
     const std::uint32_t before = out8;
     for (unsigned pin = 0; pin < 16U; ++pin) {
       if ((a.value >> pin) & 1U) out8 |= 1U << pin;

@@ -11,18 +11,20 @@
 #include <string>
 #include <vector>
 
-#include "dwc2_model.hpp"
+#include "hal/xmc4700/emulator/dwc2_model.hpp"
 #include "firmware/log/log_records.hpp"
+#include "hal/cortex_m/system_registers.hpp"
 #include "hal/usb/cdc_acm.hpp"
+#include "hal/xmc4700/regs/usb0.hpp"
 #include "hal/xmc4700/usb0_device.hpp"
 #include "hal/xmc4700/usb_clock.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
 
-using testing::Dwc2Model;
-using testing::RegisterFile;
+using emulator::Dwc2Model;
+using emulator::RegisterFile;
 using Handshake = Dwc2Model::Handshake;
 
 std::array<std::uint8_t, 8> setup(std::uint8_t type, std::uint8_t req, std::uint16_t value, std::uint16_t index,
@@ -158,7 +160,7 @@ TEST_F(Usb0Test, InitResetsTheCoreAndForcesFullSpeedDeviceMode) {
   long gusbcfg = rf.first_write(0x5004000CU), dcfg = rf.first_write(0x50040800U), waited = -1;
   for (long i = gusbcfg; i < dcfg && i >= 0; ++i) {
     const auto& a = rf.log[static_cast<std::size_t>(i)];
-    if (a.kind == testing::Access::Kind::kDelay && a.value >= 25000U) waited = i;
+    if (a.kind == emulator::Access::Kind::kDelay && a.value >= 25000U) waited = i;
   }
   EXPECT_NE(waited, -1);
   EXPECT_EQ(rf.peek(0x50040008U) & 1U, 1U);                                         // global interrupt mask
@@ -450,16 +452,16 @@ TEST_F(Usb0Test, WritesMaskOnlyTheUsbInterrupt) {
   const std::array<std::uint8_t, 1> msg{1};
   ASSERT_EQ(cdc.write(msg), SerialStatus::kOk);
   // USB0 is node 107: bit 11 of the NVIC's fourth ICER / ISER word.
-  const long disable = rf.first_write(0xE000E18CU);
+  const long disable = rf.first_write(cortex_m::nvic_icer(usb0::kUsbIrq));
   const long fifo = rf.first_write(0x50042000U);  // the byte reaches the bulk IN FIFO inside the section
-  const long enable = rf.first_write(0xE000E10CU);
+  const long enable = rf.first_write(cortex_m::nvic_iser(usb0::kUsbIrq));
   ASSERT_NE(disable, -1);
   ASSERT_NE(fifo, -1);
   ASSERT_NE(enable, -1);
   EXPECT_LT(disable, fifo);
   EXPECT_LT(fifo, enable);
-  EXPECT_EQ(rf.writes_to(0xE000E18CU).back(), 1U << 11);
-  EXPECT_EQ(rf.writes_to(0xE000E10CU).back(), 1U << 11);
+  EXPECT_EQ(rf.writes_to(cortex_m::nvic_icer(usb0::kUsbIrq)).back(), cortex_m::nvic_bit(usb0::kUsbIrq));
+  EXPECT_EQ(rf.writes_to(cortex_m::nvic_iser(usb0::kUsbIrq)).back(), cortex_m::nvic_bit(usb0::kUsbIrq));
   EXPECT_EQ(rf.irq_saves, 0);  // PRIMASK untouched: acquisition interrupts stay live
 }
 

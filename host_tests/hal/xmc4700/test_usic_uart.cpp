@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "hal/xmc4700/usic_uart.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::RegisterFile;
+using emulator::RegisterFile;
 
 constexpr std::uintptr_t kBase = 0x48020000U;  // USIC1_CH0
 const UsicUartConfig kConfig{kBase, peripheral::kUsic1, {0, 5}, 2, {0, 4}, 3, 115200U, 144'000'000U, 0, 1};
@@ -44,7 +44,7 @@ struct Channel {
     sent.clear();
     tx_level = 0;
     for (const auto& x : rf.log) {
-      if (x.kind == testing::Access::Kind::kWrite && x.address == kBase + 0x180U) sent.push_back(static_cast<std::uint8_t>(x.value));
+      if (x.kind == emulator::Access::Kind::kWrite && x.address == kBase + 0x180U) sent.push_back(static_cast<std::uint8_t>(x.value));
     }
   }
 };
@@ -114,7 +114,7 @@ TEST_F(Uart, FullFifoKeepsTheRestForTheInterrupt) {
   auto count = [&] {
     fifo = 0;
     for (const auto& x : RegisterFile::get().log) {
-      if (x.kind == testing::Access::Kind::kWrite && x.address == kBase + 0x180U) ++fifo;
+      if (x.kind == emulator::Access::Kind::kWrite && x.address == kBase + 0x180U) ++fifo;
     }
   };
   // The hook sees `fifo` only through count(); emulate by writing in two steps.

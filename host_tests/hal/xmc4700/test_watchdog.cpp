@@ -2,11 +2,11 @@
 
 #include "hal/xmc4700/registers.hpp"
 #include "hal/xmc4700/watchdog.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::RegisterFile;
+using emulator::RegisterFile;
 
 class Wdt : public ::testing::Test {
  protected:

@@ -81,7 +81,7 @@
 #include <cstdint>
 #include <span>
 
-#include "hal/xmc4700/frame_buffers.hpp"
+#include "hal/frame_buffers.hpp"
 #include "hal/xmc4700/gpio.hpp"
 
 namespace radavoid::hal::xmc4700 {

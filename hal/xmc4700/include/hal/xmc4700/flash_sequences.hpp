@@ -24,6 +24,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hal/cortex_m/system_registers.hpp"
+
 namespace radavoid::hal::xmc4700::flash {
 
 inline constexpr std::uintptr_t kUncachedBase = 0x0C000000U;
@@ -58,11 +60,11 @@ inline constexpr std::uint32_t kFsrVer = 1U << 31U;     ///< verify error
 inline constexpr std::uint32_t kFsrErrors = kFsrPfoper | kFsrSqer | kFsrProer | kFsrPfdber | kFsrVer;
 
 // Core debug cycle counter (the time-out clock: no flash access needed).
-inline constexpr std::uintptr_t kDemcr = 0xE000EDFCU;
-inline constexpr std::uint32_t kDemcrTrcena = 1U << 24U;
-inline constexpr std::uintptr_t kDwtCtrl = 0xE0001000U;
-inline constexpr std::uint32_t kDwtCtrlCyccntena = 1U << 0U;
-inline constexpr std::uintptr_t kDwtCyccnt = 0xE0001004U;
+using cortex_m::kDemcr;
+using cortex_m::kDemcrTrcena;
+using cortex_m::kDwtCtrl;
+using cortex_m::kDwtCtrlCyccntena;
+using cortex_m::kDwtCyccnt;
 // Watchdog service (hal/xmc4700/registers.hpp has the same values).
 inline constexpr std::uintptr_t kWdtSrv = 0x50008008U;
 inline constexpr std::uint32_t kWdtMagic = 0xABADCAFEU;

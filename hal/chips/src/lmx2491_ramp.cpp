@@ -1,6 +1,6 @@
-#include "hal/xmc4700/lmx2491.hpp"
+#include "hal/chips/lmx2491.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 namespace {
 
 using namespace lmx2491;
@@ -121,4 +121,4 @@ Lmx2491Status plan_ramp(const RampRequest& r, RampProgramme& out) noexcept {
   return Lmx2491Status::kOk;
 }
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

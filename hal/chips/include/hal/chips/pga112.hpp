@@ -8,9 +8,9 @@
 #include <array>
 #include <cstdint>
 
-#include "hal/xmc4700/spi_bus.hpp"
+#include "hal/chips/spi_device.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 
 enum class [[nodiscard]] Pga112Status : std::uint8_t {
   kOk = 0,
@@ -53,4 +53,4 @@ class Pga112 {
   std::uint8_t gain_code_ = 0U;
 };
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

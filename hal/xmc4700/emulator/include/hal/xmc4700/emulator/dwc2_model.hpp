@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
-namespace radavoid::testing {
+namespace radavoid::hal::xmc4700::emulator {
 
 class Dwc2Model {
  public:
@@ -93,4 +93,4 @@ class Dwc2Model {
   std::array<std::deque<std::uint32_t>, kEndpoints> tx_;
 };
 
-}  // namespace radavoid::testing
+}  // namespace radavoid::hal::xmc4700::emulator

@@ -1,12 +1,12 @@
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/registers.hpp"
 
-namespace radavoid::testing {
-namespace reg = hal::xmc4700::reg;
+namespace radavoid::hal::xmc4700::emulator {
+namespace reg = xmc4700::reg;
 
 RegisterFile& RegisterFile::get() {
   static RegisterFile file;
@@ -137,18 +137,18 @@ long RegisterFile::first_write(std::uintptr_t address) const {
   return -1;
 }
 
-}  // namespace radavoid::testing
+}  // namespace radavoid::hal::xmc4700::emulator
 
 // The platform functions the drivers link against.
 namespace radavoid::hal::xmc4700 {
 namespace mmio {
-std::uint32_t read(std::uintptr_t address) noexcept { return testing::RegisterFile::get().read(address); }
-void write(std::uintptr_t address, std::uint32_t value) noexcept { testing::RegisterFile::get().write(address, value); }
+std::uint32_t read(std::uintptr_t address) noexcept { return emulator::RegisterFile::get().read(address); }
+void write(std::uintptr_t address, std::uint32_t value) noexcept { emulator::RegisterFile::get().write(address, value); }
 }  // namespace mmio
-void delay_us(std::uint32_t us) noexcept { testing::RegisterFile::get().delay(us); }
+void delay_us(std::uint32_t us) noexcept { emulator::RegisterFile::get().delay(us); }
 std::uint32_t irq_save() noexcept {
-  ++testing::RegisterFile::get().irq_saves;
+  ++emulator::RegisterFile::get().irq_saves;
   return 0U;
 }
-void irq_restore(std::uint32_t /*state*/) noexcept { ++testing::RegisterFile::get().irq_restores; }
+void irq_restore(std::uint32_t /*state*/) noexcept { ++emulator::RegisterFile::get().irq_restores; }
 }  // namespace radavoid::hal::xmc4700

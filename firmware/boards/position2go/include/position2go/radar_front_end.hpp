@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// hal::RadarFrontEnd on the Position2Go: the RF chain (Position2GoRf), the
+/// Board composition: hal::RadarFrontEnd on the Position2Go, from the
+/// XMC4700 drivers and the chip drivers (hal/chips): the RF chain (Position2GoRf), the
 /// chirp-synchronous DMA acquisition (AdcAcquisition, which owns the DMA
 /// landing buffer) and the double-buffered hand-over (FrameBuffers). Frames
 /// are started by poll() every frame_period_ms; the DMA interrupt that
@@ -21,16 +22,16 @@
 #include "hal/radar_front_end.hpp"
 #include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/cpu.hpp"
-#include "hal/xmc4700/frame_buffers.hpp"
-#include "hal/xmc4700/position2go_rf.hpp"
+#include "hal/frame_buffers.hpp"
+#include "position2go/position2go_rf.hpp"
 
 namespace radavoid::hal::xmc4700 {
 
-template <SpiDevice BgtBus, SpiDevice PllBus, SpiDevice PgaBus>
+template <chips::SpiDevice BgtBus, chips::SpiDevice PllBus, chips::SpiDevice PgaBus>
 class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
  public:
   /// Time from the TRIG2 edge to the first up-chirp: ramp down + hold.
-  static constexpr std::uint64_t kFirstChirpDelay_us = lmx2491::kRampDown_us + lmx2491::kHold_us;
+  static constexpr std::uint64_t kFirstChirpDelay_us = chips::lmx2491::kRampDown_us + chips::lmx2491::kHold_us;
 
   Xmc4700RadarFrontEnd(BgtBus& bgt, PllBus& pll, PgaBus& pga, const RfPins& pins, const Clock& clock,
                        std::span<std::uint16_t> buffer_a, std::span<std::uint16_t> buffer_b,
@@ -166,17 +167,17 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
   /// False while a frame is being acquired or when the ADC gave no result.
   [[nodiscard]] bool read_temperature_c(const AdcChannel& analog, float adc_reference_mv, float& out_c) noexcept {
     if (frame_in_progress_) return false;
-    if (rf_.set_analog_output(Bgt24Analog::kTemperature) != RadarStatus::kOk) return false;
+    if (rf_.set_analog_output(chips::Bgt24Analog::kTemperature) != RadarStatus::kOk) return false;
     std::uint16_t code = 0;
     bool ok = false;
     {
       const IrqLock lock;
       ok = acquisition_.read_single(analog.group, analog.channel, code);
     }
-    (void)rf_.set_analog_output(Bgt24Analog::kTxPower);
+    (void)rf_.set_analog_output(chips::Bgt24Analog::kTxPower);
     if (!ok) return false;
     const float millivolts = static_cast<float>(code) * adc_reference_mv / static_cast<float>(kAdcMaxCode);
-    out_c = bgt24::temperature_c(millivolts);
+    out_c = chips::bgt24::temperature_c(millivolts);
     return true;
   }
 

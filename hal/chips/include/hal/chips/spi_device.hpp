@@ -1,15 +1,16 @@
 #pragma once
 /// @file
-/// The one bus primitive every chip driver of the Position2Go is templated
-/// on: a full-duplex SPI transfer to one chip (its chip select is part of the
-/// bus object). The board's bit-banged SPI is one implementation, the tests'
-/// recording mock bus is another.
+/// The one bus primitive every chip driver is templated on: a full-duplex SPI
+/// transfer to one chip (its chip select is part of the bus object). The
+/// bit-banged SPI (bitbang_spi.hpp) is one implementation, the tests'
+/// recording mock bus is another. No MCU code: the chip drivers that use it
+/// build and run anywhere.
 
 #include <concepts>
 #include <cstdint>
 #include <span>
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 
 enum class [[nodiscard]] BusStatus : std::uint8_t {
   kOk = 0,
@@ -24,4 +25,4 @@ concept SpiDevice = requires(B& bus, std::span<const std::uint8_t> tx, std::span
   { bus.transfer(tx, rx) } noexcept -> std::same_as<BusStatus>;
 };
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <span>
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal {
 
 enum class FrameHandOver : std::uint8_t {
   kWaiting = 0,     ///< the new frame waits for the consumer
@@ -74,4 +74,4 @@ class FrameBuffers {
   std::uint32_t overruns_ = 0;
 };
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "hal/xmc4700/spi_bus.hpp"
+#include "hal/chips/spi_device.hpp"
 
 namespace radavoid::testing {
 
@@ -20,14 +20,14 @@ struct MockBus {
   /// Called on every accepted transfer (to interleave it with other events).
   std::function<void(std::span<const std::uint8_t>)> on_transfer;
 
-  hal::xmc4700::BusStatus transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) noexcept {
-    if (fail) return hal::xmc4700::BusStatus::kInvalidLength;
+  hal::chips::BusStatus transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) noexcept {
+    if (fail) return hal::chips::BusStatus::kInvalidLength;
     transfers.emplace_back(tx.begin(), tx.end());
     if (on_transfer) on_transfer(tx);
     if (!rx.empty() && respond) respond(tx, rx);
-    return hal::xmc4700::BusStatus::kOk;
+    return hal::chips::BusStatus::kOk;
   }
 };
-static_assert(hal::xmc4700::SpiDevice<MockBus>);
+static_assert(hal::chips::SpiDevice<MockBus>);
 
 }  // namespace radavoid::testing

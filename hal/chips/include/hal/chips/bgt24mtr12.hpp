@@ -18,9 +18,9 @@
 #include <array>
 #include <cstdint>
 
-#include "hal/xmc4700/spi_bus.hpp"
+#include "hal/chips/spi_device.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 
 enum class [[nodiscard]] Bgt24Status : std::uint8_t {
   kOk = 0,
@@ -102,4 +102,4 @@ class Bgt24mtr12 {
   std::uint16_t word_ = bgt24::kBaseWord;
 };
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

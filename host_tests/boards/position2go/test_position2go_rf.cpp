@@ -6,16 +6,16 @@
 #include <string>
 #include <vector>
 
-#include "hal/xmc4700/position2go_rf.hpp"
+#include "position2go/position2go_rf.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "mock_bus.hpp"
-#include "register_file.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
-using testing::Access;
+using emulator::Access;
 using testing::MockBus;
-using testing::RegisterFile;
+using emulator::RegisterFile;
 
 const RfPins kPins{{4, 3}, {7, 11}, {2, 3}, {2, 2}, {1, 1}, 1};
 constexpr std::uintptr_t kMarker = 0xB0000000U;

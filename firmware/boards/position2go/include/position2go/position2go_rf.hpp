@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The Position2Go RF chain: BGT24MTR12 + LMX2491 + PGA112 behind their
+/// Board composition (the Position2Go, not the MCU): the RF chain, BGT24MTR12 + LMX2491 + PGA112 behind their
 /// supply switches, brought up in the order and with the delays of
 /// position2go.md, configured from a hal::RadarConfig, watched for a silent
 /// chip reset, and shut down (TX first) on request or on a fault.
@@ -12,11 +12,11 @@
 #include <cstdint>
 
 #include "hal/radar_front_end.hpp"
-#include "hal/xmc4700/bgt24mtr12.hpp"
+#include "hal/chips/bgt24mtr12.hpp"
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/gpio.hpp"
-#include "hal/xmc4700/lmx2491.hpp"
-#include "hal/xmc4700/pga112.hpp"
+#include "hal/chips/lmx2491.hpp"
+#include "hal/chips/pga112.hpp"
 
 namespace radavoid::hal::xmc4700 {
 
@@ -38,7 +38,7 @@ struct RfTiming {
   std::uint32_t trigger_pulse_us = 1U;
 };
 
-template <SpiDevice BgtBus, SpiDevice PllBus, SpiDevice PgaBus>
+template <chips::SpiDevice BgtBus, chips::SpiDevice PllBus, chips::SpiDevice PgaBus>
 class Position2GoRf {
  public:
   Position2GoRf(BgtBus& bgt, PllBus& pll, PgaBus& pga, const RfPins& pins, const RfTiming& timing = {}) noexcept
@@ -56,11 +56,11 @@ class Position2GoRf {
     delay_us(timing_.ldo_settle_us);
     gpio_write(pins_.bgt_power_switch_n, false);
     delay_us(timing_.bgt_switch_settle_us);
-    if (bgt_.init() != Bgt24Status::kOk) return fault();
+    if (bgt_.init() != chips::Bgt24Status::kOk) return fault();
     delay_us(timing_.bgt_word_settle_us);
     gpio_write(pins_.pll_chip_enable, true);
     delay_us(timing_.pll_enable_settle_us);
-    if (pll_.init() != Lmx2491Status::kOk) return fault();
+    if (pll_.init() != chips::Lmx2491Status::kOk) return fault();
     powered_ = true;
     return RadarStatus::kOk;
   }
@@ -70,15 +70,15 @@ class Position2GoRf {
   RadarStatus configure(const RadarConfig& config) noexcept {
     if (!powered_) return RadarStatus::kNotConfigured;
     if (validate(config) != RadarStatus::kOk) return RadarStatus::kInvalidConfig;
-    RampProgramme programme{};
-    const RampRequest request{config.start_frequency_hz, config.bandwidth_hz, config.chirp_time_us,
+    chips::RampProgramme programme{};
+    const chips::RampRequest request{config.start_frequency_hz, config.bandwidth_hz, config.chirp_time_us,
                               config.chirp_repetition_us, config.chirps_per_frame};
-    if (plan_ramp(request, programme) != Lmx2491Status::kOk) return RadarStatus::kInvalidConfig;
-    if (bgt_.set_tx(false) != Bgt24Status::kOk) return fault();
-    if (pll_.program(programme) != Lmx2491Status::kOk) return fault();
-    if (pga_.set_gain(config.pga_gain_code, pins_.pga_channel) != Pga112Status::kOk) return fault();
+    if (chips::plan_ramp(request, programme) != chips::Lmx2491Status::kOk) return RadarStatus::kInvalidConfig;
+    if (bgt_.set_tx(false) != chips::Bgt24Status::kOk) return fault();
+    if (pll_.program(programme) != chips::Lmx2491Status::kOk) return fault();
+    if (pga_.set_gain(config.pga_gain_code, pins_.pga_channel) != chips::Pga112Status::kOk) return fault();
     if (config.tx_enabled) {
-      if (bgt_.set_tx(true) != Bgt24Status::kOk) return fault();
+      if (bgt_.set_tx(true) != chips::Bgt24Status::kOk) return fault();
       delay_us(timing_.vco_settle_us);
     }
     programme_ = programme;
@@ -89,7 +89,7 @@ class Position2GoRf {
   /// Arms the ramp generator and gives the TRIG2 edge: one frame of chirps.
   RadarStatus start_frame() noexcept {
     if (!configured_) return RadarStatus::kNotConfigured;
-    if (pll_.enable_ramp(true) != Lmx2491Status::kOk) return fault();
+    if (pll_.enable_ramp(true) != chips::Lmx2491Status::kOk) return fault();
     gpio_write(pins_.pll_trig2, false);
     gpio_write(pins_.pll_trig2, true);  // rising edge: trigger A
     delay_us(timing_.trigger_pulse_us);  // many PFD cycles (25 ns each) wide
@@ -98,22 +98,22 @@ class Position2GoRf {
   }
 
   /// Routes the BGT24MTR12's analog output (temperature, TX power).
-  RadarStatus set_analog_output(Bgt24Analog what) noexcept {
+  RadarStatus set_analog_output(chips::Bgt24Analog what) noexcept {
     if (!powered_) return RadarStatus::kNotConfigured;
-    return bgt_.set_analog_output(what) == Bgt24Status::kOk ? RadarStatus::kOk : fault();
+    return bgt_.set_analog_output(what) == chips::Bgt24Status::kOk ? RadarStatus::kOk : fault();
   }
 
   /// Ramp generator off (the current sequence stops).
   RadarStatus stop_ramp() noexcept {
     if (!powered_) return RadarStatus::kNotConfigured;
-    return pll_.enable_ramp(false) == Lmx2491Status::kOk ? RadarStatus::kOk : fault();
+    return pll_.enable_ramp(false) == chips::Lmx2491Status::kOk ? RadarStatus::kOk : fault();
   }
 
   /// Read-back of the LMX2491's key register: kChipFault (and a count) when
   /// the chip lost its programme.
   RadarStatus check_chips() noexcept {
     if (!configured_) return RadarStatus::kNotConfigured;
-    return pll_.check_alive() == Lmx2491Status::kOk ? RadarStatus::kOk : fault();
+    return pll_.check_alive() == chips::Lmx2491Status::kOk ? RadarStatus::kOk : fault();
   }
 
   /// TX off first, then PGA shutdown, PLL disabled, BGT and LDOs off.
@@ -130,7 +130,7 @@ class Position2GoRf {
 
   [[nodiscard]] std::uint32_t chip_faults() const noexcept { return chip_faults_; }
   [[nodiscard]] bool tx_on() const noexcept { return bgt_.tx_on(); }
-  [[nodiscard]] const RampProgramme& programme() const noexcept { return programme_; }
+  [[nodiscard]] const chips::RampProgramme& programme() const noexcept { return programme_; }
 
  private:
   RadarStatus fault() noexcept {
@@ -139,12 +139,12 @@ class Position2GoRf {
     return RadarStatus::kChipFault;
   }
 
-  Bgt24mtr12<BgtBus> bgt_;
-  Lmx2491<PllBus> pll_;
-  Pga112<PgaBus> pga_;
+  chips::Bgt24mtr12<BgtBus> bgt_;
+  chips::Lmx2491<PllBus> pll_;
+  chips::Pga112<PgaBus> pga_;
   RfPins pins_;
   RfTiming timing_;
-  RampProgramme programme_{};
+  chips::RampProgramme programme_{};
   bool powered_ = false;
   bool configured_ = false;
   std::uint32_t chip_faults_ = 0;

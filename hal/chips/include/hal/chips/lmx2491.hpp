@@ -37,9 +37,9 @@
 #include <cstdint>
 #include <span>
 
-#include "hal/xmc4700/spi_bus.hpp"
+#include "hal/chips/spi_device.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 
 enum class [[nodiscard]] Lmx2491Status : std::uint8_t {
   kOk = 0,
@@ -274,4 +274,4 @@ class Lmx2491 {
   std::uint8_t ramp_ctrl_ = 0U;
 };
 
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

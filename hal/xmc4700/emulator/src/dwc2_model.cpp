@@ -1,8 +1,8 @@
-#include "dwc2_model.hpp"
+#include "hal/xmc4700/emulator/dwc2_model.hpp"
 
 #include <algorithm>
 
-namespace radavoid::testing {
+namespace radavoid::hal::xmc4700::emulator {
 namespace {
 
 // Own offsets (DWC2 / XMC4700 USB0 register map), deliberately not the
@@ -357,4 +357,4 @@ std::string Dwc2Model::fifo_layout_error() const {
   return {};
 }
 
-}  // namespace radavoid::testing
+}  // namespace radavoid::hal::xmc4700::emulator

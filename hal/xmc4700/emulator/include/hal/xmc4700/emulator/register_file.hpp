@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-namespace radavoid::testing {
+namespace radavoid::hal::xmc4700::emulator {
 
 struct Access {
   enum class Kind { kRead, kWrite, kDelay };
@@ -62,4 +62,4 @@ class RegisterFile {
   bool pllcon1_written_ = false;
 };
 
-}  // namespace radavoid::testing
+}  // namespace radavoid::hal::xmc4700::emulator

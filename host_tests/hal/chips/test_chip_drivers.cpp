@@ -1,12 +1,12 @@
 // Exact bytes of the BGT24MTR12, PGA112 and LMX2491 drivers on a mock bus.
 #include <gtest/gtest.h>
 
-#include "hal/xmc4700/bgt24mtr12.hpp"
-#include "hal/xmc4700/lmx2491.hpp"
-#include "hal/xmc4700/pga112.hpp"
+#include "hal/chips/bgt24mtr12.hpp"
+#include "hal/chips/lmx2491.hpp"
+#include "hal/chips/pga112.hpp"
 #include "mock_bus.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 namespace {
 using testing::MockBus;
 using Bytes = std::vector<std::uint8_t>;
@@ -177,9 +177,9 @@ TEST(Lmx2491, ProgramWritesTheFrequencyAndRampRegisters) {
 }
 
 }  // namespace
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 namespace {
 
 TEST(Bgt24mtr12, AnalogOutputCodesUseBits7_8And13) {
@@ -201,4 +201,4 @@ TEST(Bgt24mtr12, TemperatureFromTheDatasheetLine) {
 }
 
 }  // namespace
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips

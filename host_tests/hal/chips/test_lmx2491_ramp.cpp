@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hal/xmc4700/lmx2491.hpp"
+#include "hal/chips/lmx2491.hpp"
 #include "mock_bus.hpp"
 
-namespace radavoid::hal::xmc4700 {
+namespace radavoid::hal::chips {
 namespace {
 
 constexpr double kFpd_hz = 40e6;
@@ -200,4 +200,4 @@ TEST(Lmx2491Ramp, RejectsMoreChirpsThanTheRampCounterHolds) {
 }
 
 }  // namespace
-}  // namespace radavoid::hal::xmc4700
+}  // namespace radavoid::hal::chips
