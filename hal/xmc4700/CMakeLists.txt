@@ -1,7 +1,9 @@
-# XMC4700 MCU drivers (the chips on the board are in hal/chips). Registers are reached only through
-# mmio::read/write, so host tests can run the same code on an emulated
-# register file (host_tests/hal/xmc4700/register_file.cpp, which also
-# provides delay_us); the target links mmio_target.cpp and cpu_target.cpp.
+# XMC4700 MCU drivers only (the chips on the board are in hal/chips, the
+# Position2Go composition in firmware/boards/position2go). Register maps are in
+# include/hal/xmc4700/regs/; registers are reached only through mmio::read /
+# mmio::write, so host tests run the same code on the emulated register file
+# (emulator/: radavoid_hal_xmc4700_emulator, which also provides delay_us);
+# the target links mmio_target.cpp and cpu_target.cpp.
 add_library(radavoid_hal_xmc4700 STATIC
   src/clock_tree.cpp
   src/systick_clock.cpp

@@ -13,6 +13,9 @@
 
 namespace {
 using namespace radavoid::hal::xmc4700;
+using namespace radavoid::hal::chips;
+using radavoid::hal::FrameBuffers;
+using radavoid::hal::FrameHandOver;
 
 void ramp_on_target() {
   // Default: 24.025 GHz + 200 MHz in 300 us at fPD = 40 MHz: 12 000 ramp

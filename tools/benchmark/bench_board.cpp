@@ -15,6 +15,8 @@ namespace radavoid::bench {
 
 void run_board_benchmarks() noexcept {
   using namespace hal::xmc4700;
+  using namespace hal::chips;
+  using hal::FrameBuffers;
   mmio_ram::reset();
   // The DMA acquisition's interrupt work for the default 16 x 64 frame
   // (registers in the RAM bank; the transfer counts the chirp interrupt

@@ -18,6 +18,7 @@
 #include "hal/chips/lmx2491.hpp"
 #include "hal/chips/pga112.hpp"
 
+// Board code; the namespace is still the one the board's main.cpp names it by.
 namespace radavoid::hal::xmc4700 {
 
 struct RfPins {

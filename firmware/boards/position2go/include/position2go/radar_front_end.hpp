@@ -25,6 +25,7 @@
 #include "hal/frame_buffers.hpp"
 #include "position2go/position2go_rf.hpp"
 
+// Board code; the namespace is still the one the board's main.cpp names it by.
 namespace radavoid::hal::xmc4700 {
 
 template <chips::SpiDevice BgtBus, chips::SpiDevice PllBus, chips::SpiDevice PgaBus>

@@ -12,14 +12,16 @@
 
 namespace radavoid::hal::xmc4700 {
 
-/// hal::chips::GpioDriver on the XMC4700 ports.
+/// hal::chips::GpioDriver on the XMC4700 ports: the driver's own functions
+/// (constant pointers, so every call is the direct call the SPI made before
+/// it was generic; a forwarding wrapper would copy each Pin through the stack).
 struct Gpio {
   using Pin = xmc4700::Pin;
-  static void make_output(Pin p, bool level) noexcept { gpio_make_output(p, level); }
-  static void make_input(Pin p) noexcept { gpio_make_input(p); }
-  static void write(Pin p, bool level) noexcept { gpio_write(p, level); }
-  [[nodiscard]] static bool read(Pin p) noexcept { return gpio_read(p); }
-  static void delay_us(std::uint32_t us) noexcept { xmc4700::delay_us(us); }
+  static constexpr auto make_output = &gpio_make_output;
+  static constexpr auto make_input = &gpio_make_input;
+  static constexpr auto write = &gpio_write;
+  static constexpr auto read = &gpio_read;
+  static constexpr auto delay_us = &xmc4700::delay_us;
 };
 
 using SpiPins = chips::SpiPins<Gpio>;

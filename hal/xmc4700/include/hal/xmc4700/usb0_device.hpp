@@ -26,7 +26,7 @@
 /// reset after re-plugging enumerates again.
 ///
 /// **Not tried on a real board.** Checked against an emulated DWC2 register
-/// model on the host (host_tests/hal/xmc4700/dwc2_model.cpp).
+/// model on the host (hal/xmc4700/emulator: dwc2_model.hpp).
 
 #include <array>
 #include <cstddef>
