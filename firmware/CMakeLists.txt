@@ -30,7 +30,8 @@ target_compile_options(radavoid_firmware_core PRIVATE -ffp-contract=off)
 # the host's board tests.
 if(RADAVOID_PLATFORM MATCHES "^(host|xmc4700)$")
   add_library(radavoid_position2go_composition INTERFACE)
-  target_include_directories(radavoid_position2go_composition INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/boards/position2go/include)
+  target_include_directories(radavoid_position2go_composition
+    INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/boards/position2go/include)
   target_link_libraries(radavoid_position2go_composition INTERFACE radavoid_hal_xmc4700 radavoid_hal_chips)
 endif()
 
@@ -39,7 +40,8 @@ if(RADAVOID_TARGET_BUILD)
   # Start-up, fault handling and core vectors shared by both Cortex-M4F boards.
   add_library(radavoid_board_cortex_m4 OBJECT
     boards/cortex_m4/startup.cpp boards/cortex_m4/fault.cpp)
-  target_link_libraries(radavoid_board_cortex_m4 PUBLIC radavoid_common radavoid_hal radavoid_cortex_m PRIVATE radavoid_options)
+  target_link_libraries(radavoid_board_cortex_m4
+    PUBLIC radavoid_common radavoid_hal radavoid_cortex_m PRIVATE radavoid_options)
   target_include_directories(radavoid_board_cortex_m4 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/boards)
   if(RADAVOID_PLATFORM STREQUAL "xmc4700")
     add_subdirectory(boards/position2go)

@@ -28,7 +28,8 @@ if(RADAVOID_PLATFORM STREQUAL "xmc4700")
   # check can prove they reach nothing outside themselves.
   add_library(radavoid_flash_ramfunc OBJECT src/flash_ram_target.cpp)
   target_include_directories(radavoid_flash_ramfunc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_hal radavoid_cortex_m radavoid_options)  # radavoid_hal: hal/volatile_reg.hpp
+  # radavoid_hal: hal/volatile_reg.hpp; radavoid_cortex_m: the DWT cycle counter.
+  target_link_libraries(radavoid_flash_ramfunc PRIVATE radavoid_hal radavoid_cortex_m radavoid_options)
   target_sources(radavoid_hal_xmc4700 PRIVATE $<TARGET_OBJECTS:radavoid_flash_ramfunc>)
   add_test(NAME xmc4700_flash_sequences_self_contained_in_ram
     COMMAND ${CMAKE_COMMAND} -DOBJ=$<TARGET_OBJECTS:radavoid_flash_ramfunc> -DOBJDUMP=${CMAKE_OBJDUMP}
@@ -45,7 +46,8 @@ else()
   target_sources(radavoid_hal_xmc4700 PRIVATE src/flash_ram_mmio.cpp)
 endif()
 target_include_directories(radavoid_hal_xmc4700 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(radavoid_hal_xmc4700 PUBLIC radavoid_hal radavoid_hal_chips radavoid_cortex_m PRIVATE radavoid_options)
+target_link_libraries(radavoid_hal_xmc4700
+  PUBLIC radavoid_hal radavoid_hal_chips radavoid_cortex_m PRIVATE radavoid_options)
 if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(emulator)
 endif()

@@ -4,9 +4,9 @@
 // DMA acquisition's interrupt handlers.
 #include <array>
 
-#include "hal/xmc4700/adc_acquisition.hpp"
-#include "hal/frame_buffers.hpp"
 #include "hal/chips/lmx2491.hpp"
+#include "hal/frame_buffers.hpp"
+#include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/mmio_ram.hpp"
 #include "hal/xmc4700/usic_uart.hpp"
 #include "qtest.hpp"

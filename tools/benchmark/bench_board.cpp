@@ -5,9 +5,9 @@
 #include <array>
 
 #include "bench.hpp"
-#include "hal/xmc4700/adc_acquisition.hpp"
-#include "hal/frame_buffers.hpp"
 #include "hal/chips/lmx2491.hpp"
+#include "hal/frame_buffers.hpp"
+#include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/mmio_ram.hpp"
 

@@ -10,10 +10,10 @@
 #include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/bitbang_spi.hpp"
 #include "hal/xmc4700/gpio.hpp"
-#include "position2go/position2go_rf.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "hal/xmc4700/scu.hpp"
 #include "hal/xmc4700/usic_uart.hpp"
+#include "position2go/position2go_rf.hpp"
 
 namespace radavoid::board {
 

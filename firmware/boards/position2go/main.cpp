@@ -26,12 +26,12 @@
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/config_flash.hpp"
 #include "hal/xmc4700/cpu.hpp"
-#include "position2go/radar_front_end.hpp"
+#include "hal/xmc4700/regs/usb0.hpp"
 #include "hal/xmc4700/systick_clock.hpp"
 #include "hal/xmc4700/usb0_device.hpp"
-#include "hal/xmc4700/regs/usb0.hpp"
 #include "hal/xmc4700/usb_clock.hpp"
 #include "hal/xmc4700/watchdog.hpp"
+#include "position2go/radar_front_end.hpp"
 
 namespace {
 using namespace radavoid;

@@ -12,7 +12,8 @@ void SysTickClock::start(std::uint32_t cpu_hz) noexcept {
   mmio::write(cortex_m::kSystCsr, 0U);
   mmio::write(cortex_m::kSystRvr, reload_);
   mmio::write(cortex_m::kSystCvr, 0U);
-  mmio::write(cortex_m::kSystCsr, cortex_m::kSystCsrEnable | cortex_m::kSystCsrTickint | cortex_m::kSystCsrClksourceCpu);
+  mmio::write(cortex_m::kSystCsr,
+              cortex_m::kSystCsrEnable | cortex_m::kSystCsrTickint | cortex_m::kSystCsrClksourceCpu);
 }
 
 std::uint64_t SysTickClock::now_us() const noexcept {

@@ -6,8 +6,8 @@
 #include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/cpu.hpp"
 #include "hal/xmc4700/mmio.hpp"
-#include "hal/xmc4700/scu.hpp"
 #include "hal/xmc4700/regs/usb0.hpp"
+#include "hal/xmc4700/scu.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

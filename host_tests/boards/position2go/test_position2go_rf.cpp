@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "position2go/position2go_rf.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "mock_bus.hpp"
-#include "hal/xmc4700/emulator/register_file.hpp"
+#include "position2go/position2go_rf.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -7,12 +7,12 @@
 #include <array>
 #include <vector>
 
-#include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/frame_buffers.hpp"
-#include "position2go/radar_front_end.hpp"
-#include "mock_bus.hpp"
+#include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/emulator/vadc_dma_model.hpp"
+#include "mock_bus.hpp"
+#include "position2go/radar_front_end.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "hal/xmc4700/clock_tree.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "hal/xmc4700/scu.hpp"
-#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -12,9 +12,9 @@
 
 #include "firmware/config/config_store.hpp"
 #include "hal/xmc4700/config_flash.hpp"
-#include "hal/xmc4700/flash_sequences.hpp"
 #include "hal/xmc4700/emulator/flash_model.hpp"
 #include "hal/xmc4700/emulator/register_file.hpp"
+#include "hal/xmc4700/flash_sequences.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "hal/xmc4700/bitbang_spi.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/gpio.hpp"
 #include "hal/xmc4700/registers.hpp"
-#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "hal/xmc4700/emulator/dwc2_model.hpp"
 #include "firmware/log/log_records.hpp"
 #include "hal/cortex_m/system_registers.hpp"
 #include "hal/usb/cdc_acm.hpp"
+#include "hal/xmc4700/emulator/dwc2_model.hpp"
+#include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/regs/usb0.hpp"
 #include "hal/xmc4700/usb0_device.hpp"
 #include "hal/xmc4700/usb_clock.hpp"
-#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

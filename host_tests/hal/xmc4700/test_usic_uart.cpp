@@ -5,8 +5,8 @@
 #include <deque>
 #include <vector>
 
-#include "hal/xmc4700/usic_uart.hpp"
 #include "hal/xmc4700/emulator/register_file.hpp"
+#include "hal/xmc4700/usic_uart.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {
@@ -44,7 +44,9 @@ struct Channel {
     sent.clear();
     tx_level = 0;
     for (const auto& x : rf.log) {
-      if (x.kind == emulator::Access::Kind::kWrite && x.address == kBase + 0x180U) sent.push_back(static_cast<std::uint8_t>(x.value));
+      if (x.kind == emulator::Access::Kind::kWrite && x.address == kBase + 0x180U) {
+        sent.push_back(static_cast<std::uint8_t>(x.value));
+      }
     }
   }
 };

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "hal/xmc4700/emulator/register_file.hpp"
 #include "hal/xmc4700/registers.hpp"
 #include "hal/xmc4700/watchdog.hpp"
-#include "hal/xmc4700/emulator/register_file.hpp"
 
 namespace radavoid::hal::xmc4700 {
 namespace {

@@ -143,7 +143,9 @@ long RegisterFile::first_write(std::uintptr_t address) const {
 namespace radavoid::hal::xmc4700 {
 namespace mmio {
 std::uint32_t read(std::uintptr_t address) noexcept { return emulator::RegisterFile::get().read(address); }
-void write(std::uintptr_t address, std::uint32_t value) noexcept { emulator::RegisterFile::get().write(address, value); }
+void write(std::uintptr_t address, std::uint32_t value) noexcept {
+  emulator::RegisterFile::get().write(address, value);
+}
 }  // namespace mmio
 void delay_us(std::uint32_t us) noexcept { emulator::RegisterFile::get().delay(us); }
 std::uint32_t irq_save() noexcept {

@@ -11,12 +11,12 @@
 
 #include <cstdint>
 
-#include "hal/radar_front_end.hpp"
 #include "hal/chips/bgt24mtr12.hpp"
-#include "hal/xmc4700/clock_tree.hpp"
-#include "hal/xmc4700/gpio.hpp"
 #include "hal/chips/lmx2491.hpp"
 #include "hal/chips/pga112.hpp"
+#include "hal/radar_front_end.hpp"
+#include "hal/xmc4700/clock_tree.hpp"
+#include "hal/xmc4700/gpio.hpp"
 
 // Board code; the namespace is still the one the board's main.cpp names it by.
 namespace radavoid::hal::xmc4700 {

@@ -19,10 +19,10 @@
 #include <span>
 
 #include "hal/clock.hpp"
+#include "hal/frame_buffers.hpp"
 #include "hal/radar_front_end.hpp"
 #include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/cpu.hpp"
-#include "hal/frame_buffers.hpp"
 #include "position2go/position2go_rf.hpp"
 
 // Board code; the namespace is still the one the board's main.cpp names it by.
