@@ -1,8 +1,8 @@
 # Eigen and libccd, both from Debian's packages.
-#  host:    Debian's libeigen3-dev and libccd-dev (libccd there is double precision).
-#  targets: Eigen's headers from the same package; libccd compiled here from
-#           Debian's source package (tools/setup.sh unpacks it into .deps/) in
-#           single precision, as a static library.
+#  Eigen:  the headers of libeigen3-dev (host: its CMake package).
+#  libccd: compiled here from Debian's source package (tools/setup.sh unpacks
+#          it into .deps/), the same way for the host and the targets
+#          (toolchain/libccd.cmake).
 
 # Eigen: header-only. Fixed-size float matrices only; EIGEN_NO_MALLOC makes any
 # dynamic allocation an assertion on the host, and the target's link-time
@@ -20,31 +20,15 @@ endif()
 target_compile_definitions(radavoid_eigen INTERFACE
   EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO)
 
-add_library(radavoid_ccd INTERFACE)
-if(RADAVOID_TARGET_BUILD)
-  set(RADAVOID_CCD_SOURCE_DIR "${CMAKE_SOURCE_DIR}/.deps/libccd-src" CACHE PATH "Debian libccd source tree")
-  if(NOT EXISTS "${RADAVOID_CCD_SOURCE_DIR}/src/ccd.c")
-    message(FATAL_ERROR "libccd source not found in ${RADAVOID_CCD_SOURCE_DIR}: run tools/setup.sh")
-  endif()
-  set(ccd_gen "${CMAKE_BINARY_DIR}/ccd_config/ccd")
-  file(MAKE_DIRECTORY "${ccd_gen}")
-  file(WRITE "${ccd_gen}/config.h"
-    "#ifndef __CCD_CONFIG_H__\n#define __CCD_CONFIG_H__\n#define CCD_SINGLE\n#endif\n")
-  # Only the allocation-free parts are called (GJK/MPR intersection); EPA's
-  # polytope code is compiled but never referenced, and --gc-sections drops it.
-  add_library(ccd_m4 STATIC
-    ${RADAVOID_CCD_SOURCE_DIR}/src/ccd.c
-    ${RADAVOID_CCD_SOURCE_DIR}/src/mpr.c
-    ${RADAVOID_CCD_SOURCE_DIR}/src/polytope.c
-    ${RADAVOID_CCD_SOURCE_DIR}/src/support.c
-    ${RADAVOID_CCD_SOURCE_DIR}/src/vec3.c)
-  target_include_directories(ccd_m4 SYSTEM PUBLIC "${CMAKE_BINARY_DIR}/ccd_config" "${RADAVOID_CCD_SOURCE_DIR}/src")
-  target_compile_definitions(ccd_m4 PUBLIC CCD_STATIC_DEFINE)
-  # -ffp-contract=off: no VFMA fusing (the host links Debian's double-precision libccd:
-  # its contact answers can differ from the M4F's only at the boundary).
-  target_compile_options(ccd_m4 PRIVATE -O2 -ffunction-sections -fdata-sections -w -ffp-contract=off)
-  target_link_libraries(radavoid_ccd INTERFACE ccd_m4)
-else()
-  find_package(ccd REQUIRED CONFIG)
-  target_link_libraries(radavoid_ccd INTERFACE ccd)
+include(${CMAKE_CURRENT_LIST_DIR}/libccd.cmake)
+# radavoid_ccd_single: the avoidance stage's libccd, single precision on every
+# platform. radavoid_ccd (host only): double precision for the simulator's
+# collision truth, its symbols renamed so both fit in one executable.
+radavoid_add_libccd(radavoid_libccd_single SINGLE)
+add_library(radavoid_ccd_single INTERFACE)
+target_link_libraries(radavoid_ccd_single INTERFACE radavoid_libccd_single)
+if(NOT RADAVOID_TARGET_BUILD)
+  radavoid_add_libccd(radavoid_libccd_double DOUBLE SYMBOL_PREFIX radavoid_ccd_double_)
+  add_library(radavoid_ccd INTERFACE)
+  target_link_libraries(radavoid_ccd INTERFACE radavoid_libccd_double)
 endif()

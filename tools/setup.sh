@@ -11,7 +11,7 @@ packages=(
   cmake make g++ googletest libgtest-dev
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
   binutils-arm-none-eabi qemu-system-arm
-  libeigen3-dev libccd-dev dpkg-dev
+  libeigen3-dev dpkg-dev
   clang libclang-rt-14-dev xxd
   libplplot-dev plplot-driver-cairo
 )
@@ -35,8 +35,9 @@ if ((${#missing[@]})); then
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# libccd for the Cortex-M4F is built from Debian's source package (single
-# precision). The source is unpacked once into .deps/ (git-ignored).
+# libccd is built from Debian's source package for the host and the targets
+# alike (toolchain/libccd.cmake; no libccd-dev). The source is unpacked once
+# into .deps/ (git-ignored).
 ccd_dir="${repo}/.deps/libccd-src"
 if [[ ! -f "${ccd_dir}/src/ccd.c" ]]; then
   src_list=/etc/apt/sources.list.d/radavoid-deb-src.sources

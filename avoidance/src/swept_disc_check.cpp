@@ -4,6 +4,10 @@
 
 #include <cmath>
 
+// The same bits on the host and the Cortex-M4F: libccd is built in single
+// precision for both (toolchain/libccd.cmake).
+static_assert(sizeof(ccd_real_t) == sizeof(float), "libccd must be the single-precision build");
+
 namespace radavoid::avoidance {
 namespace {
 

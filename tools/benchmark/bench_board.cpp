@@ -10,6 +10,7 @@
 #include "hal/xmc4700/adc_acquisition.hpp"
 #include "hal/xmc4700/mmio.hpp"
 #include "hal/xmc4700/mmio_ram.hpp"
+#include "hal/xmc4700/regs/gpdma.hpp"
 
 namespace radavoid::bench {
 
@@ -27,9 +28,9 @@ void run_board_benchmarks() noexcept {
   AdcAcquisition acq;
   const AcquisitionConfig cfg{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
   if (acq.init(cfg, landing, fb) != AcquisitionStatus::kOk || acq.arm(64, 16, 675U) != AcquisitionStatus::kOk) return;
-  constexpr std::uintptr_t kDma = 0x50014000U;
+  namespace dma = reg::gpdma;
   const auto counts = [](std::uint32_t transfers) {
-    for (unsigned k = 0; k < 4U; ++k) mmio_ram::poke(kDma + 0x58U * k + 0x1CU, transfers);
+    for (unsigned k = 0; k < 4U; ++k) mmio_ram::poke(dma::dma_channel(k) + dma::kCtlh, transfers);
   };
   volatile bool done = false;
   const auto frame = [&] {
@@ -38,7 +39,7 @@ void run_board_benchmarks() noexcept {
       counts(c * 64U);
       acq.on_chirp_start();
     }
-    mmio_ram::poke(kDma + 0x2E8U, 0xFU);
+    mmio_ram::poke(dma::kDmaStatusTfr, 0xFU);
     done = acq.on_dma_interrupt();
   };
   const std::uint32_t accesses_before = mmio_ram::accesses();
