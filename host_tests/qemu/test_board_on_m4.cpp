@@ -4,15 +4,18 @@
 // DMA acquisition's interrupt handlers.
 #include <array>
 
+#include "hal/chips/lmx2491.hpp"
+#include "hal/frame_buffers.hpp"
 #include "hal/xmc4700/adc_acquisition.hpp"
-#include "hal/xmc4700/frame_buffers.hpp"
-#include "hal/xmc4700/lmx2491.hpp"
 #include "hal/xmc4700/mmio_ram.hpp"
 #include "hal/xmc4700/usic_uart.hpp"
 #include "qtest.hpp"
 
 namespace {
 using namespace radavoid::hal::xmc4700;
+using namespace radavoid::hal::chips;
+using radavoid::hal::FrameBuffers;
+using radavoid::hal::FrameHandOver;
 
 void ramp_on_target() {
   // Default: 24.025 GHz + 200 MHz in 300 us at fPD = 40 MHz: 12 000 ramp

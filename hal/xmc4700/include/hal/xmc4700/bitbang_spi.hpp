@@ -1,43 +1,33 @@
 #pragma once
 /// @file
-/// Bit-banged SPI on GPIO pins, mode 0 (clock idles low, data set up before
-/// the rising edge and sampled on it), MSB first, chip select active low.
-/// On the Position2Go the clock line P8.5 is shared by the BGT24MTR12, the
-/// LMX2491 and the PGA112; each chip has its own select (and the PGA its own
-/// data line), so each chip gets its own BitBangSpi over the shared clock.
+/// The bit-banged SPI (hal/chips/bitbang_spi.hpp) on the XMC4700's GPIO
+/// ports, with delay_us as its clock: the chip drivers' bus on the
+/// Position2Go. Instantiated once, in bitbang_spi.cpp.
 
 #include <cstdint>
-#include <span>
 
+#include "hal/chips/bitbang_spi.hpp"
+#include "hal/xmc4700/clock_tree.hpp"
 #include "hal/xmc4700/gpio.hpp"
-#include "hal/xmc4700/spi_bus.hpp"
 
 namespace radavoid::hal::xmc4700 {
 
-struct SpiPins {
-  Pin clock;
-  Pin data_out;
-  Pin chip_select;  ///< active low
-  Pin data_in;      ///< only used when has_data_in
-  bool has_data_in = false;
+/// hal::chips::GpioDriver on the XMC4700 ports: the driver's own functions
+/// (constant pointers, so every call is the direct call the SPI made before
+/// it was generic; a forwarding wrapper would copy each Pin through the stack).
+struct Gpio {
+  using Pin = xmc4700::Pin;
+  static constexpr auto make_output = &gpio_make_output;
+  static constexpr auto make_input = &gpio_make_input;
+  static constexpr auto write = &gpio_write;
+  static constexpr auto read = &gpio_read;
+  static constexpr auto delay_us = &xmc4700::delay_us;
 };
 
-class BitBangSpi {
- public:
-  /// `half_period_us`: time each clock level is held (1 us = 500 kHz, far
-  /// below every chip's limit; the chips are programmed only at configure()).
-  constexpr explicit BitBangSpi(const SpiPins& pins, std::uint32_t half_period_us = 1U) noexcept
-      : pins_(pins), half_period_us_(half_period_us) {}
-
-  /// Pins to their idle levels: select high, clock low, data low.
-  void init() noexcept;
-  BusStatus transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) noexcept;
-
- private:
-  SpiPins pins_;
-  std::uint32_t half_period_us_;
-};
-
-static_assert(SpiDevice<BitBangSpi>);
+using SpiPins = chips::SpiPins<Gpio>;
+using BitBangSpi = chips::BitBangSpi<Gpio>;
+static_assert(chips::SpiDevice<BitBangSpi>);
 
 }  // namespace radavoid::hal::xmc4700
+
+extern template class radavoid::hal::chips::BitBangSpi<radavoid::hal::xmc4700::Gpio>;
