@@ -1,4 +1,7 @@
 # tools/: host programs and scripts; nothing in the firmware depends on them.
+if(RADAVOID_PLATFORM STREQUAL "host" OR RADAVOID_PLATFORM STREQUAL "qemu-m4")
+  add_subdirectory(rig)         # the closed loop's main-loop rig (heap-free: host and QEMU images)
+endif()
 if(RADAVOID_PLATFORM STREQUAL "qemu-m4")
   add_subdirectory(benchmark)   # the QEMU benchmark image run by tools/bench
 endif()

@@ -6,8 +6,8 @@
 #include "firmware/msp/codec.hpp"
 #include "firmware/msp/link.hpp"
 #include "hal/emulated/emulated_clock.hpp"
-#include "msp_loopback_fc.hpp"
 #include "qtest.hpp"
+#include "rig/loopback_fc_port.hpp"
 
 namespace {
 using namespace radavoid;
@@ -48,7 +48,7 @@ void codec_on_target() {
 
 void link_on_target() {
   hal::emulated::EmulatedClock clock;
-  test::LoopbackFcPort port;
+  rig::LoopbackFcPort port;
   FcLink link(port, clock);
   QCHECK(link.init(LinkConfig{}) == LinkStatus::kOk);
   avoidance::StickCommand cmd;

@@ -1,6 +1,7 @@
 // The whole application per frame on the emulated Cortex-M4F (issue 8):
-// fw::Application on the heap-free core of hal/emulated, the loopback FC
-// of the QEMU MSP test answering on the FC port, the log stream on a ring.
+// fw::Application on the heap-free core of hal/emulated, turned by the
+// closed-loop rig (tools/rig) with its loopback FC answering on the FC port,
+// the log stream on a ring.
 //
 //  frame_total_16x64         one 50 ms frame period of the main loop, averaged
 //                            over 20 frames of a typical scene (two poles and two
@@ -31,23 +32,25 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/ring_serial_port.hpp"
-#include "msp_loopback_fc.hpp"
+#include "rig/loopback_fc_port.hpp"
+#include "rig/main_loop_rig.hpp"
 
 namespace radavoid::bench {
 namespace {
 
 constexpr std::size_t kCodes = 16U * 64U * kNumAdcChannels;
-constexpr std::uint32_t kTurnUs = 1000U;
 
 std::array<std::uint16_t, kCodes> g_buffer_a;
 std::array<std::uint16_t, kCodes> g_buffer_b;
 std::array<std::uint16_t, kCodes> g_codes;
 std::array<float, 64U * 2U * 2U> g_acc;  // one chirp: RX1 re/im, RX2 re/im
 hal::emulated::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
-test::LoopbackFcPort g_fc;
+rig::LoopbackFcPort g_fc;
+rig::LoopbackFcSide g_fc_side;
 hal::emulated::RingSerialPort<4096, 16> g_log;
 hal::emulated::EmulatedClock g_clock;
 fw::Application g_app(fw::AppPorts{g_radar, g_fc, &g_log, g_clock, nullptr});
+rig::MainLoopRig g_loop(g_clock, g_app, g_fc_side);
 fw::config::FirmwareConfig g_config;
 fw::config::FirmwareConfig g_derived;
 
@@ -115,12 +118,12 @@ std::array<std::uint8_t, 4096> g_drain;
 /// One frame period: the frame arrives, then 50 main-loop turns of 1 ms.
 FramePeriod frame_period(std::uint64_t frame_us) {
   FramePeriod p;
-  g_clock.set_us(frame_us);
+  g_loop.begin_turn(frame_us);
   (void)g_radar.deliver(g_codes, frame_us);
   for (std::uint32_t turn = 0; turn < 50U; ++turn) {
-    if (turn > 0U) g_clock.advance_us(kTurnUs);
+    if (turn > 0U) g_loop.begin_next_turn();
     const std::uint64_t t0 = hal::qemu_mps2::instructions_now();
-    (void)g_app.step();
+    (void)g_loop.step();
     const std::uint64_t t1 = hal::qemu_mps2::instructions_now();
     if (turn == 0U) p.step_instr = t1 - t0;
     p.period_instr += t1 - t0;

@@ -8,14 +8,14 @@
 #include "firmware/msp/codec.hpp"
 #include "firmware/msp/link.hpp"
 #include "hal/emulated/emulated_clock.hpp"
-#include "msp_loopback_fc.hpp"
+#include "rig/loopback_fc_port.hpp"
 
 namespace radavoid::bench {
 
 void run_msp_benchmarks() noexcept {
   using namespace radavoid::fw::msp;
   static hal::emulated::EmulatedClock clock;
-  static test::LoopbackFcPort port;
+  static rig::LoopbackFcPort port;
   static FcLink link(port, clock);
   if (link.init(LinkConfig{}) != LinkStatus::kOk) return;
   avoidance::StickCommand cmd;

@@ -38,13 +38,13 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/ring_serial_port.hpp"
-#include "msp_loopback_fc.hpp"
+#include "rig/loopback_fc_port.hpp"
+#include "rig/main_loop_rig.hpp"
 
 namespace radavoid::bench {
 namespace {
 
 constexpr std::size_t kCodes = 16U * 64U * kNumAdcChannels;
-constexpr std::uint32_t kTurnUs = 1000U;
 
 /// Puts a NaN into one stage's output while armed (one frame at a time).
 struct NanTap final : fw::StageTap {
@@ -73,11 +73,13 @@ std::array<std::uint16_t, kCodes> g_buffer_b;
 std::array<std::uint16_t, kCodes> g_codes;
 std::array<float, kCodes> g_signal;  // the static scene's codes around 0, before noise
 hal::emulated::FedRadarFrontEnd g_radar(g_buffer_a, g_buffer_b);
-test::LoopbackFcPort g_fc;
+rig::LoopbackFcPort g_fc;
+rig::LoopbackFcSide g_fc_side;
 hal::emulated::RingSerialPort<4096, 16> g_log;
 hal::emulated::EmulatedClock g_clock;
 NanTap g_tap;
 fw::Application g_app(fw::AppPorts{g_radar, g_fc, &g_log, g_clock, nullptr, &g_tap});
+rig::MainLoopRig g_loop(g_clock, g_app, g_fc_side);
 std::array<std::uint8_t, 4096> g_drain;
 std::uint32_t g_seed = 77U;
 std::uint64_t g_t_us = 100'000U;
@@ -124,13 +126,13 @@ void make_frame() {
 
 /// One frame period; returns the instructions of the turn that takes the frame.
 std::uint64_t frame_period() {
-  g_clock.set_us(g_t_us);
+  g_loop.begin_turn(g_t_us);
   (void)g_radar.deliver(g_codes, g_t_us);
   std::uint64_t step = 0;
   for (std::uint32_t turn = 0; turn < 50U; ++turn) {
-    if (turn > 0U) g_clock.advance_us(kTurnUs);
+    if (turn > 0U) g_loop.begin_next_turn();
     const std::uint64_t t0 = hal::qemu_mps2::instructions_now();
-    (void)g_app.step();
+    (void)g_loop.step();
     const std::uint64_t t1 = hal::qemu_mps2::instructions_now();
     if (turn == 0U) step = t1 - t0;
     (void)g_log.take_tx(g_drain);

@@ -19,7 +19,9 @@
 #include "hal/emulated/emulated_serial_port.hpp"
 #include "oda_csv.hpp"
 #include "rd_map.hpp"
+#include "rig/main_loop_rig.hpp"
 #include "run_writer.hpp"
+#include "session.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/ifx_txt.hpp"
 
@@ -132,8 +134,17 @@ class OdaSource final : public FrameSource {
   std::uint16_t chirps_;
 };
 
-}  // namespace
+// Nothing listens on the FC port: the bytes leave and are lost.
+class NoFcSide final : public rig::FcSide {
+ public:
+  explicit NoFcSide(hal::emulated::EmulatedSerialPort& port) : port_(port) {}
+  void advance_to(std::uint64_t /*now_us*/) override { (void)port_.take_tx(); }
 
+ private:
+  hal::emulated::EmulatedSerialPort& port_;
+};
+
+}  // namespace
 
 int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const ReplayOptions& options,
                ReplayResult& result, std::string& error) {
@@ -163,12 +174,22 @@ int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const Rep
     if (!writer->open(options.out_dir, error)) return 2;
     fc_port.record_tx(&sent_to_fc);
   }
-  std::unique_ptr<sim::FcModel> fc;
-  if (options.fc == FcAnswer::kInav || options.fc == FcAnswer::kBetaflight) {
-    fc = std::make_unique<sim::FcModel>(fc_port,
-                                        options.fc == FcAnswer::kInav ? sim::FcKind::kInav : sim::FcKind::kBetaflight);
+  // What answers on the FC port: the session's recorded bytes, the FC model, or nothing.
+  std::unique_ptr<SessionFcSide> session_fc;
+  std::unique_ptr<sim::FcModel> fc_model;
+  std::unique_ptr<NoFcSide> no_fc;
+  rig::FcSide* fc = nullptr;
+  if (use_session) {
+    fc = (session_fc = std::make_unique<SessionFcSide>(fc_port, *options.session)).get();
+  } else if (options.fc == FcAnswer::kInav || options.fc == FcAnswer::kBetaflight) {
+    fc = (fc_model = std::make_unique<sim::FcModel>(
+              fc_port, options.fc == FcAnswer::kInav ? sim::FcKind::kInav : sim::FcKind::kBetaflight))
+             .get();
+  } else {
+    fc = (no_fc = std::make_unique<NoFcSide>(fc_port)).get();
   }
   auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, nullptr, clock, nullptr});
+  rig::MainLoopRig loop(clock, *app, *fc);
 
   // The next frame to deliver, read ahead.
   std::vector<std::uint16_t> codes;
@@ -244,22 +265,10 @@ int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const Rep
   if (!configure()) return 2;
 
   std::uint64_t last_delivery_us = 0;
-  std::size_t event = 0;
-  for (std::uint64_t t = 1000;; t += 1000) {
+  for (std::uint64_t t = rig::kTurnUs;; t += rig::kTurnUs) {
     // One main-loop turn, in the order of `radavoid sim`: the clock, the FC's
     // side of the wire, the radar frame, then the firmware.
-    clock.set_us(t);
-    if (use_session) {
-      for (; event < options.session->size() && (*options.session)[event].t_us <= t; ++event) {
-        const SessionEvent& e = (*options.session)[event];
-        if (e.kind == SessionEvent::Kind::kFc) fc_port.inject_rx(e.bytes);
-      }
-      (void)fc_port.take_tx();  // the bytes leave (msp.bin keeps them)
-    } else if (fc) {
-      fc->tick(t);
-    } else {
-      (void)fc_port.take_tx();  // nothing listens: the bytes leave and are lost
-    }
+    loop.begin_turn(t);
     if (pending && t >= frame_due_us) {
       if (chirps != config.radar.chirps_per_frame || samples != config.radar.samples_per_chirp) {
         if (!configure()) return 2;
@@ -274,7 +283,7 @@ int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const Rep
       if (!error.empty()) return 2;
       input_done = !pending;
     }
-    if (app->step()) {  // the frame just delivered
+    if (loop.step()) {  // the frame just delivered
       const fw::FrameResult& r = app->last();
       if (writer) {
         writer->detections(r.detections);

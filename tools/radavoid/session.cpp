@@ -117,4 +117,11 @@ bool read_session(const std::string& path, std::vector<SessionEvent>& events, st
   return true;
 }
 
+void SessionFcSide::advance_to(std::uint64_t now_us) {
+  for (; next_ < events_.size() && events_[next_].t_us <= now_us; ++next_) {
+    if (events_[next_].kind == SessionEvent::Kind::kFc) port_.inject_rx(events_[next_].bytes);
+  }
+  (void)port_.take_tx();
+}
+
 }  // namespace radavoid::tools

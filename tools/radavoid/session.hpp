@@ -17,6 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/fc_side.hpp"
+
 namespace radavoid::tools {
 
 class SessionWriter {
@@ -47,5 +50,20 @@ struct SessionEvent {
 /// and the reason (bad header, unknown event, malformed hex or time, times
 /// going back, no end line, anything after it).
 bool read_session(const std::string& path, std::vector<SessionEvent>& events, std::string& error);
+
+/// The FC's side of the wire in `radavoid replay --session`: at each turn the
+/// session's FC bytes up to that time reach the firmware's port (in order), and
+/// what the firmware sent leaves (msp.bin keeps it when recorded).
+class SessionFcSide final : public rig::FcSide {
+ public:
+  SessionFcSide(hal::emulated::EmulatedSerialPort& port, const std::vector<SessionEvent>& events)
+      : port_(port), events_(events) {}
+  void advance_to(std::uint64_t now_us) override;
+
+ private:
+  hal::emulated::EmulatedSerialPort& port_;
+  const std::vector<SessionEvent>& events_;
+  std::size_t next_ = 0;
+};
 
 }  // namespace radavoid::tools

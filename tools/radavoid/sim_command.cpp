@@ -16,16 +16,15 @@
 #include "cli.hpp"
 #include "config_file.hpp"
 #include "firmware/app/application.hpp"
-#include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
 #include "rd_map.hpp"
 #include "run_writer.hpp"
 #include "session.hpp"
-#include "sim/flight_plant.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/ifx_txt.hpp"
 #include "sim/scenario.hpp"
+#include "sim/scenario_loop.hpp"
 #include "soak.hpp"
 
 namespace radavoid::tools {
@@ -59,32 +58,27 @@ struct TrialResult {
 bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& base, std::uint64_t seed,
                const std::string& dir, const std::string& frames_out, TrialResult& result, std::string& error,
                std::optional<std::uint32_t> map_frame = std::nullopt) {
-  fw::config::FirmwareConfig config = base;
-  hal::emulated::EmulatedClock clock;
-  auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
-  hal::emulated::EmulatedSerialPort fc_port(512, 512);
-  sim::FlightPlantConfig plant_config;
-  plant_config.vehicle.radius_m = scenario.radius_m;
-  auto plant = std::make_unique<sim::FlightPlant>(fc_port, scenario, plant_config);
-  auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, nullptr, clock, nullptr});
-  // The firmware's picture of the vehicle follows the scenario: its radius,
-  // the cruise speed it is sent at, and the FC's speed at full deflection.
-  config.planner.vehicle_radius_m = static_cast<float>(scenario.radius_m);
-  config.app.cruise_speed_mps = static_cast<float>(scenario.speed_mps);
+  auto loop = std::make_unique<sim::ScenarioLoop>(scenario);
   fw::config::ConfigError cerr;
-  if (app->init(config, cerr) != fw::AppStatus::kOk) {
-    std::array<char, 256> line{};
-    TextWriter w(line);
-    fw::config::describe_error(cerr, w);
-    error = std::string("the firmware refused the configuration: ") + line.data();
-    return false;
+  switch (loop->start(base, seed, cerr)) {
+    case sim::LoopStart::kOk:
+      break;
+    case sim::LoopStart::kConfigRefused: {
+      std::array<char, 256> line{};
+      TextWriter w(line);
+      fw::config::describe_error(cerr, w);
+      error = std::string("the firmware refused the configuration: ") + line.data();
+      return false;
+    }
+    case sim::LoopStart::kSimRefused:
+      error = "the radar simulator refused the configuration";
+      return false;
   }
-  sim::IfSynthesizer synth;
-  if (synth.configure(radar->config(), sim::SimParams{}, seed) != sim::SimStatus::kOk) {
-    error = "the radar simulator refused the configuration";
-    return false;
-  }
-  const sim::Scene scene = sim::to_scene(scenario);
+  const fw::config::FirmwareConfig& config = loop->config();
+  hal::emulated::EmulatedRadarFrontEnd& radar = loop->radar();
+  hal::emulated::EmulatedSerialPort& fc_port = loop->fc_port();
+  const sim::FlightPlant& plant = loop->plant();
+  fw::Application& app = loop->app();
 
   std::unique_ptr<RunWriter> writer;
   std::unique_ptr<std::ofstream> truth_file;
@@ -122,50 +116,46 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
   std::vector<std::uint16_t> codes;
 
   const std::uint64_t end_us = static_cast<std::uint64_t>(scenario.duration_s * 1e6);
-  const std::uint64_t period_us = static_cast<std::uint64_t>(config.radar.frame_period_ms) * 1000U;
-  std::uint64_t next_frame_us = period_us;
-  std::int64_t frames = 0;
   std::uint64_t last_turn_us = 0;
-  for (std::uint64_t t = 1000; t <= end_us; t += 1000) {
+  for (std::uint64_t t = rig::kTurnUs; t <= end_us; t += rig::kTurnUs) {
     last_turn_us = t;
-    clock.set_us(t);
-    plant->advance_to(t);
+    loop->begin_turn(t);
     if (session) {
       session->fc_bytes(t, fc_bytes);
       fc_bytes.clear();
     }
-    if (t >= next_frame_us) {
-      next_frame_us += period_us;
+    if (loop->frame_due()) {
       const double t_s = static_cast<double>(t) * 1e-6;
       sim::FrameStats stats;
       if (frames_file) {
-        codes.resize(hal::frame_code_count(radar->config()));
-        if (synth.synthesize(scene, plant->vehicle().scene_state(), t_s, codes, stats) == sim::SimStatus::kOk) {
+        // Synthesised here to be written too (and, unlike deliver_frame, with
+        // the synthesizer's configuration as started).
+        codes.resize(hal::frame_code_count(radar.config()));
+        if (loop->synth().synthesize(loop->scene(), plant.vehicle().scene_state(), t_s, codes, stats) ==
+            sim::SimStatus::kOk) {
           (void)sim::write_ifx_txt_frame(*frames_file, codes);
-          (void)radar->deliver(codes, t);
+          (void)radar.deliver(codes, t);
           session->frame(t);
         }
       } else {
-        (void)synth.deliver_frame(scene, plant->vehicle().scene_state(), t_s, *radar, stats);
+        (void)loop->deliver_frame(stats);
       }
-      ++frames;
       if (truth) {
-        const auto& v = plant->vehicle().state();
+        const auto& v = plant.vehicle().state();
         truth->row(t_s, v.x_m, v.y_m, v.vx_mps, v.vy_mps, v.yaw_rad * 57.29577951308232);
       }
     }
-    if (app->step() && writer) {
-      const fw::FrameResult& r = app->last();
+    if (loop->step() && writer) {
+      const fw::FrameResult& r = app.last();
       writer->detections(r.detections);
       writer->tracks(r.detections.frame_sequence, r.tracks);
       writer->command(r.detections.frame_sequence, r.sent);
       if (map_frame && *map_frame == r.detections.frame_sequence && r.detector_status == dsp::DetectorStatus::kOk &&
-          !write_rd_map_csv(dir + "/rdmap.csv", r.detections.frame_sequence, app->detector(), error)) {
+          !write_rd_map_csv(dir + "/rdmap.csv", r.detections.frame_sequence, app.detector(), error)) {
         return false;
       }
     }
-    if (plant->monitor().collided()) break;
-    if (scenario.goal_reachable && plant->reached_goal()) break;
+    if (loop->finished()) break;
   }
   if (session) {
     if (!frames_file->flush()) {
@@ -174,8 +164,8 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     }
     if (!session->finish(last_turn_us, error)) return false;
   }
-  result.summary = plant->summary(frames);
-  result.succeeded = plant->succeeded();
+  result.summary = plant.summary(loop->frames());
+  result.succeeded = plant.succeeded();
   if (!dir.empty()) {
     if (!writer->close(error)) return false;
     std::ofstream scenario_file(dir + "/scenario.json");  // for `radavoid plot`

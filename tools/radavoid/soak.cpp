@@ -14,12 +14,10 @@
 #include "firmware/app/application.hpp"
 #include "firmware/log/log_records.hpp"
 #include "firmware/msp/codec.hpp"
-#include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
-#include "sim/flight_plant.hpp"
-#include "sim/if_synthesizer.hpp"
 #include "sim/rng.hpp"
+#include "sim/scenario_loop.hpp"
 
 namespace radavoid::tools {
 namespace {
@@ -194,29 +192,29 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     const sim::Scenario scenario = sim::make_scenario(options.set, options.seed, trial);
     // Each trial's fault schedule from its own stream: any trial can be run alone.
     sim::Rng rng(options.seed ^ 0x50A4ULL ^ (trial * 0x9E3779B97F4A7C15ULL));
-    hal::emulated::EmulatedClock clock;
-    auto radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
-    hal::emulated::EmulatedSerialPort fc_port(512, 512);
-    hal::emulated::EmulatedSerialPort log_port(4096, 16);
-    sim::FlightPlantConfig plant_config;
-    plant_config.vehicle.radius_m = scenario.radius_m;
-    auto plant = std::make_unique<sim::FlightPlant>(fc_port, scenario, plant_config);
     SoakTap tap;
-    auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, fc_port, &log_port, clock, nullptr, &tap});
-    fw::config::FirmwareConfig c = config;
-    c.planner.vehicle_radius_m = static_cast<float>(scenario.radius_m);
-    c.app.cruise_speed_mps = static_cast<float>(scenario.speed_mps);
+    sim::ScenarioLoopOptions loop_options;
+    loop_options.log_tx_bytes = 4096;
+    loop_options.log_rx_bytes = 16;
+    loop_options.stage_tap = &tap;
+    auto loop = std::make_unique<sim::ScenarioLoop>(scenario, loop_options);
     fw::config::ConfigError cerr;
-    if (app->init(c, cerr) != fw::AppStatus::kOk) {
-      error = "the firmware refused the configuration";
-      return false;
+    switch (loop->start(config, options.seed + trial, cerr)) {
+      case sim::LoopStart::kOk:
+        break;
+      case sim::LoopStart::kConfigRefused:
+        error = "the firmware refused the configuration";
+        return false;
+      case sim::LoopStart::kSimRefused:
+        error = "the radar simulator refused the configuration";
+        return false;
     }
-    sim::IfSynthesizer synth;
-    if (synth.configure(radar->config(), sim::SimParams{}, options.seed + trial) != sim::SimStatus::kOk) {
-      error = "the radar simulator refused the configuration";
-      return false;
-    }
-    const sim::Scene scene = sim::to_scene(scenario);
+    const fw::config::FirmwareConfig& c = loop->config();
+    hal::emulated::EmulatedRadarFrontEnd* const radar = &loop->radar();
+    hal::emulated::EmulatedSerialPort& fc_port = loop->fc_port();
+    hal::emulated::EmulatedSerialPort& log_port = loop->log_port();
+    sim::FlightPlant* const plant = &loop->plant();
+    fw::Application* const app = &loop->app();
 
     // This trial's fault.
     const SoakFault kind = options.inject_faults ? static_cast<SoakFault>(trial % kSoakFaultKinds) : SoakFault::kNone;
@@ -245,12 +243,9 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     const double trial_s = options.max_trial_s > 0.0 ? std::min(options.max_trial_s, scenario.duration_s) : scenario.duration_s;
     const std::uint64_t end_us = static_cast<std::uint64_t>(trial_s * 1e6);
     const std::uint64_t period_us = static_cast<std::uint64_t>(c.radar.frame_period_ms) * 1000U;
-    std::uint64_t next_frame_us = period_us;
-    std::int64_t frames = 0;
-    std::uint64_t t = 1000;
-    for (; t <= end_us && report.frames < options.frames; t += 1000) {
-      clock.set_us(t);
-      plant->advance_to(t);
+    std::uint64_t t = rig::kTurnUs;
+    for (; t <= end_us && report.frames < options.frames; t += rig::kTurnUs) {
+      loop->begin_turn(t);
       // --- the fault schedule ---
       if (kind != SoakFault::kNone && !injected && t >= t_inject) {
         injected = true;
@@ -296,15 +291,13 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         (void)fc_port.write(std::span<const std::uint8_t>(frame.data(), e.size));
       }
       // --- the radar ---
-      if (t >= next_frame_us) {
-        next_frame_us += period_us;
+      if (loop->frame_due()) {
         sim::FrameStats stats;
-        (void)synth.deliver_frame(scene, plant->vehicle().scene_state(), static_cast<double>(t) * 1e-6, *radar, stats);
-        ++frames;
+        (void)loop->deliver_frame(stats);
         ++report.frames;
       }
       streaming_before_step = app->link().telemetry().stream == fw::msp::StreamState::kStreaming;
-      if (app->step()) {
+      if (loop->step()) {
         ++report.frames_processed;
         const avoidance::StickCommand& cmd = app->last().command;
         if (cmd.valid) {
@@ -407,8 +400,7 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
           last_health[hc.id] = hc.value;
         }
       }
-      if (plant->monitor().collided()) break;
-      if (scenario.goal_reachable && plant->reached_goal()) break;
+      if (loop->finished()) break;
     }
     if (injected && cleared && t_resumed == 0) ++report.resume_not_checked[k];
     if (injected && !cleared) ++report.resume_not_checked[k];
@@ -426,7 +418,6 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     ++report.trials;
     if (plant->succeeded()) ++report.succeeded;
     if (plant->monitor().collided()) ++report.collided;
-    (void)frames;
     if (trial == 0) report.rss_first_trial_kb = resident_kb();
     if (progress) progress(report.frames);
   }

@@ -1,7 +1,8 @@
 # radavoid_sim: the radar scene simulator (host only, never linked into the
 # firmware): scene and trajectory, IF synthesis of Position2Go ADC codes,
 # the ifx-txt writer and reader; the closed loop's flight-controller model,
-# vehicle, collision truth (libccd), scenarios and their outputs.
+# vehicle, collision truth (libccd), scenarios and their outputs; the closed
+# loop of one scenario on the main-loop rig (scenario_loop).
 # May use the standard library freely.
 add_library(radavoid_sim STATIC
   src/scene.cpp
@@ -11,9 +12,10 @@ add_library(radavoid_sim STATIC
   src/vehicle_model.cpp
   src/collision_truth.cpp
   src/scenario.cpp
-  src/flight_plant.cpp)
+  src/flight_plant.cpp
+  src/scenario_loop.cpp)
 target_include_directories(radavoid_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(radavoid_sim PUBLIC radavoid_hal radavoid_hal_emulated PRIVATE radavoid_ccd radavoid_options)
+target_link_libraries(radavoid_sim PUBLIC radavoid_hal radavoid_hal_emulated radavoid_rig PRIVATE radavoid_ccd radavoid_options)
 target_compile_options(radavoid_sim PRIVATE -O2)
 
 # Host timing tool: frames per second of a two-pole + floor scene (not a test).

@@ -12,6 +12,7 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/main_loop_rig.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/scene.hpp"
@@ -26,17 +27,18 @@ struct Rig {
   hal::emulated::EmulatedSerialPort fc_port{512, 512};
   hal::emulated::EmulatedSerialPort log_port{16384, 16};
   sim::FcModel fc{fc_port, sim::FcKind::kInav};
-  std::unique_ptr<Application> app;
+  std::unique_ptr<Application> app =
+      std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr});
+  rig::MainLoopRig loop{clock, *app, fc};
   sim::Scene scene;
   sim::IfSynthesizer synth;
   sim::VehicleState vehicle;
   bool frames_on = true;
   bool clip_frames = false;
-  std::uint64_t next_frame_us = 100'000;
+  rig::FrameSchedule frames{100'000, 50'000};
   std::uint32_t processed = 0;
 
   Rig() {
-    app = std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr});
     scene.poles.push_back(sim::Pole{6.0, 0.0, 0.25});  // straight ahead, 6 m at the start
     vehicle.position_m = {0.0, 0.0, 1.0};
     vehicle.velocity_mps = {0.8, 0.0, 0.0};
@@ -48,10 +50,9 @@ struct Rig {
   }
   void run_ms(int ms) {
     for (int i = 0; i < ms; ++i) {
-      clock.advance_us(1000);
+      loop.begin_next_turn();
       const std::uint64_t now = clock.now_us();
-      fc.tick(now);
-      if (frames_on && now >= next_frame_us) {
+      if (frames_on && frames.due(now)) {
         const double t = static_cast<double>(now) * 1e-6;
         if (clip_frames) {
           std::vector<std::uint16_t> rails(hal::frame_code_count(radar->config()), 4095);
@@ -61,9 +62,8 @@ struct Rig {
           sim::FrameStats stats;
           (void)synth.deliver_frame(scene, vehicle, t, *radar, stats);
         }
-        next_frame_us += 50'000;
       }
-      if (app->step()) ++processed;
+      if (loop.step()) ++processed;
     }
   }
   std::vector<sim::FcFrame> rc_frames_between(std::uint64_t from, std::uint64_t to) const {
@@ -150,7 +150,7 @@ TEST(Application, NoRadarFramesMeansNeutralThenSilenceWithinItsPeriods) {
   EXPECT_NE(r.app->link().telemetry().stream, msp::StreamState::kStreaming);
   // Frames again: streaming resumes after the configured good commands.
   r.frames_on = true;
-  r.next_frame_us = r.clock.now_us() + 10'000;
+  r.frames = rig::FrameSchedule(r.clock.now_us() + 10'000, 50'000);
   r.run_ms(2500);
   EXPECT_EQ(r.app->link().telemetry().stream, msp::StreamState::kStreaming);
 }

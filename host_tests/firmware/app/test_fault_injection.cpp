@@ -20,6 +20,7 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/main_loop_rig.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/scene.hpp"
@@ -61,11 +62,13 @@ struct Rig {
   hal::emulated::EmulatedSerialPort log_port{16384, 16};
   sim::FcModel fc{fc_port, sim::FcKind::kInav};
   NanTap tap;
-  std::unique_ptr<Application> app;
+  std::unique_ptr<Application> app =
+      std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr, &tap});
+  rig::MainLoopRig loop{clock, *app, fc};
   sim::Scene scene;
   sim::IfSynthesizer synth;
   sim::VehicleState vehicle;
-  std::uint64_t next_frame_us = 100'000;
+  rig::FrameSchedule frames{100'000, 50'000};
   std::uint32_t frames_handed_in = 0;
   log::LogDecoder decoder;
   std::unique_ptr<log::DecodedRecord> rec = std::make_unique<log::DecodedRecord>();
@@ -73,7 +76,6 @@ struct Rig {
   std::uint32_t health_records = 0;
 
   Rig() {
-    app = std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr, &tap});
     scene.poles.push_back(sim::Pole{8.0, 1.5, 0.25});  // ahead, off the path
     vehicle.position_m = {0.0, 0.0, 1.0};
     vehicle.velocity_mps = {0.3, 0.0, 0.0};
@@ -85,18 +87,16 @@ struct Rig {
   }
   std::uint64_t now() const { return clock.now_us(); }
   void tick() {
-    clock.advance_us(1000);
+    loop.begin_next_turn();
     const std::uint64_t t = now();
-    fc.tick(t);
-    if (t >= next_frame_us) {
+    if (frames.due(t)) {
       const double t_s = static_cast<double>(t) * 1e-6;
       vehicle.position_m.x = vehicle.velocity_mps.x * t_s;
       sim::FrameStats stats;
       (void)synth.deliver_frame(scene, vehicle, t_s, *radar, stats);
       ++frames_handed_in;
-      next_frame_us += 50'000;
     }
-    (void)app->step();
+    (void)loop.step();
     for (const auto b : log_port.take_tx()) {
       if (!decoder.push(b, *rec) || rec->header.type != log::RecordType::kHealth) continue;
       ++health_records;

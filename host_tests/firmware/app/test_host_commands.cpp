@@ -18,6 +18,7 @@
 #include "hal/emulated/emulated_config_flash.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/main_loop_rig.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/scene.hpp"
@@ -43,12 +44,13 @@ struct Rig {
   hal::emulated::EmulatedConfigFlash flash{16384, 256};
   config::ConfigStore store{flash};
   std::unique_ptr<Application> app;
+  std::unique_ptr<rig::MainLoopRig> loop;
   sim::Scene scene;
   sim::IfSynthesizer synth;
   std::uint16_t synth_chirps = 0;
   std::uint16_t synth_samples = 0;
   sim::VehicleState vehicle;
-  std::uint64_t next_frame_us = 100'000;
+  rig::FrameSchedule frames{100'000, 50'000};
   std::uint16_t next_id = 1;
   // What the host side received on the log port.
   log::LogDecoder decoder;
@@ -62,6 +64,7 @@ struct Rig {
 
   explicit Rig(std::size_t log_tx_bytes = 256 * 1024) : log_port(log_tx_bytes, 2048) {
     app = std::make_unique<Application>(AppPorts{*radar, fc_port, &log_port, clock, nullptr, nullptr, &store});
+    loop = std::make_unique<rig::MainLoopRig>(clock, *app, fc);
     scene.poles.push_back(sim::Pole{6.0, 0.0, 0.25});
     vehicle.position_m = {0.0, 0.0, 1.0};
   }
@@ -99,9 +102,8 @@ struct Rig {
   }
   void run_ms(int ms) {
     for (int i = 0; i < ms; ++i) {
-      clock.advance_us(1000);
+      loop->begin_next_turn();
       const std::uint64_t now = clock.now_us();
-      fc.tick(now);
       const hal::RadarConfig& rc = radar->config();
       if (rc.chirps_per_frame != synth_chirps || rc.samples_per_chirp != synth_samples) {
         // The application re-configured the radar: the scene follows.
@@ -109,16 +111,15 @@ struct Rig {
         synth_chirps = rc.chirps_per_frame;
         synth_samples = rc.samples_per_chirp;
       }
-      if (now >= next_frame_us) {
+      if (frames.due(now)) {
         std::vector<std::uint16_t> codes(hal::frame_code_count(rc));
         sim::FrameStats stats;
         vehicle.position_m.x = 0.3 * static_cast<double>(now) * 1e-6;
         ASSERT_EQ(synth.synthesize(scene, vehicle, static_cast<double>(now) * 1e-6, codes, stats),
                   sim::SimStatus::kOk);
         if (radar->deliver(codes, now) == hal::RadarStatus::kOk) delivered.push_back(codes);
-        next_frame_us += 50'000;
       }
-      (void)app->step();
+      (void)loop->step();
       drain();
     }
   }
@@ -360,10 +361,9 @@ std::string expected_health_text(const Rig& r, std::uint32_t commands_ahead) {
 /// (plus the command itself) are the ones it reports.
 std::pair<Reply, std::string> health_now(Rig& r) {
   const std::uint16_t id = r.send("health");
-  r.clock.advance_us(1000);
-  r.fc.tick(r.clock.now_us());
+  r.loop->begin_next_turn();
   std::string expect = expected_health_text(r, 1);
-  (void)r.app->step();
+  (void)r.loop->step();
   r.drain();
   for (const auto& rep : r.replies) {
     if (rep.id == id) return {rep, expect};

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/fc_side.hpp"
 
 namespace radavoid::sim {
 
@@ -117,7 +118,9 @@ struct FcAttitude {
   double vario_mps = 0.0;
 };
 
-class FcModel {
+/// On its own (no vehicle: the attitude as set) it is the closed-loop rig's
+/// FC side for replay and the app tests.
+class FcModel final : public rig::FcSide {
  public:
   FcModel(hal::emulated::EmulatedSerialPort& port, const FcModelConfig& config);
   /// Defaults of config for the given kind.
@@ -149,6 +152,8 @@ class FcModel {
 
   /// Advances the model to now_us (call at least every millisecond).
   void tick(std::uint64_t now_us);
+  /// The rig's FC side: tick().
+  void advance_to(std::uint64_t now_us) override { tick(now_us); }
 
   [[nodiscard]] std::vector<FcFrame> arrived_cmd(std::uint16_t cmd) const;
   /// Channels the FC uses, internal order (roll, pitch, yaw, throttle, aux...);

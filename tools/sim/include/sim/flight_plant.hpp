@@ -8,11 +8,13 @@
 /// time; the plant ticks the FC model every `tick_us`, steps the vehicle with
 /// the channels the FC uses at the same rate, gives the FC model the vehicle's
 /// attitude for its ATTITUDE / ALTITUDE replies, and checks the clearance
-/// every `truth_period_us`.
+/// every `truth_period_us`. It is the closed-loop rig's FC side in a scenario
+/// (rig::FcSide; sim::ScenarioLoop).
 #include <cstdint>
 #include <vector>
 
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/fc_side.hpp"
 #include "sim/collision_truth.hpp"
 #include "sim/fc_model.hpp"
 #include "sim/scenario.hpp"
@@ -27,14 +29,15 @@ struct FlightPlantConfig {
   std::uint32_t truth_period_us = 10000;  ///< at 1.5 m/s the vehicle moves 15 mm between checks
 };
 
-class FlightPlant {
+class FlightPlant final : public rig::FcSide {
  public:
   FlightPlant(hal::emulated::EmulatedSerialPort& fc_port, const Scenario& scenario, const FlightPlantConfig& config);
 
   /// Advances everything to now_us (monotonic; the first call starts at 0).
-  void advance_to(std::uint64_t now_us);
+  void advance_to(std::uint64_t now_us) override;
 
   [[nodiscard]] FcModel& fc() { return fc_; }
+  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const VehicleModel& vehicle() const { return vehicle_; }
   [[nodiscard]] const Clearance& last_clearance() const { return last_; }
   [[nodiscard]] const CollisionMonitor& monitor() const { return monitor_; }

@@ -1,10 +1,13 @@
 #pragma once
-// A heap-free serial port with a minimal flight controller behind it, for the
-// emulated Cortex-M4F (the QEMU target test and the benchmark): every whole v1
-// request written is answered at once with a canned Betaflight-like reply
-// (msp.md). MSP_RC echoes the last MSP_SET_RAW_RC in the FC's internal order
-// (AETR map: raw CH3 throttle and CH4 yaw swap places). The full fake FC with
-// its own decoder and timing lives in tools/sim/include/sim/fc_model.hpp.
+/// @file
+/// A heap-free serial port with a minimal flight controller behind it, for the
+/// emulated Cortex-M4F (the QEMU target tests and the benchmarks): every whole v1
+/// request written is answered at once with a canned Betaflight-like reply
+/// (msp.md). MSP_RC echoes the last MSP_SET_RAW_RC in the FC's internal order
+/// (AETR map: raw CH3 throttle and CH4 yaw swap places). Answering inside
+/// write(), it needs no turn of its own: in the main-loop rig its FcSide is
+/// LoopbackFcSide (rig/main_loop_rig.hpp). The full FC model with its own
+/// decoder and timing lives in tools/sim/include/sim/fc_model.hpp.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +17,7 @@
 #include "firmware/msp/messages.hpp"
 #include "hal/serial_port.hpp"
 
-namespace radavoid::test {
+namespace radavoid::rig {
 
 class LoopbackFcPort final : public hal::SerialPort {
  public:
@@ -118,4 +121,4 @@ class LoopbackFcPort final : public hal::SerialPort {
   std::size_t rc_len_ = 0;
 };
 
-}  // namespace radavoid::test
+}  // namespace radavoid::rig
