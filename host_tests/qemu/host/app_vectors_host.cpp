@@ -10,6 +10,8 @@
 #include "hal/emulated/emulated_clock.hpp"
 #include "hal/emulated/emulated_radar_front_end.hpp"
 #include "hal/emulated/emulated_serial_port.hpp"
+#include "rig/main_loop_rig.hpp"
+#include "rig/relay_fc_side.hpp"
 #include "sim/flight_plant.hpp"
 #include "sim/if_synthesizer.hpp"
 #include "sim/scenario.hpp"
@@ -246,6 +248,16 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
   plant_config.vehicle.radius_m = scenario.radius_m;
   auto plant = std::make_unique<sim::FlightPlant>(fc_side, scenario, plant_config);
   auto app = std::make_unique<fw::Application>(fw::AppPorts{*radar, app_port, nullptr, clock, nullptr});
+  // The FC's bytes of each turn become the stimulus's FC events.
+  struct Recorder final : rig::FcBytesTap {
+    explicit Recorder(std::vector<std::uint8_t>& out) : stimulus(out) {}
+    void from_fc(std::uint64_t t_us, std::span<const std::uint8_t> bytes) override {
+      put_event(stimulus, EventKind::kFcRx, t_us, bytes);
+    }
+    std::vector<std::uint8_t>& stimulus;
+  } recorder(stimulus);
+  rig::RelayFcSide<hal::emulated::EmulatedSerialPort> relay(app_port, fc_side, plant.get(), &recorder);
+  rig::MainLoopRig loop(clock, *app, relay);
   fw::config::ConfigError cerr;
   if (app->init(*config, cerr) != fw::AppStatus::kOk) {
     error = "the application refused the configuration";
@@ -273,29 +285,19 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
   }
 
   const std::uint64_t period_us = static_cast<std::uint64_t>(config->radar.frame_period_ms) * 1000U;
-  std::uint64_t next_frame_us = period_us;
+  rig::FrameSchedule schedule(period_us, period_us);
   std::uint32_t frames = 0;
   std::vector<std::uint16_t> codes(hal::frame_code_count(radar->config()));
   std::vector<std::uint8_t> frame_bytes(codes.size() * 2);
-  std::array<std::uint8_t, 1024> rx{};
   std::uint64_t t = 0;
   while (frames < options.frames) {
     t += kTickUs;
-    clock.set_us(t);
-    const std::vector<std::uint8_t> tx = app_port.take_tx();
-    if (!tx.empty() && fc_side.write(tx) != hal::SerialStatus::kOk) {
+    loop.begin_turn(t);  // the firmware's bytes to the FC model, the plant, the FC's bytes back (recorded)
+    if (relay.refused() != 0U) {
       error = "the FC model's input overflowed";
       return false;
     }
-    plant->advance_to(t);
-    std::vector<std::uint8_t> from_fc;
-    for (std::size_t n = fc_side.read(rx); n > 0; n = fc_side.read(rx)) from_fc.insert(from_fc.end(), rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(n));
-    if (!from_fc.empty()) {
-      put_event(stimulus, EventKind::kFcRx, t, from_fc);
-      app_port.inject_rx(from_fc);
-    }
-    if (t >= next_frame_us) {
-      next_frame_us += period_us;
+    if (schedule.due(t)) {
       sim::FrameStats stats;
       if (synth.synthesize(scene, plant->vehicle().scene_state(), static_cast<double>(t) * 1e-6, codes, stats) !=
           sim::SimStatus::kOk) {
@@ -310,7 +312,7 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
       (void)radar->deliver(codes, t);
       ++frames;
     }
-    (void)app->step();
+    (void)loop.step();
   }
   // One more frame period of main loop: the last command's MSP frames leave.
   put_event(stimulus, EventKind::kEnd, t + period_us, {});
