@@ -46,7 +46,8 @@ radavoid_no_heap_test(qemu_board_on_m4)
 radavoid_qemu_test(qemu_board_on_m4 qemu_board_on_m4)
 # The MSP flight-controller link on the Cortex-M4F (codec, link against a loopback FC).
 radavoid_qemu_image(qemu_msp_on_m4 test_msp_on_m4.cpp)
-target_link_libraries(qemu_msp_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_emulated_core radavoid_rig)
+target_link_libraries(qemu_msp_on_m4 PRIVATE radavoid_qtest radavoid_firmware_core radavoid_hal_emulated_core
+  radavoid_rig)
 radavoid_no_heap_test(qemu_msp_on_m4)
 radavoid_qemu_test(qemu_msp_on_m4 qemu_msp_on_m4)
 # The DSP kernels and the detector on the Cortex-M4F (bit identity with the host).
