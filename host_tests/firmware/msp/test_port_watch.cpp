@@ -43,14 +43,16 @@ TEST(MspPortWatch, OurOwnWriteIsNotProgressNorAStall) {
   w.reset(kEmpty, 0);
   w.wrote(kEmpty - 50);
   EXPECT_EQ(w.check(kEmpty - 40, 5000), PortEvent::kNone);  // ten bytes left: progress at 5 ms
-  w.wrote(kEmpty - 90);  // another frame: tx_free() falls, no byte left
+  // Another frame: tx_free() falls, and no byte left.
+  w.wrote(kEmpty - 90);
   EXPECT_EQ(w.check(kEmpty - 90, 5000 + kTxStallUs), PortEvent::kNone);
   EXPECT_EQ(w.check(kEmpty - 90, 5000 + kTxStallUs + 1), PortEvent::kStalled);
 }
 
 TEST(MspPortWatch, TheLargestFreeSpaceSeenIsTheEmptyQueue) {
   PortWatch w;
-  w.reset(kEmpty - 20, 0);  // bytes were queued at reset
+  // Bytes were queued at reset.
+  w.reset(kEmpty - 20, 0);
   EXPECT_EQ(w.check(kEmpty - 20, kTxStallUs + 1), PortEvent::kNone);  // looks empty: nothing known to wait
   EXPECT_EQ(w.check(kEmpty, kTxStallUs + 2), PortEvent::kNone);       // the real empty queue
   EXPECT_EQ(w.check(kEmpty - 20, 2 * kTxStallUs + 3), PortEvent::kStalled);

@@ -192,7 +192,8 @@ TEST(MspRcStream, FailsafeReasons) {
   avoidance::StickCommand none;
   none.valid = false;
   const Case cases[] = {
-      {stick(1600, 1450, 1500), kFaultRadarTimeout | kFaultRadarFault | kFaultStageError, FailsafeReason::kRadarTimeout},
+      {stick(1600, 1450, 1500), kFaultRadarTimeout | kFaultRadarFault | kFaultStageError,
+       FailsafeReason::kRadarTimeout},
       {stick(1600, 1450, 1500), kFaultRadarFault | kFaultStageError, FailsafeReason::kRadarFault},
       {stick(1600, 1450, 1500), kFaultStageError, FailsafeReason::kStageError},
       {none, kFaultNone, FailsafeReason::kNoCommand},

@@ -39,9 +39,9 @@ struct RcStreamParams {
 
 /// One MSP_SET_RAW_RC's content (every field set by RcStream::next_frame()).
 struct RcFrame {
-  StickValues values;                                 ///< roll, pitch, yaw sent
+  StickValues values;                                  ///< roll, pitch, yaw sent
   std::array<std::uint16_t, kMaxRcChannels> channels;  ///< in the raw channel order; the first channel_count go out
-  bool neutral;                                       ///< neutral values of the failsafe
+  bool neutral;                                        ///< neutral values of the failsafe
 };
 
 class RcStream {
