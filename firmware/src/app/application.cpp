@@ -57,7 +57,7 @@ bool Application::step() noexcept {
   if (!running_ || !supervisor_.radar_up()) return false;
   if (ports_.watchdog != nullptr) ports_.watchdog->kick();
   const std::uint64_t now = ports_.clock.now_us();
-  // set, defaults, save: the RC stream winds down first (quiesce_step).
+  // A new `set`, `defaults` or `save`: "no command", so that the RC stream winds down (quiesce_step).
   if (host_.service(now, last_.detections.frame_sequence) != HostRequest::kNone) no_command(now);
   if (host_.request() != HostRequest::kNone) {
     // Re-configuring or saving: the link winds the stream down first.
