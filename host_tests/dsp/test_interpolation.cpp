@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "dsp/detector.hpp"
@@ -77,36 +79,47 @@ struct Spectrum {
   CellValue range_phase[2 * kRangeTaps + 1]{};
   CellValue doppler_phase[2 * kDopplerTaps + 1]{};
 
-  Spectrum(const DetectorConfig& c, double kr, double km) : config(c), geom(geometry(c)) {
+  // noise_sigma: complex white noise per sample (E|n|^2 = sigma^2) in units of the target's amplitude.
+  Spectrum(const DetectorConfig& c, double kr, double km, double noise_sigma = 0.0, unsigned seed = 0)
+      : config(c), geom(geometry(c)) {
     const std::uint32_t nr = geom.range_fft_points;
     const std::uint32_t dn = geom.doppler_fft_points;
+    const std::uint32_t ns = c.samples_per_chirp;
     const unsigned log2dn = static_cast<unsigned>(std::log2(dn));
     for (std::uint32_t m = 0; m < dn; ++m) position[m] = static_cast<std::uint8_t>(bit_reverse_index(m, log2dn));
     cube.assign(geom.range_bins * kNumRx * dn, 0U);
     map.assign(geom.range_bins * dn, 0.0F);
     value_scale.assign(geom.range_bins * kNumRx, 0.5F);  // the cube words are twice the map's unit
-    // Range: the samples (no zero padding in the window), the spectrum on nr points.
-    auto range_spectrum = [&](double k) {
-      cd sum{};
-      for (std::uint32_t n = 0; n < c.samples_per_chirp; ++n) {
-        sum += static_cast<double>(window_value(c.range_window, n, c.samples_per_chirp)) *
-               std::polar(1.0, 2.0 * M_PI * (kr * n - k * n) / nr);
-      }
-      return sum;
-    };
-    const double amplitude = 10000.0 / (0.5 * c.samples_per_chirp * 0.5 * c.chirps_per_frame);
-    for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
-      const cd r = range_spectrum(static_cast<double>(geom.first_bin + b));
-      for (std::uint32_t m = 0; m < dn; ++m) {
-        // Doppler bin m of the chirps (padded to dn points), at km / dn cycles per chirp.
-        cd dsum{};
-        for (std::uint32_t k = 0; k < c.chirps_per_frame; ++k) {
-          dsum += static_cast<double>(window_value(c.doppler_window, k, c.chirps_per_frame)) *
-                  std::polar(1.0, 2.0 * M_PI * (km - m) * k / dn);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, noise_sigma / std::sqrt(2.0));
+    // The samples x[n, k] of chirp k, the windowed 2-D DFT of them at the kept
+    // range bins (on nr points) and the dn Doppler points.
+    const double amplitude = 10000.0 / (0.5 * ns * 0.5 * c.chirps_per_frame);
+    std::vector<cd> y(geom.range_bins * kNumRx * dn);
+    for (std::uint32_t k = 0; k < c.chirps_per_frame; ++k) {
+      const double wd = window_value(c.doppler_window, k, c.chirps_per_frame);
+      for (std::size_t rx = 0; rx < kNumRx; ++rx) {
+        std::vector<cd> x(ns);
+        for (std::uint32_t n = 0; n < ns; ++n) {
+          const cd tone =
+              std::polar(rx == 0 ? 1.0 : 0.7, 2.0 * M_PI * (kr * n / nr + km * k / dn) + (rx == 0 ? 0.4 : 1.9));
+          x[n] = static_cast<double>(window_value(c.range_window, n, ns)) * (tone + cd(noise(rng), noise(rng)));
         }
+        for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
+          cd r{};
+          for (std::uint32_t n = 0; n < ns; ++n)
+            r += x[n] * std::polar(1.0, -2.0 * M_PI * (geom.first_bin + b) * n / nr);
+          for (std::uint32_t m = 0; m < dn; ++m) {
+            y[(b * kNumRx + rx) * dn + m] += wd * r * std::polar(1.0, -2.0 * M_PI * m * k / dn);
+          }
+        }
+      }
+    }
+    for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
+      for (std::uint32_t m = 0; m < dn; ++m) {
         float power = 0.0F;
         for (std::size_t rx = 0; rx < kNumRx; ++rx) {
-          const cd v = amplitude * r * dsum * std::polar(rx == 0 ? 1.0 : 0.7, rx == 0 ? 0.4 : 1.9);
+          const cd v = amplitude * y[(b * kNumRx + rx) * dn + m];
           const auto re = static_cast<std::int32_t>(std::lround(v.real()));
           const auto im = static_cast<std::int32_t>(std::lround(v.imag()));
           cube[(b * kNumRx + rx) * dn + position[m]] = simd::portable::pack(re, im);
@@ -146,8 +159,39 @@ TEST(Interpolation, RangeAndDopplerOffsetsOfATargetBetweenTheBins) {
   }
   // 16 chirps: the three-point formula's finite-N error; 64 samples: the
   // periodogram's refinement on 13 bins, both on q15-rounded cells.
-  EXPECT_LT(worst_doppler, 0.02);
-  EXPECT_LT(worst_range, 0.01);
+  std::printf("worst offsets: range %.6f, Doppler %.6f bins\n", worst_range, worst_doppler);
+  EXPECT_LT(worst_doppler, 0.001);
+  EXPECT_LT(worst_range, 0.002);
+}
+
+TEST(Interpolation, InNoiseTheRangeRefinementBeatsTheThreePointFormula) {
+  // Without noise the three-point formula alone is exact; in noise the
+  // periodogram over 13 bins is the better estimate (about 20 dB SNR per cell here).
+  DetectorConfig c{};
+  double se_refined = 0.0, se_three_point = 0.0;
+  constexpr int kTrials = 60;
+  for (int t = 0; t < kTrials; ++t) {
+    const double dr = -0.4 + 0.8 * t / kTrials;
+    const Spectrum s(c, 10.0 + dr, 5.0, 2.0, static_cast<unsigned>(t));
+    const std::uint32_t b = 10U - s.geom.first_bin;
+    const float dd = doppler_offset(c, s.geom, s.view(), b, 5U);
+    se_refined += std::pow(range_offset(c, s.geom, s.view(), b, 5U, dd) - dr, 2);
+    CellValue lo[kNumRx], mid[kNumRx], hi[kNumRx];
+    for (std::size_t rx = 0; rx < kNumRx; ++rx) {
+      auto at = [&](std::uint32_t bin) {
+        const std::uint32_t w = s.cube[(bin * kNumRx + rx) * s.geom.doppler_fft_points + s.position[5]];
+        return CellValue{static_cast<float>(simd::portable::lo(w)), static_cast<float>(simd::portable::hi(w))};
+      };
+      lo[rx] = at(b - 1);
+      mid[rx] = at(b);
+      hi[rx] = at(b + 1);
+    }
+    se_three_point += std::pow(three_point_offset(WindowKind::kHann, lo, mid, hi) - dr, 2);
+  }
+  const double rmse_refined = std::sqrt(se_refined / kTrials);
+  const double rmse_three_point = std::sqrt(se_three_point / kTrials);
+  std::printf("range RMSE in noise: refined %.4f, three-point %.4f bins\n", rmse_refined, rmse_three_point);
+  EXPECT_LT(rmse_refined, 0.8 * rmse_three_point);
 }
 
 TEST(Interpolation, NearestBinsUseTheTwoPointRatio) {
