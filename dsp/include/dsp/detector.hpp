@@ -13,6 +13,11 @@
 /// scan in cfar.hpp, interpolation.hpp (sub-bin range and Doppler; the
 /// range bias below about 3 m is described there), monopulse.hpp (the bearing
 /// and its sign convention). Detector holds their tables and buffers.
+///
+/// Signal convention (interfaces.md): x = I + jQ, beat frequency f_b = 2RS/c
+/// at positive frequency, the phase of an approaching target decreases from
+/// chirp to chirp (positive radial velocity = receding); the bearing's sign
+/// is in monopulse.hpp.
 
 #include <cstddef>
 #include <cstdint>
