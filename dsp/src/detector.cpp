@@ -226,7 +226,8 @@ DetectorStatus Detector::process(const FrameView& frame, DetectionList& out) noe
   out.frame_sequence = frame.sequence;
   out.timestamp_us = frame.timestamp_us;
   if (!ready_) return DetectorStatus::kNotInitialised;
-  const std::size_t expected = static_cast<std::size_t>(config_.chirps_per_frame) * config_.samples_per_chirp * kNumAdcChannels;
+  const std::size_t expected =
+      static_cast<std::size_t>(config_.chirps_per_frame) * config_.samples_per_chirp * kNumAdcChannels;
   if (frame.chirps_per_frame != config_.chirps_per_frame || frame.samples_per_chirp != config_.samples_per_chirp ||
       frame.codes.size() != expected || frame.codes.data() == nullptr) {
     ++counters_.wrong_size;
