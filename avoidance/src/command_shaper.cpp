@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "avoidance/command_shaper_keys.hpp"
 #include "common/physics.hpp"
 #include "common/portable_math.hpp"
 
@@ -25,17 +26,11 @@ float wrap_deg(float d) noexcept {
 
 ShaperStatus CommandShaper::init(const ShaperConfig& c) noexcept {
   initialised_ = false;
-  const bool ok =
-      (c.mode == CommandMode::kVelocity || c.mode == CommandMode::kAttitude) && c.rc_min_us >= 750 &&
-      c.rc_min_us < c.rc_centre_us && c.rc_centre_us < c.rc_max_us && c.rc_max_us <= 2250 &&
-      c.stick_half_range_us >= 100 && c.stick_half_range_us <= 750 && c.stick_deadband_us <= 100 &&
-      c.stick_deadband_us < c.stick_half_range_us && in_range_open_lo(c.fc_max_speed_mps, 0.0F, 30.0F) &&
-      in_range_open_lo(c.fc_max_angle_deg, 0.0F, 80.0F) &&
-      in_range_open_lo(c.bank_limit_deg, 0.0F, c.fc_max_angle_deg) &&
-      in_range_open_lo(c.tilt_rate_limit_dps, 0.0F, 720.0F) &&
-      in_range_open_lo(c.velocity_gain_per_s, 0.0F, 20.0F) && in_range_open_lo(c.yaw_gain_per_s, 0.0F, 20.0F) &&
-      in_range_open_lo(c.fc_yaw_rate_full_dps, 0.0F, 2000.0F) &&
-      in_range_open_lo(c.yaw_rate_limit_dps, 0.0F, c.fc_yaw_rate_full_dps);
+  // Each field's own range: command_shaper_keys.hpp; here only the rules joining fields.
+  const bool ok = keys::first_out_of_range(kShaperKeys, c) == nullptr &&
+                  keys::first_out_of_range(kShaperLimits, c) == nullptr && c.rc_min_us < c.rc_centre_us &&
+                  c.rc_centre_us < c.rc_max_us && c.stick_deadband_us < c.stick_half_range_us &&
+                  c.bank_limit_deg <= c.fc_max_angle_deg && c.yaw_rate_limit_dps <= c.fc_yaw_rate_full_dps;
   if (!ok) return ShaperStatus::kInvalidConfig;
   config_ = c;
   counters_ = {};

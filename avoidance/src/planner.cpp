@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "avoidance/planner_keys.hpp"
 #include "avoidance/swept_disc_check.hpp"
 #include "common/physics.hpp"
 #include "common/portable_math.hpp"
@@ -11,7 +12,6 @@ namespace {
 
 bool finite(Vec2 v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y); }
 
-bool in_range(float v, float lo, float hi) noexcept { return std::isfinite(v) && v >= lo && v <= hi; }
 bool in_range_open_lo(float v, float lo, float hi) noexcept { return std::isfinite(v) && v > lo && v <= hi; }
 
 // A covariance the tracker could have produced: finite, symmetric, PSD.
@@ -41,18 +41,9 @@ constexpr float kSideDeadband = 1e-4F;
 
 PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
   initialised_ = false;
-  const bool ok = (c.mode == PlannerMode::kVelocityObstacle || c.mode == PlannerMode::kSidestep) &&
-                  in_range_open_lo(c.vehicle_radius_m, 0.0F, 2.0F) && in_range(c.obstacle_radius_m, 0.0F, 5.0F) &&
-                  in_range(c.safety_margin_m, 0.0F, 2.0F) && in_range(c.k_sigma, 0.0F, 5.0F) &&
-                  in_range(c.horizon_s, 0.2F, 10.0F) && in_range_open_lo(c.max_speed_mps, 0.0F, 20.0F) &&
-                  in_range_open_lo(c.max_accel_mps2, 0.0F, 20.0F) && in_range_open_lo(c.max_dt_s, 0.0F, 1.0F) &&
-                  in_range(c.hysteresis_mps, 0.0F, 5.0F) && in_range(c.hysteresis_s, 0.0F, 5.0F) &&
-                  in_range(c.defer_penalty_mps, 0.0F, 5.0F) &&
-                  c.side_memory_steps >= 1 && c.side_memory_steps <= 10000 &&
-                  (c.preferred_side == PreferredSide::kRight || c.preferred_side == PreferredSide::kLeft) &&
-                  in_range_open_lo(c.sidestep_trigger_s, 0.0F, 10.0F) &&
-                  in_range_open_lo(c.sidestep_distance_m, 0.0F, 5.0F) &&
-                  in_range_open_lo(c.sidestep_speed_mps, 0.0F, c.max_speed_mps);
+  // Each field's own range: planner_keys.hpp; here only the rules joining fields.
+  const bool ok = keys::first_out_of_range(kPlannerKeys, c) == nullptr &&
+                  keys::first_out_of_range(kPlannerLimits, c) == nullptr && c.sidestep_speed_mps <= c.max_speed_mps;
   if (!ok) return PlannerStatus::kInvalidConfig;
   config_ = c;
   for (std::size_t k = 0; k < kAvoidanceRingSamples; ++k) {

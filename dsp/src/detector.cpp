@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "common/physics.hpp"
+#include "dsp/detector_keys.hpp"
 #include "dsp/fft.hpp"
 #include "common/portable_math.hpp"
 #include "dsp/simd.hpp"
@@ -20,13 +21,11 @@ struct SinCos {
   float cos;
 };
 
-bool power_of_two(std::uint32_t v) noexcept { return v != 0U && (v & (v - 1U)) == 0U; }
 unsigned log2_of(std::uint32_t v) noexcept {
   unsigned l = 0;
   while ((1U << l) < v) ++l;
   return l;
 }
-bool in(float v, float lo, float hi) noexcept { return v >= lo && v <= hi; }  // false for NaN
 
 float slope_hz_per_s(const DetectorConfig& c) noexcept {
   return static_cast<float>(c.bandwidth_hz) / (static_cast<float>(c.chirp_time_us) * 1.0e-6F);
@@ -111,48 +110,24 @@ DetectorGeometry geometry(const DetectorConfig& c) noexcept {
 
 DetectorStatus validate(const DetectorConfig& c) noexcept {
   const auto bad = DetectorStatus::kInvalidConfig;
-  if (c.chirps_per_frame < kMinChirpsPerFrame || c.chirps_per_frame > kMaxChirpsPerFrame ||
-      !power_of_two(c.chirps_per_frame)) {
+  // Each field's own range: the key table and the geometry limits (detector_keys.hpp).
+  if (keys::first_out_of_range(kDetectorKeys, c) != nullptr ||
+      keys::first_out_of_range(kDetectorGeometryLimits, c) != nullptr) {
     return bad;
   }
-  if (c.samples_per_chirp < kMinSamplesPerChirp || c.samples_per_chirp > kMaxSamplesPerChirp ||
-      !power_of_two(c.samples_per_chirp)) {
-    return bad;
-  }
-  if (c.range_zero_padding != 1U && c.range_zero_padding != 2U && c.range_zero_padding != 4U) return bad;
+  // The rules that join several fields.
   if (static_cast<std::size_t>(c.samples_per_chirp) * c.range_zero_padding > kMaxRangeFftPoints) return bad;
-  if (c.sample_rate_hz < 1000U || c.sample_rate_hz > 1'500'000U) return bad;
-  if (c.chirp_time_us < 50U || c.chirp_time_us > 3000U) return bad;
-  if (c.chirp_repetition_us < c.chirp_time_us || c.chirp_repetition_us > 100'000U) return bad;
+  if (c.chirp_repetition_us < c.chirp_time_us) return bad;
   // Every sample instant n / fs, n = 0..N-1, inside the up-chirp: (N - 1) / fs <= T
   // (the same rule as hal::validate).
   if ((static_cast<std::uint64_t>(c.samples_per_chirp) - 1U) * 1'000'000ULL >
       static_cast<std::uint64_t>(c.chirp_time_us) * c.sample_rate_hz) {
     return bad;
   }
-  if (c.start_frequency_hz < 23'000'000'000ULL || c.start_frequency_hz > 25'000'000'000ULL) return bad;
-  if (c.bandwidth_hz < 1'000'000U || c.bandwidth_hz > 250'000'000U) return bad;
-  if (!in(c.rx_spacing_m, 1.0e-4F, 0.02F) || !in(c.angle_offset_deg, -45.0F, 45.0F)) return bad;
-  if (static_cast<std::uint8_t>(c.range_window) > static_cast<std::uint8_t>(WindowKind::kChebyshev) ||
-      static_cast<std::uint8_t>(c.doppler_window) > static_cast<std::uint8_t>(WindowKind::kChebyshev) ||
-      !in(c.chebyshev_sidelobe_db, kMinChebyshevSidelobeDb, kMaxChebyshevSidelobeDb)) {
-    return bad;
-  }
-  if (static_cast<std::uint8_t>(c.clutter_removal) > static_cast<std::uint8_t>(ClutterRemoval::kExponential) ||
-      !in(c.clutter_alpha, 1.0e-6F, 1.0F)) {
-    return bad;
-  }
-  if (static_cast<std::uint8_t>(c.cfar_kind) > static_cast<std::uint8_t>(CfarKind::kOrderedStatistic)) return bad;
-  if (c.cfar_guard_range > 8U || c.cfar_guard_doppler > 8U || c.cfar_train_range > 16U ||
-      c.cfar_train_doppler > 16U) {
-    return bad;
-  }
   const unsigned n_train = 2U * (c.cfar_train_range + c.cfar_train_doppler);
   if (n_train < 1U || n_train > kMaxCfarTrainingCells) return bad;
-  if (!in(c.cfar_pfa, 1.0e-9F, 0.1F) || !(c.cfar_os_rank > 0.0F && c.cfar_os_rank <= 1.0F)) return bad;
-  if (!in(c.max_clipped_fraction, 0.0F, 1.0F)) return bad;
   const float r_limit = kSpeedOfLight_mps * static_cast<float>(c.sample_rate_hz) / (4.0F * slope_hz_per_s(c));
-  if (!(c.min_range_m >= 0.0F) || !(c.max_range_m > c.min_range_m) || !(c.max_range_m <= r_limit)) return bad;
+  if (!(c.max_range_m > c.min_range_m) || !(c.max_range_m <= r_limit)) return bad;
   const DetectorGeometry g = geometry(c);
   if (g.range_bins < 3U || g.range_bins > kMaxDetectorRangeBins) return bad;
   // The CFAR window must fit: range cells (training folded to one side at the

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/portable_math.hpp"
+#include "tracking/ego_velocity_keys.hpp"
 
 namespace radavoid::tracking {
 namespace {
@@ -13,8 +14,6 @@ constexpr float kHalfPi = 1.57079632679F;
 void bump(std::uint32_t& counter) noexcept {
   if (counter != std::numeric_limits<std::uint32_t>::max()) ++counter;
 }
-
-bool in_open_closed(float v, float lo, float hi) noexcept { return v > lo && v <= hi; }
 
 struct Fit {
   float vx = 0.0F;
@@ -27,12 +26,9 @@ struct Fit {
 
 EgoVelocityStatus EgoVelocityEstimator::init(const EgoVelocityConfig& c) noexcept {
   initialised_ = false;
-  const bool ok = in_open_closed(c.inlier_threshold_mps, 0.0F, 5.0F) &&
-                  in_open_closed(c.radial_velocity_sigma_mps, 0.0F, 5.0F) && c.min_inliers >= 3 &&
-                  c.min_inliers <= kMaxDetections && c.min_inlier_fraction >= 0.0F && c.min_inlier_fraction <= 1.0F &&
-                  c.ransac_iterations >= 1 && c.ransac_iterations <= kMaxEgoRansacIterations &&
-                  in_open_closed(c.max_velocity_sigma_mps, 0.0F, 10.0F) && in_open_closed(c.max_range_m, 0.0F, 1000.0F) &&
-                  in_open_closed(c.max_radial_velocity_mps, 0.0F, 300.0F);
+  // Each field's own range: ego_velocity_keys.hpp (no rule joins fields).
+  const bool ok = keys::first_out_of_range(kEgoVelocityKeys, c) == nullptr &&
+                  keys::first_out_of_range(kEgoVelocityLimits, c) == nullptr;
   if (!ok) return EgoVelocityStatus::kInvalidConfig;
   config_ = c;
   counters_ = {};

@@ -6,6 +6,7 @@
 
 #include "common/assert.hpp"
 #include "common/portable_math.hpp"
+#include "tracking/tracker_keys.hpp"
 
 namespace radavoid::tracking {
 namespace {
@@ -17,9 +18,6 @@ void bump(std::uint32_t& counter) noexcept {
   if (counter != std::numeric_limits<std::uint32_t>::max()) ++counter;
 }
 
-bool in_range(float v, float lo, float hi) noexcept { return v >= lo && v <= hi; }  // false for NaN
-bool in_open_closed(float v, float lo, float hi) noexcept { return v > lo && v <= hi; }
-
 bool finite(const dsp::Detection& d) noexcept {
   return std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) && std::isfinite(d.radial_velocity_mps) &&
          std::isfinite(d.snr_db);
@@ -29,23 +27,9 @@ bool finite(const dsp::Detection& d) noexcept {
 
 TrackerStatus Tracker::init(const TrackerConfig& c) noexcept {
   initialised_ = false;
-  const bool ok =
-      (c.motion_model == MotionModel::kConstantVelocity || c.motion_model == MotionModel::kConstantAcceleration) &&
-      in_open_closed(c.accel_psd_m2ps3, 0.0F, 100.0F) && in_open_closed(c.jerk_psd_m2ps5, 0.0F, 1000.0F) &&
-      in_open_closed(c.range_sigma_m, 0.0F, 2.0F) && in_open_closed(c.bearing_sigma_rad, 0.0F, 0.5F) &&
-      in_range(c.bearing_sigma_slope, 0.0F, 1.0F) && in_open_closed(c.radial_velocity_sigma_mps, 0.0F, 5.0F) &&
-      in_range(c.snr_reference_db, 0.0F, 60.0F) && in_range(c.max_noise_scale, 1.0F, 100.0F) &&
-      c.detection_probability > 0.0F && c.detection_probability < 1.0F &&
-      in_open_closed(c.gate_mahalanobis_sq, 0.0F, 100.0F) && in_open_closed(c.fov_half_angle_rad, 0.0F, 0.5F * kPi) &&
-      in_range(c.min_range_m, 0.0F, 100.0F) && in_open_closed(c.max_range_m, c.min_range_m, 100.0F) &&
-      in_open_closed(c.init_velocity_sigma_mps, 0.0F, 20.0F) && in_open_closed(c.init_accel_sigma_mps2, 0.0F, 50.0F) &&
-      c.confirm_cov_ratio > 0.0F && c.confirm_cov_ratio < 1.0F &&
-      in_open_closed(c.tentative_delete_cov_ratio, 1.0F, 100.0F) && in_open_closed(c.delete_pos_sigma_m, 0.0F, 20.0F) &&
-      in_range(c.merge_mahalanobis_sq, 0.0F, 100.0F) && in_range(c.birth_exclusion_mahalanobis_sq, 0.0F, 1000.0F) &&
-      in_range(c.ego_velocity_sigma_mps, 0.0F, 5.0F) && in_open_closed(c.unknown_ego_velocity_sigma_mps, 0.0F, 20.0F) &&
-      in_open_closed(c.max_dt_s, 0.0F, 10.0F) && in_open_closed(c.max_detection_range_m, 0.0F, 1000.0F) &&
-      in_open_closed(c.max_radial_velocity_mps, 0.0F, 300.0F) && in_open_closed(c.max_ego_speed_mps, 0.0F, 300.0F) &&
-      in_open_closed(c.max_ego_yaw_rate_rps, 0.0F, 100.0F);
+  // Each field's own range: tracker_keys.hpp; here only the rules joining fields.
+  const bool ok = keys::first_out_of_range(kTrackerKeys, c) == nullptr &&
+                  keys::first_out_of_range(kTrackerLimits, c) == nullptr && c.min_range_m < c.max_range_m;
   if (!ok) return TrackerStatus::kInvalidConfig;
   config_ = c;
   counters_ = {};

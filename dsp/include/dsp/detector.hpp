@@ -52,39 +52,40 @@ enum class ClutterRemoval : std::uint8_t {
   kExponential,  ///< subtract a background averaged across frames (clutter_alpha)
 };
 
-/// The detector's configuration. The comment of each field names its future
-/// key in the configuration file (firmware/config) and its allowed range;
-/// validate() checks every one. Defaults: interfaces.md's configuration.
+/// The detector's configuration. Each field's key name, range and meaning:
+/// kDetectorKeys and kDetectorGeometryLimits (dsp/detector_keys.hpp); the
+/// comments here give only the rules that join fields. validate() checks all.
+/// Defaults: interfaces.md's configuration.
 struct DetectorConfig {
-  std::uint16_t chirps_per_frame = 16;       ///< chirps_per_frame: 8..64, power of two
-  std::uint16_t samples_per_chirp = 64;      ///< samples_per_chirp: 32..256, power of two
-  std::uint32_t sample_rate_hz = 213333;     ///< sample_rate_hz: 1000..1500000, (N - 1) / fs <= chirp time
-  std::uint32_t chirp_time_us = 300;         ///< chirp_time_us: 50..3000
-  std::uint32_t chirp_repetition_us = 500;   ///< chirp_repetition_us: chirp_time_us..100000
-  std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< start_frequency_hz: 23e9..25e9
-  std::uint32_t bandwidth_hz = 200'000'000;  ///< bandwidth_hz: 1e6..250e6
-  float rx_spacing_m = 0.00622F;             ///< rx_spacing_m: (0, 0.02]
-  float angle_offset_deg = 0.0F;             ///< angle_offset_deg: -45..45, subtracted from the measured bearing
+  std::uint16_t chirps_per_frame = 16;       ///< chirps_per_frame: power of two
+  std::uint16_t samples_per_chirp = 64;      ///< samples_per_chirp: power of two
+  std::uint32_t sample_rate_hz = 213333;     ///< sample_rate_hz: (N - 1) / fs <= chirp time
+  std::uint32_t chirp_time_us = 300;         ///< chirp_time_us
+  std::uint32_t chirp_repetition_us = 500;   ///< chirp_repetition_us: >= chirp_time_us
+  std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< start_frequency_hz
+  std::uint32_t bandwidth_hz = 200'000'000;  ///< bandwidth_hz
+  float rx_spacing_m = 0.00622F;             ///< rx_spacing_m
+  float angle_offset_deg = 0.0F;             ///< angle_offset_deg: subtracted from the measured bearing
   bool iq_swap = false;                      ///< iq_swap: x = Q + jI instead of I + jQ
   bool rx_swap = false;                      ///< rx_swap: the frame's second RX block is RX1
 
   WindowKind range_window = WindowKind::kHann;    ///< range_window
   WindowKind doppler_window = WindowKind::kHann;  ///< doppler_window
-  float chebyshev_sidelobe_db = kDefaultChebyshevSidelobeDb;  ///< chebyshev_sidelobe_db: 30..100, for chebyshev windows
-  std::uint8_t range_zero_padding = 1;       ///< range_zero_padding: 1, 2 or 4; samples x padding <= 512
+  float chebyshev_sidelobe_db = kDefaultChebyshevSidelobeDb;  ///< chebyshev_sidelobe_db: for chebyshev windows
+  std::uint8_t range_zero_padding = 1;       ///< range_zero_padding: samples x padding <= 512
   ClutterRemoval clutter_removal = ClutterRemoval::kOff;  ///< clutter_removal
-  float clutter_alpha = 0.1F;                ///< clutter_alpha: (0, 1], background update weight per frame
+  float clutter_alpha = 0.1F;                ///< clutter_alpha: background update weight per frame
 
   CfarKind cfar_kind = CfarKind::kCellAveraging;  ///< cfar_kind
-  std::uint8_t cfar_guard_range = 1;         ///< cfar_guard_range: 0..8 cells each side
-  std::uint8_t cfar_train_range = 4;         ///< cfar_train_range: 0..16 cells each side
-  std::uint8_t cfar_guard_doppler = 1;       ///< cfar_guard_doppler: 0..8 cells each side
-  std::uint8_t cfar_train_doppler = 2;       ///< cfar_train_doppler: 0..16 cells each side
-  float cfar_pfa = 1.0e-4F;                  ///< cfar_pfa: 1e-9..1e-1, false-alarm probability per cell
-  float cfar_os_rank = 0.75F;                ///< cfar_os_rank: (0, 1], OS rank as a fraction of the training cells
-  float min_range_m = 0.3F;                  ///< min_range_m: >= 0
+  std::uint8_t cfar_guard_range = 1;         ///< cfar_guard_range: cells each side
+  std::uint8_t cfar_train_range = 4;         ///< cfar_train_range: cells each side
+  std::uint8_t cfar_guard_doppler = 1;       ///< cfar_guard_doppler: cells each side
+  std::uint8_t cfar_train_doppler = 2;       ///< cfar_train_doppler: cells each side; 1 <= 2 (train sums) <= max
+  float cfar_pfa = 1.0e-4F;                  ///< cfar_pfa: false-alarm probability per cell
+  float cfar_os_rank = 0.75F;                ///< cfar_os_rank: OS rank as a fraction of the training cells
+  float min_range_m = 0.3F;                  ///< min_range_m
   float max_range_m = 15.0F;                 ///< max_range_m: > min_range_m, <= c fs / (4 S) (half the complex band)
-  float max_clipped_fraction = 0.05F;        ///< max_clipped_fraction: 0..1, more clipped codes reject the frame
+  float max_clipped_fraction = 0.05F;        ///< max_clipped_fraction: more clipped codes reject the frame
 };
 
 enum class [[nodiscard]] DetectorStatus : std::uint8_t {

@@ -3,14 +3,17 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/app/gain_control_keys.hpp"
+
 namespace radavoid::fw {
 namespace {
 constexpr float kUnknown_m = std::numeric_limits<float>::infinity();
 }  // namespace
 
 GainControlStatus GainControl::init(const GainControlConfig& c) noexcept {
-  if (c.max_gain_code > kMaxGainCode || c.min_gain_code > c.max_gain_code || c.hold_frames == 0 ||
-      c.hold_frames > 1000 || !(c.raise_range_factor > 1.0F && c.raise_range_factor <= 10.0F)) {
+  // Each field's own range: gain_control_keys.hpp; here only the rule joining fields.
+  if (keys::first_out_of_range(kGainControlKeys, c) != nullptr ||
+      keys::first_out_of_range(kGainControlLimits, c) != nullptr || c.min_gain_code > c.max_gain_code) {
     return GainControlStatus::kInvalidConfig;
   }
   config_ = c;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/assert.hpp"
+#include "firmware/msp/link_keys.hpp"
 
 namespace radavoid::fw::msp {
 namespace {
@@ -27,72 +28,27 @@ LinkStatus FcLink::init(const LinkConfig& c) noexcept {
     invalid_field_ = field;
     return LinkStatus::kInvalidConfig;
   };
-  if (c.version != Version::kV1 && c.version != Version::kV2 && c.version != Version::kV2OverV1) {
-    return fail("msp_version");
-  }
-  if (c.rc_rate_hz < 5U || c.rc_rate_hz > 50U) return fail("msp_rc_rate_hz");
-  if (c.attitude_poll_hz > 50U) return fail("msp_attitude_hz");
-  if (c.altitude_poll_hz > 50U) return fail("msp_altitude_hz");
-  if (c.status_poll_hz > 50U) return fail("msp_status_hz");
-  if (c.rc_poll_hz < 1U || c.rc_poll_hz > 50U) return fail("msp_rc_poll_hz");
-  if (c.rangefinder_hz > 50U) return fail("msp_rangefinder_hz");
-  if (c.frame_budget_per_s < 10U || c.frame_budget_per_s > kMaxMspFramesPerSecond) return fail("msp_frame_budget");
+  // Each field's own range: link_keys.hpp; here only the rules joining fields.
+  const keys::KeyInfo* out_of_range = keys::first_out_of_range(kLinkKeys, c);
+  if (out_of_range == nullptr) out_of_range = keys::first_out_of_range(kLinkLimits, c);
+  if (out_of_range != nullptr) return fail(out_of_range->name.data());  // a string literal: NUL-terminated
   const std::uint32_t requests_hz = static_cast<std::uint32_t>(c.attitude_poll_hz) + c.altitude_poll_hz + c.rc_poll_hz +
                                     c.status_poll_hz + c.rangefinder_hz;
   if (c.rc_rate_hz + requests_hz > c.frame_budget_per_s) return fail("msp_frame_budget");
   const std::uint64_t rc_period_us = kUsPerS / c.rc_rate_hz;
-  if (c.min_frame_gap_us > 10000U || 2U * static_cast<std::uint64_t>(c.min_frame_gap_us) >= rc_period_us) {
-    return fail("msp_min_frame_gap_us");
-  }
-  // Channel order: a permutation of A, E, T, R.
-  std::array<int, 4> seen{};
+  if (2U * static_cast<std::uint64_t>(c.min_frame_gap_us) >= rc_period_us) return fail("msp_min_frame_gap_us");
+  // Channel order (a permutation of A, E, T, R): where each axis goes.
   std::array<std::size_t, 4> index{};  // roll, pitch, throttle, yaw
   for (std::size_t i = 0; i < 4U; ++i) {
-    int which = -1;
-    switch (c.channel_order[i]) {
-      case 'A':
-        which = 0;
-        break;
-      case 'E':
-        which = 1;
-        break;
-      case 'T':
-        which = 2;
-        break;
-      case 'R':
-        which = 3;
-        break;
-      default:
-        break;
-    }
-    if (which < 0 || seen[static_cast<std::size_t>(which)] != 0) return fail("rc_channel_order");
-    seen[static_cast<std::size_t>(which)] = 1;
-    index[static_cast<std::size_t>(which)] = i;
+    const char letter = c.channel_order[i];
+    index[letter == 'A' ? 0U : letter == 'E' ? 1U : letter == 'T' ? 2U : 3U] = i;
   }
-  if (c.rc_min_us < 750U || c.rc_max_us > 2250U || c.rc_min_us >= c.rc_max_us) return fail("rc_min_us");
+  if (c.rc_min_us >= c.rc_max_us) return fail("rc_min_us");
   if (c.neutral_us <= c.rc_min_us || c.neutral_us >= c.rc_max_us) return fail("rc_neutral_us");
-  if (c.throttle_policy != ThrottlePolicy::kNotCommanded && c.throttle_policy != ThrottlePolicy::kFixed) {
-    return fail("msp_throttle_policy");
-  }
   if (c.throttle_us < c.rc_min_us || c.throttle_us > c.rc_max_us) return fail("msp_throttle_us");
-  if (c.neutral_period_ms * kUsPerMs < rc_period_us || c.neutral_period_ms > 1000U) {
-    return fail("msp_neutral_period_ms");
-  }
-  if (c.resume_good_commands < 1U || c.resume_good_commands > 1000U) return fail("msp_resume_good_commands");
-  if (c.command_timeout_ms < 10U || c.command_timeout_ms > 1000U) return fail("msp_command_timeout_ms");
+  if (c.neutral_period_ms * kUsPerMs < rc_period_us) return fail("msp_neutral_period_ms");
   // While silent only the polls are answered: the timeout must span two of them.
-  if (c.fc_timeout_ms < 50U || c.fc_timeout_ms > 2000U ||
-      static_cast<std::uint64_t>(c.fc_timeout_ms) * requests_hz < 2000U) {
-    return fail("msp_fc_timeout_ms");
-  }
-  if (c.reply_timeout_ms < 10U || c.reply_timeout_ms > 1000U) return fail("msp_reply_timeout_ms");
-  if (c.handshake_retries < 1U || c.handshake_retries > 10U) return fail("msp_handshake_retries");
-  if (c.handshake_retry_ms < 100U || c.handshake_retry_ms > 10000U) return fail("msp_handshake_retry_ms");
-  if (c.verify_tolerance_us > 50U) return fail("msp_verify_tolerance_us");
-  if (c.verify_min_deflection_us < 1U || c.verify_min_deflection_us > 500U) {
-    return fail("msp_verify_min_deflection_us");
-  }
-  if (c.verify_mismatches < 1U || c.verify_mismatches > 20U) return fail("msp_verify_mismatches");
+  if (static_cast<std::uint64_t>(c.fc_timeout_ms) * requests_hz < 2000U) return fail("msp_fc_timeout_ms");
 
   config_ = c;
   rc_period_us_ = rc_period_us;

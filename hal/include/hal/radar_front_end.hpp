@@ -19,17 +19,19 @@ namespace radavoid::hal {
 /// Largest ADC code (12 bit).
 inline constexpr std::uint16_t kAdcMaxCode = 4095;
 
-/// What the front end is asked to do. Units in the names; ranges are checked
-/// by `validate()` and again by every implementation's `configure()`.
+/// What the front end is asked to do. Units in the names; each field's key
+/// name, range and meaning: kRadarKeys (hal/radar_config_keys.hpp), checked
+/// with the rules joining fields by `validate()` and again by every
+/// implementation's `configure()`.
 struct RadarConfig {
-  std::uint16_t chirps_per_frame = 16;      ///< kMinChirpsPerFrame..kMaxChirpsPerFrame, power of two
-  std::uint16_t samples_per_chirp = 64;     ///< kMinSamplesPerChirp..kMaxSamplesPerChirp, power of two
-  std::uint32_t sample_rate_hz = 213333;    ///< ADC rate during the up-chirp, up to 1.5 MS/s
-  std::uint32_t chirp_time_us = 300;        ///< up-chirp duration, 50..3000 us
-  std::uint32_t chirp_repetition_us = 500;  ///< chirp start to chirp start (PRT)
-  std::uint32_t frame_period_ms = 50;       ///< frame start to frame start
-  std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< ramp start, >= 24.025 GHz
-  std::uint32_t bandwidth_hz = 200'000'000;  ///< ramp span, 1..200 MHz, end <= 24.225 GHz
+  std::uint16_t chirps_per_frame = 16;      ///< power of two
+  std::uint16_t samples_per_chirp = 64;     ///< power of two, (N - 1) / fs <= chirp time
+  std::uint32_t sample_rate_hz = 213333;    ///< ADC rate during the up-chirp
+  std::uint32_t chirp_time_us = 300;        ///< up-chirp duration
+  std::uint32_t chirp_repetition_us = 500;  ///< chirp start to chirp start (PRT), >= chirp time + 200 us
+  std::uint32_t frame_period_ms = 50;       ///< frame start to frame start, holds chirps x PRT
+  std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< ramp start
+  std::uint32_t bandwidth_hz = 200'000'000;  ///< ramp span, end <= 24.225 GHz
   std::uint8_t pga_gain_code = 4;           ///< PGA112 gain code 0..7 = x1..x128
   bool tx_enabled = true;                   ///< power amplifier on
 };

@@ -24,12 +24,13 @@ namespace radavoid::fw {
 
 inline constexpr std::uint8_t kMaxGainCode = 7;  ///< PGA112: codes 0..7 = x1..x128
 
+/// Each field's range: gain_control_keys.hpp.
 struct GainControlConfig {
   bool enabled = true;               ///< [agc]
-  std::uint8_t min_gain_code = 0;    ///< [agc_min_gain_code] 0..max_gain_code
+  std::uint8_t min_gain_code = 0;    ///< [agc_min_gain_code] at most max_gain_code
   std::uint8_t max_gain_code = 4;    ///< the radar's configured pga_gain_code (never exceeded)
-  std::uint16_t hold_frames = 20;    ///< [agc_hold_frames] 1..1000: frames without clipping before a raise
-  float raise_range_factor = 2.0F;   ///< (1, 10]: see the file comment
+  std::uint16_t hold_frames = 20;    ///< [agc_hold_frames] frames without clipping before a raise
+  float raise_range_factor = 2.0F;   ///< see the file comment
 };
 
 enum class [[nodiscard]] GainControlStatus : std::uint8_t {

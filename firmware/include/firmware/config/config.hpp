@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// The firmware's configuration: every stage's parameters in one struct,
-/// filled from the documented key = value text (interfaces.md) — a file on
-/// the host, the serial configuration command on the board — with each
-/// key's type and range checked here, in one place, and cross-field rules
+/// filled from the documented key = value text (docs/configuration.md,
+/// generated from the key tables) — a file on the host, the serial
+/// configuration command on the board — with each key's type and range
+/// checked against the stage's own key table, and the rules joining keys
 /// checked by each stage's own validation.
 ///
 /// Loading is transactional: a text with any error changes nothing.
@@ -17,6 +18,7 @@
 #include "avoidance/command_shaper.hpp"
 #include "avoidance/planner.hpp"
 #include "common/capacities.hpp"
+#include "common/config_key.hpp"
 #include "common/text_writer.hpp"
 #include "dsp/detector.hpp"
 #include "firmware/app/gain_control.hpp"
@@ -27,17 +29,17 @@
 
 namespace radavoid::fw::config {
 
-/// The application's own settings (firmware/app).
+/// The application's own settings (firmware/app); ranges: kAppKeys in config.cpp.
 struct AppConfig {
-  float cruise_speed_mps = 0.8F;          ///< [cruise_speed_mps] [0, 20]: desired speed straight ahead (paper: 0.8)
-  std::uint32_t log_health_period_ms = 1000;  ///< [log_health_period_ms] 100..60000
+  float cruise_speed_mps = 0.8F;          ///< [cruise_speed_mps] desired speed straight ahead (paper: 0.8)
+  std::uint32_t log_health_period_ms = 1000;  ///< [log_health_period_ms]
   bool log_detections = true;             ///< [log_detections]
   bool log_tracks = true;                 ///< [log_tracks]
   bool log_commands = true;               ///< [log_commands]
-  /// [fc_velocity_lag_s] (0, 5]: time constant of the FC's velocity loop, for
+  /// [fc_velocity_lag_s] time constant of the FC's velocity loop, for
   /// the own-velocity estimate from the commands (iNav position hold ~0.4 s).
   float fc_velocity_lag_s = 0.4F;
-  /// [track_return_gain_per_s] [0, 5]: sideways speed back to the original line
+  /// [track_return_gain_per_s] sideways speed back to the original line
   /// per metre of offset (0: keep flying parallel after an avoidance).
   float track_return_gain_per_s = 0.5F;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
@@ -95,35 +97,41 @@ struct ConfigReport {
   std::uint16_t keys_set = 0;
 };
 
-enum class KeyType : std::uint8_t {
-  kU8,
-  kU16,
-  kU32,
-  kU64,
-  kF32,
-  kBool,
-  kEnum,          ///< one of `names`, stored as its index in a u8-sized enum
-  kChannelOrder,  ///< four letters, a permutation of A E T R (std::array<char, 4>)
+/// A key's name, type, range and meaning (common/config_key.hpp). Each
+/// stage's keys are in a table beside its configuration struct
+/// (hal/radar_config_keys.hpp, dsp/detector_keys.hpp, tracking/tracker_keys.hpp,
+/// tracking/ego_velocity_keys.hpp, avoidance/planner_keys.hpp,
+/// avoidance/command_shaper_keys.hpp, firmware/msp/link_keys.hpp,
+/// firmware/app/gain_control_keys.hpp; the application's own in config.cpp):
+/// the stage checks the same ranges, so each is written once.
+using KeyInfo = keys::KeyInfo;
+using KeyType = keys::KeyType;
+
+/// Every key, in the order `write_config_text` prints them (the stages'
+/// tables one after the other): indexable and iterable like a span.
+class KeyList {
+ public:
+  class Iterator {
+   public:
+    constexpr explicit Iterator(std::size_t i) noexcept : i_(i) {}
+    const KeyInfo& operator*() const noexcept { return KeyList{}[i_]; }
+    Iterator& operator++() noexcept {
+      ++i_;
+      return *this;
+    }
+    bool operator==(const Iterator&) const noexcept = default;
+
+   private:
+    std::size_t i_;
+  };
+  [[nodiscard]] std::size_t size() const noexcept;
+  [[nodiscard]] bool empty() const noexcept { return size() == 0; }
+  [[nodiscard]] const KeyInfo& operator[](std::size_t i) const noexcept;  ///< i < size()
+  [[nodiscard]] Iterator begin() const noexcept { return Iterator(0); }
+  [[nodiscard]] Iterator end() const noexcept { return Iterator(size()); }
 };
 
-/// One configuration key: its name, type, allowed range and meaning.
-struct KeyInfo {
-  std::string_view name;
-  KeyType type;
-  std::int64_t min_int;   ///< integer types: allowed range, inclusive
-  std::int64_t max_int;
-  float min_f32;          ///< kF32: allowed range
-  float max_f32;
-  bool power_of_two;      ///< integer must also be a power of two
-  bool min_exclusive;     ///< kF32: the lower bound itself is not allowed
-  bool max_exclusive;     ///< kF32: the upper bound itself is not allowed
-  std::span<const std::string_view> names;  ///< kEnum: the allowed values, in enum order
-  std::string_view meaning;  ///< unit and description (for `help` and the README)
-  void* (*field)(FirmwareConfig&) noexcept;  ///< the value's address in a configuration
-};
-
-/// Every key, in the order `write_config_text` prints them.
-[[nodiscard]] std::span<const KeyInfo> keys() noexcept;
+[[nodiscard]] KeyList keys() noexcept;
 
 /// Applies a whole key = value text. On any error nothing changes and the
 /// report lists the errors (unknown keys and out-of-range values name the key

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The planner's configuration keys and the ranges of its other fields
+/// (name, range, meaning), written here once: Planner::init checks these
+/// ranges with the tables and adds only the rules that join several fields;
+/// the firmware's key = value parser (firmware/config) uses kPlannerKeys.
+
+#include <string_view>
+
+#include "avoidance/planner.hpp"
+#include "common/config_key.hpp"
+
+namespace radavoid::avoidance {
+
+inline constexpr std::string_view kPlannerModeNames[] = {"vo", "sidestep"};
+inline constexpr std::string_view kPreferredSideNames[] = {"right", "left"};
+static_assert(static_cast<int>(PlannerMode::kSidestep) == 1);
+static_assert(static_cast<int>(PreferredSide::kLeft) == 1);
+
+using PlannerKey = keys::Key<PlannerConfig>;
+
+/// The keys, in the order the configuration text lists them.
+inline constexpr PlannerKey kPlannerKeys[] = {
+    keys::enum_key<&PlannerConfig::mode>("avoid_mode", kPlannerModeNames, "velocity obstacles or the paper's sidestep"),
+    keys::float_key("vehicle_radius_m", &PlannerConfig::vehicle_radius_m, 0.0F, true, 2.0F, false, "vehicle radius, m"),
+    keys::float_key("obstacle_radius_m", &PlannerConfig::obstacle_radius_m, 0.0F, false, 5.0F, false,
+                    "assumed obstacle radius, m"),
+    keys::float_key("safety_margin_m", &PlannerConfig::safety_margin_m, 0.0F, false, 2.0F, false,
+                    "clearance added to every obstacle, m"),
+    keys::float_key("avoid_k_sigma", &PlannerConfig::k_sigma, 0.0F, false, 5.0F, false, "growth per position sigma"),
+    keys::float_key("avoid_horizon_s", &PlannerConfig::horizon_s, 0.2F, false, 10.0F, false,
+                    "velocity obstacle horizon, s"),
+    keys::float_key("max_speed_mps", &PlannerConfig::max_speed_mps, 0.0F, true, 20.0F, false,
+                    "largest commanded speed, m/s"),
+    keys::float_key("max_accel_mps2", &PlannerConfig::max_accel_mps2, 0.0F, true, 20.0F, false,
+                    "largest commanded acceleration, m/s^2"),
+    keys::enum_key<&PlannerConfig::preferred_side>("avoid_preferred_side", kPreferredSideNames,
+                                                   "side taken when the geometry does not choose"),
+    keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
+                    "sidestep: time to collision that triggers, s"),
+    keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,
+                    "sidestep: sideways distance, m"),
+    keys::float_key("sidestep_speed_mps", &PlannerConfig::sidestep_speed_mps, 0.0F, true, 20.0F, false,
+                    "sidestep: sideways speed, m/s (at most max_speed_mps)"),
+};
+
+/// The fields without a configuration key: their ranges, checked by init() like the keys'.
+inline constexpr PlannerKey kPlannerLimits[] = {
+    keys::float_key("avoid_max_dt_s", &PlannerConfig::max_dt_s, 0.0F, true, 1.0F, false,
+                    "a longer step is invalid input, s"),
+    keys::float_key("avoid_hysteresis_mps", &PlannerConfig::hysteresis_mps, 0.0F, false, 5.0F, false,
+                    "cost added for switching side, m/s"),
+    keys::float_key("avoid_hysteresis_ttc_s", &PlannerConfig::hysteresis_s, 0.0F, false, 5.0F, false,
+                    "cost added for switching side when every choice collides, s"),
+    keys::float_key("avoid_defer_penalty_mps", &PlannerConfig::defer_penalty_mps, 0.0F, false, 5.0F, false,
+                    "cost of a velocity admissible only beyond the horizon, m/s"),
+    keys::integer_key("avoid_side_memory", &PlannerConfig::side_memory_steps, 1, 10000, "steps a side is remembered"),
+};
+
+}  // namespace radavoid::avoidance
