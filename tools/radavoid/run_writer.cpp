@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
+
+#include "firmware/app/health_counters.hpp"
 
 namespace radavoid::tools {
 namespace {
@@ -54,7 +57,7 @@ bool RunWriter::open(const std::string& dir, std::string& error) {
                        "frame,t_s,mode,avoiding,vx_cmd_mps,vy_cmd_mps,yaw_rate_cmd_dps,rc1,rc2,rc3,rc4,rc5,rc6,rc7,rc8\n",
                        error);
   if (commands_ == nullptr) return false;
-  health_ = open_csv(dir + "/health.csv", "frame,t_s,counter_id,value\n", error);
+  health_ = open_csv(dir + "/health.csv", "frame,t_s,counter_id,counter,value\n", error);
   if (health_ == nullptr) return false;
   events_ = open_csv(dir + "/events.csv", "frame,t_s,severity,text\n", error);
   return events_ != nullptr;
@@ -63,8 +66,10 @@ bool RunWriter::open(const std::string& dir, std::string& error) {
 void RunWriter::health(const fw::log::RecordHeader& h, const fw::log::HealthRecord& r) {
   if (health_ == nullptr) return;
   for (std::size_t i = 0; i < r.count && i < r.counters.size(); ++i) {
-    std::fprintf(health_, "%u,%.6f,%u,%u\n", h.frame, seconds(h.timestamp_us), static_cast<unsigned>(r.counters[i].id),
-                 r.counters[i].value);
+    // The counter's name from the firmware's table (empty for an id a newer firmware added).
+    const std::string_view name = fw::health_counter_name(r.counters[i].id);
+    std::fprintf(health_, "%u,%.6f,%u,%.*s,%u\n", h.frame, seconds(h.timestamp_us),
+                 static_cast<unsigned>(r.counters[i].id), static_cast<int>(name.size()), name.data(), r.counters[i].value);
     ++rows_;
   }
 }

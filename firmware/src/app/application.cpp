@@ -467,39 +467,7 @@ void Application::write_health(std::uint64_t now_us) noexcept {
   const hal::RadarHealth radar = ports_.radar.health();
   const msp::LinkCounters& link = link_.counters();
   log::HealthRecord h;
-  const log::HealthCounter counters[] = {
-      {kHealthFrames, health_.frames},
-      {kHealthFramesRejected, health_.frames_rejected},
-      {kHealthStageErrors, health_.stage_errors},
-      {kHealthRadarTimeouts, health_.radar_timeouts},
-      {kHealthCommands, health_.commands},
-      {kHealthNoCommands, health_.no_commands},
-      {kHealthAvoiding, health_.avoiding_frames},
-      {kHealthLogDropped, health_.log_dropped},
-      {kHealthRadarOverruns, radar.overruns},
-      {kHealthRadarChipFaults, radar.chip_faults},
-      {kHealthMspFramesSent, link.frames_sent},
-      {kHealthMspRepliesOk, link.replies},
-      {kHealthMspFailsafes, link.failsafe_entries},
-      {kHealthFramesMissed, health_.frames_missed},
-      {kHealthStuckChannelFrames, health_.stuck_channel_frames},
-      {kHealthNonFiniteOutputs, health_.nonfinite_outputs},
-      {kHealthRadarFaults, health_.radar_faults},
-      {kHealthRadarRestarts, health_.radar_restarts},
-      {kHealthMspErrorReplies, link.error_replies},
-      {kHealthMspRcRejected, link.rc_rejected},
-      {kHealthMspFcLost, link.fc_lost},
-      {kHealthMspPortStalls, link.port_stalls},
-      {kHealthMspTxRefused, link.tx_refused},
-      {kHealthHostCommands, health_.host_commands},
-      {kHealthReconfigurations, health_.reconfigurations},
-      {kHealthReconfigureSkipped, health_.reconfigure_frames_skipped},
-      {kHealthFramesRecorded, health_.frames_recorded},
-      {kHealthRecordDropped, health_.record_dropped},
-      {kHealthRecordErrors, health_.record_errors},
-  };
-  static_assert(sizeof(counters) / sizeof(counters[0]) <= kMaxHealthCounters);
-  for (const auto& c : counters) h.counters[h.count++] = c;
+  for (const HealthCounterInfo& c : kHealthCounters) h.counters[h.count++] = {c.id, c.value(health_, radar, link)};
   write_log_frame(log_.health(last_.detections.frame_sequence, now_us, h, log_buffer_));
 }
 

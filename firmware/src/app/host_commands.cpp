@@ -42,6 +42,14 @@ const char* source_name(config::LoadSource s) noexcept {
   return "?";
 }
 
+// The longest health reply: every counter at 10 digits, the longest state names.
+constexpr std::size_t longest_health_text() noexcept {
+  std::size_t n = std::string_view("recording=1 stream=identifying config=flash_bank0").size();
+  for (const HealthCounterInfo& c : kHealthCounters) n += c.name.size() + 12;  // '=', 10 digits, ' '
+  return n;
+}
+static_assert(longest_health_text() <= kMaxHostReplyChars, "the health reply fits in one reply");
+
 }  // namespace
 
 void Application::service_host(std::uint64_t now_us) noexcept {
@@ -228,39 +236,10 @@ void Application::finish_quiesce(std::uint64_t now_us) noexcept {
 void Application::write_health_text(TextWriter& w) const noexcept {
   const hal::RadarHealth radar = ports_.radar.health();
   const msp::LinkCounters& link = link_.counters();
-  // "name=value " per counter, in this order (the host tools read it), from
-  // one table and one loop: as a chain of inlined calls it took 13.6 KB of flash.
-  struct Counter {
-    std::string_view name;  ///< with its '='
-    std::uint32_t value;
-  };
-  const Counter counters[] = {
-      {"frames=", health_.frames},
-      {"rejected=", health_.frames_rejected},
-      {"stage_errors=", health_.stage_errors},
-      {"radar_timeouts=", health_.radar_timeouts},
-      {"radar_overruns=", radar.overruns},
-      {"chip_faults=", radar.chip_faults},
-      {"commands=", health_.commands},
-      {"no_commands=", health_.no_commands},
-      {"avoiding=", health_.avoiding_frames},
-      {"log_records=", health_.log_records},
-      {"log_dropped=", health_.log_dropped},
-      {"msp_sent=", link.frames_sent},
-      {"msp_replies=", link.replies},
-      {"msp_failsafes=", link.failsafe_entries},
-      {"host_commands=", health_.host_commands},
-      {"host_bad_frames=", health_.host_bad_frames},
-      {"replies_dropped=", health_.host_replies_dropped},
-      {"reconfigurations=", health_.reconfigurations},
-      {"reconfig_skipped=", health_.reconfigure_frames_skipped},
-      {"saves=", health_.saves},
-      {"recording=", recording_ ? 1U : 0U},
-      {"recorded=", health_.frames_recorded},
-      {"record_dropped=", health_.record_dropped},
-      {"record_errors=", health_.record_errors},
-  };
-  for (const Counter& c : counters) w.text(c.name).u64(c.value).text(" ");
+  // "name=value " per counter, in the order of kHealthCounters (the host tools read it), then whether
+  // frames are being recorded, the stream state and the configuration's source.
+  for (const HealthCounterInfo& c : kHealthCounters) w.text(c.name).text("=").u64(c.value(health_, radar, link)).text(" ");
+  w.text("recording=").u64(recording_ ? 1U : 0U).text(" ");
   w.text("stream=").text(stream_name(link_.telemetry().stream));
   w.text(" config=").text(source_name(config_source_));
 }

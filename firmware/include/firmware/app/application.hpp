@@ -30,6 +30,7 @@
 #include "dsp/detector.hpp"
 #include "firmware/app/stage_checks.hpp"
 #include "firmware/app/gain_control.hpp"
+#include "firmware/app/health_counters.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/config/config_store.hpp"
 #include "firmware/hostlink/host_command.hpp"
@@ -61,71 +62,6 @@ enum class [[nodiscard]] AppStatus : std::uint8_t {
   kOk = 0,
   kInvalidConfig,  ///< the configuration (or a stage's init) was refused: see the ConfigError
   kRadarError,     ///< the front end refused its configuration or did not start
-};
-
-/// Health counters (never reset while running); also sent as a health record.
-struct AppHealth {
-  std::uint32_t frames = 0;            ///< frames taken from the front end
-  std::uint32_t frames_rejected = 0;   ///< the detector refused the frame (size, codes, clipped, silent)
-  std::uint32_t stage_errors = 0;      ///< tracker, planner or shaper refused their input
-  std::uint32_t radar_timeouts = 0;    ///< no frame for two frame periods (counted once per outage)
-  std::uint32_t commands = 0;          ///< valid commands handed to the link
-  std::uint32_t no_commands = 0;       ///< "no command" handed to the link
-  std::uint32_t avoiding_frames = 0;
-  std::uint32_t ego_from_radar = 0;    ///< frames whose own velocity came from the radar estimate
-  std::uint32_t log_records = 0;       ///< log records written
-  std::uint32_t log_dropped = 0;       ///< log records dropped (the log port was full)
-  std::uint32_t events = 0;            ///< event records made (handshake results, configuration source)
-  std::uint32_t frames_missed = 0;     ///< frames missing between two frames' timestamps (> 1.5 periods apart)
-  std::uint32_t stuck_channel_frames = 0;  ///< frames rejected because an ADC channel was constant (stuck_adc_channel)
-  std::uint32_t nonfinite_outputs = 0;     ///< a stage's output held a NaN or infinity (that stage started afresh)
-  std::uint32_t radar_faults = 0;      ///< chip faults or overruns the front end reported (each a faulted control step)
-  std::uint32_t radar_restarts = 0;    ///< the front end programmed again after a chip fault
-  std::uint32_t radar_restart_failures = 0;  ///< reprogramming refused (retried every frame period)
-  // The host link (commands and raw-frame recording on the log port).
-  std::uint32_t host_commands = 0;         ///< valid command frames handled
-  std::uint32_t host_bad_frames = 0;       ///< command frames ignored (CRC, COBS, type, overlong)
-  std::uint32_t host_replies_dropped = 0;  ///< replies the port never took
-  std::uint32_t reconfigurations = 0;      ///< configurations applied by `set` / `defaults`
-  std::uint32_t reconfigure_frames_skipped = 0;  ///< frames not processed while re-configuring or saving (no command to the FC meanwhile)
-  std::uint32_t saves = 0;                 ///< successful `save`s
-  std::uint32_t frames_recorded = 0;       ///< raw-frame records sent
-  std::uint32_t record_dropped = 0;        ///< frames not recorded: the port had no room (or a reply was waiting)
-  std::uint32_t record_errors = 0;         ///< frames not recorded: too large, bad, or a broken record
-  std::uint32_t gain_changes = 0;      ///< IF gain changes by the AGC (radar reconfigured)
-};
-
-/// Health counter ids in the log's health records.
-enum HealthId : std::uint8_t {
-  kHealthFrames = 1,
-  kHealthFramesRejected,
-  kHealthStageErrors,
-  kHealthRadarTimeouts,
-  kHealthCommands,
-  kHealthNoCommands,
-  kHealthAvoiding,
-  kHealthLogDropped,
-  kHealthRadarOverruns,
-  kHealthRadarChipFaults,
-  kHealthMspFramesSent,
-  kHealthMspRepliesOk,
-  kHealthMspFailsafes,
-  kHealthFramesMissed,
-  kHealthStuckChannelFrames,
-  kHealthNonFiniteOutputs,
-  kHealthRadarFaults,
-  kHealthRadarRestarts,
-  kHealthMspErrorReplies,
-  kHealthMspRcRejected,
-  kHealthMspFcLost,
-  kHealthMspPortStalls,
-  kHealthMspTxRefused,
-  kHealthHostCommands,
-  kHealthReconfigurations,
-  kHealthReconfigureSkipped,
-  kHealthFramesRecorded,
-  kHealthRecordDropped,
-  kHealthRecordErrors,
 };
 
 /// The results of the last processed frame (what replay writes to its CSVs).
