@@ -1,3 +1,8 @@
 radavoid_gtest(radavoid_tool_tests SOURCES test_cli.cpp test_capture.cpp test_oda_csv.cpp test_config_command.cpp test_replay.cpp test_sim_command.cpp
   test_replay_reproduces_sim.cpp test_plot.cpp test_soak.cpp test_host_link.cpp LIBS radavoid_tool_core
   radavoid_tool_test_support)
+
+# docs/configuration.md is generated from the key tables: the committed page must be what the code produces.
+add_test(NAME GeneratedDocs.ConfigurationPageMatchesTheKeyTables
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:radavoid> "-DARGS=config;--keys-markdown"
+                 -DPAGE=${PROJECT_SOURCE_DIR}/docs/configuration.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_page.cmake)
