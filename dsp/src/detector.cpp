@@ -6,9 +6,9 @@
 #include <cstring>
 
 #include "common/physics.hpp"
+#include "common/portable_math.hpp"
 #include "dsp/detector_keys.hpp"
 #include "dsp/fft.hpp"
-#include "common/portable_math.hpp"
 #include "dsp/simd.hpp"
 
 namespace radavoid::dsp {

@@ -25,14 +25,22 @@ const std::vector<OptionSpec> kOptions = {
 
 const char* type_name(fw::config::KeyType t) {
   switch (t) {
-    case fw::config::KeyType::kU8: return "u8";
-    case fw::config::KeyType::kU16: return "u16";
-    case fw::config::KeyType::kU32: return "u32";
-    case fw::config::KeyType::kU64: return "u64";
-    case fw::config::KeyType::kF32: return "f32";
-    case fw::config::KeyType::kBool: return "bool";
-    case fw::config::KeyType::kEnum: return "enum";
-    case fw::config::KeyType::kChannelOrder: return "channels";
+    case fw::config::KeyType::kU8:
+      return "u8";
+    case fw::config::KeyType::kU16:
+      return "u16";
+    case fw::config::KeyType::kU32:
+      return "u32";
+    case fw::config::KeyType::kU64:
+      return "u64";
+    case fw::config::KeyType::kF32:
+      return "f32";
+    case fw::config::KeyType::kBool:
+      return "bool";
+    case fw::config::KeyType::kEnum:
+      return "enum";
+    case fw::config::KeyType::kChannelOrder:
+      return "channels";
   }
   return "?";
 }
@@ -109,7 +117,8 @@ int config_main(int argc, const char* const argv[]) {
       TextWriter w(buf);
       (void)fw::config::write_config_value(*defaults, k.name, w);
       std::string range = allowed(k);
-      for (std::size_t p = range.find('|'); p != std::string::npos; p = range.find('|', p + 2)) range.replace(p, 1, "\\|");
+      for (std::size_t p = range.find('|'); p != std::string::npos; p = range.find('|', p + 2))
+        range.replace(p, 1, "\\|");
       std::printf("| `%.*s` | %s | %s | `%.*s` | %.*s |\n", static_cast<int>(k.name.size()), k.name.data(),
                   type_name(k.type), range.c_str(), static_cast<int>(w.size()), buf.data(),
                   static_cast<int>(k.meaning.size()), k.meaning.data());

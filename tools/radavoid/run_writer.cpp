@@ -69,7 +69,8 @@ void RunWriter::health(const fw::log::RecordHeader& h, const fw::log::HealthReco
     // The counter's name from the firmware's table (empty for an id a newer firmware added).
     const std::string_view name = fw::health_counter_name(r.counters[i].id);
     std::fprintf(health_, "%u,%.6f,%u,%.*s,%u\n", h.frame, seconds(h.timestamp_us),
-                 static_cast<unsigned>(r.counters[i].id), static_cast<int>(name.size()), name.data(), r.counters[i].value);
+                 static_cast<unsigned>(r.counters[i].id), static_cast<int>(name.size()), name.data(),
+                 r.counters[i].value);
     ++rows_;
   }
 }

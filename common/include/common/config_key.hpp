@@ -33,21 +33,21 @@ enum class KeyType : std::uint8_t {
 struct KeyInfo {
   std::string_view name;  ///< made from a string literal, so name.data() is NUL-terminated
   KeyType type;
-  std::int64_t min_int;   ///< integer types: allowed range, inclusive
+  std::int64_t min_int;  ///< integer types: allowed range, inclusive
   std::int64_t max_int;
-  float min_f32;          ///< kF32: allowed range
+  float min_f32;  ///< kF32: allowed range
   float max_f32;
-  bool power_of_two;      ///< integer must also be a power of two
-  bool min_exclusive;     ///< kF32: the lower bound itself is not allowed
-  bool max_exclusive;     ///< kF32: the upper bound itself is not allowed
+  bool power_of_two;                        ///< integer must also be a power of two
+  bool min_exclusive;                       ///< kF32: the lower bound itself is not allowed
+  bool max_exclusive;                       ///< kF32: the upper bound itself is not allowed
   std::span<const std::string_view> names;  ///< kEnum: the allowed values, in enum order
-  std::string_view meaning;  ///< unit and description (for `help` and docs/configuration.md)
+  std::string_view meaning;                 ///< unit and description (for `help` and docs/configuration.md)
 };
 
 /// A value of any key type, as read from or written to a field.
 struct KeyValue {
-  std::uint64_t integer = 0;  ///< kU8..kU64, kBool (0/1), kEnum (the index)
-  float real = 0.0F;          ///< kF32
+  std::uint64_t integer = 0;      ///< kU8..kU64, kBool (0/1), kEnum (the index)
+  float real = 0.0F;              ///< kF32
   std::array<char, 4> letters{};  ///< kChannelOrder
 };
 
@@ -140,8 +140,8 @@ constexpr auto enum_key(const char* name, std::span<const std::string_view> name
   using C = typename detail::MemberOf<decltype(M)>::Class;
   using E = typename detail::MemberOf<decltype(M)>::Type;
   static_assert(std::is_enum_v<E> && sizeof(E) == 1, "enum keys are u8-sized enum fields");
-  return Key<C>{{name, KeyType::kEnum, 0, static_cast<std::int64_t>(names.size()) - 1, 0.0F, 0.0F, false, false,
-                 false, names, meaning},
+  return Key<C>{{name, KeyType::kEnum, 0, static_cast<std::int64_t>(names.size()) - 1, 0.0F, 0.0F, false, false, false,
+                 names, meaning},
                 EnumAccess<C>{&detail::get_enum<M>, &detail::set_enum<M>}};
 }
 /// Four letters, a permutation of A E T R.
@@ -156,14 +156,30 @@ template <class C>
 [[nodiscard]] KeyValue get(const Key<C>& k, const C& c) noexcept {
   KeyValue v;
   switch (k.info.type) {
-    case KeyType::kU8: v.integer = c.*k.member.u8; break;
-    case KeyType::kU16: v.integer = c.*k.member.u16; break;
-    case KeyType::kU32: v.integer = c.*k.member.u32; break;
-    case KeyType::kU64: v.integer = c.*k.member.u64; break;
-    case KeyType::kF32: v.real = c.*k.member.f32; break;
-    case KeyType::kBool: v.integer = (c.*k.member.boolean) ? 1U : 0U; break;
-    case KeyType::kEnum: v.integer = k.member.enumeration.get(c); break;
-    case KeyType::kChannelOrder: v.letters = c.*k.member.letters; break;
+    case KeyType::kU8:
+      v.integer = c.*k.member.u8;
+      break;
+    case KeyType::kU16:
+      v.integer = c.*k.member.u16;
+      break;
+    case KeyType::kU32:
+      v.integer = c.*k.member.u32;
+      break;
+    case KeyType::kU64:
+      v.integer = c.*k.member.u64;
+      break;
+    case KeyType::kF32:
+      v.real = c.*k.member.f32;
+      break;
+    case KeyType::kBool:
+      v.integer = (c.*k.member.boolean) ? 1U : 0U;
+      break;
+    case KeyType::kEnum:
+      v.integer = k.member.enumeration.get(c);
+      break;
+    case KeyType::kChannelOrder:
+      v.letters = c.*k.member.letters;
+      break;
   }
   return v;
 }
@@ -172,14 +188,30 @@ template <class C>
 template <class C>
 void set(const Key<C>& k, C& c, const KeyValue& v) noexcept {
   switch (k.info.type) {
-    case KeyType::kU8: c.*k.member.u8 = static_cast<std::uint8_t>(v.integer); break;
-    case KeyType::kU16: c.*k.member.u16 = static_cast<std::uint16_t>(v.integer); break;
-    case KeyType::kU32: c.*k.member.u32 = static_cast<std::uint32_t>(v.integer); break;
-    case KeyType::kU64: c.*k.member.u64 = v.integer; break;
-    case KeyType::kF32: c.*k.member.f32 = v.real; break;
-    case KeyType::kBool: c.*k.member.boolean = v.integer != 0U; break;
-    case KeyType::kEnum: k.member.enumeration.set(c, static_cast<std::uint8_t>(v.integer)); break;
-    case KeyType::kChannelOrder: c.*k.member.letters = v.letters; break;
+    case KeyType::kU8:
+      c.*k.member.u8 = static_cast<std::uint8_t>(v.integer);
+      break;
+    case KeyType::kU16:
+      c.*k.member.u16 = static_cast<std::uint16_t>(v.integer);
+      break;
+    case KeyType::kU32:
+      c.*k.member.u32 = static_cast<std::uint32_t>(v.integer);
+      break;
+    case KeyType::kU64:
+      c.*k.member.u64 = v.integer;
+      break;
+    case KeyType::kF32:
+      c.*k.member.f32 = v.real;
+      break;
+    case KeyType::kBool:
+      c.*k.member.boolean = v.integer != 0U;
+      break;
+    case KeyType::kEnum:
+      k.member.enumeration.set(c, static_cast<std::uint8_t>(v.integer));
+      break;
+    case KeyType::kChannelOrder:
+      c.*k.member.letters = v.letters;
+      break;
   }
 }
 

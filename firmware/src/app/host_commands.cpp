@@ -238,7 +238,8 @@ void Application::write_health_text(TextWriter& w) const noexcept {
   const msp::LinkCounters& link = link_.counters();
   // "name=value " per counter, in the order of kHealthCounters (the host tools read it), then whether
   // frames are being recorded, the stream state and the configuration's source.
-  for (const HealthCounterInfo& c : kHealthCounters) w.text(c.name).text("=").u64(c.value(health_, radar, link)).text(" ");
+  for (const HealthCounterInfo& c : kHealthCounters)
+    w.text(c.name).text("=").u64(c.value(health_, radar, link)).text(" ");
   w.text("recording=").u64(recording_ ? 1U : 0U).text(" ");
   w.text("stream=").text(stream_name(link_.telemetry().stream));
   w.text(" config=").text(source_name(config_source_));

@@ -36,15 +36,24 @@ inline constexpr keys::Key<AppConfig> kAppKeys[] = {
 // Where each stage's configuration lives in FirmwareConfig (each type once).
 template <class C, class F>
 constexpr auto& part(F& c) noexcept {
-  if constexpr (std::is_same_v<C, hal::RadarConfig>) return c.radar;
-  else if constexpr (std::is_same_v<C, dsp::DetectorConfig>) return c.detector;
-  else if constexpr (std::is_same_v<C, tracking::TrackerConfig>) return c.tracker;
-  else if constexpr (std::is_same_v<C, tracking::EgoVelocityConfig>) return c.ego;
-  else if constexpr (std::is_same_v<C, avoidance::PlannerConfig>) return c.planner;
-  else if constexpr (std::is_same_v<C, avoidance::ShaperConfig>) return c.shaper;
-  else if constexpr (std::is_same_v<C, msp::LinkConfig>) return c.link;
-  else if constexpr (std::is_same_v<C, AppConfig>) return c.app;
-  else if constexpr (std::is_same_v<C, GainControlConfig>) return c.app.agc;
+  if constexpr (std::is_same_v<C, hal::RadarConfig>)
+    return c.radar;
+  else if constexpr (std::is_same_v<C, dsp::DetectorConfig>)
+    return c.detector;
+  else if constexpr (std::is_same_v<C, tracking::TrackerConfig>)
+    return c.tracker;
+  else if constexpr (std::is_same_v<C, tracking::EgoVelocityConfig>)
+    return c.ego;
+  else if constexpr (std::is_same_v<C, avoidance::PlannerConfig>)
+    return c.planner;
+  else if constexpr (std::is_same_v<C, avoidance::ShaperConfig>)
+    return c.shaper;
+  else if constexpr (std::is_same_v<C, msp::LinkConfig>)
+    return c.link;
+  else if constexpr (std::is_same_v<C, AppConfig>)
+    return c.app;
+  else if constexpr (std::is_same_v<C, GainControlConfig>)
+    return c.app.agc;
 }
 
 // One stage's key table, seen through FirmwareConfig.
@@ -58,17 +67,20 @@ struct Group {
 template <const auto& Table>
 constexpr Group group() noexcept {
   using C = typename std::remove_cvref_t<decltype(Table[0])>::Config;
-  return {std::size(Table), [](std::size_t i) noexcept -> const KeyInfo& { return Table[i].info; },
-          [](std::size_t i, const FirmwareConfig& c) noexcept { return keys::get(Table[i], part<C>(c)); },
-          [](std::size_t i, FirmwareConfig& c, const keys::KeyValue& v) noexcept { keys::set(Table[i], part<C>(c), v); }};
+  return {
+      std::size(Table), [](std::size_t i) noexcept -> const KeyInfo& { return Table[i].info; },
+      [](std::size_t i, const FirmwareConfig& c) noexcept { return keys::get(Table[i], part<C>(c)); },
+      [](std::size_t i, FirmwareConfig& c, const keys::KeyValue& v) noexcept { keys::set(Table[i], part<C>(c), v); }};
 }
 
 // Every key, in the order `write_config_text` prints them: the stages' own
 // tables, where each key's range is written once.
 constexpr Group kGroups[] = {
-    group<hal::kRadarKeys>(),         group<dsp::kDetectorKeys>(),   group<tracking::kTrackerKeys>(),
-    group<tracking::kEgoVelocityKeys>(), group<avoidance::kPlannerKeys>(), group<avoidance::kShaperKeys>(),
-    group<msp::kLinkKeys>(),          group<kAppKeys>(),             group<kGainControlKeys>(),
+    group<hal::kRadarKeys>(),         group<dsp::kDetectorKeys>(),
+    group<tracking::kTrackerKeys>(),  group<tracking::kEgoVelocityKeys>(),
+    group<avoidance::kPlannerKeys>(), group<avoidance::kShaperKeys>(),
+    group<msp::kLinkKeys>(),          group<kAppKeys>(),
+    group<kGainControlKeys>(),
 };
 
 constexpr std::size_t count_keys() noexcept {
@@ -187,7 +199,9 @@ void write_value(std::size_t index, const FirmwareConfig& config, TextWriter& ou
     case KeyType::kU8:
     case KeyType::kU16:
     case KeyType::kU32:
-    case KeyType::kU64: out.u64(v.integer); break;
+    case KeyType::kU64:
+      out.u64(v.integer);
+      break;
     case KeyType::kF32: {
       // The fewest digits (6..9) that read back as the same float.
       std::array<char, 32> buf{};
@@ -202,9 +216,15 @@ void write_value(std::size_t index, const FirmwareConfig& config, TextWriter& ou
       }
       break;
     }
-    case KeyType::kBool: out.text(v.integer != 0U ? "true" : "false"); break;
-    case KeyType::kEnum: out.text(v.integer < k.names.size() ? k.names[v.integer] : std::string_view("?")); break;
-    case KeyType::kChannelOrder: out.text(std::string_view(v.letters.data(), v.letters.size())); break;
+    case KeyType::kBool:
+      out.text(v.integer != 0U ? "true" : "false");
+      break;
+    case KeyType::kEnum:
+      out.text(v.integer < k.names.size() ? k.names[v.integer] : std::string_view("?"));
+      break;
+    case KeyType::kChannelOrder:
+      out.text(std::string_view(v.letters.data(), v.letters.size()));
+      break;
   }
 }
 
@@ -215,14 +235,18 @@ void add_error(ConfigReport& report, const ConfigError& e) noexcept {
 
 }  // namespace
 
-std::size_t KeyList::size() const noexcept { return kKeyCount; }
+std::size_t KeyList::size() const noexcept {
+  return kKeyCount;
+}
 
 const KeyInfo& KeyList::operator[](std::size_t i) const noexcept {
   const Slot at = slot_of(i);
   return at.group.info(at.index);
 }
 
-KeyList keys() noexcept { return {}; }
+KeyList keys() noexcept {
+  return {};
+}
 
 FirmwareConfig FirmwareConfig::derived() const noexcept {
   FirmwareConfig d = *this;

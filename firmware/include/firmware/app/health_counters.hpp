@@ -20,34 +20,35 @@ namespace radavoid::fw {
 
 /// The application's health counters (never reset while running); each is in kHealthCounters.
 struct AppHealth {
-  std::uint32_t frames = 0;            ///< frames taken from the front end
-  std::uint32_t frames_rejected = 0;   ///< the detector refused the frame (size, codes, clipped, silent)
-  std::uint32_t stage_errors = 0;      ///< tracker, planner or shaper refused their input
-  std::uint32_t radar_timeouts = 0;    ///< no frame for two frame periods (counted once per outage)
-  std::uint32_t commands = 0;          ///< valid commands handed to the link
-  std::uint32_t no_commands = 0;       ///< "no command" handed to the link
+  std::uint32_t frames = 0;           ///< frames taken from the front end
+  std::uint32_t frames_rejected = 0;  ///< the detector refused the frame (size, codes, clipped, silent)
+  std::uint32_t stage_errors = 0;     ///< tracker, planner or shaper refused their input
+  std::uint32_t radar_timeouts = 0;   ///< no frame for two frame periods (counted once per outage)
+  std::uint32_t commands = 0;         ///< valid commands handed to the link
+  std::uint32_t no_commands = 0;      ///< "no command" handed to the link
   std::uint32_t avoiding_frames = 0;
-  std::uint32_t ego_from_radar = 0;    ///< frames whose own velocity came from the radar estimate
-  std::uint32_t log_records = 0;       ///< log records written
-  std::uint32_t log_dropped = 0;       ///< log records dropped (the log port was full)
-  std::uint32_t events = 0;            ///< event records made (handshake results, configuration source)
-  std::uint32_t frames_missed = 0;     ///< frames missing between two frames' timestamps (> 1.5 periods apart)
+  std::uint32_t ego_from_radar = 0;        ///< frames whose own velocity came from the radar estimate
+  std::uint32_t log_records = 0;           ///< log records written
+  std::uint32_t log_dropped = 0;           ///< log records dropped (the log port was full)
+  std::uint32_t events = 0;                ///< event records made (handshake results, configuration source)
+  std::uint32_t frames_missed = 0;         ///< frames missing between two frames' timestamps (> 1.5 periods apart)
   std::uint32_t stuck_channel_frames = 0;  ///< frames rejected because an ADC channel was constant (stuck_adc_channel)
   std::uint32_t nonfinite_outputs = 0;     ///< a stage's output held a NaN or infinity (that stage started afresh)
-  std::uint32_t radar_faults = 0;      ///< chip faults or overruns the front end reported (each a faulted control step)
-  std::uint32_t radar_restarts = 0;    ///< the front end programmed again after a chip fault
+  std::uint32_t radar_faults = 0;    ///< chip faults or overruns the front end reported (each a faulted control step)
+  std::uint32_t radar_restarts = 0;  ///< the front end programmed again after a chip fault
   std::uint32_t radar_restart_failures = 0;  ///< reprogramming refused (retried every frame period)
   // The host link (commands and raw-frame recording on the log port).
   std::uint32_t host_commands = 0;         ///< valid command frames handled
   std::uint32_t host_bad_frames = 0;       ///< command frames ignored (CRC, COBS, type, overlong)
   std::uint32_t host_replies_dropped = 0;  ///< replies the port never took
   std::uint32_t reconfigurations = 0;      ///< configurations applied by `set` / `defaults`
-  std::uint32_t reconfigure_frames_skipped = 0;  ///< frames not processed while re-configuring or saving (no command to the FC meanwhile)
-  std::uint32_t saves = 0;                 ///< successful `save`s
-  std::uint32_t frames_recorded = 0;       ///< raw-frame records sent
-  std::uint32_t record_dropped = 0;        ///< frames not recorded: the port had no room (or a reply was waiting)
-  std::uint32_t record_errors = 0;         ///< frames not recorded: too large, bad, or a broken record
-  std::uint32_t gain_changes = 0;      ///< IF gain changes by the AGC (radar reconfigured)
+  std::uint32_t reconfigure_frames_skipped =
+      0;                    ///< frames not processed while re-configuring or saving (no command to the FC meanwhile)
+  std::uint32_t saves = 0;  ///< successful `save`s
+  std::uint32_t frames_recorded = 0;  ///< raw-frame records sent
+  std::uint32_t record_dropped = 0;   ///< frames not recorded: the port had no room (or a reply was waiting)
+  std::uint32_t record_errors = 0;    ///< frames not recorded: too large, bad, or a broken record
+  std::uint32_t gain_changes = 0;     ///< IF gain changes by the AGC (radar reconfigured)
 };
 
 /// Health counter ids in the log's health records (kHealthCounters[id - 1]).
@@ -113,9 +114,12 @@ struct HealthCounterInfo {
   [[nodiscard]] constexpr std::uint32_t value(const AppHealth& a, const hal::RadarHealth& r,
                                               const msp::LinkCounters& l) const noexcept {
     switch (source) {
-      case Source::kApp: return a.*app;
-      case Source::kRadar: return r.*radar;
-      case Source::kLink: return l.*link;
+      case Source::kApp:
+        return a.*app;
+      case Source::kRadar:
+        return r.*radar;
+      case Source::kLink:
+        return l.*link;
     }
     return 0;
   }
@@ -165,7 +169,8 @@ inline constexpr HealthCounterInfo kHealthCounters[] = {
 inline constexpr std::size_t kHealthCounterCount = sizeof(kHealthCounters) / sizeof(kHealthCounters[0]);
 static_assert(kHealthCounterCount <= kMaxHealthCounters, "a health record holds every counter");
 static_assert(kHealthCounterCount == kHealthGainChanges, "one entry per id");
-static_assert(sizeof(AppHealth) == 27 * sizeof(std::uint32_t), "a new AppHealth counter needs its kHealthCounters entry");
+static_assert(sizeof(AppHealth) == 27 * sizeof(std::uint32_t),
+              "a new AppHealth counter needs its kHealthCounters entry");
 inline constexpr bool health_ids_in_order() noexcept {
   for (std::size_t i = 0; i < kHealthCounterCount; ++i) {
     if (kHealthCounters[i].id != i + 1) return false;

@@ -31,7 +31,7 @@ namespace radavoid::fw::config {
 
 /// The application's own settings (firmware/app); ranges: kAppKeys in config.cpp.
 struct AppConfig {
-  float cruise_speed_mps = 0.8F;          ///< [cruise_speed_mps] desired speed straight ahead (paper: 0.8)
+  float cruise_speed_mps = 0.8F;              ///< [cruise_speed_mps] desired speed straight ahead (paper: 0.8)
   std::uint32_t log_health_period_ms = 1000;  ///< [log_health_period_ms]
   bool log_detections = true;             ///< [log_detections]
   bool log_tracks = true;                 ///< [log_tracks]
