@@ -43,32 +43,33 @@ enum class PreferredSide : std::uint8_t {
   kLeft = 1,
 };
 
-/// Future configuration keys in brackets; ranges are checked by init().
+/// Key names in brackets (kPlannerLimits' fields have no key yet); each field's
+/// range: planner_keys.hpp, checked by init() with the rules joining fields.
 struct PlannerConfig {
   PlannerMode mode = PlannerMode::kVelocityObstacle;  ///< [avoid_mode = vo | sidestep]
-  float vehicle_radius_m = 0.15F;    ///< [vehicle_radius_m] (0, 2]
-  float obstacle_radius_m = 0.25F;   ///< [obstacle_radius_m] [0, 5]; tracks carry no size (poles: 0.25)
-  float safety_margin_m = 0.2F;      ///< [safety_margin_m] [0, 2]
-  float k_sigma = 2.0F;              ///< [avoid_k_sigma] [0, 5]: growth per position sigma
-  float horizon_s = 3.0F;            ///< [avoid_horizon_s] [0.2, 10]: truncation of the obstacles
-  float max_speed_mps = 1.0F;        ///< [max_speed_mps] (0, 20]
-  float max_accel_mps2 = 2.0F;       ///< [max_accel_mps2] (0, 20]: reachable set = |v - v_own| <= a dt
-  float max_dt_s = 0.2F;             ///< [avoid_max_dt_s] (0, 1]: a longer step is invalid input
-  float hysteresis_mps = 0.15F;      ///< [avoid_hysteresis_mps] [0, 5]: cost added for switching side
-  float hysteresis_s = 0.3F;         ///< [avoid_hysteresis_ttc_s] [0, 5]: same when every choice collides
-  /// [avoid_defer_penalty_mps] [0, 5]: cost added to a velocity that is
+  float vehicle_radius_m = 0.15F;    ///< [vehicle_radius_m]
+  float obstacle_radius_m = 0.25F;   ///< [obstacle_radius_m] tracks carry no size (poles: 0.25)
+  float safety_margin_m = 0.2F;      ///< [safety_margin_m]
+  float k_sigma = 2.0F;              ///< [avoid_k_sigma] growth per position sigma
+  float horizon_s = 3.0F;            ///< [avoid_horizon_s] truncation of the obstacles
+  float max_speed_mps = 1.0F;        ///< [max_speed_mps]
+  float max_accel_mps2 = 2.0F;       ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
+  float max_dt_s = 0.2F;             ///< [avoid_max_dt_s] a longer step is invalid input
+  float hysteresis_mps = 0.15F;      ///< [avoid_hysteresis_mps] cost added for switching side
+  float hysteresis_s = 0.3F;         ///< [avoid_hysteresis_ttc_s] same when every choice collides
+  /// [avoid_defer_penalty_mps] cost added to a velocity that is
   /// admissible only because its collision lies beyond the horizon (it still
   /// heads for an obstacle the desired velocity runs into). Without it the
   /// closest admissible velocity is often "slow down", and the vehicle creeps
   /// up to the obstacle and stops instead of going round.
   float defer_penalty_mps = 0.5F;
-  std::uint16_t side_memory_steps = 50;  ///< [avoid_side_memory] [1, 10000]: steps a side is remembered
+  std::uint16_t side_memory_steps = 50;  ///< [avoid_side_memory] steps a side is remembered
   PreferredSide preferred_side = PreferredSide::kRight;  ///< [avoid_preferred_side]
   bool use_exact_ellipse = true;     ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
-  float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] (0, 10]: time to collision that triggers
-  float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m] (0, 5]
-  float sidestep_speed_mps = 0.5F;   ///< [sidestep_speed_mps] (0, max_speed_mps]
+  float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
+  float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
+  float sidestep_speed_mps = 0.5F;   ///< [sidestep_speed_mps] at most max_speed_mps
 };
 
 enum class [[nodiscard]] PlannerStatus : std::uint8_t {

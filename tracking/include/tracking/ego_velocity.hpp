@@ -16,24 +16,24 @@
 
 namespace radavoid::tracking {
 
-/// Ranges checked by init(). Future configuration keys in brackets.
+/// Key names in brackets; each field's range: ego_velocity_keys.hpp, checked by init().
 struct EgoVelocityConfig {
-  /// Residual below which a detection supports a hypothesis, (0, 5] m/s;
+  /// Residual below which a detection supports a hypothesis, m/s;
   /// about 3 x the Doppler noise. [ego.inlier_threshold_mps]
   float inlier_threshold_mps = 0.75F;
-  /// Radial-velocity noise of one detection (variance floor), (0, 5] m/s;
+  /// Radial-velocity noise of one detection (variance floor), m/s;
   /// the tracker's default. [ego.radial_velocity_sigma_mps]
   float radial_velocity_sigma_mps = 0.25F;
-  /// Fewest inliers for a valid estimate, [3, kMaxDetections]. [ego.min_inliers]
+  /// Fewest inliers for a valid estimate. [ego.min_inliers]
   std::uint8_t min_inliers = 5;
-  /// Smallest inlier fraction of the usable detections, [0, 1]. [ego.min_inlier_fraction]
+  /// Smallest inlier fraction of the usable detections. [ego.min_inlier_fraction]
   float min_inlier_fraction = 0.5F;
-  /// RANSAC hypotheses, [1, kMaxEgoRansacIterations]. [ego.ransac_iterations]
+  /// RANSAC hypotheses. [ego.ransac_iterations]
   std::uint16_t ransac_iterations = 32;
-  /// Estimates with a velocity sigma (per axis) above this are invalid, (0, 10] m/s.
+  /// Estimates with a velocity sigma (per axis) above this are invalid, m/s.
   float max_velocity_sigma_mps = 0.5F;
   /// Detections farther than this or with |v_r| above the limit are ignored.
-  float max_range_m = 50.0F;            ///< (0, 1000]
+  float max_range_m = 50.0F;
   float max_radial_velocity_mps = 30.0F;  ///< (0, 300]
 };
 

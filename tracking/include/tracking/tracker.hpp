@@ -21,62 +21,62 @@
 
 namespace radavoid::tracking {
 
-/// Tracker configuration. Units in the names; ranges checked by init().
-/// Future configuration keys (key = value file) in brackets.
+/// Tracker configuration. Units in the names; key names in brackets; each
+/// field's range: tracker_keys.hpp, checked by init() with the rules joining fields.
 struct TrackerConfig {
   /// [tracker.motion_model = cv | ca]
   MotionModel motion_model = MotionModel::kConstantVelocity;
-  /// CV: white acceleration PSD, m^2/s^3, (0, 100]. [tracker.accel_psd_m2ps3]
+  /// CV: white acceleration PSD, m^2/s^3. [tracker.accel_psd_m2ps3]
   float accel_psd_m2ps3 = 0.5F;
-  /// CA: white jerk PSD, m^2/s^5, (0, 1000]. [tracker.jerk_psd_m2ps5]
+  /// CA: white jerk PSD, m^2/s^5. [tracker.jerk_psd_m2ps5]
   float jerk_psd_m2ps5 = 4.0F;
 
   // --- Measurement noise (1 sigma at the reference SNR, on boresight) ------
-  /// (0, 2]. [tracker.range_sigma_m]  Paper: +-15 cm.
+  /// [tracker.range_sigma_m]  Paper: +-15 cm.
   float range_sigma_m = 0.15F;
-  /// (0, 0.5]. [tracker.bearing_sigma_rad]  Paper: +-2 deg near boresight.
+  /// [tracker.bearing_sigma_rad]  Paper: +-2 deg near boresight.
   float bearing_sigma_rad = 0.035F;
   /// Bearing sigma growth toward the edge of the field of view, rad of sigma
-  /// per rad of |bearing|, [0, 1]: sigma = bearing_sigma_rad + slope |theta|.
+  /// per rad of |bearing|: sigma = bearing_sigma_rad + slope |theta|.
   /// The paper: about linear, to +-8 deg at 65 deg. [tracker.bearing_sigma_slope]
   float bearing_sigma_slope = 0.1F;
-  /// (0, 5]. [tracker.radial_velocity_sigma_mps]
+  /// [tracker.radial_velocity_sigma_mps]
   float radial_velocity_sigma_mps = 0.25F;
-  /// SNR at which the sigmas above hold, dB, [0, 60]. Below it every variance
+  /// SNR at which the sigmas above hold, dB. Below it every variance
   /// grows as 10^((ref - snr)/10), up to max_noise_scale. [tracker.snr_reference_db]
   float snr_reference_db = 15.0F;
-  /// [1, 100]. [tracker.max_noise_scale]
+  /// [tracker.max_noise_scale]
   float max_noise_scale = 16.0F;
 
   // --- Association -------------------------------------------------------
-  /// P_D, (0, 1): missed-detection cost -log(1 - P_D). With the method's
+  /// P_D: missed-detection cost -log(1 - P_D). With the method's
   /// association cost d^2 / 2, a detection is preferred to a miss only when
   /// d^2 < -2 log(1 - P_D): 0.99 accepts d^2 < 9.2 (97 % of correct
   /// associations, 3 dof); 0.9 would accept only d^2 < 4.6 (80 %), so this
   /// value acts as the acceptance threshold more than as the sensor's
   /// detection probability. [tracker.detection_probability]
   float detection_probability = 0.99F;
-  /// Gate on the squared Mahalanobis distance, (0, 100]; 11.34 = chi-square
+  /// Gate on the squared Mahalanobis distance; 11.34 = chi-square
   /// 3 dof at 99 %. [tracker.gate_mahalanobis_sq]
   float gate_mahalanobis_sq = 11.34F;
 
   // --- Field of view (births inside it only; tracks leaving it die) -------
-  float fov_half_angle_rad = 1.134F;  ///< (0, pi/2]; 65 deg. [tracker.fov_half_angle_deg]
-  float min_range_m = 0.5F;           ///< [0, max_range_m). [tracker.min_range_m]
-  float max_range_m = 12.0F;          ///< (min_range_m, 100]. [tracker.max_range_m]
+  float fov_half_angle_rad = 1.134F;  ///< 65 deg. [tracker.fov_half_angle_rad]
+  float min_range_m = 0.5F;           ///< below max_range_m. [tracker.min_range_m]
+  float max_range_m = 12.0F;          ///< [tracker.max_range_m]
 
   // --- Birth and death -----------------------------------------------------
-  /// Velocity sigma of a new track across the line of sight, (0, 20] m/s.
+  /// Velocity sigma of a new track across the line of sight, m/s.
   float init_velocity_sigma_mps = 2.0F;
-  /// CA only: acceleration sigma of a new track, (0, 50] m/s^2.
+  /// CA only: acceleration sigma of a new track, m/s^2.
   float init_accel_sigma_mps2 = 2.0F;
   /// Confirmation when trace(P_pos) <= ratio * trace(R_pos), R_pos the
   /// position covariance of a single measurement at the track (the filter
-  /// has gathered more than one measurement's worth), (0, 1). [tracker.confirm_cov_ratio]
+  /// has gathered more than one measurement's worth). [tracker.confirm_cov_ratio]
   float confirm_cov_ratio = 0.3F;
-  /// A tentative track dies when trace(P_pos) > ratio * trace(R_pos), (1, 100]. [tracker.tentative_delete_cov_ratio]
+  /// A tentative track dies when trace(P_pos) > ratio * trace(R_pos). [tracker.tentative_delete_cov_ratio]
   float tentative_delete_cov_ratio = 2.0F;
-  /// Any track dies when sqrt(trace(P_pos)) exceeds this, (0, 20] m. [tracker.delete_pos_sigma_m]
+  /// Any track dies when sqrt(trace(P_pos)) exceeds this, m. [tracker.delete_pos_sigma_m]
   float delete_pos_sigma_m = 1.0F;
   /// A confirmed track whose object leaves the view (to the side, or closer
   /// than min_range_m) is kept and predicted with the ego motion until its
@@ -90,26 +90,26 @@ struct TrackerConfig {
   bool coast_outside_fov = false;
   /// Two tracks whose (x, y, radial velocity) differ by a squared Mahalanobis
   /// distance (with P_a + P_b) at most this are one object: the tentative,
-  /// else the younger, is dropped. [0, 100]; 0 disables. [tracker.merge_mahalanobis_sq]
+  /// else the younger, is dropped; 0 disables. [tracker.merge_mahalanobis_sq]
   float merge_mahalanobis_sq = 4.0F;
   /// An unassigned detection this close (squared Mahalanobis, measurement
-  /// space) to any track starts no new track, [0, 1000]; below
+  /// space) to any track starts no new track; below
   /// gate_mahalanobis_sq it has no effect. [tracker.birth_exclusion_mahalanobis_sq]
   float birth_exclusion_mahalanobis_sq = 25.0F;
 
   // --- Ego-motion ----------------------------------------------------------
-  /// Sigma of a valid ego velocity, [0, 5] m/s. [tracker.ego_velocity_sigma_mps]
+  /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]
   float ego_velocity_sigma_mps = 0.1F;
-  /// Sigma assumed when the ego motion is unknown (zero assumed), (0, 20] m/s.
+  /// Sigma assumed when the ego motion is unknown (zero assumed), m/s.
   float unknown_ego_velocity_sigma_mps = 2.0F;
 
   // --- Input limits (outside: rejected and counted) -----------------------
-  /// Largest plausible frame interval, (0, 10] s; a longer gap resets the tracker.
+  /// Largest plausible frame interval, s; a longer gap resets the tracker.
   float max_dt_s = 1.0F;
-  float max_detection_range_m = 50.0F;         ///< (0, 1000]
-  float max_radial_velocity_mps = 30.0F;       ///< (0, 300]
-  float max_ego_speed_mps = 30.0F;             ///< (0, 300]
-  float max_ego_yaw_rate_rps = 10.0F;          ///< (0, 100]
+  float max_detection_range_m = 50.0F;
+  float max_radial_velocity_mps = 30.0F;
+  float max_ego_speed_mps = 30.0F;
+  float max_ego_yaw_rate_rps = 10.0F;
 };
 
 enum class [[nodiscard]] TrackerStatus : std::uint8_t {

@@ -35,35 +35,35 @@ enum class ThrottlePolicy : std::uint8_t {
   kFixed = 1,
 };
 
-/// Link configuration. The future key = value names are given in brackets.
+/// Link configuration. Key names in brackets; each field's range: link_keys.hpp
+/// (kLinkLimits' fields have no key yet), checked by init() with the rules joining fields.
 struct LinkConfig {
   /// [msp_version = v1 | v2 | v2_over_v1] Framing of every request. With v1,
   /// messages with ids above 254 (MSP2_SENSOR_RANGEFINDER) go out as native v2.
   Version version = Version::kV1;
-  /// [msp_rc_rate_hz] MSP_SET_RAW_RC stream rate, 5..50 Hz (msp.md: steady
-  /// 20..50 Hz, never below 5).
+  /// [msp_rc_rate_hz] MSP_SET_RAW_RC stream rate (msp.md: steady 20..50 Hz,
+  /// never below 5).
   std::uint16_t rc_rate_hz = 50;
-  /// [msp_attitude_hz, msp_altitude_hz] polls, 0 (off)..50 Hz.
+  /// [msp_attitude_hz, msp_altitude_hz] polls, 0: off.
   std::uint16_t attitude_poll_hz = 10;
   std::uint16_t altitude_poll_hz = 3;
-  /// [msp_status_hz] MSP_STATUS poll (the pilot's override switch), 0 (off)..50 Hz.
+  /// [msp_status_hz] MSP_STATUS poll (the pilot's override switch), 0: off.
   std::uint16_t status_poll_hz = 2;
-  /// [msp_rc_poll_hz] MSP_RC poll (the "FC applies the commands" check), 1..50 Hz.
+  /// [msp_rc_poll_hz] MSP_RC poll (the "FC applies the commands" check).
   std::uint16_t rc_poll_hz = 5;
-  /// [msp_rangefinder_hz] MSP2_SENSOR_RANGEFINDER, 0 (off)..50 Hz.
+  /// [msp_rangefinder_hz] MSP2_SENSOR_RANGEFINDER, 0: off.
   std::uint16_t rangefinder_hz = 0;
-  /// [msp_frame_budget] frames per second to the FC, all kinds together,
-  /// 10..kMaxMspFramesPerSecond (a real FC serves one frame per 10 ms). The
+  /// [msp_frame_budget] frames per second to the FC, all kinds together
+  /// (a real FC serves one frame per 10 ms). The
   /// rates above must add up to no more than this. Requests (polls,
   /// handshake) are spread evenly, one per 1 s / (budget - rc rate).
   std::uint16_t frame_budget_per_s = 70;
-  /// [msp_min_frame_gap_us] shortest gap between two frames, 0..10000 us, and
-  /// less than half the RC period (a poll goes between two RC frames).
+  /// [msp_min_frame_gap_us] shortest gap between two frames, less than half the RC period (a poll goes between two RC frames).
   std::uint32_t min_frame_gap_us = 5000;
   /// [rc_channel_order] the receiver's raw order of CH1..CH4: a permutation
   /// of 'A' (roll), 'E' (pitch), 'T' (throttle), 'R' (yaw). Default AETR.
   std::array<char, 4> channel_order = {'A', 'E', 'T', 'R'};
-  /// [rc_min_us, rc_max_us] limits of every value sent, 750 <= min < neutral < max <= 2250.
+  /// [rc_min_us, rc_max_us] limits of every value sent, min < neutral < max.
   std::uint16_t rc_min_us = 1000;
   std::uint16_t rc_max_us = 2000;
   /// [rc_neutral_us] centred stick, sent during the neutral period.
@@ -72,36 +72,36 @@ struct LinkConfig {
   ThrottlePolicy throttle_policy = ThrottlePolicy::kNotCommanded;
   std::uint16_t throttle_us = 1000;
   /// [msp_neutral_period_ms] neutral frames after a fault before silence,
-  /// one RC period..1000 ms (iNav holds the last values ~0.9 s after silence,
+  /// at least one RC period (iNav holds the last values ~0.9 s after silence,
   /// so they must be neutral ones; Betaflight falls back ~0.37 s after it).
   std::uint32_t neutral_period_ms = 100;
   /// [msp_resume_good_commands] good commands in a row before streaming
-  /// (again), 1..1000.
+  /// (again).
   std::uint16_t resume_good_commands = 10;
   /// [msp_command_timeout_ms] no submit() for this long is a fault; two radar
-  /// frame periods (2 x 50 ms), 10..1000 ms.
+  /// frame periods (2 x 50 ms).
   std::uint32_t command_timeout_ms = 100;
   /// [msp_fc_timeout_ms] no valid frame from the FC for this long: "FC not
-  /// answering", a fault, and the handshake starts again; 50..2000 ms, and at
-  /// least two poll intervals.
+  /// answering", a fault, and the handshake starts again; at least two poll
+  /// intervals.
   std::uint32_t fc_timeout_ms = 300;
-  /// [msp_reply_timeout_ms] wait for one reply, 10..1000 ms.
+  /// [msp_reply_timeout_ms] wait for one reply.
   std::uint32_t reply_timeout_ms = 100;
-  /// [msp_handshake_retries] tries per handshake request, 1..10;
-  /// [msp_handshake_retry_ms] pause before a failed handshake starts again, 100..10000 ms.
+  /// [msp_handshake_retries] tries per handshake request;
+  /// [msp_handshake_retry_ms] pause before a failed handshake starts again.
   std::uint8_t handshake_retries = 3;
   std::uint32_t handshake_retry_ms = 1000;
   /// [msp_override_box_id] permanent id of the FC's RC-override mode (50 on
-  /// Betaflight and current iNav, 51 on some older iNav), 0..255.
+  /// Betaflight and current iNav, 51 on some older iNav).
   std::uint8_t override_box_id = 50;
-  /// [msp_verify_tolerance_us] MSP_RC may differ this much from what was sent, 0..50.
+  /// [msp_verify_tolerance_us] MSP_RC may differ this much from what was sent.
   std::uint16_t verify_tolerance_us = 5;
   /// [msp_verify_min_deflection_us] a match only proves something when a value
   /// sent is at least this far from neutral (the pilot's centred sticks would
-  /// match neutral values too), 1..500.
+  /// match neutral values too).
   std::uint16_t verify_min_deflection_us = 30;
   /// [msp_verify_mismatches] MSP_RC replies in a row that contradict the
-  /// values sent before "not applied" is reported, 1..20.
+  /// values sent before "not applied" is reported.
   std::uint8_t verify_mismatches = 3;
 };
 
