@@ -45,11 +45,10 @@ inline constexpr ShaperKey kShaperKeys[] = {
 /// The fields without a key of their own (the RC limits come from the link's
 /// keys rc_min_us, rc_neutral_us, rc_max_us): their ranges, checked by init().
 inline constexpr ShaperKey kShaperLimits[] = {
-    keys::integer_key("rc_min_us", &ShaperConfig::rc_min_us, 750, 2250, "smallest RC value sent, us (iNav's floor)"),
-    keys::integer_key("rc_centre_us", &ShaperConfig::rc_centre_us, 750, 2250, "centred stick, us"),
-    keys::integer_key("rc_max_us", &ShaperConfig::rc_max_us, 750, 2250, "largest RC value sent, us (iNav's ceiling)"),
-    keys::float_key("yaw_gain_per_s", &ShaperConfig::yaw_gain_per_s, 0.0F, true, 20.0F, false,
-                    "deg/s per deg of heading error"),
+    keys::integer_key("rc_min_us", &ShaperConfig::rc_min_us, 750, 2250, ""),
+    keys::integer_key("rc_centre_us", &ShaperConfig::rc_centre_us, 750, 2250, ""),
+    keys::integer_key("rc_max_us", &ShaperConfig::rc_max_us, 750, 2250, ""),
+    keys::float_key("yaw_gain_per_s", &ShaperConfig::yaw_gain_per_s, 0.0F, true, 20.0F, false, ""),
 };
 
 }  // namespace radavoid::avoidance

@@ -44,17 +44,14 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "sidestep: sideways speed, m/s (at most max_speed_mps)"),
 };
 
-/// The fields without a configuration key: their ranges, checked by init() like the keys'.
+/// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
+/// init() like the keys'.
 inline constexpr PlannerKey kPlannerLimits[] = {
-    keys::float_key("avoid_max_dt_s", &PlannerConfig::max_dt_s, 0.0F, true, 1.0F, false,
-                    "a longer step is invalid input, s"),
-    keys::float_key("avoid_hysteresis_mps", &PlannerConfig::hysteresis_mps, 0.0F, false, 5.0F, false,
-                    "cost added for switching side, m/s"),
-    keys::float_key("avoid_hysteresis_ttc_s", &PlannerConfig::hysteresis_s, 0.0F, false, 5.0F, false,
-                    "cost added for switching side when every choice collides, s"),
-    keys::float_key("avoid_defer_penalty_mps", &PlannerConfig::defer_penalty_mps, 0.0F, false, 5.0F, false,
-                    "cost of a velocity admissible only beyond the horizon, m/s"),
-    keys::integer_key("avoid_side_memory", &PlannerConfig::side_memory_steps, 1, 10000, "steps a side is remembered"),
+    keys::float_key("avoid_max_dt_s", &PlannerConfig::max_dt_s, 0.0F, true, 1.0F, false, ""),
+    keys::float_key("avoid_hysteresis_mps", &PlannerConfig::hysteresis_mps, 0.0F, false, 5.0F, false, ""),
+    keys::float_key("avoid_hysteresis_ttc_s", &PlannerConfig::hysteresis_s, 0.0F, false, 5.0F, false, ""),
+    keys::float_key("avoid_defer_penalty_mps", &PlannerConfig::defer_penalty_mps, 0.0F, false, 5.0F, false, ""),
+    keys::integer_key("avoid_side_memory", &PlannerConfig::side_memory_steps, 1, 10000, ""),
 };
 
 }  // namespace radavoid::avoidance

@@ -31,17 +31,17 @@ enum class KeyType : std::uint8_t {
 /// A key's name, type, allowed range and meaning (where the value lives is
 /// the binding, Key<C>).
 struct KeyInfo {
-  std::string_view name;  ///< made from a string literal, so name.data() is NUL-terminated
-  KeyType type;
-  std::int64_t min_int;  ///< integer types: allowed range, inclusive
-  std::int64_t max_int;
-  float min_f32;  ///< kF32: allowed range
-  float max_f32;
-  bool power_of_two;                        ///< integer must also be a power of two
-  bool min_exclusive;                       ///< kF32: the lower bound itself is not allowed
-  bool max_exclusive;                       ///< kF32: the upper bound itself is not allowed
-  std::span<const std::string_view> names;  ///< kEnum: the allowed values, in enum order
-  std::string_view meaning;                 ///< unit and description (for `help` and docs/configuration.md)
+  std::string_view name{};  ///< made from a string literal, so name.data() is NUL-terminated
+  std::int64_t min_int{};   ///< integer types: allowed range, inclusive
+  std::int64_t max_int{};
+  std::span<const std::string_view> names{};  ///< kEnum: the allowed values, in enum order
+  std::string_view meaning{};  ///< unit and description (for `help` and docs/configuration.md)
+  float min_f32{};          ///< kF32: allowed range
+  float max_f32{};
+  KeyType type{};
+  bool power_of_two{};      ///< integer must also be a power of two
+  bool min_exclusive{};     ///< kF32: the lower bound itself is not allowed
+  bool max_exclusive{};     ///< kF32: the upper bound itself is not allowed
 };
 
 /// A value of any key type, as read from or written to a field.
@@ -122,17 +122,30 @@ void set_enum(typename MemberOf<decltype(M)>::Class& c, std::uint8_t v) noexcept
 template <class C, class T>
 constexpr Key<C> integer_key(const char* name, T C::*m, std::int64_t lo, std::int64_t hi, std::string_view meaning,
                              bool power_of_two = false) noexcept {
-  return {{name, detail::integer_type<T>(), lo, hi, 0.0F, 0.0F, power_of_two, false, false, {}, meaning}, m};
+  return {{.name = name,
+           .min_int = lo,
+           .max_int = hi,
+           .meaning = meaning,
+           .type = detail::integer_type<T>(),
+           .power_of_two = power_of_two},
+          m};
 }
 /// A float in [lo, hi]; `open_lo` / `open_hi` exclude the bound itself: "(0, 2]".
 template <class C>
 constexpr Key<C> float_key(const char* name, float C::*m, float lo, bool open_lo, float hi, bool open_hi,
                            std::string_view meaning) noexcept {
-  return {{name, KeyType::kF32, 0, 0, lo, hi, false, open_lo, open_hi, {}, meaning}, m};
+  return {{.name = name,
+           .meaning = meaning,
+           .min_f32 = lo,
+           .max_f32 = hi,
+           .type = KeyType::kF32,
+           .min_exclusive = open_lo,
+           .max_exclusive = open_hi},
+          m};
 }
 template <class C>
 constexpr Key<C> bool_key(const char* name, bool C::*m, std::string_view meaning) noexcept {
-  return {{name, KeyType::kBool, 0, 1, 0.0F, 0.0F, false, false, false, {}, meaning}, m};
+  return {{.name = name, .max_int = 1, .meaning = meaning, .type = KeyType::kBool}, m};
 }
 /// One of `names` (in the order of the enum's values 0, 1, ...).
 template <auto M>
@@ -140,20 +153,24 @@ constexpr auto enum_key(const char* name, std::span<const std::string_view> name
   using C = typename detail::MemberOf<decltype(M)>::Class;
   using E = typename detail::MemberOf<decltype(M)>::Type;
   static_assert(std::is_enum_v<E> && sizeof(E) == 1, "enum keys are u8-sized enum fields");
-  return Key<C>{{name, KeyType::kEnum, 0, static_cast<std::int64_t>(names.size()) - 1, 0.0F, 0.0F, false, false, false,
-                 names, meaning},
+  return Key<C>{{.name = name,
+                 .max_int = static_cast<std::int64_t>(names.size()) - 1,
+                 .names = names,
+                 .meaning = meaning,
+                 .type = KeyType::kEnum},
                 EnumAccess<C>{&detail::get_enum<M>, &detail::set_enum<M>}};
 }
 /// Four letters, a permutation of A E T R.
 template <class C>
 constexpr Key<C> channel_order_key(const char* name, std::array<char, 4> C::*m, std::string_view meaning) noexcept {
-  return {{name, KeyType::kChannelOrder, 0, 0, 0.0F, 0.0F, false, false, false, {}, meaning}, m};
+  return {{.name = name, .meaning = meaning, .type = KeyType::kChannelOrder}, m};
 }
 
 // --- Reading, writing and checking a field -------------------------------------------------------
 
+// Out of line (one copy per configuration struct, not one per use): flash.
 template <class C>
-[[nodiscard]] KeyValue get(const Key<C>& k, const C& c) noexcept {
+[[nodiscard, gnu::noinline]] KeyValue get(const Key<C>& k, const C& c) noexcept {
   KeyValue v;
   switch (k.info.type) {
     case KeyType::kU8:
@@ -186,7 +203,7 @@ template <class C>
 
 /// Stores `v` (in range: in_range(k.info, v)) into the field.
 template <class C>
-void set(const Key<C>& k, C& c, const KeyValue& v) noexcept {
+[[gnu::noinline]] void set(const Key<C>& k, C& c, const KeyValue& v) noexcept {
   switch (k.info.type) {
     case KeyType::kU8:
       c.*k.member.u8 = static_cast<std::uint8_t>(v.integer);
@@ -216,7 +233,7 @@ void set(const Key<C>& k, C& c, const KeyValue& v) noexcept {
 }
 
 /// Whether `v` is inside the key's allowed range (false for NaN).
-[[nodiscard]] constexpr bool in_range(const KeyInfo& k, const KeyValue& v) noexcept {
+[[nodiscard, gnu::noinline]] inline bool in_range(const KeyInfo& k, const KeyValue& v) noexcept {
   switch (k.type) {
     case KeyType::kF32: {
       const bool above_min = k.min_exclusive ? v.real > k.min_f32 : v.real >= k.min_f32;
@@ -249,12 +266,16 @@ void set(const Key<C>& k, C& c, const KeyValue& v) noexcept {
 }
 
 /// The first field of `c` outside its own range, or nullptr.
-template <class C, std::size_t N>
-[[nodiscard]] const KeyInfo* first_out_of_range(const Key<C> (&table)[N], const C& c) noexcept {
+template <class C>
+[[nodiscard, gnu::noinline]] const KeyInfo* first_out_of_range(std::span<const Key<C>> table, const C& c) noexcept {
   for (const Key<C>& k : table) {
     if (!in_range(k.info, get(k, c))) return &k.info;
   }
   return nullptr;
+}
+template <class C, std::size_t N>
+[[nodiscard]] const KeyInfo* first_out_of_range(const Key<C> (&table)[N], const C& c) noexcept {
+  return first_out_of_range(std::span<const Key<C>>(table), c);
 }
 
 }  // namespace radavoid::keys

@@ -76,13 +76,11 @@ inline constexpr DetectorKey kDetectorGeometryLimits[] = {
                       "chirps in one frame", true),
     keys::integer_key("samples_per_chirp", &DetectorConfig::samples_per_chirp, kMinSamplesPerChirp, kMaxSamplesPerChirp,
                       "ADC samples per chirp and channel", true),
-    keys::integer_key("sample_rate_hz", &DetectorConfig::sample_rate_hz, 1000, 1'500'000, "ADC sample rate, Hz"),
-    keys::integer_key("chirp_time_us", &DetectorConfig::chirp_time_us, 50, 3000, "up-chirp duration, us"),
-    keys::integer_key("chirp_repetition_us", &DetectorConfig::chirp_repetition_us, 50, 100'000,
-                      "chirp start to chirp start, us (at least chirp_time_us)"),
-    keys::integer_key("start_frequency_hz", &DetectorConfig::start_frequency_hz, 23'000'000'000LL, 25'000'000'000LL,
-                      "ramp start frequency, Hz"),
-    keys::integer_key("bandwidth_hz", &DetectorConfig::bandwidth_hz, 1'000'000, 250'000'000, "ramp span, Hz"),
+    keys::integer_key("sample_rate_hz", &DetectorConfig::sample_rate_hz, 1000, 1'500'000, ""),
+    keys::integer_key("chirp_time_us", &DetectorConfig::chirp_time_us, 50, 3000, ""),
+    keys::integer_key("chirp_repetition_us", &DetectorConfig::chirp_repetition_us, 50, 100'000, ""),
+    keys::integer_key("start_frequency_hz", &DetectorConfig::start_frequency_hz, 23'000'000'000LL, 25'000'000'000LL, ""),
+    keys::integer_key("bandwidth_hz", &DetectorConfig::bandwidth_hz, 1'000'000, 250'000'000, ""),
 };
 
 }  // namespace radavoid::dsp

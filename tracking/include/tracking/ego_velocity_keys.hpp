@@ -22,18 +22,16 @@ inline constexpr EgoVelocityKey kEgoVelocityKeys[] = {
                       "RANSAC hypotheses"),
 };
 
-/// The fields without a configuration key: their ranges, checked by init() like the keys'.
+/// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
+/// init() like the keys'.
 inline constexpr EgoVelocityKey kEgoVelocityLimits[] = {
     keys::float_key("ego.radial_velocity_sigma_mps", &EgoVelocityConfig::radial_velocity_sigma_mps, 0.0F, true, 5.0F,
-                    false, "radial-velocity noise of one detection, m/s"),
-    keys::float_key("ego.min_inlier_fraction", &EgoVelocityConfig::min_inlier_fraction, 0.0F, false, 1.0F, false,
-                    "smallest inlier fraction of the usable detections"),
-    keys::float_key("ego.max_velocity_sigma_mps", &EgoVelocityConfig::max_velocity_sigma_mps, 0.0F, true, 10.0F, false,
-                    "estimates with a larger velocity sigma are invalid, m/s"),
-    keys::float_key("ego.max_range_m", &EgoVelocityConfig::max_range_m, 0.0F, true, 1000.0F, false,
-                    "farther detections are ignored, m"),
+                    false, ""),
+    keys::float_key("ego.min_inlier_fraction", &EgoVelocityConfig::min_inlier_fraction, 0.0F, false, 1.0F, false, ""),
+    keys::float_key("ego.max_velocity_sigma_mps", &EgoVelocityConfig::max_velocity_sigma_mps, 0.0F, true, 10.0F, false, ""),
+    keys::float_key("ego.max_range_m", &EgoVelocityConfig::max_range_m, 0.0F, true, 1000.0F, false, ""),
     keys::float_key("ego.max_radial_velocity_mps", &EgoVelocityConfig::max_radial_velocity_mps, 0.0F, true, 300.0F,
-                    false, "faster detections are ignored, m/s"),
+                    false, ""),
 };
 
 }  // namespace radavoid::tracking

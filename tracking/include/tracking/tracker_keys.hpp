@@ -60,28 +60,24 @@ inline constexpr TrackerKey kTrackerKeys[] = {
                     "a longer frame gap resets the tracker, s"),
 };
 
-/// The fields without a configuration key: their ranges, checked by init() like the keys'.
+/// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
+/// init() like the keys'.
 inline constexpr TrackerKey kTrackerLimits[] = {
     keys::float_key("tracker.init_velocity_sigma_mps", &TrackerConfig::init_velocity_sigma_mps, 0.0F, true, 20.0F,
-                    false, "velocity sigma of a new track across the line of sight, m/s"),
-    keys::float_key("tracker.init_accel_sigma_mps2", &TrackerConfig::init_accel_sigma_mps2, 0.0F, true, 50.0F, false,
-                    "CA: acceleration sigma of a new track, m/s^2"),
+                    false, ""),
+    keys::float_key("tracker.init_accel_sigma_mps2", &TrackerConfig::init_accel_sigma_mps2, 0.0F, true, 50.0F, false, ""),
     keys::float_key("tracker.tentative_delete_cov_ratio", &TrackerConfig::tentative_delete_cov_ratio, 1.0F, true,
-                    100.0F, false, "a tentative track dies above this trace(P) / trace(R)"),
-    keys::float_key("tracker.merge_mahalanobis_sq", &TrackerConfig::merge_mahalanobis_sq, 0.0F, false, 100.0F, false,
-                    "two tracks this close are one object (0: off)"),
+                    100.0F, false, ""),
+    keys::float_key("tracker.merge_mahalanobis_sq", &TrackerConfig::merge_mahalanobis_sq, 0.0F, false, 100.0F, false, ""),
     keys::float_key("tracker.birth_exclusion_mahalanobis_sq", &TrackerConfig::birth_exclusion_mahalanobis_sq, 0.0F,
-                    false, 1000.0F, false, "no birth this close to a track"),
+                    false, 1000.0F, false, ""),
     keys::float_key("tracker.unknown_ego_velocity_sigma_mps", &TrackerConfig::unknown_ego_velocity_sigma_mps, 0.0F,
-                    true, 20.0F, false, "sigma assumed when the ego motion is unknown, m/s"),
-    keys::float_key("tracker.max_detection_range_m", &TrackerConfig::max_detection_range_m, 0.0F, true, 1000.0F, false,
-                    "farther detections are rejected, m"),
+                    true, 20.0F, false, ""),
+    keys::float_key("tracker.max_detection_range_m", &TrackerConfig::max_detection_range_m, 0.0F, true, 1000.0F, false, ""),
     keys::float_key("tracker.max_radial_velocity_mps", &TrackerConfig::max_radial_velocity_mps, 0.0F, true, 300.0F,
-                    false, "faster detections are rejected, m/s"),
-    keys::float_key("tracker.max_ego_speed_mps", &TrackerConfig::max_ego_speed_mps, 0.0F, true, 300.0F, false,
-                    "a faster ego velocity is rejected, m/s"),
-    keys::float_key("tracker.max_ego_yaw_rate_rps", &TrackerConfig::max_ego_yaw_rate_rps, 0.0F, true, 100.0F, false,
-                    "a faster ego yaw rate is rejected, rad/s"),
+                    false, ""),
+    keys::float_key("tracker.max_ego_speed_mps", &TrackerConfig::max_ego_speed_mps, 0.0F, true, 300.0F, false, ""),
+    keys::float_key("tracker.max_ego_yaw_rate_rps", &TrackerConfig::max_ego_yaw_rate_rps, 0.0F, true, 100.0F, false, ""),
 };
 
 }  // namespace radavoid::tracking

@@ -25,10 +25,8 @@ inline constexpr GainControlKey kGainControlKeys[] = {
 /// The fields without a key of their own (max_gain_code is the radar's
 /// pga_gain_code): their ranges, checked by init() like the keys'.
 inline constexpr GainControlKey kGainControlLimits[] = {
-    keys::integer_key("agc_max_gain_code", &GainControlConfig::max_gain_code, 0, kMaxGainCode,
-                      "highest PGA gain code, the radar's pga_gain_code"),
-    keys::float_key("agc_raise_range_factor", &GainControlConfig::raise_range_factor, 1.0F, true, 10.0F, false,
-                    "raise when the nearest echo is this much farther than where it clipped"),
+    keys::integer_key("agc_max_gain_code", &GainControlConfig::max_gain_code, 0, kMaxGainCode, ""),
+    keys::float_key("agc_raise_range_factor", &GainControlConfig::raise_range_factor, 1.0F, true, 10.0F, false, ""),
 };
 
 }  // namespace radavoid::fw

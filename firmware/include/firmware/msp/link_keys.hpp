@@ -54,20 +54,16 @@ inline constexpr LinkKey kLinkKeys[] = {
                       "permanent id of the FC's override mode"),
 };
 
-/// The fields without a configuration key: their ranges, checked by init() like the keys'.
+/// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
+/// init() like the keys'.
 inline constexpr LinkKey kLinkLimits[] = {
-    keys::integer_key("msp_min_frame_gap_us", &LinkConfig::min_frame_gap_us, 0, 10000,
-                      "shortest gap between two frames, us (below half the RC period)"),
-    keys::integer_key("msp_reply_timeout_ms", &LinkConfig::reply_timeout_ms, 10, 1000, "wait for one reply, ms"),
-    keys::integer_key("msp_handshake_retries", &LinkConfig::handshake_retries, 1, 10, "tries per handshake request"),
-    keys::integer_key("msp_handshake_retry_ms", &LinkConfig::handshake_retry_ms, 100, 10000,
-                      "pause before a failed handshake starts again, ms"),
-    keys::integer_key("msp_verify_tolerance_us", &LinkConfig::verify_tolerance_us, 0, 50,
-                      "MSP_RC may differ this much from what was sent, us"),
-    keys::integer_key("msp_verify_min_deflection_us", &LinkConfig::verify_min_deflection_us, 1, 500,
-                      "a match proves something only this far from neutral, us"),
-    keys::integer_key("msp_verify_mismatches", &LinkConfig::verify_mismatches, 1, 20,
-                      "contradicting MSP_RC replies in a row before \"not applied\""),
+    keys::integer_key("msp_min_frame_gap_us", &LinkConfig::min_frame_gap_us, 0, 10000, ""),
+    keys::integer_key("msp_reply_timeout_ms", &LinkConfig::reply_timeout_ms, 10, 1000, ""),
+    keys::integer_key("msp_handshake_retries", &LinkConfig::handshake_retries, 1, 10, ""),
+    keys::integer_key("msp_handshake_retry_ms", &LinkConfig::handshake_retry_ms, 100, 10000, ""),
+    keys::integer_key("msp_verify_tolerance_us", &LinkConfig::verify_tolerance_us, 0, 50, ""),
+    keys::integer_key("msp_verify_min_deflection_us", &LinkConfig::verify_min_deflection_us, 1, 500, ""),
+    keys::integer_key("msp_verify_mismatches", &LinkConfig::verify_mismatches, 1, 20, ""),
 };
 
 }  // namespace radavoid::fw::msp
