@@ -1,5 +1,5 @@
 radavoid_gtest(firmware_tests
-  SOURCES test_self_test.cpp test_led_pattern.cpp config/test_text_parse.cpp config/test_config.cpp config/test_config_store.cpp
+  SOURCES test_self_test.cpp test_led_pattern.cpp config/test_text_parse.cpp config/test_config.cpp config/test_key_tables.cpp config/test_config_store.cpp
           log/test_cobs_crc.cpp log/test_log_records.cpp hostlink/test_ifx_frame_message.cpp
           hostlink/test_host_command.cpp
   LIBS radavoid_firmware_core radavoid_hal_emulated)

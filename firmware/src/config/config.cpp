@@ -220,7 +220,7 @@ void write_value(std::size_t index, const FirmwareConfig& config, TextWriter& ou
       out.text(v.integer != 0U ? "true" : "false");
       break;
     case KeyType::kEnum:
-      out.text(v.integer < k.names.size() ? k.names[v.integer] : std::string_view("?"));
+      out.text(v.integer < k.names.size() ? k.names[static_cast<std::size_t>(v.integer)] : std::string_view("?"));
       break;
     case KeyType::kChannelOrder:
       out.text(std::string_view(v.letters.data(), v.letters.size()));
