@@ -35,13 +35,13 @@ struct KeyInfo {
   std::int64_t min_int{};   ///< integer types: allowed range, inclusive
   std::int64_t max_int{};
   std::span<const std::string_view> names{};  ///< kEnum: the allowed values, in enum order
-  std::string_view meaning{};  ///< unit and description (for `help` and docs/configuration.md)
-  float min_f32{};          ///< kF32: allowed range
+  std::string_view meaning{};                 ///< unit and description (for `help` and docs/configuration.md)
+  float min_f32{};                            ///< kF32: allowed range
   float max_f32{};
   KeyType type{};
-  bool power_of_two{};      ///< integer must also be a power of two
-  bool min_exclusive{};     ///< kF32: the lower bound itself is not allowed
-  bool max_exclusive{};     ///< kF32: the upper bound itself is not allowed
+  bool power_of_two{};   ///< integer must also be a power of two
+  bool min_exclusive{};  ///< kF32: the lower bound itself is not allowed
+  bool max_exclusive{};  ///< kF32: the upper bound itself is not allowed
 };
 
 /// A value of any key type, as read from or written to a field.

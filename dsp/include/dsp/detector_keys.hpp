@@ -79,7 +79,8 @@ inline constexpr DetectorKey kDetectorGeometryLimits[] = {
     keys::integer_key("sample_rate_hz", &DetectorConfig::sample_rate_hz, 1000, 1'500'000, ""),
     keys::integer_key("chirp_time_us", &DetectorConfig::chirp_time_us, 50, 3000, ""),
     keys::integer_key("chirp_repetition_us", &DetectorConfig::chirp_repetition_us, 50, 100'000, ""),
-    keys::integer_key("start_frequency_hz", &DetectorConfig::start_frequency_hz, 23'000'000'000LL, 25'000'000'000LL, ""),
+    keys::integer_key("start_frequency_hz", &DetectorConfig::start_frequency_hz, 23'000'000'000LL, 25'000'000'000LL,
+                      ""),
     keys::integer_key("bandwidth_hz", &DetectorConfig::bandwidth_hz, 1'000'000, 250'000'000, ""),
 };
 

@@ -28,10 +28,14 @@ using keys::KeyType;
 
 std::uint64_t type_max(KeyType t) {
   switch (t) {
-    case KeyType::kU8: return 0xFFU;
-    case KeyType::kU16: return 0xFFFFU;
-    case KeyType::kU32: return 0xFFFFFFFFU;
-    default: return std::numeric_limits<std::uint64_t>::max();
+    case KeyType::kU8:
+      return 0xFFU;
+    case KeyType::kU16:
+      return 0xFFFFU;
+    case KeyType::kU32:
+      return 0xFFFFFFFFU;
+    default:
+      return std::numeric_limits<std::uint64_t>::max();
   }
 }
 

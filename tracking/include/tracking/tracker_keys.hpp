@@ -65,19 +65,23 @@ inline constexpr TrackerKey kTrackerKeys[] = {
 inline constexpr TrackerKey kTrackerLimits[] = {
     keys::float_key("tracker.init_velocity_sigma_mps", &TrackerConfig::init_velocity_sigma_mps, 0.0F, true, 20.0F,
                     false, ""),
-    keys::float_key("tracker.init_accel_sigma_mps2", &TrackerConfig::init_accel_sigma_mps2, 0.0F, true, 50.0F, false, ""),
+    keys::float_key("tracker.init_accel_sigma_mps2", &TrackerConfig::init_accel_sigma_mps2, 0.0F, true, 50.0F, false,
+                    ""),
     keys::float_key("tracker.tentative_delete_cov_ratio", &TrackerConfig::tentative_delete_cov_ratio, 1.0F, true,
                     100.0F, false, ""),
-    keys::float_key("tracker.merge_mahalanobis_sq", &TrackerConfig::merge_mahalanobis_sq, 0.0F, false, 100.0F, false, ""),
+    keys::float_key("tracker.merge_mahalanobis_sq", &TrackerConfig::merge_mahalanobis_sq, 0.0F, false, 100.0F, false,
+                    ""),
     keys::float_key("tracker.birth_exclusion_mahalanobis_sq", &TrackerConfig::birth_exclusion_mahalanobis_sq, 0.0F,
                     false, 1000.0F, false, ""),
     keys::float_key("tracker.unknown_ego_velocity_sigma_mps", &TrackerConfig::unknown_ego_velocity_sigma_mps, 0.0F,
                     true, 20.0F, false, ""),
-    keys::float_key("tracker.max_detection_range_m", &TrackerConfig::max_detection_range_m, 0.0F, true, 1000.0F, false, ""),
+    keys::float_key("tracker.max_detection_range_m", &TrackerConfig::max_detection_range_m, 0.0F, true, 1000.0F, false,
+                    ""),
     keys::float_key("tracker.max_radial_velocity_mps", &TrackerConfig::max_radial_velocity_mps, 0.0F, true, 300.0F,
                     false, ""),
     keys::float_key("tracker.max_ego_speed_mps", &TrackerConfig::max_ego_speed_mps, 0.0F, true, 300.0F, false, ""),
-    keys::float_key("tracker.max_ego_yaw_rate_rps", &TrackerConfig::max_ego_yaw_rate_rps, 0.0F, true, 100.0F, false, ""),
+    keys::float_key("tracker.max_ego_yaw_rate_rps", &TrackerConfig::max_ego_yaw_rate_rps, 0.0F, true, 100.0F, false,
+                    ""),
 };
 
 }  // namespace radavoid::tracking
