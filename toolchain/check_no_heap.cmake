@@ -1,6 +1,6 @@
 # cmake -DELF=<image.elf> -DNM=<nm> [-DEXPECT_FOUND=<symbols>] -P check_no_heap.cmake
 # Fails when the linked image contains a symbol of the heap, of exception
-# handling or of RTTI: the firmware promises none of them (style.md).
+# handling or of RTTI: the firmware promises none of them (docs/style.md).
 # With EXPECT_FOUND (the checker's own test on a deliberately bad image) it
 # passes only when every listed symbol is reported.
 cmake_minimum_required(VERSION 3.25)

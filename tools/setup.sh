@@ -12,7 +12,7 @@ packages=(
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
   binutils-arm-none-eabi qemu-system-arm
   libeigen3-dev dpkg-dev
-  clang libclang-rt-14-dev xxd
+  clang libclang-rt-14-dev clang-format xxd
   libplplot-dev plplot-driver-cairo
 )
 

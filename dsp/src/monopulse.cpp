@@ -12,7 +12,7 @@ float monopulse_bearing_rad(std::uint32_t x1, std::uint32_t x2, float wavelength
                             float angle_offset_deg) noexcept {
   using simd::portable::hi;
   using simd::portable::lo;
-  // X2 * conj(X1): its argument is psi_rx2 - psi_rx1 (interfaces.md).
+  // X2 * conj(X1): its argument is psi_rx2 - psi_rx1 (docs/interfaces.md).
   const auto re = static_cast<float>(lo(x2) * lo(x1) + hi(x2) * hi(x1));
   const auto im = static_cast<float>(hi(x2) * lo(x1) - lo(x2) * hi(x1));
   const float dpsi = repeatable::atan2f(im, re);

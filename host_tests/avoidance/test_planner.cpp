@@ -1,6 +1,6 @@
 // The avoidance planner: analytic geometry cases, closed-loop passes in a
 // tiny kinematic simulation (the vehicle flies the command exactly), the
-// defects method.md section 7 lists, and property tests on random input.
+// defects docs/method.md section 7 lists, and property tests on random input.
 #include <gtest/gtest.h>
 
 #include <cmath>

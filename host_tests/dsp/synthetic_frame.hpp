@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic raw frames from interfaces.md's signal convention, computed in
+// Synthetic raw frames from docs/interfaces.md's signal convention, computed in
 // double precision independently of the detector:
 //   x_rx[n, k] = A exp(j (2 pi f_b n / fs + 4 pi R_k / lambda + psi_rx)),
 //   f_b = 2 R S / c, R_k = R + v k PRT, psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda,

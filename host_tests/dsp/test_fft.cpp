@@ -74,7 +74,7 @@ std::vector<std::uint32_t> tone_input(std::size_t n, double cycles, double ampli
 
 class FftSizes : public ::testing::TestWithParam<unsigned> {};
 
-// CMSIS-DSP's arm_cfft_q15 reaches 49 to 65 dB (benchmarks.md): at least 49 dB at every size.
+// CMSIS-DSP's arm_cfft_q15 reaches 49 to 65 dB (docs/benchmarks.md): at least 49 dB at every size.
 TEST_P(FftSizes, FullScaleRandomInputAtLeast49dB) {
   const unsigned l = GetParam();
   const double snr = fft_snr_db(random_input(1U << l, 32767, 11U + l), l);

@@ -46,7 +46,7 @@ TEST(Monopulse, MatchesTheReferenceAndRecoversTheBearing) {
 }
 
 TEST(Monopulse, PositiveToTheLeftWhenRx2Leads) {
-  // interfaces.md: psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda, theta positive to the left.
+  // docs/interfaces.md: psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda, theta positive to the left.
   const std::uint32_t x1 = cell(10000.0, 0.4);
   EXPECT_GT(monopulse_bearing_rad(x1, cell(10000.0, 0.9), kLambda, kSpacing, 0.0F), 0.1F);
   EXPECT_LT(monopulse_bearing_rad(x1, cell(10000.0, -0.1), kLambda, kSpacing, 0.0F), -0.1F);

@@ -1,4 +1,4 @@
-// Radar configuration limits (position2go.md: chip and acquisition limits).
+// Radar configuration limits (docs/position2go.md: chip and acquisition limits).
 #include <gtest/gtest.h>
 
 #include "hal/radar_front_end.hpp"

@@ -92,7 +92,7 @@ void pruned_fft_matches_full_transform() {
   }
 }
 
-// A point target from interfaces.md's convention, generated in float here.
+// A point target from docs/interfaces.md's convention, generated in float here.
 std::uint16_t g_codes[16 * 64 * 4];
 std::uint32_t g_samples[4096];
 float g_cells[2048];

@@ -121,7 +121,7 @@ struct OnePoleScenario {
   double duration_s = 3.0;
 };
 inline constexpr double kOnePoleRadiusM = 0.25;
-/// Writes it as a scenario file (interfaces.md); false when the file cannot be written.
+/// Writes it as a scenario file (docs/interfaces.md); false when the file cannot be written.
 ::testing::AssertionResult write_scenario_file(const std::string& path, const OnePoleScenario& s);
 
 }  // namespace radavoid::tools::test

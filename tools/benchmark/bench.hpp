@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Instruction-count benchmarks on QEMU mps2-an386 (benchmarks.md). Each
+/// Instruction-count benchmarks on QEMU mps2-an386 (docs/benchmarks.md). Each
 /// figure is printed as "bench <name> <value> instr" for tools/bench.
 
 #include <cstdint>

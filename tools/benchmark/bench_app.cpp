@@ -61,7 +61,7 @@ struct Scatterer {
 };
 
 // Frame of `n` scatterers at time t_s, the vehicle flying at vehicle_vx_mps
-// along body x (interfaces.md's convention, as tools/sim and bench_dsp):
+// along body x (docs/interfaces.md's convention, as tools/sim and bench_dsp):
 // x_rx[n, k] = A exp(j (2 pi f_b n / fs + 4 pi R_k / lambda + psi_rx)),
 // psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda; plus uniform noise of
 // +-4 LSB, 12-bit codes around 2048. Phasor recurrence along the samples.

@@ -33,7 +33,7 @@ void make_fft_input() {
   }
 }
 
-// Three targets and noise, interfaces.md's convention.
+// Three targets and noise, docs/interfaces.md's convention.
 void make_frame(const dsp::DetectorConfig& c, float amplitude) {
   const float lambda = kSpeedOfLight_mps / (24.125e9F);
   const float slope = static_cast<float>(c.bandwidth_hz) / (static_cast<float>(c.chirp_time_us) * 1e-6F);

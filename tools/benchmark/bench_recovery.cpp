@@ -84,7 +84,7 @@ std::array<std::uint8_t, 4096> g_drain;
 std::uint32_t g_seed = 77U;
 std::uint64_t g_t_us = 100'000U;
 
-/// Point scatterers at rest in front of the radar (interfaces.md's
+/// Point scatterers at rest in front of the radar (docs/interfaces.md's
 /// convention, as bench_app.cpp): x_rx[n] = A exp(j (2 pi f_b n / fs +
 /// 4 pi R / lambda + psi_rx)), psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda.
 void make_scene(const dsp::DetectorConfig& c) {

@@ -1,5 +1,5 @@
 // radavoid: the host program. It runs the firmware's portable code on the
-// emulated HAL (interfaces.md). Subcommands so far: capture, config, replay, sim, plot.
+// emulated HAL (docs/interfaces.md). Subcommands so far: capture, config, replay, sim, plot.
 #include <cstdio>
 #include <cstring>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reader of the ODA data set's radar.csv (interfaces.md): one row per frame,
+/// Reader of the ODA data set's radar.csv (docs/interfaces.md): one row per frame,
 /// first column a time in ns, then 4 x L floats rx1_re[L], rx1_im[L],
 /// rx2_re[L], rx2_im[L], L = chirps x samples, chirp-major.
 ///

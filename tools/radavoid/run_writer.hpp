@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The CSV outputs of a run (interfaces.md): detections.csv, tracks.csv,
+/// The CSV outputs of a run (docs/interfaces.md): detections.csv, tracks.csv,
 /// commands.csv, written by replay, sim and capture alike; plus health.csv
 /// (frame,t_s,counter_id,counter,value; the name from fw::kHealthCounters) and events.csv (frame,t_s,severity,text).
 /// Floats are written with 9 significant digits, so a float read back is the same float.

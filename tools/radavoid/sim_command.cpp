@@ -31,7 +31,7 @@ namespace radavoid::tools {
 namespace {
 
 const std::vector<OptionSpec> kOptions = {
-    {"scenario", true, "FILE.json", "one scenario (interfaces.md)"},
+    {"scenario", true, "FILE.json", "one scenario (docs/interfaces.md)"},
     {"batch", true, "N", "N randomised trials of --scenario-set instead of one scenario"},
     {"trial", true, "I",
      "only trial I of --scenario-set and --seed (as in a batch), with every output file; with --soak, only trial I "

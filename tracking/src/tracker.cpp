@@ -225,7 +225,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
     R[j] = measurement_noise(dets_[j], scale[j]);
   }
 
-  // Cost matrix (method.md section 3): association block, then the
+  // Cost matrix (docs/method.md section 3): association block, then the
   // missed-detection diagonal; +inf for gated pairs and off the diagonal.
   const float miss_cost = -repeatable::logf(1.0F - config_.detection_probability);
   const float gate = config_.gate_mahalanobis_sq;

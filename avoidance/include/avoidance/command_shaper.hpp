@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Command shaping: the planner's velocity becomes stick values the flight
-/// controller understands (msp.md), plus yaw hold.
+/// controller understands (docs/msp.md), plus yaw hold.
 ///  - kVelocity: stick deflection proportional to the velocity, full
 ///    deflection = the FC's configured maximum speed (iNav position hold /
 ///    cruise: nav_manual_speed), with optional deadband compensation.

@@ -2,7 +2,7 @@
 /// @file
 /// The avoidance planner: from the tracker's confirmed tracks, the vehicle's
 /// own velocity and the desired velocity (pilot's or mission's), the velocity
-/// to fly this control step. Two modes (method.md section 4):
+/// to fly this control step. Two modes (docs/method.md section 4):
 ///  - kVelocityObstacle: a truncated velocity obstacle for every confirmed
 ///    track; the admissible velocity closest to the desired one inside the
 ///    speed limit (with hysteresis on the side each obstacle is passed, and a

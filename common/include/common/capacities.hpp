@@ -42,7 +42,7 @@ inline constexpr std::size_t kMaxCfarTrainingCells = 32;
 // --- Tracking (tracking/) -------------------------------------------------
 /// Rows of the association problem: one per track.
 inline constexpr std::size_t kMaxAssignmentRows = kMaxTracks;
-/// Columns of the association cost matrix (method.md section 3): every
+/// Columns of the association cost matrix (docs/method.md section 3): every
 /// detection, then one missed-detection column per track.
 inline constexpr std::size_t kMaxAssignmentCols = kMaxDetections + kMaxTracks;
 /// RANSAC hypotheses of the radar-only ego-velocity estimator (upper bound of

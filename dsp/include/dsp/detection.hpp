@@ -2,7 +2,7 @@
 /// @file
 /// The DSP stage's output: one bounded list of detections per frame, in the
 /// radar's body frame (x forward, y left; bearing positive to the left,
-/// radial velocity positive when the target recedes; interfaces.md).
+/// radial velocity positive when the target recedes; docs/interfaces.md).
 
 #include <array>
 #include <cstdint>

@@ -14,7 +14,7 @@
 /// range bias below about 3 m is described there), monopulse.hpp (the bearing
 /// and its sign convention). Detector holds their tables and buffers.
 ///
-/// Signal convention (interfaces.md): x = I + jQ, beat frequency f_b = 2RS/c
+/// Signal convention (docs/interfaces.md): x = I + jQ, beat frequency f_b = 2RS/c
 /// at positive frequency, the phase of an approaching target decreases from
 /// chirp to chirp (positive radial velocity = receding); the bearing's sign
 /// is in monopulse.hpp.
@@ -56,7 +56,7 @@ enum class ClutterRemoval : std::uint8_t {
 /// The detector's configuration. Each field's key name, range and meaning:
 /// kDetectorKeys and kDetectorGeometryLimits (dsp/detector_keys.hpp); the
 /// comments here give only the rules that join fields. validate() checks all.
-/// Defaults: interfaces.md's configuration.
+/// Defaults: docs/interfaces.md's configuration.
 struct DetectorConfig {
   std::uint16_t chirps_per_frame = 16;       ///< chirps_per_frame: power of two
   std::uint16_t samples_per_chirp = 64;      ///< samples_per_chirp: power of two

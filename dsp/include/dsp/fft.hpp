@@ -4,7 +4,7 @@
 ///
 /// Data: packed complex q15 words (re in bits 15..0, im in 31..16), in place.
 /// Forward transform X[k] = sum_n x[n] exp(-j 2 pi k n / N) (a positive
-/// frequency lands in a low bin, interfaces.md's convention).
+/// frequency lands in a low bin, docs/interfaces.md's convention).
 /// Radix-4 decimation-in-frequency stages, plus one radix-2 stage when log2(N)
 /// is odd; sizes 16..512. Before each stage the headroom of the data (measured
 /// while the previous stage wrote it) decides the scaling of that stage

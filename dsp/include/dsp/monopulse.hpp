@@ -1,10 +1,10 @@
 #pragma once
 /// @file
 /// The detector's bearing (dsp::Detector composes the stages): phase monopulse
-/// at a hit's cell. Signal convention (interfaces.md): psi_rx2 - psi_rx1 =
+/// at a hit's cell. Signal convention (docs/interfaces.md): psi_rx2 - psi_rx1 =
 /// 2 pi d sin(theta) / lambda with theta positive to the left, so the phase
-/// difference is arg(X2 * conj(X1)) (method.md writes arg(X1 * conj(X2)), the
-/// opposite sign; interfaces.md is the contract).
+/// difference is arg(X2 * conj(X1)) (docs/method.md writes arg(X1 * conj(X2)), the
+/// opposite sign; docs/interfaces.md is the contract).
 
 #include <cstdint>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Every Position2Go board fact the firmware uses, in one place, with its
-/// source tag from position2go.md: [V] seen in a primary source, [V2] seen
+/// source tag from docs/position2go.md: [V] seen in a primary source, [V2] seen
 /// only in a second-hand port of the stock firmware, [?] not confirmed.
 /// Correct a pin here and nowhere else.
 
@@ -42,7 +42,7 @@ inline constexpr Pin kPllChipEnable{2, 2};
 inline constexpr Pin kPllTrig1{1, 3};  ///< PLL -> MCU: ramp flag 0, high during the ADC window
 inline constexpr Pin kPllMod{1, 2};    ///< PLL -> MCU: ramp flag 1
 inline constexpr Pin kPllTrig2{1, 1};  ///< MCU -> PLL: rising edge starts the ramp sequence
-/// PGA112 input channel carrying the IF [?] (position2go.md gives only the word format).
+/// PGA112 input channel carrying the IF [?] (docs/position2go.md gives only the word format).
 inline constexpr std::uint8_t kPgaChannel = 1;
 inline constexpr hal::xmc4700::RfPins kRfPins{kBgtLdoEnable, kPgaLdoEnable, kBgtPowerSwitchN,
                                               kPllChipEnable, kPllTrig2,     kPgaChannel};
@@ -93,7 +93,7 @@ inline constexpr unsigned kFcUartIrq = 90U;
 /// gives up (bounded) if the USB PLL does not lock or the core does not
 /// answer, and the radar runs on without it.
 inline constexpr bool kUsbHostLinkEnabled = true;
-/// USB0 interrupt node (position2go.md) and its priority: below acquisition
+/// USB0 interrupt node (docs/position2go.md) and its priority: below acquisition
 /// (0, 1) and the FC UART (8).
 inline constexpr unsigned kUsbIrq = 107U;
 inline constexpr std::uint8_t kUsbIrqPriority = 12U;

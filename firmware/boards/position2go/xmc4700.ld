@@ -1,5 +1,5 @@
 /* Linker script of the Position2Go firmware: XMC4700-E196K2048 memory map
- * (position2go.md, XMC4700 reference manual).
+ * (docs/position2go.md, XMC4700 reference manual).
  *
  * Flash: code runs from the cached alias 0x0800_0000 and is programmed at the
  * uncached alias 0x0C00_0000 (the same cells); the vector table is the first

@@ -28,7 +28,7 @@ void LogWriter::frame(std::uint32_t frame, const dsp::DetectionList& detections,
 
 void LogWriter::report_handshake(const msp::HandshakeInfo& hs, std::uint32_t frame, std::uint64_t now_us) noexcept {
   // One line for the log: which flight controller answered, and whether it
-  // lists the override mode (msp.md: without it the commands go nowhere).
+  // lists the override mode (docs/msp.md: without it the commands go nowhere).
   std::array<char, kMaxLogEventChars + 1> text{};
   TextWriter w(text);
   log::Severity severity = log::Severity::kInfo;

@@ -194,7 +194,7 @@ void FcLink::handle_frame(const Frame& f, bool error, std::uint64_t now_us) noex
       ++counters_.acks;
       return;
     }
-    // The FC refuses our RC frames (msp.md: too many channels, no MSP RC
+    // The FC refuses our RC frames (docs/msp.md: too many channels, no MSP RC
     // support): whatever it does with them, it is not what we meant.
     ++counters_.rc_rejected;
     stream_.enter_failsafe(FailsafeReason::kFcErrorReply, now_us, telemetry_, counters_);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Two flash banks reserved for the configuration store (on the XMC4700:
-/// sectors 14 and 15, 256 KiB each at 0x0C18_0000; position2go.md). Flash is
+/// sectors 14 and 15, 256 KiB each at 0x0C18_0000; docs/position2go.md). Flash is
 /// erased a whole bank at a time and programmed a page at a time; erased
 /// cells read 0x00 on the XMC4700. A power cut may interrupt any erase or
 /// program and leave that bank or page in an undefined state.

@@ -1,4 +1,4 @@
-// The RF chain's power-up order and delays (position2go.md), configuration
+// The RF chain's power-up order and delays (docs/position2go.md), configuration
 // and fault handling, with the chips on mock buses and the pins on the
 // emulated register file.
 #include <gtest/gtest.h>

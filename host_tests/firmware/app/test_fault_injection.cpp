@@ -326,7 +326,7 @@ TEST(FaultInjection, FcThatStopsAnsweringEndsTheStreamAndIsFoundAgain) {
 TEST(FaultInjection, FcAnsweringWithErrorRepliesEndsTheStreamAndItResumes) {
   Rig r;
   r.start_streaming();
-  // Error replies to everything the link sends (msp.md: '$X!' size 0).
+  // Error replies to everything the link sends (docs/msp.md: '$X!' size 0).
   r.fc.error_for = {msp::kMspApiVersion, msp::kMspFcVariant, msp::kMspFcVersion, msp::kMspBoxIds, msp::kMspStatus,
                     msp::kMspRc,         msp::kMspAttitude,  msp::kMspAltitude,  msp::kMspSetRawRc};
   const std::uint64_t t = r.run_until([&] { return r.app->link().counters().rc_rejected >= 1U; }, 200);

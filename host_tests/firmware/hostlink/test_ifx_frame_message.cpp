@@ -1,5 +1,5 @@
 // The stock firmware's frame-data messages: byte layout worked out by hand
-// from position2go.md, round trips, and a parser that survives noise.
+// from docs/position2go.md, round trips, and a parser that survives noise.
 #include <gtest/gtest.h>
 
 #include <memory>

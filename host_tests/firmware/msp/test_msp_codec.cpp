@@ -1,6 +1,6 @@
 // MSP codec: encoders byte-exact against frames worked out by hand, the
 // CRC-8/DVB-S2 check value, the replies observed on real Betaflight and iNav
-// (msp.md), and a parser that survives garbage, truncation, oversize and
+// (docs/msp.md), and a parser that survives garbage, truncation, oversize and
 // corruption.
 #include <gtest/gtest.h>
 
@@ -46,8 +46,8 @@ Bytes cat(std::initializer_list<Bytes> parts) {
   return r;
 }
 
-const Bytes kV1Ack = {0x24, 0x4d, 0x3e, 0x00, 0xc8, 0xc8};                    // observed, msp.md
-const Bytes kV2Ack = {0x24, 0x58, 0x3e, 0x00, 0xc8, 0x00, 0x00, 0x00, 0xcb};  // observed, msp.md
+const Bytes kV1Ack = {0x24, 0x4d, 0x3e, 0x00, 0xc8, 0xc8};                    // observed, docs/msp.md
+const Bytes kV2Ack = {0x24, 0x58, 0x3e, 0x00, 0xc8, 0x00, 0x00, 0x00, 0xcb};  // observed, docs/msp.md
 
 TEST(Crc8DvbS2, CheckValueOf123456789Is0xBC) {
   const std::string s = "123456789";

@@ -17,7 +17,7 @@ class ClockTree : public ::testing::Test {
   static RegisterFile& rf() { return RegisterFile::get(); }
 };
 
-// fPLL = fOSC * N / (P * K2), fields hold value - 1 (xmc_clock.md).
+// fPLL = fOSC * N / (P * K2), fields hold value - 1 (docs/xmc_clock.md).
 std::uint32_t pllcon1_for(std::uint32_t p, std::uint32_t n, std::uint32_t k2) {
   return ((n - 1U) << 8U) | ((k2 - 1U) << 16U) | ((p - 1U) << 24U);
 }

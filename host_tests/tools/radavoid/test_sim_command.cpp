@@ -1,4 +1,4 @@
-// `radavoid sim` runs the whole closed loop and writes what interfaces.md
+// `radavoid sim` runs the whole closed loop and writes what docs/interfaces.md
 // promises; the outcome itself is measured (README), not asserted here.
 #include <gtest/gtest.h>
 

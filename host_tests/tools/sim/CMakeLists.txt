@@ -1,7 +1,7 @@
 radavoid_gtest(sim_tests
   SOURCES test_if_synthesizer.cpp test_scene_objects.cpp test_sim_front_end.cpp test_ifx_txt.cpp
   LIBS radavoid_sim)
-# The closed loop's models: flight controller (msp.md, byte for byte and timings),
+# The closed loop's models: flight controller (docs/msp.md, byte for byte and timings),
 # vehicle, collision truth, scenarios.
 radavoid_gtest(sim_loop_tests
   SOURCES test_fc_model.cpp test_vehicle_model.cpp test_collision_truth.cpp test_scenario.cpp

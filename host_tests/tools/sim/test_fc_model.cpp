@@ -1,4 +1,4 @@
-// The flight-controller model against the observed behaviour of msp.md:
+// The flight-controller model against the observed behaviour of docs/msp.md:
 // replies byte for byte, one frame per 10 ms serial task, UART timing at the
 // configured baud rate, channel map, override mask and switch, and the
 // fallback timings of Betaflight and iNav when the stream stops. Requests are
@@ -105,7 +105,7 @@ struct Bench {
 
 const std::vector<std::uint16_t> kAetr = {1600, 1450, 1100, 1700, 1000, 1000, 1000, 1000};
 
-// --- replies of msp.md, byte for byte ------------------------------------------
+// --- replies of docs/msp.md, byte for byte ------------------------------------------
 
 TEST(FcModelReplies, SetRawRcAckV1AndV2) {
   for (const FcKind k : {FcKind::kBetaflight, FcKind::kInav}) {
@@ -398,7 +398,7 @@ TEST(FcModelTiming, BetaflightShortGapChangesNothing) {
     b.send(f);
     b.run_ms(20);
   }
-  b.run_ms(100);  // msp.md: a 100 ms gap does nothing
+  b.run_ms(100);  // docs/msp.md: a 100 ms gap does nothing
   EXPECT_TRUE(b.fc.msp_in_control(b.now_us));
   EXPECT_EQ(b.fc.internal_rc(b.now_us)[0], 1600);
 }

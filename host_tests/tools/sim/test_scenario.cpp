@@ -1,4 +1,4 @@
-// Scenario files (interfaces.md): the reader on valid files, unknown keys, bad
+// Scenario files (docs/interfaces.md): the reader on valid files, unknown keys, bad
 // numbers, truncated and oversized input; the writer round trip; the scenario
 // sets (deterministic per seed, within their documented ranges); the writers
 // of truth.csv and summary.json.
@@ -19,7 +19,7 @@
 namespace radavoid::sim {
 namespace {
 
-// The example of interfaces.md, verbatim.
+// The example of docs/interfaces.md, verbatim.
 const std::string kExample = R"({
   "arena": {"x_min": -4.5, "x_max": 4.5, "y_min": -4.5, "y_max": 4.5},
   "vehicle": {"x": -4.0, "y": 0.0, "yaw_deg": 0.0, "speed_mps": 0.8, "radius_m": 0.15},

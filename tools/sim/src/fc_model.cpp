@@ -326,7 +326,7 @@ void FcModel::handle(const FcFrame& f, std::uint64_t now_us) {
         reply(f, '>', {9, 1, 0}, now_us);
         return;
       }
-      // Year-based version and a string: 19 bytes (msp.md).
+      // Year-based version and a string: 19 bytes (docs/msp.md).
       const char* s = "2026.12.0-alpha";
       std::vector<std::uint8_t> p = {26, 12, 0, 15};
       for (const char* c = s; *c != '\0'; ++c) p.push_back(static_cast<std::uint8_t>(*c));

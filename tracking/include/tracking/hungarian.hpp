@@ -3,7 +3,7 @@
 /// Rectangular minimum-cost assignment (Hungarian / Munkres method, solved as
 /// successive shortest augmenting paths with row and column potentials), in
 /// static memory. Used by the tracker's global-nearest-neighbour association
-/// (method.md section 3), usable for any rows x cols problem up to the
+/// (docs/method.md section 3), usable for any rows x cols problem up to the
 /// capacities.
 ///
 /// Semantics: an entry of +infinity means "this pair is forbidden" (gated).

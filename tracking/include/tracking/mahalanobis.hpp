@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Squared Mahalanobis distance of an innovation, the association cost's core
-/// (method.md section 3): d^2 = nu^T S^-1 nu, solved through a Cholesky
+/// (docs/method.md section 3): d^2 = nu^T S^-1 nu, solved through a Cholesky
 /// factorisation of S (never an explicit inverse).
 
 #include <Eigen/Core>

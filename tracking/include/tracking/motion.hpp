@@ -3,7 +3,7 @@
 /// The tracker's filter: Cartesian state in the radar's body frame (x forward,
 /// y left), polar measurements (range, bearing, radial velocity), an extended
 /// Kalman filter with a Joseph-form update, and the vehicle's own motion in
-/// the prediction (method.md section 3).
+/// the prediction (docs/method.md section 3).
 ///
 /// State: position of the object relative to the radar, then the object's own
 /// (absolute, over-ground) velocity and, for the constant-acceleration model,

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The tracker's output: every live track, body frame of the radar
-/// (x forward, y left, metres; interfaces.md tracks.csv).
+/// (x forward, y left, metres; docs/interfaces.md tracks.csv).
 
 #include <array>
 #include <cstdint>

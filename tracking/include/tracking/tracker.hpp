@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Multi-target tracker (method.md section 3): one extended Kalman filter per
+/// Multi-target tracker (docs/method.md section 3): one extended Kalman filter per
 /// object (Cartesian body-frame state, polar measurements), global-nearest-
 /// neighbour association through the Hungarian method on the cost matrix
 ///   L = [ -l(i,j) (gated: +inf) | diag(-log(1 - P_D)), +inf elsewhere ]

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Bounded parsing of the key = value configuration text (interfaces.md):
+/// Bounded parsing of the key = value configuration text (docs/interfaces.md):
 /// one key per line, `#` starts a comment, blanks ignored. No strtod (newlib's
 /// allocates), no locale, no exceptions: every function reads only the
 /// characters of its string_view and reports what it could not parse.

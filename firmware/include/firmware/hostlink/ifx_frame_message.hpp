@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The stock Position2Go firmware's "radar host communication" messages
-/// (position2go.md, host link), so that frames recorded from our firmware and
+/// (docs/position2go.md, host link), so that frames recorded from our firmware and
 /// from the stock firmware go through one replay path.
 ///
 ///   payload message: 0x5A, u8 endpoint, u16 length (LE), payload[length], 0xDB 0xE0

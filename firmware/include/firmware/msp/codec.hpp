@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// MSP framing (msp.md): encoders for v1, v2 and v2-over-v1 request frames and
+/// MSP framing (docs/msp.md): encoders for v1, v2 and v2-over-v1 request frames and
 /// a byte-wise parser for what the flight controller sends back.
 ///
 ///  v1:         '$' 'M' dir size:u8 cmd:u8 payload[size] xor            (6 + N bytes)

@@ -55,7 +55,7 @@ struct LinkConfig {
   /// [msp_version = v1 | v2 | v2_over_v1] Framing of every request. With v1,
   /// messages with ids above 254 (MSP2_SENSOR_RANGEFINDER) go out as native v2.
   Version version = Version::kV1;
-  /// [msp_rc_rate_hz] MSP_SET_RAW_RC stream rate (msp.md: steady 20..50 Hz,
+  /// [msp_rc_rate_hz] MSP_SET_RAW_RC stream rate (docs/msp.md: steady 20..50 Hz,
   /// never below 5).
   std::uint16_t rc_rate_hz = 50;
   /// [msp_attitude_hz, msp_altitude_hz] polls, 0: off.

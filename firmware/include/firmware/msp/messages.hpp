@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The MSP messages the link uses (msp.md), their ids and payload layouts.
+/// The MSP messages the link uses (docs/msp.md), their ids and payload layouts.
 /// Decoders check the payload length and return a status; they never read
 /// past the payload.
 

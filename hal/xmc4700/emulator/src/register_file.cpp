@@ -25,7 +25,7 @@ void RegisterFile::reset() {
   irq_saves = 0;
   irq_restores = 0;
   pllcon1_written_ = false;
-  // Reset values (xmc_clock.md): PLLCON0 0x00030003, PLLCON2 1, OSCHPCTRL
+  // Reset values (docs/xmc_clock.md): PLLCON0 0x00030003, PLLCON2 1, OSCHPCTRL
   // 0x3C, FCON 6; every peripheral held in reset and gated.
   mem_[reg::kScuPllPllcon0] = 0x00030003U;
   mem_[reg::kScuPllPllcon2] = 0x1U;

@@ -3,7 +3,7 @@
 /// A heap-free serial port with a minimal flight controller behind it, for the
 /// emulated Cortex-M4F (the QEMU target tests and the benchmarks): every whole v1
 /// request written is answered at once with a canned Betaflight-like reply
-/// (msp.md). MSP_RC echoes the last MSP_SET_RAW_RC in the FC's internal order
+/// (docs/msp.md). MSP_RC echoes the last MSP_SET_RAW_RC in the FC's internal order
 /// (AETR map: raw CH3 throttle and CH4 yaw swap places). Answering inside
 /// write(), it needs no turn of its own: in the main-loop rig its FcSide is
 /// LoopbackFcSide (rig/main_loop_rig.hpp). The full FC model with its own

@@ -7,13 +7,13 @@
 /// its OWN MSP decoder and encoder (written independently of firmware/msp: a
 /// table-driven CRC, a whole-buffer scanner instead of a state machine), so a
 /// mistake in the firmware's codec cannot cancel out. It behaves like the
-/// Betaflight and iNav SITL builds observed in msp.md:
+/// Betaflight and iNav SITL builds observed in docs/msp.md:
 ///  - one frame handled per 10 ms serial task run (a backlog builds above
 ///    100 frames/s);
 ///  - replies follow the request's framing (v1, v2, v2 over v1); error
 ///    replies (`!`, size 0) for unknown commands and too many channels;
 ///    MSP_SET_RAW_RC is acked whether or not the values are used;
-///  - identification as in msp.md (API 1.49 "BTFL" with the 19-byte
+///  - identification as in docs/msp.md (API 1.49 "BTFL" with the 19-byte
 ///    FC_VERSION, API 2.5 "INAV" 9.1.0), BOXIDS with the override box
 ///    (Betaflight lists it only with a non-zero mask), STATUS with the box's
 ///    flag while the pilot's switch is on;
@@ -94,7 +94,7 @@ struct FcModelConfig {
   std::uint32_t baud = 115200;  ///< 8N1: baud / 10 bytes per second each way
   FcReceiver receiver = FcReceiver::kPilotWithOverride;
   ChannelMap channel_map = {0, 1, 3, 2};  ///< AETR
-  /// Override mask; 0 selects the msp.md choice for roll, pitch, yaw
+  /// Override mask; 0 selects the docs/msp.md choice for roll, pitch, yaw
   /// (Betaflight 11 on raw positions, iNav 7 on internal positions).
   std::uint32_t override_mask = 0;
   bool bf_override_mask_set = true;             ///< Betaflight: mask non-zero (box 50 listed at all)

@@ -11,7 +11,7 @@
 /// range changing within the chirp), S = bandwidth / chirp time, f0 the ramp
 /// start (sample 0 at the ramp start). RX1 sits d/2 to the left (+y), RX2 d/2
 /// to the right, so psi_rx2 - psi_rx1 = 2 pi d sin(theta) / lambda with theta
-/// positive to the left (interfaces.md). Neglected, and smaller than 0.02 rad
+/// positive to the left (docs/interfaces.md). Neglected, and smaller than 0.02 rad
 /// for |v| < 5 m/s and R < 25 m: the quadratic phase S * dtau/dt * t^2 and
 /// the residual video phase pi S tau^2.
 ///

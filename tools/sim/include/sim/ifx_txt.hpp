@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The `ifx-txt` recording format (interfaces.md): the Infineon host
+/// The `ifx-txt` recording format (docs/interfaces.md): the Infineon host
 /// library's float dump. ASCII, one value per line, value = ADC code / 4095;
 /// frames back to back, each chirp [RX1 I x N][RX1 Q x N][RX2 I x N][RX2 Q x N]
 /// (the layout of hal/radar_front_end.hpp). The geometry is not in the file:

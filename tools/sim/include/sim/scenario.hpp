@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// Scenarios of `radavoid sim` (interfaces.md "Scenario file for sim"):
+/// Scenarios of `radavoid sim` (docs/interfaces.md "Scenario file for sim"):
 /// the JSON reader (own small bounded parser: unknown keys are an error naming
 /// the key, numbers checked against documented ranges), the writer, the
 /// randomised scenario sets `paper`, `crossing` and `wall`, the scene they
 /// make for the radar simulator, and the writers of truth.csv and summary.json.
 ///
-/// Keys (units in the names, as interfaces.md; x / y are metres in the arena
+/// Keys (units in the names, as docs/interfaces.md; x / y are metres in the arena
 /// frame). Required: arena {x_min, x_max, y_min, y_max}, vehicle {x, y},
 /// goal {x, y}. Optional with defaults: vehicle {yaw_deg 0, speed_mps 0.8,
 /// radius_m 0.15}, obstacles [] of {x, y, radius_m 0.25, vx_mps 0, vy_mps 0,
@@ -56,7 +56,7 @@ struct Scenario {
   bool goal_reachable = true;
 };
 
-/// The trial succeeds within this distance of the goal (interfaces.md).
+/// The trial succeeds within this distance of the goal (docs/interfaces.md).
 inline constexpr double kGoalReachedM = 0.5;
 
 /// Documented values of the reader's result.
@@ -115,7 +115,7 @@ Scene to_scene(const Scenario& s);
 /// The obstacles for collision truth.
 std::vector<PoleObstacle> truth_poles(const Scenario& s);
 
-/// truth.csv (interfaces.md): `t_s,x_m,y_m,vx_mps,vy_mps,yaw_deg`.
+/// truth.csv (docs/interfaces.md): `t_s,x_m,y_m,vx_mps,vy_mps,yaw_deg`.
 class TruthCsvWriter {
  public:
   explicit TruthCsvWriter(std::ostream& os);  ///< writes the header
@@ -132,7 +132,7 @@ struct RunSummary {
   double duration_s = 0.0;
   std::int64_t frames = 0;
 };
-/// summary.json (interfaces.md): `{"collided": bool, "min_clearance_m": float,
+/// summary.json (docs/interfaces.md): `{"collided": bool, "min_clearance_m": float,
 /// "reached_goal": bool, "duration_s": float, "frames": int}` and a newline.
 void write_summary_json(std::ostream& os, const RunSummary& s);
 

@@ -6,14 +6,14 @@
 /// Where the default comes from:
 ///  - [cfg]  the frame geometry and ramp come from hal::RadarConfig (the same
 ///           struct the board's driver gets), not from here;
-///  - [P2G]  Position2Go facts (position2go.md, method.md): RX spacing 6.22 mm,
+///  - [P2G]  Position2Go facts (docs/position2go.md, docs/method.md): RX spacing 6.22 mm,
 ///           HPBW 76 x 19 deg, PGA112 x1..x128, 12-bit VADC, IF biased at
 ///           mid-scale of a 3.3 V reference;
 ///  - [typ]  typical values of the BGT24MTR12 class of 24 GHz transceivers
 ///           (TX power, conversion gain, noise figure) and of indoor clutter:
 ///           order-of-magnitude defaults, to be calibrated against recordings.
 ///
-/// Coordinate frames (interfaces.md):
+/// Coordinate frames (docs/interfaces.md):
 ///  - arena (world): x, y horizontal, z up, metres; yaw about +z, counter-clockwise.
 ///  - body: x forward, y left, z up. Attitude: yaw (about z, positive left turn),
 ///    pitch (positive nose up), roll (positive right side down).
@@ -72,7 +72,7 @@ struct ReceiverParams {
   /// offset. Added to the geometric phase difference; 0 = the ideal convention.
   double rx2_phase_offset_deg = 0.0;
   double rx2_gain_offset_db = 0.0;
-  /// Board wiring (interfaces.md: handled by the firmware's `iq_swap`,
+  /// Board wiring (docs/interfaces.md: handled by the firmware's `iq_swap`,
   /// `rx_swap`): I and Q swapped on both RX, RX1 and RX2 swapped.
   bool wiring_iq_swapped = false;
   bool wiring_rx_swapped = false;

@@ -2,7 +2,7 @@
 /// @file
 /// Board composition (the Position2Go, not the MCU): the RF chain, BGT24MTR12 + LMX2491 + PGA112 behind their
 /// supply switches, brought up in the order and with the delays of
-/// position2go.md, configured from a hal::RadarConfig, watched for a silent
+/// docs/position2go.md, configured from a hal::RadarConfig, watched for a silent
 /// chip reset, and shut down (TX first) on request or on a fault.
 ///
 /// Power-up: BGT LDO on, 1 ms; PGA LDO on, 1 ms; BGT power switch on (active

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Infineon BGT24MTR12 24 GHz transceiver: one 16-bit control word, write
-/// only, MSB first (position2go.md, [V]).
+/// only, MSB first (docs/position2go.md, [V]).
 ///
 /// | bit | meaning |
 /// |---|---|
@@ -40,12 +40,12 @@ inline constexpr std::uint16_t kTxPowerReductionMask = 0x7U;
 inline constexpr std::uint16_t kReservedMask = (1U << 10U) | (1U << 9U);
 /// PA off, /65536 output off, high TX-buffer power, /16 on, full LNA gain.
 inline constexpr std::uint16_t kBaseWord = kPaOff | kDiv64kOff | kHighTxBuffer;
-static_assert(kBaseWord == 0x1048U, "position2go.md base word");
+static_assert(kBaseWord == 0x1048U, "docs/position2go.md base word");
 inline constexpr std::uint8_t kMaxTxPowerReduction = 7U;
 /// Analog multiplexer bits AMUX0 (7), AMUX1 (8), AMUX2 (13).
 inline constexpr std::uint16_t kAmuxMask = (1U << 7U) | (1U << 8U) | (1U << 13U);
 /// Temperature sensor on the analog output: T[degC] = 0.2629 x mV - 364.32
-/// (position2go.md [V]); VADC G3 CH5 on the Position2Go.
+/// (docs/position2go.md [V]); VADC G3 CH5 on the Position2Go.
 [[nodiscard]] constexpr float temperature_c(float millivolts) noexcept { return 0.2629f * millivolts - 364.32f; }
 }  // namespace bgt24
 

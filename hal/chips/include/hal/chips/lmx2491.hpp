@@ -26,7 +26,7 @@
 ///   segment's start), NEXT_TRIG 4:3 (0 = LEN done, 1/2/3 = trigger A/B/C),
 ///   NEXT 7:5.
 ///
-/// Ramp programme (position2go.md): (0) wait for a rising edge on TRIG2;
+/// Ramp programme (docs/position2go.md): (0) wait for a rising edge on TRIG2;
 /// (1) ramp down by the bandwidth in 100 us; (2) hold 100 us; (3) ramp up by
 /// the bandwidth over the chirp time with FLAG0 set (the ADC window, on the
 /// TRIG1 pin); (4) flag clear for the rest of the chirp repetition, loop to

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// TI PGA112 programmable-gain amplifier: 16-bit write commands, MSB first
-/// (position2go.md, [V]): gain/channel 0x2A00 | gain_code << 4 | channel,
+/// (docs/position2go.md, [V]): gain/channel 0x2A00 | gain_code << 4 | channel,
 /// gain code 0..7 = x1, x2, x4, x8, x16, x32, x64, x128; shutdown 0xE1F1;
 /// wake 0xE100.
 

@@ -2,7 +2,7 @@
 /// @file
 /// Counts executed instructions on QEMU with `-icount shift=0`: SysTick on the
 /// processor clock then advances one tick per 40 instructions
-/// (benchmarks.md). Wraps of the 24-bit counter are counted in the SysTick
+/// (docs/benchmarks.md). Wraps of the 24-bit counter are counted in the SysTick
 /// interrupt, so long regions are measured correctly.
 
 #include <cstdint>

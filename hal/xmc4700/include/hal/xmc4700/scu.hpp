@@ -8,7 +8,7 @@
 
 namespace radavoid::hal::xmc4700 {
 
-/// Register index (0..3) and bit of a peripheral in PRxxx / CGATxxx (position2go.md).
+/// Register index (0..3) and bit of a peripheral in PRxxx / CGATxxx (docs/position2go.md).
 struct PeripheralBit {
   std::uint8_t reg;
   std::uint8_t bit;

@@ -33,6 +33,6 @@ inline constexpr std::uint32_t kSrsPeriodToSr3 = 3U;
 inline constexpr std::uint32_t kGcssS0S1Shadow = (1U << 0U) | (1U << 4U);
 inline constexpr std::uint32_t kGcscS1StatusClear = 1U << 17U;
 
-static_assert(slice(0) == 0x48004100U && slice(1) == 0x48004200U, "CCU43 slices at +0x100 (position2go.md)");
+static_assert(slice(0) == 0x48004100U && slice(1) == 0x48004200U, "CCU43 slices at +0x100 (docs/position2go.md)");
 
 }  // namespace radavoid::hal::xmc4700::reg::ccu43

@@ -9,7 +9,7 @@
 
 namespace radavoid::hal::xmc4700::usb0 {
 
-inline constexpr std::uintptr_t kBase = 0x50040000U;  // position2go.md, SVD USB0
+inline constexpr std::uintptr_t kBase = 0x50040000U;  // docs/position2go.md, SVD USB0
 
 // --- Core global registers --------------------------------------------------------
 inline constexpr std::uintptr_t kGotgctl = kBase + 0x000U;   ///< BSesVld 19
@@ -115,8 +115,8 @@ inline constexpr std::uintptr_t kScuPwrset = 0x50004204U;  ///< SCU_POWER PWRSET
 inline constexpr std::uint32_t kPwrUsbphypdq = 1U << 16U;  ///< USB PHY transceiver on
 inline constexpr std::uint32_t kPwrUsbotgen = 1U << 17U;   ///< USB OTG comparators (VBUS session) on
 inline constexpr unsigned kPrUsbRegister = 2U;             ///< PRCLR2 / CGATCLR2
-inline constexpr unsigned kPrUsbBit = 7U;                  ///< position2go.md: PR2 USB 7
-inline constexpr unsigned kUsbIrq = 107U;                  ///< position2go.md: USB0 interrupt node
+inline constexpr unsigned kPrUsbBit = 7U;                  ///< docs/position2go.md: PR2 USB 7
+inline constexpr unsigned kUsbIrq = 107U;                  ///< docs/position2go.md: USB0 interrupt node
 
 static_assert(kGrxfsiz == 0x50040024U && kGnptxfsiz == 0x50040028U && dieptxf(1) == 0x50040104U);
 static_assert(dieptxf(2) == 0x50040108U && kGhwcfg3 == 0x5004004CU);

@@ -8,7 +8,7 @@
 
 namespace radavoid::hal::xmc4700::reg {
 
-// --- USIC channels (position2go.md) ------------------------------------------------
+// --- USIC channels (docs/position2go.md) ------------------------------------------------
 inline constexpr std::uintptr_t kUsic0Ch0 = 0x40030000U;
 inline constexpr std::uintptr_t kUsic0Ch1 = 0x40030200U;
 inline constexpr std::uintptr_t kUsic1Ch0 = 0x48020000U;

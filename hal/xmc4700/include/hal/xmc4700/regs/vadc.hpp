@@ -43,7 +43,7 @@ inline constexpr std::uint32_t kQctrlXtwc = 1U << 15U;
 inline constexpr std::uint32_t kSynctrEvalAllSlaves = (1U << 4U) | (1U << 5U) | (1U << 6U);
 inline constexpr std::uint32_t kSynctrStselCi1 = 1U;  // slave: master on input CI1
 
-static_assert(group(3) == 0x40005000U, "VADC G3 (position2go.md)");
+static_assert(group(3) == 0x40005000U, "VADC G3 (docs/position2go.md)");
 static_assert(group(2) + kRes == 0x40004F00U);
 
 }  // namespace radavoid::hal::xmc4700::reg::vadc
