@@ -12,9 +12,13 @@ namespace {
 constexpr float kGravity_mps2 = 9.80665F;
 constexpr float kDegPerRad = 180.0F / kPi;
 
-bool in_range_open_lo(float v, float lo, float hi) noexcept { return std::isfinite(v) && v > lo && v <= hi; }
+bool in_range_open_lo(float v, float lo, float hi) noexcept {
+  return std::isfinite(v) && v > lo && v <= hi;
+}
 
-float clampf(float v, float lo, float hi) noexcept { return v < lo ? lo : (v > hi ? hi : v); }
+float clampf(float v, float lo, float hi) noexcept {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 // Heading difference wrapped to [-180, 180) degrees.
 float wrap_deg(float d) noexcept {
@@ -78,8 +82,8 @@ ShaperStatus CommandShaper::process(const ShaperInput& in, StickCommand& out) no
   };
   if (!in.velocity.valid) return stop(ShaperStatus::kNoCommand);
   const bool attitude = config_.mode == CommandMode::kAttitude;
-  if (!std::isfinite(in.velocity.vx_mps) || !std::isfinite(in.velocity.vy_mps) || !in_range_open_lo(in.dt_s, 0.0F, 1.0F) ||
-      (in.heading_valid && !std::isfinite(in.heading_deg)) ||
+  if (!std::isfinite(in.velocity.vx_mps) || !std::isfinite(in.velocity.vy_mps) ||
+      !in_range_open_lo(in.dt_s, 0.0F, 1.0F) || (in.heading_valid && !std::isfinite(in.heading_deg)) ||
       (attitude && (!std::isfinite(in.own_velocity_mps.x) || !std::isfinite(in.own_velocity_mps.y)))) {
     return stop(ShaperStatus::kInvalidInput);
   }
@@ -93,8 +97,7 @@ ShaperStatus CommandShaper::process(const ShaperInput& in, StickCommand& out) no
       heading_ref_set_ = true;
     }
     const float error_deg = wrap_deg(heading_ref_deg_ - in.heading_deg);
-    yaw_rate_dps = clampf(-config_.yaw_gain_per_s * error_deg, -config_.yaw_rate_limit_dps,
-                          config_.yaw_rate_limit_dps);
+    yaw_rate_dps = clampf(-config_.yaw_gain_per_s * error_deg, -config_.yaw_rate_limit_dps, config_.yaw_rate_limit_dps);
   }
 
   if (attitude) {

@@ -10,9 +10,13 @@
 namespace radavoid::avoidance {
 namespace {
 
-bool finite(Vec2 v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y); }
+bool finite(Vec2 v) noexcept {
+  return std::isfinite(v.x) && std::isfinite(v.y);
+}
 
-bool in_range_open_lo(float v, float lo, float hi) noexcept { return std::isfinite(v) && v > lo && v <= hi; }
+bool in_range_open_lo(float v, float lo, float hi) noexcept {
+  return std::isfinite(v) && v > lo && v <= hi;
+}
 
 // A covariance the tracker could have produced: finite, symmetric, PSD.
 bool valid_covariance(const float c[2][2]) noexcept {
@@ -292,9 +296,8 @@ void Planner::plan_vo(Vec2 desired, VelocityCommand& out) noexcept {
       for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
         if (!active[i]) continue;
         // Admissible only because the collision lies beyond the horizon?
-        deferred = deferred ||
-                   std::isfinite(time_to_collision_s(obstacles_[i].pos_m, v - obstacles_[i].vel_mps,
-                                                     obstacles_[i].radius_outer_m));
+        deferred = deferred || std::isfinite(time_to_collision_s(obstacles_[i].pos_m, v - obstacles_[i].vel_mps,
+                                                                 obstacles_[i].radius_outer_m));
         const std::int8_t s = side_of(obstacles_[i], v);
         const SideMemory* m = memory_for(obstacles_[i].id);
         if (m != nullptr && m->side != 0) {
@@ -312,8 +315,8 @@ void Planner::plan_vo(Vec2 desired, VelocityCommand& out) noexcept {
         // Maximise the score: lower cost is better.
         cost = -ev.score_s + config_.hysteresis_s * switches + kPreferenceCost * unpreferred;
       }
-      const bool better = k == 0 || (ev.admissible && !best_admissible) ||
-                          (ev.admissible == best_admissible && cost < best_cost);
+      const bool better =
+          k == 0 || (ev.admissible && !best_admissible) || (ev.admissible == best_admissible && cost < best_cost);
       if (better) {
         best_admissible = ev.admissible;
         best_cost = cost;

@@ -90,14 +90,15 @@ void ellipse_center(const void* obj, ccd_vec3_t* out) {
   ccdVec3Set(out, e->cx, e->cy, 0);
 }
 
-bool finite(const Point2& p) noexcept { return std::isfinite(p.x_m) && std::isfinite(p.y_m); }
+bool finite(const Point2& p) noexcept {
+  return std::isfinite(p.x_m) && std::isfinite(p.y_m);
+}
 
 }  // namespace
 
 ContactStatus swept_disc_contact(const SweptDisc& vehicle, const Disc& obstacle) noexcept {
-  if (!finite(vehicle.start) || !finite(vehicle.end) || !finite(obstacle.centre) ||
-      !(vehicle.radius_m > 0.0F) || !(obstacle.radius_m > 0.0F) || !std::isfinite(vehicle.radius_m) ||
-      !std::isfinite(obstacle.radius_m)) {
+  if (!finite(vehicle.start) || !finite(vehicle.end) || !finite(obstacle.centre) || !(vehicle.radius_m > 0.0F) ||
+      !(obstacle.radius_m > 0.0F) || !std::isfinite(vehicle.radius_m) || !std::isfinite(obstacle.radius_m)) {
     return ContactStatus::kInvalidInput;
   }
   // ccd_real_t is float in the target builds (libccd compiled with
@@ -125,18 +126,23 @@ ContactStatus swept_disc_ellipse_contact(const SweptDisc& vehicle, const Inflate
   const float syx = obstacle.cov_m2[1][0];
   const float syy = obstacle.cov_m2[1][1];
   const bool cov_finite = std::isfinite(sxx) && std::isfinite(sxy) && std::isfinite(syx) && std::isfinite(syy);
-  if (!finite(vehicle.start) || !finite(vehicle.end) || !finite(obstacle.centre) ||
-      !std::isfinite(vehicle.radius_m) || !(vehicle.radius_m > 0.0F) || !std::isfinite(obstacle.radius_m) ||
-      !(obstacle.radius_m >= 0.0F) || !std::isfinite(obstacle.k_sigma) || !(obstacle.k_sigma >= 0.0F) ||
-      !cov_finite || sxx < 0.0F || syy < 0.0F || std::fabs(sxy - syx) > 1e-6F + 1e-4F * (sxx + syy) ||
+  if (!finite(vehicle.start) || !finite(vehicle.end) || !finite(obstacle.centre) || !std::isfinite(vehicle.radius_m) ||
+      !(vehicle.radius_m > 0.0F) || !std::isfinite(obstacle.radius_m) || !(obstacle.radius_m >= 0.0F) ||
+      !std::isfinite(obstacle.k_sigma) || !(obstacle.k_sigma >= 0.0F) || !cov_finite || sxx < 0.0F || syy < 0.0F ||
+      std::fabs(sxy - syx) > 1e-6F + 1e-4F * (sxx + syy) ||
       sxx * syy - sxy * syx < -1e-6F * (sxx + syy) * (sxx + syy)) {
     return ContactStatus::kInvalidInput;
   }
   const auto r = [](float v) { return static_cast<ccd_real_t>(v); };
   const SweptShape a{r(vehicle.start.x_m), r(vehicle.start.y_m), r(vehicle.end.x_m), r(vehicle.end.y_m),
                      r(vehicle.radius_m)};
-  const EllipseShape b{r(obstacle.centre.x_m), r(obstacle.centre.y_m), r(obstacle.radius_m), r(obstacle.k_sigma),
-                       r(sxx), r(0.5F * (sxy + syx)), r(syy)};
+  const EllipseShape b{r(obstacle.centre.x_m),
+                       r(obstacle.centre.y_m),
+                       r(obstacle.radius_m),
+                       r(obstacle.k_sigma),
+                       r(sxx),
+                       r(0.5F * (sxy + syx)),
+                       r(syy)};
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = swept_support;

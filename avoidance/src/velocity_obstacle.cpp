@@ -4,7 +4,9 @@
 
 namespace radavoid::avoidance {
 
-float norm(Vec2 a) noexcept { return std::sqrt(dot(a, a)); }
+float norm(Vec2 a) noexcept {
+  return std::sqrt(dot(a, a));
+}
 
 float time_to_collision_s(Vec2 rel_pos_m, Vec2 closing_vel_mps, float radius_m) noexcept {
   // |p - w t|^2 = R^2  <=>  |w|^2 t^2 - 2 (p.w) t + |p|^2 - R^2 = 0.

@@ -11,8 +11,12 @@
 namespace radavoid::dsp {
 namespace {
 // Gamma(2) survival and density: P(X > x) = (1 + x) e^-x, f(x) = x e^-x.
-float survival(float x) noexcept { return (1.0F + x) * std::exp(-x); }
-float density(float x) noexcept { return x * std::exp(-x); }
+float survival(float x) noexcept {
+  return (1.0F + x) * std::exp(-x);
+}
+float density(float x) noexcept {
+  return x * std::exp(-x);
+}
 }  // namespace
 
 float ca_cfar_pfa(float alpha, unsigned n_train) noexcept {

@@ -116,8 +116,8 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
   }
   for (std::uint32_t b = 0; b < geom_.range_bins; ++b) {
     // Into the cube at [b][rx][chirp]: the word offset from [0][rx][chirp].
-    static_assert(kMaxDetectorRangeBins * kNumRx * (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame
-                                                                                               : kMinDopplerFftPoints) <=
+    static_assert(kMaxDetectorRangeBins * kNumRx *
+                      (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints) <=
                   65536U);
     range_outputs_[b] = {static_cast<std::uint16_t>(bit_reverse_index(geom_.first_bin + b, range_log2_)),
                          static_cast<std::uint16_t>(b * kNumRx * geom_.doppler_fft_points)};
@@ -128,8 +128,8 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
     doppler_position_[m] = static_cast<std::uint8_t>(bit_reverse_index(m, doppler_log2_));
   }
   n_train_ = 2U * (config.cfar_train_range + config.cfar_train_doppler);
-  os_rank_ = std::clamp(static_cast<unsigned>(std::lround(config.cfar_os_rank * static_cast<float>(n_train_))), 1U,
-                        n_train_);
+  os_rank_ =
+      std::clamp(static_cast<unsigned>(std::lround(config.cfar_os_rank * static_cast<float>(n_train_))), 1U, n_train_);
   alpha_ = cfar_alpha(config.cfar_kind, n_train_, os_rank_, config.cfar_pfa);
   if (!(alpha_ > 0.0F)) return DetectorStatus::kInvalidConfig;
   // Cells under test: bins inside [min_range_m, max_range_m], never a margin bin.
@@ -161,7 +161,9 @@ void Detector::reset() noexcept {
   background_valid_ = false;
 }
 
-std::span<const float> Detector::power_map() const noexcept { return map_; }
+std::span<const float> Detector::power_map() const noexcept {
+  return map_;
+}
 
 // The stages in the order of the signal chain: the power map and its noise
 // floor, the CFAR scan, then per hit the interpolation and the monopulse.

@@ -52,14 +52,38 @@ constexpr void cos_sin_512(int n, double& c, double& s) {
   const double cb = cos_series(kPiD / 4.0 - a);  // for the mirrored octants
   const double sb = sin_series(kPiD / 4.0 - a);
   switch (oct) {
-    case 0: c = ca; s = sa; break;
-    case 1: c = sb; s = cb; break;
-    case 2: c = -sa; s = ca; break;
-    case 3: c = -cb; s = sb; break;
-    case 4: c = -ca; s = -sa; break;
-    case 5: c = -sb; s = -cb; break;
-    case 6: c = sa; s = -ca; break;
-    default: c = cb; s = -sb; break;
+    case 0:
+      c = ca;
+      s = sa;
+      break;
+    case 1:
+      c = sb;
+      s = cb;
+      break;
+    case 2:
+      c = -sa;
+      s = ca;
+      break;
+    case 3:
+      c = -cb;
+      s = sb;
+      break;
+    case 4:
+      c = -ca;
+      s = -sa;
+      break;
+    case 5:
+      c = -sb;
+      s = -cb;
+      break;
+    case 6:
+      c = sa;
+      s = -ca;
+      break;
+    default:
+      c = cb;
+      s = -sb;
+      break;
   }
 }
 constexpr std::int32_t to_q15(double v) {
@@ -153,12 +177,24 @@ constexpr auto kSwaps9 = make_swaps<9>();
 
 const std::uint16_t* swap_table(unsigned log2n, std::size_t& pairs) noexcept {
   switch (log2n) {
-    case 4: pairs = kSwaps4.size() / 2; return kSwaps4.data();
-    case 5: pairs = kSwaps5.size() / 2; return kSwaps5.data();
-    case 6: pairs = kSwaps6.size() / 2; return kSwaps6.data();
-    case 7: pairs = kSwaps7.size() / 2; return kSwaps7.data();
-    case 8: pairs = kSwaps8.size() / 2; return kSwaps8.data();
-    default: pairs = kSwaps9.size() / 2; return kSwaps9.data();
+    case 4:
+      pairs = kSwaps4.size() / 2;
+      return kSwaps4.data();
+    case 5:
+      pairs = kSwaps5.size() / 2;
+      return kSwaps5.data();
+    case 6:
+      pairs = kSwaps6.size() / 2;
+      return kSwaps6.data();
+    case 7:
+      pairs = kSwaps7.size() / 2;
+      return kSwaps7.data();
+    case 8:
+      pairs = kSwaps8.size() / 2;
+      return kSwaps8.data();
+    default:
+      pairs = kSwaps9.size() / 2;
+      return kSwaps9.data();
   }
 }
 
@@ -260,8 +296,7 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
       group[Q] = y2;
       group[2 * Q] = y1;
       group[3 * Q] = y3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) |
-             simd::magnitude_bits(y3);
+      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
     }
     const u32* t = tw + 3;
     u32* const end = group + Q;
@@ -279,8 +314,7 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
       p[Q] = z1;
       p[2 * Q] = z2;
       p[3 * Q] = z3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) |
-             simd::magnitude_bits(z3);
+      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
     }
   }
   return acc;
@@ -301,8 +335,7 @@ template <unsigned S>
     p[1] = y2;
     p[2] = y1;
     p[3] = y3;
-    acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) |
-           simd::magnitude_bits(y3);
+    acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
   }
   return acc;
 }
@@ -371,9 +404,15 @@ template <unsigned kLog2N, unsigned kStageLog2>
     const u32* tw = kStageTwiddles.data() + (kStageLog2 == 3 ? 0 : kStageOffset[kStageLog2]);
     u32 acc = 0;
     switch (s) {
-      case 0: acc = radix4_stage<0, n, q>(data, tw); break;
-      case 1: acc = radix4_stage<1, n, q>(data, tw); break;
-      default: acc = radix4_stage<2, n, q>(data, tw); break;
+      case 0:
+        acc = radix4_stage<0, n, q>(data, tw);
+        break;
+      case 1:
+        acc = radix4_stage<1, n, q>(data, tw);
+        break;
+      default:
+        acc = radix4_stage<2, n, q>(data, tw);
+        break;
     }
     exponent += static_cast<int>(s);
     headroom = simd::headroom_bits(acc);
@@ -384,7 +423,8 @@ template <unsigned kLog2N, unsigned kStageLog2>
 // Block floating point on the way in, then the twiddled stages; returns the
 // headroom the last stage starts from.
 template <unsigned kLog2N>
-[[gnu::always_inline]] inline unsigned cfft_q15_front(std::uint32_t* data, unsigned input_headroom, int& exponent) noexcept {
+[[gnu::always_inline]] inline unsigned cfft_q15_front(std::uint32_t* data, unsigned input_headroom,
+                                                      int& exponent) noexcept {
   constexpr std::uint32_t n = 1U << kLog2N;
   unsigned headroom = input_headroom;
   // A weak block (all-zero excepted) is shifted up to 3 bits of headroom, so
@@ -425,9 +465,15 @@ void cfft_q15_fixed(std::uint32_t* data, unsigned input_headroom, bool bit_rever
     }
   } else {
     switch (s) {
-      case 0: (void)radix4_last<0>(data, n); break;
-      case 1: (void)radix4_last<1>(data, n); break;
-      default: (void)radix4_last<2>(data, n); break;
+      case 0:
+        (void)radix4_last<0>(data, n);
+        break;
+      case 1:
+        (void)radix4_last<1>(data, n);
+        break;
+      default:
+        (void)radix4_last<2>(data, n);
+        break;
     }
   }
   exponent += static_cast<int>(s);
@@ -504,15 +550,27 @@ void cfft_q15_pruned_fixed(std::uint32_t* data, unsigned input_headroom, const F
   const std::int32_t gain2 = 2 * gain;
   if (gain == 32768) {
     switch (s) {
-      case 0: pruned_last<0, false>(data, plan, gain2, out, kRadix4); break;
-      case 1: pruned_last<1, false>(data, plan, gain2, out, kRadix4); break;
-      default: pruned_last<2, false>(data, plan, gain2, out, kRadix4); break;
+      case 0:
+        pruned_last<0, false>(data, plan, gain2, out, kRadix4);
+        break;
+      case 1:
+        pruned_last<1, false>(data, plan, gain2, out, kRadix4);
+        break;
+      default:
+        pruned_last<2, false>(data, plan, gain2, out, kRadix4);
+        break;
     }
   } else {
     switch (s) {
-      case 0: pruned_last<0, true>(data, plan, gain2, out, kRadix4); break;
-      case 1: pruned_last<1, true>(data, plan, gain2, out, kRadix4); break;
-      default: pruned_last<2, true>(data, plan, gain2, out, kRadix4); break;
+      case 0:
+        pruned_last<0, true>(data, plan, gain2, out, kRadix4);
+        break;
+      case 1:
+        pruned_last<1, true>(data, plan, gain2, out, kRadix4);
+        break;
+      default:
+        pruned_last<2, true>(data, plan, gain2, out, kRadix4);
+        break;
     }
   }
   block_exponent = exponent + static_cast<int>(s);
@@ -524,12 +582,24 @@ void cfft_q15_known_headroom(std::uint32_t* data, unsigned log2n, unsigned input
                              int& block_exponent) noexcept {
   RADAVOID_ASSERT(log2n >= kFftMinLog2 && log2n <= kFftMaxLog2 && data != nullptr && input_headroom <= 15U);
   switch (log2n) {
-    case 4: cfft_q15_fixed<4>(data, input_headroom, bit_reverse, block_exponent); break;
-    case 5: cfft_q15_fixed<5>(data, input_headroom, bit_reverse, block_exponent); break;
-    case 6: cfft_q15_fixed<6>(data, input_headroom, bit_reverse, block_exponent); break;
-    case 7: cfft_q15_fixed<7>(data, input_headroom, bit_reverse, block_exponent); break;
-    case 8: cfft_q15_fixed<8>(data, input_headroom, bit_reverse, block_exponent); break;
-    default: cfft_q15_fixed<9>(data, input_headroom, bit_reverse, block_exponent); break;
+    case 4:
+      cfft_q15_fixed<4>(data, input_headroom, bit_reverse, block_exponent);
+      break;
+    case 5:
+      cfft_q15_fixed<5>(data, input_headroom, bit_reverse, block_exponent);
+      break;
+    case 6:
+      cfft_q15_fixed<6>(data, input_headroom, bit_reverse, block_exponent);
+      break;
+    case 7:
+      cfft_q15_fixed<7>(data, input_headroom, bit_reverse, block_exponent);
+      break;
+    case 8:
+      cfft_q15_fixed<8>(data, input_headroom, bit_reverse, block_exponent);
+      break;
+    default:
+      cfft_q15_fixed<9>(data, input_headroom, bit_reverse, block_exponent);
+      break;
   }
 }
 
@@ -558,12 +628,24 @@ void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroo
   RADAVOID_ASSERT(log2n >= kFftMinLog2 && log2n <= kFftMaxLog2 && data != nullptr && out != nullptr &&
                   input_headroom <= 15U && gain >= 0 && gain <= 32768 && plan.kind_end[3] <= plan.outputs.size());
   switch (log2n) {
-    case 4: cfft_q15_pruned_fixed<4>(data, input_headroom, plan, gain, out, block_exponent); break;
-    case 5: cfft_q15_pruned_fixed<5>(data, input_headroom, plan, gain, out, block_exponent); break;
-    case 6: cfft_q15_pruned_fixed<6>(data, input_headroom, plan, gain, out, block_exponent); break;
-    case 7: cfft_q15_pruned_fixed<7>(data, input_headroom, plan, gain, out, block_exponent); break;
-    case 8: cfft_q15_pruned_fixed<8>(data, input_headroom, plan, gain, out, block_exponent); break;
-    default: cfft_q15_pruned_fixed<9>(data, input_headroom, plan, gain, out, block_exponent); break;
+    case 4:
+      cfft_q15_pruned_fixed<4>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 5:
+      cfft_q15_pruned_fixed<5>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 6:
+      cfft_q15_pruned_fixed<6>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 7:
+      cfft_q15_pruned_fixed<7>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 8:
+      cfft_q15_pruned_fixed<8>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    default:
+      cfft_q15_pruned_fixed<9>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
   }
 }
 

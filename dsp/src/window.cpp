@@ -11,12 +11,16 @@ float window_value(WindowKind kind, std::uint32_t n, std::uint32_t len) noexcept
   if (len == 0U) return 0.0F;
   const float x = 2.0F * kPi * static_cast<float>(n) / static_cast<float>(len);
   switch (kind) {
-    case WindowKind::kRectangular: return 1.0F;
-    case WindowKind::kHann: return 0.5F - 0.5F * std::cos(x);
-    case WindowKind::kBlackman: return 0.42F - 0.5F * std::cos(x) + 0.08F * std::cos(2.0F * x);
+    case WindowKind::kRectangular:
+      return 1.0F;
+    case WindowKind::kHann:
+      return 0.5F - 0.5F * std::cos(x);
+    case WindowKind::kBlackman:
+      return 0.42F - 0.5F * std::cos(x) + 0.08F * std::cos(2.0F * x);
     case WindowKind::kBlackmanHarris:
       return 0.35875F - 0.48829F * std::cos(x) + 0.14128F * std::cos(2.0F * x) - 0.01168F * std::cos(3.0F * x);
-    case WindowKind::kChebyshev: return 0.0F;
+    case WindowKind::kChebyshev:
+      return 0.0F;
   }
   return 0.0F;
 }
@@ -40,7 +44,7 @@ float chebyshev_poly(std::uint32_t m, float x) noexcept {
 float chebyshev_value(std::uint32_t n, std::uint32_t len, float x0, float r) noexcept {
   const std::uint32_t m = len - 1U;
   const std::uint32_t q = 2U * n >= m ? 2U * n - m : m - 2U * n;  // cos is even
-  float sum = r;  // W_0 = T_m(x0) = r
+  float sum = r;                                                  // W_0 = T_m(x0) = r
   for (std::uint32_t k = 1; 2U * k < len; ++k) {
     const std::uint32_t p = (k * q) % (2U * len);  // angle pi p / len in [0, 2 pi)
     const float wk = chebyshev_poly(m, x0 * std::cos(kPi * static_cast<float>(k) / static_cast<float>(len)));

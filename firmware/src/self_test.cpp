@@ -50,6 +50,8 @@ std::uint32_t check_radar_limits() noexcept {
 
 }  // namespace
 
-std::uint32_t run_self_test() noexcept { return check_mahalanobis() | check_swept_disc() | check_radar_limits(); }
+std::uint32_t run_self_test() noexcept {
+  return check_mahalanobis() | check_swept_disc() | check_radar_limits();
+}
 
 }  // namespace radavoid::fw

@@ -86,7 +86,9 @@ std::size_t ring_take(const std::array<std::uint8_t, N>& ring, std::size_t& head
   return n;
 }
 
-ControlReply stall() noexcept { return ControlReply{}; }
+ControlReply stall() noexcept {
+  return ControlReply{};
+}
 ControlReply no_data() noexcept {
   ControlReply r;
   r.kind = ControlKind::kNoData;
@@ -164,10 +166,17 @@ std::size_t CdcAcm::string_descriptor(std::uint8_t index, std::span<std::uint8_t
   }
   std::string_view s;
   switch (index) {
-    case 1: s = config_.manufacturer; break;
-    case 2: s = config_.product; break;
-    case 3: s = config_.serial; break;
-    default: return 0;
+    case 1:
+      s = config_.manufacturer;
+      break;
+    case 2:
+      s = config_.product;
+      break;
+    case 3:
+      s = config_.serial;
+      break;
+    default:
+      return 0;
   }
   // Table 9-16: UNICODE (UTF-16LE) string; ASCII maps to one code unit each.
   const std::size_t n = 2U + 2U * s.size();
@@ -214,7 +223,9 @@ std::size_t CdcAcm::read(std::span<std::uint8_t> out) noexcept {
   return n;
 }
 
-std::size_t CdcAcm::take_in(std::span<std::uint8_t> out) noexcept { return ring_take(tx_, tx_head_, tx_count_, out); }
+std::size_t CdcAcm::take_in(std::span<std::uint8_t> out) noexcept {
+  return ring_take(tx_, tx_head_, tx_count_, out);
+}
 
 void CdcAcm::put_out(std::span<const std::uint8_t> packet) noexcept {
   const std::size_t room = rx_.size() - rx_count_;
@@ -244,7 +255,9 @@ void CdcAcm::suspended() noexcept {
   suspended_ = true;
 }
 
-void CdcAcm::resumed() noexcept { suspended_ = false; }
+void CdcAcm::resumed() noexcept {
+  suspended_ = false;
+}
 
 void CdcAcm::disconnected() noexcept {
   ++cdc_stats_.disconnects;
@@ -347,7 +360,10 @@ ControlReply CdcAcm::standard_request(const SetupPacket& s, std::span<std::uint8
         return stall();
       }
       const auto ep = static_cast<std::uint8_t>(s.index & 0xFFU);
-      bool* flag = ep == kEpDataIn ? &in_halted_ : ep == kEpDataOut ? &out_halted_ : ep == kEpNotify ? &notify_halted_ : nullptr;
+      bool* flag = ep == kEpDataIn    ? &in_halted_
+                   : ep == kEpDataOut ? &out_halted_
+                   : ep == kEpNotify  ? &notify_halted_
+                                      : nullptr;
       if (flag == nullptr) return stall();
       *flag = s.request == kSetFeature;
       ControlReply r = no_data();
@@ -364,8 +380,8 @@ ControlReply CdcAcm::standard_request(const SetupPacket& s, std::span<std::uint8
       scratch[0] = 0;  // one alternate setting per interface
       return in_data(std::span<const std::uint8_t>(scratch.data(), 1), s.length);
     case kSetInterface:
-      if (in || recipient != kRecipientInterface || configuration_ == 0U || s.index > kInterfaceData ||
-          s.value != 0U || s.length != 0U) {
+      if (in || recipient != kRecipientInterface || configuration_ == 0U || s.index > kInterfaceData || s.value != 0U ||
+          s.length != 0U) {
         return stall();
       }
       return no_data();
@@ -376,8 +392,7 @@ ControlReply CdcAcm::standard_request(const SetupPacket& s, std::span<std::uint8
 
 ControlReply CdcAcm::class_request(const SetupPacket& s, std::span<std::uint8_t, 64> scratch) noexcept {
   // PSTN 1.2 section 6.3: requests to the communication interface.
-  if ((s.request_type & kRecipientMask) != kRecipientInterface || s.index != kInterfaceComm ||
-      configuration_ == 0U) {
+  if ((s.request_type & kRecipientMask) != kRecipientInterface || s.index != kInterfaceComm || configuration_ == 0U) {
     return stall();
   }
   const bool in = s.device_to_host();
@@ -428,8 +443,8 @@ bool CdcAcm::control_out_done(std::span<const std::uint8_t> data) noexcept {
   lc.stop_bits = data[4];
   lc.parity = data[5];
   lc.data_bits = data[6];
-  const bool bits_ok = lc.data_bits == 5U || lc.data_bits == 6U || lc.data_bits == 7U || lc.data_bits == 8U ||
-                       lc.data_bits == 16U;
+  const bool bits_ok =
+      lc.data_bits == 5U || lc.data_bits == 6U || lc.data_bits == 7U || lc.data_bits == 8U || lc.data_bits == 16U;
   if (lc.rate_bps == 0U || lc.stop_bits > 2U || lc.parity > 4U || !bits_ok) {
     ++cdc_stats_.stalled_requests;
     return false;

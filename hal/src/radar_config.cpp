@@ -19,8 +19,7 @@ const char* radar_config_problem(const RadarConfig& c) noexcept {
   // Every sample instant n / fs (n = 0..N-1) must lie inside the up-chirp:
   // (N - 1) / fs <= T_chirp. (The stock 64 samples at 213 333 Hz span
   // 295.3 us of a 300 us chirp.)
-  const std::uint64_t last_sample_x_rate_us =
-      (static_cast<std::uint64_t>(c.samples_per_chirp) - 1U) * 1'000'000ULL;
+  const std::uint64_t last_sample_x_rate_us = (static_cast<std::uint64_t>(c.samples_per_chirp) - 1U) * 1'000'000ULL;
   if (last_sample_x_rate_us > static_cast<std::uint64_t>(c.chirp_time_us) * c.sample_rate_hz) {
     return "the samples do not fit in the chirp: (samples_per_chirp - 1) / sample_rate_hz > chirp_time_us";
   }

@@ -40,7 +40,9 @@ TrackList list_of(std::initializer_list<Track> tracks) {
   return l;
 }
 
-PlannerConfig vo_config() { return PlannerConfig{}; }
+PlannerConfig vo_config() {
+  return PlannerConfig{};
+}
 
 // Grown radius of a track with the default config and sigma.
 float grown_radius(const PlannerConfig& c, float sigma = 0.05F) {
@@ -82,8 +84,8 @@ struct World {
       vehicle_m = vehicle_m + kDt_s * velocity_mps;
       for (auto& pole : poles) {
         pole.pos_m = pole.pos_m + kDt_s * pole.vel_mps;
-        min_clearance_m = std::min(min_clearance_m,
-                                   norm(pole.pos_m - vehicle_m) - c.vehicle_radius_m - c.obstacle_radius_m);
+        min_clearance_m =
+            std::min(min_clearance_m, norm(pole.pos_m - vehicle_m) - c.vehicle_radius_m - c.obstacle_radius_m);
       }
     }
   }
@@ -131,8 +133,7 @@ TEST(PlannerVo, HeadOnInsideTheHorizonAvoids) {
   Planner p;
   ASSERT_EQ(p.init(vo_config()), PlannerStatus::kOk);
   VelocityCommand out;
-  ASSERT_EQ(p.process(list_of({confirmed(1, 2.0F, 0.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F}, kDt_s, out),
-            PlannerStatus::kOk);
+  ASSERT_EQ(p.process(list_of({confirmed(1, 2.0F, 0.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
   EXPECT_TRUE(out.avoiding);
   EXPECT_EQ(out.threat_track_id, 1);
   // Preferred side is right: the command starts turning right (vy < 0),
@@ -146,8 +147,7 @@ TEST(PlannerVo, HeadOnBeyondTheHorizonIsIgnored) {
   Planner p;
   ASSERT_EQ(p.init(vo_config()), PlannerStatus::kOk);
   VelocityCommand out;
-  ASSERT_EQ(p.process(list_of({confirmed(1, 4.0F, 0.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F}, kDt_s, out),
-            PlannerStatus::kOk);
+  ASSERT_EQ(p.process(list_of({confirmed(1, 4.0F, 0.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
   EXPECT_FALSE(out.avoiding);
   EXPECT_FLOAT_EQ(out.vx_mps, 0.8F);
 }
@@ -232,9 +232,9 @@ TEST(PlannerVo, GapWiderThanTheGrownVehiclePassesStraightThrough) {
   Planner p;
   ASSERT_EQ(p.init(c), PlannerStatus::kOk);
   VelocityCommand out;
-  ASSERT_EQ(p.process(list_of({confirmed(1, 2.0F, 1.0F), confirmed(2, 2.0F, -1.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F},
-                      kDt_s, out),
-            PlannerStatus::kOk);
+  ASSERT_EQ(
+      p.process(list_of({confirmed(1, 2.0F, 1.0F), confirmed(2, 2.0F, -1.0F)}), {0.8F, 0.0F}, {0.8F, 0.0F}, kDt_s, out),
+      PlannerStatus::kOk);
   EXPECT_FALSE(out.avoiding);
   EXPECT_FLOAT_EQ(out.vx_mps, 0.8F);
   EXPECT_FLOAT_EQ(out.vy_mps, 0.0F);
@@ -309,7 +309,7 @@ TEST(PlannerVo, WhenEverythingCollidesTheLatestCollisionIsChosen) {
             PlannerStatus::kOk);
   EXPECT_TRUE(out.all_colliding);
   const float hover_ttc = time_to_collision_s(pos, Vec2{} - vb, r);
-  EXPECT_GT(out.min_ttc_s, hover_ttc);        // better than just stopping
+  EXPECT_GT(out.min_ttc_s, hover_ttc);         // better than just stopping
   EXPECT_GT(out.min_ttc_s, 0.97F * best_ttc);  // close to the best of the whole disc
   EXPECT_LE(out.min_ttc_s, best_ttc + 1e-3F);
 }
@@ -699,8 +699,7 @@ TEST(PlannerSidestep, EndsOnTimeoutEvenIfTheVehicleDoesNotMove) {
   Planner p;
   ASSERT_EQ(p.init(c), PlannerStatus::kOk);
   VelocityCommand out;
-  ASSERT_EQ(p.process(list_of({confirmed(1, 0.6F, 0.3F)}), {0.0F, 0.0F}, {0.0F, 0.0F}, kDt_s, out),
-            PlannerStatus::kOk);
+  ASSERT_EQ(p.process(list_of({confirmed(1, 0.6F, 0.3F)}), {0.0F, 0.0F}, {0.0F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
   ASSERT_TRUE(p.sidestep_active());
   int steps = 0;
   while (p.sidestep_active() && steps < 1000) {

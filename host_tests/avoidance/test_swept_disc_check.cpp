@@ -29,8 +29,7 @@ TEST(SweptDiscCheck, AgreesWithAnalyticDistanceOnRandomGeometry) {
   for (int trial = 0; trial < 5000; ++trial) {
     const SweptDisc v{{pos(rng), pos(rng)}, {pos(rng), pos(rng)}, rad(rng)};
     const Disc o{{pos(rng), pos(rng)}, rad(rng)};
-    const double d = segment_point_distance(v.start.x_m, v.start.y_m, v.end.x_m, v.end.y_m, o.centre.x_m,
-                                            o.centre.y_m);
+    const double d = segment_point_distance(v.start.x_m, v.start.y_m, v.end.x_m, v.end.y_m, o.centre.x_m, o.centre.y_m);
     const double margin = d - (static_cast<double>(v.radius_m) + static_cast<double>(o.radius_m));
     if (std::fabs(margin) < 2e-3) continue;  // too close to the boundary for float
     ++checked;
@@ -56,9 +55,9 @@ TEST(SweptDiscCheck, InvalidInputIsReportedNotGuessed) {
             ContactStatus::kInvalidInput);
   EXPECT_EQ(swept_disc_contact(ok, {{1.0F, 0.0F}, 0.0F}), ContactStatus::kInvalidInput);
   EXPECT_EQ(swept_disc_contact(ok, {{1.0F, 0.0F}, -1.0F}), ContactStatus::kInvalidInput);
-  EXPECT_EQ(swept_disc_contact({{0.0F, 0.0F}, {1.0F, 0.0F}, std::numeric_limits<float>::infinity()},
-                               {{1.0F, 0.0F}, 0.25F}),
-            ContactStatus::kInvalidInput);
+  EXPECT_EQ(
+      swept_disc_contact({{0.0F, 0.0F}, {1.0F, 0.0F}, std::numeric_limits<float>::infinity()}, {{1.0F, 0.0F}, 0.25F}),
+      ContactStatus::kInvalidInput);
 }
 
 // Independent reference for the ellipse: the k-sigma ellipse boundary sampled

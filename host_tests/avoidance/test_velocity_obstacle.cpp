@@ -81,7 +81,9 @@ TEST(ConeLegs, HalfAngleIsAsinOfRadiusOverDistance) {
   EXPECT_EQ(time_to_collision_s({2.0F, 0.0F}, 1.001F * legs.left, 0.999F), kNoCollision_s);
 }
 
-TEST(ConeLegs, NoConeFromInside) { EXPECT_FALSE(cone_legs({0.5F, 0.0F}, 1.0F).valid); }
+TEST(ConeLegs, NoConeFromInside) {
+  EXPECT_FALSE(cone_legs({0.5F, 0.0F}, 1.0F).valid);
+}
 
 TEST(ClosingSpeed, SignFollowsTheRangeRate) {
   EXPECT_NEAR(closing_speed_mps({2.0F, 0.0F}, {0.5F, 0.3F}), 0.5F, 1e-6F);

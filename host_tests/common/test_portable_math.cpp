@@ -175,7 +175,8 @@ TEST(PortableMath, Atan2WithinFourTenthsOfAMicroradianAllRound) {
     for (const double r : {1e-3, 1.0, 5e3}) {
       const auto y = static_cast<float>(r * std::sin(a));
       const auto x = static_cast<float>(r * std::cos(a));
-      const double err = std::fabs(static_cast<double>(atan2f(y, x)) - std::atan2(static_cast<double>(y), static_cast<double>(x)));
+      const double err =
+          std::fabs(static_cast<double>(atan2f(y, x)) - std::atan2(static_cast<double>(y), static_cast<double>(x)));
       worst = std::fmax(worst, err);
     }
   }

@@ -92,11 +92,12 @@ Accuracy measure(const DetectorConfig& c, double snr_post_db, int trials, unsign
   acc.bearing_crb_rad = std::sqrt(crb_b / trials);
   acc.velocity_max_err_bins = max_v;
   acc.velocity_rmse_bins = std::sqrt(se_v / std::max(found, 1));
-  std::printf("SNR %.0f dB pad %u: Pd %.3f, range RMSE %.4f m (CRB %.4f, ratio %.2f), bearing RMSE %.3f deg "
-              "(CRB %.3f, ratio %.2f), velocity RMSE %.3f bins (max %.3f)\n",
-              snr_post_db, c.range_zero_padding, acc.pd, acc.range_rmse_m, acc.range_crb_m,
-              acc.range_rmse_m / acc.range_crb_m, acc.bearing_rmse_rad * 180 / M_PI, acc.bearing_crb_rad * 180 / M_PI,
-              acc.bearing_rmse_rad / acc.bearing_crb_rad, acc.velocity_rmse_bins, acc.velocity_max_err_bins);
+  std::printf(
+      "SNR %.0f dB pad %u: Pd %.3f, range RMSE %.4f m (CRB %.4f, ratio %.2f), bearing RMSE %.3f deg "
+      "(CRB %.3f, ratio %.2f), velocity RMSE %.3f bins (max %.3f)\n",
+      snr_post_db, c.range_zero_padding, acc.pd, acc.range_rmse_m, acc.range_crb_m, acc.range_rmse_m / acc.range_crb_m,
+      acc.bearing_rmse_rad * 180 / M_PI, acc.bearing_crb_rad * 180 / M_PI, acc.bearing_rmse_rad / acc.bearing_crb_rad,
+      acc.velocity_rmse_bins, acc.velocity_max_err_bins);
   return acc;
 }
 
@@ -372,9 +373,15 @@ TEST(DetectorConfigCheck, DefaultsAreValidAndBadValuesRejected) {
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.range_zero_padding = 3; }));
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.cfar_pfa = std::nanf(""); }));
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.max_range_m = 40.0F; }));  // beyond half the complex band
-  EXPECT_TRUE(bad([](DetectorConfig& c) { c.min_range_m = 10.0F; c.max_range_m = 5.0F; }));
+  EXPECT_TRUE(bad([](DetectorConfig& c) {
+    c.min_range_m = 10.0F;
+    c.max_range_m = 5.0F;
+  }));
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.rx_spacing_m = 0.0F; }));
-  EXPECT_TRUE(bad([](DetectorConfig& c) { c.cfar_train_range = 0; c.cfar_train_doppler = 0; }));
+  EXPECT_TRUE(bad([](DetectorConfig& c) {
+    c.cfar_train_range = 0;
+    c.cfar_train_doppler = 0;
+  }));
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.chebyshev_sidelobe_db = 20.0F; }));
   EXPECT_TRUE(bad([](DetectorConfig& c) { c.chebyshev_sidelobe_db = std::nanf(""); }));
   Rig rig;

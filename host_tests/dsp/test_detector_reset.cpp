@@ -115,16 +115,14 @@ TEST_P(DetectorReset, GivesBitForBitTheOutputsOfAFreshInit) {
   EXPECT_GT(k, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Configurations, DetectorReset,
-                         ::testing::Values(Case{"ca_no_clutter_removal", ClutterRemoval::kOff, CfarKind::kCellAveraging},
-                                           Case{"os_no_clutter_removal", ClutterRemoval::kOff,
-                                                CfarKind::kOrderedStatistic},
-                                           Case{"ca_frame_mean", ClutterRemoval::kFrameMean, CfarKind::kCellAveraging},
-                                           Case{"ca_exponential", ClutterRemoval::kExponential,
-                                                CfarKind::kCellAveraging},
-                                           Case{"os_exponential", ClutterRemoval::kExponential,
-                                                CfarKind::kOrderedStatistic}),
-                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Configurations, DetectorReset,
+    ::testing::Values(Case{"ca_no_clutter_removal", ClutterRemoval::kOff, CfarKind::kCellAveraging},
+                      Case{"os_no_clutter_removal", ClutterRemoval::kOff, CfarKind::kOrderedStatistic},
+                      Case{"ca_frame_mean", ClutterRemoval::kFrameMean, CfarKind::kCellAveraging},
+                      Case{"ca_exponential", ClutterRemoval::kExponential, CfarKind::kCellAveraging},
+                      Case{"os_exponential", ClutterRemoval::kExponential, CfarKind::kOrderedStatistic}),
+    [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
 // The comparison above can fail: without reset() the exponential background
 // learnt from the earlier scene changes the power map of the next frames.

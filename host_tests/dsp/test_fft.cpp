@@ -15,7 +15,9 @@ namespace {
 using namespace radavoid::dsp;
 using cd = std::complex<double>;
 
-std::uint32_t pack(int re, int im) { return radavoid::dsp::simd::portable::pack(re, im); }
+std::uint32_t pack(int re, int im) {
+  return radavoid::dsp::simd::portable::pack(re, im);
+}
 cd unpack(std::uint32_t w) {
   return {static_cast<double>(simd::portable::lo(w)), static_cast<double>(simd::portable::hi(w))};
 }
@@ -67,7 +69,8 @@ std::vector<std::uint32_t> tone_input(std::size_t n, double cycles, double ampli
   std::vector<std::uint32_t> x(n);
   for (std::size_t t = 0; t < n; ++t) {
     const double a = 2.0 * M_PI * cycles * static_cast<double>(t) / static_cast<double>(n);
-    x[t] = pack(static_cast<int>(std::lround(amplitude * std::cos(a))), static_cast<int>(std::lround(amplitude * std::sin(a))));
+    x[t] = pack(static_cast<int>(std::lround(amplitude * std::cos(a))),
+                static_cast<int>(std::lround(amplitude * std::sin(a))));
   }
   return x;
 }
@@ -252,11 +255,13 @@ TEST(Fft, PrunedTransformGivesTheFullTransformsBits) {
         constexpr std::size_t kStride = 3;  // every third word of out is a slot
         std::vector<FftOutput> outputs;
         for (std::size_t i = 0; i < bins.size(); ++i) {
-          outputs.push_back({static_cast<std::uint16_t>(bit_reverse_index(bins[i], l)), static_cast<std::uint16_t>(i * kStride)});
+          outputs.push_back(
+              {static_cast<std::uint16_t>(bit_reverse_index(bins[i], l)), static_cast<std::uint16_t>(i * kStride)});
         }
         const FftOutputPlan plan = plan_pruned_outputs(outputs, l);
         ASSERT_EQ(plan.kind_end[3], outputs.size());
-        const std::int32_t gain = std::array<std::int32_t, 4>{32768, 32767, 12345, 0}[static_cast<std::size_t>(trial) % 4U];
+        const std::int32_t gain =
+            std::array<std::int32_t, 4>{32768, 32767, 12345, 0}[static_cast<std::size_t>(trial) % 4U];
         std::vector<std::uint32_t> full = x;
         int e_full = 0;
         cfft_q15_known_headroom(full.data(), l, block_headroom(full), false, e_full);

@@ -27,7 +27,7 @@ TEST(Window, CoefficientsMatchDefinitions) {
     }
     ASSERT_TRUE(design_window(WindowKind::kBlackmanHarris, w));
     EXPECT_NEAR(w[len / 2], 32767.0, 2.0);  // 0.35875 + 0.48829 + 0.14128 + 0.01168 = 1
-    EXPECT_LE(w[0], 2);                      // 6e-5
+    EXPECT_LE(w[0], 2);                     // 6e-5
   }
   std::vector<std::int16_t> none;
   EXPECT_FALSE(design_window(WindowKind::kHann, none));

@@ -5,7 +5,9 @@
 namespace radavoid::fw {
 namespace {
 
-TEST(SelfTest, PassesOnTheHost) { EXPECT_EQ(run_self_test(), 0U); }
+TEST(SelfTest, PassesOnTheHost) {
+  EXPECT_EQ(run_self_test(), 0U);
+}
 
 }  // namespace
 }  // namespace radavoid::fw

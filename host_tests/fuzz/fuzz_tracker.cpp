@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Cursor c{data, size};
   tracking::TrackerConfig config;
   config.motion_model = (c.take<std::uint8_t>() & 1U) != 0U ? tracking::MotionModel::kConstantAcceleration
-                                                    : tracking::MotionModel::kConstantVelocity;
+                                                            : tracking::MotionModel::kConstantVelocity;
   FUZZ_CHECK(tracker.init(config) == tracking::TrackerStatus::kOk);
   std::uint64_t t_us = 1'000'000;
   for (int frame = 0; frame < 64 && c.n > 0; ++frame) {

@@ -30,15 +30,24 @@ std::vector<std::uint8_t> table(std::initializer_list<Field> fields) {
   return out;
 }
 
-void append(std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) { a.insert(a.end(), b.begin(), b.end()); }
+void append(std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+}
 
-std::vector<std::uint8_t> bytes(std::span<const std::uint8_t> s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytes(std::span<const std::uint8_t> s) {
+  return {s.begin(), s.end()};
+}
 
 std::array<std::uint8_t, 8> setup_bytes(std::uint8_t type, std::uint8_t req, std::uint16_t value, std::uint16_t index,
                                         std::uint16_t length) {
-  return {type, req, static_cast<std::uint8_t>(value), static_cast<std::uint8_t>(value >> 8),
-          static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-          static_cast<std::uint8_t>(length), static_cast<std::uint8_t>(length >> 8)};
+  return {type,
+          req,
+          static_cast<std::uint8_t>(value),
+          static_cast<std::uint8_t>(value >> 8),
+          static_cast<std::uint8_t>(index),
+          static_cast<std::uint8_t>(index >> 8),
+          static_cast<std::uint8_t>(length),
+          static_cast<std::uint8_t>(length >> 8)};
 }
 
 class CdcAcmTest : public ::testing::Test {
@@ -100,38 +109,75 @@ TEST(CdcAcmDescriptors, ConfigurationMatchesUsb20IadCdc12AndPstn12Tables) {
   ASSERT_EQ(cdc.init(cfg, nullptr), CdcStatus::kOk);
   std::vector<std::uint8_t> body;
   // IAD ECN table 9-Z.
-  append(body, table({{"bLength", 1, 8}, {"bDescriptorType IAD", 1, 0x0B}, {"bFirstInterface", 1, 0},
-                      {"bInterfaceCount", 1, 2}, {"bFunctionClass CDC", 1, 0x02},
-                      {"bFunctionSubClass ACM", 1, 0x02}, {"bFunctionProtocol none", 1, 0}, {"iFunction", 1, 0}}));
+  append(body, table({{"bLength", 1, 8},
+                      {"bDescriptorType IAD", 1, 0x0B},
+                      {"bFirstInterface", 1, 0},
+                      {"bInterfaceCount", 1, 2},
+                      {"bFunctionClass CDC", 1, 0x02},
+                      {"bFunctionSubClass ACM", 1, 0x02},
+                      {"bFunctionProtocol none", 1, 0},
+                      {"iFunction", 1, 0}}));
   // USB 2.0 table 9-12: communication interface.
-  append(body, table({{"bLength", 1, 9}, {"bDescriptorType INTERFACE", 1, 4}, {"bInterfaceNumber", 1, 0},
-                      {"bAlternateSetting", 1, 0}, {"bNumEndpoints", 1, 1}, {"bInterfaceClass CDC", 1, 0x02},
-                      {"bInterfaceSubClass ACM", 1, 0x02}, {"bInterfaceProtocol", 1, 0}, {"iInterface", 1, 0}}));
+  append(body, table({{"bLength", 1, 9},
+                      {"bDescriptorType INTERFACE", 1, 4},
+                      {"bInterfaceNumber", 1, 0},
+                      {"bAlternateSetting", 1, 0},
+                      {"bNumEndpoints", 1, 1},
+                      {"bInterfaceClass CDC", 1, 0x02},
+                      {"bInterfaceSubClass ACM", 1, 0x02},
+                      {"bInterfaceProtocol", 1, 0},
+                      {"iInterface", 1, 0}}));
   // CDC 1.2 table 15: header.
-  append(body, table({{"bFunctionLength", 1, 5}, {"bDescriptorType CS_INTERFACE", 1, 0x24},
-                      {"bDescriptorSubtype header", 1, 0x00}, {"bcdCDC 1.20", 2, 0x0120}}));
+  append(body, table({{"bFunctionLength", 1, 5},
+                      {"bDescriptorType CS_INTERFACE", 1, 0x24},
+                      {"bDescriptorSubtype header", 1, 0x00},
+                      {"bcdCDC 1.20", 2, 0x0120}}));
   // PSTN 1.2 table 3: call management (no call management; data on interface 1).
-  append(body, table({{"bFunctionLength", 1, 5}, {"bDescriptorType CS_INTERFACE", 1, 0x24},
-                      {"bDescriptorSubtype call management", 1, 0x01}, {"bmCapabilities", 1, 0},
+  append(body, table({{"bFunctionLength", 1, 5},
+                      {"bDescriptorType CS_INTERFACE", 1, 0x24},
+                      {"bDescriptorSubtype call management", 1, 0x01},
+                      {"bmCapabilities", 1, 0},
                       {"bDataInterface", 1, 1}}));
   // PSTN 1.2 table 4: abstract control management (D1: line coding, control line state).
-  append(body, table({{"bFunctionLength", 1, 4}, {"bDescriptorType CS_INTERFACE", 1, 0x24},
-                      {"bDescriptorSubtype ACM", 1, 0x02}, {"bmCapabilities", 1, 0x02}}));
+  append(body, table({{"bFunctionLength", 1, 4},
+                      {"bDescriptorType CS_INTERFACE", 1, 0x24},
+                      {"bDescriptorSubtype ACM", 1, 0x02},
+                      {"bmCapabilities", 1, 0x02}}));
   // CDC 1.2 table 16: union.
-  append(body, table({{"bFunctionLength", 1, 5}, {"bDescriptorType CS_INTERFACE", 1, 0x24},
-                      {"bDescriptorSubtype union", 1, 0x06}, {"bControlInterface", 1, 0},
+  append(body, table({{"bFunctionLength", 1, 5},
+                      {"bDescriptorType CS_INTERFACE", 1, 0x24},
+                      {"bDescriptorSubtype union", 1, 0x06},
+                      {"bControlInterface", 1, 0},
                       {"bSubordinateInterface0", 1, 1}}));
   // USB 2.0 table 9-13: notification endpoint 2 IN, interrupt.
-  append(body, table({{"bLength", 1, 7}, {"bDescriptorType ENDPOINT", 1, 5}, {"bEndpointAddress 2 IN", 1, 0x82},
-                      {"bmAttributes interrupt", 1, 0x03}, {"wMaxPacketSize", 2, 16}, {"bInterval ms", 1, 16}}));
+  append(body, table({{"bLength", 1, 7},
+                      {"bDescriptorType ENDPOINT", 1, 5},
+                      {"bEndpointAddress 2 IN", 1, 0x82},
+                      {"bmAttributes interrupt", 1, 0x03},
+                      {"wMaxPacketSize", 2, 16},
+                      {"bInterval ms", 1, 16}}));
   // Data interface.
-  append(body, table({{"bLength", 1, 9}, {"bDescriptorType INTERFACE", 1, 4}, {"bInterfaceNumber", 1, 1},
-                      {"bAlternateSetting", 1, 0}, {"bNumEndpoints", 1, 2}, {"bInterfaceClass CDC data", 1, 0x0A},
-                      {"bInterfaceSubClass", 1, 0}, {"bInterfaceProtocol", 1, 0}, {"iInterface", 1, 0}}));
-  append(body, table({{"bLength", 1, 7}, {"bDescriptorType ENDPOINT", 1, 5}, {"bEndpointAddress 1 OUT", 1, 0x01},
-                      {"bmAttributes bulk", 1, 0x02}, {"wMaxPacketSize", 2, 64}, {"bInterval", 1, 0}}));
-  append(body, table({{"bLength", 1, 7}, {"bDescriptorType ENDPOINT", 1, 5}, {"bEndpointAddress 1 IN", 1, 0x81},
-                      {"bmAttributes bulk", 1, 0x02}, {"wMaxPacketSize", 2, 64}, {"bInterval", 1, 0}}));
+  append(body, table({{"bLength", 1, 9},
+                      {"bDescriptorType INTERFACE", 1, 4},
+                      {"bInterfaceNumber", 1, 1},
+                      {"bAlternateSetting", 1, 0},
+                      {"bNumEndpoints", 1, 2},
+                      {"bInterfaceClass CDC data", 1, 0x0A},
+                      {"bInterfaceSubClass", 1, 0},
+                      {"bInterfaceProtocol", 1, 0},
+                      {"iInterface", 1, 0}}));
+  append(body, table({{"bLength", 1, 7},
+                      {"bDescriptorType ENDPOINT", 1, 5},
+                      {"bEndpointAddress 1 OUT", 1, 0x01},
+                      {"bmAttributes bulk", 1, 0x02},
+                      {"wMaxPacketSize", 2, 64},
+                      {"bInterval", 1, 0}}));
+  append(body, table({{"bLength", 1, 7},
+                      {"bDescriptorType ENDPOINT", 1, 5},
+                      {"bEndpointAddress 1 IN", 1, 0x81},
+                      {"bmAttributes bulk", 1, 0x02},
+                      {"wMaxPacketSize", 2, 64},
+                      {"bInterval", 1, 0}}));
   // USB 2.0 table 9-10: configuration, wTotalLength over everything.
   auto expected = table({{"bLength", 1, 9},
                          {"bDescriptorType CONFIGURATION", 1, 2},
@@ -249,10 +295,10 @@ TEST_F(CdcAcmTest, SetLineCodingThenGetLineCodingReturnsIt) {
 TEST_F(CdcAcmTest, MalformedLineCodingIsRejectedAndKeepsTheOldOne) {
   configure();
   const LineCoding before = cdc.line_coding();
-  EXPECT_EQ(request(0x21, 0x20, 0, 0, 6).kind, ControlKind::kStall);  // wrong wLength
-  for (const std::array<std::uint8_t, 7> bad : {std::array<std::uint8_t, 7>{0, 0, 0, 0, 0, 0, 8},   // rate 0
-                                                std::array<std::uint8_t, 7>{0, 1, 0, 0, 3, 0, 8},   // stop bits
-                                                std::array<std::uint8_t, 7>{0, 1, 0, 0, 0, 5, 8},   // parity
+  EXPECT_EQ(request(0x21, 0x20, 0, 0, 6).kind, ControlKind::kStall);                                  // wrong wLength
+  for (const std::array<std::uint8_t, 7> bad : {std::array<std::uint8_t, 7>{0, 0, 0, 0, 0, 0, 8},     // rate 0
+                                                std::array<std::uint8_t, 7>{0, 1, 0, 0, 3, 0, 8},     // stop bits
+                                                std::array<std::uint8_t, 7>{0, 1, 0, 0, 0, 5, 8},     // parity
                                                 std::array<std::uint8_t, 7>{0, 1, 0, 0, 0, 0, 9}}) {  // data bits
     ASSERT_EQ(request(0x21, 0x20, 0, 0, 7).kind, ControlKind::kOut);
     EXPECT_FALSE(cdc.control_out_done(bad));

@@ -209,7 +209,7 @@ TEST(FedRadarFrontEnd, AFrameAndItsFaultsStayInsideTheFramesPartOfALargerBuffer)
     RawFrame f;
     ASSERT_EQ(radar.acquire_frame(f), RadarStatus::kOk);
     ASSERT_EQ(f.codes.size(), kDefaultCodes);
-    EXPECT_EQ(f.codes[0], 0U);                  // saturated to the low rail
+    EXPECT_EQ(f.codes[0], 0U);                     // saturated to the low rail
     EXPECT_EQ(f.codes[kDefaultCodes - 1], 4095U);  // stuck
     radar.release_frame();
   }

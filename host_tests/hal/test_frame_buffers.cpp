@@ -23,7 +23,7 @@ TEST(FrameBuffers, CompleteFrameWaitsAndTheOtherBufferFills) {
 TEST(FrameBuffers, UnreadFrameIsReplacedByTheNewerOneAndCounted) {
   std::array<std::uint16_t, 4> a{}, b{};
   FrameBuffers fb(a, b);
-  (void)fb.complete();                                    // a waits
+  (void)fb.complete();                                      // a waits
   EXPECT_EQ(fb.complete(), FrameHandOver::kReplacedOlder);  // b waits, a dropped
   EXPECT_EQ(fb.acquire().data(), b.data());
   EXPECT_EQ(fb.fill_buffer().data(), a.data());

@@ -29,7 +29,11 @@ TEST(RadarConfig, GeometryMustBePowersOfTwoInsideCapacities) {
   EXPECT_EQ(with([](RadarConfig& c) { c.samples_per_chirp = 16; }), RadarStatus::kInvalidConfig);
   EXPECT_EQ(with([](RadarConfig& c) { c.samples_per_chirp = 96; }), RadarStatus::kInvalidConfig);
   EXPECT_EQ(with([](RadarConfig& c) { c.samples_per_chirp = 512; }), RadarStatus::kInvalidConfig);
-  EXPECT_EQ(with([](RadarConfig& c) { c.chirps_per_frame = 64; c.frame_period_ms = 32; }), RadarStatus::kOk);
+  EXPECT_EQ(with([](RadarConfig& c) {
+              c.chirps_per_frame = 64;
+              c.frame_period_ms = 32;
+            }),
+            RadarStatus::kOk);
   EXPECT_EQ(with([](RadarConfig& c) {
               c.samples_per_chirp = 256;
               c.sample_rate_hz = 1'000'000;
@@ -51,7 +55,10 @@ TEST(RadarConfig, SamplesMustFitInsideTheUpChirp) {
 TEST(RadarConfig, TimingLimits) {
   EXPECT_EQ(with([](RadarConfig& c) { c.sample_rate_hz = 1'500'001; }), RadarStatus::kInvalidConfig);
   // 64 samples need (64 - 1) / 213 333 Hz = 295.3 us: a 295 us chirp is too short.
-  EXPECT_EQ(with([](RadarConfig& c) { c.chirp_time_us = 295; c.chirp_repetition_us = 500; }),
+  EXPECT_EQ(with([](RadarConfig& c) {
+              c.chirp_time_us = 295;
+              c.chirp_repetition_us = 500;
+            }),
             RadarStatus::kInvalidConfig);
   EXPECT_EQ(with([](RadarConfig& c) { c.chirp_time_us = 296; }), RadarStatus::kOk);
   EXPECT_EQ(with([](RadarConfig& c) { c.chirp_time_us = 49; }), RadarStatus::kInvalidConfig);

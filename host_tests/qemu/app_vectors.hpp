@@ -48,22 +48,22 @@ inline constexpr std::uint32_t kTickUs = 1000U;
 /// Largest payload of one event or record (a frame of kMaxFrameCodes codes).
 inline constexpr std::size_t kMaxPayloadBytes = kMaxFrameCodes * 2U;
 /// Largest frame result record (every detection and track, the command).
-inline constexpr std::size_t kMaxFrameResultBytes = 64U + kMaxDetections * 20U + kMaxTracks * 70U + 64U +
-                                                    kMaxRcChannels * 2U;
+inline constexpr std::size_t kMaxFrameResultBytes =
+    64U + kMaxDetections * 20U + kMaxTracks * 70U + 64U + kMaxRcChannels * 2U;
 /// The driver stops after this many 1 ms turns whatever the stimulus says.
 inline constexpr std::uint64_t kMaxTurns = 3'600'000U;
 
 enum class EventKind : std::uint8_t { kFcRx = 1, kFrame = 2, kEnd = 3 };
 enum class RecordKind : std::uint8_t { kFrameResult = 'F', kFcTx = 'M', kLogTx = 'L', kHealth = 'H' };
 
-enum class [[nodiscard]] RunStatus : std::uint8_t {
-  kOk = 0,
-  kBadStimulus,     ///< wrong magic, truncated header or event, event out of time order, payload too large
-  kBadConfig,       ///< the configuration text was refused
-  kAppInitFailed,   ///< Application::init() refused
-  kFrameRefused,    ///< the front end refused a frame (size, codes)
-  kWriteFailed,     ///< the results could not be written
-  kTooLong,         ///< more than kMaxTurns turns
+enum class [[nodiscard]] RunStatus : std::uint8_t{
+    kOk = 0,
+    kBadStimulus,    ///< wrong magic, truncated header or event, event out of time order, payload too large
+    kBadConfig,      ///< the configuration text was refused
+    kAppInitFailed,  ///< Application::init() refused
+    kFrameRefused,   ///< the front end refused a frame (size, codes)
+    kWriteFailed,    ///< the results could not be written
+    kTooLong,        ///< more than kMaxTurns turns
 };
 
 // --- bytes in, bytes out ------------------------------------------------------
@@ -210,7 +210,8 @@ inline void encode_frame_result(const fw::FrameResult& r, Writer& w) noexcept {
   };
   command(r.command);
   command(r.sent.command);
-  const std::uint8_t nrc = r.sent.rc_count <= kMaxRcChannels ? r.sent.rc_count : static_cast<std::uint8_t>(kMaxRcChannels);
+  const std::uint8_t nrc =
+      r.sent.rc_count <= kMaxRcChannels ? r.sent.rc_count : static_cast<std::uint8_t>(kMaxRcChannels);
   w.u8(nrc);
   for (std::size_t i = 0; i < nrc; ++i) w.u16(r.sent.rc_us[i]);
 }
@@ -282,9 +283,9 @@ inline bool decode_frame_result(std::span<const std::uint8_t> bytes, fw::FrameRe
 }
 
 inline void encode_health(const fw::AppHealth& h, Writer& w) noexcept {
-  for (const std::uint32_t v : {h.frames, h.frames_rejected, h.stage_errors, h.radar_timeouts, h.commands,
-                                h.no_commands, h.avoiding_frames, h.ego_from_radar, h.log_records, h.log_dropped,
-                                h.events}) {
+  for (const std::uint32_t v :
+       {h.frames, h.frames_rejected, h.stage_errors, h.radar_timeouts, h.commands, h.no_commands, h.avoiding_frames,
+        h.ego_from_radar, h.log_records, h.log_dropped, h.events}) {
     w.u32(v);
   }
 }
@@ -414,10 +415,10 @@ RunStatus run_stimulus(ByteSource& in, ByteSink& out, Env& env, fw::Application&
       encode_frame_result(app.last(), w);
       if (w.overflow() || !write_record(out, RecordKind::kFrameResult, w.bytes())) return RunStatus::kWriteFailed;
     }
-    if (!drain(RecordKind::kFcTx, now_us, [&](std::span<std::uint8_t> b) { return env.take_fc(b); },
-               counts.fc_tx_bytes) ||
-        !drain(RecordKind::kLogTx, now_us, [&](std::span<std::uint8_t> b) { return env.take_log(b); },
-               counts.log_bytes)) {
+    if (!drain(
+            RecordKind::kFcTx, now_us, [&](std::span<std::uint8_t> b) { return env.take_fc(b); }, counts.fc_tx_bytes) ||
+        !drain(
+            RecordKind::kLogTx, now_us, [&](std::span<std::uint8_t> b) { return env.take_log(b); }, counts.log_bytes)) {
       return RunStatus::kWriteFailed;
     }
   }

@@ -6,10 +6,19 @@
 
 extern "C" {
 // Minimal system calls so newlib's malloc and the unwinder link.
-void* _sbrk(int) { return reinterpret_cast<void*>(-1); }
-void _exit(int) { for (;;) {} }
-int _kill(int, int) { return -1; }
-int _getpid() { return 1; }
+void* _sbrk(int) {
+  return reinterpret_cast<void*>(-1);
+}
+void _exit(int) {
+  for (;;) {
+  }
+}
+int _kill(int, int) {
+  return -1;
+}
+int _getpid() {
+  return 1;
+}
 void* __dso_handle = nullptr;
 }
 

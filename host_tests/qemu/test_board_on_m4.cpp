@@ -48,7 +48,8 @@ void acquisition_on_target() {
   static std::array<std::uint16_t, 4 * 8 * 2> a{}, b{}, landing{};
   FrameBuffers fb(a, b);
   AdcAcquisition acq;
-  const AcquisitionConfig cfg{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
+  const AcquisitionConfig cfg{
+      {{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
   QCHECK(acq.init(cfg, landing, fb) == AcquisitionStatus::kOk);
   QCHECK(acq.arm(8, 2, 675U) == AcquisitionStatus::kOk);
   acq.begin_frame();
@@ -59,7 +60,8 @@ void acquisition_on_target() {
     QCHECK(acq.frame_active());
     // The DMA's writes: plane k (group k), chirp after chirp.
     for (unsigned s = 0; s < 8U; ++s) {
-      for (unsigned k = 0; k < 4U; ++k) landing[k * 16U + chirp * 8U + s] = static_cast<std::uint16_t>(100U * (k + 1U) + chirp * 8U + s);
+      for (unsigned k = 0; k < 4U; ++k)
+        landing[k * 16U + chirp * 8U + s] = static_cast<std::uint16_t>(100U * (k + 1U) + chirp * 8U + s);
     }
   }
   mmio_ram::poke(kDma + 0x2E8U, 0xFU);  // STATUSTFR: channels 0..3 done

@@ -82,10 +82,9 @@ void pruned_fft_matches_full_transform() {
       QCHECK(e == e_full);
       for (std::uint32_t b = 0; b < 22U; ++b) {
         const std::uint32_t x = full[dsp::bit_reverse_index(b, l)];
-        const std::uint32_t want =
-            gain == 32768 ? x
-                          : dsp::simd::portable::pack((dsp::simd::portable::lo(x) * gain) >> 15,
-                                                      (dsp::simd::portable::hi(x) * gain) >> 15);
+        const std::uint32_t want = gain == 32768 ? x
+                                                 : dsp::simd::portable::pack((dsp::simd::portable::lo(x) * gain) >> 15,
+                                                                             (dsp::simd::portable::hi(x) * gain) >> 15);
         QCHECK(g_pruned_out[2U * b] == want);
       }
     }
@@ -116,8 +115,10 @@ void detector_finds_target() {
         const float noise_i = static_cast<float>(static_cast<std::int32_t>(s >> 28) - 8);
         s = s * 1664525U + 1013904223U;
         const float noise_q = static_cast<float>(static_cast<std::int32_t>(s >> 28) - 8);
-        g_codes[k * 256 + (2 * rx) * 64 + n] = static_cast<std::uint16_t>(std::lround(2048.0F + 200.0F * std::cos(ph) + noise_i));
-        g_codes[k * 256 + (2 * rx + 1) * 64 + n] = static_cast<std::uint16_t>(std::lround(2048.0F + 200.0F * std::sin(ph) + noise_q));
+        g_codes[k * 256 + (2 * rx) * 64 + n] =
+            static_cast<std::uint16_t>(std::lround(2048.0F + 200.0F * std::cos(ph) + noise_i));
+        g_codes[k * 256 + (2 * rx + 1) * 64 + n] =
+            static_cast<std::uint16_t>(std::lround(2048.0F + 200.0F * std::sin(ph) + noise_q));
       }
     }
   }

@@ -7,8 +7,8 @@
 #include <string_view>
 
 #include "avoidance/swept_disc_check.hpp"
-#include "cortex_m4/startup.hpp"
 #include "common/text_writer.hpp"
+#include "cortex_m4/startup.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/self_test.hpp"
 #include "hal/radar_front_end.hpp"

@@ -141,8 +141,7 @@ void config_errors_have_their_sentences() {
 void a_small_buffer_gets_the_prefix() {
   fw::config::FirmwareConfig c{};
   fw::config::ConfigReport report;
-  QCHECK(fw::config::load_config_text("samples_per_chirp = 300\n", c, report) ==
-         fw::config::ConfigStatus::kRejected);
+  QCHECK(fw::config::load_config_text("samples_per_chirp = 300\n", c, report) == fw::config::ConfigStatus::kRejected);
   const std::string_view whole = "line 1: samples_per_chirp = 300: out of range, allowed 32..256, a power of two";
   int all_ok = 1;
   for (std::size_t n = 1; n <= whole.size() + 1U; ++n) {

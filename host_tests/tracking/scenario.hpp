@@ -18,8 +18,8 @@
 namespace radavoid::tracking::test {
 
 struct Target {
-  double x0, y0;    // world position at t = 0, m
-  double vx, vy;    // world velocity, m/s
+  double x0, y0;                      // world position at t = 0, m
+  double vx, vy;                      // world velocity, m/s
   double t_start = 0.0, t_end = 1e9;  // exists in this interval
   [[nodiscard]] double x(double t) const { return x0 + vx * t; }
   [[nodiscard]] double y(double t) const { return y0 + vy * t; }
@@ -27,7 +27,7 @@ struct Target {
 
 struct BodyTruth {
   int target;
-  double x, y;           // body frame
+  double x, y;            // body frame
   double vx_abs, vy_abs;  // target's own velocity in body axes
   double range, bearing, vr;
 };
@@ -177,7 +177,8 @@ inline GospaResult gospa(const TrackList& tracks, const std::vector<BodyTruth>& 
       }
       for (std::size_t j = 0; j < nt; ++j) {
         if (m & (std::size_t{1} << j)) continue;
-        const double d = std::hypot(static_cast<double>(est[e]->x_m) - truth[j].x, static_cast<double>(est[e]->y_m) - truth[j].y);
+        const double d =
+            std::hypot(static_cast<double>(est[e]->x_m) - truth[j].x, static_cast<double>(est[e]->y_m) - truth[j].y);
         if (d >= c) continue;  // with alpha = 2 a pair at >= c is never better than two misses
         const std::size_t m2 = m | (std::size_t{1} << j);
         if (dp[m] + d * d < next[m2]) {

@@ -22,7 +22,9 @@ struct Scene {
   }
 };
 
-float static_vr(float vx, float vy, float bearing) { return -(vx * std::cos(bearing) + vy * std::sin(bearing)); }
+float static_vr(float vx, float vy, float bearing) {
+  return -(vx * std::cos(bearing) + vy * std::sin(bearing));
+}
 
 EgoVelocityEstimator make() {
   EgoVelocityEstimator e;
@@ -122,7 +124,8 @@ TEST(EgoVelocity, ReportedVarianceMatchesTheScatterWhenTheFloorIsTheTrueNoise) {
 TEST(EgoVelocity, TooFewDetectionsAreInvalid) {
   auto est = make();
   Scene s;
-  for (int k = 0; k < 4; ++k) s.add(3.0F, 0.3F * static_cast<float>(k) - 0.4F, static_vr(1.0F, 0.0F, 0.3F * static_cast<float>(k) - 0.4F));
+  for (int k = 0; k < 4; ++k)
+    s.add(3.0F, 0.3F * static_cast<float>(k) - 0.4F, static_vr(1.0F, 0.0F, 0.3F * static_cast<float>(k) - 0.4F));
   EgoVelocityEstimate out;
   EXPECT_EQ(est.estimate(s.list, out), EgoVelocityStatus::kTooFewDetections);
   EXPECT_FALSE(out.valid);

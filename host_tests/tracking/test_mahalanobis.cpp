@@ -13,8 +13,8 @@ namespace {
 
 // Reference: nu^T S^-1 nu with the adjugate inverse of a 3x3, in double.
 double reference_d2(const double s[3][3], const double nu[3]) {
-  const double a = s[0][0], b = s[0][1], c = s[0][2], d = s[1][0], e = s[1][1], f = s[1][2], g = s[2][0],
-               h = s[2][1], i = s[2][2];
+  const double a = s[0][0], b = s[0][1], c = s[0][2], d = s[1][0], e = s[1][1], f = s[1][2], g = s[2][0], h = s[2][1],
+               i = s[2][2];
   const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
   const double inv[3][3] = {{(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det},
                             {(f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det},

@@ -92,7 +92,8 @@ void prediction_matches_dense_reference() {
     const Eigen::Matrix<double, N, N> P_want = F * P0 * F.transpose();
     StateVector<N> x = x0.template cast<float>();
     StateMatrix<N> P = P0.template cast<float>();
-    predict_state<N>(x, P, static_cast<float>(dt), EgoMotion{static_cast<float>(evx), static_cast<float>(evy), static_cast<float>(w), true},
+    predict_state<N>(x, P, static_cast<float>(dt),
+                     EgoMotion{static_cast<float>(evx), static_cast<float>(evy), static_cast<float>(w), true},
                      {0.0F, 0.0F});
     for (int r = 0; r < N; ++r) {
       EXPECT_NEAR(x(r), x_want(r), 1e-5);
@@ -101,8 +102,12 @@ void prediction_matches_dense_reference() {
   }
 }
 
-TEST(Motion, PredictionMatchesADenseReferenceForConstantVelocity) { prediction_matches_dense_reference<4>(); }
-TEST(Motion, PredictionMatchesADenseReferenceForConstantAcceleration) { prediction_matches_dense_reference<6>(); }
+TEST(Motion, PredictionMatchesADenseReferenceForConstantVelocity) {
+  prediction_matches_dense_reference<4>();
+}
+TEST(Motion, PredictionMatchesADenseReferenceForConstantAcceleration) {
+  prediction_matches_dense_reference<6>();
+}
 
 double h_ref(int row, const double s[4], double evx, double evy) {
   const double r = std::hypot(s[0], s[1]);
@@ -251,8 +256,9 @@ void nees_consistency(float psd, unsigned seed) {
       }
       predict_state<N>(x, P, dt, ego, {psd, 0.0F});
       const double r = std::hypot(truth(0), truth(1));
-      const double vr =
-          (truth(0) * (truth(2) - static_cast<double>(ego.vx_mps)) + truth(1) * (truth(3) - static_cast<double>(ego.vy_mps))) / r;
+      const double vr = (truth(0) * (truth(2) - static_cast<double>(ego.vx_mps)) +
+                         truth(1) * (truth(3) - static_cast<double>(ego.vy_mps))) /
+                        r;
       const MeasurementVector z(static_cast<float>(r + sr * g(rng)),
                                 static_cast<float>(std::atan2(truth(1), truth(0)) + sb * g(rng)),
                                 static_cast<float>(vr + sv * g(rng)));
@@ -284,8 +290,12 @@ void nees_consistency(float psd, unsigned seed) {
   EXPECT_LT(mean, hi);
 }
 
-TEST(Motion, NeesIsChiSquareConsistentForConstantVelocity) { nees_consistency<4>(0.5F, 11U); }
-TEST(Motion, NeesIsChiSquareConsistentForConstantAcceleration) { nees_consistency<6>(2.0F, 12U); }
+TEST(Motion, NeesIsChiSquareConsistentForConstantVelocity) {
+  nees_consistency<4>(0.5F, 11U);
+}
+TEST(Motion, NeesIsChiSquareConsistentForConstantAcceleration) {
+  nees_consistency<6>(2.0F, 12U);
+}
 
 }  // namespace
 }  // namespace radavoid::tracking

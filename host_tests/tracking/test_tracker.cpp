@@ -36,8 +36,7 @@ struct RunStats {
 
 // Runs `frames` frames; GOSPA statistics from frame `warmup` on.
 RunStats run(Simulation& sim, Tracker& tracker, int frames, int warmup,
-             const std::function<void(Simulation&, int)>& drive = nullptr,
-             const std::set<int>& static_targets = {}) {
+             const std::function<void(Simulation&, int)>& drive = nullptr, const std::set<int>& static_targets = {}) {
   RunStats st;
   std::vector<double> g;
   std::map<int, int> last_id_of_truth;
@@ -98,9 +97,11 @@ Tracker make(const TrackerConfig& c = {}) {
 }
 
 void print(const char* name, const RunStats& s) {
-  std::printf("%s: mean GOSPA %.3f m, p95 %.3f m, max %.3f m, id switches %d, false confirmed %d, max |v_abs| static %.3f (NEES %.2f)\n",
-              name, s.mean_gospa, s.p95_gospa, s.max_gospa, s.id_switches, s.false_confirmed_ids,
-              s.max_abs_speed_static, s.static_vel_nees);
+  std::printf(
+      "%s: mean GOSPA %.3f m, p95 %.3f m, max %.3f m, id switches %d, false confirmed %d, max |v_abs| static %.3f "
+      "(NEES %.2f)\n",
+      name, s.mean_gospa, s.p95_gospa, s.max_gospa, s.id_switches, s.false_confirmed_ids, s.max_abs_speed_static,
+      s.static_vel_nees);
 }
 
 // GOSPA bounds (c = 1 m, p = 2, alpha = 2). One missed or false target alone
@@ -139,9 +140,9 @@ TEST(Tracker, CrossingTargetsSeparatedInSpaceKeepTheirIdentities) {
 TEST(Tracker, TwoTargetsAtTheSameRangeAreBothTracked) {
   // Two static poles at 6 m, bearings +-0.3 rad (3.5 m apart), vehicle
   // approaching at 0.8 m/s: same range, same radial velocity every frame.
-  Simulation sim({{6.0 * std::cos(0.3), 6.0 * std::sin(0.3), 0.0, 0.0},
-                  {6.0 * std::cos(0.3), -6.0 * std::sin(0.3), 0.0, 0.0}},
-                 SensorModel{}, 3U);
+  Simulation sim(
+      {{6.0 * std::cos(0.3), 6.0 * std::sin(0.3), 0.0, 0.0}, {6.0 * std::cos(0.3), -6.0 * std::sin(0.3), 0.0, 0.0}},
+      SensorModel{}, 3U);
   sim.vehicle.body_vx = 0.8;
   Tracker tr = make();
   const RunStats s = run(sim, tr, 80, 20, nullptr, {0, 1});
@@ -250,9 +251,10 @@ TEST(Tracker, EgoVelocityFromTheRadarItselfTracksAsWellAsTheFlightController) {
   };
   const Result fc = fly(false);
   const Result radar = fly(true);
-  std::printf("ego from FC: mean GOSPA %.3f, max |v_abs| %.3f; from radar: %d of 159 frames valid, max |vx err| / sigma "
-              "%.2f, mean GOSPA %.3f, max |v_abs| %.3f\n",
-              fc.mean_gospa, fc.max_speed, radar.valid, radar.max_norm_err, radar.mean_gospa, radar.max_speed);
+  std::printf(
+      "ego from FC: mean GOSPA %.3f, max |v_abs| %.3f; from radar: %d of 159 frames valid, max |vx err| / sigma "
+      "%.2f, mean GOSPA %.3f, max |v_abs| %.3f\n",
+      fc.mean_gospa, fc.max_speed, radar.valid, radar.max_norm_err, radar.mean_gospa, radar.max_speed);
   EXPECT_GE(radar.valid, 140);
   EXPECT_LT(radar.max_norm_err, 4.0);  // the reported sigma is honest
   EXPECT_LT(radar.mean_gospa, 1.2 * fc.mean_gospa);
@@ -359,8 +361,8 @@ TEST(Tracker, NonFiniteAndOutOfRangeDetectionsAreRejectedAndCounted) {
   TrackList out;
   dsp::DetectionList l = one(1'000'000U, 5.0F, 0.0F, 0.0F);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const float bad[][4] = {{nan, 0.0F, 0.0F, 20.0F},   {5.0F, nan, 0.0F, 20.0F},  {5.0F, 0.0F, nan, 20.0F},
-                          {5.0F, 0.0F, 0.0F, nan},    {-1.0F, 0.0F, 0.0F, 20.0F}, {5.0F, 2.0F, 0.0F, 20.0F},
+  const float bad[][4] = {{nan, 0.0F, 0.0F, 20.0F},   {5.0F, nan, 0.0F, 20.0F},    {5.0F, 0.0F, nan, 20.0F},
+                          {5.0F, 0.0F, 0.0F, nan},    {-1.0F, 0.0F, 0.0F, 20.0F},  {5.0F, 2.0F, 0.0F, 20.0F},
                           {5.0F, 0.0F, 99.0F, 20.0F}, {2000.0F, 0.0F, 0.0F, 20.0F}};
   for (const auto& b : bad) {
     auto& d = l.items[l.count++];
@@ -461,8 +463,8 @@ TEST(Tracker, GarbageInputNeverMakesTheStateNonFinite) {
       const std::uint32_t step = bits(rng) % 10;
       t_us = step == 0 ? t_us : (step == 1 ? t_us - 1000U : (step == 2 ? t_us + 5'000'000U : t_us + 50'000U));
       l.timestamp_us = t_us;
-      const EgoMotion ego{3.0F * u(rng), 3.0F * u(rng), (bits(rng) % 50 == 0) ? std::numeric_limits<float>::quiet_NaN() : u(rng),
-                          bits(rng) % 4 != 0};
+      const EgoMotion ego{3.0F * u(rng), 3.0F * u(rng),
+                          (bits(rng) % 50 == 0) ? std::numeric_limits<float>::quiet_NaN() : u(rng), bits(rng) % 4 != 0};
       (void)tr.process(l, ego, out);
       ASSERT_LE(out.count, kMaxTracks);
       for (std::uint8_t i = 0; i < tr.track_count(); ++i) {
@@ -471,8 +473,9 @@ TEST(Tracker, GarbageInputNeverMakesTheStateNonFinite) {
       }
       for (std::uint8_t i = 0; i < out.count; ++i) {
         const Track& t = out.items[i];
-        ASSERT_TRUE(std::isfinite(t.x_m) && std::isfinite(t.y_m) && std::isfinite(t.vx_mps) && std::isfinite(t.vy_mps) &&
-                    std::isfinite(t.vx_abs_mps) && std::isfinite(t.pos_cov_m2[0][0]) && std::isfinite(t.vel_cov_m2ps2[1][1]))
+        ASSERT_TRUE(std::isfinite(t.x_m) && std::isfinite(t.y_m) && std::isfinite(t.vx_mps) &&
+                    std::isfinite(t.vy_mps) && std::isfinite(t.vx_abs_mps) && std::isfinite(t.pos_cov_m2[0][0]) &&
+                    std::isfinite(t.vel_cov_m2ps2[1][1]))
             << f;
       }
     }
@@ -623,8 +626,9 @@ TEST(Tracker, ConstantAccelerationModelTracksAnAcceleratingTarget) {
       const double t = f * 0.05;
       const double x = 7.0 - 0.5 * 0.8 * t * t, vx = -0.8 * t;  // body frame, hovering vehicle
       const double y = 1.0;
-      dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, static_cast<float>(std::hypot(x, y)),
-                                 static_cast<float>(std::atan2(y, x)), static_cast<float>(vx * x / std::hypot(x, y)));
+      dsp::DetectionList l =
+          one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, static_cast<float>(std::hypot(x, y)),
+              static_cast<float>(std::atan2(y, x)), static_cast<float>(vx * x / std::hypot(x, y)));
       EXPECT_EQ(tr.process(l, EgoMotion{0.0F, 0.0F, 0.0F, true}, out), TrackerStatus::kOk);
       if (f >= 40 && out.count == 1) {
         sum += std::fabs(static_cast<double>(out.items[0].vx_abs_mps) - vx);

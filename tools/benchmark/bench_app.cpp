@@ -67,7 +67,8 @@ struct Scatterer {
 // +-4 LSB, 12-bit codes around 2048. Phasor recurrence along the samples.
 void make_frame(const dsp::DetectorConfig& c, const Scatterer* s, std::size_t n, float t_s, float vehicle_vx_mps,
                 std::uint32_t& seed) {
-  const float lambda = kSpeedOfLight_mps / (static_cast<float>(c.start_frequency_hz) + 0.5F * static_cast<float>(c.bandwidth_hz));
+  const float lambda =
+      kSpeedOfLight_mps / (static_cast<float>(c.start_frequency_hz) + 0.5F * static_cast<float>(c.bandwidth_hz));
   const float slope = static_cast<float>(c.bandwidth_hz) / (static_cast<float>(c.chirp_time_us) * 1e-6F);
   const float prt_s = static_cast<float>(c.chirp_repetition_us) * 1e-6F;
   const std::uint32_t ns = c.samples_per_chirp;

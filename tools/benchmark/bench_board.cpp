@@ -26,7 +26,8 @@ void run_board_benchmarks() noexcept {
   static std::array<std::uint16_t, 64U * 4U * 16U> a{}, b{}, landing{};
   FrameBuffers fb(a, b);
   AdcAcquisition acq;
-  const AcquisitionConfig cfg{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
+  const AcquisitionConfig cfg{
+      {{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
   if (acq.init(cfg, landing, fb) != AcquisitionStatus::kOk || acq.arm(64, 16, 675U) != AcquisitionStatus::kOk) return;
   namespace dma = reg::gpdma;
   const auto counts = [](std::uint32_t transfers) {

@@ -49,7 +49,8 @@ void make_frame(const dsp::DetectorConfig& c, float amplitude) {
         float im = 0.0F;
         for (int t = 0; t < 3; ++t) {
           const float fb = 2.0F * ranges[t] * slope / kSpeedOfLight_mps;
-          const float rk = ranges[t] + speeds[t] * static_cast<float>(k) * static_cast<float>(c.chirp_repetition_us) * 1e-6F;
+          const float rk =
+              ranges[t] + speeds[t] * static_cast<float>(k) * static_cast<float>(c.chirp_repetition_us) * 1e-6F;
           const float psi = rx == 1 ? 2.0F * kPi * c.rx_spacing_m * std::sin(angles[t]) / lambda : 0.0F;
           const float ph = 2.0F * kPi * fb * static_cast<float>(i) / static_cast<float>(c.sample_rate_hz) +
                            4.0F * kPi * rk / lambda + psi;
@@ -82,13 +83,16 @@ void bench_frame(const char* name, const dsp::DetectorConfig& c, const char* ram
   make_frame(c, content == FrameContent::kNoiseOnly ? 0.0F : 150.0F);
   if (content == FrameContent::kRejectedAfterRangeStage) g_codes[c.samples_per_chirp * 4U - 1U] = 0x1000U;
   const std::size_t count = static_cast<std::size_t>(c.chirps_per_frame) * c.samples_per_chirp * 4U;
-  const dsp::FrameView frame{std::span<const std::uint16_t>(g_codes, count), c.chirps_per_frame,
-                             c.samples_per_chirp, 0, 0};
+  const dsp::FrameView frame{std::span<const std::uint16_t>(g_codes, count), c.chirps_per_frame, c.samples_per_chirp, 0,
+                             0};
   volatile int detections = 0;
-  report(name, instructions_per_call([&] {
-           (void)g_detector.process(frame, g_out);
-           detections = g_out.count;
-         }, 5),
+  report(name,
+         instructions_per_call(
+             [&] {
+               (void)g_detector.process(frame, g_out);
+               detections = g_out.count;
+             },
+             5),
          "instr");
   (void)detections;
   if (ram_name != nullptr) {
@@ -117,7 +121,7 @@ void run_dsp_benchmarks() noexcept {
           for (std::uint32_t i = 0; i < n; ++i) g_fft_work[i] = g_fft_input[i];
         },
         200);
-    static const char* const kNames[] = {"cfft_q15_16", "cfft_q15_32", "cfft_q15_64",
+    static const char* const kNames[] = {"cfft_q15_16",  "cfft_q15_32",  "cfft_q15_64",
                                          "cfft_q15_128", "cfft_q15_256", "cfft_q15_512"};
     report(kNames[l - dsp::kFftMinLog2], instr > copy ? instr - copy : 0, "instr");
   }
@@ -158,15 +162,30 @@ void run_dsp_benchmarks() noexcept {
   bench_frame("frame_dsp_16x64_os", os, nullptr);
   // One-off cost of init() (window design, CFAR factor; OS-CFAR integrates numerically).
   report("detector_init_ca_16x64",
-         instructions_per_call([&] { (void)g_detector.init(c64, {g_samples, g_cells}); }, 2), "instr");
+         instructions_per_call(
+             [&] {
+               (void)g_detector.init(c64, {g_samples, g_cells});
+             },
+             2),
+         "instr");
   report("detector_init_os_16x64",
-         instructions_per_call([&] { (void)g_detector.init(os, {g_samples, g_cells}); }, 1), "instr");
+         instructions_per_call(
+             [&] {
+               (void)g_detector.init(os, {g_samples, g_cells});
+             },
+             1),
+         "instr");
   dsp::DetectorConfig cheb{};
   cheb.range_window = dsp::WindowKind::kChebyshev;
   cheb.doppler_window = dsp::WindowKind::kChebyshev;
   bench_frame("frame_dsp_16x64_chebyshev", cheb, nullptr);
   report("detector_init_chebyshev_16x64",
-         instructions_per_call([&] { (void)g_detector.init(cheb, {g_samples, g_cells}); }, 1), "instr");
+         instructions_per_call(
+             [&] {
+               (void)g_detector.init(cheb, {g_samples, g_cells});
+             },
+             1),
+         "instr");
   dsp::DetectorConfig c128{};
   c128.samples_per_chirp = 128;
   c128.sample_rate_hz = 426666;  // 128 samples in the 300 us chirp

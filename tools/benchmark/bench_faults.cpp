@@ -28,24 +28,22 @@ void run_faults_benchmarks() noexcept {
   frame.chirps_per_frame = kChirps;
   frame.samples_per_chirp = kSamples;
   volatile int stuck = 0;
-  report("stuck_channel_check_16x64_live",
-         instructions_per_call([&] { stuck = fw::stuck_adc_channel(frame); }, 1000), "instr");
+  report("stuck_channel_check_16x64_live", instructions_per_call([&] { stuck = fw::stuck_adc_channel(frame); }, 1000),
+         "instr");
   // The last channel stuck: the worst case, one pass over its 1 024 codes.
   for (std::size_t c = 0; c < kChirps; ++c) {
     for (std::size_t k = 0; k < kSamples; ++k) g_codes[(c * kNumAdcChannels + 3U) * kSamples + k] = 2048U;
   }
-  report("stuck_channel_check_16x64_stuck",
-         instructions_per_call([&] { stuck = fw::stuck_adc_channel(frame); }, 100), "instr");
+  report("stuck_channel_check_16x64_stuck", instructions_per_call([&] { stuck = fw::stuck_adc_channel(frame); }, 100),
+         "instr");
 
   static dsp::DetectionList detections;
   detections.count = static_cast<std::uint8_t>(kMaxDetections);
   static tracking::TrackList tracks;
   tracks.count = static_cast<std::uint8_t>(kMaxTracks);
   volatile bool ok = true;
-  report("finite_checks_full_lists", instructions_per_call([&] {
-           ok = fw::all_finite(detections) && fw::all_finite(tracks);
-         }, 100),
-         "instr");
+  report("finite_checks_full_lists",
+         instructions_per_call([&] { ok = fw::all_finite(detections) && fw::all_finite(tracks); }, 100), "instr");
   (void)stuck;
   (void)ok;
 }

@@ -1,8 +1,8 @@
 // The QEMU benchmark image: one line per figure. Later stages add their
 // kernels and pipeline stages here.
 #include "avoidance/swept_disc_check.hpp"
-#include "cortex_m4/startup.hpp"
 #include "bench.hpp"
+#include "cortex_m4/startup.hpp"
 #include "hal/qemu_mps2/console.hpp"
 #include "hal/qemu_mps2/semihosting.hpp"
 #include "tracking/mahalanobis.hpp"
@@ -35,9 +35,10 @@ extern "C" int app_main() {
   s << 0.04F, 0.001F, 0.0F, 0.001F, 0.0025F, 0.0F, 0.0F, 0.0F, 0.09F;
   volatile float sink = 0.0F;
   tracking::MeasurementVector nu(0.3F, -0.02F, 0.1F);
-  bench::report("mahalanobis_3x3",
-                bench::instructions_per_call([&] { sink = tracking::mahalanobis_squared(nu, s).distance_squared; }, 1000),
-                "instr");
+  bench::report(
+      "mahalanobis_3x3",
+      bench::instructions_per_call([&] { sink = tracking::mahalanobis_squared(nu, s).distance_squared; }, 1000),
+      "instr");
 
   const avoidance::SweptDisc path{{0.0F, 0.0F}, {1.6F, 0.1F}, 0.15F};
   const avoidance::Disc pole{{1.2F, 0.35F}, 0.45F};

@@ -92,7 +92,8 @@ void make_scene(const dsp::DetectorConfig& c) {
     float range_m, bearing_rad, amplitude_lsb;
   };
   const Point points[] = {{4.6F, 0.0F, 150.0F}, {9.0F, -0.13F, 120.0F}, {13.8F, 0.18F, 80.0F}};
-  const float lambda = kSpeedOfLight_mps / (static_cast<float>(c.start_frequency_hz) + 0.5F * static_cast<float>(c.bandwidth_hz));
+  const float lambda =
+      kSpeedOfLight_mps / (static_cast<float>(c.start_frequency_hz) + 0.5F * static_cast<float>(c.bandwidth_hz));
   const float slope = static_cast<float>(c.bandwidth_hz) / (static_cast<float>(c.chirp_time_us) * 1e-6F);
   const std::uint32_t ns = c.samples_per_chirp;
   for (float& v : g_signal) v = 0.0F;
@@ -242,11 +243,9 @@ void run_recovery_benchmarks() noexcept {
     report("detector_reset_16x64", instructions_per_call([&] { detector.reset(); }, 1000), "instr");
   }
   static tracking::Tracker tracker;
-  report("tracker_init",
-         instructions_per_call([&] { (void)tracker.init(derived.tracker); }, 20), "instr");
+  report("tracker_init", instructions_per_call([&] { (void)tracker.init(derived.tracker); }, 20), "instr");
   static avoidance::Planner planner;
-  report("planner_init",
-         instructions_per_call([&] { (void)planner.init(derived.planner); }, 20), "instr");
+  report("planner_init", instructions_per_call([&] { (void)planner.init(derived.planner); }, 20), "instr");
   report("planner_reset", instructions_per_call([&] { planner.reset(); }, 100), "instr");
 }
 

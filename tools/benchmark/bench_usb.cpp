@@ -16,8 +16,9 @@ void run_usb_benchmarks() noexcept {
   if (cdc.init(CdcAcmConfig{}, nullptr) != CdcStatus::kOk) return;
   std::array<std::uint8_t, 64> scratch{};
   const auto setup = [&](std::uint8_t type, std::uint8_t req, std::uint16_t value, std::uint16_t length) {
-    const std::array<std::uint8_t, 8> raw{type, req, static_cast<std::uint8_t>(value), static_cast<std::uint8_t>(value >> 8U),
-                                          0, 0, static_cast<std::uint8_t>(length), static_cast<std::uint8_t>(length >> 8U)};
+    const std::array<std::uint8_t, 8> raw{
+        type, req, static_cast<std::uint8_t>(value),  static_cast<std::uint8_t>(value >> 8U),
+        0,    0,   static_cast<std::uint8_t>(length), static_cast<std::uint8_t>(length >> 8U)};
     return cdc.control_setup(SetupPacket::parse(raw), scratch);
   };
   (void)setup(0x00, 9, 1, 0);

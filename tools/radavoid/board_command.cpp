@@ -26,13 +26,20 @@ const std::vector<OptionSpec> kOptions = {
 
 const char* status_name(std::uint8_t s) {
   switch (static_cast<fw::hostlink::CommandStatus>(s)) {
-    case fw::hostlink::CommandStatus::kOk: return "ok";
-    case fw::hostlink::CommandStatus::kUnknownCommand: return "unknown command";
-    case fw::hostlink::CommandStatus::kBadArguments: return "bad arguments";
-    case fw::hostlink::CommandStatus::kRejected: return "rejected";
-    case fw::hostlink::CommandStatus::kFlashError: return "flash error";
-    case fw::hostlink::CommandStatus::kNoStore: return "no store";
-    case fw::hostlink::CommandStatus::kApplyFailed: return "not applied";
+    case fw::hostlink::CommandStatus::kOk:
+      return "ok";
+    case fw::hostlink::CommandStatus::kUnknownCommand:
+      return "unknown command";
+    case fw::hostlink::CommandStatus::kBadArguments:
+      return "bad arguments";
+    case fw::hostlink::CommandStatus::kRejected:
+      return "rejected";
+    case fw::hostlink::CommandStatus::kFlashError:
+      return "flash error";
+    case fw::hostlink::CommandStatus::kNoStore:
+      return "no store";
+    case fw::hostlink::CommandStatus::kApplyFailed:
+      return "not applied";
   }
   return "unknown status";
 }

@@ -21,7 +21,9 @@ namespace radavoid::tools {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 const std::vector<OptionSpec> kOptions = {
     {"port", true, "DEV", "serial device of the log stream (a tty, or a pty)"},
@@ -43,8 +45,8 @@ void print_summary(const fw::log::DecoderStats& s, const Counts& c, std::FILE* t
                "bad frames: %u crc, %u cobs, %u overlong, %u malformed, %u unknown; %u records lost (sequence gaps)\n",
                s.records, static_cast<unsigned long long>(c.detections), static_cast<unsigned long long>(c.tracks),
                static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.health),
-               static_cast<unsigned long long>(c.events), s.crc_errors, s.cobs_errors, s.overlong_frames,
-               s.malformed, s.unknown, s.sequence_gaps);
+               static_cast<unsigned long long>(c.events), s.crc_errors, s.cobs_errors, s.overlong_frames, s.malformed,
+               s.unknown, s.sequence_gaps);
 }
 
 void print_raw_summary(const RawFrameStats& r, std::FILE* to) {
@@ -56,8 +58,7 @@ void print_raw_summary(const RawFrameStats& r, std::FILE* to) {
 }  // namespace
 
 int capture_main(int argc, const char* const argv[]) {
-  const std::string synopsis =
-      "radavoid capture --port DEV [--baud B] --out DIR [--duration-s S] [--frames-out FILE]";
+  const std::string synopsis = "radavoid capture --port DEV [--baud B] --out DIR [--duration-s S] [--frames-out FILE]";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions)) {
     std::fprintf(stderr, "radavoid capture: %s\n", args.error().c_str());
@@ -151,8 +152,7 @@ int capture_main(int argc, const char* const argv[]) {
       },
       [&](const fw::log::RecordHeader&, std::span<const std::uint8_t> message) {
         if (frames_out.is_open()) {
-          frames_out.write(reinterpret_cast<const char*>(message.data()),
-                           static_cast<std::streamsize>(message.size()));
+          frames_out.write(reinterpret_cast<const char*>(message.data()), static_cast<std::streamsize>(message.size()));
         }
       });
   std::uint8_t chunk[512];

@@ -12,9 +12,9 @@
 namespace radavoid::tools {
 
 struct OptionSpec {
-  std::string name;         ///< without the leading "--"
+  std::string name;  ///< without the leading "--"
   bool takes_value = true;
-  std::string value_name;   ///< for --help, e.g. "DEV"
+  std::string value_name;  ///< for --help, e.g. "DEV"
   std::string help;
 };
 

@@ -48,8 +48,10 @@ const char* type_name(fw::config::KeyType t) {
 std::string allowed(const fw::config::KeyInfo& k) {
   std::ostringstream s;
   switch (k.type) {
-    case fw::config::KeyType::kBool: return "true | false";
-    case fw::config::KeyType::kChannelOrder: return "permutation of AETR";
+    case fw::config::KeyType::kBool:
+      return "true | false";
+    case fw::config::KeyType::kChannelOrder:
+      return "permutation of AETR";
     case fw::config::KeyType::kEnum:
       for (std::size_t i = 0; i < k.names.size(); ++i) s << (i ? " | " : "") << k.names[i];
       return s.str();
@@ -71,9 +73,9 @@ int config_main(int argc, const char* const argv[]) {
   }
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
-    std::fprintf(stderr, "radavoid config: %s\n",
-                 args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str()
-                                      : args.error().c_str());
+    std::fprintf(
+        stderr, "radavoid config: %s\n",
+        args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str() : args.error().c_str());
     return 2;
   }
   if (args.has("help") ||

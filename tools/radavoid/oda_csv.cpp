@@ -7,7 +7,9 @@
 namespace radavoid::tools {
 namespace {
 
-bool is_power_of_two(std::size_t v) { return v != 0 && (v & (v - 1)) == 0; }
+bool is_power_of_two(std::size_t v) {
+  return v != 0 && (v & (v - 1)) == 0;
+}
 
 }  // namespace
 

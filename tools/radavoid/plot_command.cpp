@@ -234,7 +234,8 @@ bool draw_tracks_against_truth(const std::string& dir, const sim::Scenario& scen
     if (panel == 0) {
       pls.wind(t0, t1, 0.0, r_max * 1.05);
       pls.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-      pls.lab("t (s)", "range (m)", "confirmed tracks (green points) against the obstacles' true nearest surface (red)");
+      pls.lab("t (s)", "range (m)",
+              "confirmed tracks (green points) against the obstacles' true nearest surface (red)");
     } else {
       pls.wind(t0, t1, -90.0, 90.0);
       pls.box("bcnst", 0.0, 0, "bcnstv", 30.0, 0);
@@ -333,8 +334,8 @@ bool draw_rd_map(const std::string& dir, std::size_t& marked, std::string& error
   std::snprintf(title, sizeof title, "range-Doppler map, frame %.0f: %.0f dB (dark) to %.0f dB; + detections", frame,
                 zmin, zmax);
   pls.lab("radial velocity (m/s, receding +)", "range (m)", title);
-  pls.image(rows.data(), static_cast<PLINT>(nv), static_cast<PLINT>(nr), vx0, vx1, ry0, ry1, zmin, zmax, vx0, vx1,
-            ry0, ry1);
+  pls.image(rows.data(), static_cast<PLINT>(nv), static_cast<PLINT>(nr), vx0, vx1, ry0, ry1, zmin, zmax, vx0, vx1, ry0,
+            ry1);
   pls.col0(5);
   pls.width(2.0);
   pls.ssym(0.0, 3.0);
@@ -394,9 +395,10 @@ int plot_main(int argc, const char* const argv[]) {
       return 2;
     }
     if (!truth.empty() && !scenario.obstacles.empty()) {
-      std::printf("plot: %s/tracks.png (%zu confirmed track points; median distance to the nearest obstacle's "
-                  "surface %.3f m, in tracks_truth.csv)\n",
-                  dir.c_str(), stats.points, stats.median_error_m);
+      std::printf(
+          "plot: %s/tracks.png (%zu confirmed track points; median distance to the nearest obstacle's "
+          "surface %.3f m, in tracks_truth.csv)\n",
+          dir.c_str(), stats.points, stats.median_error_m);
     }
     drew = true;
   }

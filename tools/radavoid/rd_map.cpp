@@ -7,8 +7,7 @@
 
 namespace radavoid::tools {
 
-bool write_rd_map_csv(const std::string& path, std::uint32_t frame, const dsp::Detector& detector,
-                      std::string& error) {
+bool write_rd_map_csv(const std::string& path, std::uint32_t frame, const dsp::Detector& detector, std::string& error) {
   const dsp::DetectorGeometry& g = detector.derived();
   const auto map = detector.power_map();
   const std::uint32_t dn = g.doppler_fft_points;

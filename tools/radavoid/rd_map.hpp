@@ -16,7 +16,6 @@
 namespace radavoid::tools {
 
 /// Writes the map of the detector's last processed frame; false with `error`.
-bool write_rd_map_csv(const std::string& path, std::uint32_t frame, const dsp::Detector& detector,
-                      std::string& error);
+bool write_rd_map_csv(const std::string& path, std::uint32_t frame, const dsp::Detector& detector, std::string& error);
 
 }  // namespace radavoid::tools

@@ -71,8 +71,10 @@ class IfxTxtSource final : public FrameSource {
     samples = samples_;
     has_time = false;
     switch (reader_.read_frame(codes)) {
-      case sim::IfxTxtStatus::kOk: return 1;
-      case sim::IfxTxtStatus::kEndOfInput: return 0;
+      case sim::IfxTxtStatus::kOk:
+        return 1;
+      case sim::IfxTxtStatus::kEndOfInput:
+        return 0;
       case sim::IfxTxtStatus::kTruncated:
         error = "the file ends inside a frame (line " + std::to_string(reader_.line()) + ")";
         return 0;
@@ -222,8 +224,8 @@ int run_replay(FrameSource& source, fw::config::FirmwareConfig config, const Rep
       // configured frame period; 1 s in, so that the FC is identified first.
       if (use_session) {
         if (frames_read >= session_frames.size()) {
-          error = "the recording has more frames than the session lists (" + std::to_string(session_frames.size()) +
-                  ")";
+          error =
+              "the recording has more frames than the session lists (" + std::to_string(session_frames.size()) + ")";
           return false;
         }
         frame_due_us = session_frames[frames_read];
@@ -334,9 +336,9 @@ int replay_main(int argc, const char* const argv[]) {
       "[--map-frame N]";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
-    std::fprintf(stderr, "radavoid replay: %s\n",
-                 args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str()
-                                      : args.error().c_str());
+    std::fprintf(
+        stderr, "radavoid replay: %s\n",
+        args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str() : args.error().c_str());
     return 2;
   }
   if (args.has("help")) {
@@ -440,10 +442,11 @@ int replay_main(int argc, const char* const argv[]) {
     std::fprintf(stderr, "radavoid replay: %s\n", error.c_str());
     return 2;
   }
-  std::printf("replay: %llu frames (%llu bad), %u rejected by the detector, %u commands; %.0f frames per CPU-second; "
-              "output in %s\n",
-              static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.bad), r.rejected,
-              r.commands, r.cpu_s > 0.0 ? static_cast<double>(r.frames) / r.cpu_s : 0.0, out->c_str());
+  std::printf(
+      "replay: %llu frames (%llu bad), %u rejected by the detector, %u commands; %.0f frames per CPU-second; "
+      "output in %s\n",
+      static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.bad), r.rejected, r.commands,
+      r.cpu_s > 0.0 ? static_cast<double>(r.frames) / r.cpu_s : 0.0, out->c_str());
   if (options.map_frame && !r.map_written) {
     std::fprintf(stderr, "radavoid replay: --map-frame %u: no such frame, or the detector rejected it\n",
                  *options.map_frame);

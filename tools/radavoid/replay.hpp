@@ -31,21 +31,21 @@ class FrameSource {
 enum class FcAnswer { kInav, kBetaflight, kNone, kSession };
 
 struct ReplayOptions {
-  std::string out_dir;                                ///< empty: no output files (speed runs)
+  std::string out_dir;  ///< empty: no output files (speed runs)
   FcAnswer fc = FcAnswer::kInav;
   const std::vector<SessionEvent>* session = nullptr;  ///< kSession: frame times and the FC's bytes
-  std::optional<std::uint32_t> map_frame;             ///< write rdmap.csv of this frame (sequence number)
-  std::string input_name;                             ///< for messages
+  std::optional<std::uint32_t> map_frame;              ///< write rdmap.csv of this frame (sequence number)
+  std::string input_name;                              ///< for messages
   bool progress = false;
 };
 
 struct ReplayResult {
-  std::uint64_t frames = 0;      ///< frames delivered to the application
-  std::uint64_t bad = 0;         ///< frames the source or the front end refused
-  std::uint32_t rejected = 0;    ///< frames the detector refused
-  std::uint32_t commands = 0;    ///< valid commands
+  std::uint64_t frames = 0;    ///< frames delivered to the application
+  std::uint64_t bad = 0;       ///< frames the source or the front end refused
+  std::uint32_t rejected = 0;  ///< frames the detector refused
+  std::uint32_t commands = 0;  ///< valid commands
   bool map_written = false;
-  double cpu_s = 0.0;            ///< CPU time of the whole run (reading, pipeline, FC, writing)
+  double cpu_s = 0.0;  ///< CPU time of the whole run (reading, pipeline, FC, writing)
 };
 
 /// Runs the frames of `source` through the application on the emulated HAL

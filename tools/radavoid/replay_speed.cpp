@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("replay_frames_per_cpu_s %.0f (%.1f us CPU per frame; %llu frames of 16 x 64, %u commands, %s)\n",
-              static_cast<double>(result.frames) / result.cpu_s, 1e6 * result.cpu_s / static_cast<double>(result.frames),
-              static_cast<unsigned long long>(result.frames), result.commands,
-              files.empty() ? "no output files" : "CSV files and msp.bin written");
+              static_cast<double>(result.frames) / result.cpu_s,
+              1e6 * result.cpu_s / static_cast<double>(result.frames), static_cast<unsigned long long>(result.frames),
+              result.commands, files.empty() ? "no output files" : "CSV files and msp.bin written");
   return 0;
 }

@@ -23,7 +23,9 @@ std::FILE* open_csv(const std::string& path, const char* header, std::string& er
   return f;
 }
 
-double seconds(std::uint64_t t_us) { return static_cast<double>(t_us) * 1e-6; }
+double seconds(std::uint64_t t_us) {
+  return static_cast<double>(t_us) * 1e-6;
+}
 
 }  // namespace
 
@@ -53,9 +55,9 @@ bool RunWriter::open(const std::string& dir, std::string& error) {
   tracks_ = open_csv(dir + "/tracks.csv",
                      "frame,t_s,track_id,state,x_m,y_m,vx_mps,vy_mps,range_m,bearing_deg,pos_sigma_m\n", error);
   if (tracks_ == nullptr) return false;
-  commands_ = open_csv(dir + "/commands.csv",
-                       "frame,t_s,mode,avoiding,vx_cmd_mps,vy_cmd_mps,yaw_rate_cmd_dps,rc1,rc2,rc3,rc4,rc5,rc6,rc7,rc8\n",
-                       error);
+  commands_ = open_csv(
+      dir + "/commands.csv",
+      "frame,t_s,mode,avoiding,vx_cmd_mps,vy_cmd_mps,yaw_rate_cmd_dps,rc1,rc2,rc3,rc4,rc5,rc6,rc7,rc8\n", error);
   if (commands_ == nullptr) return false;
   health_ = open_csv(dir + "/health.csv", "frame,t_s,counter_id,counter,value\n", error);
   if (health_ == nullptr) return false;

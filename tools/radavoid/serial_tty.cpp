@@ -12,23 +12,36 @@ namespace {
 
 speed_t speed_of(unsigned long baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 2000000: return B2000000;
-    default: return B0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 2000000:
+      return B2000000;
+    default:
+      return B0;
   }
 }
 
 }  // namespace
 
-bool is_supported_baud(unsigned long baud) { return speed_of(baud) != B0; }
+bool is_supported_baud(unsigned long baud) {
+  return speed_of(baud) != B0;
+}
 
 int open_serial(const std::string& path, unsigned long baud, std::string& error, bool read_write) {
   if (!is_supported_baud(baud)) {

@@ -222,26 +222,28 @@ void write_batch_summary_json(std::ostream& os, const std::string& set, const st
 
 int sim_main(int argc, const char* const argv[]) {
   const std::string synopsis =
-      "radavoid sim (--scenario FILE.json | (--batch N | --trial I) [--scenario-set NAME] | --soak N [--trial I]) [--seed N] "
+      "radavoid sim (--scenario FILE.json | (--batch N | --trial I) [--scenario-set NAME] | --soak N [--trial I]) "
+      "[--seed N] "
       "[--config CFG] [--mode vo|sidestep] [--frames-out FILE] --out DIR";
   Args args;
   if (!args.parse(argc, argv, 2, kOptions) || !args.positional().empty()) {
-    std::fprintf(stderr, "radavoid sim: %s\n",
-                 args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str()
-                                      : args.error().c_str());
+    std::fprintf(
+        stderr, "radavoid sim: %s\n",
+        args.error().empty() ? ("unexpected argument '" + args.positional()[0] + "'").c_str() : args.error().c_str());
     return 2;
   }
   if (args.has("help")) {
-    std::fputs(usage_text(synopsis,
-                          "Closed loop: the scene simulator makes the IF samples, the firmware's application runs "
-                          "on them, its MSP bytes drive the flight-controller model and the vehicle. One scenario "
-                          "writes detections.csv, tracks.csv, commands.csv, truth.csv, summary.json and msp.bin; "
-                          "--batch writes one summary line per trial to trials.csv, the success rate, collisions and the "
-                          "minimum-clearance distribution (min, p5, p50, p95) to summary.json and prints them; "
-                          "--trial I runs trial I of the batch alone with every output file.",
-                          kOptions)
-                   .c_str(),
-               stdout);
+    std::fputs(
+        usage_text(synopsis,
+                   "Closed loop: the scene simulator makes the IF samples, the firmware's application runs "
+                   "on them, its MSP bytes drive the flight-controller model and the vehicle. One scenario "
+                   "writes detections.csv, tracks.csv, commands.csv, truth.csv, summary.json and msp.bin; "
+                   "--batch writes one summary line per trial to trials.csv, the success rate, collisions and the "
+                   "minimum-clearance distribution (min, p5, p50, p95) to summary.json and prints them; "
+                   "--trial I runs trial I of the batch alone with every output file.",
+                   kOptions)
+            .c_str(),
+        stdout);
     return 0;
   }
   unsigned long long seed = 1;
@@ -261,8 +263,9 @@ int sim_main(int argc, const char* const argv[]) {
   const int modes = (args.has("scenario") ? 1 : 0) + (args.has("batch") ? 1 : 0) +
                     (args.has("trial") && !args.has("soak") ? 1 : 0) + (args.has("soak") ? 1 : 0);
   if (!out || modes != 1) {
-    std::fprintf(stderr,
-                 "radavoid sim: --out and exactly one of --scenario, --batch, --trial or --soak are required (see --help)\n");
+    std::fprintf(
+        stderr,
+        "radavoid sim: --out and exactly one of --scenario, --batch, --trial or --soak are required (see --help)\n");
     return 2;
   }
   auto config = std::make_unique<fw::config::FirmwareConfig>();
@@ -307,8 +310,9 @@ int sim_main(int argc, const char* const argv[]) {
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     SoakReport report;
     if (!run_soak(options, *config, report, error, [&](std::uint64_t done) {
-          if (tty) std::fprintf(stderr, "\rradavoid sim: soak %llu/%llu frames", static_cast<unsigned long long>(done),
-                                soak_frames);
+          if (tty)
+            std::fprintf(stderr, "\rradavoid sim: soak %llu/%llu frames", static_cast<unsigned long long>(done),
+                         soak_frames);
         })) {
       std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
       return 2;
@@ -335,8 +339,8 @@ int sim_main(int argc, const char* const argv[]) {
     }
     std::printf("sim: %s: %s, minimum clearance %.3f m, %s, %.1f s, %lld frames; output in %s\n", path->c_str(),
                 r.succeeded ? "success" : "failure", r.summary.min_clearance_m,
-                r.summary.collided ? "COLLIDED" : "no contact",
-                r.summary.duration_s, static_cast<long long>(r.summary.frames), out->c_str());
+                r.summary.collided ? "COLLIDED" : "no contact", r.summary.duration_s,
+                static_cast<long long>(r.summary.frames), out->c_str());
     return 0;
   }
   sim::ScenarioSet set = sim::ScenarioSet::kPaper;
@@ -355,10 +359,11 @@ int sim_main(int argc, const char* const argv[]) {
       std::fprintf(stderr, "radavoid sim: %s\n", error.c_str());
       return 2;
     }
-    std::printf("sim: %s trial %llu (seed %llu, %s): %s, minimum clearance %.3f m, %s, %.1f s, %lld frames; output in %s\n",
-                set_name.c_str(), trial, seed, mode_name.c_str(), r.succeeded ? "success" : "failure",
-                r.summary.min_clearance_m, r.summary.collided ? "COLLIDED" : "no contact", r.summary.duration_s,
-                static_cast<long long>(r.summary.frames), out->c_str());
+    std::printf(
+        "sim: %s trial %llu (seed %llu, %s): %s, minimum clearance %.3f m, %s, %.1f s, %lld frames; output in %s\n",
+        set_name.c_str(), trial, seed, mode_name.c_str(), r.succeeded ? "success" : "failure",
+        r.summary.min_clearance_m, r.summary.collided ? "COLLIDED" : "no contact", r.summary.duration_s,
+        static_cast<long long>(r.summary.frames), out->c_str());
     return 0;
   }
   std::ofstream trials(*out + "/trials.csv");
@@ -377,8 +382,8 @@ int sim_main(int argc, const char* const argv[]) {
     ok += r.succeeded ? 1U : 0U;
     rows.push_back({r.succeeded, r.summary.collided, r.summary.reached_goal, r.summary.min_clearance_m});
     trials << i << ',' << (r.succeeded ? 1 : 0) << ',' << (r.summary.collided ? 1 : 0) << ','
-           << (r.summary.reached_goal ? 1 : 0) << ',' << r.summary.min_clearance_m << ',' << r.summary.duration_s
-           << ',' << r.summary.frames << '\n';
+           << (r.summary.reached_goal ? 1 : 0) << ',' << r.summary.min_clearance_m << ',' << r.summary.duration_s << ','
+           << r.summary.frames << '\n';
     if (progress) std::fprintf(stderr, "\rradavoid sim: %llu/%llu trials, %llu succeeded", i + 1, batch, ok);
   }
   if (progress) std::fprintf(stderr, "\n");
@@ -387,11 +392,12 @@ int sim_main(int argc, const char* const argv[]) {
     std::ofstream summary(*out + "/summary.json");
     write_batch_summary_json(summary, set_name, mode_name, seed, st);
   }
-  std::printf("sim: %s x %llu (seed %llu, %s): %zu succeeded (%.1f %%), %zu collisions; minimum clearance min %.3f / "
-              "p5 %.3f / p50 %.3f / p95 %.3f m; trials in %s/trials.csv, figures in %s/summary.json\n",
-              set_name.c_str(), batch, seed, mode_name.c_str(), st.succeeded,
-              100.0 * static_cast<double>(st.succeeded) / static_cast<double>(batch), st.collisions,
-              st.clearance_min_m, st.clearance_p5_m, st.clearance_p50_m, st.clearance_p95_m, out->c_str(), out->c_str());
+  std::printf(
+      "sim: %s x %llu (seed %llu, %s): %zu succeeded (%.1f %%), %zu collisions; minimum clearance min %.3f / "
+      "p5 %.3f / p50 %.3f / p95 %.3f m; trials in %s/trials.csv, figures in %s/summary.json\n",
+      set_name.c_str(), batch, seed, mode_name.c_str(), st.succeeded,
+      100.0 * static_cast<double>(st.succeeded) / static_cast<double>(batch), st.collisions, st.clearance_min_m,
+      st.clearance_p5_m, st.clearance_p50_m, st.clearance_p95_m, out->c_str(), out->c_str());
   return 0;
 }
 

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -23,8 +23,9 @@ namespace radavoid::tools {
 namespace {
 
 constexpr std::uint64_t kMs = 1000;
-constexpr std::uint64_t kWireUs = 3 * kMs;         // an RC frame on the line at 115200 baud, plus a tick
-constexpr std::uint64_t kNeutralWindowUs = 400 * kMs;  // resuming takes 10 good commands (0.5 s): neutral only until then
+constexpr std::uint64_t kWireUs = 3 * kMs;  // an RC frame on the line at 115200 baud, plus a tick
+constexpr std::uint64_t kNeutralWindowUs =
+    400 * kMs;  // resuming takes 10 good commands (0.5 s): neutral only until then
 constexpr std::uint64_t kResumeWithinUs = 5000 * kMs;
 constexpr std::size_t kMaxViolationLines = 20;
 
@@ -86,16 +87,25 @@ std::uint64_t detection_counter(SoakFault kind, const fw::Application& app) {
   const fw::AppHealth& h = app.health();
   const auto& l = app.link().counters();
   switch (kind) {
-    case SoakFault::kMissingFrames: return h.radar_timeouts;
+    case SoakFault::kMissingFrames:
+      return h.radar_timeouts;
     case SoakFault::kOverrun:
-    case SoakFault::kChipReset: return h.radar_faults;
-    case SoakFault::kStuckChannel: return h.stuck_channel_frames + h.frames_rejected;
-    case SoakFault::kSaturatedAdc: return h.frames_rejected;
-    case SoakFault::kPortStall: return l.port_stalls;
-    case SoakFault::kFcSilent: return l.fc_lost;
-    case SoakFault::kFcErrorReplies: return l.rc_rejected + l.fc_lost;
-    case SoakFault::kNanInStage: return h.nonfinite_outputs;
-    default: return 0;
+    case SoakFault::kChipReset:
+      return h.radar_faults;
+    case SoakFault::kStuckChannel:
+      return h.stuck_channel_frames + h.frames_rejected;
+    case SoakFault::kSaturatedAdc:
+      return h.frames_rejected;
+    case SoakFault::kPortStall:
+      return l.port_stalls;
+    case SoakFault::kFcSilent:
+      return l.fc_lost;
+    case SoakFault::kFcErrorReplies:
+      return l.rc_rejected + l.fc_lost;
+    case SoakFault::kNanInStage:
+      return h.nonfinite_outputs;
+    default:
+      return 0;
   }
 }
 
@@ -103,11 +113,15 @@ std::uint64_t detection_counter(SoakFault kind, const fw::Application& app) {
 // measured from the first byte it holds instead (kStallBoundUs).
 std::uint64_t detection_bound_us(SoakFault kind) {
   switch (kind) {
-    case SoakFault::kMissingFrames: return 170 * kMs;  // two frame periods after the last frame, plus one
-    case SoakFault::kChipReset: return 5 * kMs;        // the next main-loop turn
+    case SoakFault::kMissingFrames:
+      return 170 * kMs;  // two frame periods after the last frame, plus one
+    case SoakFault::kChipReset:
+      return 5 * kMs;  // the next main-loop turn
     case SoakFault::kFcSilent:
-    case SoakFault::kFcErrorReplies: return 450 * kMs;  // msp_fc_timeout_ms after the last valid reply
-    default: return 60 * kMs;                           // the next frame
+    case SoakFault::kFcErrorReplies:
+      return 450 * kMs;  // msp_fc_timeout_ms after the last valid reply
+    default:
+      return 60 * kMs;  // the next frame
   }
 }
 
@@ -152,17 +166,28 @@ struct HealthSums {
 
 const char* soak_fault_name(SoakFault f) noexcept {
   switch (f) {
-    case SoakFault::kNone: return "none";
-    case SoakFault::kMissingFrames: return "missing frames";
-    case SoakFault::kOverrun: return "DMA overrun";
-    case SoakFault::kStuckChannel: return "stuck ADC channel";
-    case SoakFault::kSaturatedAdc: return "saturated ADC";
-    case SoakFault::kChipReset: return "silent chip reset";
-    case SoakFault::kPortStall: return "stalled FC port";
-    case SoakFault::kFcSilent: return "FC not answering";
-    case SoakFault::kFcErrorReplies: return "FC error replies";
-    case SoakFault::kNanInStage: return "NaN in a stage";
-    default: return "?";
+    case SoakFault::kNone:
+      return "none";
+    case SoakFault::kMissingFrames:
+      return "missing frames";
+    case SoakFault::kOverrun:
+      return "DMA overrun";
+    case SoakFault::kStuckChannel:
+      return "stuck ADC channel";
+    case SoakFault::kSaturatedAdc:
+      return "saturated ADC";
+    case SoakFault::kChipReset:
+      return "silent chip reset";
+    case SoakFault::kPortStall:
+      return "stalled FC port";
+    case SoakFault::kFcSilent:
+      return "FC not answering";
+    case SoakFault::kFcErrorReplies:
+      return "FC error replies";
+    case SoakFault::kNanInStage:
+      return "NaN in a stage";
+    default:
+      return "?";
   }
 }
 
@@ -183,12 +208,12 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
   const std::uint16_t throttle = derived.link.throttle_us;
   const std::uint64_t fresh_us = static_cast<std::uint64_t>(derived.link.command_timeout_ms) * kMs +
                                  1'000'000ULL / derived.link.rc_rate_hz + kWireUs;
-  const std::uint64_t silence_after_us =
-      static_cast<std::uint64_t>(derived.link.neutral_period_ms) * kMs + 1'000'000ULL / derived.link.rc_rate_hz + kWireUs;
+  const std::uint64_t silence_after_us = static_cast<std::uint64_t>(derived.link.neutral_period_ms) * kMs +
+                                         1'000'000ULL / derived.link.rc_rate_hz + kWireUs;
 
   const std::uint64_t trials_to_run = options.only_trial ? 1U : ~0ULL;
-  for (std::uint64_t run = 0, trial = options.only_trial.value_or(0); run < trials_to_run && report.frames < options.frames;
-       ++run, ++trial) {
+  for (std::uint64_t run = 0, trial = options.only_trial.value_or(0);
+       run < trials_to_run && report.frames < options.frames; ++run, ++trial) {
     const sim::Scenario scenario = sim::make_scenario(options.set, options.seed, trial);
     // Each trial's fault schedule from its own stream: any trial can be run alone.
     sim::Rng rng(options.seed ^ 0x50A4ULL ^ (trial * 0x9E3779B97F4A7C15ULL));
@@ -221,7 +246,8 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     const auto k = static_cast<std::size_t>(kind);
     const std::uint64_t t_inject = 2'500 * kMs + static_cast<std::uint64_t>(rng.uniform() * 2.0e6);
     const bool long_fault = kind == SoakFault::kFcSilent || kind == SoakFault::kFcErrorReplies;
-    std::uint64_t duration_us = static_cast<std::uint64_t>((long_fault ? 0.6 + 0.6 * rng.uniform() : 0.3 + 0.7 * rng.uniform()) * 1e6);
+    std::uint64_t duration_us =
+        static_cast<std::uint64_t>((long_fault ? 0.6 + 0.6 * rng.uniform() : 0.3 + 0.7 * rng.uniform()) * 1e6);
     if (kind == SoakFault::kChipReset) duration_us = 0;
     const std::uint64_t t_clear = t_inject + duration_us;
     const int nan_stage = static_cast<int>((trial / kSoakFaultKinds) % 4U);
@@ -240,7 +266,8 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
     auto rec = std::make_unique<fw::log::DecodedRecord>();
     std::map<std::uint8_t, std::uint32_t> last_health;
 
-    const double trial_s = options.max_trial_s > 0.0 ? std::min(options.max_trial_s, scenario.duration_s) : scenario.duration_s;
+    const double trial_s =
+        options.max_trial_s > 0.0 ? std::min(options.max_trial_s, scenario.duration_s) : scenario.duration_s;
     const std::uint64_t end_us = static_cast<std::uint64_t>(trial_s * 1e6);
     const std::uint64_t period_us = static_cast<std::uint64_t>(c.radar.frame_period_ms) * 1000U;
     std::uint64_t t = rig::kTurnUs;
@@ -253,20 +280,38 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         counter_before = detection_counter(kind, *app);
         hal::emulated::RadarFaults f;
         switch (kind) {
-          case SoakFault::kMissingFrames: f.drop_frames = 1'000'000; break;
-          case SoakFault::kOverrun: f.overrun_frames = static_cast<std::uint32_t>(duration_us / period_us) + 1U; break;
-          case SoakFault::kStuckChannel: f.stuck_channel = stuck; f.stuck_code = stuck_code; break;
-          case SoakFault::kSaturatedAdc: f.saturated = true; break;
-          case SoakFault::kChipReset: radar->inject_chip_reset(); break;
-          case SoakFault::kPortStall: fc_port.set_tx_stalled(true); break;
-          case SoakFault::kFcSilent: plant->fc().silent = true; break;
+          case SoakFault::kMissingFrames:
+            f.drop_frames = 1'000'000;
+            break;
+          case SoakFault::kOverrun:
+            f.overrun_frames = static_cast<std::uint32_t>(duration_us / period_us) + 1U;
+            break;
+          case SoakFault::kStuckChannel:
+            f.stuck_channel = stuck;
+            f.stuck_code = stuck_code;
+            break;
+          case SoakFault::kSaturatedAdc:
+            f.saturated = true;
+            break;
+          case SoakFault::kChipReset:
+            radar->inject_chip_reset();
+            break;
+          case SoakFault::kPortStall:
+            fc_port.set_tx_stalled(true);
+            break;
+          case SoakFault::kFcSilent:
+            plant->fc().silent = true;
+            break;
           case SoakFault::kFcErrorReplies:
             plant->fc().error_for = {fw::msp::kMspApiVersion, fw::msp::kMspFcVariant, fw::msp::kMspFcVersion,
                                      fw::msp::kMspBoxIds,     fw::msp::kMspStatus,    fw::msp::kMspRc,
                                      fw::msp::kMspAttitude,   fw::msp::kMspAltitude,  fw::msp::kMspSetRawRc};
             break;
-          case SoakFault::kNanInStage: tap.stage = nan_stage; break;
-          default: break;
+          case SoakFault::kNanInStage:
+            tap.stage = nan_stage;
+            break;
+          default:
+            break;
         }
         radar->set_faults(f);
       }
@@ -301,7 +346,8 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         ++report.frames_processed;
         const avoidance::StickCommand& cmd = app->last().command;
         if (cmd.valid) {
-          if (!std::isfinite(cmd.vx_cmd_mps) || !std::isfinite(cmd.vy_cmd_mps) || !std::isfinite(cmd.yaw_rate_cmd_dps)) {
+          if (!std::isfinite(cmd.vx_cmd_mps) || !std::isfinite(cmd.vy_cmd_mps) ||
+              !std::isfinite(cmd.yaw_rate_cmd_dps)) {
             check.violation(trial, t, "a valid command with a non-finite value");
           }
           commands.push_back({t, cmd.roll_us, cmd.pitch_us, cmd.yaw_us});
@@ -324,7 +370,7 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         t_stall_pending = t;
       }
       const bool late = kind == SoakFault::kPortStall ? t_stall_pending != 0 && t > t_stall_pending + kStallBoundUs
-                                                       : t > t_inject + detection_bound_us(kind);
+                                                      : t > t_inject + detection_bound_us(kind);
       if (injected && t_detect == 0 && late && !late_reported) {
         late_reported = true;
         check.violation(trial, t, std::string(soak_fault_name(kind)) + " not detected within its bound");
@@ -335,8 +381,9 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         ++report.resumed[k];
       }
       if (injected && cleared && t_resumed == 0 && t > t_clear + kResumeWithinUs) {
-        check.violation(trial, t, std::string("no streaming ") + std::to_string(kResumeWithinUs / 1000) + " ms after " +
-                                      soak_fault_name(kind) + " cleared");
+        check.violation(trial, t,
+                        std::string("no streaming ") + std::to_string(kResumeWithinUs / 1000) + " ms after " +
+                            soak_fault_name(kind) + " cleared");
         t_resumed = t;  // reported once
       }
 
@@ -377,10 +424,12 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         }
         if (!fresh) check.violation(trial, f.t_us, "a stale or unknown command reached the FC");
         if (t_detect != 0 && f.t_us > t_detect + kWireUs && f.t_us <= t_detect + kNeutralWindowUs) {
-          check.violation(trial, f.t_us, std::string("a command frame after ") + soak_fault_name(kind) + " was detected");
+          check.violation(trial, f.t_us,
+                          std::string("a command frame after ") + soak_fault_name(kind) + " was detected");
         }
         if (t_detect != 0 && !cleared && f.t_us > t_detect + silence_after_us) {
-          check.violation(trial, f.t_us, std::string("RC frames after the neutral period during ") + soak_fault_name(kind));
+          check.violation(trial, f.t_us,
+                          std::string("RC frames after the neutral period during ") + soak_fault_name(kind));
         }
       }
       if (kind == SoakFault::kPortStall && cleared && fc_port.tx_queued() == 0U) stall_frame_allowed = false;
@@ -396,7 +445,8 @@ bool run_soak(const SoakOptions& options, const fw::config::FirmwareConfig& base
         for (std::size_t i = 0; i < rec->health.count; ++i) {
           const auto& hc = rec->health.counters[i];
           const auto it = last_health.find(hc.id);
-          if (it != last_health.end() && hc.value < it->second) check.violation(trial, t, "a health counter went backwards");
+          if (it != last_health.end() && hc.value < it->second)
+            check.violation(trial, t, "a health counter went backwards");
           last_health[hc.id] = hc.value;
         }
       }
@@ -447,9 +497,9 @@ std::string format_soak_report(const SoakOptions& options, const SoakReport& r) 
   o << "faults (injected / detected / streaming resumed / resume not checked, trial too short / worst detection ms):\n";
   for (std::size_t k = 1; k < kSoakFaultKinds; ++k) {
     char line[160];
-    std::snprintf(line, sizeof line, "  %-18s %6llu %6llu %6llu %6llu %8.1f\n", soak_fault_name(static_cast<SoakFault>(k)),
-                  static_cast<unsigned long long>(r.injected[k]), static_cast<unsigned long long>(r.detected[k]),
-                  static_cast<unsigned long long>(r.resumed[k]),
+    std::snprintf(line, sizeof line, "  %-18s %6llu %6llu %6llu %6llu %8.1f\n",
+                  soak_fault_name(static_cast<SoakFault>(k)), static_cast<unsigned long long>(r.injected[k]),
+                  static_cast<unsigned long long>(r.detected[k]), static_cast<unsigned long long>(r.resumed[k]),
                   static_cast<unsigned long long>(r.resume_not_checked[k]),
                   static_cast<double>(r.worst_detection_us[k]) * 1e-3);
     o << line;

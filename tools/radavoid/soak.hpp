@@ -73,8 +73,8 @@ struct SoakReport {
   std::uint64_t succeeded = 0;
   std::uint64_t collided = 0;
   double host_seconds = 0.0;
-  std::uint64_t rc_frames = 0;       ///< MSP_SET_RAW_RC frames the FC received
-  std::uint64_t neutral_frames = 0;  ///< of which neutral
+  std::uint64_t rc_frames = 0;            ///< MSP_SET_RAW_RC frames the FC received
+  std::uint64_t neutral_frames = 0;       ///< of which neutral
   std::uint64_t delayed_after_stall = 0;  ///< command frames queued before a port stall was noticed, delivered late
   std::array<std::uint64_t, kSoakFaultKinds> injected{};
   std::array<std::uint64_t, kSoakFaultKinds> detected{};

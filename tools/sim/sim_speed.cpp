@@ -4,9 +4,9 @@
 // Usage: radavoid_sim_speed [frames] [--no-floor] [--no-noise] [--arena]
 // (--no-*: where the time goes; --arena: adds the four walls of a 9 x 9 m arena and a walking person)
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       frames = std::strtol(argv[i], &end, 10);
       if (end == argv[i] || *end != '\0' || frames <= 0 || frames > 10'000'000) {
-        std::fprintf(stderr, "radavoid_sim_speed: expected a frame count 1..10000000, --no-floor, --no-noise or --arena, not '%s'\n", argv[i]);
+        std::fprintf(
+            stderr,
+            "radavoid_sim_speed: expected a frame count 1..10000000, --no-floor, --no-noise or --arena, not '%s'\n",
+            argv[i]);
         return 2;
       }
     }
@@ -63,10 +66,10 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(t1 - t0).count();
   // CPU time of this process: the figure for one core, whatever else runs on the machine
   const double s = static_cast<double>(c1 - c0) / CLOCKS_PER_SEC;
-  std::printf("sim_frames_per_cpu_s %.0f (%.1f us CPU per frame; wall %.0f frames/s; %ld frames of %u x %u, "
-              "%u point scatterers, %u clutter cells, checksum %u)\n",
-              static_cast<double>(frames) / s, 1e6 * s / static_cast<double>(frames),
-              static_cast<double>(frames) / wall_s, frames, radar.chirps_per_frame, radar.samples_per_chirp,
-              stats.point_scatterers, stats.clutter_cells, checksum);
+  std::printf(
+      "sim_frames_per_cpu_s %.0f (%.1f us CPU per frame; wall %.0f frames/s; %ld frames of %u x %u, "
+      "%u point scatterers, %u clutter cells, checksum %u)\n",
+      static_cast<double>(frames) / s, 1e6 * s / static_cast<double>(frames), static_cast<double>(frames) / wall_s,
+      frames, radar.chirps_per_frame, radar.samples_per_chirp, stats.point_scatterers, stats.clutter_cells, checksum);
   return 0;
 }

@@ -47,9 +47,8 @@ EgoVelocityStatus EgoVelocityEstimator::estimate(const dsp::DetectionList& detec
   const std::size_t count = detections.count <= kMaxDetections ? detections.count : kMaxDetections;
   for (std::size_t j = 0; j < count; ++j) {
     const dsp::Detection& d = detections.items[j];
-    const bool ok = std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) &&
-                    std::isfinite(d.radial_velocity_mps) && d.range_m > 0.0F && d.range_m <= config_.max_range_m &&
-                    std::fabs(d.bearing_rad) <= kHalfPi &&
+    const bool ok = std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) && std::isfinite(d.radial_velocity_mps) &&
+                    d.range_m > 0.0F && d.range_m <= config_.max_range_m && std::fabs(d.bearing_rad) <= kHalfPi &&
                     std::fabs(d.radial_velocity_mps) <= config_.max_radial_velocity_mps;
     if (!ok) {
       bump(counters_.detections_rejected);

@@ -101,9 +101,8 @@ void predict_state(StateVector<N>& x, StateMatrix<N>& P, float dt_s, const EgoMo
   } else {
     const float dt4 = dt2 * dt2;
     const float dt5 = dt4 * dt;
-    const float qm[3][3] = {{dt5 / 20.0F, dt4 / 8.0F, dt3 / 6.0F},
-                            {dt4 / 8.0F, dt3 / 3.0F, dt2 / 2.0F},
-                            {dt3 / 6.0F, dt2 / 2.0F, dt}};
+    const float qm[3][3] = {
+        {dt5 / 20.0F, dt4 / 8.0F, dt3 / 6.0F}, {dt4 / 8.0F, dt3 / 3.0F, dt2 / 2.0F}, {dt3 / 6.0F, dt2 / 2.0F, dt}};
     for (int a = 0; a < 2; ++a)
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k) P_new(a + 2 * r, a + 2 * k) += q * qm[r][k];
@@ -151,8 +150,8 @@ MeasurementVector innovation(const MeasurementVector& z, const MeasurementVector
 }
 
 template <int N>
-bool update_state(StateVector<N>& x, StateMatrix<N>& P, const MeasurementVector& nu,
-                  const MeasurementJacobian<N>& H, const MeasurementMatrix& R) noexcept {
+bool update_state(StateVector<N>& x, StateMatrix<N>& P, const MeasurementVector& nu, const MeasurementJacobian<N>& H,
+                  const MeasurementMatrix& R) noexcept {
   const Eigen::Matrix<float, N, 3> PHt = P * H.transpose();
   const MeasurementMatrix S_raw = H * PHt + R;
   // Symmetrise into a new matrix (S = (S + S^T) / 2 in place would alias).
@@ -177,8 +176,10 @@ bool update_state(StateVector<N>& x, StateMatrix<N>& P, const MeasurementVector&
   return true;
 }
 
-template void predict_state<4>(StateVector<4>&, StateMatrix<4>&, float, const EgoMotion&, const PredictionNoise&) noexcept;
-template void predict_state<6>(StateVector<6>&, StateMatrix<6>&, float, const EgoMotion&, const PredictionNoise&) noexcept;
+template void predict_state<4>(StateVector<4>&, StateMatrix<4>&, float, const EgoMotion&,
+                               const PredictionNoise&) noexcept;
+template void predict_state<6>(StateVector<6>&, StateMatrix<6>&, float, const EgoMotion&,
+                               const PredictionNoise&) noexcept;
 template bool predict_measurement<4>(const StateVector<4>&, const EgoMotion&, MeasurementVector&,
                                      MeasurementJacobian<4>&) noexcept;
 template bool predict_measurement<6>(const StateVector<6>&, const EgoMotion&, MeasurementVector&,

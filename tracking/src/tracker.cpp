@@ -70,7 +70,8 @@ MeasurementMatrix Tracker::measurement_noise(const dsp::Detection& d, float& noi
   // Variance scale 10^((ref - snr)/10), at least 1 (no power function for
   // the usual strong returns).
   float scale = 1.0F;
-  if (d.snr_db < config_.snr_reference_db) scale = repeatable::expf(0.230258509F * (config_.snr_reference_db - d.snr_db));
+  if (d.snr_db < config_.snr_reference_db)
+    scale = repeatable::expf(0.230258509F * (config_.snr_reference_db - d.snr_db));
   if (scale > config_.max_noise_scale) scale = config_.max_noise_scale;
   noise_scale = scale;
   const float sb = config_.bearing_sigma_rad + config_.bearing_sigma_slope * std::fabs(d.bearing_rad);

@@ -21,12 +21,12 @@ struct StickCommand {
   std::uint16_t pitch_us = 1500;
   std::uint16_t yaw_us = 1500;
   bool valid = false;
-  bool avoiding = false;               ///< an avoidance manoeuvre is active
+  bool avoiding = false;  ///< an avoidance manoeuvre is active
   CommandMode mode = CommandMode::kVelocity;
-  float vx_cmd_mps = 0.0F;             ///< the chosen velocity, body frame
+  float vx_cmd_mps = 0.0F;  ///< the chosen velocity, body frame
   float vy_cmd_mps = 0.0F;
   float yaw_rate_cmd_dps = 0.0F;
-  std::uint64_t timestamp_us = 0;      ///< time of the frame it was computed from
+  std::uint64_t timestamp_us = 0;  ///< time of the frame it was computed from
 };
 
 }  // namespace radavoid::avoidance

@@ -29,47 +29,47 @@ namespace radavoid::avoidance {
 /// command_shaper_keys.hpp, checked by init() with the rules joining fields.
 struct ShaperConfig {
   CommandMode mode = CommandMode::kVelocity;  ///< [command_mode = velocity | attitude]
-  std::uint16_t rc_min_us = 1000;      ///< [rc_min_us] iNav's validity floor
-  std::uint16_t rc_centre_us = 1500;   ///< [rc_centre_us] rc_min < centre < rc_max
-  std::uint16_t rc_max_us = 2000;      ///< [rc_max_us] iNav's validity ceiling
-  std::uint16_t stick_half_range_us = 500;  ///< [rc_half_range_us] deflection at full scale
+  std::uint16_t rc_min_us = 1000;             ///< [rc_min_us] iNav's validity floor
+  std::uint16_t rc_centre_us = 1500;          ///< [rc_centre_us] rc_min < centre < rc_max
+  std::uint16_t rc_max_us = 2000;             ///< [rc_max_us] iNav's validity ceiling
+  std::uint16_t stick_half_range_us = 500;    ///< [rc_half_range_us] deflection at full scale
   // Velocity mode.
-  float fc_max_speed_mps = 5.0F;       ///< [fc_max_speed_mps] the FC's speed at full deflection
-  std::uint16_t stick_deadband_us = 0; ///< [fc_stick_deadband_us] FC deadband (iNav pos_hold_deadband)
+  float fc_max_speed_mps = 5.0F;        ///< [fc_max_speed_mps] the FC's speed at full deflection
+  std::uint16_t stick_deadband_us = 0;  ///< [fc_stick_deadband_us] FC deadband (iNav pos_hold_deadband)
   // Attitude mode.
-  float fc_max_angle_deg = 30.0F;      ///< [fc_max_angle_deg] the FC's inclination at full deflection
-  float bank_limit_deg = 15.0F;        ///< [bank_limit_deg] total tilt commanded, at most fc_max_angle_deg
-  float tilt_rate_limit_dps = 60.0F;   ///< [tilt_rate_limit_dps] per axis
-  float velocity_gain_per_s = 1.0F;    ///< [velocity_gain_per_s] m/s^2 per m/s of error
+  float fc_max_angle_deg = 30.0F;     ///< [fc_max_angle_deg] the FC's inclination at full deflection
+  float bank_limit_deg = 15.0F;       ///< [bank_limit_deg] total tilt commanded, at most fc_max_angle_deg
+  float tilt_rate_limit_dps = 60.0F;  ///< [tilt_rate_limit_dps] per axis
+  float velocity_gain_per_s = 1.0F;   ///< [velocity_gain_per_s] m/s^2 per m/s of error
   // Yaw hold (both modes).
-  bool yaw_hold = true;                ///< [yaw_hold]: hold the heading found at engagement
-  float yaw_gain_per_s = 1.0F;         ///< [yaw_gain_per_s] deg/s per deg of heading error
-  float yaw_rate_limit_dps = 30.0F;    ///< [yaw_rate_limit_dps] at most fc_yaw_rate_full_dps
-  float fc_yaw_rate_full_dps = 200.0F; ///< [fc_yaw_rate_full_dps] FC's yaw rate at full deflection
+  bool yaw_hold = true;                 ///< [yaw_hold]: hold the heading found at engagement
+  float yaw_gain_per_s = 1.0F;          ///< [yaw_gain_per_s] deg/s per deg of heading error
+  float yaw_rate_limit_dps = 30.0F;     ///< [yaw_rate_limit_dps] at most fc_yaw_rate_full_dps
+  float fc_yaw_rate_full_dps = 200.0F;  ///< [fc_yaw_rate_full_dps] FC's yaw rate at full deflection
 };
 
-enum class [[nodiscard]] ShaperStatus : std::uint8_t {
-  kOk = 0,           ///< `out` holds a valid command
-  kInvalidConfig,    ///< init(): a value outside its range; the shaper stays unusable
-  kNotInitialised,   ///< process() before a successful init(); out.valid = false
-  kNoCommand,        ///< upstream said "no command"; out.valid = false (not an error)
-  kInvalidInput,     ///< non-finite velocity, heading or own velocity, or dt outside (0, 1] s;
-                     ///< out.valid = false, counted in counters().invalid_input
+enum class [[nodiscard]] ShaperStatus : std::uint8_t{
+    kOk = 0,          ///< `out` holds a valid command
+    kInvalidConfig,   ///< init(): a value outside its range; the shaper stays unusable
+    kNotInitialised,  ///< process() before a successful init(); out.valid = false
+    kNoCommand,       ///< upstream said "no command"; out.valid = false (not an error)
+    kInvalidInput,    ///< non-finite velocity, heading or own velocity, or dt outside (0, 1] s;
+                      ///< out.valid = false, counted in counters().invalid_input
 };
 
 struct ShaperInput {
-  VelocityCommand velocity;          ///< the planner's output
-  Vec2 own_velocity_mps;             ///< measured, body frame (attitude mode's controller)
-  float heading_deg = 0.0F;          ///< the FC's heading (MSP_ATTITUDE yaw: clockwise from north)
-  bool heading_valid = false;        ///< false: yaw stick centred (the FC's own heading hold)
-  float dt_s = 0.0F;                 ///< since the previous call
+  VelocityCommand velocity;    ///< the planner's output
+  Vec2 own_velocity_mps;       ///< measured, body frame (attitude mode's controller)
+  float heading_deg = 0.0F;    ///< the FC's heading (MSP_ATTITUDE yaw: clockwise from north)
+  bool heading_valid = false;  ///< false: yaw stick centred (the FC's own heading hold)
+  float dt_s = 0.0F;           ///< since the previous call
 };
 
 struct ShaperCounters {
   std::uint32_t commands = 0;
   std::uint32_t no_command = 0;
   std::uint32_t invalid_input = 0;
-  std::uint32_t saturated = 0;       ///< a stick or angle reached its limit
+  std::uint32_t saturated = 0;  ///< a stick or angle reached its limit
 };
 
 class CommandShaper {

@@ -47,59 +47,59 @@ enum class PreferredSide : std::uint8_t {
 /// range: planner_keys.hpp, checked by init() with the rules joining fields.
 struct PlannerConfig {
   PlannerMode mode = PlannerMode::kVelocityObstacle;  ///< [avoid_mode = vo | sidestep]
-  float vehicle_radius_m = 0.15F;    ///< [vehicle_radius_m]
-  float obstacle_radius_m = 0.25F;   ///< [obstacle_radius_m] tracks carry no size (poles: 0.25)
-  float safety_margin_m = 0.2F;      ///< [safety_margin_m]
-  float k_sigma = 2.0F;              ///< [avoid_k_sigma] growth per position sigma
-  float horizon_s = 3.0F;            ///< [avoid_horizon_s] truncation of the obstacles
-  float max_speed_mps = 1.0F;        ///< [max_speed_mps]
-  float max_accel_mps2 = 2.0F;       ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
-  float max_dt_s = 0.2F;             ///< [avoid_max_dt_s] a longer step is invalid input
-  float hysteresis_mps = 0.15F;      ///< [avoid_hysteresis_mps] cost added for switching side
-  float hysteresis_s = 0.3F;         ///< [avoid_hysteresis_ttc_s] same when every choice collides
+  float vehicle_radius_m = 0.15F;                     ///< [vehicle_radius_m]
+  float obstacle_radius_m = 0.25F;                    ///< [obstacle_radius_m] tracks carry no size (poles: 0.25)
+  float safety_margin_m = 0.2F;                       ///< [safety_margin_m]
+  float k_sigma = 2.0F;                               ///< [avoid_k_sigma] growth per position sigma
+  float horizon_s = 3.0F;                             ///< [avoid_horizon_s] truncation of the obstacles
+  float max_speed_mps = 1.0F;                         ///< [max_speed_mps]
+  float max_accel_mps2 = 2.0F;                        ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
+  float max_dt_s = 0.2F;                              ///< [avoid_max_dt_s] a longer step is invalid input
+  float hysteresis_mps = 0.15F;                       ///< [avoid_hysteresis_mps] cost added for switching side
+  float hysteresis_s = 0.3F;                          ///< [avoid_hysteresis_ttc_s] same when every choice collides
   /// [avoid_defer_penalty_mps] cost added to a velocity that is
   /// admissible only because its collision lies beyond the horizon (it still
   /// heads for an obstacle the desired velocity runs into). Without it the
   /// closest admissible velocity is often "slow down", and the vehicle creeps
   /// up to the obstacle and stops instead of going round.
   float defer_penalty_mps = 0.5F;
-  std::uint16_t side_memory_steps = 50;  ///< [avoid_side_memory] steps a side is remembered
+  std::uint16_t side_memory_steps = 50;                  ///< [avoid_side_memory] steps a side is remembered
   PreferredSide preferred_side = PreferredSide::kRight;  ///< [avoid_preferred_side]
-  bool use_exact_ellipse = true;     ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
+  bool use_exact_ellipse = true;  ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
   float sidestep_speed_mps = 0.5F;   ///< [sidestep_speed_mps] at most max_speed_mps
 };
 
-enum class [[nodiscard]] PlannerStatus : std::uint8_t {
-  kOk = 0,             ///< `out` holds a valid velocity
-  kInvalidConfig,      ///< init(): a value outside its documented range; the planner stays unusable
-  kNotInitialised,     ///< process() before a successful init(); out.valid = false
-  kInvalidInput,       ///< non-finite or out-of-range input (a confirmed track, a velocity, dt);
-                       ///< out.valid = false ("no command"), counted in counters().invalid_input
+enum class [[nodiscard]] PlannerStatus : std::uint8_t{
+    kOk = 0,          ///< `out` holds a valid velocity
+    kInvalidConfig,   ///< init(): a value outside its documented range; the planner stays unusable
+    kNotInitialised,  ///< process() before a successful init(); out.valid = false
+    kInvalidInput,    ///< non-finite or out-of-range input (a confirmed track, a velocity, dt);
+                      ///< out.valid = false ("no command"), counted in counters().invalid_input
 };
 
 /// The planner's output for one control step.
 struct VelocityCommand {
-  float vx_mps = 0.0F;          ///< body frame
+  float vx_mps = 0.0F;  ///< body frame
   float vy_mps = 0.0F;
-  bool valid = false;           ///< false: "no command"
-  bool avoiding = false;        ///< differs from the desired velocity because of an obstacle
-  bool all_colliding = false;   ///< VO: no admissible choice; this one collides latest
-  float min_ttc_s = kNoCollision_s;  ///< time to collision of the chosen velocity (inf: none in horizon)
+  bool valid = false;                 ///< false: "no command"
+  bool avoiding = false;              ///< differs from the desired velocity because of an obstacle
+  bool all_colliding = false;         ///< VO: no admissible choice; this one collides latest
+  float min_ttc_s = kNoCollision_s;   ///< time to collision of the chosen velocity (inf: none in horizon)
   std::uint16_t threat_track_id = 0;  ///< the track that constrains the choice (when avoiding)
   std::uint64_t timestamp_us = 0;     ///< the track list's timestamp
 };
 
 struct PlannerCounters {
   std::uint32_t steps = 0;
-  std::uint32_t invalid_input = 0;      ///< steps refused for bad input
+  std::uint32_t invalid_input = 0;  ///< steps refused for bad input
   std::uint32_t avoiding_steps = 0;
   std::uint32_t all_colliding_steps = 0;
-  std::uint32_t ccd_checks = 0;         ///< exact libccd checks run
+  std::uint32_t ccd_checks = 0;            ///< exact libccd checks run
   std::uint32_t ccd_budget_exhausted = 0;  ///< undecided checks counted as collisions (budget spent)
-  std::uint32_t sidesteps = 0;          ///< sidestep manoeuvres started
+  std::uint32_t sidesteps = 0;             ///< sidestep manoeuvres started
 };
 
 class Planner {
@@ -111,8 +111,8 @@ class Planner {
   /// `desired_velocity_mps` what the pilot or mission asks for (clamped to the
   /// speed limit), `dt_s` the time since the previous step (0, max_dt_s].
   /// Never allocates; on any status but kOk, out.valid is false.
-  PlannerStatus process(const tracking::TrackList& tracks, Vec2 own_velocity_mps, Vec2 desired_velocity_mps,
-                        float dt_s, VelocityCommand& out) noexcept;
+  PlannerStatus process(const tracking::TrackList& tracks, Vec2 own_velocity_mps, Vec2 desired_velocity_mps, float dt_s,
+                        VelocityCommand& out) noexcept;
 
   /// Forgets the remembered sides, any sidestep in progress and the previous
   /// command (for example when the pilot re-engages the override).
@@ -130,7 +130,7 @@ class Planner {
     float radius_inner_m;  ///< vehicle + obstacle + margin + k * smallest sigma
     float cov_m2[2][2];
     std::uint16_t id;
-    bool anisotropic;      ///< the two differ enough for the exact ellipse check to matter
+    bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
   };
 
   struct SideMemory {
@@ -171,8 +171,8 @@ class Planner {
   Sidestep sidestep_{};
   Vec2 ring_dirs_[kAvoidanceRingSamples]{};
   Vec2 own_{};
-  Vec2 last_cmd_{};         ///< previous output (the rate limiter's reference)
-  bool last_valid_ = false; ///< the previous step gave a command
+  Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)
+  bool last_valid_ = false;  ///< the previous step gave a command
   float dv_max_mps_ = 0.0F;
   std::uint32_t ccd_left_ = 0;
 };

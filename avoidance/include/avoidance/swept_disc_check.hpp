@@ -19,20 +19,20 @@ struct Point2 {
 };
 
 struct SweptDisc {
-  Point2 start;          ///< centre at the start of the horizon
-  Point2 end;            ///< centre at the end of the horizon
-  float radius_m = 0.0F; ///< > 0
+  Point2 start;           ///< centre at the start of the horizon
+  Point2 end;             ///< centre at the end of the horizon
+  float radius_m = 0.0F;  ///< > 0
 };
 
 struct Disc {
   Point2 centre;
-  float radius_m = 0.0F; ///< > 0
+  float radius_m = 0.0F;  ///< > 0
 };
 
-enum class [[nodiscard]] ContactStatus : std::uint8_t {
-  kClear = 0,     ///< no contact
-  kContact,       ///< the shapes touch or overlap
-  kInvalidInput,  ///< a value is not finite or a radius is not positive
+enum class [[nodiscard]] ContactStatus : std::uint8_t{
+    kClear = 0,     ///< no contact
+    kContact,       ///< the shapes touch or overlap
+    kInvalidInput,  ///< a value is not finite or a radius is not positive
 };
 
 /// Upper bound of libccd's iterations for one check (bounded run time).
@@ -46,9 +46,9 @@ inline constexpr unsigned long kCcdMaxIterations = 64;
 /// c + r d/|d| + k Sigma d / sqrt(d^T Sigma d).
 struct InflatedEllipse {
   Point2 centre;
-  float radius_m = 0.0F;                          ///< >= 0
+  float radius_m = 0.0F;                              ///< >= 0
   float cov_m2[2][2] = {{0.0F, 0.0F}, {0.0F, 0.0F}};  ///< symmetric, positive semi-definite
-  float k_sigma = 0.0F;                           ///< >= 0
+  float k_sigma = 0.0F;                               ///< >= 0
 };
 
 /// Does the swept disc touch the inflated ellipse? No closed form exists for

@@ -21,12 +21,22 @@ struct Vec2 {
   float y = 0.0F;
 };
 
-[[nodiscard]] constexpr Vec2 operator+(Vec2 a, Vec2 b) noexcept { return {a.x + b.x, a.y + b.y}; }
-[[nodiscard]] constexpr Vec2 operator-(Vec2 a, Vec2 b) noexcept { return {a.x - b.x, a.y - b.y}; }
-[[nodiscard]] constexpr Vec2 operator*(float s, Vec2 a) noexcept { return {s * a.x, s * a.y}; }
-[[nodiscard]] constexpr float dot(Vec2 a, Vec2 b) noexcept { return a.x * b.x + a.y * b.y; }
+[[nodiscard]] constexpr Vec2 operator+(Vec2 a, Vec2 b) noexcept {
+  return {a.x + b.x, a.y + b.y};
+}
+[[nodiscard]] constexpr Vec2 operator-(Vec2 a, Vec2 b) noexcept {
+  return {a.x - b.x, a.y - b.y};
+}
+[[nodiscard]] constexpr Vec2 operator*(float s, Vec2 a) noexcept {
+  return {s * a.x, s * a.y};
+}
+[[nodiscard]] constexpr float dot(Vec2 a, Vec2 b) noexcept {
+  return a.x * b.x + a.y * b.y;
+}
 /// z component of a x b: > 0 when b points to the left of a.
-[[nodiscard]] constexpr float cross(Vec2 a, Vec2 b) noexcept { return a.x * b.y - a.y * b.x; }
+[[nodiscard]] constexpr float cross(Vec2 a, Vec2 b) noexcept {
+  return a.x * b.y - a.y * b.x;
+}
 [[nodiscard]] float norm(Vec2 a) noexcept;
 
 /// "Never" as a time to collision.

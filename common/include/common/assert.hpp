@@ -11,5 +11,4 @@ namespace radavoid {
 [[noreturn]] void assert_failed(const char* file, int line, const char* expression) noexcept;
 }  // namespace radavoid
 
-#define RADAVOID_ASSERT(expr) \
-  ((expr) ? static_cast<void>(0) : ::radavoid::assert_failed(__FILE__, __LINE__, #expr))
+#define RADAVOID_ASSERT(expr) ((expr) ? static_cast<void>(0) : ::radavoid::assert_failed(__FILE__, __LINE__, #expr))

@@ -18,8 +18,7 @@ inline constexpr std::size_t kNumRx = 2;
 /// Real ADC channels per chirp: RX1 I, RX1 Q, RX2 I, RX2 Q.
 inline constexpr std::size_t kNumAdcChannels = 2 * kNumRx;
 /// Largest raw frame in ADC codes.
-inline constexpr std::size_t kMaxFrameCodes =
-    kMaxChirpsPerFrame * kMaxSamplesPerChirp * kNumAdcChannels;
+inline constexpr std::size_t kMaxFrameCodes = kMaxChirpsPerFrame * kMaxSamplesPerChirp * kNumAdcChannels;
 
 // --- Detection, tracking ----------------------------------------------------
 /// Detections reported per frame (the tracker's input list).

@@ -45,7 +45,9 @@ inline constexpr float kMaxTrigArgument = 6400.0F;
 /// the C library's correctly rounded fmaf on the host, so the same bits on
 /// both. Hot loops use it explicitly where GCC would have fused on the target
 /// only (the libraries are built with -ffp-contract=off).
-RADAVOID_REPEATABLE_INLINE float fmadd(float a, float b, float c) noexcept { return std::fma(a, b, c); }
+RADAVOID_REPEATABLE_INLINE float fmadd(float a, float b, float c) noexcept {
+  return std::fma(a, b, c);
+}
 
 namespace detail {
 
@@ -116,7 +118,7 @@ RADAVOID_REPEATABLE_INLINE float log10f(float x) noexcept {
   const detail::LogParts l = detail::log_parts(x);
   // log10(x) = e log10(2) + ln(m) log10(e); log10(2) split in two so e x hi is exact.
   constexpr float kLog10_2Hi = 0.301025390625F;  // 4932 / 2^14: e x hi is exact
-  constexpr float kLog10_2Lo = 4.6050389e-6F;  // log10(2) - hi
+  constexpr float kLog10_2Lo = 4.6050389e-6F;    // log10(2) - hi
   constexpr float kLog10E = 0.43429448F;
   return l.e * kLog10_2Hi + (l.e * kLog10_2Lo + l.ln_m * kLog10E);
 }
@@ -265,7 +267,9 @@ RADAVOID_REPEATABLE_INLINE float atan2f(float y, float x) noexcept {
 }
 
 /// atan(z) in [-pi/2, pi/2]; NaN for NaN.
-RADAVOID_REPEATABLE_INLINE float atanf(float z) noexcept { return atan2f(z, 1.0F); }
+RADAVOID_REPEATABLE_INLINE float atanf(float z) noexcept {
+  return atan2f(z, 1.0F);
+}
 
 /// asin(s) for s in [-1, 1] (clamped), from atan2 and a correctly rounded sqrt.
 RADAVOID_REPEATABLE_INLINE float asinf(float s) noexcept {

@@ -58,46 +58,46 @@ enum class ClutterRemoval : std::uint8_t {
 /// comments here give only the rules that join fields. validate() checks all.
 /// Defaults: docs/interfaces.md's configuration.
 struct DetectorConfig {
-  std::uint16_t chirps_per_frame = 16;       ///< chirps_per_frame: power of two
-  std::uint16_t samples_per_chirp = 64;      ///< samples_per_chirp: power of two
-  std::uint32_t sample_rate_hz = 213333;     ///< sample_rate_hz: (N - 1) / fs <= chirp time
-  std::uint32_t chirp_time_us = 300;         ///< chirp_time_us
-  std::uint32_t chirp_repetition_us = 500;   ///< chirp_repetition_us: >= chirp_time_us
+  std::uint16_t chirps_per_frame = 16;                   ///< chirps_per_frame: power of two
+  std::uint16_t samples_per_chirp = 64;                  ///< samples_per_chirp: power of two
+  std::uint32_t sample_rate_hz = 213333;                 ///< sample_rate_hz: (N - 1) / fs <= chirp time
+  std::uint32_t chirp_time_us = 300;                     ///< chirp_time_us
+  std::uint32_t chirp_repetition_us = 500;               ///< chirp_repetition_us: >= chirp_time_us
   std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< start_frequency_hz
-  std::uint32_t bandwidth_hz = 200'000'000;  ///< bandwidth_hz
-  float rx_spacing_m = 0.00622F;             ///< rx_spacing_m
-  float angle_offset_deg = 0.0F;             ///< angle_offset_deg: subtracted from the measured bearing
-  bool iq_swap = false;                      ///< iq_swap: x = Q + jI instead of I + jQ
-  bool rx_swap = false;                      ///< rx_swap: the frame's second RX block is RX1
+  std::uint32_t bandwidth_hz = 200'000'000;              ///< bandwidth_hz
+  float rx_spacing_m = 0.00622F;                         ///< rx_spacing_m
+  float angle_offset_deg = 0.0F;                         ///< angle_offset_deg: subtracted from the measured bearing
+  bool iq_swap = false;                                  ///< iq_swap: x = Q + jI instead of I + jQ
+  bool rx_swap = false;                                  ///< rx_swap: the frame's second RX block is RX1
 
-  WindowKind range_window = WindowKind::kHann;    ///< range_window
-  WindowKind doppler_window = WindowKind::kHann;  ///< doppler_window
+  WindowKind range_window = WindowKind::kHann;                ///< range_window
+  WindowKind doppler_window = WindowKind::kHann;              ///< doppler_window
   float chebyshev_sidelobe_db = kDefaultChebyshevSidelobeDb;  ///< chebyshev_sidelobe_db: for chebyshev windows
-  std::uint8_t range_zero_padding = 1;       ///< range_zero_padding: samples x padding <= 512
-  ClutterRemoval clutter_removal = ClutterRemoval::kOff;  ///< clutter_removal
-  float clutter_alpha = 0.1F;                ///< clutter_alpha: background update weight per frame
+  std::uint8_t range_zero_padding = 1;                        ///< range_zero_padding: samples x padding <= 512
+  ClutterRemoval clutter_removal = ClutterRemoval::kOff;      ///< clutter_removal
+  float clutter_alpha = 0.1F;                                 ///< clutter_alpha: background update weight per frame
 
   CfarKind cfar_kind = CfarKind::kCellAveraging;  ///< cfar_kind
-  std::uint8_t cfar_guard_range = 1;         ///< cfar_guard_range: cells each side
-  std::uint8_t cfar_train_range = 4;         ///< cfar_train_range: cells each side
-  std::uint8_t cfar_guard_doppler = 1;       ///< cfar_guard_doppler: cells each side
-  std::uint8_t cfar_train_doppler = 2;       ///< cfar_train_doppler: cells each side; 1 <= 2 (train sums) <= max
-  float cfar_pfa = 1.0e-4F;                  ///< cfar_pfa: false-alarm probability per cell
-  float cfar_os_rank = 0.75F;                ///< cfar_os_rank: OS rank as a fraction of the training cells
-  float min_range_m = 0.3F;                  ///< min_range_m
-  float max_range_m = 15.0F;                 ///< max_range_m: > min_range_m, <= c fs / (4 S) (half the complex band)
-  float max_clipped_fraction = 0.05F;        ///< max_clipped_fraction: more clipped codes reject the frame
+  std::uint8_t cfar_guard_range = 1;              ///< cfar_guard_range: cells each side
+  std::uint8_t cfar_train_range = 4;              ///< cfar_train_range: cells each side
+  std::uint8_t cfar_guard_doppler = 1;            ///< cfar_guard_doppler: cells each side
+  std::uint8_t cfar_train_doppler = 2;            ///< cfar_train_doppler: cells each side; 1 <= 2 (train sums) <= max
+  float cfar_pfa = 1.0e-4F;                       ///< cfar_pfa: false-alarm probability per cell
+  float cfar_os_rank = 0.75F;                     ///< cfar_os_rank: OS rank as a fraction of the training cells
+  float min_range_m = 0.3F;                       ///< min_range_m
+  float max_range_m = 15.0F;           ///< max_range_m: > min_range_m, <= c fs / (4 S) (half the complex band)
+  float max_clipped_fraction = 0.05F;  ///< max_clipped_fraction: more clipped codes reject the frame
 };
 
-enum class [[nodiscard]] DetectorStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidConfig,      ///< a DetectorConfig field is out of range (validate())
-  kWorkspaceTooSmall,  ///< init(): the workspace spans are smaller than required_*()
-  kNotInitialised,     ///< process() before a successful init()
-  kWrongFrameSize,     ///< geometry or code count differs from the configuration
-  kInvalidCodes,       ///< a code above 4095 (not a 12-bit ADC value)
-  kClippedFrame,       ///< more than max_clipped_fraction of the codes at 0 or 4095 (incl. all-zero frames)
-  kSilentFrame,        ///< every channel constant: no signal and no noise (dead front end)
+enum class [[nodiscard]] DetectorStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidConfig,      ///< a DetectorConfig field is out of range (validate())
+    kWorkspaceTooSmall,  ///< init(): the workspace spans are smaller than required_*()
+    kNotInitialised,     ///< process() before a successful init()
+    kWrongFrameSize,     ///< geometry or code count differs from the configuration
+    kInvalidCodes,       ///< a code above 4095 (not a 12-bit ADC value)
+    kClippedFrame,       ///< more than max_clipped_fraction of the codes at 0 or 4095 (incl. all-zero frames)
+    kSilentFrame,        ///< every channel constant: no signal and no noise (dead front end)
 };
 
 /// Checks every field; kOk or kInvalidConfig.
@@ -122,10 +122,12 @@ struct DetectorGeometry {
 /// Workspace for any valid configuration (the largest required_*()): for
 /// callers that size their buffers once, at compile time.
 inline constexpr std::size_t kMaxDetectorSampleWords =
-    kMaxDetectorRangeBins * kNumRx * (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints) +
+    kMaxDetectorRangeBins * kNumRx *
+        (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints) +
     kMaxRangeFftPoints;
 inline constexpr std::size_t kMaxDetectorCells =
-    2U * kMaxDetectorRangeBins * (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints) +
+    2U * kMaxDetectorRangeBins *
+        (kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints) +
     kMaxDetectorRangeBins * kNumRx * 2U;
 
 struct DetectorWorkspace {
@@ -191,11 +193,11 @@ class Detector {
   std::uint32_t cut_first_ = 0;  ///< first / last cell under test (indices into the kept bins)
   std::uint32_t cut_last_ = 0;
   DetectorCounters counters_{};
-  std::span<std::uint32_t> cube_{};   ///< [bin][rx][doppler]
-  std::span<std::uint32_t> fft_{};    ///< range FFT buffer
+  std::span<std::uint32_t> cube_{};  ///< [bin][rx][doppler]
+  std::span<std::uint32_t> fft_{};   ///< range FFT buffer
   std::span<float> map_{};
   std::span<float> sort_{};
-  std::span<float> background_{};     ///< [bin][rx][re, im]
+  std::span<float> background_{};  ///< [bin][rx][re, im]
   std::int16_t range_window_[kMaxSamplesPerChirp]{};
   /// The range window times 2^(16 - s) for each input shift s (range_stage.hpp).
   std::int32_t range_window_scaled_[kRangeWindowShifts * kMaxSamplesPerChirp]{};
@@ -204,7 +206,7 @@ class Detector {
   std::uint16_t range_kind_end_[4]{};                    ///< the plan's kind_end (the plan is rebuilt per frame:
                                                          ///< it refers to range_outputs_, a copied Detector's own)
   std::uint8_t doppler_position_[kMaxChirpsPerFrame]{};  ///< bit-reversed position of each Doppler bin
-  float value_scale_[kMaxDetectorRangeBins][kNumRx]{};     ///< 2^(Doppler exponent) per kept bin and RX
+  float value_scale_[kMaxDetectorRangeBins][kNumRx]{};   ///< 2^(Doppler exponent) per kept bin and RX
   std::int8_t chirp_exponent_[kMaxChirpsPerFrame][kNumRx]{};
   std::int8_t doppler_exponent_[kMaxDetectorRangeBins][kNumRx]{};
   CellValue tap_phase_[2 * kRangeTaps + 1]{};            ///< cos, sin of pi j / range points

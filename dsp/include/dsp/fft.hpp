@@ -25,10 +25,10 @@ namespace radavoid::dsp {
 inline constexpr unsigned kFftMinLog2 = 4;  ///< 16 points
 inline constexpr unsigned kFftMaxLog2 = 9;  ///< 512 points
 
-enum class [[nodiscard]] FftStatus : std::uint8_t {
-  kOk = 0,
-  kBadSize,         ///< N is not a power of two in 16..512
-  kBufferTooSmall,  ///< the span holds fewer than N words
+enum class [[nodiscard]] FftStatus : std::uint8_t{
+    kOk = 0,
+    kBadSize,         ///< N is not a power of two in 16..512
+    kBufferTooSmall,  ///< the span holds fewer than N words
 };
 
 /// In-place forward FFT of the first 2^log2n words of `data`.

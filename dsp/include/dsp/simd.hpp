@@ -23,8 +23,12 @@ namespace radavoid::dsp::simd {
 using u32 = std::uint32_t;
 
 namespace portable {
-[[nodiscard]] constexpr std::int32_t lo(u32 x) noexcept { return static_cast<std::int16_t>(static_cast<std::uint16_t>(x & 0xFFFFU)); }
-[[nodiscard]] constexpr std::int32_t hi(u32 x) noexcept { return static_cast<std::int16_t>(static_cast<std::uint16_t>(x >> 16)); }
+[[nodiscard]] constexpr std::int32_t lo(u32 x) noexcept {
+  return static_cast<std::int16_t>(static_cast<std::uint16_t>(x & 0xFFFFU));
+}
+[[nodiscard]] constexpr std::int32_t hi(u32 x) noexcept {
+  return static_cast<std::int16_t>(static_cast<std::uint16_t>(x >> 16));
+}
 [[nodiscard]] constexpr u32 pack(std::int32_t l, std::int32_t h) noexcept {
   return (static_cast<u32>(l) & 0xFFFFU) | (static_cast<u32>(h) << 16);
 }
@@ -35,32 +39,66 @@ namespace portable {
 
 #if RADAVOID_DSP_INTRINSICS
 /// Lane-wise saturating add / subtract.
-[[nodiscard]] inline u32 qadd16(u32 a, u32 b) noexcept { return static_cast<u32>(__qadd16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
-[[nodiscard]] inline u32 qsub16(u32 a, u32 b) noexcept { return static_cast<u32>(__qsub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
+[[nodiscard]] inline u32 qadd16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__qadd16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
+[[nodiscard]] inline u32 qsub16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__qsub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
 /// Lane-wise halving add / subtract ((a + b) >> 1, floor).
-[[nodiscard]] inline u32 shadd16(u32 a, u32 b) noexcept { return static_cast<u32>(__shadd16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
-[[nodiscard]] inline u32 shsub16(u32 a, u32 b) noexcept { return static_cast<u32>(__shsub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
-[[nodiscard]] inline u32 shsax(u32 a, u32 b) noexcept { return static_cast<u32>(__shsax(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
-[[nodiscard]] inline u32 shasx(u32 a, u32 b) noexcept { return static_cast<u32>(__shasx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
+[[nodiscard]] inline u32 shadd16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__shadd16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
+[[nodiscard]] inline u32 shsub16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__shsub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
+[[nodiscard]] inline u32 shsax(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__shsax(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
+[[nodiscard]] inline u32 shasx(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__shasx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
 /// Exchange, add/subtract: lo = sat(a.lo + b.hi), hi = sat(a.hi - b.lo) (a * -j*b added).
-[[nodiscard]] inline u32 qsax(u32 a, u32 b) noexcept { return static_cast<u32>(__qsax(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
+[[nodiscard]] inline u32 qsax(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__qsax(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
 /// lo = sat(a.lo - b.hi), hi = sat(a.hi + b.lo) (a + j*b).
-[[nodiscard]] inline u32 qasx(u32 a, u32 b) noexcept { return static_cast<u32>(__qasx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
+[[nodiscard]] inline u32 qasx(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__qasx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
 /// Dual multiply: a.lo*b.lo + a.hi*b.hi; a.lo*b.lo - a.hi*b.hi; a.lo*b.hi + a.hi*b.lo.
-[[nodiscard]] inline std::int32_t smuad(u32 a, u32 b) noexcept { return __smuad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)); }
-[[nodiscard]] inline std::int32_t smusd(u32 a, u32 b) noexcept { return __smusd(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)); }
-[[nodiscard]] inline std::int32_t smuadx(u32 a, u32 b) noexcept { return __smuadx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)); }
+[[nodiscard]] inline std::int32_t smuad(u32 a, u32 b) noexcept {
+  return __smuad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b));
+}
+[[nodiscard]] inline std::int32_t smusd(u32 a, u32 b) noexcept {
+  return __smusd(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b));
+}
+[[nodiscard]] inline std::int32_t smuadx(u32 a, u32 b) noexcept {
+  return __smuadx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b));
+}
 /// Lane-wise wrapping subtract (SSUB16 / USUB16 give the same lanes).
-[[nodiscard]] inline u32 sub16(u32 a, u32 b) noexcept { return static_cast<u32>(__ssub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b))); }
+[[nodiscard]] inline u32 sub16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__ssub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+}
 /// Lane-wise unsigned saturating subtract: a - b per lane, 0 where b > a.
-[[nodiscard]] inline u32 uqsub16(u32 a, u32 b) noexcept { return static_cast<u32>(__uqsub16(static_cast<uint16x2_t>(a), static_cast<uint16x2_t>(b))); }
+[[nodiscard]] inline u32 uqsub16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__uqsub16(static_cast<uint16x2_t>(a), static_cast<uint16x2_t>(b)));
+}
 /// Lane-wise wrapping add (SADD16 / UADD16 give the same lanes).
-[[nodiscard]] inline u32 add16(u32 a, u32 b) noexcept { return static_cast<u32>(__uadd16(static_cast<uint16x2_t>(a), static_cast<uint16x2_t>(b))); }
+[[nodiscard]] inline u32 add16(u32 a, u32 b) noexcept {
+  return static_cast<u32>(__uadd16(static_cast<uint16x2_t>(a), static_cast<uint16x2_t>(b)));
+}
 /// a.lo*b.lo + a.hi*b.hi + acc.
-[[nodiscard]] inline std::int32_t smlad(u32 a, u32 b, std::int32_t acc) noexcept { return __smlad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc); }
+[[nodiscard]] inline std::int32_t smlad(u32 a, u32 b, std::int32_t acc) noexcept {
+  return __smlad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
+}
 /// The same with an accumulator: a.lo*b.lo - a.hi*b.hi + acc; a.lo*b.hi + a.hi*b.lo + acc.
-[[nodiscard]] inline std::int32_t smlsd(u32 a, u32 b, std::int32_t acc) noexcept { return __smlsd(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc); }
-[[nodiscard]] inline std::int32_t smladx(u32 a, u32 b, std::int32_t acc) noexcept { return __smladx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc); }
+[[nodiscard]] inline std::int32_t smlsd(u32 a, u32 b, std::int32_t acc) noexcept {
+  return __smlsd(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
+}
+[[nodiscard]] inline std::int32_t smladx(u32 a, u32 b, std::int32_t acc) noexcept {
+  return __smladx(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
+}
 #else
 [[nodiscard]] constexpr u32 qadd16(u32 a, u32 b) noexcept {
   using namespace portable;
@@ -155,8 +193,12 @@ namespace portable {
 /// 16 x 16 products of chosen halves, bottom x bottom and top x top (GCC
 /// emits SMULBB / SMULTT for these on the Cortex-M4; GCC 12's <arm_acle.h>
 /// has no intrinsic for them).
-[[nodiscard]] constexpr std::int32_t smulbb(u32 a, u32 b) noexcept { return portable::lo(a) * portable::lo(b); }
-[[nodiscard]] constexpr std::int32_t smultt(u32 a, u32 b) noexcept { return portable::hi(a) * portable::hi(b); }
+[[nodiscard]] constexpr std::int32_t smulbb(u32 a, u32 b) noexcept {
+  return portable::lo(a) * portable::lo(b);
+}
+[[nodiscard]] constexpr std::int32_t smultt(u32 a, u32 b) noexcept {
+  return portable::hi(a) * portable::hi(b);
+}
 
 /// Packs re >> 12 and im >> 12 (|values| < 2^27) as q15, as
 /// `ASR t, re, #12; PKHBT rd, t, im, LSL #4`.
@@ -216,7 +258,9 @@ namespace portable {
   return r;
 }
 #else
-[[nodiscard]] constexpr u32 pack16(std::int32_t re, std::int32_t im) noexcept { return portable::pack(re, im); }
+[[nodiscard]] constexpr u32 pack16(std::int32_t re, std::int32_t im) noexcept {
+  return portable::pack(re, im);
+}
 #endif
 
 /// Lane-wise shift left of both halves by s (the caller guarantees no overflow).
@@ -231,12 +275,14 @@ namespace portable {
 
 /// Bits that reveal how many lanes' magnitudes use: OR these over a block,
 /// then `headroom_bits()` says how many redundant sign bits every lane had.
-[[nodiscard]] constexpr u32 magnitude_bits(u32 x) noexcept { return x ^ (x << 1); }
+[[nodiscard]] constexpr u32 magnitude_bits(u32 x) noexcept {
+  return x ^ (x << 1);
+}
 
 /// Redundant sign bits common to every lane of every word whose
 /// magnitude_bits() were OR-ed into `acc` (15 for an all-zero block).
 [[nodiscard]] constexpr unsigned headroom_bits(u32 acc) noexcept {
-  const u32 m = (acc & 0xFFFEFFFEU);  // bit 16 mixes lanes, bit 0 is meaningless
+  const u32 m = (acc & 0xFFFEFFFEU);             // bit 16 mixes lanes, bit 0 is meaningless
   const u32 either = (m & 0xFFFFU) | (m >> 16);  // bit b set: some lane differs between bits b and b-1
   // The highest differing pair (b, b-1) leaves 15 - b redundant sign bits
   // (CLZ on the target: 31 - clz = b).

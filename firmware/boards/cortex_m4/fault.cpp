@@ -22,7 +22,9 @@ using hal::cortex_m::kScbMmfar;
 
 }  // namespace
 
-const FaultRecord& last_fault() noexcept { return g_fault_record; }
+const FaultRecord& last_fault() noexcept {
+  return g_fault_record;
+}
 
 void fault(FaultKind kind, std::uint32_t pc, std::uint32_t lr, std::uint32_t line) noexcept {
   asm volatile("cpsid i" ::: "memory");
@@ -56,15 +58,15 @@ extern "C" [[noreturn, gnu::used]] void fault_with_frame(const std::uint32_t* fr
 
 // Each core fault handler finds the stack the exception frame was pushed on
 // (MSP or PSP, bit 2 of EXC_RETURN) and passes it on with its kind.
-#define RADAVOID_FAULT_HANDLER(name, kind)                   \
+#define RADAVOID_FAULT_HANDLER(name, kind)         \
   extern "C" [[gnu::naked]] void name() noexcept { \
-    asm volatile(                                            \
-        "tst lr, #4\n"                                       \
-        "ite eq\n"                                           \
-        "mrseq r0, msp\n"                                    \
-        "mrsne r0, psp\n"                                    \
-        "mov r1, %0\n"                                       \
-        "b fault_with_frame\n" ::"i"(kind));                 \
+    asm volatile(                                  \
+        "tst lr, #4\n"                             \
+        "ite eq\n"                                 \
+        "mrseq r0, msp\n"                          \
+        "mrsne r0, psp\n"                          \
+        "mov r1, %0\n"                             \
+        "b fault_with_frame\n" ::"i"(kind));       \
   }
 
 RADAVOID_FAULT_HANDLER(HardFault_Handler, 1)
@@ -84,7 +86,9 @@ void assert_failed(const char* file, int line, const char* expression) noexcept 
 }  // namespace radavoid
 
 // A pure virtual call is a bug: record it like any other fault.
-extern "C" void __cxa_pure_virtual() { radavoid::board::fault(FaultKind::kHeapOrThrow, 0U, 0U, 0U); }
+extern "C" void __cxa_pure_virtual() {
+  radavoid::board::fault(FaultKind::kHeapOrThrow, 0U, 0U, 0U);
+}
 
 // Core exceptions the firmware does not use: reaching one is a fault.
 // SysTick is weak too, so a board or image can take it.
@@ -103,26 +107,62 @@ extern "C" {
 #include <bits/functexcept.h>
 
 namespace {
-[[noreturn]] void library_fault() noexcept { radavoid::board::fault(FaultKind::kHeapOrThrow, 0U, 0U, 0U); }
+[[noreturn]] void library_fault() noexcept {
+  radavoid::board::fault(FaultKind::kHeapOrThrow, 0U, 0U, 0U);
+}
 }  // namespace
 
-extern "C" void abort() { library_fault(); }
+extern "C" void abort() {
+  library_fault();
+}
 
 namespace std {
-void __throw_bad_exception() { library_fault(); }
-void __throw_bad_alloc() { library_fault(); }
-void __throw_bad_array_new_length() { library_fault(); }
-void __throw_bad_cast() { library_fault(); }
-void __throw_bad_typeid() { library_fault(); }
-void __throw_logic_error(const char*) { library_fault(); }
-void __throw_domain_error(const char*) { library_fault(); }
-void __throw_invalid_argument(const char*) { library_fault(); }
-void __throw_length_error(const char*) { library_fault(); }
-void __throw_out_of_range(const char*) { library_fault(); }
-void __throw_out_of_range_fmt(const char*, ...) { library_fault(); }
-void __throw_runtime_error(const char*) { library_fault(); }
-void __throw_range_error(const char*) { library_fault(); }
-void __throw_overflow_error(const char*) { library_fault(); }
-void __throw_underflow_error(const char*) { library_fault(); }
-void __throw_bad_function_call() { library_fault(); }
+void __throw_bad_exception() {
+  library_fault();
+}
+void __throw_bad_alloc() {
+  library_fault();
+}
+void __throw_bad_array_new_length() {
+  library_fault();
+}
+void __throw_bad_cast() {
+  library_fault();
+}
+void __throw_bad_typeid() {
+  library_fault();
+}
+void __throw_logic_error(const char*) {
+  library_fault();
+}
+void __throw_domain_error(const char*) {
+  library_fault();
+}
+void __throw_invalid_argument(const char*) {
+  library_fault();
+}
+void __throw_length_error(const char*) {
+  library_fault();
+}
+void __throw_out_of_range(const char*) {
+  library_fault();
+}
+void __throw_out_of_range_fmt(const char*, ...) {
+  library_fault();
+}
+void __throw_runtime_error(const char*) {
+  library_fault();
+}
+void __throw_range_error(const char*) {
+  library_fault();
+}
+void __throw_overflow_error(const char*) {
+  library_fault();
+}
+void __throw_underflow_error(const char*) {
+  library_fault();
+}
+void __throw_bad_function_call() {
+  library_fault();
+}
 }  // namespace std

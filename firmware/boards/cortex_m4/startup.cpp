@@ -34,7 +34,8 @@ constexpr std::uintptr_t kPaintMarginBytes = 256U;
 std::uint32_t stack_high_water_bytes() noexcept {
   const volatile std::uint32_t* w = __stack_bottom;
   while (w < __stack_top && *w == kStackPaint) ++w;
-  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) - reinterpret_cast<std::uintptr_t>(w));
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
+                                    reinterpret_cast<std::uintptr_t>(w));
 }
 
 std::uint32_t stack_size_bytes() noexcept {

@@ -21,17 +21,17 @@ namespace radavoid::board {
 
 /// What the core fault registers said, saved by the fault handler.
 struct FaultRecord {
-  std::uint32_t magic;        ///< kFaultMagic when the record is valid
-  std::uint32_t kind;         ///< FaultKind
-  std::uint32_t cfsr;         ///< SCB->CFSR (configurable fault status)
-  std::uint32_t hfsr;         ///< SCB->HFSR
-  std::uint32_t mmfar;        ///< SCB->MMFAR
-  std::uint32_t bfar;         ///< SCB->BFAR
-  std::uint32_t pc;           ///< stacked PC of the faulting code (0 if none)
-  std::uint32_t lr;           ///< stacked LR
-  std::uint32_t ipsr;         ///< exception number that led here
-  std::uint32_t line;         ///< assert line, 0 otherwise
-  std::uint32_t count;        ///< faults since power-on (survives resets)
+  std::uint32_t magic;  ///< kFaultMagic when the record is valid
+  std::uint32_t kind;   ///< FaultKind
+  std::uint32_t cfsr;   ///< SCB->CFSR (configurable fault status)
+  std::uint32_t hfsr;   ///< SCB->HFSR
+  std::uint32_t mmfar;  ///< SCB->MMFAR
+  std::uint32_t bfar;   ///< SCB->BFAR
+  std::uint32_t pc;     ///< stacked PC of the faulting code (0 if none)
+  std::uint32_t lr;     ///< stacked LR
+  std::uint32_t ipsr;   ///< exception number that led here
+  std::uint32_t line;   ///< assert line, 0 otherwise
+  std::uint32_t count;  ///< faults since power-on (survives resets)
 };
 inline constexpr std::uint32_t kFaultMagic = 0xFA017EC0U;
 
@@ -44,7 +44,7 @@ enum class FaultKind : std::uint32_t {
   kUnexpectedInterrupt = 5,  ///< an interrupt without a handler
   kAssert = 6,               ///< RADAVOID_ASSERT failed
   kMainReturned = 7,
-  kHeapOrThrow = 8,          ///< a forbidden runtime function was reached
+  kHeapOrThrow = 8,  ///< a forbidden runtime function was reached
 };
 
 /// The record in no-init RAM (kept across a watchdog or software reset).

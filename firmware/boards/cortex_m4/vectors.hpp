@@ -43,11 +43,10 @@ struct VectorTable {
 };
 
 /// The 15 core entries after the stack pointer, ARMv7-M order.
-#define RADAVOID_CORE_VECTORS                                                                     \
-  {                                                                                               \
-    Reset_Handler, NMI_Handler, HardFault_Handler, MemManage_Handler, BusFault_Handler,           \
-        UsageFault_Handler, nullptr, nullptr, nullptr, nullptr, SVC_Handler, DebugMon_Handler,    \
-        nullptr, PendSV_Handler, SysTick_Handler                                                  \
+#define RADAVOID_CORE_VECTORS                                                                                        \
+  {                                                                                                                  \
+    Reset_Handler, NMI_Handler, HardFault_Handler, MemManage_Handler, BusFault_Handler, UsageFault_Handler, nullptr, \
+        nullptr, nullptr, nullptr, SVC_Handler, DebugMon_Handler, nullptr, PendSV_Handler, SysTick_Handler           \
   }
 
 }  // namespace radavoid::board

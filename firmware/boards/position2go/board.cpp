@@ -5,9 +5,13 @@
 
 namespace radavoid::board {
 
-void led_init() noexcept { hal::xmc4700::gpio_make_output(kLedPin, false); }
+void led_init() noexcept {
+  hal::xmc4700::gpio_make_output(kLedPin, false);
+}
 
-void led_set(bool on) noexcept { hal::xmc4700::gpio_write(kLedPin, on); }
+void led_set(bool on) noexcept {
+  hal::xmc4700::gpio_write(kLedPin, on);
+}
 
 void rf_force_off() noexcept {
   hal::xmc4700::gpio_write(kBgtPowerSwitchN, true);

@@ -23,13 +23,13 @@ using hal::xmc4700::Pin;
 inline constexpr Pin kLedPin{7, 8};  ///< D8, high = on [V]
 
 // --- Bit-banged SPI to the RF chips [V2] ---------------------------------------
-inline constexpr Pin kSpiClock{8, 5};        ///< shared by BGT, PLL and PGA
-inline constexpr Pin kSpiDataBgtPll{8, 7};   ///< data to the BGT24MTR12 and the LMX2491
-inline constexpr Pin kSpiDataPga{5, 1};      ///< data to the PGA112
-inline constexpr Pin kCsBgt{8, 6};           ///< active low
-inline constexpr Pin kCsPll{1, 8};           ///< LMX2491 LE, active low
-inline constexpr Pin kCsPga{8, 4};           ///< active low
-inline constexpr Pin kPllMuxout{1, 0};       ///< LMX2491 MUXout: register read-back
+inline constexpr Pin kSpiClock{8, 5};       ///< shared by BGT, PLL and PGA
+inline constexpr Pin kSpiDataBgtPll{8, 7};  ///< data to the BGT24MTR12 and the LMX2491
+inline constexpr Pin kSpiDataPga{5, 1};     ///< data to the PGA112
+inline constexpr Pin kCsBgt{8, 6};          ///< active low
+inline constexpr Pin kCsPll{1, 8};          ///< LMX2491 LE, active low
+inline constexpr Pin kCsPga{8, 4};          ///< active low
+inline constexpr Pin kPllMuxout{1, 0};      ///< LMX2491 MUXout: register read-back
 inline constexpr hal::xmc4700::SpiPins kBgtSpi{kSpiClock, kSpiDataBgtPll, kCsBgt, {}, false};
 inline constexpr hal::xmc4700::SpiPins kPllSpi{kSpiClock, kSpiDataBgtPll, kCsPll, kPllMuxout, true};
 inline constexpr hal::xmc4700::SpiPins kPgaSpi{kSpiClock, kSpiDataPga, kCsPga, {}, false};
@@ -44,7 +44,7 @@ inline constexpr Pin kPllMod{1, 2};    ///< PLL -> MCU: ramp flag 1
 inline constexpr Pin kPllTrig2{1, 1};  ///< MCU -> PLL: rising edge starts the ramp sequence
 /// PGA112 input channel carrying the IF [?] (docs/position2go.md gives only the word format).
 inline constexpr std::uint8_t kPgaChannel = 1;
-inline constexpr hal::xmc4700::RfPins kRfPins{kBgtLdoEnable, kPgaLdoEnable, kBgtPowerSwitchN,
+inline constexpr hal::xmc4700::RfPins kRfPins{kBgtLdoEnable,  kPgaLdoEnable, kBgtPowerSwitchN,
                                               kPllChipEnable, kPllTrig2,     kPgaChannel};
 
 // --- IF acquisition [V2] -----------------------------------------------------------

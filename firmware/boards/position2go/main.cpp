@@ -95,13 +95,23 @@ bool bring_up_usb() noexcept {
 static_assert(board::kFcUartIrq == 90U, "IRQ90_Handler below serves the FC UART's service request");
 static_assert(hal::xmc4700::kChirpStartIrq == 7U && hal::xmc4700::kDmaIrq == 105U,
               "IRQ7_Handler / IRQ105_Handler below serve the acquisition");
-extern "C" void IRQ7_Handler() noexcept { g_radar.on_chirp_start(); }
-extern "C" void IRQ105_Handler() noexcept { g_radar.on_dma_interrupt(); }
-extern "C" void IRQ90_Handler() noexcept { g_fc_uart.on_interrupt(); }
+extern "C" void IRQ7_Handler() noexcept {
+  g_radar.on_chirp_start();
+}
+extern "C" void IRQ105_Handler() noexcept {
+  g_radar.on_dma_interrupt();
+}
+extern "C" void IRQ90_Handler() noexcept {
+  g_fc_uart.on_interrupt();
+}
 static_assert(board::kUsbIrq == 107U && hal::xmc4700::usb0::kUsbIrq == board::kUsbIrq,
               "IRQ107_Handler below serves USB0");
-extern "C" void IRQ107_Handler() noexcept { g_usb.on_interrupt(); }
-extern "C" void SysTick_Handler() noexcept { g_clock.on_tick(); }
+extern "C" void IRQ107_Handler() noexcept {
+  g_usb.on_interrupt();
+}
+extern "C" void SysTick_Handler() noexcept {
+  g_clock.on_tick();
+}
 
 extern "C" int app_main() {
   g_watchdog.capture_reset_cause();
@@ -157,7 +167,9 @@ extern "C" int app_main() {
     }
     const bool acquiring = last_frame_us != 0U && now_us - last_frame_us < kAcquiringTimeout_us;
     const bool avoiding = last_avoiding_us != 0U && now_us - last_avoiding_us < kAcquiringTimeout_us;
-    const fw::LedState led = avoiding ? fw::LedState::kAvoiding : acquiring ? fw::LedState::kAcquiring : fw::LedState::kIdle;
+    const fw::LedState led = avoiding    ? fw::LedState::kAvoiding
+                             : acquiring ? fw::LedState::kAcquiring
+                                         : fw::LedState::kIdle;
     board::led_set(fw::led_on(led, now_us / 1000U));
     asm volatile("wfi");
   }

@@ -4,13 +4,15 @@
 // Every device interrupt has a weak handler IRQ<n>_Handler that aliases
 // Unexpected_IRQHandler (records a fault); a driver takes interrupt n by
 // defining IRQ<n>_Handler. The node numbers are in hal/xmc4700/irq.hpp.
-#include "../cortex_m4/startup.hpp"
 #include "../cortex_m4/vectors.hpp"
+#include "../cortex_m4/startup.hpp"
 
 extern "C" {
 // Branches (keeping LR = EXC_RETURN) to the common handler, which records
 // the unexpected interrupt as a fault.
-[[gnu::naked]] void default_device_handler() noexcept { asm volatile("b Unexpected_IRQHandler"); }
+[[gnu::naked]] void default_device_handler() noexcept {
+  asm volatile("b Unexpected_IRQHandler");
+}
 [[gnu::weak, gnu::alias("default_device_handler")]] void IRQ0_Handler() noexcept;
 [[gnu::weak, gnu::alias("default_device_handler")]] void IRQ1_Handler() noexcept;
 [[gnu::weak, gnu::alias("default_device_handler")]] void IRQ2_Handler() noexcept;
@@ -131,24 +133,28 @@ namespace {
     __stack_top,
     RADAVOID_CORE_VECTORS,
     {
-        IRQ0_Handler, IRQ1_Handler, IRQ2_Handler, IRQ3_Handler, IRQ4_Handler, IRQ5_Handler, IRQ6_Handler, IRQ7_Handler,
-        IRQ8_Handler, IRQ9_Handler, IRQ10_Handler, IRQ11_Handler, IRQ12_Handler, IRQ13_Handler, IRQ14_Handler, IRQ15_Handler,
-        IRQ16_Handler, IRQ17_Handler, IRQ18_Handler, IRQ19_Handler, IRQ20_Handler, IRQ21_Handler, IRQ22_Handler, IRQ23_Handler,
-        IRQ24_Handler, IRQ25_Handler, IRQ26_Handler, IRQ27_Handler, IRQ28_Handler, IRQ29_Handler, IRQ30_Handler, IRQ31_Handler,
-        IRQ32_Handler, IRQ33_Handler, IRQ34_Handler, IRQ35_Handler, IRQ36_Handler, IRQ37_Handler, IRQ38_Handler, IRQ39_Handler,
-        IRQ40_Handler, IRQ41_Handler, IRQ42_Handler, IRQ43_Handler, IRQ44_Handler, IRQ45_Handler, IRQ46_Handler, IRQ47_Handler,
-        IRQ48_Handler, IRQ49_Handler, IRQ50_Handler, IRQ51_Handler, IRQ52_Handler, IRQ53_Handler, IRQ54_Handler, IRQ55_Handler,
-        IRQ56_Handler, IRQ57_Handler, IRQ58_Handler, IRQ59_Handler, IRQ60_Handler, IRQ61_Handler, IRQ62_Handler, IRQ63_Handler,
-        IRQ64_Handler, IRQ65_Handler, IRQ66_Handler, IRQ67_Handler, IRQ68_Handler, IRQ69_Handler, IRQ70_Handler, IRQ71_Handler,
-        IRQ72_Handler, IRQ73_Handler, IRQ74_Handler, IRQ75_Handler, IRQ76_Handler, IRQ77_Handler, IRQ78_Handler, IRQ79_Handler,
-        IRQ80_Handler, IRQ81_Handler, IRQ82_Handler, IRQ83_Handler, IRQ84_Handler, IRQ85_Handler, IRQ86_Handler, IRQ87_Handler,
-        IRQ88_Handler, IRQ89_Handler, IRQ90_Handler, IRQ91_Handler, IRQ92_Handler, IRQ93_Handler, IRQ94_Handler, IRQ95_Handler,
-        IRQ96_Handler, IRQ97_Handler, IRQ98_Handler, IRQ99_Handler, IRQ100_Handler, IRQ101_Handler, IRQ102_Handler, IRQ103_Handler,
-        IRQ104_Handler, IRQ105_Handler, IRQ106_Handler, IRQ107_Handler, IRQ108_Handler, IRQ109_Handler, IRQ110_Handler, IRQ111_Handler,
+        IRQ0_Handler,   IRQ1_Handler,   IRQ2_Handler,   IRQ3_Handler,   IRQ4_Handler,   IRQ5_Handler,   IRQ6_Handler,
+        IRQ7_Handler,   IRQ8_Handler,   IRQ9_Handler,   IRQ10_Handler,  IRQ11_Handler,  IRQ12_Handler,  IRQ13_Handler,
+        IRQ14_Handler,  IRQ15_Handler,  IRQ16_Handler,  IRQ17_Handler,  IRQ18_Handler,  IRQ19_Handler,  IRQ20_Handler,
+        IRQ21_Handler,  IRQ22_Handler,  IRQ23_Handler,  IRQ24_Handler,  IRQ25_Handler,  IRQ26_Handler,  IRQ27_Handler,
+        IRQ28_Handler,  IRQ29_Handler,  IRQ30_Handler,  IRQ31_Handler,  IRQ32_Handler,  IRQ33_Handler,  IRQ34_Handler,
+        IRQ35_Handler,  IRQ36_Handler,  IRQ37_Handler,  IRQ38_Handler,  IRQ39_Handler,  IRQ40_Handler,  IRQ41_Handler,
+        IRQ42_Handler,  IRQ43_Handler,  IRQ44_Handler,  IRQ45_Handler,  IRQ46_Handler,  IRQ47_Handler,  IRQ48_Handler,
+        IRQ49_Handler,  IRQ50_Handler,  IRQ51_Handler,  IRQ52_Handler,  IRQ53_Handler,  IRQ54_Handler,  IRQ55_Handler,
+        IRQ56_Handler,  IRQ57_Handler,  IRQ58_Handler,  IRQ59_Handler,  IRQ60_Handler,  IRQ61_Handler,  IRQ62_Handler,
+        IRQ63_Handler,  IRQ64_Handler,  IRQ65_Handler,  IRQ66_Handler,  IRQ67_Handler,  IRQ68_Handler,  IRQ69_Handler,
+        IRQ70_Handler,  IRQ71_Handler,  IRQ72_Handler,  IRQ73_Handler,  IRQ74_Handler,  IRQ75_Handler,  IRQ76_Handler,
+        IRQ77_Handler,  IRQ78_Handler,  IRQ79_Handler,  IRQ80_Handler,  IRQ81_Handler,  IRQ82_Handler,  IRQ83_Handler,
+        IRQ84_Handler,  IRQ85_Handler,  IRQ86_Handler,  IRQ87_Handler,  IRQ88_Handler,  IRQ89_Handler,  IRQ90_Handler,
+        IRQ91_Handler,  IRQ92_Handler,  IRQ93_Handler,  IRQ94_Handler,  IRQ95_Handler,  IRQ96_Handler,  IRQ97_Handler,
+        IRQ98_Handler,  IRQ99_Handler,  IRQ100_Handler, IRQ101_Handler, IRQ102_Handler, IRQ103_Handler, IRQ104_Handler,
+        IRQ105_Handler, IRQ106_Handler, IRQ107_Handler, IRQ108_Handler, IRQ109_Handler, IRQ110_Handler, IRQ111_Handler,
     },
 };
 static_assert(sizeof(g_vectors) == (16 + 112) * 4, "16 core + 112 device entries");
 
 }  // namespace
 
-extern "C" void Reset_Handler() noexcept { radavoid::board::cortex_m4_reset(&g_vectors, app_main); }
+extern "C" void Reset_Handler() noexcept {
+  radavoid::board::cortex_m4_reset(&g_vectors, app_main);
+}

@@ -13,8 +13,8 @@ void board_report_assert(const char* file, int line, const char* expression) noe
 }
 
 void board_fault_stop(const FaultRecord& record) noexcept {
-  console() << "FAULT kind=" << record.kind << " pc=" << record.pc << " lr=" << record.lr
-            << " cfsr=" << record.cfsr << " hfsr=" << record.hfsr << " line=" << record.line << "\n";
+  console() << "FAULT kind=" << record.kind << " pc=" << record.pc << " lr=" << record.lr << " cfsr=" << record.cfsr
+            << " hfsr=" << record.hfsr << " line=" << record.line << "\n";
   // 100 + kind: distinct from a test's own failure status (1).
   hal::qemu_mps2::semihost_exit(100 + static_cast<int>(record.kind));
 }

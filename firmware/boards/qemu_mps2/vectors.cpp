@@ -1,6 +1,6 @@
 // Vector table and reset handler of the QEMU mps2-an386 images.
-#include "../cortex_m4/startup.hpp"
 #include "../cortex_m4/vectors.hpp"
+#include "../cortex_m4/startup.hpp"
 
 namespace {
 
@@ -16,4 +16,6 @@ namespace {
 
 }  // namespace
 
-extern "C" void Reset_Handler() noexcept { radavoid::board::cortex_m4_reset(&g_vectors, app_main); }
+extern "C" void Reset_Handler() noexcept {
+  radavoid::board::cortex_m4_reset(&g_vectors, app_main);
+}

@@ -200,8 +200,8 @@ AppStatus Application::init_from_store(config::ConfigError& error) noexcept {
     config_source_ = r.source;
     // The newest copy used with nothing wrong elsewhere is the normal case.
     // Info only for the normal case: the newest copy, the other one older.
-    const bool normal = r.source != config::LoadSource::kDefaults &&
-                        why.view().find("older copy") != std::string_view::npos;
+    const bool normal =
+        r.source != config::LoadSource::kDefaults && why.view().find("older copy") != std::string_view::npos;
     severity = normal ? log::Severity::kInfo : log::Severity::kWarning;
     if (r.source == config::LoadSource::kDefaults) w.text("configuration: ");
     w.text(why.view());

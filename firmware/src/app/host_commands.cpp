@@ -14,19 +14,26 @@ constexpr std::uint64_t kQuiesceTimeout_us = 1'500'000U;
 
 const char* stream_name(msp::StreamState s) noexcept {
   switch (s) {
-    case msp::StreamState::kIdentifying: return "identifying";
-    case msp::StreamState::kSilent: return "silent";
-    case msp::StreamState::kStreaming: return "streaming";
-    case msp::StreamState::kNeutral: return "neutral";
+    case msp::StreamState::kIdentifying:
+      return "identifying";
+    case msp::StreamState::kSilent:
+      return "silent";
+    case msp::StreamState::kStreaming:
+      return "streaming";
+    case msp::StreamState::kNeutral:
+      return "neutral";
   }
   return "?";
 }
 
 const char* source_name(config::LoadSource s) noexcept {
   switch (s) {
-    case config::LoadSource::kBank0: return "flash_bank0";
-    case config::LoadSource::kBank1: return "flash_bank1";
-    case config::LoadSource::kDefaults: return "defaults";
+    case config::LoadSource::kBank0:
+      return "flash_bank0";
+    case config::LoadSource::kBank1:
+      return "flash_bank1";
+    case config::LoadSource::kDefaults:
+      return "defaults";
   }
   return "?";
 }

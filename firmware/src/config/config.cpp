@@ -268,8 +268,9 @@ ConfigStatus validate_config(const FirmwareConfig& config, ConfigError& error) n
   const FirmwareConfig d = config.derived();
   const char* problem = hal::radar_config_problem(d.radar);
   if (problem == nullptr && dsp::validate(d.detector) != dsp::DetectorStatus::kOk) {
-    problem = "the detection keys do not fit together or with the radar keys (min_range_m < max_range_m <= "
-              "c sample_rate_hz / (4 bandwidth_hz / chirp_time_us); samples_per_chirp x range_zero_padding <= 512)";
+    problem =
+        "the detection keys do not fit together or with the radar keys (min_range_m < max_range_m <= "
+        "c sample_rate_hz / (4 bandwidth_hz / chirp_time_us); samples_per_chirp x range_zero_padding <= 512)";
   }
   if (problem == nullptr && !(d.link.rc_min_us < d.link.neutral_us && d.link.neutral_us < d.link.rc_max_us)) {
     problem = "rc_min_us < rc_neutral_us < rc_max_us is required";

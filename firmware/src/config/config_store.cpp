@@ -28,7 +28,9 @@ std::uint32_t record_crc(std::uint32_t sequence, std::uint32_t length, std::span
 }
 
 // Sequence numbers wrap: a is newer than b when a - b is "positive".
-bool newer(std::uint32_t a, std::uint32_t b) noexcept { return static_cast<std::int32_t>(a - b) > 0; }
+bool newer(std::uint32_t a, std::uint32_t b) noexcept {
+  return static_cast<std::int32_t>(a - b) > 0;
+}
 
 }  // namespace
 

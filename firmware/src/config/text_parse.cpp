@@ -6,12 +6,15 @@
 namespace radavoid::fw::config {
 namespace {
 
-constexpr bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
-constexpr bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+constexpr bool is_digit(char c) noexcept {
+  return c >= '0' && c <= '9';
+}
+constexpr bool is_space(char c) noexcept {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 // 10^0 .. 10^10 are exact in float (10^k = 2^k * 5^k with 5^k < 2^24).
-constexpr std::array<float, 11> kExactPow10 = {1e0F, 1e1F, 1e2F, 1e3F, 1e4F, 1e5F,
-                                              1e6F, 1e7F, 1e8F, 1e9F, 1e10F};
+constexpr std::array<float, 11> kExactPow10 = {1e0F, 1e1F, 1e2F, 1e3F, 1e4F, 1e5F, 1e6F, 1e7F, 1e8F, 1e9F, 1e10F};
 
 }  // namespace
 

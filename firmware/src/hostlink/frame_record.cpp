@@ -2,7 +2,6 @@
 
 #include <array>
 
-
 namespace radavoid::fw::hostlink {
 namespace {
 
@@ -105,8 +104,7 @@ RecordStatus send_frame_record(hal::SerialPort& port, const hal::RawFrame& frame
                                std::uint16_t record_sequence) noexcept {
   const std::size_t codes = frame.codes.size();
   if (codes > kMaxRecordedFrameCodes) return RecordStatus::kTooLarge;
-  if (codes == 0U ||
-      codes != static_cast<std::size_t>(frame.chirps_per_frame) * frame.samples_per_chirp * kChannels ||
+  if (codes == 0U || codes != static_cast<std::size_t>(frame.chirps_per_frame) * frame.samples_per_chirp * kChannels ||
       frame.chirps_per_frame > kMaxChirpsPerFrame || frame.samples_per_chirp > kMaxSamplesPerChirp ||
       frame.chirps_per_frame < kMinChirpsPerFrame || frame.samples_per_chirp < kMinSamplesPerChirp) {
     return RecordStatus::kBadFrame;
@@ -135,7 +133,7 @@ RecordStatus send_frame_record(hal::SerialPort& port, const hal::RawFrame& frame
   h.u8(0x00U);  // frame data
   h.u32(frame.sequence);
   h.u32(frame.chirps_per_frame);
-  h.u8(2U);     // RX count
+  h.u8(2U);  // RX count
   h.u32(frame.samples_per_chirp);
   h.u8(0x03U);  // RX mask: both
   h.u8(1U);     // complex, RX not interleaved

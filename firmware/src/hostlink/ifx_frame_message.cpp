@@ -10,14 +10,18 @@ constexpr std::uint8_t kFormatComplex = 1;
 constexpr std::uint8_t kRxCount = 2;
 constexpr std::uint8_t kRxMaskBoth = 0x03;
 
-bool is_power_of_two(std::uint32_t v) noexcept { return v != 0 && (v & (v - 1)) == 0; }
+bool is_power_of_two(std::uint32_t v) noexcept {
+  return v != 0 && (v & (v - 1)) == 0;
+}
 
 bool geometry_ok(std::uint32_t chirps, std::uint32_t samples) noexcept {
   return chirps >= kMinChirpsPerFrame && chirps <= kMaxChirpsPerFrame && is_power_of_two(chirps) &&
          samples >= kMinSamplesPerChirp && samples <= kMaxSamplesPerChirp && is_power_of_two(samples);
 }
 
-constexpr std::size_t packed_bytes(std::size_t codes) noexcept { return (codes * kAdcBits + 7U) / 8U; }
+constexpr std::size_t packed_bytes(std::size_t codes) noexcept {
+  return (codes * kAdcBits + 7U) / 8U;
+}
 
 }  // namespace
 

@@ -6,7 +6,7 @@ std::size_t cobs_encode(std::span<const std::uint8_t> in, std::span<std::uint8_t
   if (out.size() < cobs_max_encoded_size(in.size())) return 0;
   std::size_t code_at = 0;  // where the current block's code byte goes
   std::size_t o = 1;
-  std::uint8_t code = 1;    // 1 + bytes in the current block
+  std::uint8_t code = 1;  // 1 + bytes in the current block
   for (std::size_t i = 0; i < in.size(); ++i) {
     const std::uint8_t b = in[i];
     if (b == 0U) {

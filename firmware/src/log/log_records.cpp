@@ -103,8 +103,8 @@ std::size_t LogEncoder::health(std::uint32_t frame, std::uint64_t timestamp_us, 
   return w.ok() ? finish(w.written(), out) : 0;
 }
 
-std::size_t LogEncoder::event(std::uint32_t frame, std::uint64_t timestamp_us, Severity severity,
-                              std::string_view text, std::span<std::uint8_t> out) noexcept {
+std::size_t LogEncoder::event(std::uint32_t frame, std::uint64_t timestamp_us, Severity severity, std::string_view text,
+                              std::span<std::uint8_t> out) noexcept {
   std::array<std::uint8_t, kMaxPayloadBytes> p{};
   ByteWriter w(p);
   write_header(w, RecordType::kEvent, sequence_, frame, timestamp_us);
@@ -214,8 +214,8 @@ bool LogDecoder::push(std::uint8_t byte, DecodedRecord& out) noexcept {
         t.pos_cov_m2[0][1] = r.f32();
         t.pos_cov_m2[1][0] = t.pos_cov_m2[0][1];
         t.pos_cov_m2[1][1] = r.f32();
-        valid = valid && finite_all({t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.vx_abs_mps, t.vy_abs_mps,
-                                     t.pos_cov_m2[0][0], t.pos_cov_m2[0][1], t.pos_cov_m2[1][1]});
+        valid = valid && finite_all({t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.vx_abs_mps, t.vy_abs_mps, t.pos_cov_m2[0][0],
+                                     t.pos_cov_m2[0][1], t.pos_cov_m2[1][1]});
       }
       out.tracks.count = n_tracks;
       out.tracks.timestamp_us = out.header.timestamp_us;

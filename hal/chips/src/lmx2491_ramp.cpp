@@ -24,7 +24,9 @@ bool segment_length(std::uint32_t cycles, RampSegment& s) noexcept {
 std::uint64_t hz_to_units_ceil(std::uint64_t hz) noexcept {
   return ((hz << kFracBits) + kRfPerUnitTimes2p24_hz - 1U) / kRfPerUnitTimes2p24_hz;
 }
-std::uint64_t hz_to_units_floor(std::uint64_t hz) noexcept { return (hz << kFracBits) / kRfPerUnitTimes2p24_hz; }
+std::uint64_t hz_to_units_floor(std::uint64_t hz) noexcept {
+  return (hz << kFracBits) / kRfPerUnitTimes2p24_hz;
+}
 
 }  // namespace
 
@@ -115,8 +117,8 @@ Lmx2491Status plan_ramp(const RampRequest& r, RampProgramme& out) noexcept {
   p.chirp_end_hz = units_to_hz(p.chirp_end_units);
   p.ramp_count = static_cast<std::uint16_t>(ramp_count);
   p.chirp_pfd_cycles = static_cast<std::uint32_t>(chirp_cycles);
-  p.repetition_pfd_cycles = static_cast<std::uint32_t>(
-      static_cast<std::uint64_t>(down.length) + hold.length + chirp_cycles + (rest.double_clock ? 2U : 1U) * rest.length);
+  p.repetition_pfd_cycles = static_cast<std::uint32_t>(static_cast<std::uint64_t>(down.length) + hold.length +
+                                                       chirp_cycles + (rest.double_clock ? 2U : 1U) * rest.length);
   out = p;
   return Lmx2491Status::kOk;
 }

@@ -70,7 +70,8 @@ FlashStatus EmulatedConfigFlash::program_page(std::uint8_t bank, std::size_t off
   return FlashStatus::kOk;
 }
 
-FlashStatus EmulatedConfigFlash::read(std::uint8_t bank, std::size_t offset, std::span<std::uint8_t> out) const noexcept {
+FlashStatus EmulatedConfigFlash::read(std::uint8_t bank, std::size_t offset,
+                                      std::span<std::uint8_t> out) const noexcept {
   if (bank >= kBanks || offset > bank_bytes_ || out.size() > bank_bytes_ - offset) return FlashStatus::kOutOfRange;
   std::copy_n(banks_[bank].begin() + static_cast<std::ptrdiff_t>(offset), out.size(), out.begin());
   return FlashStatus::kOk;

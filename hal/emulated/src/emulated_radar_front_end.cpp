@@ -69,7 +69,9 @@ RadarStatus FedRadarFrontEndBase::acquire_frame(RawFrame& out) noexcept {
   return RadarStatus::kOk;
 }
 
-void FedRadarFrontEndBase::release_frame() noexcept { held_ = false; }
+void FedRadarFrontEndBase::release_frame() noexcept {
+  held_ = false;
+}
 
 // --- fault injection ---
 

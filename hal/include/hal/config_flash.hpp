@@ -12,11 +12,11 @@
 
 namespace radavoid::hal {
 
-enum class [[nodiscard]] FlashStatus : std::uint8_t {
-  kOk = 0,
-  kOutOfRange,  ///< bank, offset or length outside the bank, or an unaligned page
-  kFailed,      ///< the flash reported an error (verify failure, protection)
-  kTimeout,     ///< the operation did not finish within its time-out (the flash may still be busy)
+enum class [[nodiscard]] FlashStatus : std::uint8_t{
+    kOk = 0,
+    kOutOfRange,  ///< bank, offset or length outside the bank, or an unaligned page
+    kFailed,      ///< the flash reported an error (verify failure, protection)
+    kTimeout,     ///< the operation did not finish within its time-out (the flash may still be busy)
 };
 
 class ConfigFlash {
@@ -33,7 +33,8 @@ class ConfigFlash {
   [[nodiscard]] virtual std::uint8_t erased_value() const noexcept = 0;
   virtual FlashStatus erase_bank(std::uint8_t bank) noexcept = 0;
   /// Programs one whole page at a page-aligned offset of an erased bank.
-  virtual FlashStatus program_page(std::uint8_t bank, std::size_t offset, std::span<const std::uint8_t> page) noexcept = 0;
+  virtual FlashStatus program_page(std::uint8_t bank, std::size_t offset,
+                                   std::span<const std::uint8_t> page) noexcept = 0;
   virtual FlashStatus read(std::uint8_t bank, std::size_t offset, std::span<std::uint8_t> out) const noexcept = 0;
 
  protected:

@@ -21,9 +21,9 @@
 namespace radavoid::hal {
 
 enum class FrameHandOver : std::uint8_t {
-  kWaiting = 0,     ///< the new frame waits for the consumer
-  kReplacedOlder,   ///< overrun: the older waiting frame was dropped, the new one waits
-  kDroppedNew,      ///< overrun: the waiting frame is held, the new frame was dropped
+  kWaiting = 0,    ///< the new frame waits for the consumer
+  kReplacedOlder,  ///< overrun: the older waiting frame was dropped, the new one waits
+  kDroppedNew,     ///< overrun: the waiting frame is held, the new frame was dropped
 };
 
 class FrameBuffers {

@@ -24,25 +24,25 @@ inline constexpr std::uint16_t kAdcMaxCode = 4095;
 /// with the rules joining fields by `validate()` and again by every
 /// implementation's `configure()`.
 struct RadarConfig {
-  std::uint16_t chirps_per_frame = 16;      ///< power of two
-  std::uint16_t samples_per_chirp = 64;     ///< power of two, (N - 1) / fs <= chirp time
-  std::uint32_t sample_rate_hz = 213333;    ///< ADC rate during the up-chirp
-  std::uint32_t chirp_time_us = 300;        ///< up-chirp duration
-  std::uint32_t chirp_repetition_us = 500;  ///< chirp start to chirp start (PRT), >= chirp time + 200 us
-  std::uint32_t frame_period_ms = 50;       ///< frame start to frame start, holds chirps x PRT
+  std::uint16_t chirps_per_frame = 16;                   ///< power of two
+  std::uint16_t samples_per_chirp = 64;                  ///< power of two, (N - 1) / fs <= chirp time
+  std::uint32_t sample_rate_hz = 213333;                 ///< ADC rate during the up-chirp
+  std::uint32_t chirp_time_us = 300;                     ///< up-chirp duration
+  std::uint32_t chirp_repetition_us = 500;               ///< chirp start to chirp start (PRT), >= chirp time + 200 us
+  std::uint32_t frame_period_ms = 50;                    ///< frame start to frame start, holds chirps x PRT
   std::uint64_t start_frequency_hz = 24'025'000'000ULL;  ///< ramp start
-  std::uint32_t bandwidth_hz = 200'000'000;  ///< ramp span, end <= 24.225 GHz
-  std::uint8_t pga_gain_code = 4;           ///< PGA112 gain code 0..7 = x1..x128
-  bool tx_enabled = true;                   ///< power amplifier on
+  std::uint32_t bandwidth_hz = 200'000'000;              ///< ramp span, end <= 24.225 GHz
+  std::uint8_t pga_gain_code = 4;                        ///< PGA112 gain code 0..7 = x1..x128
+  bool tx_enabled = true;                                ///< power amplifier on
 };
 
-enum class [[nodiscard]] RadarStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidConfig,   ///< a RadarConfig field is outside its range (nothing was changed)
-  kNotConfigured,   ///< start() before a successful configure()
-  kNoFrame,         ///< no complete frame is waiting
-  kChipFault,       ///< a chip failed its read-back check (silent reset)
-  kOverrun,         ///< a frame was overwritten before it was released
+enum class [[nodiscard]] RadarStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidConfig,  ///< a RadarConfig field is outside its range (nothing was changed)
+    kNotConfigured,  ///< start() before a successful configure()
+    kNoFrame,        ///< no complete frame is waiting
+    kChipFault,      ///< a chip failed its read-back check (silent reset)
+    kOverrun,        ///< a frame was overwritten before it was released
 };
 
 /// Checks a configuration against the limits of the hardware and of the
@@ -63,15 +63,15 @@ struct RawFrame {
   std::span<const std::uint16_t> codes;  ///< frame_code_count() codes, layout above
   std::uint16_t chirps_per_frame = 0;
   std::uint16_t samples_per_chirp = 0;
-  std::uint32_t sequence = 0;            ///< frame counter since start(), wraps
-  std::uint64_t timestamp_us = 0;        ///< monotonic time of the frame's first chirp
+  std::uint32_t sequence = 0;      ///< frame counter since start(), wraps
+  std::uint64_t timestamp_us = 0;  ///< monotonic time of the frame's first chirp
 };
 
 /// Counters every implementation keeps (never reset while running).
 struct RadarHealth {
   std::uint32_t frames_delivered = 0;
-  std::uint32_t overruns = 0;       ///< frames lost because the previous one was still held
-  std::uint32_t chip_faults = 0;    ///< read-back mismatches
+  std::uint32_t overruns = 0;     ///< frames lost because the previous one was still held
+  std::uint32_t chip_faults = 0;  ///< read-back mismatches
 };
 
 /// Called when a frame becomes ready: from the frame interrupt on the board,

@@ -9,9 +9,9 @@
 
 namespace radavoid::hal {
 
-enum class [[nodiscard]] SerialStatus : std::uint8_t {
-  kOk = 0,
-  kWouldBlock,  ///< not enough room in the transmit buffer: nothing was written
+enum class [[nodiscard]] SerialStatus : std::uint8_t{
+    kOk = 0,
+    kWouldBlock,  ///< not enough room in the transmit buffer: nothing was written
 };
 
 struct SerialStats {

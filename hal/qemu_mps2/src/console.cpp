@@ -33,7 +33,9 @@ Console& Console::operator<<(std::uint64_t value) noexcept {
   return *this;
 }
 
-Console& Console::operator<<(std::uint32_t value) noexcept { return *this << static_cast<std::uint64_t>(value); }
+Console& Console::operator<<(std::uint32_t value) noexcept {
+  return *this << static_cast<std::uint64_t>(value);
+}
 
 Console& Console::operator<<(std::int32_t value) noexcept {
   write_formatted([value](TextWriter& w) { w.i64(value); });

@@ -6,10 +6,10 @@
 namespace radavoid::hal::qemu_mps2 {
 namespace {
 
-using hal::reg;
 using cortex_m::kSystCsr;
 using cortex_m::kSystCvr;
 using cortex_m::kSystRvr;
+using hal::reg;
 constexpr std::uint32_t kReload = cortex_m::kSystReloadMax;
 constexpr std::uint32_t kCsrEnableTickintProcessorClock =
     cortex_m::kSystCsrEnable | cortex_m::kSystCsrTickint | cortex_m::kSystCsrClksourceCpu;
@@ -43,6 +43,8 @@ std::uint64_t instructions_now() noexcept {
   return ticks * kInstructionsPerTick;
 }
 
-extern "C" void SysTick_Handler() noexcept { g_wraps = g_wraps + 1U; }
+extern "C" void SysTick_Handler() noexcept {
+  g_wraps = g_wraps + 1U;
+}
 
 }  // namespace radavoid::hal::qemu_mps2

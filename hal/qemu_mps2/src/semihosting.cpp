@@ -21,7 +21,9 @@ std::uint32_t semihost_call(std::uint32_t operation, const void* argument) noexc
 
 }  // namespace
 
-void semihost_write0(const char* text) noexcept { (void)semihost_call(kSysWrite0, text); }
+void semihost_write0(const char* text) noexcept {
+  (void)semihost_call(kSysWrite0, text);
+}
 
 int semihost_open(const char* path, SemihostOpenMode mode) noexcept {
   std::uint32_t length = 0;

@@ -51,7 +51,8 @@ AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, std::span<std
   if (groups_seen != 0xFU) return AcquisitionStatus::kInvalidInputs;
 
   mmio::write(reg::kScuClkClkset, reg::kClksetCcucen);
-  if (peripheral_enable(peripheral::kVadc) != ScuStatus::kOk || peripheral_enable(peripheral::kEru1) != ScuStatus::kOk ||
+  if (peripheral_enable(peripheral::kVadc) != ScuStatus::kOk ||
+      peripheral_enable(peripheral::kEru1) != ScuStatus::kOk ||
       peripheral_enable(peripheral::kCcu43) != ScuStatus::kOk ||
       peripheral_enable(peripheral::kGpdma0) != ScuStatus::kOk) {
     return AcquisitionStatus::kPeripheralInReset;
@@ -78,7 +79,7 @@ AcquisitionStatus AdcAcquisition::init(const AcquisitionConfig& c, std::span<std
     const unsigned gi = in.group & 3U;
     const std::uintptr_t g = group(gi);
     mmio::write(g + kIclass0, c.sample_time_cycles & 0x1FU);  // 12-bit conversions
-    mmio::write(g + kAlias, (in.channel & 7U) | (1U << 8U));   // ALIAS0 = input, ALIAS1 = 1 (reset value)
+    mmio::write(g + kAlias, (in.channel & 7U) | (1U << 8U));  // ALIAS0 = input, ALIAS1 = 1 (reset value)
     mmio::write(g + kChctr + 4U * kSyncChannel,
                 (gi == master ? kChctrSync : 0U) | (kSyncResult << 16U) | kChctrResposRight);
     mmio::write(g + kRcr + 4U * kSyncResult, kRcrSrgen);

@@ -19,7 +19,6 @@ constexpr std::uint32_t kLockPolls = 200'000U;
 /// 24, 48, 72, 96, 144 MHz, 50 us settling after each.
 constexpr std::uint32_t kK2Steps[] = {12U, 6U, 4U, 3U, kPllPlan.k2};
 
-
 bool wait_for(std::uintptr_t address, std::uint32_t mask, std::uint32_t expected, std::uint32_t polls) noexcept {
   for (std::uint32_t i = 0; i < polls; ++i) {
     if ((mmio::read(address) & mask) == expected) return true;
@@ -38,7 +37,9 @@ namespace {
 std::uint32_t g_cpu_clock_hz = kInternalOscillator_hz;
 }  // namespace
 
-std::uint32_t cpu_clock_hz() noexcept { return g_cpu_clock_hz; }
+std::uint32_t cpu_clock_hz() noexcept {
+  return g_cpu_clock_hz;
+}
 
 ClockStatus clock_tree_init() noexcept {
   // 1. Flash access time for the final frequency before anything speeds up.
@@ -47,8 +48,8 @@ ClockStatus clock_tree_init() noexcept {
   // 2. PLL block powered (the oscillator watchdog lives in it), OSC_HP on in
   //    external-clock mode with the watchdog reference divider, PLL input OSC_HP.
   mmio::modify(reg::kScuPllPllcon0, reg::kPllcon0Vcopwd | reg::kPllcon0Pllpwd, 0U);
-  mmio::modify(reg::kScuOscOschpctrl, mmio::field_mask(reg::kOschpctrlModePos, 2U) |
-                                          mmio::field_mask(reg::kOschpctrlOscvalPos, 4U),
+  mmio::modify(reg::kScuOscOschpctrl,
+               mmio::field_mask(reg::kOschpctrlModePos, 2U) | mmio::field_mask(reg::kOschpctrlOscvalPos, 4U),
                mmio::field(0U, reg::kOschpctrlModePos, 2U) | mmio::field(kOscval, reg::kOschpctrlOscvalPos, 4U));
   mmio::modify(reg::kScuPllPllcon2, 1U, 0U);  // PINSEL = OSC_HP
   mmio::modify(reg::kScuPllPllcon0, reg::kPllcon0Oscres, 0U);

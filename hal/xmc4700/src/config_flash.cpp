@@ -83,7 +83,8 @@ FlashStatus Xmc4700ConfigFlash::program_page(std::uint8_t bank, std::size_t offs
   return FlashStatus::kOk;
 }
 
-FlashStatus Xmc4700ConfigFlash::read(std::uint8_t bank, std::size_t offset, std::span<std::uint8_t> out) const noexcept {
+FlashStatus Xmc4700ConfigFlash::read(std::uint8_t bank, std::size_t offset,
+                                     std::span<std::uint8_t> out) const noexcept {
   if (bank >= kBanks || offset > kBankBytes || out.size() > kBankBytes - offset) return FlashStatus::kOutOfRange;
   const std::uintptr_t base = bank_address(bank);
   std::size_t i = 0;

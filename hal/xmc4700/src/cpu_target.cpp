@@ -25,6 +25,8 @@ std::uint32_t irq_save() noexcept {
   return primask;
 }
 
-void irq_restore(std::uint32_t state) noexcept { asm volatile("msr primask, %0" ::"r"(state) : "memory"); }
+void irq_restore(std::uint32_t state) noexcept {
+  asm volatile("msr primask, %0" ::"r"(state) : "memory");
+}
 
 }  // namespace radavoid::hal::xmc4700

@@ -12,12 +12,8 @@ namespace radavoid::hal::xmc4700::flash {
 namespace {
 
 struct VolatileIo {
-  [[gnu::always_inline]] static inline std::uint32_t read(std::uintptr_t a) noexcept {
-    return hal::reg(a);
-  }
-  [[gnu::always_inline]] static inline void write(std::uintptr_t a, std::uint32_t v) noexcept {
-    hal::reg(a) = v;
-  }
+  [[gnu::always_inline]] static inline std::uint32_t read(std::uintptr_t a) noexcept { return hal::reg(a); }
+  [[gnu::always_inline]] static inline void write(std::uintptr_t a, std::uint32_t v) noexcept { hal::reg(a) = v; }
 };
 
 }  // namespace

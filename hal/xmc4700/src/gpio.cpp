@@ -9,7 +9,9 @@ namespace {
 std::uintptr_t iocr_address(Pin p) noexcept {
   return reg::port_base(p.port) + reg::kPortIocr0 + (static_cast<std::uintptr_t>(p.pin) / 4U) * 4U;
 }
-unsigned pc_position(Pin p) noexcept { return (p.pin % 4U) * 8U + 3U; }
+unsigned pc_position(Pin p) noexcept {
+  return (p.pin % 4U) * 8U + 3U;
+}
 
 }  // namespace
 
@@ -18,7 +20,9 @@ void gpio_write(Pin p, bool level) noexcept {
   mmio::write(reg::port_base(p.port) + reg::kPortOmr, level ? (1U << p.pin) : (1U << (p.pin + 16U)));
 }
 
-bool gpio_read(Pin p) noexcept { return ((mmio::read(reg::port_base(p.port) + reg::kPortIn) >> p.pin) & 1U) != 0U; }
+bool gpio_read(Pin p) noexcept {
+  return ((mmio::read(reg::port_base(p.port) + reg::kPortIn) >> p.pin) & 1U) != 0U;
+}
 
 void gpio_make_output(Pin p, bool level) noexcept {
   gpio_write(p, level);  // level first: no glitch when the driver turns on
@@ -31,6 +35,8 @@ void gpio_make_alt_output(Pin p, std::uint8_t alt) noexcept {
   mmio::modify(iocr_address(p), mmio::field_mask(pc_position(p), 5U), mmio::field(pc, pc_position(p), 5U));
 }
 
-void gpio_make_input(Pin p) noexcept { mmio::modify(iocr_address(p), mmio::field_mask(pc_position(p), 5U), 0U); }
+void gpio_make_input(Pin p) noexcept {
+  mmio::modify(iocr_address(p), mmio::field_mask(pc_position(p), 5U), 0U);
+}
 
 }  // namespace radavoid::hal::xmc4700

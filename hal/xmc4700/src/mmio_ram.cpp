@@ -58,9 +58,15 @@ void reset() noexcept {
   g_dropped = 0;
   g_accesses = 0;
 }
-void poke(std::uintptr_t address, std::uint32_t value) noexcept { mmio::write(address, value); }
-std::uint32_t dropped_writes() noexcept { return g_dropped; }
-std::uint32_t accesses() noexcept { return g_accesses; }
+void poke(std::uintptr_t address, std::uint32_t value) noexcept {
+  mmio::write(address, value);
+}
+std::uint32_t dropped_writes() noexcept {
+  return g_dropped;
+}
+std::uint32_t accesses() noexcept {
+  return g_accesses;
+}
 }  // namespace mmio_ram
 
 }  // namespace radavoid::hal::xmc4700

@@ -4,7 +4,9 @@
 
 namespace radavoid::hal::xmc4700::mmio {
 
-std::uint32_t read(std::uintptr_t address) noexcept { return hal::reg(address); }
+std::uint32_t read(std::uintptr_t address) noexcept {
+  return hal::reg(address);
+}
 
 void write(std::uintptr_t address, std::uint32_t value) noexcept {
   hal::reg(address) = value;

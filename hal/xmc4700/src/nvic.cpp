@@ -19,6 +19,8 @@ void nvic_enable(unsigned irq, std::uint8_t priority) noexcept {
   mmio::write(cm::nvic_iser(irq), cm::nvic_bit(irq));
 }
 
-void nvic_disable(unsigned irq) noexcept { mmio::write(cm::nvic_icer(irq), cm::nvic_bit(irq)); }
+void nvic_disable(unsigned irq) noexcept {
+  mmio::write(cm::nvic_icer(irq), cm::nvic_bit(irq));
+}
 
 }  // namespace radavoid::hal::xmc4700

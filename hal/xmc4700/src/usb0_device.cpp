@@ -42,7 +42,9 @@ bool wait_set(std::uintptr_t address, std::uint32_t bits) noexcept {
   return false;
 }
 
-constexpr std::uint32_t fifo_size(std::uint32_t start, std::uint32_t depth) noexcept { return (depth << 16U) | start; }
+constexpr std::uint32_t fifo_size(std::uint32_t start, std::uint32_t depth) noexcept {
+  return (depth << 16U) | start;
+}
 
 }  // namespace
 
@@ -52,8 +54,8 @@ Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& funct
   config_ = config;
   fn_ = &function;
   stats_ = Usb0Stats{};
-  if (peripheral_enable(PeripheralBit{static_cast<std::uint8_t>(u::kPrUsbRegister), static_cast<std::uint8_t>(u::kPrUsbBit)}) !=
-      ScuStatus::kOk) {
+  if (peripheral_enable(PeripheralBit{static_cast<std::uint8_t>(u::kPrUsbRegister),
+                                      static_cast<std::uint8_t>(u::kPrUsbBit)}) != ScuStatus::kOk) {
     return Usb0Status::kModuleInReset;
   }
   mmio::write(u::kScuPwrset, u::kPwrUsbphypdq | u::kPwrUsbotgen);  // PWRSET: write 1 to set
@@ -81,7 +83,8 @@ Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& funct
   mmio::write(u::kGnptxfsiz, fifo_size(kFifoStartTx0, kUsb0Fifos.tx0_words));
   mmio::write(u::dieptxf(1), fifo_size(kFifoStartTx1, kUsb0Fifos.tx1_words));
   mmio::write(u::dieptxf(2), fifo_size(kFifoStartTx2, kUsb0Fifos.tx2_words));
-  for (unsigned n = 3; n < u::kEndpoints; ++n) mmio::write(u::dieptxf(n), fifo_size(kFifoStartTx2 + kUsb0Fifos.tx2_words, 0U));
+  for (unsigned n = 3; n < u::kEndpoints; ++n)
+    mmio::write(u::dieptxf(n), fifo_size(kFifoStartTx2 + kUsb0Fifos.tx2_words, 0U));
   if (!flush_fifos(u::kGrstctlTxfnumAll, true)) ++stats_.fifo_timeouts;
 
   for (unsigned n = 0; n < u::kEndpoints; ++n) {
@@ -95,8 +98,8 @@ Usb0Status Usb0Device::init(const Usb0Config& config, usb::DeviceFunction& funct
   mmio::write(u::kDaintmsk, 0U);
   mmio::write(u::kGotgint, 0xFFFFFFFFU);
   mmio::write(u::kGintsts, 0xFFFFFFFFU);
-  mmio::write(u::kGintmsk, u::kIntOtg | u::kIntRxflvl | u::kIntUsbsusp | u::kIntUsbrst | u::kIntEnumdone |
-                               u::kIntIep | u::kIntOep | u::kIntSessreq | u::kIntWkup);
+  mmio::write(u::kGintmsk, u::kIntOtg | u::kIntRxflvl | u::kIntUsbsusp | u::kIntUsbrst | u::kIntEnumdone | u::kIntIep |
+                               u::kIntOep | u::kIntSessreq | u::kIntWkup);
   mmio::write(u::kGahbcfg, u::kGahbcfgGlblIntrMsk);  // slave mode (DMAEn 0)
 
   ep0_ = Ep0::kIdle;
@@ -234,7 +237,8 @@ void Usb0Device::read_fifo(std::span<std::uint8_t> out, std::size_t bytes) noexc
 void Usb0Device::write_fifo(unsigned ep, std::span<const std::uint8_t> bytes) noexcept {
   for (std::size_t i = 0; i < bytes.size(); i += 4U) {
     std::uint32_t w = 0;
-    for (std::size_t k = 0; k < 4U && i + k < bytes.size(); ++k) w |= static_cast<std::uint32_t>(bytes[i + k]) << (8U * k);
+    for (std::size_t k = 0; k < 4U && i + k < bytes.size(); ++k)
+      w |= static_cast<std::uint32_t>(bytes[i + k]) << (8U * k);
     mmio::write(u::fifo(ep), w);
   }
 }
@@ -347,8 +351,7 @@ void Usb0Device::handle_setup() noexcept {
     case usb::ControlKind::kNoData:
       if (r.set_address >= 0) {
         // DWC2: the address goes into DCFG before the status stage.
-        mmio::modify(u::kDcfg, u::kDcfgDevaddrMask,
-                     static_cast<std::uint32_t>(r.set_address) << u::kDcfgDevaddrPos);
+        mmio::modify(u::kDcfg, u::kDcfgDevaddrMask, static_cast<std::uint32_t>(r.set_address) << u::kDcfgDevaddrPos);
         state_ = r.set_address == 0 ? Usb0State::kDefault : Usb0State::kAddressed;
       }
       if (r.configuration_changed) {
@@ -467,7 +470,8 @@ void Usb0Device::start_bulk_in() noexcept {
   const std::uint32_t free_words = mmio::read(u::dtxfsts(kBulkEp)) & 0xFFFFU;
   if (free_words < kUsb0Fifos.tx1_words) return;  // the previous packets are still leaving
   const std::size_t n = fn_->take_in(bulk_buf_);
-  const std::uint32_t packets = n == 0U ? 1U : static_cast<std::uint32_t>((n + usb::kBulkPacketBytes - 1U) / usb::kBulkPacketBytes);
+  const std::uint32_t packets =
+      n == 0U ? 1U : static_cast<std::uint32_t>((n + usb::kBulkPacketBytes - 1U) / usb::kBulkPacketBytes);
   in_zlp_due_ = n > 0U && (n % usb::kBulkPacketBytes) == 0U;
   mmio::write(u::dieptsiz(kBulkEp), (packets << u::kTsizPktcntPos) | static_cast<std::uint32_t>(n));
   mmio::modify(u::diepctl(kBulkEp), u::kEpctlEpena | u::kEpctlCnak, u::kEpctlEpena | u::kEpctlCnak);

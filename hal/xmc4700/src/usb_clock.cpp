@@ -21,8 +21,7 @@ UsbClockStatus usb_clock_init() noexcept {
   // Bypass and disconnect the input, set the dividers with the PLL powered,
   // reconnect, restart the lock detection and wait for the lock.
   mmio::write(kScuUsbpllcon, mmio::read(kScuUsbpllcon) | kVcobyp | kFindis);
-  const std::uint32_t dividers =
-      mmio::field(kUsbPllPlan.n - 1U, 8U, 7U) | mmio::field(kUsbPllPlan.p - 1U, 24U, 4U);
+  const std::uint32_t dividers = mmio::field(kUsbPllPlan.n - 1U, 8U, 7U) | mmio::field(kUsbPllPlan.p - 1U, 24U, 4U);
   mmio::write(kScuUsbpllcon, dividers | kFindis);
   mmio::write(kScuUsbpllcon, dividers | kFindis | kOscdiscdis);
   mmio::write(kScuUsbpllcon, dividers | kOscdiscdis);

@@ -27,11 +27,11 @@ UartStatus UsicUart::init(const UsicUartConfig& c) noexcept {
   (void)mmio::read(reg(kKscfg));   // the write takes effect before the next access
   mmio::write(reg(kCcr), 0U);      // channel off while configuring
   mmio::write(reg(kFdr), (2U << 14U) | d.step);
-  mmio::write(reg(kBrg), ((kUartQuantaPerBit - 1U) << 10U) | (d.pdiv << 16U));  // PCTQ 0
+  mmio::write(reg(kBrg), ((kUartQuantaPerBit - 1U) << 10U) | (d.pdiv << 16U));   // PCTQ 0
   mmio::write(reg(kSctr), (1U << 1U) | (1U << 8U) | (7U << 16U) | (7U << 24U));  // LSB first, idle 1, 8-bit frames
   mmio::write(reg(kTcsr), (1U << 10U) | (1U << 8U));                             // TDEN = 1, TDSSM
   mmio::write(reg(kPcr), 1U | (9U << 8U));                                       // 3 samples at quantum 9, 1 stop bit
-  mmio::write(reg(kDx0cr), (c.rx_select & 0x7U) | (1U << 6U));                  // DSEL, DSEN
+  mmio::write(reg(kDx0cr), (c.rx_select & 0x7U) | (1U << 6U));                   // DSEL, DSEN
   // FIFOs: cleared, then TX at fifo_offset (event when the level falls to 1),
   // RX 16 entries later (event on every received byte).
   mmio::write(reg(kTbctr), 0U);

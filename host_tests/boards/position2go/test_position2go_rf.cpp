@@ -14,8 +14,8 @@
 namespace radavoid::hal::xmc4700 {
 namespace {
 using emulator::Access;
-using testing::MockBus;
 using emulator::RegisterFile;
+using testing::MockBus;
 
 const RfPins kPins{{4, 3}, {7, 11}, {2, 3}, {2, 2}, {1, 1}, 1};
 constexpr std::uintptr_t kMarker = 0xB0000000U;
@@ -25,7 +25,9 @@ class Rf : public ::testing::Test {
   void SetUp() override {
     RegisterFile::get().reset();
     auto mark = [](std::uintptr_t id) {
-      return [id](std::span<const std::uint8_t>) { RegisterFile::get().log.push_back({Access::Kind::kWrite, kMarker + id, 0}); };
+      return [id](std::span<const std::uint8_t>) {
+        RegisterFile::get().log.push_back({Access::Kind::kWrite, kMarker + id, 0});
+      };
     };
     bgt.on_transfer = mark(1);
     pll.on_transfer = mark(2);
@@ -105,13 +107,14 @@ TEST_F(Rf, ConfigureProgramsTheRampThenGainAndTurnsTxOnLast) {
   const std::size_t pga_at = find(e, "PGA");
   const std::size_t last_bgt = [&] {
     std::size_t at = e.size();
-    for (std::size_t i = 0; i < e.size(); ++i) if (e[i] == "BGT") at = i;
+    for (std::size_t i = 0; i < e.size(); ++i)
+      if (e[i] == "BGT") at = i;
     return at;
   }();
   EXPECT_LT(find(e, "PLL"), pga_at);
   EXPECT_LT(pga_at, last_bgt);
   EXPECT_EQ(bgt.transfers.back(), (std::vector<std::uint8_t>{0x00, 0x48}));  // PA on
-  EXPECT_EQ(e[last_bgt + 1], "wait 1000");                                     // VCO settling
+  EXPECT_EQ(e[last_bgt + 1], "wait 1000");                                   // VCO settling
   EXPECT_EQ(pga.transfers.back(), (std::vector<std::uint8_t>{0x2A, 0x51}));  // x32 on channel 1
   EXPECT_TRUE(rf.tx_on());
 }

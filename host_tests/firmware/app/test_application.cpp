@@ -20,10 +20,10 @@
 namespace radavoid::fw {
 namespace {
 
-
 struct Rig {
   hal::emulated::EmulatedClock clock;
-  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar =
+      std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
   hal::emulated::EmulatedSerialPort fc_port{512, 512};
   hal::emulated::EmulatedSerialPort log_port{16384, 16};
   sim::FcModel fc{fc_port, sim::FcKind::kInav};
@@ -214,8 +214,12 @@ TEST(Application, TheLogStreamDecodesAndStaysOffTheFlightControllerPort) {
   for (const auto b : bytes) {
     if (!decoder.push(b, *rec)) continue;
     switch (rec->header.type) {
-      case log::RecordType::kDetections: ++detections; break;
-      case log::RecordType::kTracks: ++tracks; break;
+      case log::RecordType::kDetections:
+        ++detections;
+        break;
+      case log::RecordType::kTracks:
+        ++tracks;
+        break;
       case log::RecordType::kCommand:
         ++commands;
         // While streaming, the record carries the channels the link sent (AETR: 4).
@@ -228,10 +232,15 @@ TEST(Application, TheLogStreamDecodesAndStaysOffTheFlightControllerPort) {
           }
         }
         break;
-      case log::RecordType::kHealth: ++health; break;
-      case log::RecordType::kEvent: events += std::string(rec->event.text.data()) + "\n"; break;
+      case log::RecordType::kHealth:
+        ++health;
+        break;
+      case log::RecordType::kEvent:
+        events += std::string(rec->event.text.data()) + "\n";
+        break;
       case log::RecordType::kRawFrame:
-      case log::RecordType::kReply: break;  // the host link's records (not sent in this test)
+      case log::RecordType::kReply:
+        break;  // the host link's records (not sent in this test)
     }
   }
   EXPECT_EQ(decoder.stats().crc_errors + decoder.stats().malformed + decoder.stats().cobs_errors, 0U);

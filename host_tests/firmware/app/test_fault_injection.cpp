@@ -57,7 +57,8 @@ struct NanTap final : StageTap {
 
 struct Rig {
   hal::emulated::EmulatedClock clock;
-  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar =
+      std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
   hal::emulated::EmulatedSerialPort fc_port{512, 512};
   hal::emulated::EmulatedSerialPort log_port{16384, 16};
   sim::FcModel fc{fc_port, sim::FcKind::kInav};
@@ -100,7 +101,8 @@ struct Rig {
     for (const auto b : log_port.take_tx()) {
       if (!decoder.push(b, *rec) || rec->header.type != log::RecordType::kHealth) continue;
       ++health_records;
-      for (std::size_t i = 0; i < rec->health.count; ++i) health[rec->health.counters[i].id] = rec->health.counters[i].value;
+      for (std::size_t i = 0; i < rec->health.count; ++i)
+        health[rec->health.counters[i].id] = rec->health.counters[i].value;
     }
   }
   void run_ms(int ms) {
@@ -152,7 +154,8 @@ void expect_neutral_then_silence(const Rig& r, std::uint64_t t_detect, std::uint
   const auto after = r.rc_between(t_detect + kWireUs, t_end);
   ASSERT_FALSE(after.empty()) << "no neutral frame after the fault";
   EXPECT_LE(after.front().t_us, t_detect + kRcPeriodUs + kWireUs) << "first neutral frame late";
-  for (const auto& f : after) EXPECT_TRUE(Rig::neutral(f)) << "a command frame " << (f.t_us - t_detect) << " us after the fault";
+  for (const auto& f : after)
+    EXPECT_TRUE(Rig::neutral(f)) << "a command frame " << (f.t_us - t_detect) << " us after the fault";
   EXPECT_TRUE(r.rc_between(t_detect + kNeutralPeriodUs + kRcPeriodUs + kWireUs, t_end).empty())
       << "RC frames after the neutral period";
 }
@@ -160,8 +163,8 @@ void expect_neutral_then_silence(const Rig& r, std::uint64_t t_detect, std::uint
 // After the fault cleared: streaming again, with the commands the application computes.
 void expect_resumes(Rig& r, int within_ms = 3000) {
   const std::uint64_t t_clear = r.now();
-  const std::uint64_t t = r.run_until(
-      [&] { return r.app->link().telemetry().stream == msp::StreamState::kStreaming; }, within_ms);
+  const std::uint64_t t =
+      r.run_until([&] { return r.app->link().telemetry().stream == msp::StreamState::kStreaming; }, within_ms);
   ASSERT_NE(t, 0U) << "streaming did not resume";
   r.run_ms(200);
   const auto rc = r.rc_between(t_clear, r.now());
@@ -327,7 +330,7 @@ TEST(FaultInjection, FcAnsweringWithErrorRepliesEndsTheStreamAndItResumes) {
   Rig r;
   r.start_streaming();
   // Error replies to everything the link sends (docs/msp.md: '$X!' size 0).
-  r.fc.error_for = {msp::kMspApiVersion, msp::kMspFcVariant, msp::kMspFcVersion, msp::kMspBoxIds, msp::kMspStatus,
+  r.fc.error_for = {msp::kMspApiVersion, msp::kMspFcVariant, msp::kMspFcVersion, msp::kMspBoxIds,  msp::kMspStatus,
                     msp::kMspRc,         msp::kMspAttitude,  msp::kMspAltitude,  msp::kMspSetRawRc};
   const std::uint64_t t = r.run_until([&] { return r.app->link().counters().rc_rejected >= 1U; }, 200);
   EXPECT_EQ(r.app->link().telemetry().last_failsafe, msp::FailsafeReason::kFcErrorReply);
@@ -358,10 +361,18 @@ void nan_in_stage(NanTap::Stage stage) {
   EXPECT_GE(r.health[kHealthNonFiniteOutputs], 12U);
 }
 
-TEST(FaultInjection, NanInTheDetectionsStopsTheStreamAndItResumes) { nan_in_stage(NanTap::kDetections); }
-TEST(FaultInjection, NanInTheTracksStopsTheStreamAndItResumes) { nan_in_stage(NanTap::kTracks); }
-TEST(FaultInjection, NanInThePlannersVelocityStopsTheStreamAndItResumes) { nan_in_stage(NanTap::kVelocity); }
-TEST(FaultInjection, InfinityInTheStickCommandStopsTheStreamAndItResumes) { nan_in_stage(NanTap::kSticks); }
+TEST(FaultInjection, NanInTheDetectionsStopsTheStreamAndItResumes) {
+  nan_in_stage(NanTap::kDetections);
+}
+TEST(FaultInjection, NanInTheTracksStopsTheStreamAndItResumes) {
+  nan_in_stage(NanTap::kTracks);
+}
+TEST(FaultInjection, NanInThePlannersVelocityStopsTheStreamAndItResumes) {
+  nan_in_stage(NanTap::kVelocity);
+}
+TEST(FaultInjection, InfinityInTheStickCommandStopsTheStreamAndItResumes) {
+  nan_in_stage(NanTap::kSticks);
+}
 
 }  // namespace
 }  // namespace radavoid::fw

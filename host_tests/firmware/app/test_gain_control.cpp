@@ -55,7 +55,7 @@ TEST(GainControl, RaisesOnlyAfterTheHoldAndWhenTheClippingEchoIsTwiceAsFar) {
 TEST(GainControl, ARejectedFrameUsesTheLastKnownRangeAndAnEmptyViewAllowsTheRaise) {
   GainControl g = make(4, 0, 3);
   EXPECT_EQ(g.update(false, 0.7F), 4);
-  EXPECT_EQ(g.update(true, kNone), 3);  // rejected: no detections; the clip range is 0.7 m
+  EXPECT_EQ(g.update(true, kNone), 3);                              // rejected: no detections; the clip range is 0.7 m
   for (int i = 0; i < 5; ++i) EXPECT_EQ(g.update(false, 1.3F), 3);  // 1.3 < 2 x 0.7
   EXPECT_EQ(g.update(false, 1.5F), 4);
   // Nothing detected at all (NaN or none): nothing close enough to clip is in view.

@@ -37,7 +37,8 @@ struct Reply {
 
 struct Rig {
   hal::emulated::EmulatedClock clock;
-  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar =
+      std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
   hal::emulated::EmulatedSerialPort fc_port{512, 512};
   hal::emulated::EmulatedSerialPort log_port;
   sim::FcModel fc{fc_port, sim::FcKind::kInav};
@@ -115,8 +116,7 @@ struct Rig {
         std::vector<std::uint16_t> codes(hal::frame_code_count(rc));
         sim::FrameStats stats;
         vehicle.position_m.x = 0.3 * static_cast<double>(now) * 1e-6;
-        ASSERT_EQ(synth.synthesize(scene, vehicle, static_cast<double>(now) * 1e-6, codes, stats),
-                  sim::SimStatus::kOk);
+        ASSERT_EQ(synth.synthesize(scene, vehicle, static_cast<double>(now) * 1e-6, codes, stats), sim::SimStatus::kOk);
         if (radar->deliver(codes, now) == hal::RadarStatus::kOk) delivered.push_back(codes);
       }
       (void)loop->step();
@@ -302,19 +302,26 @@ TEST(HostCommands, HealthReportsTheApplicationsCounters) {
 
 const char* stream_text(msp::StreamState s) {
   switch (s) {
-    case msp::StreamState::kIdentifying: return "identifying";
-    case msp::StreamState::kSilent: return "silent";
-    case msp::StreamState::kStreaming: return "streaming";
-    case msp::StreamState::kNeutral: return "neutral";
+    case msp::StreamState::kIdentifying:
+      return "identifying";
+    case msp::StreamState::kSilent:
+      return "silent";
+    case msp::StreamState::kStreaming:
+      return "streaming";
+    case msp::StreamState::kNeutral:
+      return "neutral";
   }
   return "?";
 }
 
 const char* source_text(config::LoadSource s) {
   switch (s) {
-    case config::LoadSource::kBank0: return "flash_bank0";
-    case config::LoadSource::kBank1: return "flash_bank1";
-    case config::LoadSource::kDefaults: return "defaults";
+    case config::LoadSource::kBank0:
+      return "flash_bank0";
+    case config::LoadSource::kBank1:
+      return "flash_bank1";
+    case config::LoadSource::kDefaults:
+      return "defaults";
   }
   return "?";
 }
@@ -367,8 +374,8 @@ std::string expected_health_text(const Rig& r, std::uint32_t commands_ahead) {
   pair("saves", h.saves);
   pair("gain_changes", h.gain_changes);
   pair("recording", r.app->recording() ? 1U : 0U);
-  return s + "stream=" + stream_text(r.app->link().telemetry().stream) + " config=" +
-         source_text(r.app->config_source());
+  return s + "stream=" + stream_text(r.app->link().telemetry().stream) +
+         " config=" + source_text(r.app->config_source());
 }
 
 /// Sends "health" and runs one main-loop turn with no frame arriving: the

@@ -40,7 +40,8 @@ struct DetectionNanTap final : StageTap {
 // by one (frame k at 0.1 + 0.05 k s), with `tap` on its stages.
 struct FrameRig {
   hal::emulated::EmulatedClock clock;
-  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar =
+      std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
   hal::emulated::EmulatedSerialPort fc_port{512, 512};
   std::unique_ptr<Application> app;
   sim::IfSynthesizer synth;
@@ -87,7 +88,8 @@ struct ReferenceDetector {
   }
   dsp::DetectionList process(const dsp::DetectorConfig& c, const std::vector<std::uint16_t>& codes, std::uint32_t seq) {
     dsp::DetectionList out;
-    EXPECT_EQ(detector.process({codes, c.chirps_per_frame, c.samples_per_chirp, seq, 0}, out), dsp::DetectorStatus::kOk);
+    EXPECT_EQ(detector.process({codes, c.chirps_per_frame, c.samples_per_chirp, seq, 0}, out),
+              dsp::DetectorStatus::kOk);
     return out;
   }
 };
@@ -133,7 +135,7 @@ void detector_starts_afresh(dsp::CfarKind cfar) {
   const auto& app = rig.app;
   const dsp::DetectorConfig dc = app->config().detector;
 
-  ReferenceDetector continuous(dc);  // every frame: what the detector would give without a fresh start
+  ReferenceDetector continuous(dc);          // every frame: what the detector would give without a fresh start
   std::unique_ptr<ReferenceDetector> fresh;  // from the frame after the fault
   const std::vector<std::uint16_t>& codes = rig.codes;
   int compared = 0;

@@ -26,7 +26,9 @@ std::string text_of(const FirmwareConfig& c) {
   return std::string(w.view());
 }
 
-bool same(const FirmwareConfig& a, const FirmwareConfig& b) { return text_of(a) == text_of(b); }
+bool same(const FirmwareConfig& a, const FirmwareConfig& b) {
+  return text_of(a) == text_of(b);
+}
 
 TEST(Config, DefaultsAreInterfaceDefaultsAndRoundTrip) {
   const FirmwareConfig defaults{};
@@ -190,9 +192,10 @@ TEST(ConfigStages, EnumsChannelOrderAndIntervalsWithTheirAllowedValues) {
                              c, report),
             ConfigStatus::kRejected);
   ASSERT_EQ(report.count, 4U);
-  EXPECT_EQ(describe(report.errors[0]),
-            "line 1: range_window = kaiser: not a valid value, allowed rectangular | hann | blackman | blackman_harris | "
-            "chebyshev");
+  EXPECT_EQ(
+      describe(report.errors[0]),
+      "line 1: range_window = kaiser: not a valid value, allowed rectangular | hann | blackman | blackman_harris | "
+      "chebyshev");
   EXPECT_EQ(describe(report.errors[1]),
             "line 2: rc_channel_order = AETT: not a valid value, allowed a permutation of AETR");
   EXPECT_EQ(describe(report.errors[2]), "line 3: rx_spacing_m = 0: out of range, allowed (0, 0.02]");
@@ -266,8 +269,8 @@ std::string allowed(const KeyInfo& k) {
     case KeyType::kBool:
       return ", allowed true or false";
     case KeyType::kF32:
-      return std::string(", allowed ") + (k.min_exclusive ? "(" : "[") + number(k.min_f32) + ", " +
-             number(k.max_f32) + (k.max_exclusive ? ")" : "]");
+      return std::string(", allowed ") + (k.min_exclusive ? "(" : "[") + number(k.min_f32) + ", " + number(k.max_f32) +
+             (k.max_exclusive ? ")" : "]");
     case KeyType::kEnum: {
       std::string s = ", allowed ";
       for (std::size_t i = 0; i < k.names.size(); ++i) s += (i == 0 ? "" : " | ") + std::string(k.names[i]);
@@ -290,8 +293,8 @@ TEST(ConfigErrorText, MalformedLineGivesTheLineAndTheLimit) {
   ConfigReport report;
   ASSERT_EQ(load_config_text("chirps_per_frame = 16\n\nchirps_per_frame 16\n", c, report), ConfigStatus::kRejected);
   ASSERT_EQ(report.count, 1U);
-  EXPECT_EQ(describe(report.errors[0]), "line 3: not a 'key = value' line (or longer than " +
-                                            std::to_string(kMaxConfigLineChars) + " characters)");
+  EXPECT_EQ(describe(report.errors[0]),
+            "line 3: not a 'key = value' line (or longer than " + std::to_string(kMaxConfigLineChars) + " characters)");
 }
 
 TEST(ConfigErrorText, DuplicateKeyIsNamedWithItsSecondLine) {

@@ -118,8 +118,7 @@ Bytes expected_record(const std::vector<std::uint16_t>& codes, std::uint16_t chi
                       std::uint32_t frame_no, std::uint64_t t_us, std::uint16_t seq) {
   Bytes message(frame_message_bytes(codes.size()));
   std::size_t n = 0;
-  EXPECT_EQ(encode_frame_message(codes, {chirps, samples}, frame_no, kRecordEndpoint, message, n),
-            MessageStatus::kOk);
+  EXPECT_EQ(encode_frame_message(codes, {chirps, samples}, frame_no, kRecordEndpoint, message, n), MessageStatus::kOk);
   message.resize(n);
   Bytes payload = {1, 6, static_cast<std::uint8_t>(seq & 0xFF), static_cast<std::uint8_t>(seq >> 8)};
   for (int i = 0; i < 4; ++i) payload.push_back(static_cast<std::uint8_t>(frame_no >> (8 * i)));
@@ -136,9 +135,8 @@ Bytes expected_record(const std::vector<std::uint16_t>& codes, std::uint16_t chi
   return wire;
 }
 
-Bytes send(const std::vector<std::uint16_t>& codes, std::uint16_t chirps, std::uint16_t samples,
-           std::uint32_t frame_no, std::uint64_t t_us, std::uint16_t seq, RecordStatus& status,
-           std::size_t port_bytes = 64 * 1024) {
+Bytes send(const std::vector<std::uint16_t>& codes, std::uint16_t chirps, std::uint16_t samples, std::uint32_t frame_no,
+           std::uint64_t t_us, std::uint16_t seq, RecordStatus& status, std::size_t port_bytes = 64 * 1024) {
   hal::emulated::EmulatedSerialPort port(port_bytes, 16);
   hal::RawFrame f{codes, chirps, samples, frame_no, t_us};
   status = send_frame_record(port, f, seq);

@@ -38,12 +38,33 @@ TEST(IfxFrameMessage, HeaderAndPackingByteExact) {
   const std::size_t payload = 18 + 8 * 32 * 4 * 3 / 2;  // 1554
   ASSERT_EQ(m.size(), 4 + payload + 2);
   const Bytes head(m.begin(), m.begin() + 25);
-  EXPECT_EQ(head, (Bytes{0x5A, 7, payload & 0xFF, payload >> 8,                // message start, endpoint, length
-                         0x00, 0x04, 0x03, 0x02, 0x01,                         // frame data, frame number
-                         8, 0, 0, 0, 2, 32, 0, 0, 0, 0x03, 1, 12, 0,           // chirps, RX, samples, mask, format, bits, ilv
-                         0x23, 0x61, 0x45}));                                  // 0x123, 0x456 packed LSB first
-  EXPECT_EQ(m[25], 0xFF);  // 0xFFF low byte
-  EXPECT_EQ(m[26], 0x0F);  // 0xFFF high nibble, next sample 0
+  EXPECT_EQ(head, (Bytes{0x5A,
+                         7,
+                         payload & 0xFF,
+                         payload >> 8,  // message start, endpoint, length
+                         0x00,
+                         0x04,
+                         0x03,
+                         0x02,
+                         0x01,  // frame data, frame number
+                         8,
+                         0,
+                         0,
+                         0,
+                         2,
+                         32,
+                         0,
+                         0,
+                         0,
+                         0x03,
+                         1,
+                         12,
+                         0,  // chirps, RX, samples, mask, format, bits, ilv
+                         0x23,
+                         0x61,
+                         0x45}));  // 0x123, 0x456 packed LSB first
+  EXPECT_EQ(m[25], 0xFF);          // 0xFFF low byte
+  EXPECT_EQ(m[26], 0x0F);          // 0xFFF high nibble, next sample 0
   EXPECT_EQ(m[m.size() - 2], 0xDB);
   EXPECT_EQ(m[m.size() - 1], 0xE0);
 }
@@ -90,8 +111,8 @@ TEST(IfxFrameMessage, ParserSkipsNoiseStatusOtherMessagesAndUnsupportedLayouts) 
   const FrameGeometry g{16, 64};
   const auto a = random_codes(16 * 64 * 4, rng);
   const auto b = random_codes(16 * 64 * 4, rng);
-  Bytes stream = {0x01, 0x02, 0x03};                         // noise
-  stream.insert(stream.end(), {0x5B, 0x00, 0x00, 0x00});     // a status message
+  Bytes stream = {0x01, 0x02, 0x03};                      // noise
+  stream.insert(stream.end(), {0x5B, 0x00, 0x00, 0x00});  // a status message
   const Bytes fa = encode(a, g, 1);
   stream.insert(stream.end(), fa.begin(), fa.end());
   stream.insert(stream.end(), {0x5A, 0x01, 0x02, 0x00, 0x11, 0x22, 0xDB, 0xE0});  // a non-frame payload

@@ -21,7 +21,7 @@ dsp::DetectionList full_detections() {
   dsp::DetectionList list;
   list.count = kMaxDetections;
   for (std::size_t i = 0; i < kMaxDetections; ++i) {
-    list.items[i] = {0.5F + static_cast<float>(i), -1.2F + 0.07F * static_cast<float>(i), -6.1F, 33.5F,
+    list.items[i] = {0.5F + static_cast<float>(i),  -1.2F + 0.07F * static_cast<float>(i),  -6.1F, 33.5F,
                      static_cast<std::uint16_t>(i), static_cast<std::uint16_t>(15 - i % 16)};
   }
   list.frame_sequence = 0xDEADBEEFU;

@@ -23,8 +23,8 @@ struct Simulated {
   double max_hz = 0.0;
   double chirp_start_hz = 0.0;
   double chirp_end_hz = 0.0;
-  double flag0_s = 0.0;        ///< FLAG0 time per chirp
-  double repetition_s = 0.0;   ///< segment 1 start to segment 1 start
+  double flag0_s = 0.0;       ///< FLAG0 time per chirp
+  double repetition_s = 0.0;  ///< segment 1 start to segment 1 start
   double second_chirp_start_hz = 0.0;
 };
 
@@ -161,9 +161,9 @@ TEST_P(RampCase, SecondChirpStartsWhereTheFirstDid) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configurations, RampCase,
-                         ::testing::Values(Case{24.025e9, 200e6, 300, 500, 16},    // stock default
+                         ::testing::Values(Case{24.025e9, 200e6, 300, 500, 16},  // stock default
                                            Case{24.1e9, 50e6, 1000, 1300, 32},
-                                           Case{24.2e9, 25e6, 64, 264, 8},        // no gap after the chirp
+                                           Case{24.2e9, 25e6, 64, 264, 8},         // no gap after the chirp
                                            Case{24.025e9, 200e6, 3000, 3500, 64},  // RAMPx_DLY path
                                            Case{24.0505e9, 123456789.0, 777, 1000, 16}));
 

@@ -19,9 +19,12 @@ namespace {
 using emulator::Access;
 using emulator::RegisterFile;
 
-const AcquisitionConfig kAcq{{{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
+const AcquisitionConfig kAcq{
+    {{{0, 4, {14, 4}}, {1, 6, {14, 14}}, {2, 3, {15, 3}}, {3, 0, {15, 8}}}}, 144'000'000U, 6U, 0U};
 
-constexpr std::uintptr_t group_base(unsigned g) { return 0x40004400U + 0x400U * g; }
+constexpr std::uintptr_t group_base(unsigned g) {
+  return 0x40004400U + 0x400U * g;
+}
 
 // --- AdcAcquisition -------------------------------------------------------------
 using namespace emulator::vadc_dma;
@@ -385,7 +388,9 @@ class FrontEnd : public Acquisition {
   const RfPins pins{{4, 3}, {7, 11}, {2, 3}, {2, 2}, {1, 1}, 1};
 };
 
-void on_ready(void* ctx) noexcept { ++*static_cast<int*>(ctx); }
+void on_ready(void* ctx) noexcept {
+  ++*static_cast<int*>(ctx);
+}
 
 TEST_F(FrontEnd, DeliversAFrameWithTimestampAndCallback) {
   Xmc4700RadarFrontEnd fe(bgt, pll, pga, pins, clock, a, b, dma);

@@ -44,9 +44,9 @@ TEST_F(ClockTree, SetsFlashWaitStatesBeforeTouchingThePll) {
 TEST_F(ClockTree, ProgramsOscillatorForExternalClockAndWatchdogReference) {
   ASSERT_EQ(clock_tree_init(), ClockStatus::kOk);
   const std::uint32_t osc = rf().peek(reg::kScuOscOschpctrl);
-  EXPECT_EQ((osc >> 4U) & 3U, 0U);                         // MODE 0
+  EXPECT_EQ((osc >> 4U) & 3U, 0U);                                // MODE 0
   EXPECT_EQ((osc >> 16U) & 0xFU, 40'000'000U / 2'500'000U - 1U);  // OSCVAL
-  EXPECT_EQ(rf().peek(reg::kScuPllPllcon2) & 1U, 0U);      // PINSEL = OSC_HP
+  EXPECT_EQ(rf().peek(reg::kScuPllPllcon2) & 1U, 0U);             // PINSEL = OSC_HP
 }
 
 TEST_F(ClockTree, StepsTheFrequencyUpAtMostDoublingWith50usSettling) {

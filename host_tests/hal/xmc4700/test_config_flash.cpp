@@ -28,7 +28,6 @@ constexpr std::size_t kWords = Xmc4700ConfigFlash::kBankBytes / 4U;
 
 using emulator::FlashModel;
 
-
 /// The writes that went to the flash's command area or the two sectors.
 std::vector<std::pair<std::uintptr_t, std::uint32_t>> flash_writes() {
   std::vector<std::pair<std::uintptr_t, std::uint32_t>> w;
@@ -143,7 +142,7 @@ TEST_F(ConfigFlashTest, ProtectedSectorReportsFailureAndTheSequenceIsAborted) {
   const auto w = flash_writes();
   ASSERT_GE(w.size(), 2U);
   EXPECT_EQ(w[w.size() - 2], (std::pair<std::uintptr_t, std::uint32_t>{f::kCmd5554, 0xF0}));  // reset to read
-  EXPECT_EQ(w.back(), (std::pair<std::uintptr_t, std::uint32_t>{f::kCmd5554, 0xF5}));          // clear status
+  EXPECT_EQ(w.back(), (std::pair<std::uintptr_t, std::uint32_t>{f::kCmd5554, 0xF5}));         // clear status
   EXPECT_EQ(model.sector[0][0], 0xFFFFFFFFU);
 }
 

@@ -29,9 +29,14 @@ using Handshake = Dwc2Model::Handshake;
 
 std::array<std::uint8_t, 8> setup(std::uint8_t type, std::uint8_t req, std::uint16_t value, std::uint16_t index,
                                   std::uint16_t length) {
-  return {type, req, static_cast<std::uint8_t>(value), static_cast<std::uint8_t>(value >> 8),
-          static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-          static_cast<std::uint8_t>(length), static_cast<std::uint8_t>(length >> 8)};
+  return {type,
+          req,
+          static_cast<std::uint8_t>(value),
+          static_cast<std::uint8_t>(value >> 8),
+          static_cast<std::uint8_t>(index),
+          static_cast<std::uint8_t>(index >> 8),
+          static_cast<std::uint8_t>(length),
+          static_cast<std::uint8_t>(length >> 8)};
 }
 
 class Usb0Test : public ::testing::Test {
@@ -155,7 +160,7 @@ TEST_F(Usb0Test, InitResetsTheCoreAndForcesFullSpeedDeviceMode) {
   auto& rf = RegisterFile::get();
   EXPECT_EQ(model.core_resets, 1U);
   EXPECT_EQ(rf.peek(0x5004000CU) & ((1U << 30) | (1U << 6)), (1U << 30) | (1U << 6));  // ForceDevMode, PHYSel
-  EXPECT_EQ(rf.peek(0x50040800U) & 3U, 3U);                                         // DevSpd full speed 48 MHz
+  EXPECT_EQ(rf.peek(0x50040800U) & 3U, 3U);                                            // DevSpd full speed 48 MHz
   // 25 ms for the forced device mode to take effect, after GUSBCFG and before DCFG.
   long gusbcfg = rf.first_write(0x5004000CU), dcfg = rf.first_write(0x50040800U), waited = -1;
   for (long i = gusbcfg; i < dcfg && i >= 0; ++i) {
@@ -163,8 +168,8 @@ TEST_F(Usb0Test, InitResetsTheCoreAndForcesFullSpeedDeviceMode) {
     if (a.kind == emulator::Access::Kind::kDelay && a.value >= 25000U) waited = i;
   }
   EXPECT_NE(waited, -1);
-  EXPECT_EQ(rf.peek(0x50040008U) & 1U, 1U);                                         // global interrupt mask
-  EXPECT_EQ(rf.peek(0x50040008U) & (1U << 5), 0U);                                  // no DMA: slave mode
+  EXPECT_EQ(rf.peek(0x50040008U) & 1U, 1U);         // global interrupt mask
+  EXPECT_EQ(rf.peek(0x50040008U) & (1U << 5), 0U);  // no DMA: slave mode
   EXPECT_TRUE(model.pulled_up());
   EXPECT_EQ(dev.state(), Usb0State::kPowered);
   // USB0 released from reset (PR2 bit 7) and the PHY and VBUS comparators powered.
@@ -241,8 +246,8 @@ TEST_F(Usb0Test, DescriptorsArriveAsTheClassBuildsThem) {
   EXPECT_EQ(*dev_desc, std::vector<std::uint8_t>(cdc.device_descriptor().begin(), cdc.device_descriptor().end()));
   const auto conf = control_in(setup(0x80, 6, 0x0200, 0, 255));  // 75 bytes: a 64-byte and an 11-byte packet
   ASSERT_TRUE(conf.has_value());
-  EXPECT_EQ(*conf, std::vector<std::uint8_t>(cdc.configuration_descriptor().begin(),
-                                             cdc.configuration_descriptor().end()));
+  EXPECT_EQ(*conf,
+            std::vector<std::uint8_t>(cdc.configuration_descriptor().begin(), cdc.configuration_descriptor().end()));
 }
 
 TEST_F(Usb0Test, ControlReadEndingOnAPacketBoundaryGetsAZeroLengthPacket) {

@@ -77,12 +77,12 @@ TEST_F(Uart, InitProgramsAsc8N1AtTheComputedDivider) {
   ASSERT_EQ(uart.init(kConfig), UartStatus::kOk);
   auto& rf = RegisterFile::get();
   const UartDivider d = uart_divider(144'000'000U, 115200U);
-  EXPECT_EQ(rf.peek(kBase + 0x10U), (2U << 14U) | d.step);                        // FDR fractional
-  EXPECT_EQ(rf.peek(kBase + 0x14U), (15U << 10U) | (d.pdiv << 16U));               // BRG: 16 quanta
+  EXPECT_EQ(rf.peek(kBase + 0x10U), (2U << 14U) | d.step);                                 // FDR fractional
+  EXPECT_EQ(rf.peek(kBase + 0x14U), (15U << 10U) | (d.pdiv << 16U));                       // BRG: 16 quanta
   EXPECT_EQ(rf.peek(kBase + 0x34U), (1U << 1U) | (1U << 8U) | (7U << 16U) | (7U << 24U));  // SCTR
-  EXPECT_EQ(rf.peek(kBase + 0x40U), 2U);                                           // CCR: ASC
-  EXPECT_EQ(rf.peek(kBase + 0x1CU) & 7U, 3U);                                      // DX0CR.DSEL
-  EXPECT_EQ(rf.writes_to(0x50004420U), std::vector<std::uint32_t>{1U << 7U});      // PRCLR1: USIC1
+  EXPECT_EQ(rf.peek(kBase + 0x40U), 2U);                                                   // CCR: ASC
+  EXPECT_EQ(rf.peek(kBase + 0x1CU) & 7U, 3U);                                              // DX0CR.DSEL
+  EXPECT_EQ(rf.writes_to(0x50004420U), std::vector<std::uint32_t>{1U << 7U});              // PRCLR1: USIC1
   // TX pin P0.5 push-pull ALT2 = PC 0x12 in IOCR4 byte 1.
   EXPECT_EQ((rf.peek(0x48028014U) >> 11U) & 0x1FU, 0x12U);
   // The channel is switched to ASC only after it is configured.

@@ -20,10 +20,10 @@ TEST_F(Wdt, StartClocksReleasesAndSetsTheUpperBoundFromFofi) {
   ASSERT_TRUE(wd.started());
   EXPECT_EQ(rf.writes_to(0x50004604U), std::vector<std::uint32_t>{1U << 5U});  // CLKSET.WDTCEN
   EXPECT_EQ(rf.writes_to(0x5000442CU), std::vector<std::uint32_t>{1U << 1U});  // PRCLR2.WDTRS
-  EXPECT_EQ(rf.peek(0x50004624U), 0U);                                          // WDTCLKCR: fOFI / 1
-  EXPECT_EQ(rf.peek(0x50008014U), 250U * 24'000U);                              // WUB: 250 ms at 24 MHz
-  EXPECT_EQ(rf.peek(0x50008010U), 0U);                                          // WLB: no window
-  EXPECT_EQ(rf.peek(0x50008004U) & 1U, 1U);                                     // CTR.ENB
+  EXPECT_EQ(rf.peek(0x50004624U), 0U);                                         // WDTCLKCR: fOFI / 1
+  EXPECT_EQ(rf.peek(0x50008014U), 250U * 24'000U);                             // WUB: 250 ms at 24 MHz
+  EXPECT_EQ(rf.peek(0x50008010U), 0U);                                         // WLB: no window
+  EXPECT_EQ(rf.peek(0x50008004U) & 1U, 1U);                                    // CTR.ENB
   // Enabled only after the bounds are written.
   EXPECT_LT(rf.first_write(0x50008014U), rf.first_write(0x50008004U));
 }

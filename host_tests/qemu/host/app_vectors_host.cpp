@@ -19,7 +19,8 @@
 namespace radavoid::test::app_vectors {
 namespace {
 
-void put_event(std::vector<std::uint8_t>& out, EventKind kind, std::uint64_t t_us, std::span<const std::uint8_t> payload) {
+void put_event(std::vector<std::uint8_t>& out, EventKind kind, std::uint64_t t_us,
+               std::span<const std::uint8_t> payload) {
   std::array<std::uint8_t, 16> h{};
   Writer w(h);
   w.u8(static_cast<std::uint8_t>(kind));
@@ -61,7 +62,8 @@ class VectorSink final : public ByteSink {
 
 struct HostEnv {
   hal::emulated::EmulatedClock clock;
-  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar = std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
+  std::unique_ptr<hal::emulated::EmulatedRadarFrontEnd> radar =
+      std::make_unique<hal::emulated::EmulatedRadarFrontEnd>();
   hal::emulated::EmulatedSerialPort fc_port{512, 512};  // the same sizes as the QEMU image's rings
   hal::emulated::EmulatedSerialPort log_port{4096, 16};
 
@@ -192,14 +194,36 @@ class Comparer {
       same(t + " abs_velocity_valid", static_cast<int>(x.abs_velocity_valid), static_cast<int>(y.abs_velocity_valid));
       same(t + " age", x.age_frames, y.age_frames);
       same(t + " misses", x.misses, y.misses);
-      const float xa[] = {x.x_m, x.y_m, x.vx_mps, x.vy_mps, x.vx_abs_mps, x.vy_abs_mps,
-                          x.pos_cov_m2[0][0], x.pos_cov_m2[0][1], x.pos_cov_m2[1][0], x.pos_cov_m2[1][1],
-                          x.vel_cov_m2ps2[0][0], x.vel_cov_m2ps2[0][1], x.vel_cov_m2ps2[1][0], x.vel_cov_m2ps2[1][1]};
-      const float ya[] = {y.x_m, y.y_m, y.vx_mps, y.vy_mps, y.vx_abs_mps, y.vy_abs_mps,
-                          y.pos_cov_m2[0][0], y.pos_cov_m2[0][1], y.pos_cov_m2[1][0], y.pos_cov_m2[1][1],
-                          y.vel_cov_m2ps2[0][0], y.vel_cov_m2ps2[0][1], y.vel_cov_m2ps2[1][0], y.vel_cov_m2ps2[1][1]};
-      static const char* const kNames[] = {"x_m", "y_m", "vx_mps", "vy_mps", "vx_abs_mps", "vy_abs_mps",
-                                           "pos_cov_xx", "pos_cov_xy", "pos_cov_yx", "pos_cov_yy",
+      const float xa[] = {x.x_m,
+                          x.y_m,
+                          x.vx_mps,
+                          x.vy_mps,
+                          x.vx_abs_mps,
+                          x.vy_abs_mps,
+                          x.pos_cov_m2[0][0],
+                          x.pos_cov_m2[0][1],
+                          x.pos_cov_m2[1][0],
+                          x.pos_cov_m2[1][1],
+                          x.vel_cov_m2ps2[0][0],
+                          x.vel_cov_m2ps2[0][1],
+                          x.vel_cov_m2ps2[1][0],
+                          x.vel_cov_m2ps2[1][1]};
+      const float ya[] = {y.x_m,
+                          y.y_m,
+                          y.vx_mps,
+                          y.vy_mps,
+                          y.vx_abs_mps,
+                          y.vy_abs_mps,
+                          y.pos_cov_m2[0][0],
+                          y.pos_cov_m2[0][1],
+                          y.pos_cov_m2[1][0],
+                          y.pos_cov_m2[1][1],
+                          y.vel_cov_m2ps2[0][0],
+                          y.vel_cov_m2ps2[0][1],
+                          y.vel_cov_m2ps2[1][0],
+                          y.vel_cov_m2ps2[1][1]};
+      static const char* const kNames[] = {"x_m",        "y_m",        "vx_mps",     "vy_mps",     "vx_abs_mps",
+                                           "vy_abs_mps", "pos_cov_xx", "pos_cov_xy", "pos_cov_yx", "pos_cov_yy",
                                            "vel_cov_xx", "vel_cov_xy", "vel_cov_yx", "vel_cov_yy"};
       for (std::size_t k = 0; k < std::size(xa); ++k) {
         if (std::bit_cast<std::uint32_t>(xa[k]) != std::bit_cast<std::uint32_t>(ya[k])) ++rep_.track_floats_not_bitwise;
@@ -321,8 +345,8 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
 
 bool run_on_host(const std::vector<std::uint8_t>& stimulus, std::vector<std::uint8_t>& results, std::string& error) {
   auto env = std::make_unique<HostEnv>();
-  auto app = std::make_unique<fw::Application>(
-      fw::AppPorts{*env->radar, env->fc_port, &env->log_port, env->clock, nullptr});
+  auto app =
+      std::make_unique<fw::Application>(fw::AppPorts{*env->radar, env->fc_port, &env->log_port, env->clock, nullptr});
   auto ws = std::make_unique<Workspace>();
   VectorSource in(stimulus);
   results.clear();
@@ -360,7 +384,8 @@ bool perturb_frame(const std::vector<std::uint8_t>& stimulus, std::uint32_t fram
     pos += 16;
     if (kind == EventKind::kFrame && frame++ == frame_index) {
       // Flip bit 0 of every code (a 12-bit code stays a 12-bit code).
-      for (std::size_t i = 0; i + 1 < n; i += 2) perturbed[pos + i] = static_cast<std::uint8_t>(perturbed[pos + i] ^ 0x01U);
+      for (std::size_t i = 0; i + 1 < n; i += 2)
+        perturbed[pos + i] = static_cast<std::uint8_t>(perturbed[pos + i] ^ 0x01U);
       return true;
     }
     pos += n;

@@ -30,7 +30,6 @@ bool run_on_host(const std::vector<std::uint8_t>& stimulus, std::vector<std::uin
 bool perturb_frame(const std::vector<std::uint8_t>& stimulus, std::uint32_t frame_index,
                    std::vector<std::uint8_t>& perturbed, std::string& error);
 
-
 struct CompareReport {
   bool equal = false;
   std::vector<std::string> mismatches;  ///< the first few, one line each

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     const char* out = option(argc, argv, "--out");
     if (out == nullptr) return usage();
     GenerateOptions o;
-    if (const char* f = option(argc, argv, "--frames")) o.frames = static_cast<std::uint32_t>(std::strtoul(f, nullptr, 10));
+    if (const char* f = option(argc, argv, "--frames"))
+      o.frames = static_cast<std::uint32_t>(std::strtoul(f, nullptr, 10));
     if (const char* s = option(argc, argv, "--seed")) o.seed = std::strtoull(s, nullptr, 10);
     std::vector<std::uint8_t> stimulus;
     if (!generate_stimulus(o, stimulus, error) || !write_file(out, stimulus)) {
@@ -115,10 +116,10 @@ int main(int argc, char** argv) {
         r.frames, r.detections, r.confirmed_track_frames, r.valid_commands, r.avoiding_frames,
         static_cast<unsigned long long>(r.fc_bytes), static_cast<unsigned long long>(r.log_bytes),
         r.log_identical ? "identical" : "differs");
-    std::printf("compare: largest difference (must be 0): tracks %.3g, commands %.3g; "
-                "%u track values not bit-identical\n",
-                static_cast<double>(r.max_track_diff), static_cast<double>(r.max_command_diff),
-                r.track_floats_not_bitwise);
+    std::printf(
+        "compare: largest difference (must be 0): tracks %.3g, commands %.3g; "
+        "%u track values not bit-identical\n",
+        static_cast<double>(r.max_track_diff), static_cast<double>(r.max_command_diff), r.track_floats_not_bitwise);
     for (const std::string& m : r.mismatches) std::printf("MISMATCH %s\n", m.c_str());
     if (!r.equal) {
       std::printf("compare: the Cortex-M4F build DIFFERS from the host build\n");

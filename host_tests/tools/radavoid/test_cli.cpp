@@ -5,8 +5,8 @@
 namespace radavoid::tools {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {{"port", true, "DEV", "device"}, {"baud", true, "B", "rate"},
-                                        {"verbose", false, "", "more output"}};
+const std::vector<OptionSpec> kSpecs = {
+    {"port", true, "DEV", "device"}, {"baud", true, "B", "rate"}, {"verbose", false, "", "more output"}};
 
 TEST(Cli, ParsesValuesFlagsAndEqualsForm) {
   const char* argv[] = {"radavoid", "capture", "--port", "/dev/ttyUSB0", "--baud=230400", "--verbose", "dir"};

@@ -47,8 +47,8 @@ TEST(OdaCsv, ReordersIntoTheFirmwareLayoutAndRestoresTheBias) {
 TEST(OdaCsv, BadRowsAreReportedAndSkipped) {
   std::string short_row = row(1.0e9, 32);
   short_row.resize(short_row.rfind(','));  // one value missing
-  std::istringstream in(row(0.0, 32) + "\n" + short_row + "\n" + row(2.0e9, 64) + "\n" + "5,abc\n" +
-                        row(3.0e9, 32) + "\n");
+  std::istringstream in(row(0.0, 32) + "\n" + short_row + "\n" + row(2.0e9, 64) + "\n" + "5,abc\n" + row(3.0e9, 32) +
+                        "\n");
   OdaCsvReader reader(in, 16);
   std::vector<std::uint16_t> codes;
   std::uint64_t t_us = 0;

@@ -19,7 +19,7 @@ fw::config::FirmwareConfig sim_config() {
 
 TEST(Soak, EveryFaultKindIsDetectedAndNoInvariantIsViolated) {
   SoakOptions o;
-  o.frames = 1800;    // at most 160 frames per trial: every fault kind at least once
+  o.frames = 1800;      // at most 160 frames per trial: every fault kind at least once
   o.max_trial_s = 8.0;  // the fault is over by 5.7 s; streaming resumes within about 1.5 s
   o.seed = 3;
   SoakReport r;

@@ -103,8 +103,8 @@ inline double mean_power(const ComplexFrame& f, std::size_t rx) {
 /// One frame of `scene` with a fresh synthesizer.
 inline std::vector<std::uint16_t> frame_of(const Scene& scene, const SimParams& params,
                                            const hal::RadarConfig& radar = {},
-                                           const VehicleState& vehicle = vehicle_at_origin(),
-                                           std::uint64_t seed = 1, FrameStats* stats_out = nullptr) {
+                                           const VehicleState& vehicle = vehicle_at_origin(), std::uint64_t seed = 1,
+                                           FrameStats* stats_out = nullptr) {
   IfSynthesizer synth;
   std::vector<std::uint16_t> codes(hal::frame_code_count(radar));
   FrameStats stats{};

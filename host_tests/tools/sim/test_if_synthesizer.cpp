@@ -16,8 +16,8 @@ const hal::RadarConfig kRadar{};  // 16 x 64, 213 333 Hz, 300 us chirp, 500 us P
 const double kSlope = 200e6 / 300e-6;
 const double kFs = 213333.0;
 const double kPrt = 500e-6;
-const double kLambda0 = kC / 24.025e9;          // carrier at the ramp start (sample 0)
-const double kLambdaCenter = kC / 24.125e9;     // radar equation
+const double kLambda0 = kC / 24.025e9;       // carrier at the ramp start (sample 0)
+const double kLambdaCenter = kC / 24.125e9;  // radar equation
 // The phase of a whole chirp (a correlation over its samples) sees the carrier
 // at the mean sample instant (N - 1) / (2 fs): 98 MHz above the ramp start.
 const double kLambdaMidChirp = kC / (24.025e9 + kSlope * 31.5 / kFs);
@@ -204,7 +204,8 @@ TEST(IfSynthesizer, ThermalNoiseFollowsTheNoiseFigure) {
   const auto codes = frame_of(Scene{}, p, radar);
   // sigma per channel = chain gain * sqrt(k T0 F fs R) in volts; plus quantisation (1/12 LSB^2)
   const double k_b = 1.380649e-23;
-  const double sigma_v = std::pow(10.0, 26.0 / 20.0) * 128.0 * std::sqrt(k_b * 290.0 * std::pow(10.0, 1.2) * kFs * 50.0);
+  const double sigma_v =
+      std::pow(10.0, 26.0 / 20.0) * 128.0 * std::sqrt(k_b * 290.0 * std::pow(10.0, 1.2) * kFs * 50.0);
   const double sigma_codes = std::sqrt(std::pow(sigma_v * 4096.0 / 3.3, 2.0) + 1.0 / 12.0);
   double sum = 0.0;
   double sum2 = 0.0;

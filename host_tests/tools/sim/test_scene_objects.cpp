@@ -40,15 +40,16 @@ TEST(Pole, ScatteringPointsLieOnTheVisibleSurface) {
   std::vector<Scatterer> points;
   const Vec3 radar{0.0, 0.0, 1.0};
   synth.point_scatterers(scene, 0.0, radar, points);
-  ASSERT_EQ(points.size(), std::size_t{1 + clean_params().pole_points_around * clean_params().pole_points_up});  // glint + diffuse
+  ASSERT_EQ(points.size(),
+            std::size_t{1 + clean_params().pole_points_around * clean_params().pole_points_up});  // glint + diffuse
   const Vec3 centre{4.0, 1.0, 0.0};
   const Vec3 to_radar{radar.x - centre.x, radar.y - centre.y, 0.0};
   double nearest = 1e9;
   double rcs_sum = 0.0;
   for (const auto& p : points) {
     const Vec3 r{p.position_m.x - centre.x, p.position_m.y - centre.y, 0.0};
-    EXPECT_NEAR(norm(r), 0.25, 1e-9);              // on the cylinder
-    EXPECT_GT(dot(r, to_radar), 0.0);              // on the side facing the radar
+    EXPECT_NEAR(norm(r), 0.25, 1e-9);  // on the cylinder
+    EXPECT_GT(dot(r, to_radar), 0.0);  // on the side facing the radar
     EXPECT_GE(p.position_m.z, 0.0);
     EXPECT_LE(p.position_m.z, 2.0);
     nearest = std::min(nearest, std::hypot(p.position_m.x - radar.x, p.position_m.y - radar.y));
@@ -94,8 +95,8 @@ TEST(Person, LimbsSwingAsPendulumsAtTheStrideFrequency) {
   scene.people.push_back({3.0, 0.0, v_mps, 0.0, 0.0});
   std::vector<Scatterer> pts;
   synth.point_scatterers(scene, 0.0, {0.0, 0.0, 1.0}, pts);  // gait phase 0: limbs vertical, swinging fastest
-  ASSERT_EQ(pts.size(), 6U);                                   // torso, head, two arms, two legs
-  EXPECT_NEAR(pts[0].velocity_mps.x, v_mps, 1e-12);           // the torso walks
+  ASSERT_EQ(pts.size(), 6U);                                 // torso, head, two arms, two legs
+  EXPECT_NEAR(pts[0].velocity_mps.x, v_mps, 1e-12);          // the torso walks
   const double omega = 2.0 * kPi * params.person.stride_frequency_hz;
   const double leg_tip_speed = 0.28 * params.person.height_m * params.person.leg_swing_deg * kDeg * omega;
   const double arm_tip_speed = 0.30 * params.person.height_m * params.person.arm_swing_deg * kDeg * omega;
@@ -131,7 +132,8 @@ double doppler_spread(const ComplexFrame& f, double r_m) {
     spec[b] = std::norm(acc);
     total += spec[b];
   }
-  const auto peak = static_cast<std::size_t>(std::max_element(spec.begin(), spec.begin() + static_cast<std::ptrdiff_t>(f.chirps)) - spec.begin());
+  const auto peak = static_cast<std::size_t>(
+      std::max_element(spec.begin(), spec.begin() + static_cast<std::ptrdiff_t>(f.chirps)) - spec.begin());
   const std::size_t n = f.chirps;
   const double main = spec[peak] + spec[(peak + 1) % n] + spec[(peak + n - 1) % n];
   return (total - main) / total;
@@ -166,8 +168,8 @@ TEST(Wall, SpecularReturnIsTheMirrorImageOfTheRadar) {
   // The echo of a plane is a one-way link to the radar's image at 2 d (Friis), times |Gamma|^2.
   const double pt_w = 1e-3 * std::pow(10.0, 1.1);
   const double g = std::pow(10.0, 1.2);
-  const double pr_w = pt_w * g * g * gamma * gamma * kLambdaCenter * kLambdaCenter /
-                      std::pow(4.0 * kPi * 2.0 * d_m, 2.0);
+  const double pr_w =
+      pt_w * g * g * gamma * gamma * kLambdaCenter * kLambdaCenter / std::pow(4.0 * kPi * 2.0 * d_m, 2.0);
   const double amplitude = std::sqrt(2.0 * 50.0 * pr_w) * std::pow(10.0, 26.0 / 20.0) * 4096.0 / 3.3;
   EXPECT_NEAR(std::sqrt(mean_power(f, 0)), amplitude, 0.01 * amplitude);
   const double expected_hz = 2.0 * d_m * kSlope / kC;
@@ -182,8 +184,8 @@ TEST(Wall, DiffuseCellsAddAReturnSpreadAlongTheWall) {
   ASSERT_EQ(synth.configure(kRadar, p, 1), SimStatus::kOk);
   std::vector<Scatterer> cells;
   synth.clutter_cells(scene, 0.0, {0.0, 0.0, 1.0}, 0.0, cells);
-  const std::size_t expected = static_cast<std::size_t>(std::ceil(4.0 / p.clutter.wall_cell_m) *
-                                                        std::ceil(2.5 / p.clutter.wall_cell_m));
+  const std::size_t expected =
+      static_cast<std::size_t>(std::ceil(4.0 / p.clutter.wall_cell_m) * std::ceil(2.5 / p.clutter.wall_cell_m));
   ASSERT_EQ(cells.size(), expected);  // floor off: all cells are wall cells
   for (const auto& c : cells) {
     EXPECT_NEAR(c.position_m.x, 3.0, 1e-12);
@@ -279,7 +281,7 @@ TEST(Occlusion, PoleBehindAPoleIsHidden) {
   Scene offset = front;
   offset.poles.push_back({6.0, 1.5, 0.25, 2.0, 1.0, 0.0, 0.0});
   const SimParams p = clean_params();
-  EXPECT_EQ(frame_of(both, p), frame_of(front, p));   // the rear pole's echo is entirely in the shadow
+  EXPECT_EQ(frame_of(both, p), frame_of(front, p));    // the rear pole's echo is entirely in the shadow
   EXPECT_NE(frame_of(offset, p), frame_of(front, p));  // out of the shadow it is seen
   SimParams no_occlusion = p;
   no_occlusion.occlusion_enabled = false;

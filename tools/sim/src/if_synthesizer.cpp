@@ -19,10 +19,18 @@ constexpr double kMinRange_m = 0.05;  ///< closer than this is inside the radar:
 constexpr double kNegligible_codes = 1e-3;
 constexpr double kFourPiCubed = 4.0 * kPi * 4.0 * kPi * 4.0 * kPi;
 
-[[nodiscard]] double db_to_power(double db) noexcept { return std::pow(10.0, db / 10.0); }
-[[nodiscard]] double db_to_amplitude(double db) noexcept { return std::pow(10.0, db / 20.0); }
-[[nodiscard]] bool finite(double v) noexcept { return std::isfinite(v); }
-[[nodiscard]] bool finite(const Vec3& v) noexcept { return finite(v.x) && finite(v.y) && finite(v.z); }
+[[nodiscard]] double db_to_power(double db) noexcept {
+  return std::pow(10.0, db / 10.0);
+}
+[[nodiscard]] double db_to_amplitude(double db) noexcept {
+  return std::pow(10.0, db / 20.0);
+}
+[[nodiscard]] bool finite(double v) noexcept {
+  return std::isfinite(v);
+}
+[[nodiscard]] bool finite(const Vec3& v) noexcept {
+  return finite(v.x) && finite(v.y) && finite(v.z);
+}
 
 // Rotations of a vector about the arena axes (right-handed, counter-clockwise positive).
 [[nodiscard]] Vec3 rot_x(Vec3 v, double a) noexcept {
@@ -52,9 +60,13 @@ constexpr double kFourPiCubed = 4.0 * kPi * 4.0 * kPi * 4.0 * kPi;
 }
 
 /// 2 pi frac(f * t): the phase of f * t cycles, reduced to [0, 2 pi) (cheaper than fmod).
-[[nodiscard]] inline double cycles_to_phase(double cycles) noexcept { return kTwoPi * (cycles - std::floor(cycles)); }
+[[nodiscard]] inline double cycles_to_phase(double cycles) noexcept {
+  return kTwoPi * (cycles - std::floor(cycles));
+}
 
-[[nodiscard]] bool is_power_of_two(std::uint32_t v) noexcept { return v != 0 && (v & (v - 1U)) == 0; }
+[[nodiscard]] bool is_power_of_two(std::uint32_t v) noexcept {
+  return v != 0 && (v & (v - 1U)) == 0;
+}
 
 /// Exponentially distributed (mean 1) power and uniform phase: a Rayleigh clutter cell.
 struct CellDraw {
@@ -78,15 +90,41 @@ struct CellDraw {
   const auto& r = p.receiver;
   const auto& c = p.clutter;
   const auto& h = p.person;
-  const double values[] = {m.forward_offset_m, m.up_offset_m, m.tilt_up_deg, m.rx_spacing_m,
-                           a.hpbw_azimuth_deg, a.hpbw_elevation_deg, a.peak_gain_dbi, a.sidelobe_floor_db,
-                           a.back_floor_db, r.tx_power_dbm, r.conversion_gain_db, r.baseband_gain_db,
-                           r.noise_figure_db, r.noise_temperature_k, r.reference_impedance_ohm, r.adc_reference_v,
-                           r.if_bias_v, r.adc_noise_rms_codes, c.floor_gamma_db, c.floor_cell_m,
-                           c.floor_max_range_m, c.wall_gamma_db, c.wall_cell_m, c.wall_max_range_m,
-                           h.torso_rcs_m2, h.head_rcs_m2, h.arm_rcs_m2, h.leg_rcs_m2, h.height_m,
-                           h.stride_frequency_hz, h.nominal_speed_mps, h.leg_swing_deg, h.arm_swing_deg,
-                           p.pole_point_spacing_up_m, p.pole_diffuse_fraction};
+  const double values[] = {m.forward_offset_m,
+                           m.up_offset_m,
+                           m.tilt_up_deg,
+                           m.rx_spacing_m,
+                           a.hpbw_azimuth_deg,
+                           a.hpbw_elevation_deg,
+                           a.peak_gain_dbi,
+                           a.sidelobe_floor_db,
+                           a.back_floor_db,
+                           r.tx_power_dbm,
+                           r.conversion_gain_db,
+                           r.baseband_gain_db,
+                           r.noise_figure_db,
+                           r.noise_temperature_k,
+                           r.reference_impedance_ohm,
+                           r.adc_reference_v,
+                           r.if_bias_v,
+                           r.adc_noise_rms_codes,
+                           c.floor_gamma_db,
+                           c.floor_cell_m,
+                           c.floor_max_range_m,
+                           c.wall_gamma_db,
+                           c.wall_cell_m,
+                           c.wall_max_range_m,
+                           h.torso_rcs_m2,
+                           h.head_rcs_m2,
+                           h.arm_rcs_m2,
+                           h.leg_rcs_m2,
+                           h.height_m,
+                           h.stride_frequency_hz,
+                           h.nominal_speed_mps,
+                           h.leg_swing_deg,
+                           h.arm_swing_deg,
+                           p.pole_point_spacing_up_m,
+                           p.pole_diffuse_fraction};
   for (double v : values) {
     if (!finite(v)) return false;
   }
@@ -114,13 +152,13 @@ struct CellDraw {
     return false;
   }
   if (!is_power_of_two(c.oversampling) || c.oversampling > 64) return false;
-  if (h.torso_rcs_m2 < 0.0 || h.head_rcs_m2 < 0.0 || h.arm_rcs_m2 < 0.0 || h.leg_rcs_m2 < 0.0 ||
-      h.height_m <= 0.0 || h.stride_frequency_hz < 0.0 || h.nominal_speed_mps <= 0.0) {
+  if (h.torso_rcs_m2 < 0.0 || h.head_rcs_m2 < 0.0 || h.arm_rcs_m2 < 0.0 || h.leg_rcs_m2 < 0.0 || h.height_m <= 0.0 ||
+      h.stride_frequency_hz < 0.0 || h.nominal_speed_mps <= 0.0) {
     return false;
   }
   if (p.pole_points_around < 1 || p.pole_points_around > kMaxPolePointsAround || p.pole_points_up < 1 ||
-      p.pole_points_up > kMaxPolePointsUp || p.pole_point_spacing_up_m < 0.0 ||
-      p.pole_diffuse_fraction < 0.0 || p.pole_diffuse_fraction > 1.0) {
+      p.pole_points_up > kMaxPolePointsUp || p.pole_point_spacing_up_m < 0.0 || p.pole_diffuse_fraction < 0.0 ||
+      p.pole_diffuse_fraction > 1.0) {
     return false;
   }
   return true;
@@ -244,7 +282,9 @@ SimStatus IfSynthesizer::apply_radar_config(const hal::RadarConfig& radar) {
   return SimStatus::kOk;
 }
 
-double IfSynthesizer::frame_period_s() const noexcept { return static_cast<double>(radar_.frame_period_ms) * 1e-3; }
+double IfSynthesizer::frame_period_s() const noexcept {
+  return static_cast<double>(radar_.frame_period_ms) * 1e-3;
+}
 
 double IfSynthesizer::antenna_gain(const Vec3& u) const noexcept {
   if (u.x <= 0.0) return back_floor_;
@@ -277,8 +317,8 @@ bool IfSynthesizer::echo(const RadarPose& pose, const Scatterer& s, EchoPair& ou
   const Vec3 u_tx = (1.0 / r_tx) * to_tx;
   const Vec3 rel_v = s.velocity_mps - pose.velocity_mps;
   const double g = antenna_gain({dot(u_tx, pose.axis_x), dot(u_tx, pose.axis_y), dot(u_tx, pose.axis_z)});
-  const double common = tx_power_w_ * peak_gain_ * peak_gain_ * g * g * lambda_center_m_ * lambda_center_m_ *
-                        s.rcs_m2 / (kFourPiCubed * r_tx * r_tx);
+  const double common = tx_power_w_ * peak_gain_ * peak_gain_ * g * g * lambda_center_m_ * lambda_center_m_ * s.rcs_m2 /
+                        (kFourPiCubed * r_tx * r_tx);
   const double half_spacing_m = 0.5 * params_.mount.rx_spacing_m;
   const double rx_offsets_m[2] = {half_spacing_m, -half_spacing_m};  // RX1 left (+y), RX2 right
   const double tx_rate = dot(u_tx, rel_v);
@@ -329,8 +369,12 @@ void IfSynthesizer::point_scatterers(const Scene& scene, double t_s, const Vec3&
     const double z_high = std::max(pole.height_m - 0.05, z_low);
     const double z_glint = std::clamp(radar_position_m.z, z_low, z_high);
     const auto pole_index = static_cast<std::int32_t>(&pole - scene.poles.data());
-    out.push_back({{cx + pole.radius_m * ux, cy + pole.radius_m * uy, z_glint}, velocity,
-                   pole.rcs_m2 * (1.0 - diffuse), 0.0, pole_index, -1});
+    out.push_back({{cx + pole.radius_m * ux, cy + pole.radius_m * uy, z_glint},
+                   velocity,
+                   pole.rcs_m2 * (1.0 - diffuse),
+                   0.0,
+                   pole_index,
+                   -1});
     if (diffuse <= 0.0) continue;
     for (std::uint32_t j = 0; j < n_up; ++j) {
       const double offset =
@@ -369,18 +413,18 @@ void IfSynthesizer::point_scatterers(const Scene& scene, double t_s, const Vec3&
       double rcs;
     };
     const Limb limbs[] = {
-        {0.82 * h, 0.20, 0.30 * h, hp.arm_swing_deg * kDegToRad * swing, -1.0, hp.arm_rcs_m2},  // left arm
-        {0.82 * h, -0.20, 0.30 * h, hp.arm_swing_deg * kDegToRad * swing, 1.0, hp.arm_rcs_m2},  // right arm
-        {0.53 * h, 0.10, 0.28 * h, hp.leg_swing_deg * kDegToRad * swing, 1.0, hp.leg_rcs_m2},   // left leg
-        {0.53 * h, -0.10, 0.28 * h, hp.leg_swing_deg * kDegToRad * swing, -1.0, hp.leg_rcs_m2}, // right leg
+        {0.82 * h, 0.20, 0.30 * h, hp.arm_swing_deg * kDegToRad * swing, -1.0, hp.arm_rcs_m2},   // left arm
+        {0.82 * h, -0.20, 0.30 * h, hp.arm_swing_deg * kDegToRad * swing, 1.0, hp.arm_rcs_m2},   // right arm
+        {0.53 * h, 0.10, 0.28 * h, hp.leg_swing_deg * kDegToRad * swing, 1.0, hp.leg_rcs_m2},    // left leg
+        {0.53 * h, -0.10, 0.28 * h, hp.leg_swing_deg * kDegToRad * swing, -1.0, hp.leg_rcs_m2},  // right leg
     };
     for (const auto& limb : limbs) {
       const double angle = limb.sign * limb.amplitude_rad * std::sin(gait);
       const double rate = limb.sign * limb.amplitude_rad * omega * std::cos(gait);
       const Vec3 pivot = body + limb.side * left + Vec3{0.0, 0.0, limb.pivot_height};
       const Vec3 pos = pivot + (limb.length * std::sin(angle)) * fwd + Vec3{0.0, 0.0, -limb.length * std::cos(angle)};
-      const Vec3 vel = v + (limb.length * rate * std::cos(angle)) * fwd +
-                       Vec3{0.0, 0.0, limb.length * rate * std::sin(angle)};
+      const Vec3 vel =
+          v + (limb.length * rate * std::cos(angle)) * fwd + Vec3{0.0, 0.0, limb.length * rate * std::sin(angle)};
       out.push_back({pos, vel, limb.rcs, 0.0});
     }
   }
@@ -432,7 +476,8 @@ void IfSynthesizer::clutter_cells(const Scene& scene, double t_s, const Vec3& ra
         const double dy = y - radar_position_m.y;
         const double ground = std::sqrt(dx * dx + dy * dy);
         if (ground > rmax || dx * hx + dy * hy <= 0.0) continue;  // behind the antenna: -70 dB two-way, dropped
-        const double grazing_sin = radar_position_m.z / std::sqrt(ground * ground + radar_position_m.z * radar_position_m.z);
+        const double grazing_sin =
+            radar_position_m.z / std::sqrt(ground * ground + radar_position_m.z * radar_position_m.z);
         out.push_back({{x, y, 0.0}, {}, gamma * grazing_sin * cell * cell * draw.power, draw.phase_rad});
       }
     }
@@ -461,8 +506,12 @@ void IfSynthesizer::clutter_cells(const Scene& scene, double t_s, const Vec3& ra
         const double dist = norm(d);
         if (dist > c.wall_max_range_m || dist < kMinRange_m || d.x * hx + d.y * hy <= 0.0) continue;
         const double cos_incidence = std::abs(-d.x * ey + d.y * ex) / dist;
-        out.push_back({pos, {w.vx_mps, w.vy_mps, 0.0}, wall_gamma * cos_incidence * wcell * wcell * draw.power,
-                       draw.phase_rad, -1, static_cast<std::int32_t>(wall_index - 1)});
+        out.push_back({pos,
+                       {w.vx_mps, w.vy_mps, 0.0},
+                       wall_gamma * cos_incidence * wcell * wcell * draw.power,
+                       draw.phase_rad,
+                       -1,
+                       static_cast<std::int32_t>(wall_index - 1)});
       }
     }
   }
@@ -570,8 +619,8 @@ SimStatus IfSynthesizer::synthesize(const Scene& scene, const VehicleState& vehi
         const double step = cycles_to_phase(f0_hz_ * e.tau_rate[rx] * prt_s);
         std::complex<double> value = std::polar(e.amplitude_codes[rx], phase);
         if (rx == 1) value = cmul(value, rx2_factor_);
-        cell_echoes_.push_back({value, std::polar(1.0, step),
-                                static_cast<std::uint32_t>(bin + static_cast<std::int64_t>(rx * m_bins))});
+        cell_echoes_.push_back(
+            {value, std::polar(1.0, step), static_cast<std::uint32_t>(bin + static_cast<std::int64_t>(rx * m_bins))});
       }
     }
   }

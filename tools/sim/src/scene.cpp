@@ -5,7 +5,9 @@
 
 namespace radavoid::sim {
 
-double norm(Vec3 a) noexcept { return std::sqrt(dot(a, a)); }
+double norm(Vec3 a) noexcept {
+  return std::sqrt(dot(a, a));
+}
 
 Trajectory::Trajectory(std::vector<Vec3> waypoints_m, double speed_mps)
     : waypoints_m_(std::move(waypoints_m)), speed_mps_(speed_mps > 0.0 ? speed_mps : 0.0) {

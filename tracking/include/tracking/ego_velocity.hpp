@@ -37,18 +37,18 @@ struct EgoVelocityConfig {
   float max_radial_velocity_mps = 30.0F;  ///< (0, 300]
 };
 
-enum class [[nodiscard]] EgoVelocityStatus : std::uint8_t {
-  kOk = 0,                ///< estimate valid
-  kInvalidConfig = 1,     ///< init(): a value out of range
-  kNotInitialised = 2,    ///< estimate() before a successful init()
-  kTooFewDetections = 3,  ///< fewer usable detections than min_inliers: estimate invalid
-  kNoConsensus = 4,       ///< no hypothesis reached min_inliers / min_inlier_fraction: invalid
-  kIllConditioned = 5,    ///< bearings too close together (sigma above max_velocity_sigma_mps): invalid
+enum class [[nodiscard]] EgoVelocityStatus : std::uint8_t{
+    kOk = 0,                ///< estimate valid
+    kInvalidConfig = 1,     ///< init(): a value out of range
+    kNotInitialised = 2,    ///< estimate() before a successful init()
+    kTooFewDetections = 3,  ///< fewer usable detections than min_inliers: estimate invalid
+    kNoConsensus = 4,       ///< no hypothesis reached min_inliers / min_inlier_fraction: invalid
+    kIllConditioned = 5,    ///< bearings too close together (sigma above max_velocity_sigma_mps): invalid
 };
 
 struct EgoVelocityEstimate {
-  float vx_mps = 0.0F;  ///< vehicle velocity over ground, body x (forward)
-  float vy_mps = 0.0F;  ///< body y (left)
+  float vx_mps = 0.0F;                                   ///< vehicle velocity over ground, body x (forward)
+  float vy_mps = 0.0F;                                   ///< body y (left)
   float cov_m2ps2[2][2] = {{0.0F, 0.0F}, {0.0F, 0.0F}};  ///< covariance of (vx, vy)
   std::uint8_t inliers = 0;
   std::uint8_t usable = 0;  ///< detections that passed the input checks

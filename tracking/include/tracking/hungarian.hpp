@@ -23,10 +23,10 @@
 
 namespace radavoid::tracking {
 
-enum class [[nodiscard]] AssignmentStatus : std::uint8_t {
-  kOk = 0,           ///< solved; `row_to_col` and `total_cost` are valid
-  kInvalidSize = 1,  ///< rows or cols above the capacity; nothing solved
-  kInvalidCost = 2,  ///< an entry is NaN or -infinity; nothing solved
+enum class [[nodiscard]] AssignmentStatus : std::uint8_t{
+    kOk = 0,           ///< solved; `row_to_col` and `total_cost` are valid
+    kInvalidSize = 1,  ///< rows or cols above the capacity; nothing solved
+    kInvalidCost = 2,  ///< an entry is NaN or -infinity; nothing solved
 };
 
 class AssignmentSolver {

@@ -46,7 +46,7 @@ using MeasurementJacobian = Eigen::Matrix<float, 3, N>;
 
 /// Process-noise and ego-motion inputs of one prediction.
 struct PredictionNoise {
-  float process_psd = 0.0F;              ///< CV: acceleration PSD m^2/s^3; CA: jerk PSD m^2/s^5
+  float process_psd = 0.0F;                  ///< CV: acceleration PSD m^2/s^3; CA: jerk PSD m^2/s^5
   float ego_velocity_variance_m2ps2 = 0.0F;  ///< per axis, uncertainty of the ego velocity used
 };
 

@@ -112,32 +112,34 @@ struct TrackerConfig {
   float max_ego_yaw_rate_rps = 10.0F;
 };
 
-enum class [[nodiscard]] TrackerStatus : std::uint8_t {
-  kOk = 0,               ///< frame processed
-  kInvalidConfig = 1,    ///< init(): a value out of its documented range; the tracker stays unconfigured
-  kNotInitialised = 2,   ///< process() before a successful init(); output empty
-  kBadTimestep = 3,      ///< frame time equal to or up to max_dt_s before the last one: frame rejected, tracks unchanged (output: the previous tracks)
-  kTimeGapReset = 4,     ///< time jumped forward or back by more than max_dt_s: all tracks dropped, frame used as a fresh start
-  kInputRejected = 5,    ///< frame processed, but some detections or the ego motion were rejected (see counters)
+enum class [[nodiscard]] TrackerStatus : std::uint8_t{
+    kOk = 0,              ///< frame processed
+    kInvalidConfig = 1,   ///< init(): a value out of its documented range; the tracker stays unconfigured
+    kNotInitialised = 2,  ///< process() before a successful init(); output empty
+    kBadTimestep = 3,  ///< frame time equal to or up to max_dt_s before the last one: frame rejected, tracks unchanged
+                       ///< (output: the previous tracks)
+    kTimeGapReset =
+        4,  ///< time jumped forward or back by more than max_dt_s: all tracks dropped, frame used as a fresh start
+    kInputRejected = 5,  ///< frame processed, but some detections or the ego motion were rejected (see counters)
 };
 
 /// Counters since init(); they saturate rather than wrap.
 struct TrackerCounters {
   std::uint32_t frames = 0;
-  std::uint32_t frames_rejected_timestep = 0;   ///< zero or negative time step
-  std::uint32_t time_gap_resets = 0;            ///< |dt| > max_dt_s
-  std::uint32_t detections_rejected = 0;        ///< NaN, out-of-range values
-  std::uint32_t detection_count_invalid = 0;    ///< list count above its capacity (clamped)
-  std::uint32_t ego_rejected = 0;               ///< valid flag set but values non-finite or out of range
-  std::uint32_t ego_unknown_frames = 0;         ///< frames predicted without ego motion
+  std::uint32_t frames_rejected_timestep = 0;  ///< zero or negative time step
+  std::uint32_t time_gap_resets = 0;           ///< |dt| > max_dt_s
+  std::uint32_t detections_rejected = 0;       ///< NaN, out-of-range values
+  std::uint32_t detection_count_invalid = 0;   ///< list count above its capacity (clamped)
+  std::uint32_t ego_rejected = 0;              ///< valid flag set but values non-finite or out of range
+  std::uint32_t ego_unknown_frames = 0;        ///< frames predicted without ego motion
   std::uint32_t births = 0;
-  std::uint32_t births_dropped_full = 0;        ///< births refused: kMaxTracks live
+  std::uint32_t births_dropped_full = 0;  ///< births refused: kMaxTracks live
   std::uint32_t confirmations = 0;
   std::uint32_t deaths_covariance = 0;
   std::uint32_t deaths_fov = 0;
   std::uint32_t coasting_outside_fov = 0;  ///< track-frames of confirmed tracks kept outside the view
-  std::uint32_t deaths_merged = 0;              ///< duplicates of another track removed
-  std::uint32_t numerical_failures = 0;         ///< update refused (S not PD / non-finite): treated as a miss or track dropped
+  std::uint32_t deaths_merged = 0;         ///< duplicates of another track removed
+  std::uint32_t numerical_failures = 0;  ///< update refused (S not PD / non-finite): treated as a miss or track dropped
 };
 
 class Tracker {
@@ -180,7 +182,7 @@ class Tracker {
   bool have_time_ = false;
   std::uint64_t last_timestamp_us_ = 0;
   std::uint16_t last_id_ = 0;
-  EgoMotion last_ego_{};        ///< ego motion of the last processed frame (for rejected frames' output)
+  EgoMotion last_ego_{};  ///< ego motion of the last processed frame (for rejected frames' output)
   bool last_ego_known_ = false;
   float last_ego_var_ = 0.0F;
   float frame_ego_var_ = 0.0F;  ///< ego velocity variance of the current frame, m^2/s^2 per axis

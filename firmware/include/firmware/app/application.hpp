@@ -66,20 +66,20 @@ namespace radavoid::fw {
 /// What the application runs on (references to the board's or the emulated HAL).
 struct AppPorts {
   hal::RadarFrontEnd& radar;
-  hal::SerialPort& fc_port;         ///< MSP only
-  hal::SerialPort* log_port;        ///< the log stream; nullptr: no log
+  hal::SerialPort& fc_port;   ///< MSP only
+  hal::SerialPort* log_port;  ///< the log stream; nullptr: no log
   const hal::Clock& clock;
-  hal::Watchdog* watchdog;          ///< nullptr: none (host)
-  StageTap* stage_tap = nullptr;    ///< host fault injection only; nullptr on the board
+  hal::Watchdog* watchdog;        ///< nullptr: none (host)
+  StageTap* stage_tap = nullptr;  ///< host fault injection only; nullptr on the board
   /// The configuration kept in flash (init_from_store, the `save` command);
   /// nullptr: none (then `save` answers kNoStore).
   config::ConfigStore* config_store = nullptr;
 };
 
-enum class [[nodiscard]] AppStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidConfig,  ///< the configuration (or a stage's init) was refused: see the ConfigError
-  kRadarError,     ///< the front end refused its configuration or did not start
+enum class [[nodiscard]] AppStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidConfig,  ///< the configuration (or a stage's init) was refused: see the ConfigError
+    kRadarError,     ///< the front end refused its configuration or did not start
 };
 
 /// The results of the last processed frame (what replay writes to its CSVs).
@@ -88,10 +88,10 @@ struct FrameResult {
   dsp::DetectorStatus detector_status = dsp::DetectorStatus::kOk;
   tracking::TrackList tracks{};
   avoidance::StickCommand command{};
-  std::uint8_t faults = 0;  ///< msp::LinkFault bits handed to the link with the command
+  std::uint8_t faults = 0;                      ///< msp::LinkFault bits handed to the link with the command
   std::int8_t stuck_channel = kNoStuckChannel;  ///< the ADC channel found stuck (the frame was rejected)
-  bool nonfinite = false;   ///< a stage's output was not finite (no command)
-  std::uint8_t pga_gain_code = 0;  ///< the IF gain code in force after this frame (the AGC's choice)
+  bool nonfinite = false;                       ///< a stage's output was not finite (no command)
+  std::uint8_t pga_gain_code = 0;               ///< the IF gain code in force after this frame (the AGC's choice)
   log::CommandRecord sent{};  ///< the command and the RC channels last sent to the FC (none: not streaming)
 };
 

@@ -26,16 +26,16 @@ inline constexpr std::uint8_t kMaxGainCode = 7;  ///< PGA112: codes 0..7 = x1..x
 
 /// Each field's range: gain_control_keys.hpp.
 struct GainControlConfig {
-  bool enabled = true;               ///< [agc]
-  std::uint8_t min_gain_code = 0;    ///< [agc_min_gain_code] at most max_gain_code
-  std::uint8_t max_gain_code = 4;    ///< the radar's configured pga_gain_code (never exceeded)
-  std::uint16_t hold_frames = 20;    ///< [agc_hold_frames] frames without clipping before a raise
-  float raise_range_factor = 2.0F;   ///< see the file comment
+  bool enabled = true;              ///< [agc]
+  std::uint8_t min_gain_code = 0;   ///< [agc_min_gain_code] at most max_gain_code
+  std::uint8_t max_gain_code = 4;   ///< the radar's configured pga_gain_code (never exceeded)
+  std::uint16_t hold_frames = 20;   ///< [agc_hold_frames] frames without clipping before a raise
+  float raise_range_factor = 2.0F;  ///< see the file comment
 };
 
-enum class [[nodiscard]] GainControlStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidConfig,  ///< a value outside its range (min > max, max > 7, hold 0, factor <= 1); unchanged
+enum class [[nodiscard]] GainControlStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidConfig,  ///< a value outside its range (min > max, max > 7, hold 0, factor <= 1); unchanged
 };
 
 class GainControl {
@@ -53,7 +53,7 @@ class GainControl {
   GainControlConfig config_{};
   std::uint8_t gain_ = 4;
   std::uint16_t quiet_frames_ = 0;
-  float last_nearest_m_ = 0.0F;     ///< of the last frame with a detection (+inf: none yet)
+  float last_nearest_m_ = 0.0F;                ///< of the last frame with a detection (+inf: none yet)
   float clip_range_m_[kMaxGainCode + 1] = {};  ///< nearest range when this gain clipped (+inf: unknown)
   std::uint32_t changes_ = 0;
 };

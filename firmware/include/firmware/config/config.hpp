@@ -33,9 +33,9 @@ namespace radavoid::fw::config {
 struct AppConfig {
   float cruise_speed_mps = 0.8F;              ///< [cruise_speed_mps] desired speed straight ahead (paper: 0.8)
   std::uint32_t log_health_period_ms = 1000;  ///< [log_health_period_ms]
-  bool log_detections = true;             ///< [log_detections]
-  bool log_tracks = true;                 ///< [log_tracks]
-  bool log_commands = true;               ///< [log_commands]
+  bool log_detections = true;                 ///< [log_detections]
+  bool log_tracks = true;                     ///< [log_tracks]
+  bool log_commands = true;                   ///< [log_commands]
   /// [fc_velocity_lag_s] time constant of the FC's velocity loop, for
   /// the own-velocity estimate from the commands (iNav position hold ~0.4 s).
   float fc_velocity_lag_s = 0.4F;
@@ -66,28 +66,28 @@ struct FirmwareConfig {
   [[nodiscard]] FirmwareConfig derived() const noexcept;
 };
 
-enum class [[nodiscard]] ConfigStatus : std::uint8_t {
-  kOk = 0,
-  kRejected,  ///< at least one error; the configuration is unchanged
+enum class [[nodiscard]] ConfigStatus : std::uint8_t{
+    kOk = 0,
+    kRejected,  ///< at least one error; the configuration is unchanged
 };
 
 enum class ConfigErrorKind : std::uint8_t {
   kMalformedLine,  ///< no '=', empty key or value, or a line longer than kMaxConfigLineChars
   kUnknownKey,
-  kBadValue,       ///< not a number / boolean of the key's type
-  kOutOfRange,     ///< outside the key's allowed range (or not a power of two where required)
-  kDuplicateKey,   ///< the same key twice in one text
-  kInconsistent,   ///< each value in range, but together impossible (detail says which rule)
-  kTextTooLong,    ///< more than kMaxConfigTextBytes
+  kBadValue,      ///< not a number / boolean of the key's type
+  kOutOfRange,    ///< outside the key's allowed range (or not a power of two where required)
+  kDuplicateKey,  ///< the same key twice in one text
+  kInconsistent,  ///< each value in range, but together impossible (detail says which rule)
+  kTextTooLong,   ///< more than kMaxConfigTextBytes
 };
 
 struct ConfigError {
   ConfigErrorKind kind = ConfigErrorKind::kMalformedLine;
-  std::uint16_t line = 0;          ///< 1-based; 0 when not tied to a line
-  std::int16_t key_index = -1;     ///< into keys(), -1 when unknown
-  std::array<char, 40> key{};      ///< the key as written (cut at 39 chars)
-  std::array<char, 40> value{};    ///< the value as written (cut at 39 chars)
-  const char* detail = "";         ///< static text for kInconsistent
+  std::uint16_t line = 0;        ///< 1-based; 0 when not tied to a line
+  std::int16_t key_index = -1;   ///< into keys(), -1 when unknown
+  std::array<char, 40> key{};    ///< the key as written (cut at 39 chars)
+  std::array<char, 40> value{};  ///< the value as written (cut at 39 chars)
+  const char* detail = "";       ///< static text for kInconsistent
 };
 
 struct ConfigReport {

@@ -23,10 +23,10 @@
 
 namespace radavoid::fw::config {
 
-enum class [[nodiscard]] StoreStatus : std::uint8_t {
-  kOk = 0,
-  kTooLarge,    ///< the configuration text does not fit a bank (or kMaxConfigTextBytes)
-  kFlashError,  ///< an erase or program failed (power cut, flash fault): the previous copy is intact
+enum class [[nodiscard]] StoreStatus : std::uint8_t{
+    kOk = 0,
+    kTooLarge,    ///< the configuration text does not fit a bank (or kMaxConfigTextBytes)
+    kFlashError,  ///< an erase or program failed (power cut, flash fault): the previous copy is intact
 };
 
 enum class LoadSource : std::uint8_t { kBank0 = 0, kBank1 = 1, kDefaults = 2 };

@@ -10,10 +10,10 @@
 
 namespace radavoid::fw::config {
 
-enum class [[nodiscard]] ParseStatus : std::uint8_t {
-  kOk = 0,
-  kSyntax,      ///< not a number / boolean of the accepted forms
-  kOutOfRange,  ///< a number that does not fit the type (or a float beyond +-3.4e38)
+enum class [[nodiscard]] ParseStatus : std::uint8_t{
+    kOk = 0,
+    kSyntax,      ///< not a number / boolean of the accepted forms
+    kOutOfRange,  ///< a number that does not fit the type (or a float beyond +-3.4e38)
 };
 
 /// Unsigned decimal integer: digits only, at most 20, no sign.

@@ -39,12 +39,13 @@ inline constexpr std::uint8_t kRecordEndpoint = 1;
   return log::cobs_max_encoded_size(log::kHeaderBytes + frame_message_bytes(codes) + 2U) + 1U;
 }
 
-enum class [[nodiscard]] RecordStatus : std::uint8_t {
-  kOk = 0,
-  kNoRoom,     ///< the port's free space is smaller than the record: not sent (drop and count)
-  kTooLarge,   ///< more codes than kMaxRecordedFrameCodes
-  kBadFrame,   ///< geometry and code count disagree, or a code above 4095: not sent
-  kPortError,  ///< the port refused a block after accepting earlier ones (a broken record; the host drops it by its CRC)
+enum class [[nodiscard]] RecordStatus : std::uint8_t{
+    kOk = 0,
+    kNoRoom,     ///< the port's free space is smaller than the record: not sent (drop and count)
+    kTooLarge,   ///< more codes than kMaxRecordedFrameCodes
+    kBadFrame,   ///< geometry and code count disagree, or a code above 4095: not sent
+    kPortError,  ///< the port refused a block after accepting earlier ones (a broken record; the host drops it by its
+                 ///< CRC)
 };
 
 /// Streams one frame as a raw-frame record into `port`. `record_sequence`

@@ -47,14 +47,15 @@ inline constexpr std::size_t kMaxCommandFrameBytes =
     log::cobs_max_encoded_size(kCommandHeaderBytes + kMaxHostCommandChars + 2U) + 1U;
 
 /// The status of a reply (its u8 on the wire).
-enum class [[nodiscard]] CommandStatus : std::uint8_t {
-  kOk = 0,
-  kUnknownCommand = 1,  ///< the first word is not a command
-  kBadArguments = 2,    ///< the command's words are missing or extra
-  kRejected = 3,        ///< the configuration refused the value: the text names the key and its range
-  kFlashError = 4,      ///< `save` failed (the previous stored copy is intact)
-  kNoStore = 5,         ///< `save` on a board without a configuration store
-  kApplyFailed = 6,     ///< accepted by the rules, refused by a stage or the radar: the previous configuration runs again
+enum class [[nodiscard]] CommandStatus : std::uint8_t{
+    kOk = 0,
+    kUnknownCommand = 1,  ///< the first word is not a command
+    kBadArguments = 2,    ///< the command's words are missing or extra
+    kRejected = 3,        ///< the configuration refused the value: the text names the key and its range
+    kFlashError = 4,      ///< `save` failed (the previous stored copy is intact)
+    kNoStore = 5,         ///< `save` on a board without a configuration store
+    kApplyFailed =
+        6,  ///< accepted by the rules, refused by a stage or the radar: the previous configuration runs again
 };
 
 /// Encodes one command frame (host side, and tests). Returns its length with
@@ -63,9 +64,9 @@ enum class [[nodiscard]] CommandStatus : std::uint8_t {
                                          std::span<std::uint8_t> out) noexcept;
 
 struct CommandDecoderStats {
-  std::uint32_t commands = 0;     ///< valid command frames
-  std::uint32_t bad_frames = 0;   ///< bad CRC or COBS, wrong version or type, empty
-  std::uint32_t overlong = 0;     ///< more than kMaxCommandFrameBytes before a delimiter
+  std::uint32_t commands = 0;    ///< valid command frames
+  std::uint32_t bad_frames = 0;  ///< bad CRC or COBS, wrong version or type, empty
+  std::uint32_t overlong = 0;    ///< more than kMaxCommandFrameBytes before a delimiter
 };
 
 /// Byte-at-a-time decoder of command frames (board side); bounded memory.

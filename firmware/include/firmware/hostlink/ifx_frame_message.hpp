@@ -44,10 +44,10 @@ struct FrameGeometry {
   std::uint16_t samples_per_chirp = 0;
 };
 
-enum class [[nodiscard]] MessageStatus : std::uint8_t {
-  kOk = 0,
-  kTooLarge,    ///< the frame does not fit a u16 payload, or `out` is too small
-  kBadFrame,    ///< geometry outside the capacities, codes of the wrong count or above 4095
+enum class [[nodiscard]] MessageStatus : std::uint8_t{
+    kOk = 0,
+    kTooLarge,  ///< the frame does not fit a u16 payload, or `out` is too small
+    kBadFrame,  ///< geometry outside the capacities, codes of the wrong count or above 4095
 };
 
 /// Encodes one frame (our layout: chirp-major, [RX1 I][RX1 Q][RX2 I][RX2 Q]
@@ -57,12 +57,12 @@ MessageStatus encode_frame_message(std::span<const std::uint16_t> codes, FrameGe
                                    std::size_t& written) noexcept;
 
 struct ParserStats {
-  std::uint32_t frames = 0;            ///< frame-data messages decoded
-  std::uint32_t other_messages = 0;    ///< valid payload messages that are not frame data, status messages
-  std::uint32_t bad_trailer = 0;       ///< a payload message without 0xDB 0xE0 after it
-  std::uint32_t unsupported = 0;       ///< frame data in a layout we do not read (resolution, RX count, format)
-  std::uint32_t bad_geometry = 0;      ///< chirps/samples outside the capacities, or a size that does not match
-  std::uint32_t skipped_bytes = 0;     ///< bytes outside any message (resynchronisation)
+  std::uint32_t frames = 0;          ///< frame-data messages decoded
+  std::uint32_t other_messages = 0;  ///< valid payload messages that are not frame data, status messages
+  std::uint32_t bad_trailer = 0;     ///< a payload message without 0xDB 0xE0 after it
+  std::uint32_t unsupported = 0;     ///< frame data in a layout we do not read (resolution, RX count, format)
+  std::uint32_t bad_geometry = 0;    ///< chirps/samples outside the capacities, or a size that does not match
+  std::uint32_t skipped_bytes = 0;   ///< bytes outside any message (resynchronisation)
 };
 
 /// Streaming parser of a byte capture (host side: about 200 KiB of buffers).

@@ -12,7 +12,9 @@
 namespace radavoid::fw::log {
 
 /// Worst-case encoded size of `n` input bytes (without the delimiter).
-[[nodiscard]] constexpr std::size_t cobs_max_encoded_size(std::size_t n) noexcept { return n + n / 254U + 1U; }
+[[nodiscard]] constexpr std::size_t cobs_max_encoded_size(std::size_t n) noexcept {
+  return n + n / 254U + 1U;
+}
 
 /// Encodes `in` into `out` (no delimiter written). Returns the encoded size,
 /// or 0 when `out` is too small (nothing meaningful written then).

@@ -146,7 +146,7 @@ struct DecodedRecord {
 };
 
 struct DecoderStats {
-  std::uint32_t records = 0;          ///< frames decoded and accepted
+  std::uint32_t records = 0;  ///< frames decoded and accepted
   std::uint32_t crc_errors = 0;
   std::uint32_t cobs_errors = 0;
   std::uint32_t overlong_frames = 0;  ///< more than kMaxFrameBytes before a delimiter

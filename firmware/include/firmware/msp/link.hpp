@@ -72,7 +72,8 @@ struct LinkConfig {
   /// rates above must add up to no more than this. Requests (polls,
   /// handshake) are spread evenly, one per 1 s / (budget - rc rate).
   std::uint16_t frame_budget_per_s = 70;
-  /// [msp_min_frame_gap_us] shortest gap between two frames, less than half the RC period (a poll goes between two RC frames).
+  /// [msp_min_frame_gap_us] shortest gap between two frames, less than half the RC period (a poll goes between two RC
+  /// frames).
   std::uint32_t min_frame_gap_us = 5000;
   /// [rc_channel_order] the receiver's raw order of CH1..CH4: a permutation
   /// of 'A' (roll), 'E' (pitch), 'T' (throttle), 'R' (yaw). Default AETR.

@@ -48,11 +48,11 @@ struct CdcAcmConfig {
   bool require_dtr = true;
 };
 
-enum class [[nodiscard]] CdcStatus : std::uint8_t {
-  kOk = 0,
-  kBadString,     ///< a string is empty, longer than kUsbMaxStringChars or not printable ASCII
-  kBadPower,      ///< max_power_ma is 0 or above 500 mA
-  kBadVendorId,   ///< vendor_id 0 (reserved)
+enum class [[nodiscard]] CdcStatus : std::uint8_t{
+    kOk = 0,
+    kBadString,    ///< a string is empty, longer than kUsbMaxStringChars or not printable ASCII
+    kBadPower,     ///< max_power_ma is 0 or above 500 mA
+    kBadVendorId,  ///< vendor_id 0 (reserved)
 };
 
 /// CDC PSTN 1.2 table 17: line coding.
@@ -69,7 +69,7 @@ struct CdcStats {
   std::uint32_t bus_resets = 0;
   std::uint32_t suspends = 0;
   std::uint32_t disconnects = 0;
-  std::uint32_t bytes_dropped = 0;     ///< queued IN bytes dropped at close, reset or unplug
+  std::uint32_t bytes_dropped = 0;  ///< queued IN bytes dropped at close, reset or unplug
 };
 
 /// Byte layout sizes.

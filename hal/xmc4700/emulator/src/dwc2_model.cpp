@@ -41,10 +41,18 @@ constexpr std::uint32_t kStall = 1U << 21;
 constexpr std::uint32_t kActive = 1U << 15;
 constexpr std::uint32_t kActionBits = kEpDis | kSetD1 | kSetD0 | kSnak | kCnak;
 
-std::uintptr_t epctl(bool in, unsigned n) { return (in ? kInEp : kOutEp) + n * 0x20U; }
-std::uintptr_t epint(bool in, unsigned n) { return epctl(in, n) + 0x08U; }
-std::uintptr_t eptsiz(bool in, unsigned n) { return epctl(in, n) + 0x10U; }
-std::uintptr_t dtxfsts(unsigned n) { return kInEp + 0x18U + n * 0x20U; }
+std::uintptr_t epctl(bool in, unsigned n) {
+  return (in ? kInEp : kOutEp) + n * 0x20U;
+}
+std::uintptr_t epint(bool in, unsigned n) {
+  return epctl(in, n) + 0x08U;
+}
+std::uintptr_t eptsiz(bool in, unsigned n) {
+  return epctl(in, n) + 0x10U;
+}
+std::uintptr_t dtxfsts(unsigned n) {
+  return kInEp + 0x18U + n * 0x20U;
+}
 
 std::uint32_t mps(const RegisterFile& rf, bool in, unsigned ep) {
   if (ep == 0U) {
@@ -56,7 +64,8 @@ std::uint32_t mps(const RegisterFile& rf, bool in, unsigned ep) {
 
 std::vector<std::uint32_t> pack(std::span<const std::uint8_t> bytes) {
   std::vector<std::uint32_t> words((bytes.size() + 3U) / 4U, 0U);
-  for (std::size_t i = 0; i < bytes.size(); ++i) words[i / 4U] |= static_cast<std::uint32_t>(bytes[i]) << (8U * (i % 4U));
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    words[i / 4U] |= static_cast<std::uint32_t>(bytes[i]) << (8U * (i % 4U));
   return words;
 }
 
@@ -100,7 +109,9 @@ std::uint32_t Dwc2Model::rx_used_words() const {
   return n;
 }
 
-std::uint32_t Dwc2Model::rx_fifo_depth() const { return rf_.peek(kGrxfsiz) & 0xFFFFU; }
+std::uint32_t Dwc2Model::rx_fifo_depth() const {
+  return rf_.peek(kGrxfsiz) & 0xFFFFU;
+}
 
 std::uint32_t Dwc2Model::tx_fifo_depth(unsigned ep) const {
   const std::uint32_t v = ep == 0U ? rf_.peek(kGnptxfsiz) : rf_.peek(kDieptxf1 + (ep - 1U) * 4U);
@@ -252,12 +263,20 @@ void Dwc2Model::bus_reset() {
   events_ |= (1U << 12) | (1U << 13);
 }
 
-void Dwc2Model::suspend() { events_ |= 1U << 11; }
-void Dwc2Model::resume() { events_ |= 1U << 31; }
+void Dwc2Model::suspend() {
+  events_ |= 1U << 11;
+}
+void Dwc2Model::resume() {
+  events_ |= 1U << 31;
+}
 
-bool Dwc2Model::pulled_up() const { return session_valid_ && (rf_.peek(kDctl) & (1U << 1)) == 0U; }
+bool Dwc2Model::pulled_up() const {
+  return session_valid_ && (rf_.peek(kDctl) & (1U << 1)) == 0U;
+}
 
-std::uint8_t Dwc2Model::address() const { return static_cast<std::uint8_t>((rf_.peek(kDcfg) >> 4) & 0x7FU); }
+std::uint8_t Dwc2Model::address() const {
+  return static_cast<std::uint8_t>((rf_.peek(kDcfg) >> 4) & 0x7FU);
+}
 
 bool Dwc2Model::setup(std::span<const std::uint8_t, 8> packet) {
   if (!pulled_up()) return false;

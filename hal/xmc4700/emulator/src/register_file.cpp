@@ -120,7 +120,9 @@ void RegisterFile::write(std::uintptr_t address, std::uint32_t value) {
   mem_[address] = value;
 }
 
-void RegisterFile::delay(std::uint32_t us) { log.push_back({Access::Kind::kDelay, 0U, us}); }
+void RegisterFile::delay(std::uint32_t us) {
+  log.push_back({Access::Kind::kDelay, 0U, us});
+}
 
 std::vector<std::uint32_t> RegisterFile::writes_to(std::uintptr_t address) const {
   std::vector<std::uint32_t> out;
@@ -142,15 +144,21 @@ long RegisterFile::first_write(std::uintptr_t address) const {
 // The platform functions the drivers link against.
 namespace radavoid::hal::xmc4700 {
 namespace mmio {
-std::uint32_t read(std::uintptr_t address) noexcept { return emulator::RegisterFile::get().read(address); }
+std::uint32_t read(std::uintptr_t address) noexcept {
+  return emulator::RegisterFile::get().read(address);
+}
 void write(std::uintptr_t address, std::uint32_t value) noexcept {
   emulator::RegisterFile::get().write(address, value);
 }
 }  // namespace mmio
-void delay_us(std::uint32_t us) noexcept { emulator::RegisterFile::get().delay(us); }
+void delay_us(std::uint32_t us) noexcept {
+  emulator::RegisterFile::get().delay(us);
+}
 std::uint32_t irq_save() noexcept {
   ++emulator::RegisterFile::get().irq_saves;
   return 0U;
 }
-void irq_restore(std::uint32_t /*state*/) noexcept { ++emulator::RegisterFile::get().irq_restores; }
+void irq_restore(std::uint32_t /*state*/) noexcept {
+  ++emulator::RegisterFile::get().irq_restores;
+}
 }  // namespace radavoid::hal::xmc4700

@@ -56,21 +56,21 @@ class EmulatedRadarFrontEnd;
 
 namespace radavoid::sim {
 
-enum class [[nodiscard]] SimStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidRadarConfig,  ///< hal::validate() refused the RadarConfig
-  kInvalidParams,       ///< a SimParams value is out of range (negative size, NaN, zero oversampling, ...)
-  kNotConfigured,       ///< synthesize() before a successful configure()
-  kBadOutputSize,       ///< the output span is not frame_code_count() long
-  kInvalidScene,        ///< a scene value is not finite or is negative where it must not be
-  kFrontEndRefused,     ///< the emulated front end did not accept the frame (not running, size)
+enum class [[nodiscard]] SimStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidRadarConfig,  ///< hal::validate() refused the RadarConfig
+    kInvalidParams,       ///< a SimParams value is out of range (negative size, NaN, zero oversampling, ...)
+    kNotConfigured,       ///< synthesize() before a successful configure()
+    kBadOutputSize,       ///< the output span is not frame_code_count() long
+    kInvalidScene,        ///< a scene value is not finite or is negative where it must not be
+    kFrontEndRefused,     ///< the emulated front end did not accept the frame (not running, size)
 };
 
 /// What one frame contained (for tests, logs and the closed-loop summary).
 struct FrameStats {
-  std::uint32_t clipped_samples = 0;    ///< codes at a rail (0 or 4095): the ADC saturated
-  std::uint32_t point_scatterers = 0;   ///< per chirp
-  std::uint32_t clutter_cells = 0;      ///< per frame
+  std::uint32_t clipped_samples = 0;   ///< codes at a rail (0 or 4095): the ADC saturated
+  std::uint32_t point_scatterers = 0;  ///< per chirp
+  std::uint32_t clutter_cells = 0;     ///< per frame
   double frame_start_s = 0.0;
 };
 
@@ -79,9 +79,9 @@ struct Scatterer {
   Vec3 position_m{};
   Vec3 velocity_mps{};
   double rcs_m2 = 0.0;
-  double phase_rad = 0.0;               ///< extra phase of the reflection (random for clutter)
-  std::int32_t pole = -1;               ///< index of the pole it belongs to (it never hides itself), or -1
-  std::int32_t wall = -1;               ///< index of the wall it belongs to, or -1
+  double phase_rad = 0.0;  ///< extra phase of the reflection (random for clutter)
+  std::int32_t pole = -1;  ///< index of the pole it belongs to (it never hides itself), or -1
+  std::int32_t wall = -1;  ///< index of the wall it belongs to, or -1
 };
 
 class IfSynthesizer {
@@ -125,7 +125,7 @@ class IfSynthesizer {
   struct RadarPose {
     Vec3 position_m;
     Vec3 velocity_mps;
-    Vec3 axis_x;   ///< radar axes in the arena frame
+    Vec3 axis_x;  ///< radar axes in the arena frame
     Vec3 axis_y;
     Vec3 axis_z;
     double yaw_rad;
@@ -155,33 +155,33 @@ class IfSynthesizer {
   double f0_hz_ = 0.0;
   double lambda_center_m_ = 0.0;
   double fs_hz_ = 0.0;
-  double codes_per_sqrt_watt_ = 0.0;   ///< sqrt(2 R_ref) * chain gain * codes per volt
+  double codes_per_sqrt_watt_ = 0.0;  ///< sqrt(2 R_ref) * chain gain * codes per volt
   double noise_sigma_codes_ = 0.0;
-  double noise_scale_ = 0.0;       ///< per table entry: sigma / sqrt(2)
+  double noise_scale_ = 0.0;                            ///< per table entry: sigma / sqrt(2)
   static constexpr std::uint64_t kNoiseMask = 0xFFFFU;  ///< 65 536 table entries
   std::vector<double> noise_table_;
   double tx_power_w_ = 0.0;
   double peak_gain_ = 0.0;
   std::complex<double> rx2_factor_{1.0, 0.0};
-  double sidelobe_floor_ = 0.0;   ///< linear, one-way
+  double sidelobe_floor_ = 0.0;  ///< linear, one-way
   double back_floor_ = 0.0;
-  double pattern_k_az_ = 0.0;     ///< 4 ln2 / HPBW_az^2 [1/deg^2]
+  double pattern_k_az_ = 0.0;  ///< 4 ln2 / HPBW_az^2 [1/deg^2]
   double pattern_k_el_ = 0.0;
   double codes_per_volt_ = 0.0;
   // scratch (reused: no allocation per frame once warm)
   std::vector<Scatterer> points_;
   std::vector<Scatterer> cells_;
-  std::vector<std::complex<double>> signal_;     ///< [rx][n] of one chirp
-  std::vector<std::complex<double>> spectrum_;   ///< [rx][m] oversampled clutter grid
+  std::vector<std::complex<double>> signal_;    ///< [rx][n] of one chirp
+  std::vector<std::complex<double>> spectrum_;  ///< [rx][m] oversampled clutter grid
   std::vector<std::complex<double>> twiddles_;
   std::vector<std::uint32_t> bit_reverse_;
   struct CellEcho {
-    std::complex<double> value;   ///< at chirp 0
-    std::complex<double> step;    ///< chirp-to-chirp rotation
+    std::complex<double> value;  ///< at chirp 0
+    std::complex<double> step;   ///< chirp-to-chirp rotation
     std::uint32_t bin;
   };
-  std::vector<CellEcho> cell_echoes_;            ///< [cell][rx]
-  std::vector<std::uint16_t> frame_;             ///< deliver_frame()'s buffer
+  std::vector<CellEcho> cell_echoes_;  ///< [cell][rx]
+  std::vector<std::uint16_t> frame_;   ///< deliver_frame()'s buffer
 };
 
 }  // namespace radavoid::sim

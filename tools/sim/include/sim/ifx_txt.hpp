@@ -25,12 +25,12 @@ namespace radavoid::sim {
 /// Returns false when a code exceeds 12 bits (nothing is written then) or the stream fails.
 [[nodiscard]] bool write_ifx_txt_frame(std::ostream& out, std::span<const std::uint16_t> codes);
 
-enum class [[nodiscard]] IfxTxtStatus : std::uint8_t {
-  kOk = 0,
-  kEndOfInput,    ///< no value left: the previous frame was the last (not an error)
-  kTruncated,     ///< the input ended inside a frame (the partial frame is dropped)
-  kMalformed,     ///< a line is not a number (or is NaN/inf), see line()
-  kOutOfRange,    ///< a value is outside [0, 1], see line()
+enum class [[nodiscard]] IfxTxtStatus : std::uint8_t{
+    kOk = 0,
+    kEndOfInput,  ///< no value left: the previous frame was the last (not an error)
+    kTruncated,   ///< the input ended inside a frame (the partial frame is dropped)
+    kMalformed,   ///< a line is not a number (or is NaN/inf), see line()
+    kOutOfRange,  ///< a value is outside [0, 1], see line()
 };
 
 /// Reads frames of a fixed size from an `ifx-txt` stream, one at a time.

@@ -18,30 +18,38 @@ struct Vec3 {
   double y = 0.0;
   double z = 0.0;
 };
-[[nodiscard]] constexpr Vec3 operator+(Vec3 a, Vec3 b) noexcept { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-[[nodiscard]] constexpr Vec3 operator-(Vec3 a, Vec3 b) noexcept { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-[[nodiscard]] constexpr Vec3 operator*(double s, Vec3 a) noexcept { return {s * a.x, s * a.y, s * a.z}; }
-[[nodiscard]] constexpr double dot(Vec3 a, Vec3 b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
+[[nodiscard]] constexpr Vec3 operator+(Vec3 a, Vec3 b) noexcept {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+[[nodiscard]] constexpr Vec3 operator-(Vec3 a, Vec3 b) noexcept {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+[[nodiscard]] constexpr Vec3 operator*(double s, Vec3 a) noexcept {
+  return {s * a.x, s * a.y, s * a.z};
+}
+[[nodiscard]] constexpr double dot(Vec3 a, Vec3 b) noexcept {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 [[nodiscard]] double norm(Vec3 a) noexcept;
 
 /// Vehicle state at one instant (arena frame). Within a frame the simulator
 /// extrapolates it with the velocity and the yaw rate.
 struct VehicleState {
-  Vec3 position_m{0.0, 0.0, 1.0};   ///< reference point; z is the height above the floor
+  Vec3 position_m{0.0, 0.0, 1.0};  ///< reference point; z is the height above the floor
   Vec3 velocity_mps{};
   double yaw_rad = 0.0;
-  double pitch_rad = 0.0;           ///< positive nose up
-  double roll_rad = 0.0;            ///< positive right side down
+  double pitch_rad = 0.0;  ///< positive nose up
+  double roll_rad = 0.0;   ///< positive right side down
   double yaw_rate_radps = 0.0;
 };
 
 /// A vertical cylinder standing on the floor (an extended target).
 struct Pole {
-  double x_m = 0.0;                 ///< centre at t = 0
+  double x_m = 0.0;  ///< centre at t = 0
   double y_m = 0.0;
   double radius_m = 0.25;
   double height_m = 2.0;
-  double rcs_m2 = 1.0;              ///< total RCS, shared by its scattering points (cardboard tube, 0.5 m) [typ]
+  double rcs_m2 = 1.0;  ///< total RCS, shared by its scattering points (cardboard tube, 0.5 m) [typ]
   double vx_mps = 0.0;
   double vy_mps = 0.0;
 };
@@ -53,7 +61,7 @@ struct Person {
   double y_m = 0.0;
   double vx_mps = 0.0;
   double vy_mps = 0.0;
-  double gait_phase_rad = 0.0;      ///< phase of the gait cycle at t = 0
+  double gait_phase_rad = 0.0;  ///< phase of the gait cycle at t = 0
 };
 
 /// A vertical wall from (x0, y0) to (x1, y1), standing on the floor:
@@ -65,7 +73,7 @@ struct Wall {
   double x1_m = 1.0;
   double y1_m = 0.0;
   double height_m = 2.5;
-  double reflection_coefficient = 0.3;   ///< |Gamma| of the specular return (drywall ~0.3) [typ]
+  double reflection_coefficient = 0.3;  ///< |Gamma| of the specular return (drywall ~0.3) [typ]
   double vx_mps = 0.0;
   double vy_mps = 0.0;
 };
@@ -94,7 +102,7 @@ class Trajectory {
 
  private:
   std::vector<Vec3> waypoints_m_;
-  std::vector<double> start_s_;   ///< arrival time at each waypoint
+  std::vector<double> start_s_;  ///< arrival time at each waypoint
   double speed_mps_ = 0.0;
   double duration_s_ = 0.0;
 };

@@ -27,10 +27,10 @@ namespace radavoid::sim {
 
 /// Where the radar sits on the vehicle and how it looks.
 struct RadarMountParams {
-  double forward_offset_m = 0.10;   ///< antenna phase centre ahead of the vehicle's reference point [typ]
-  double up_offset_m = 0.0;         ///< antenna phase centre above the vehicle's reference point
-  double tilt_up_deg = 10.0;        ///< boresight above the body x axis (issue 4 default)
-  double rx_spacing_m = 0.00622;    ///< RX1 (left, +y) to RX2 (right, -y) spacing, board v1.2 [P2G]
+  double forward_offset_m = 0.10;  ///< antenna phase centre ahead of the vehicle's reference point [typ]
+  double up_offset_m = 0.0;        ///< antenna phase centre above the vehicle's reference point
+  double tilt_up_deg = 10.0;       ///< boresight above the body x axis (issue 4 default)
+  double rx_spacing_m = 0.00622;   ///< RX1 (left, +y) to RX2 (right, -y) spacing, board v1.2 [P2G]
 };
 
 /// Antenna pattern of each antenna (TX and both RX have the same one). A
@@ -39,11 +39,11 @@ struct RadarMountParams {
 /// g = 1/2 at half the HPBW; floored at `sidelobe_floor_db`, and at
 /// `back_floor_db` behind the antenna plane. The echo gets g_tx * g_rx.
 struct AntennaParams {
-  double hpbw_azimuth_deg = 76.0;     ///< [P2G]
-  double hpbw_elevation_deg = 19.0;   ///< [P2G]
-  double peak_gain_dbi = 12.0;        ///< [typ] ~ 0.5 * 41253 / (76 * 19) deg^2 ~ 11.6 dBi
-  double sidelobe_floor_db = -25.0;   ///< one-way, relative to the peak [typ]
-  double back_floor_db = -35.0;       ///< one-way, for directions behind the antenna [typ]
+  double hpbw_azimuth_deg = 76.0;    ///< [P2G]
+  double hpbw_elevation_deg = 19.0;  ///< [P2G]
+  double peak_gain_dbi = 12.0;       ///< [typ] ~ 0.5 * 41253 / (76 * 19) deg^2 ~ 11.6 dBi
+  double sidelobe_floor_db = -25.0;  ///< one-way, relative to the peak [typ]
+  double back_floor_db = -35.0;      ///< one-way, for directions behind the antenna [typ]
 };
 
 /// Transmitter, receiver, IF chain and ADC.
@@ -52,16 +52,16 @@ struct AntennaParams {
 /// ADC; thermal noise gives sigma = g * sqrt(k T0 F fs R_ref) per channel, so
 /// the SNR per complex sample is P_r / (k T0 F fs).
 struct ReceiverParams {
-  double tx_power_dbm = 11.0;               ///< BGT24MTR12 class PA output [typ]
-  double conversion_gain_db = 26.0;         ///< LNA + mixer voltage gain, RF to IF [typ]
-  double baseband_gain_db = 0.0;            ///< fixed IF amplification before the PGA112
-  double noise_figure_db = 12.0;            ///< receiver SSB noise figure [typ]
-  double noise_temperature_k = 290.0;       ///< T0
-  double reference_impedance_ohm = 50.0;    ///< R_ref for power <-> voltage
-  double adc_reference_v = 3.3;             ///< VADC full scale [P2G]
-  double if_bias_v = 1.65;                  ///< mid-scale bias of the IF [P2G]
-  double adc_noise_rms_codes = 0.7;         ///< VADC's own noise, per sample, in LSB [typ]
-  bool thermal_noise_enabled = true;        ///< false: no random noise at all (tests of the deterministic part)
+  double tx_power_dbm = 11.0;             ///< BGT24MTR12 class PA output [typ]
+  double conversion_gain_db = 26.0;       ///< LNA + mixer voltage gain, RF to IF [typ]
+  double baseband_gain_db = 0.0;          ///< fixed IF amplification before the PGA112
+  double noise_figure_db = 12.0;          ///< receiver SSB noise figure [typ]
+  double noise_temperature_k = 290.0;     ///< T0
+  double reference_impedance_ohm = 50.0;  ///< R_ref for power <-> voltage
+  double adc_reference_v = 3.3;           ///< VADC full scale [P2G]
+  double if_bias_v = 1.65;                ///< mid-scale bias of the IF [P2G]
+  double adc_noise_rms_codes = 0.7;       ///< VADC's own noise, per sample, in LSB [typ]
+  bool thermal_noise_enabled = true;      ///< false: no random noise at all (tests of the deterministic part)
   /// Static DC offset of each ADC channel (RX1 I, RX1 Q, RX2 I, RX2 Q), in LSB.
   std::array<double, 4> dc_offset_codes = {14.0, -9.0, 6.0, -17.0};
   /// I/Q imbalance per RX: Q' = (1 + e) * (Q cos(phi) + I sin(phi)), with
@@ -86,27 +86,27 @@ struct ReceiverParams {
 /// (see if_synthesizer.hpp): their beat frequency is exact to fs / (N * oversampling).
 struct ClutterParams {
   bool floor_enabled = true;
-  double floor_gamma_db = -20.0;            ///< indoor floor (concrete, linoleum) [typ]
-  double floor_cell_m = 0.7;                ///< grid spacing of the floor cells (several per range-azimuth resolution cell)
-  double floor_max_range_m = 10.0;          ///< cells farther from the radar are ignored
-  double wall_gamma_db = -10.0;             ///< diffuse part of walls [typ]
-  double wall_cell_m = 0.5;                 ///< grid spacing of wall cells (along and up)
+  double floor_gamma_db = -20.0;    ///< indoor floor (concrete, linoleum) [typ]
+  double floor_cell_m = 0.7;        ///< grid spacing of the floor cells (several per range-azimuth resolution cell)
+  double floor_max_range_m = 10.0;  ///< cells farther from the radar are ignored
+  double wall_gamma_db = -10.0;     ///< diffuse part of walls [typ]
+  double wall_cell_m = 0.5;         ///< grid spacing of wall cells (along and up)
   double wall_max_range_m = 15.0;
-  std::uint32_t oversampling = 4;           ///< fast-time frequency grid: fs / (N * oversampling), power of two
+  std::uint32_t oversampling = 4;  ///< fast-time frequency grid: fs / (N * oversampling), power of two
 };
 
 /// Walking person (body plus limb micro-Doppler). A torso, a head, two arms
 /// and two legs as point scatterers; limbs swing as pendulums about shoulder
 /// and hip at the stride frequency, scaled with walking speed.
 struct PersonParams {
-  double torso_rcs_m2 = 0.5;                ///< [typ] human at 24 GHz ~ 0.3..1 m^2
+  double torso_rcs_m2 = 0.5;  ///< [typ] human at 24 GHz ~ 0.3..1 m^2
   double head_rcs_m2 = 0.05;
-  double arm_rcs_m2 = 0.05;                 ///< each
-  double leg_rcs_m2 = 0.12;                 ///< each
+  double arm_rcs_m2 = 0.05;  ///< each
+  double leg_rcs_m2 = 0.12;  ///< each
   double height_m = 1.75;
-  double stride_frequency_hz = 0.9;         ///< gait cycles per second at `nominal_speed_mps`
+  double stride_frequency_hz = 0.9;  ///< gait cycles per second at `nominal_speed_mps`
   double nominal_speed_mps = 1.4;
-  double leg_swing_deg = 30.0;              ///< amplitude at the nominal speed
+  double leg_swing_deg = 30.0;  ///< amplitude at the nominal speed
   double arm_swing_deg = 25.0;
 };
 
@@ -127,10 +127,10 @@ struct SimParams {
   /// Fresnel zone makes its coherent echo. The diffuse part (roughness, seams,
   /// edges) is `pole_points_around` x `pole_points_up` points on the visible
   /// surface, phi = +-60 deg about the glint, shares proportional to cos(phi).
-  double pole_diffuse_fraction = 0.3;       ///< share of the pole's RCS in the diffuse points, 0..1
-  std::uint32_t pole_points_around = 5;     ///< 1..kMaxPolePointsAround
-  std::uint32_t pole_points_up = 3;         ///< 1..kMaxPolePointsUp
-  double pole_point_spacing_up_m = 0.3;     ///< vertical spacing of the diffuse points around the radar's height
+  double pole_diffuse_fraction = 0.3;    ///< share of the pole's RCS in the diffuse points, 0..1
+  std::uint32_t pole_points_around = 5;  ///< 1..kMaxPolePointsAround
+  std::uint32_t pole_points_up = 3;      ///< 1..kMaxPolePointsUp
+  double pole_point_spacing_up_m = 0.3;  ///< vertical spacing of the diffuse points around the radar's height
 };
 
 inline constexpr std::uint32_t kMaxPolePointsAround = 16;

@@ -73,7 +73,7 @@ class Position2GoRf {
     if (validate(config) != RadarStatus::kOk) return RadarStatus::kInvalidConfig;
     chips::RampProgramme programme{};
     const chips::RampRequest request{config.start_frequency_hz, config.bandwidth_hz, config.chirp_time_us,
-                              config.chirp_repetition_us, config.chirps_per_frame};
+                                     config.chirp_repetition_us, config.chirps_per_frame};
     if (chips::plan_ramp(request, programme) != chips::Lmx2491Status::kOk) return RadarStatus::kInvalidConfig;
     if (bgt_.set_tx(false) != chips::Bgt24Status::kOk) return fault();
     if (pll_.program(programme) != chips::Lmx2491Status::kOk) return fault();
@@ -92,7 +92,7 @@ class Position2GoRf {
     if (!configured_) return RadarStatus::kNotConfigured;
     if (pll_.enable_ramp(true) != chips::Lmx2491Status::kOk) return fault();
     gpio_write(pins_.pll_trig2, false);
-    gpio_write(pins_.pll_trig2, true);  // rising edge: trigger A
+    gpio_write(pins_.pll_trig2, true);   // rising edge: trigger A
     delay_us(timing_.trigger_pulse_us);  // many PFD cycles (25 ns each) wide
     gpio_write(pins_.pll_trig2, false);
     return RadarStatus::kOk;

@@ -108,7 +108,8 @@ class Xmc4700RadarFrontEnd final : public RadarFrontEnd {
       if (acquisition_.take_dropped_frames() != 0U) frame_in_progress_ = false;  // counted by the acquisition
     }
     if (frame_in_progress_) {
-      const std::uint64_t active_us = static_cast<std::uint64_t>(config_.chirps_per_frame) * config_.chirp_repetition_us;
+      const std::uint64_t active_us =
+          static_cast<std::uint64_t>(config_.chirps_per_frame) * config_.chirp_repetition_us;
       if (now - frame_start_us_ <= 2U * (active_us + kFirstChirpDelay_us) + kFrameTimeoutMargin_us) return;
       {
         const IrqLock lock;

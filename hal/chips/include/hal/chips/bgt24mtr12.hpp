@@ -22,10 +22,10 @@
 
 namespace radavoid::hal::chips {
 
-enum class [[nodiscard]] Bgt24Status : std::uint8_t {
-  kOk = 0,
-  kInvalidArgument,  ///< TX power reduction above 7; nothing was written
-  kBusError,         ///< the bus refused the transfer
+enum class [[nodiscard]] Bgt24Status : std::uint8_t{
+    kOk = 0,
+    kInvalidArgument,  ///< TX power reduction above 7; nothing was written
+    kBusError,         ///< the bus refused the transfer
 };
 
 namespace bgt24 {
@@ -46,7 +46,9 @@ inline constexpr std::uint8_t kMaxTxPowerReduction = 7U;
 inline constexpr std::uint16_t kAmuxMask = (1U << 7U) | (1U << 8U) | (1U << 13U);
 /// Temperature sensor on the analog output: T[degC] = 0.2629 x mV - 364.32
 /// (docs/position2go.md [V]); VADC G3 CH5 on the Position2Go.
-[[nodiscard]] constexpr float temperature_c(float millivolts) noexcept { return 0.2629f * millivolts - 364.32f; }
+[[nodiscard]] constexpr float temperature_c(float millivolts) noexcept {
+  return 0.2629f * millivolts - 364.32f;
+}
 }  // namespace bgt24
 
 /// What the BGT24MTR12's analog output (AMUX) shows. Codes [V2] (seen in a
@@ -81,8 +83,8 @@ class Bgt24mtr12 {
   }
   Bgt24Status set_analog_output(Bgt24Analog what) noexcept {
     const auto code = static_cast<unsigned>(what);
-    const std::uint16_t bits = static_cast<std::uint16_t>(((code & 1U) << 7U) | (((code >> 1U) & 1U) << 8U) |
-                                                          (((code >> 2U) & 1U) << 13U));
+    const std::uint16_t bits =
+        static_cast<std::uint16_t>(((code & 1U) << 7U) | (((code >> 1U) & 1U) << 8U) | (((code >> 2U) & 1U) << 13U));
     word_ = static_cast<std::uint16_t>((word_ & ~bgt24::kAmuxMask) | bits);
     return write();
   }

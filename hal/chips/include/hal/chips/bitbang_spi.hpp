@@ -20,11 +20,16 @@ namespace radavoid::hal::chips {
 /// Static pin and delay functions of one MCU: `G::Pin` names a pin.
 template <typename G>
 concept GpioDriver = requires(typename G::Pin pin, bool level, std::uint32_t us) {
-  { G::make_output(pin, level) } noexcept;
-  { G::make_input(pin) } noexcept;
-  { G::write(pin, level) } noexcept;
-  { G::read(pin) } noexcept -> std::same_as<bool>;
-  { G::delay_us(us) } noexcept;
+  { G::make_output(pin, level) }
+  noexcept;
+  { G::make_input(pin) }
+  noexcept;
+  { G::write(pin, level) }
+  noexcept;
+  { G::read(pin) }
+  noexcept->std::same_as<bool>;
+  { G::delay_us(us) }
+  noexcept;
 };
 
 template <GpioDriver G>

@@ -41,12 +41,12 @@
 
 namespace radavoid::hal::chips {
 
-enum class [[nodiscard]] Lmx2491Status : std::uint8_t {
-  kOk = 0,
-  kInvalidRamp,       ///< the request cannot be expressed in the ramp registers (lengths, increments, count)
-  kOutOfBand,         ///< the programmed ramp would leave 24.025..24.225 GHz
-  kBusError,          ///< the bus refused a transfer
-  kReadBackMismatch,  ///< the key register reads differently: the chip was reset or is absent
+enum class [[nodiscard]] Lmx2491Status : std::uint8_t{
+    kOk = 0,
+    kInvalidRamp,       ///< the request cannot be expressed in the ramp registers (lengths, increments, count)
+    kOutOfBand,         ///< the programmed ramp would leave 24.025..24.225 GHz
+    kBusError,          ///< the bus refused a transfer
+    kReadBackMismatch,  ///< the key register reads differently: the chip was reset or is absent
 };
 
 namespace lmx2491 {
@@ -143,7 +143,7 @@ struct RampProgramme {
   std::uint64_t chirp_end_units = 0;    ///< after the up-chirp: the highest frequency
   std::uint64_t chirp_start_hz = 0;
   std::uint64_t chirp_end_hz = 0;
-  std::uint32_t chirp_pfd_cycles = 0;   ///< up-chirp duration in PFD cycles
+  std::uint32_t chirp_pfd_cycles = 0;  ///< up-chirp duration in PFD cycles
   std::uint32_t repetition_pfd_cycles = 0;
 };
 
@@ -177,7 +177,8 @@ class Lmx2491 {
                                            pin_config(kMuxInTrig2, kPinInput), pin_config(kMuxFlag0, kPinPushPull),
                                            kPinMuxMustBeSet};
     if (s == Lmx2491Status::kOk) s = write_burst(kRegMuxout, pins);
-    const std::array<std::uint8_t, 2> r{static_cast<std::uint8_t>(kRDivider >> 8U), static_cast<std::uint8_t>(kRDivider)};
+    const std::array<std::uint8_t, 2> r{static_cast<std::uint8_t>(kRDivider >> 8U),
+                                        static_cast<std::uint8_t>(kRDivider)};
     if (s == Lmx2491Status::kOk) s = write_burst(kRegPllR1, r);
     ramp_ctrl_ = 0U;
     return s;
@@ -195,16 +196,16 @@ class Lmx2491 {
       s = write_burst(static_cast<std::uint16_t>(kRegRamp0 + kRampStride * i + kRampStride - 1U), high_first);
     }
     // R24..R16: denominator 2^24 (0xFFFFFF), numerator, order/dither/N[17:16], N.
-    const std::array<std::uint8_t, 9> freq{0xFFU,
-                                           0xFFU,
-                                           0xFFU,
-                                           static_cast<std::uint8_t>(p.frac_num >> 16U),
-                                           static_cast<std::uint8_t>(p.frac_num >> 8U),
-                                           static_cast<std::uint8_t>(p.frac_num),
-                                           static_cast<std::uint8_t>((kFracOrder3 << 4U) | (kDitherDisabled << 2U) |
-                                                                     ((p.pll_n >> 16U) & 0x3U)),
-                                           static_cast<std::uint8_t>(p.pll_n >> 8U),
-                                           static_cast<std::uint8_t>(p.pll_n)};
+    const std::array<std::uint8_t, 9> freq{
+        0xFFU,
+        0xFFU,
+        0xFFU,
+        static_cast<std::uint8_t>(p.frac_num >> 16U),
+        static_cast<std::uint8_t>(p.frac_num >> 8U),
+        static_cast<std::uint8_t>(p.frac_num),
+        static_cast<std::uint8_t>((kFracOrder3 << 4U) | (kDitherDisabled << 2U) | ((p.pll_n >> 16U) & 0x3U)),
+        static_cast<std::uint8_t>(p.pll_n >> 8U),
+        static_cast<std::uint8_t>(p.pll_n)};
     if (s == Lmx2491Status::kOk) s = write_burst(kRegFracDen2, freq);
     // R84..R58 (27 registers): count and auto-off, limits out of the way,
     // no FSK, no comparators, triggers B/C never, trigger A = TRIG2 rising.

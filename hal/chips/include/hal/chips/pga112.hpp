@@ -12,10 +12,10 @@
 
 namespace radavoid::hal::chips {
 
-enum class [[nodiscard]] Pga112Status : std::uint8_t {
-  kOk = 0,
-  kInvalidArgument,  ///< gain code above 7 or channel above 1; nothing was written
-  kBusError,         ///< the bus refused the transfer
+enum class [[nodiscard]] Pga112Status : std::uint8_t{
+    kOk = 0,
+    kInvalidArgument,  ///< gain code above 7 or channel above 1; nothing was written
+    kBusError,         ///< the bus refused the transfer
 };
 
 namespace pga112 {
@@ -25,7 +25,9 @@ inline constexpr std::uint16_t kWake = 0xE100U;
 inline constexpr std::uint8_t kMaxGainCode = 7U;
 inline constexpr std::uint8_t kMaxChannel = 1U;
 /// The amplifier's voltage gain for a code (x1 .. x128, binary steps).
-[[nodiscard]] constexpr std::uint32_t gain_for_code(std::uint8_t code) noexcept { return 1U << code; }
+[[nodiscard]] constexpr std::uint32_t gain_for_code(std::uint8_t code) noexcept {
+  return 1U << code;
+}
 }  // namespace pga112
 
 template <SpiDevice Bus>

@@ -12,9 +12,9 @@
 
 namespace radavoid::hal::chips {
 
-enum class [[nodiscard]] BusStatus : std::uint8_t {
-  kOk = 0,
-  kInvalidLength,  ///< rx is neither empty nor as long as tx; nothing was sent
+enum class [[nodiscard]] BusStatus : std::uint8_t{
+    kOk = 0,
+    kInvalidLength,  ///< rx is neither empty nor as long as tx; nothing was sent
 };
 
 /// A bus to one chip. `transfer` selects the chip, shifts out every byte of
@@ -22,7 +22,8 @@ enum class [[nodiscard]] BusStatus : std::uint8_t {
 /// drove while tx[i] went out; then deselects the chip.
 template <typename B>
 concept SpiDevice = requires(B& bus, std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) {
-  { bus.transfer(tx, rx) } noexcept -> std::same_as<BusStatus>;
+  { bus.transfer(tx, rx) }
+  noexcept->std::same_as<BusStatus>;
 };
 
 }  // namespace radavoid::hal::chips

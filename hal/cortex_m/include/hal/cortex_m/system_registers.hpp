@@ -25,11 +25,19 @@ inline constexpr std::uintptr_t kNvicIser0 = 0xE000E100U;  ///< set-enable, one 
 inline constexpr std::uintptr_t kNvicIcer0 = 0xE000E180U;  ///< clear-enable
 inline constexpr std::uintptr_t kNvicIpr0 = 0xE000E400U;   ///< priority, one byte per interrupt
 /// The ISER / ICER word holding interrupt `irq`'s bit, and the bit.
-[[nodiscard]] constexpr std::uintptr_t nvic_iser(unsigned irq) noexcept { return kNvicIser0 + (irq / 32U) * 4U; }
-[[nodiscard]] constexpr std::uintptr_t nvic_icer(unsigned irq) noexcept { return kNvicIcer0 + (irq / 32U) * 4U; }
-[[nodiscard]] constexpr std::uint32_t nvic_bit(unsigned irq) noexcept { return 1U << (irq % 32U); }
+[[nodiscard]] constexpr std::uintptr_t nvic_iser(unsigned irq) noexcept {
+  return kNvicIser0 + (irq / 32U) * 4U;
+}
+[[nodiscard]] constexpr std::uintptr_t nvic_icer(unsigned irq) noexcept {
+  return kNvicIcer0 + (irq / 32U) * 4U;
+}
+[[nodiscard]] constexpr std::uint32_t nvic_bit(unsigned irq) noexcept {
+  return 1U << (irq % 32U);
+}
 /// The IPR word holding interrupt `irq`'s priority byte (at bit (irq % 4) * 8).
-[[nodiscard]] constexpr std::uintptr_t nvic_ipr(unsigned irq) noexcept { return kNvicIpr0 + (irq / 4U) * 4U; }
+[[nodiscard]] constexpr std::uintptr_t nvic_ipr(unsigned irq) noexcept {
+  return kNvicIpr0 + (irq / 4U) * 4U;
+}
 
 // --- System control block ------------------------------------------------------------
 inline constexpr std::uintptr_t kScbVtor = 0xE000ED08U;   ///< vector table offset

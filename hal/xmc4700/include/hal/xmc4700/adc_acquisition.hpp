@@ -97,27 +97,27 @@ struct AcquisitionConfig {
   /// first one's group is the master of the synchronous conversion).
   std::array<AdcChannel, 4> inputs{};
   std::uint32_t timer_clock_hz = 144'000'000U;  ///< fCCU = fPERIPH (the VADC's clock too)
-  std::uint32_t adc_divider = 6U;                ///< fADCI = fPERIPH / 6 = 24 MHz
-  std::uint8_t sample_time_cycles = 0U;          ///< ICLASS.STCS: extra sample cycles
+  std::uint32_t adc_divider = 6U;               ///< fADCI = fPERIPH / 6 = 24 MHz
+  std::uint8_t sample_time_cycles = 0U;         ///< ICLASS.STCS: extra sample cycles
 };
 
-enum class [[nodiscard]] AcquisitionStatus : std::uint8_t {
-  kOk = 0,
-  kPeripheralInReset,   ///< VADC, ERU1, CCU43 or GPDMA0 did not leave reset
-  kCalibrationTimeout,  ///< the VADC start-up calibration did not finish
-  kInvalidGeometry,     ///< samples, chirps or sample period outside what the driver supports
-  kBufferTooSmall,      ///< the frame does not fit the landing or the frame buffers
-  kInvalidInputs,       ///< the four inputs are not in four different groups
+enum class [[nodiscard]] AcquisitionStatus : std::uint8_t{
+    kOk = 0,
+    kPeripheralInReset,   ///< VADC, ERU1, CCU43 or GPDMA0 did not leave reset
+    kCalibrationTimeout,  ///< the VADC start-up calibration did not finish
+    kInvalidGeometry,     ///< samples, chirps or sample period outside what the driver supports
+    kBufferTooSmall,      ///< the frame does not fit the landing or the frame buffers
+    kInvalidInputs,       ///< the four inputs are not in four different groups
 };
 
 /// Counters of the acquisition (never reset while running).
 struct AcquisitionHealth {
-  std::uint32_t chirps = 0;          ///< chirp edges that started sampling
-  std::uint32_t frames = 0;          ///< frames completed and copied out
-  std::uint32_t broken_chirps = 0;   ///< a chirp edge found a wrong transfer count (frame dropped)
-  std::uint32_t early_frames = 0;    ///< the DMA completed before the last chirp's edge (frame dropped)
-  std::uint32_t line_overruns = 0;   ///< DLR overruns: results lost (frame dropped)
-  std::uint32_t dma_errors = 0;      ///< GPDMA bus errors (frame dropped)
+  std::uint32_t chirps = 0;         ///< chirp edges that started sampling
+  std::uint32_t frames = 0;         ///< frames completed and copied out
+  std::uint32_t broken_chirps = 0;  ///< a chirp edge found a wrong transfer count (frame dropped)
+  std::uint32_t early_frames = 0;   ///< the DMA completed before the last chirp's edge (frame dropped)
+  std::uint32_t line_overruns = 0;  ///< DLR overruns: results lost (frame dropped)
+  std::uint32_t dma_errors = 0;     ///< GPDMA bus errors (frame dropped)
 };
 
 /// Upper limit of the hal::RadarConfig contract; the VADC's conversion time
@@ -126,8 +126,8 @@ inline constexpr std::uint32_t kMaxSampleRate_hz = 1'500'000U;
 /// GPDMA block size limit (CTLH.BLOCK_TS, 12 bits).
 inline constexpr std::uint32_t kMaxDmaBlockTransfers = 4095U;
 /// Interrupt nodes the board routes to the two handlers below.
-inline constexpr unsigned kChirpStartIrq = 7U;   ///< ERU1.SR2
-inline constexpr unsigned kDmaIrq = 105U;        ///< GPDMA0.INTERRUPT
+inline constexpr unsigned kChirpStartIrq = 7U;  ///< ERU1.SR2
+inline constexpr unsigned kDmaIrq = 105U;       ///< GPDMA0.INTERRUPT
 
 /// Timer clocks one synchronous 12-bit conversion takes (RM: tCN = (2 +
 /// STC + 12 + 2 post-calibration) x tADCI + 2 x tPERIPH, fADCI = fPERIPH /
@@ -205,8 +205,8 @@ class AdcAcquisition {
   std::uint16_t samples_ = 0;
   std::uint16_t chirps_ = 0;
   std::uint32_t ticks_ = 0;
-  std::uint16_t chirp_ = 0;          ///< chirp edges seen in this frame
-  std::uint32_t block_ = 0;          ///< block being transferred
+  std::uint16_t chirp_ = 0;  ///< chirp edges seen in this frame
+  std::uint32_t block_ = 0;  ///< block being transferred
   std::uint32_t blocks_ = 0;
   std::uint32_t chirps_per_block_ = 0;
   std::uint32_t done_channels_ = 0;  ///< channels whose current block has completed
@@ -216,7 +216,8 @@ class AdcAcquisition {
 };
 
 /// Timer clocks per sample for a rate, rounded to nearest (0 if impossible).
-[[nodiscard]] constexpr std::uint32_t ticks_per_sample(std::uint32_t timer_clock_hz, std::uint32_t sample_rate_hz) noexcept {
+[[nodiscard]] constexpr std::uint32_t ticks_per_sample(std::uint32_t timer_clock_hz,
+                                                       std::uint32_t sample_rate_hz) noexcept {
   return sample_rate_hz == 0U ? 0U : (timer_clock_hz + sample_rate_hz / 2U) / sample_rate_hz;
 }
 static_assert(ticks_per_sample(144'000'000U, 213'333U) == 675U, "default: 675 cycles per sample at 144 MHz");

@@ -38,11 +38,11 @@ static_assert(kSystemClock_hz == 144'000'000U, "the firmware is timed for 144 MH
 // 64 samples in the default 300 us chirp: 43 200 cycles / 64 = 675 cycles per sample.
 static_assert((kSystemClock_hz / 1'000'000U * 300U) % 64U == 0U, "default sample clock divides exactly");
 
-enum class [[nodiscard]] ClockStatus : std::uint8_t {
-  kOk = 0,
-  kOscillatorNotUsable,  ///< OSC_HP did not reach the oscillator watchdog's window in time
-  kPllNoLock,            ///< the VCO did not lock in time
-  kPllNoNormalMode,      ///< the PLL did not leave bypass mode
+enum class [[nodiscard]] ClockStatus : std::uint8_t{
+    kOk = 0,
+    kOscillatorNotUsable,  ///< OSC_HP did not reach the oscillator watchdog's window in time
+    kPllNoLock,            ///< the VCO did not lock in time
+    kPllNoNormalMode,      ///< the PLL did not leave bypass mode
 };
 
 /// Switches fSYS from the internal 24 MHz oscillator to the main PLL at

@@ -29,9 +29,9 @@ inline constexpr PeripheralBit kGpdma0{2, 4};
 inline constexpr PeripheralBit kGpdma1{2, 5};
 }  // namespace peripheral
 
-enum class [[nodiscard]] ScuStatus : std::uint8_t {
-  kOk = 0,
-  kStillInReset,  ///< PRSTATn still shows the reset after the bounded wait
+enum class [[nodiscard]] ScuStatus : std::uint8_t{
+    kOk = 0,
+    kStillInReset,  ///< PRSTATn still shows the reset after the bounded wait
 };
 
 /// Un-gates the clock, releases the reset, and waits (bounded) until PRSTAT

@@ -63,19 +63,19 @@ struct Usb0Config {
   std::uint8_t turnaround = 6;
 };
 
-enum class [[nodiscard]] Usb0Status : std::uint8_t {
-  kOk = 0,
-  kModuleInReset,    ///< the SCU did not release USB0 from reset
-  kCoreNotIdle,      ///< GRSTCTL.AHBIdle never set before the core reset
-  kCoreResetTimeout, ///< GRSTCTL.CSftRst never cleared
-  kFifoRamTooSmall,  ///< GHWCFG3.DFIFODepth is below kUsb0Fifos.total_words()
+enum class [[nodiscard]] Usb0Status : std::uint8_t{
+    kOk = 0,
+    kModuleInReset,     ///< the SCU did not release USB0 from reset
+    kCoreNotIdle,       ///< GRSTCTL.AHBIdle never set before the core reset
+    kCoreResetTimeout,  ///< GRSTCTL.CSftRst never cleared
+    kFifoRamTooSmall,   ///< GHWCFG3.DFIFODepth is below kUsb0Fifos.total_words()
 };
 
 enum class Usb0State : std::uint8_t {
-  kOff = 0,     ///< init() not run or failed
-  kDetached,    ///< no VBUS session (cable unplugged)
-  kPowered,     ///< session valid, waiting for the host's bus reset
-  kDefault,     ///< bus reset seen (address 0)
+  kOff = 0,   ///< init() not run or failed
+  kDetached,  ///< no VBUS session (cable unplugged)
+  kPowered,   ///< session valid, waiting for the host's bus reset
+  kDefault,   ///< bus reset seen (address 0)
   kAddressed,
   kConfigured,
   kSuspended,
@@ -84,18 +84,18 @@ enum class Usb0State : std::uint8_t {
 struct Usb0Stats {
   std::uint32_t interrupts = 0;
   std::uint32_t bus_resets = 0;
-  std::uint32_t enumerations = 0;      ///< EnumDone events
+  std::uint32_t enumerations = 0;  ///< EnumDone events
   std::uint32_t setups = 0;
   std::uint32_t ep0_stalls = 0;
   std::uint32_t suspends = 0;
   std::uint32_t resumes = 0;
-  std::uint32_t sessions = 0;          ///< VBUS session starts (plug)
-  std::uint32_t disconnects = 0;       ///< session ends (unplug)
-  std::uint32_t in_packets = 0;        ///< bulk IN packets handed to the core (incl. zero-length)
-  std::uint32_t out_packets = 0;       ///< bulk OUT packets read from the core
-  std::uint32_t out_paused = 0;        ///< times bulk OUT was left un-armed for lack of room
-  std::uint32_t fifo_timeouts = 0;     ///< flushes that did not finish within their bound
-  std::uint32_t bad_rx_entries = 0;    ///< RX FIFO entries for an endpoint or status the driver does not use
+  std::uint32_t sessions = 0;        ///< VBUS session starts (plug)
+  std::uint32_t disconnects = 0;     ///< session ends (unplug)
+  std::uint32_t in_packets = 0;      ///< bulk IN packets handed to the core (incl. zero-length)
+  std::uint32_t out_packets = 0;     ///< bulk OUT packets read from the core
+  std::uint32_t out_paused = 0;      ///< times bulk OUT was left un-armed for lack of room
+  std::uint32_t fifo_timeouts = 0;   ///< flushes that did not finish within their bound
+  std::uint32_t bad_rx_entries = 0;  ///< RX FIFO entries for an endpoint or status the driver does not use
 };
 
 class Usb0Device final : public usb::ControllerHooks {

@@ -44,9 +44,9 @@ inline constexpr std::uintptr_t kScuUsbpllcon = 0x50004724U;
 inline constexpr std::uintptr_t kScuUsbclkcr = 0x50004618U;
 inline constexpr std::uint32_t kUsbpllstatVcolock = 1U << 2U;
 
-enum class [[nodiscard]] UsbClockStatus : std::uint8_t {
-  kOk = 0,
-  kPllNoLock,  ///< the USB PLL did not lock within the bounded wait; the USB clock stays off
+enum class [[nodiscard]] UsbClockStatus : std::uint8_t{
+    kOk = 0,
+    kPllNoLock,  ///< the USB PLL did not lock within the bounded wait; the USB clock stays off
 };
 
 /// Programs the USB PLL, selects it for fUSB and enables the USB clock.

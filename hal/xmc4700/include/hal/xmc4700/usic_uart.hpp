@@ -68,20 +68,20 @@ struct UsicUartConfig {
   std::uintptr_t channel_base = 0;  ///< e.g. 0x4802_0000 for USIC1_CH0
   PeripheralBit module{};           ///< the USIC module's reset/gating bit
   Pin tx_pin{};
-  std::uint8_t tx_alt = 0;          ///< ALT function (1..4) of tx_pin that is this channel's DOUT0
+  std::uint8_t tx_alt = 0;  ///< ALT function (1..4) of tx_pin that is this channel's DOUT0
   Pin rx_pin{};
-  std::uint8_t rx_select = 0;       ///< DX0CR.DSEL: 0..6 = DX0A..DX0G for rx_pin
+  std::uint8_t rx_select = 0;  ///< DX0CR.DSEL: 0..6 = DX0A..DX0G for rx_pin
   std::uint32_t baud_hz = 115200U;
   std::uint32_t peripheral_hz = 144'000'000U;
-  std::uint8_t fifo_offset = 0;     ///< first FIFO entry (DPTR) of TX; RX follows 16 entries later
-  std::uint8_t service_request = 0; ///< SR0..SR5 for both FIFO events
+  std::uint8_t fifo_offset = 0;      ///< first FIFO entry (DPTR) of TX; RX follows 16 entries later
+  std::uint8_t service_request = 0;  ///< SR0..SR5 for both FIFO events
 };
 
-enum class [[nodiscard]] UartStatus : std::uint8_t {
-  kOk = 0,
-  kNoDivider,       ///< no FDR/BRG setting reaches the baud rate within 1 %
-  kFifoOutOfRange,  ///< fifo_offset + 32 entries exceed the module's 64
-  kModuleInReset,   ///< the USIC module did not leave reset
+enum class [[nodiscard]] UartStatus : std::uint8_t{
+    kOk = 0,
+    kNoDivider,       ///< no FDR/BRG setting reaches the baud rate within 1 %
+    kFifoOutOfRange,  ///< fifo_offset + 32 entries exceed the module's 64
+    kModuleInReset,   ///< the USIC module did not leave reset
 };
 
 class UsicUart final : public SerialPort {

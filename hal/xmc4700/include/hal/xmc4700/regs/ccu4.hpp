@@ -12,7 +12,9 @@ inline constexpr std::uintptr_t kCcu43 = 0x48004000U;
 inline constexpr std::uintptr_t kCcu43Gidlc = kCcu43 + 0x0CU;
 inline constexpr std::uintptr_t kCcu43Gcss = kCcu43 + 0x10U;
 inline constexpr std::uintptr_t kCcu43Gcsc = kCcu43 + 0x14U;
-[[nodiscard]] constexpr std::uintptr_t slice(unsigned y) noexcept { return kCcu43 + 0x100U * (y + 1U); }
+[[nodiscard]] constexpr std::uintptr_t slice(unsigned y) noexcept {
+  return kCcu43 + 0x100U * (y + 1U);
+}
 inline constexpr std::uintptr_t kIns = 0x00U;
 inline constexpr std::uintptr_t kCmc = 0x04U;
 inline constexpr std::uintptr_t kTcset = 0x0CU;

@@ -23,7 +23,9 @@ inline constexpr std::array<LineRoute, 4> kGroupSr0Route{{{4U, 1U}, {1U, 3U}, {5
 inline constexpr std::uint32_t kLineMask = (1U << 4U) | (1U << 1U) | (1U << 5U) | (1U << 6U);
 
 inline constexpr std::uintptr_t kDma = 0x50014000U;
-[[nodiscard]] constexpr std::uintptr_t dma_channel(unsigned c) noexcept { return kDma + 0x58U * c; }
+[[nodiscard]] constexpr std::uintptr_t dma_channel(unsigned c) noexcept {
+  return kDma + 0x58U * c;
+}
 inline constexpr std::uintptr_t kSar = 0x00U;
 inline constexpr std::uintptr_t kDar = 0x08U;
 inline constexpr std::uintptr_t kLlp = 0x10U;

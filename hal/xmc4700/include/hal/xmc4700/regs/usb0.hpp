@@ -12,37 +12,56 @@ namespace radavoid::hal::xmc4700::usb0 {
 inline constexpr std::uintptr_t kBase = 0x50040000U;  // docs/position2go.md, SVD USB0
 
 // --- Core global registers --------------------------------------------------------
-inline constexpr std::uintptr_t kGotgctl = kBase + 0x000U;   ///< BSesVld 19
-inline constexpr std::uintptr_t kGotgint = kBase + 0x004U;   ///< SesEndDet 2 (write 1 to clear)
-inline constexpr std::uintptr_t kGahbcfg = kBase + 0x008U;   ///< GlblIntrMsk 0, DMAEn 5
-inline constexpr std::uintptr_t kGusbcfg = kBase + 0x00CU;   ///< TOutCal 2:0, PHYSel 6, USBTrdTim 13:10, ForceDevMode 30
-inline constexpr std::uintptr_t kGrstctl = kBase + 0x010U;   ///< CSftRst 0, RxFFlsh 4, TxFFlsh 5, TxFNum 10:6, AHBIdle 31
+inline constexpr std::uintptr_t kGotgctl = kBase + 0x000U;  ///< BSesVld 19
+inline constexpr std::uintptr_t kGotgint = kBase + 0x004U;  ///< SesEndDet 2 (write 1 to clear)
+inline constexpr std::uintptr_t kGahbcfg = kBase + 0x008U;  ///< GlblIntrMsk 0, DMAEn 5
+inline constexpr std::uintptr_t kGusbcfg = kBase + 0x00CU;  ///< TOutCal 2:0, PHYSel 6, USBTrdTim 13:10, ForceDevMode 30
+inline constexpr std::uintptr_t kGrstctl =
+    kBase + 0x010U;  ///< CSftRst 0, RxFFlsh 4, TxFFlsh 5, TxFNum 10:6, AHBIdle 31
 inline constexpr std::uintptr_t kGintsts = kBase + 0x014U;
 inline constexpr std::uintptr_t kGintmsk = kBase + 0x018U;
-inline constexpr std::uintptr_t kGrxstsp = kBase + 0x020U;   ///< read pops: EPNum 3:0, BCnt 14:4, PktSts 20:17
-inline constexpr std::uintptr_t kGrxfsiz = kBase + 0x024U;   ///< RxFDep 15:0 (words)
-inline constexpr std::uintptr_t kGnptxfsiz = kBase + 0x028U; ///< device: EP0 TX FIFO, start 15:0, depth 31:16
-inline constexpr std::uintptr_t kGhwcfg3 = kBase + 0x04CU;   ///< DFIFODepth 31:16 (words of FIFO RAM)
-[[nodiscard]] constexpr std::uintptr_t dieptxf(unsigned n) noexcept { return kBase + 0x104U + (n - 1U) * 4U; }
+inline constexpr std::uintptr_t kGrxstsp = kBase + 0x020U;    ///< read pops: EPNum 3:0, BCnt 14:4, PktSts 20:17
+inline constexpr std::uintptr_t kGrxfsiz = kBase + 0x024U;    ///< RxFDep 15:0 (words)
+inline constexpr std::uintptr_t kGnptxfsiz = kBase + 0x028U;  ///< device: EP0 TX FIFO, start 15:0, depth 31:16
+inline constexpr std::uintptr_t kGhwcfg3 = kBase + 0x04CU;    ///< DFIFODepth 31:16 (words of FIFO RAM)
+[[nodiscard]] constexpr std::uintptr_t dieptxf(unsigned n) noexcept {
+  return kBase + 0x104U + (n - 1U) * 4U;
+}
 
 // --- Device registers ----------------------------------------------------------------
-inline constexpr std::uintptr_t kDcfg = kBase + 0x800U;      ///< DevSpd 1:0, NZStsOUTHShk 2, DevAddr 10:4
-inline constexpr std::uintptr_t kDctl = kBase + 0x804U;      ///< SftDiscon 1, CGNPInNak 8, CGOUTNak 10
-inline constexpr std::uintptr_t kDsts = kBase + 0x808U;      ///< SuspSts 0, EnumSpd 2:1
+inline constexpr std::uintptr_t kDcfg = kBase + 0x800U;  ///< DevSpd 1:0, NZStsOUTHShk 2, DevAddr 10:4
+inline constexpr std::uintptr_t kDctl = kBase + 0x804U;  ///< SftDiscon 1, CGNPInNak 8, CGOUTNak 10
+inline constexpr std::uintptr_t kDsts = kBase + 0x808U;  ///< SuspSts 0, EnumSpd 2:1
 inline constexpr std::uintptr_t kDiepmsk = kBase + 0x810U;
 inline constexpr std::uintptr_t kDoepmsk = kBase + 0x814U;
-inline constexpr std::uintptr_t kDaint = kBase + 0x818U;     ///< IN EPs 15:0, OUT EPs 31:16
+inline constexpr std::uintptr_t kDaint = kBase + 0x818U;  ///< IN EPs 15:0, OUT EPs 31:16
 inline constexpr std::uintptr_t kDaintmsk = kBase + 0x81CU;
-[[nodiscard]] constexpr std::uintptr_t diepctl(unsigned n) noexcept { return kBase + 0x900U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t diepint(unsigned n) noexcept { return kBase + 0x908U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t dieptsiz(unsigned n) noexcept { return kBase + 0x910U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t dtxfsts(unsigned n) noexcept { return kBase + 0x918U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t doepctl(unsigned n) noexcept { return kBase + 0xB00U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t doepint(unsigned n) noexcept { return kBase + 0xB08U + n * 0x20U; }
-[[nodiscard]] constexpr std::uintptr_t doeptsiz(unsigned n) noexcept { return kBase + 0xB10U + n * 0x20U; }
-inline constexpr std::uintptr_t kPcgcctl = kBase + 0xE00U;   ///< StopPclk 0, GateHclk 1
+[[nodiscard]] constexpr std::uintptr_t diepctl(unsigned n) noexcept {
+  return kBase + 0x900U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t diepint(unsigned n) noexcept {
+  return kBase + 0x908U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t dieptsiz(unsigned n) noexcept {
+  return kBase + 0x910U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t dtxfsts(unsigned n) noexcept {
+  return kBase + 0x918U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t doepctl(unsigned n) noexcept {
+  return kBase + 0xB00U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t doepint(unsigned n) noexcept {
+  return kBase + 0xB08U + n * 0x20U;
+}
+[[nodiscard]] constexpr std::uintptr_t doeptsiz(unsigned n) noexcept {
+  return kBase + 0xB10U + n * 0x20U;
+}
+inline constexpr std::uintptr_t kPcgcctl = kBase + 0xE00U;  ///< StopPclk 0, GateHclk 1
 /// Data FIFO n: writes push to IN endpoint n's TX FIFO; reads (any n) pop the RX FIFO.
-[[nodiscard]] constexpr std::uintptr_t fifo(unsigned n) noexcept { return kBase + 0x1000U + n * 0x1000U; }
+[[nodiscard]] constexpr std::uintptr_t fifo(unsigned n) noexcept {
+  return kBase + 0x1000U + n * 0x1000U;
+}
 
 inline constexpr unsigned kEndpoints = 7;  ///< EP0..EP6 in each direction
 
@@ -104,8 +123,8 @@ inline constexpr std::uint32_t kEpTypeInterrupt = 3U;
 // DxEPINT
 inline constexpr std::uint32_t kEpintXfercompl = 1U << 0U;
 inline constexpr std::uint32_t kEpintEpdisbld = 1U << 1U;
-inline constexpr std::uint32_t kEpintSetup = 1U << 3U;   ///< OUT: SETUP phase done
-inline constexpr std::uint32_t kEpintTimeout = 1U << 3U; ///< IN: timeout (EP0)
+inline constexpr std::uint32_t kEpintSetup = 1U << 3U;    ///< OUT: SETUP phase done
+inline constexpr std::uint32_t kEpintTimeout = 1U << 3U;  ///< IN: timeout (EP0)
 // DxEPTSIZ
 inline constexpr unsigned kTsizPktcntPos = 19U;
 inline constexpr unsigned kTsizSupcntPos = 29U;

@@ -37,7 +37,7 @@ inline constexpr std::uintptr_t kIn0 = 0x180U;
 inline constexpr std::uint32_t kTrbsrRempty = 1U << 3U;
 inline constexpr std::uint32_t kTrbsrTfull = 1U << 12U;
 inline constexpr std::uint32_t kPsrDlif = 1U << 11U;
-inline constexpr std::uint32_t kFifoSize16 = 4U;  // SIZE code: 2^4 entries
+inline constexpr std::uint32_t kFifoSize16 = 4U;          // SIZE code: 2^4 entries
 inline constexpr std::uint32_t kModuleFifoEntries = 64U;  ///< FIFO RAM entries of a USIC module
 }  // namespace usic
 

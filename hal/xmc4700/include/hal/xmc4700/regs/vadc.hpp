@@ -13,7 +13,9 @@ inline constexpr std::uintptr_t kVadcClc = kVadc + 0x00U;
 inline constexpr std::uintptr_t kVadcGlobcfg = kVadc + 0x80U;
 inline constexpr std::uint32_t kGlobcfgDivwc = 1U << 15U;
 inline constexpr std::uint32_t kGlobcfgSucal = 1U << 31U;
-[[nodiscard]] constexpr std::uintptr_t group(unsigned g) noexcept { return 0x40004400U + 0x400U * g; }
+[[nodiscard]] constexpr std::uintptr_t group(unsigned g) noexcept {
+  return 0x40004400U + 0x400U * g;
+}
 inline constexpr std::uintptr_t kArbcfg = 0x80U;
 inline constexpr std::uintptr_t kArbpr = 0x84U;
 inline constexpr std::uintptr_t kIclass0 = 0xA0U;

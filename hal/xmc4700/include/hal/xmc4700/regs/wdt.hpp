@@ -10,8 +10,8 @@ namespace radavoid::hal::xmc4700::reg {
 
 // --- WDT ---------------------------------------------------------------------------
 inline constexpr std::uintptr_t kWdtBase = 0x50008000U;
-inline constexpr std::uintptr_t kWdtCtr = kWdtBase + 0x04U;   ///< ENB 0, PRE 1, DSP 4, SPW 15:8
-inline constexpr std::uintptr_t kWdtSrv = kWdtBase + 0x08U;   ///< write kWdtServiceMagic
+inline constexpr std::uintptr_t kWdtCtr = kWdtBase + 0x04U;  ///< ENB 0, PRE 1, DSP 4, SPW 15:8
+inline constexpr std::uintptr_t kWdtSrv = kWdtBase + 0x08U;  ///< write kWdtServiceMagic
 inline constexpr std::uintptr_t kWdtTim = kWdtBase + 0x0CU;
 inline constexpr std::uintptr_t kWdtWlb = kWdtBase + 0x10U;
 inline constexpr std::uintptr_t kWdtWub = kWdtBase + 0x14U;

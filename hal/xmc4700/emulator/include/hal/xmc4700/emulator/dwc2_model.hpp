@@ -54,7 +54,7 @@ class Dwc2Model {
   Handshake out(unsigned ep, std::span<const std::uint8_t> data);
 
   // Inspection.
-  [[nodiscard]] bool pulled_up() const;      ///< DCTL.SftDiscon clear
+  [[nodiscard]] bool pulled_up() const;        ///< DCTL.SftDiscon clear
   [[nodiscard]] std::uint8_t address() const;  ///< DCFG.DevAddr
   /// Empty when RX and TX FIFOs are disjoint and inside the FIFO RAM (TX FIFOs
   /// in use at least 16 words), else the reason.

@@ -29,16 +29,16 @@ struct FlashModel {
   std::vector<std::uint32_t> sector[2] = {std::vector<std::uint32_t>(kWords, 0xFFFFFFFFU),
                                           std::vector<std::uint32_t>(kWords, 0xFFFFFFFFU)};
   std::uint32_t fsr = 0;
-  int busy_polls_per_op = 5;   ///< FSR reads that still show PBUSY
+  int busy_polls_per_op = 5;  ///< FSR reads that still show PBUSY
   bool never_finish = false;
-  bool protect = false;        ///< both sectors write-protected: PROER instead of ERASE/PROG
+  bool protect = false;           ///< both sectors write-protected: PROER instead of ERASE/PROG
   std::uint32_t error_after = 0;  ///< FSR bits set when an operation ends (PFOPER, VER, ...)
-  std::uint32_t cycles = 0;    ///< DWT CYCCNT: +1000 per read
+  std::uint32_t cycles = 0;       ///< DWT CYCCNT: +1000 per read
   int busy_left = 0;
   int wdt_services = 0;
   int commands_while_busy = 0;
   // Command interpreter state.
-  int step = 0;           ///< unlock cycles seen: 0 none, 1 AA, 2 AA 55, 3 write armed, 4..6 erase
+  int step = 0;  ///< unlock cycles seen: 0 none, 1 AA, 2 AA 55, 3 write armed, 4..6 erase
   bool page_mode = false;
   std::vector<std::uint32_t> buffer;
   bool low_pending = false;

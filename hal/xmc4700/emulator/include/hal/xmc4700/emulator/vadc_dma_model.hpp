@@ -17,7 +17,9 @@ namespace radavoid::hal::xmc4700::emulator {
 
 namespace vadc_dma {
 inline constexpr std::uintptr_t kDmaBase = 0x50014000U;
-[[nodiscard]] constexpr std::uintptr_t dma_ch(unsigned c) { return kDmaBase + 0x58U * c; }
+[[nodiscard]] constexpr std::uintptr_t dma_ch(unsigned c) {
+  return kDmaBase + 0x58U * c;
+}
 inline constexpr std::uintptr_t kChEnReg = kDmaBase + 0x3A0U;
 inline constexpr std::uintptr_t kStatusTfr = kDmaBase + 0x2E8U;
 inline constexpr std::uintptr_t kStatusErr = kDmaBase + 0x308U;
@@ -71,6 +73,5 @@ class VadcDmaModel {
   std::uint32_t tfr_ = 0, err_ = 0, overrun_ = 0;
   std::uint32_t stray_writes_ = 0;
 };
-
 
 }  // namespace radavoid::hal::xmc4700::emulator
