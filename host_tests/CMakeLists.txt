@@ -33,6 +33,8 @@ if(RADAVOID_PLATFORM STREQUAL "host")
   add_subdirectory(firmware)
   add_subdirectory(tools)
   add_subdirectory(qemu/host)   # the host's half of the QEMU application test
+  # Every tracked C/C++ file as clang-format makes it (the repository's .clang-format).
+  add_test(NAME clang_format_clean COMMAND bash ${CMAKE_SOURCE_DIR}/tools/format_check.sh)
   if(RADAVOID_FUZZ)
     add_subdirectory(fuzz)
   endif()
