@@ -1,5 +1,5 @@
 // The application's recovery after a non-finite value in the detections
-// (firmware/src/app/application.cpp): the detector is started afresh, so the
+// (the stage guard, firmware/src/app/stage_guard.cpp): the detector is started afresh, so the
 // frames after the fault give exactly the detections (bit for bit) and the
 // power map of a detector freshly initialised with the application's
 // configuration and fed those frames only. With exponential clutter removal
