@@ -75,7 +75,6 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
       return false;
   }
   const fw::config::FirmwareConfig& config = loop->config();
-  hal::emulated::EmulatedRadarFrontEnd& radar = loop->radar();
   hal::emulated::EmulatedSerialPort& fc_port = loop->fc_port();
   const sim::FlightPlant& plant = loop->plant();
   fw::Application& app = loop->app();
@@ -113,7 +112,6 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     if (!session->open(frames_out + ".session.csv", error)) return false;
     fc_port.record_rx(&fc_bytes);
   }
-  std::vector<std::uint16_t> codes;
 
   const std::uint64_t end_us = static_cast<std::uint64_t>(scenario.duration_s * 1e6);
   std::uint64_t last_turn_us = 0;
@@ -127,18 +125,11 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     if (loop->frame_due()) {
       const double t_s = static_cast<double>(t) * 1e-6;
       sim::FrameStats stats;
-      if (frames_file) {
-        // Synthesised here to be written too (and, unlike deliver_frame, with
-        // the synthesizer's configuration as started).
-        codes.resize(hal::frame_code_count(radar.config()));
-        if (loop->synth().synthesize(loop->scene(), plant.vehicle().scene_state(), t_s, codes, stats) ==
-            sim::SimStatus::kOk) {
-          (void)sim::write_ifx_txt_frame(*frames_file, codes);
-          (void)radar.deliver(codes, t);
-          session->frame(t);
-        }
-      } else {
-        (void)loop->deliver_frame(stats);
+      // One path with or without a recording: the frame the front end got is
+      // what is written, so writing it never changes the run.
+      if (loop->deliver_frame(stats) == sim::SimStatus::kOk && frames_file) {
+        (void)sim::write_ifx_txt_frame(*frames_file, loop->synth().last_frame());
+        session->frame(t);
       }
       if (truth) {
         const auto& v = plant.vehicle().state();

@@ -56,6 +56,28 @@ TEST(SimCommand, OneScenarioWritesEveryOutputFile) {
   (void)testing::internal::GetCapturedStderr();
 }
 
+// Writing an output never changes the run: the repository's two-pole scenario
+// (its gain control steps the PGA down near the poles, from frame 117 on) gives
+// the same detections, tracks, commands, health, events and MSP bytes with and
+// without --frames-out and --map-frame, byte for byte.
+TEST(SimCommand, OutputOptionsNeverChangeTheRun) {
+  const std::string dir = test::fresh_test_dir();
+  const std::string scenario = std::string(RADAVOID_SOURCE_DIR) + "/tools/scenarios/two_poles.json";
+  ASSERT_EQ(run({"radavoid", "sim", "--scenario", scenario, "--out", dir + "/plain"}), 0);
+  ASSERT_EQ(run({"radavoid", "sim", "--scenario", scenario, "--out", dir + "/recorded", "--frames-out",
+                 dir + "/frames.txt", "--map-frame", "60"}),
+            0);
+  const std::string commands = slurp(dir + "/plain/commands.csv");
+  // The run is the one that used to diverge: it avoids, and its gain changed.
+  EXPECT_NE(commands.find(",velocity,1,"), std::string::npos) << "no avoiding command in the run";
+  EXPECT_GT(test::lines(slurp(dir + "/plain/detections.csv")).size(), 200U);
+  for (const char* f : {"detections.csv", "tracks.csv", "commands.csv", "health.csv", "events.csv", "truth.csv",
+                        "msp.bin", "summary.json"}) {
+    EXPECT_TRUE(slurp(dir + "/recorded/" + f) == slurp(dir + "/plain/" + f)) << f << " differs with --frames-out";
+  }
+  EXPECT_GT(std::filesystem::file_size(dir + "/frames.txt"), 300U * 4096U * 5U);  // every frame written
+}
+
 TEST(SimCommand, BatchWritesOneLinePerTrialAndBadInputExitsWithTwo) {
   const std::string dir = test::fresh_test_dir();
   ASSERT_EQ(run({"radavoid", "sim", "--batch", "3", "--scenario-set", "paper", "--seed", "5", "--out", dir}), 0);

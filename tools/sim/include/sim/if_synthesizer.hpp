@@ -103,6 +103,10 @@ class IfSynthesizer {
   SimStatus deliver_frame(const Scene& scene, const VehicleState& vehicle, double frame_start_s,
                           hal::emulated::EmulatedRadarFrontEnd& front_end, FrameStats& stats);
 
+  /// The codes the last successful deliver_frame() handed to the front end
+  /// (what a frame recording writes, so that recording never changes the run).
+  [[nodiscard]] std::span<const std::uint16_t> last_frame() const noexcept { return frame_; }
+
   /// Frame start to frame start, from the RadarConfig.
   [[nodiscard]] double frame_period_s() const noexcept;
   [[nodiscard]] const hal::RadarConfig& radar_config() const noexcept { return radar_; }
