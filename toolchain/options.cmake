@@ -15,6 +15,10 @@ set(RADAVOID_EMBEDDED_CXX_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-static
 if(RADAVOID_TARGET_BUILD)
   add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${RADAVOID_EMBEDDED_CXX_FLAGS}>")
   add_compile_definitions(RADAVOID_TARGET=1 EIGEN_NO_DEBUG)
+  # __FILE__ (the assertion records) relative to the repository: the image's
+  # bytes, and so its size on docs/benchmarks.md, do not depend on where the
+  # tree is checked out.
+  add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 endif()
 
 option(RADAVOID_WERROR "Treat warnings as errors" ON)
