@@ -214,15 +214,24 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
     }
   }
   // The three-point formula is exact without noise but uses only three bins:
-  // refine towards the maximum of the interpolated windowed periodogram by two
-  // parabolic steps.
-  for (float h : {0.1F, 0.04F}) {
+  // refine towards the maximum of the interpolated windowed periodogram by
+  // parabolic steps, a coarse one (0.1 bin), repeated while it moves by its
+  // whole reach (the three-point value far off: other echoes or saturation
+  // harmonics within the three bins; at most kMaxCoarseRangeSteps, and only
+  // one while fewer than kMinRefinementTaps taps are usable below the peak:
+  // there the truncated interpolation itself is biased), then a fine one.
+  const unsigned coarse_steps = j_first <= -kMinRefinementTaps ? kMaxCoarseRangeSteps : 1U;
+  float h = 0.1F;
+  for (unsigned step = 0; step <= coarse_steps; ++step) {
     const float pm = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d - h);
     const float p0 = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d);
     const float pp = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d + h);
     const float den = pm - 2.0F * p0 + pp;
     if (!(den < 0.0F)) break;
-    d += std::clamp(0.5F * h * (pm - pp) / den, -h, h);
+    const float move = 0.5F * h * (pm - pp) / den;
+    d = std::clamp(d + std::clamp(move, -h, h), -0.5F, 0.5F);
+    if (h < 0.1F) break;  // the fine step was the last
+    if (!(std::fabs(move) > h) || step + 1U >= coarse_steps) h = 0.04F;
   }
   return std::clamp(d, -0.5F, 0.5F);
 }

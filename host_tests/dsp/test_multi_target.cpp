@@ -527,11 +527,44 @@ WallResult run_walls(const DetectorConfig& c, double speed_mps, int frames, unsi
   return w;
 }
 
+// Single point targets, 25 to 55 dB, static or moving: their main lobe's
+// skirt is no extent (the extent rules' point-target bounds, cfar.hpp).
+TEST(MultiTarget, PointTargetsGiveNoExtentCells) {
+  const DetectorConfig c = row_scan();
+  const Geometry g = geometry_of(c);
+  for (double snr : {25.0, 40.0, 55.0}) {
+    Rig rig(c);
+    std::mt19937 rng(21U + static_cast<unsigned>(snr));
+    std::uniform_real_distribution<double> range(1.5, 14.0), bearing(-0.6, 0.6), phase(0, 2 * M_PI), speed(-3, 3);
+    long extents = 0;
+    long off_lobe = 0;
+    constexpr int kFrames = 150;
+    DetectionList out;
+    for (int f = 0; f < kFrames; ++f) {
+      const std::vector<Point> pts{
+          {range(rng), bearing(rng), (f % 2) != 0 ? 0.0 : speed(rng), amplitude_for(c, snr), phase(rng)}};
+      EXPECT_EQ(rig.run(c, make_frame(c, pts, kSigma, rng), out), DetectorStatus::kOk);
+      for (std::size_t i = 0; i < out.count; ++i) {
+        if (!out.items[i].extent) continue;
+        ++extents;
+        off_lobe += std::abs(out.items[i].range_m - pts[0].range_m) > g.bin_m ? 1 : 0;
+      }
+    }
+    std::printf("point target %.0f dB: %.3f extent cells per frame, %.3f more than a cell away\n", snr,
+                static_cast<double>(extents) / kFrames, static_cast<double>(off_lobe) / kFrames);
+    EXPECT_LE(extents, kFrames / 20) << snr;  // measured 0.01 per frame at 25 dB, 0 above
+    EXPECT_LE(off_lobe, kFrames / 50) << snr;
+  }
+}
+
 TEST(MultiTarget, WallGivesDetectionsAlongItsExtent) {
   const DetectorConfig c = row_scan();
   for (double speed : {0.0, 1.5}) {
     const WallResult w = run_walls(c, speed, 60, 13U + static_cast<unsigned>(speed * 10));
-    EXPECT_GE(w.cells_with_hit, 0.7 * w.covered_cells) << speed;  // measured 0.74 (static), 0.79 (approaching)
+    // Measured 0.89 static, 0.90 approaching (0.92 and 0.92 over 600 frames);
+    // the rest mostly cells within 9 dB below a stronger neighbour, as a point
+    // target's skirt would be.
+    EXPECT_GE(w.cells_with_hit, 0.85 * w.covered_cells) << speed;
     EXPECT_LE(w.detections, 1.5 * w.covered_cells) << speed;
     EXPECT_GE(w.detections, 3.0) << speed;  // never a single point
     EXPECT_LE(w.near_end_error_cells, 0.75) << speed;

@@ -69,12 +69,21 @@ inline constexpr float kSidelobeMaskMarginDb = 3.0F;
 /// bins long may be an extended reflector: its cells on a plateau (kExtentRatio)
 /// are reported.
 inline constexpr unsigned kMinExtentBins = 3;
-/// An extent cell is within a factor 1 / kExtentRatio (9 dB) of both its
-/// range neighbours, either way: a point target's main-lobe skirt (Hann: the
-/// next cell out 14 dB lower or more) and the dip between two point targets
-/// 3 bins or more apart (mostly 8 dB or more below the cells beside it) are
-/// not extents.
+/// A possible extent cell has no range neighbour more than 1 / kExtentRatio
+/// (9 dB) stronger and one at least kExtentRatio as strong; within that factor
+/// of both it is an extent (a plateau: a point target's main-lobe skirt has
+/// its next cell out 14 dB lower or more). Otherwise (a wall's end, a dip of
+/// its speckle) it is one when no peak nearby explains it as its skirt
+/// (kPairRatio, kSkirtRatio).
 inline constexpr float kExtentRatio = 0.125F;
+/// Hann range window, a point target anywhere in its peak's bin: the product
+/// of the peak's two range neighbours is at most 1/16 of the peak's squared
+/// power (-12 dB; the target on the bin centre); here 3 dB over it, for the noise.
+inline constexpr float kPairRatio = 0.125F;
+/// The same point target puts at most 0.029 of its peak (-15.4 dB, the target
+/// half a bin towards the cell) into a cell two bins from its peak; here 3 dB
+/// over it.
+inline constexpr float kSkirtRatio = 0.058F;
 /// Hann Doppler window, no Doppler zero padding: a single target puts at most
 /// 0.04 (-14 dB) of its peak two bins away; a cell there above the threshold
 /// and above this share of the peak is a second target (row_scan).

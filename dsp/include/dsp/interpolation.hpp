@@ -4,9 +4,10 @@
 /// (dsp::Detector composes the stages), on the Doppler stage's cube.
 ///
 /// Hann or rectangular windows, no zero padding: an exact three-point formula
-/// on the complex cells, then, in range, two parabolic steps towards the
-/// maximum of the windowed periodogram interpolated from +-kRangeTaps range
-/// bins at the peak's (interpolated) Doppler frequency. Other windows and
+/// on the complex cells, then, in range, parabolic steps (coarse ones of 0.1
+/// bin, more than one only while a step moves by its whole reach, then a fine
+/// one) towards the maximum of the windowed periodogram interpolated from
+/// +-kRangeTaps range bins at the peak's (interpolated) Doppler frequency. Other windows and
 /// zero-padded spectra: Gaussian (log-parabolic) fit on the power map. Bins 0
 /// and 1 carry the per-chirp DC removal and are left out of the range
 /// spectrum (a peak at bin 1 or 2 uses an exact two-point ratio instead):
@@ -32,6 +33,14 @@ struct CellValue {
 
 inline constexpr std::size_t kRangeTaps = 6;     ///< bins each side used to interpolate the range spectrum
 inline constexpr std::int32_t kDopplerTaps = 2;  ///< Doppler cells each side used to interpolate at the peak
+/// Coarse (0.1 bin) parabolic steps of the range refinement at most: one, and
+/// more while a step moves by its whole reach (range_offset()).
+inline constexpr unsigned kMaxCoarseRangeSteps = 4;
+/// More than one coarse step only with at least this many range taps usable
+/// below the peak (bins 0 and 1 are left out: from bin 5 up). Nearer, the
+/// truncated interpolation is biased by other echoes within kRangeTaps bins
+/// (up to 0.27 bin in the public recording f763d0d2 at 2.2 m).
+inline constexpr std::int32_t kMinRefinementTaps = 3;
 
 /// The Doppler stage's output and the phases Detector::init computed.
 struct SpectrumView {

@@ -10,9 +10,16 @@
 // echo of each recording, the secondary static echoes of cb2db2dd, the echo of
 // the one unsaturated frame (f763d0d2); four recordings saturate inside the
 // ADC range (flat tops at codes 12..15 and 4048..4052, 18 to 47 % of the codes).
+// One figure is not the issue's: d8580731's main echo is at 3.40 m (3.39 to
+// 3.41 per frame: the float analysis, Hann, 256x zero padding), not 3.45 m;
+// its peak is broad and flat (within 0.1 dB from 3.28 to 3.56 m, and the
+// window moves it: 3.05 m rectangular, 3.47 m Blackman), and 3.45 m was the
+// detector's own figure when its range refinement stopped short (a single
+// coarse step from the three-point value, 3.56 m).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,7 +47,7 @@ struct Recording {
 const Recording kRecordings[] = {
     {"cb2db2dd", 10, 3.07F, true, {5.67F, 8.13F}},
     {"51a42d64", 10, 2.20F, true, {}},
-    {"d8580731", 5, 3.45F, true, {}},
+    {"d8580731", 5, 3.40F, true, {}},
     {"f763d0d2", 1, 2.20F, false, {}},
     {"66fb6426", 1, 3.00F, true, {}},
 };
@@ -86,39 +93,85 @@ std::map<int, std::vector<Row>> replayed(const Recording& r) {
   return frames;
 }
 
+// The detector as replay runs it (the row scan), frame by frame, with each
+// detection's cell power in the power map: the main echo is a power, not an
+// SNR. The row scan's snr_db is over its own row's median, and in a saturated
+// frame the rows of strong echoes carry their harmonics across Doppler: a
+// weaker near echo (d8580731 frame 1: 1.34 m, 7 dB below the echo at 3.4 m)
+// can have the higher SNR.
+struct Hit {
+  float range_m;
+  float velocity_mps;
+  float power_db;  // 10 log10 of the cell's power (LSB^2)
+  std::uint16_t doppler_bin;
+};
+
+dsp::DetectorConfig replay_detector_config() {
+  dsp::DetectorConfig config = fw::config::FirmwareConfig{}.derived().detector;
+  config.cfar_kind = dsp::CfarKind::kDopplerRow;
+  return config;
+}
+
+std::vector<std::vector<Hit>> detected(const Recording& r) {
+  const dsp::DetectorConfig config = replay_detector_config();
+  std::vector<std::uint32_t> samples(dsp::required_sample_words(config));
+  std::vector<float> cells(dsp::required_cells(config));
+  dsp::Detector detector;
+  EXPECT_EQ(detector.init(config, {samples, cells}), dsp::DetectorStatus::kOk);
+  const std::uint32_t dn = detector.derived().doppler_fft_points;
+  const std::uint32_t first_bin = detector.derived().first_bin;
+  std::ifstream in(path_of(r), std::ios::binary);
+  EXPECT_TRUE(in) << path_of(r);
+  sim::IfxTxtReader reader(in);
+  std::vector<std::uint16_t> codes(std::size_t{16} * 64 * 4);
+  std::vector<std::vector<Hit>> frames;
+  while (reader.read_frame(codes) == sim::IfxTxtStatus::kOk) {
+    dsp::DetectionList out;
+    EXPECT_EQ(detector.process({codes, 16, 64, static_cast<std::uint32_t>(frames.size()), 0}, out),
+              dsp::DetectorStatus::kOk);
+    std::vector<Hit>& hits = frames.emplace_back();
+    for (std::size_t i = 0; i < out.count; ++i) {
+      const dsp::Detection& d = out.items[i];
+      const float p = detector.power_map()[(d.range_bin - first_bin) * dn + d.doppler_bin];
+      hits.push_back({d.range_m, d.radial_velocity_mps, 10.0F * std::log10(p), d.doppler_bin});
+    }
+  }
+  return frames;
+}
+
 // The four saturated recordings (the unsaturated one has its own test below).
+// The main echo of a frame: its strongest static echo (Doppler bin 0), by
+// the cell's power. Static: the scenes are static, and the figures are the
+// float analysis's strongest zero-Doppler echo; 51a42d64's frame 7 also holds
+// a near mover (0.66 m, +0.93 m/s) about as strong as its echo at 2.2 m.
 TEST(PublicRecordings, TheMainEchoOfEachAtItsRange) {
   SKIP_WITHOUT_RECORDINGS();
   for (const Recording& r : kRecordings) {
     if (!r.saturated) continue;
     ASSERT_TRUE(std::filesystem::exists(path_of(r))) << path_of(r) << " is missing";
-    const auto frames = replayed(r);
-    EXPECT_EQ(frames.size(), r.frames) << r.commit << ": frames without any detection";
+    // What replay writes is what the detector gives here (the same configuration).
+    const auto rows = replayed(r);
+    const auto frames = detected(r);
+    ASSERT_EQ(frames.size(), r.frames) << r.commit;
+    EXPECT_EQ(rows.size(), r.frames) << r.commit << ": frames without any detection";
     double sum_m = 0.0;
-    for (const auto& [frame, rows] : frames) {
-      const Row* strongest = nullptr;
-      const Row* nearest_to_figure = nullptr;
-      for (const Row& row : rows) {
-        if (strongest == nullptr || row.snr_db > strongest->snr_db) strongest = &row;
-        if (nearest_to_figure == nullptr ||
-            std::fabs(row.range_m - r.main_echo_m) < std::fabs(nearest_to_figure->range_m - r.main_echo_m)) {
-          nearest_to_figure = &row;
-        }
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const auto replay_rows = rows.find(static_cast<int>(f));
+      ASSERT_NE(replay_rows, rows.end()) << r.commit << " frame " << f;
+      EXPECT_EQ(replay_rows->second.size(), frames[f].size()) << r.commit << " frame " << f;
+      const Hit* main = nullptr;
+      for (const Hit& h : frames[f]) {
+        if (h.doppler_bin == 0U && (main == nullptr || h.power_db > main->power_db)) main = &h;
       }
-      // The echo is found in every frame (the strongest where the recording
-      // saturates: there it dominates by 5 dB or more). The scene moves a
-      // little: the float analysis puts 51a42d64's echo at 2.19 to 2.27 m.
-      EXPECT_NEAR(nearest_to_figure->range_m, r.main_echo_m, kFrameSpread_m) << r.commit << " frame " << frame;
-      const Row& echo = r.saturated ? *strongest : *nearest_to_figure;
-      if (r.saturated) {
-        EXPECT_NEAR(echo.range_m, r.main_echo_m, kFrameSpread_m) << r.commit << " frame " << frame;
-      }
-      sum_m += static_cast<double>(echo.range_m);
+      ASSERT_NE(main, nullptr) << r.commit << " frame " << f << ": no static echo";
+      // The scene moves a little: the float analysis puts 51a42d64's echo at 2.19 to 2.27 m.
+      EXPECT_NEAR(main->range_m, r.main_echo_m, kFrameSpread_m) << r.commit << " frame " << f;
+      sum_m += static_cast<double>(main->range_m);
     }
-    if (!frames.empty()) {
-      EXPECT_NEAR(sum_m / static_cast<double>(frames.size()), r.main_echo_m, kMainTolerance_m)
-          << r.commit << ": the mean over its frames";
-    }
+    std::printf("%s: main echo %.3f m (mean of %zu frames; figure %.2f m)\n", r.commit,
+                sum_m / static_cast<double>(frames.size()), frames.size(), static_cast<double>(r.main_echo_m));
+    EXPECT_NEAR(sum_m / static_cast<double>(frames.size()), r.main_echo_m, kMainTolerance_m)
+        << r.commit << ": the mean over its frames";
   }
 }
 
