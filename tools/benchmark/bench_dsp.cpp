@@ -72,7 +72,10 @@ void make_frame(const dsp::DetectorConfig& c, float amplitude) {
 // three-target frame with its last code of chirp 0 above 12 bits is rejected
 // right after it; that one RX of one chirp skips the arithmetic), a frame of
 // noise only (no detection to interpolate), and the three-target frame.
-enum class FrameContent : std::uint8_t { kTargets, kNoiseOnly, kRejectedAfterRangeStage };
+// kSaturated: the three targets 16 times stronger, on flat tops at codes 14
+// and 4050 as the real board saturates (about a third of the codes there, as
+// in the saturated public recordings).
+enum class FrameContent : std::uint8_t { kTargets, kNoiseOnly, kRejectedAfterRangeStage, kSaturated };
 
 void bench_frame(const char* name, const dsp::DetectorConfig& c, const char* ram_name,
                  FrameContent content = FrameContent::kTargets) {
@@ -83,6 +86,12 @@ void bench_frame(const char* name, const dsp::DetectorConfig& c, const char* ram
   make_frame(c, content == FrameContent::kNoiseOnly ? 0.0F : 150.0F);
   if (content == FrameContent::kRejectedAfterRangeStage) g_codes[c.samples_per_chirp * 4U - 1U] = 0x1000U;
   const std::size_t count = static_cast<std::size_t>(c.chirps_per_frame) * c.samples_per_chirp * 4U;
+  if (content == FrameContent::kSaturated) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::int32_t v = 2048 + 16 * (static_cast<std::int32_t>(g_codes[i]) - 2048);
+      g_codes[i] = static_cast<std::uint16_t>(v < 14 ? 14 : (v > 4050 ? 4050 : v));
+    }
+  }
   const dsp::FrameView frame{std::span<const std::uint16_t>(g_codes, count), c.chirps_per_frame, c.samples_per_chirp, 0,
                              0};
   volatile int detections = 0;
@@ -151,6 +160,7 @@ void run_dsp_benchmarks() noexcept {
   bench_frame("frame_dsp_16x64", c64, "dsp_ram_16x64");
   bench_frame("frame_dsp_16x64_range_stage", c64, nullptr, FrameContent::kRejectedAfterRangeStage);
   bench_frame("frame_dsp_16x64_noise_only", c64, nullptr, FrameContent::kNoiseOnly);
+  bench_frame("frame_dsp_16x64_saturated", c64, nullptr, FrameContent::kSaturated);
   dsp::DetectorConfig pad4{};
   pad4.range_zero_padding = 4;
   bench_frame("frame_dsp_16x64_pad4", pad4, "dsp_ram_16x64_pad4");
@@ -163,6 +173,7 @@ void run_dsp_benchmarks() noexcept {
   dsp::DetectorConfig row{};
   row.cfar_kind = dsp::CfarKind::kDopplerRow;  // the multi-target row scan (docs/method.md)
   bench_frame("frame_dsp_16x64_row", row, "dsp_ram_16x64_row");
+  bench_frame("frame_dsp_16x64_row_saturated", row, nullptr, FrameContent::kSaturated);
   // One-off cost of init() (window design, CFAR factor; OS-CFAR integrates numerically).
   report("detector_init_ca_16x64",
          instructions_per_call(

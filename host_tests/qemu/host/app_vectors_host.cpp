@@ -169,6 +169,7 @@ class Comparer {
     same(f + " dropped", a.detections.stats.detections_dropped, b.detections.stats.detections_dropped);
     same(f + " flat tops", a.detections.stats.flat_top_samples, b.detections.stats.flat_top_samples);
     same(f + " saturated", static_cast<int>(a.detections.saturated), static_cast<int>(b.detections.saturated));
+    if (a.detections.saturated) ++rep_.saturated_frames;
     same(f + " detections", static_cast<int>(a.detections.count), static_cast<int>(b.detections.count));
     const std::size_t nd = std::min(a.detections.count, b.detections.count);
     for (std::size_t i = 0; i < nd; ++i) {
@@ -329,6 +330,15 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
           sim::SimStatus::kOk) {
         error = "the radar simulator failed";
         return false;
+      }
+      // Every 20th frame (from frame 12) saturated as the real board does:
+      // flat tops at codes 14 and 4050 (the detector's saturated path, bit for
+      // bit on both builds too).
+      if (frames % 20U == 12U) {
+        for (auto& code : codes) {
+          const std::int32_t v = 2048 + 64 * (static_cast<std::int32_t>(code) - 2048);
+          code = static_cast<std::uint16_t>(std::clamp(v, 14, 4050));
+        }
       }
       for (std::size_t i = 0; i < codes.size(); ++i) {
         frame_bytes[2 * i] = static_cast<std::uint8_t>(codes[i] & 0xFFU);

@@ -37,6 +37,7 @@ struct CompareReport {
   std::uint32_t detections = 0;
   std::uint32_t confirmed_track_frames = 0;  ///< sum over frames of confirmed tracks
   std::uint32_t avoiding_frames = 0;
+  std::uint32_t saturated_frames = 0;  ///< frames the detector flagged saturated (flat tops)
   std::uint32_t valid_commands = 0;
   std::uint64_t fc_bytes = 0;
   std::uint64_t log_bytes = 0;

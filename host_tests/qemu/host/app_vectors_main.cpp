@@ -111,9 +111,9 @@ int main(int argc, char** argv) {
     }
     const CompareReport r = compare_results(a, b);
     std::printf(
-        "compare: %u frames, %u detections, %u confirmed-track frames, %u valid commands, %u avoiding frames, "
-        "%llu bytes to the FC, %llu log bytes (log %s)\n",
-        r.frames, r.detections, r.confirmed_track_frames, r.valid_commands, r.avoiding_frames,
+        "compare: %u frames (%u saturated), %u detections, %u confirmed-track frames, %u valid commands, %u avoiding "
+        "frames, %llu bytes to the FC, %llu log bytes (log %s)\n",
+        r.frames, r.saturated_frames, r.detections, r.confirmed_track_frames, r.valid_commands, r.avoiding_frames,
         static_cast<unsigned long long>(r.fc_bytes), static_cast<unsigned long long>(r.log_bytes),
         r.log_identical ? "identical" : "differs");
     std::printf(
@@ -127,8 +127,10 @@ int main(int argc, char** argv) {
     }
     // A run that exercised nothing proves nothing.
     if (r.frames == 0 || r.detections == 0 || r.confirmed_track_frames == 0 || r.avoiding_frames == 0 ||
-        r.fc_bytes == 0) {
-      std::printf("compare: the stimulus does not exercise detections, confirmed tracks, avoidance and the FC link\n");
+        r.fc_bytes == 0 || r.saturated_frames == 0) {
+      std::printf(
+          "compare: the stimulus does not exercise detections, confirmed tracks, avoidance, saturated frames and the "
+          "FC link\n");
       return 1;
     }
     std::printf("compare: the Cortex-M4F build agrees with the host build\n");

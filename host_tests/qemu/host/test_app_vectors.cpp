@@ -171,6 +171,7 @@ TEST(AppVectorsHost, TheHostRunIsDeterministicAndSeesAPerturbedFrame) {
   EXPECT_TRUE(same.equal);
   EXPECT_EQ(same.frames, 24U);
   EXPECT_GT(same.detections, 0U);
+  EXPECT_EQ(same.saturated_frames, 1U);  // frame 12: flat tops at 14 and 4050
   std::vector<std::uint8_t> perturbed;
   ASSERT_TRUE(perturb_frame(stimulus, 10, perturbed, error)) << error;
   std::vector<std::uint8_t> third;
