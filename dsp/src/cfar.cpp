@@ -113,42 +113,48 @@ constexpr std::size_t kMaxRowCells =
     kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints;
 static_assert(kMaxRowCells <= 64, "a row's cells are one 64-bit mask");
 
-// A possible extent cell (row b, Doppler bin m; its range neighbours b - 1
-// and b + 1 exist, no range zero padding) on a ridge: an extent cell when it
-// is within 1 / kExtentRatio of both range neighbours (a plateau), or else
-// when no peak nearby explains it as its main lobe's skirt (Hann, the point
-// target anywhere inside its peak's bin): a peak one bin away (in the Doppler
-// bins m - 1 .. m + 1) would put at most 1/16 of its peak's squared power into
-// the product of its two neighbours (this cell and the peak's other one); a
-// peak two bins away at most 0.029 of its power into this cell. kPairRatio and
-// kSkirtRatio are those bounds with a margin for the noise.
-template <typename Widen>
-bool extent_cell(const float* map, std::uint32_t dn, std::uint32_t b, std::uint32_t m, std::uint32_t first,
-                 std::uint32_t last, const std::uint64_t* peaks, const Widen& widen) noexcept {
-  const float* row = map + static_cast<std::size_t>(b) * dn;
-  const float p = row[m];
+// A one-sided extent candidate `p` at Doppler bin m of `row` (its range
+// neighbours exist; `two_below` / `two_above`: so do the rows two away):
+// could a point target's Hann main lobe in its column put it there
+// (cfar.hpp, kPairRatio and kSkirtRatio)? A stronger neighbour one row away,
+// as the peak, with its own neighbour on the far side: their product with p
+// at most kPairRatio of its square; a cell two rows away 1 / kSkirtRatio
+// times stronger or more.
+bool skirt_of_column(const float* row, std::uint32_t dn, std::uint32_t m, float p, bool two_below,
+                     bool two_above) noexcept {
   const float up = (row + dn)[m];
   const float dw = (row - dn)[m];
-  if (up >= p * kExtentRatio && dw >= p * kExtentRatio) return true;
-  const std::uint64_t cols = widen(std::uint64_t{1} << m);
-  for (std::uint32_t k = b >= first + 2U ? b - 2U : first; k <= last && k <= b + 2U; ++k) {
-    std::uint64_t near = peaks[k] & cols;
-    const std::uint32_t distance = k > b ? k - b : b - k;
-    while (near != 0U) {
-      const auto q = static_cast<std::uint32_t>(std::countr_zero(near));
-      near &= near - 1U;
-      const float* peak_row = map + static_cast<std::size_t>(k) * dn;
-      const float peak = peak_row[q];
-      if (distance == 1U) {
-        // The peak's neighbour on the other side (rows first - 1 and last + 1 exist: margin rows).
-        const float other = k > b ? (peak_row + dn)[q] : (peak_row - dn)[q];
-        if (!(p * other > kPairRatio * peak * peak)) return false;
-      } else if (distance == 2U) {
-        if (!(p > kSkirtRatio * peak)) return false;
-      }
-    }
+  const float lim2 = p * (1.0F / kSkirtRatio);
+  if (up > p) {
+    const float far = two_above ? (row + 2U * dn)[m] : 0.0F;
+    if (!(p * far > kPairRatio * up * up)) return true;
   }
-  return true;
+  if (dw > p) {
+    const float far = two_below ? (row - 2U * dn)[m] : 0.0F;
+    if (!(p * far > kPairRatio * dw * dw)) return true;
+  }
+  return (two_above && (row + 2U * dn)[m] >= lim2) || (two_below && (row - 2U * dn)[m] >= lim2);
+}
+
+// A ridge cell that is not a peak, at Doppler bin m of `row` (kept bin b of
+// nb; the scan has no range zero padding and b is not bin 0 or 1): a possible
+// extent cell (row_scan()). Out of line: rare, and it keeps the scan's loop
+// free of its values.
+[[gnu::noinline]] bool extent_candidate(const float* row, std::uint32_t dn, std::uint32_t m, std::uint32_t b,
+                                        std::uint32_t nb) noexcept {
+  if (b + 1U >= nb) return false;  // both range neighbours needed
+  const bool two_below = b >= 2U;
+  const bool two_above = b + 2U < nb;
+  const float p = row[m];
+  const float pe = p * (1.0F / kExtentRatio);
+  const float pl = p * kExtentRatio;
+  const std::uint32_t hi_e = detail::bits_of(&pe);
+  const std::uint32_t lo_e = detail::bits_of(&pl);
+  const std::uint32_t up = detail::bits_of(row + dn + m);
+  const std::uint32_t dw = detail::bits_of(row - dn + m);
+  if (up > hi_e || dw > hi_e) return false;
+  if (up >= lo_e && dw >= lo_e) return true;
+  return (up >= lo_e || dw >= lo_e) && !skirt_of_column(row, dn, m, p, two_below, two_above);
 }
 
 }  // namespace
@@ -183,8 +189,7 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
   }
   // The scan: ridge cells, and among them the peaks.
   std::uint64_t ridge[kMaxDetectorRangeBins];
-  std::uint64_t plateau[kMaxDetectorRangeBins];  // possible extent cells: ridge cells, not peaks
-  std::uint64_t peaks[kMaxDetectorRangeBins];    // the peaks (and second targets two Doppler bins off)
+  std::uint64_t plateau[kMaxDetectorRangeBins];  // extent cells if on a long ridge: plateaus
   const std::uint32_t st = config.range_zero_padding;
   const std::uint32_t reach_r = kSidelobeMaskBins * st;
   const std::uint32_t reach_d = std::min<std::uint32_t>(
@@ -204,7 +209,6 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
     const std::uint32_t t = limit[b];
     std::uint64_t ridge_b = 0;
     std::uint64_t plateau_b = 0;
-    std::uint64_t peaks_b = 0;
     for (std::uint32_t m = 0; m < dn; ++m) {
       const std::uint32_t pb = detail::bits_of(row + m);
       if (pb <= t) continue;
@@ -230,20 +234,14 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
       if (!(pb > detail::bits_of(above + m) && pb >= detail::bits_of(below + m) && pb > detail::bits_of(above + mp) &&
             pb > detail::bits_of(above + mm) && pb >= detail::bits_of(below + mp) &&
             pb >= detail::bits_of(below + mm))) {
-        // Not a peak. A possible extent cell (extent_cell() decides): no
-        // range neighbour in the column more than 1 / kExtentRatio times
-        // stronger (not the skirt of a stronger cell beside it), one of them
-        // at least kExtentRatio times as strong (not an isolated cell).
-        // Without zero padding only (padded cells beside a peak lie on its main lobe's top).
-        const bool inside = st == 1U && b >= plateau_first && b + 1U < nb;
-        if (!inside) continue;
-        const float pe = p * (1.0F / kExtentRatio);
-        const float pl = p * kExtentRatio;
-        const std::uint32_t hi_e = detail::bits_of(&pe);
-        const std::uint32_t lo_e = detail::bits_of(&pl);
-        const std::uint32_t up = detail::bits_of(above + m);
-        const std::uint32_t dw = detail::bits_of(below + m);
-        if (up <= hi_e && dw <= hi_e && (up >= lo_e || dw >= lo_e)) plateau_b |= std::uint64_t{1} << m;
+        // Not a peak. A possible extent cell: no range neighbour in the
+        // column more than 1 / kExtentRatio times stronger (not the skirt of
+        // a stronger cell beside it); a plateau when both are at least
+        // kExtentRatio times as strong, else (one of them is: a wall's end, a
+        // dip of its speckle) one-sided, kept when no point target's main lobe
+        // in the column explains it (skirt_of_column()). Without zero
+        // padding only (padded cells beside a peak lie on its main lobe's top).
+        if (st == 1U && b >= plateau_first && extent_candidate(row, dn, m, b, nb)) plateau_b |= std::uint64_t{1} << m;
         continue;
       }
       const float noise = median[b] * (1.0F / kGamma2MedianOverMean);
@@ -252,7 +250,6 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
       d.range_bin = static_cast<std::uint16_t>(geom.first_bin + b);
       d.doppler_bin = static_cast<std::uint16_t>(m);
       append_strongest(out, d);
-      peaks_b |= std::uint64_t{1} << m;
       if (!shoulders) continue;
       // A second target two Doppler bins away (Hann): a cell two bins off on
       // the rising slope towards this peak, above the threshold and far above
@@ -274,12 +271,10 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
         e.range_bin = d.range_bin;
         e.doppler_bin = static_cast<std::uint16_t>(q);
         append_strongest(out, e);
-        peaks_b |= std::uint64_t{1} << q;
       }
     }
     ridge[b] = ridge_b;
     plateau[b] = plateau_b;
-    peaks[b] = peaks_b;
     any_plateau = any_plateau || plateau_b != 0U;
     // Extents need a run of rows with ridge cells at least min_rows long.
     run = ridge_b != 0U ? run + 1U : 0U;
@@ -312,7 +307,6 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
     while (extra != 0U) {
       const auto m = static_cast<std::uint32_t>(std::countr_zero(extra));
       extra &= extra - 1U;
-      if (!extent_cell(map.data(), dn, b, m, first, last, peaks, widen)) continue;
       if (out.count >= kMaxDetections) {
         ++out.stats.detections_dropped;
         continue;

@@ -220,18 +220,26 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
   // harmonics within the three bins; at most kMaxCoarseRangeSteps, and only
   // one while fewer than kMinRefinementTaps taps are usable below the peak:
   // there the truncated interpolation itself is biased), then a fine one.
-  const unsigned coarse_steps = j_first <= -kMinRefinementTaps ? kMaxCoarseRangeSteps : 1U;
-  float h = 0.1F;
-  for (unsigned step = 0; step <= coarse_steps; ++step) {
+  float move = 0.0F;
+  // One parabolic step of reach h; false when the parabola is not concave.
+  auto step = [&](float h) {
     const float pm = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d - h);
     const float p0 = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d);
     const float pp = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d + h);
     const float den = pm - 2.0F * p0 + pp;
-    if (!(den < 0.0F)) break;
-    const float move = 0.5F * h * (pm - pp) / den;
-    d = std::clamp(d + std::clamp(move, -h, h), -0.5F, 0.5F);
-    if (h < 0.1F) break;  // the fine step was the last
-    if (!(std::fabs(move) > h) || step + 1U >= coarse_steps) h = 0.04F;
+    if (!(den < 0.0F)) return false;
+    move = 0.5F * h * (pm - pp) / den;
+    d += std::clamp(move, -h, h);
+    return true;
+  };
+  if (step(0.1F)) {
+    if (j_first <= -kMinRefinementTaps) {
+      for (unsigned k = 1; k < kMaxCoarseRangeSteps && std::fabs(move) > 0.1F; ++k) {
+        d = std::clamp(d, -0.5F, 0.5F);
+        if (!step(0.1F)) break;
+      }
+    }
+    (void)step(0.04F);
   }
   return std::clamp(d, -0.5F, 0.5F);
 }

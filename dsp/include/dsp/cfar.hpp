@@ -73,12 +73,14 @@ inline constexpr unsigned kMinExtentBins = 3;
 /// (9 dB) stronger and one at least kExtentRatio as strong; within that factor
 /// of both it is an extent (a plateau: a point target's main-lobe skirt has
 /// its next cell out 14 dB lower or more). Otherwise (a wall's end, a dip of
-/// its speckle) it is one when no peak nearby explains it as its skirt
-/// (kPairRatio, kSkirtRatio).
+/// its speckle) it is one when no point target's main lobe in its column
+/// explains it as its skirt (kPairRatio, kSkirtRatio).
 inline constexpr float kExtentRatio = 0.125F;
 /// Hann range window, a point target anywhere in its peak's bin: the product
 /// of the peak's two range neighbours is at most 1/16 of the peak's squared
-/// power (-12 dB; the target on the bin centre); here 3 dB over it, for the noise.
+/// power (-12 dB; the target on the bin centre); here 3 dB over it, for the
+/// noise. A one-sided candidate's stronger range neighbour is taken for such a
+/// peak.
 inline constexpr float kPairRatio = 0.125F;
 /// The same point target puts at most 0.029 of its peak (-15.4 dB, the target
 /// half a bin towards the cell) into a cell two bins from its peak; here 3 dB
@@ -126,9 +128,10 @@ void cfar_scan(const DetectorConfig& config, const DetectorGeometry& geometry, c
 /// no Doppler zero padding, so is a second target two Doppler bins from a
 /// peak (kShoulderRatio). Then (without range zero padding: a padded cell
 /// beside a peak is on its main lobe's top) the ridge cells of every ridge of
-/// at least kMinExtentBins rows that are on a plateau (kExtentRatio, both
-/// ways, against the cells one bin away; never in bins 0 and 1) and are not
-/// peaks are appended with extent = true, while there is
+/// at least kMinExtentBins rows that are not peaks and are extent cells
+/// (kExtentRatio: a plateau, or one-sided and not a point target's skirt,
+/// kPairRatio and kSkirtRatio; never in bins 0 and 1) are appended with
+/// extent = true, while there is
 /// room (beyond it they are counted in detections_dropped, never replacing a
 /// peak).
 /// out.stats.noise_floor_db = 10 log10 of the median of the rows' medians.

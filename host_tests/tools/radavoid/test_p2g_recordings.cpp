@@ -18,6 +18,7 @@
 // coarse step from the three-point value, 3.56 m).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -155,6 +156,8 @@ TEST(PublicRecordings, TheMainEchoOfEachAtItsRange) {
     ASSERT_EQ(frames.size(), r.frames) << r.commit;
     EXPECT_EQ(rows.size(), r.frames) << r.commit << ": frames without any detection";
     double sum_m = 0.0;
+    double min_m = 1e9;
+    double max_m = -1e9;
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const auto replay_rows = rows.find(static_cast<int>(f));
       ASSERT_NE(replay_rows, rows.end()) << r.commit << " frame " << f;
@@ -167,9 +170,12 @@ TEST(PublicRecordings, TheMainEchoOfEachAtItsRange) {
       // The scene moves a little: the float analysis puts 51a42d64's echo at 2.19 to 2.27 m.
       EXPECT_NEAR(main->range_m, r.main_echo_m, kFrameSpread_m) << r.commit << " frame " << f;
       sum_m += static_cast<double>(main->range_m);
+      min_m = std::min(min_m, static_cast<double>(main->range_m));
+      max_m = std::max(max_m, static_cast<double>(main->range_m));
     }
-    std::printf("%s: main echo %.3f m (mean of %zu frames; figure %.2f m)\n", r.commit,
-                sum_m / static_cast<double>(frames.size()), frames.size(), static_cast<double>(r.main_echo_m));
+    std::printf("%s: main echo %.3f m (mean of %zu frames, %.3f to %.3f; figure %.2f m)\n", r.commit,
+                sum_m / static_cast<double>(frames.size()), frames.size(), min_m, max_m,
+                static_cast<double>(r.main_echo_m));
     EXPECT_NEAR(sum_m / static_cast<double>(frames.size()), r.main_echo_m, kMainTolerance_m)
         << r.commit << ": the mean over its frames";
   }
