@@ -13,7 +13,9 @@ add_library(radavoid_sim STATIC
   src/collision_truth.cpp
   src/scenario.cpp
   src/flight_plant.cpp
-  src/scenario_loop.cpp)
+  src/scenario_loop.cpp
+  src/frame_statistics.cpp
+  src/recording_profile.cpp)
 target_include_directories(radavoid_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(radavoid_sim PUBLIC radavoid_hal radavoid_hal_emulated radavoid_rig PRIVATE radavoid_ccd radavoid_options)
 target_compile_options(radavoid_sim PRIVATE -O2)
@@ -23,3 +25,8 @@ add_executable(radavoid_sim_speed sim_speed.cpp)
 target_link_libraries(radavoid_sim_speed PRIVATE radavoid_sim radavoid_options)
 # the tool itself works (a smoke run, not a timing: speed is read from its output by hand)
 add_test(NAME sim_speed_tool_runs COMMAND radavoid_sim_speed 20)
+
+# The figures comparing simulated frames with real recordings (docs/simulation.md, "Calibration").
+add_executable(radavoid_sim_stats sim_stats.cpp)
+target_link_libraries(radavoid_sim_stats PRIVATE radavoid_sim radavoid_options)
+add_test(NAME sim_stats_tool_runs COMMAND radavoid_sim_stats --frames 2 sim:unsaturated sim:saturated)

@@ -1,5 +1,6 @@
 radavoid_gtest(sim_tests
   SOURCES test_if_synthesizer.cpp test_scene_objects.cpp test_sim_front_end.cpp test_ifx_txt.cpp
+          test_recording_profile.cpp
   LIBS radavoid_sim)
 # The closed loop's models: flight controller (docs/msp.md, byte for byte and timings),
 # vehicle, collision truth, scenarios.

@@ -25,7 +25,7 @@ inline SimParams clean_params() {
   SimParams p{};
   p.receiver.thermal_noise_enabled = false;
   p.receiver.dc_offset_codes = {0.0, 0.0, 0.0, 0.0};
-  p.receiver.leakage_dc_codes_x16 = {0.0, 0.0, 0.0, 0.0};
+  p.receiver.leakage_iq_codes_x16 = {0.0, 0.0, 0.0, 0.0};
   p.receiver.if_noise_rms_codes_x16 = 0.0;
   p.receiver.saturation_low_codes = 0.0;  // the rails only
   p.receiver.saturation_high_codes = 4095.0;

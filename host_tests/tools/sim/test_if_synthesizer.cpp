@@ -218,16 +218,45 @@ TEST(IfSynthesizer, TheIfChainSaturatesOnFlatTopsInsideTheAdcRange) {
   // Every limited code sits near a level; a code of the steep flank may too.
   EXPECT_GE(low + high_top, stats.flat_top_samples);
   EXPECT_LE(low + high_top, stats.flat_top_samples + codes.size() / 200);
-  // The TX-to-RX leakage: a DC per channel after the mixer, scaled with the
-  // PGA gain (x16 here: the recordings' unsaturated frame's channel means).
+  // The TX-to-RX leakage: a very near static echo (a DC bending a little over
+  // the chirp), scaled with the PGA gain; its chirp means at x16 with the DC
+  // offsets and the I/Q imbalance are the recordings' unsaturated frame's
+  // channel means (+45, -118, +49, +73 from mid-scale). Gone with the TX off.
   SimParams quiet = p;
   quiet.receiver.thermal_noise_enabled = false;
-  const auto none = frame_of(Scene{}, quiet, kRadar);
-  ASSERT_FALSE(none.empty());
-  const std::size_t n = kRadar.samples_per_chirp;
-  for (std::size_t ch = 0; ch < 4; ++ch) {
-    const double expected = kMidCode + quiet.receiver.dc_offset_codes[ch] + quiet.receiver.leakage_dc_codes_x16[ch];
-    EXPECT_NEAR(static_cast<double>(none[ch * n + 3]), expected, 0.5) << ch;
+  const double real_means[4] = {45.0, -118.0, 49.0, 73.0};
+  for (const bool tx : {true, false}) {
+    hal::RadarConfig radar = kRadar;
+    radar.tx_enabled = tx;
+    const auto none = frame_of(Scene{}, quiet, radar);
+    ASSERT_FALSE(none.empty());
+    const std::size_t n = kRadar.samples_per_chirp;
+    for (std::size_t ch = 0; ch < 4; ++ch) {
+      double mean = 0.0;
+      for (std::size_t i = 0; i < n; ++i) mean += static_cast<double>(none[ch * n + i]) - kMidCode;
+      mean /= static_cast<double>(n);
+      const double expected = tx ? real_means[ch] : quiet.receiver.dc_offset_codes[ch];
+      EXPECT_NEAR(mean, expected, 1.0) << ch << (tx ? " TX on" : " TX off");
+    }
+    if (tx) {
+      // The leakage's beat bends the chirp: a tone at f = 2 R S / c whose chirp
+      // mean is the parameter, RX1 I (no imbalance on I) sample by sample.
+      const double slope =
+          static_cast<double>(kRadar.bandwidth_hz) / (static_cast<double>(kRadar.chirp_time_us) * 1e-6);
+      const double omega =
+          2.0 * kPi * 2.0 * quiet.receiver.leakage_range_m * slope / kC / static_cast<double>(kRadar.sample_rate_hz);
+      std::complex<double> m{};
+      for (std::size_t i = 0; i < n; ++i) m += std::polar(1.0, omega * static_cast<double>(i));
+      m /= static_cast<double>(n);
+      const std::complex<double> start =
+          std::complex<double>{quiet.receiver.leakage_iq_codes_x16[0], quiet.receiver.leakage_iq_codes_x16[1]} / m;
+      for (const std::size_t i : {std::size_t{0}, n / 2, n - 1}) {
+        const double expected = kMidCode + quiet.receiver.dc_offset_codes[0] +
+                                (start * std::polar(1.0, omega * static_cast<double>(i))).real();
+        EXPECT_NEAR(static_cast<double>(none[i]), expected, 0.6) << "sample " << i;
+      }
+      EXPECT_GT(std::abs(static_cast<double>(none[0]) - static_cast<double>(none[n - 1])), 30.0) << "not a DC";
+    }
   }
 }
 

@@ -137,9 +137,10 @@ struct CellDraw {
   for (double v : r.dc_offset_codes) {
     if (!finite(v)) return false;
   }
-  for (double v : r.leakage_dc_codes_x16) {
+  for (double v : r.leakage_iq_codes_x16) {
     if (!finite(v) || std::abs(v) > 4096.0) return false;
   }
+  if (!finite(r.leakage_range_m) || r.leakage_range_m < 0.0 || r.leakage_range_m > 0.3) return false;
   if (r.if_noise_rms_codes_x16 < 0.0 || r.saturation_low_codes < 0.0 ||
       r.saturation_high_codes > static_cast<double>(hal::kAdcMaxCode) ||
       !(r.saturation_low_codes < r.saturation_high_codes)) {
@@ -263,8 +264,23 @@ SimStatus IfSynthesizer::apply_radar_config(const hal::RadarConfig& radar) {
                                  if_sigma_codes * if_sigma_codes);
   noise_scale_ = noise_sigma_codes_ * std::numbers::sqrt2 / 2.0;        // the sum of two unit normals has variance 2
   flat_top_noise_scale_ = adc_sigma_codes * std::numbers::sqrt2 / 2.0;  // on a flat top only the ADC's own noise
-  for (std::size_t ch = 0; ch < leakage_codes_.size(); ++ch) {
-    leakage_codes_[ch] = r.leakage_dc_codes_x16[ch] * pga_gain / 16.0;
+  // The leakage: a tone at the beat of its path, its chirp mean as given.
+  const std::size_t n_leak = radar.samples_per_chirp;
+  const double leak_omega = kTwoPi * slope_hz_per_s_ * 2.0 * r.leakage_range_m / kC_mps / fs_hz_;
+  leakage_step_ = std::polar(1.0, leak_omega);
+  std::complex<double> chirp_mean{};
+  {
+    std::complex<double> z{1.0, 0.0};
+    for (std::size_t n = 0; n < n_leak; ++n) {
+      chirp_mean += z;
+      z = cmul(z, leakage_step_);
+    }
+    chirp_mean /= static_cast<double>(n_leak);
+  }
+  for (std::size_t rx = 0; rx < 2; ++rx) {
+    const std::complex<double> mean{r.leakage_iq_codes_x16[2 * rx] * pga_gain / 16.0,
+                                    r.leakage_iq_codes_x16[2 * rx + 1] * pga_gain / 16.0};
+    leakage_start_[rx] = mean / chirp_mean;  // |chirp_mean| > 0.75 for a path up to 0.3 m
   }
   tx_power_w_ = 1e-3 * db_to_power(r.tx_power_dbm);
   peak_gain_ = db_to_power(params_.antenna.peak_gain_dbi);
@@ -683,6 +699,18 @@ SimStatus IfSynthesizer::synthesize(const Scene& scene, const VehicleState& vehi
           z[1] = cmul(z[1], w[1]);
         }
       }
+      // The TX-to-RX leakage: the same static near echo on every chirp.
+      {
+        std::complex<double> z[2] = {leakage_start_[0], leakage_start_[1]};
+        std::complex<double>* acc1 = signal_.data();
+        std::complex<double>* acc2 = signal_.data() + n_samples;
+        for (std::size_t n = 0; n < n_samples; ++n) {
+          acc1[n] += z[0];
+          acc2[n] += z[1];
+          z[0] = cmul(z[0], leakage_step_);
+          z[1] = cmul(z[1], leakage_step_);
+        }
+      }
       if (!cell_echoes_.empty()) {
         std::fill(spectrum_.begin(), spectrum_.end(), std::complex<double>{});
         for (std::size_t i = 0; i < cell_echoes_.size(); ++i) {
@@ -708,9 +736,9 @@ SimStatus IfSynthesizer::synthesize(const Scene& scene, const VehicleState& vehi
       const std::size_t q_block = 2 * block_rx + (r.wiring_iq_swapped ? 0 : 1);
       std::uint16_t* i_out = chirp_out + i_block * n_samples;
       std::uint16_t* q_out = chirp_out + q_block * n_samples;
-      // offsets belong to the ADC channels (the leakage DC passed the PGA)
-      const double dc_i = r.dc_offset_codes[i_block] + leakage_codes_[i_block];
-      const double dc_q = r.dc_offset_codes[q_block] + leakage_codes_[q_block];
+      // offsets belong to the ADC channels
+      const double dc_i = r.dc_offset_codes[i_block];
+      const double dc_q = r.dc_offset_codes[q_block];
       for (std::size_t n = 0; n < n_samples; ++n) {
         const double i_v = acc[n].real();
         const double q_v = iq_gain[rx] * (acc[n].imag() * iq_cos[rx] + acc[n].real() * iq_sin[rx]);

@@ -18,7 +18,10 @@
 /// Amplitude: radar equation P_r = P_t G^2 g_tx g_rx lambda^2 sigma /
 /// ((4 pi)^3 R_tx^2 R_rx^2) (antenna pattern g, sim_params.hpp), converted to
 /// volts by the receiver chain, times the PGA112 gain 2^gain_code of
-/// hal::RadarConfig; RX2 may carry a calibration offset (gain, phase). Then
+/// hal::RadarConfig; RX2 may carry a calibration offset (gain, phase). The
+/// TX-to-RX leakage joins them while the TX transmits: a static tone at the
+/// beat of `leakage_range_m` whose chirp mean is `leakage_iq_codes_x16`
+/// (scaled with the PGA gain). Then
 /// per ADC channel: I/Q imbalance, thermal noise, DC offset, the mid-scale
 /// bias, 12-bit quantisation and clipping at 0 / 4095, and the board's wiring
 /// (I/Q or RX swapped, default straight).
@@ -164,7 +167,8 @@ class IfSynthesizer {
   double noise_sigma_codes_ = 0.0;
   double noise_scale_ = 0.0;                            ///< per table entry: sigma / sqrt(2)
   double flat_top_noise_scale_ = 0.0;                   ///< the ADC's noise alone, per table entry
-  std::array<double, 4> leakage_codes_{};               ///< TX-to-RX leakage DC per ADC channel at this gain
+  std::array<std::complex<double>, 2> leakage_start_{};  ///< TX-to-RX leakage per RX at sample 0, this gain
+  std::complex<double> leakage_step_{1.0, 0.0};          ///< its sample-to-sample rotation
   static constexpr std::uint64_t kNoiseMask = 0xFFFFU;  ///< 65 536 table entries
   std::vector<double> noise_table_;
   double tx_power_w_ = 0.0;

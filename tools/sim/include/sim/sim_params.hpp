@@ -72,12 +72,25 @@ struct ReceiverParams {
   /// chain's thermal noise and the ADC's own it makes the real board's noise
   /// floor (about 2.9 codes rms per channel at x16) [rec].
   double if_noise_rms_codes_x16 = 2.7;
-  /// TX-to-RX leakage (the transmitter's own signal through the antennas'
-  /// coupling and the chip, delay near zero): a static DC per ADC channel
-  /// after the mixer, codes at PGA x16, scaled with the PGA gain. With
-  /// dc_offset_codes it gives the channel means of the real recordings'
-  /// unsaturated frame (+45, -118, +49, +73 codes from mid-scale) [rec].
-  std::array<double, 4> leakage_dc_codes_x16 = {31.0, -109.0, 43.0, 90.0};
+  /// TX-to-RX leakage: the transmitter's own signal reaching the mixers
+  /// through the antennas' coupling and the chip, a very near static echo
+  /// (delay of `leakage_range_m`, far below one range cell: its beat is a
+  /// fraction of a cycle per chirp, so it shows as a DC that bends a little
+  /// over the chirp). Given as what the channel means show: the leakage's I and
+  /// Q averaged over a chirp (RX1 I, RX1 Q, RX2 I, RX2 Q) in codes at PGA x16,
+  /// before the I/Q imbalance; scaled with the PGA gain, present only while
+  /// the TX transmits, the same on every chirp (the recordings' per-chirp means
+  /// vary by 0.2 to 0.9 codes rms: the noise's share). With dc_offset_codes
+  /// and the default imbalance it gives the channel means of the real
+  /// recordings' unsaturated frame (+45, -118, +49, +73 codes from mid-scale) [rec].
+  std::array<double, 4> leakage_iq_codes_x16 = {31.0, -106.5, 43.0, 93.2};
+  /// Equivalent range of the leakage path (half its extra length over the
+  /// mixer's own reference path, antenna coupling and near reflections of the
+  /// board's surroundings). Not resolvable in the recordings (0.75 m range
+  /// cells): chosen so the near-range cell (0.19 m, zero Doppler) of the
+  /// calibrated profile sits at the unsaturated recording's 46.3 dB over the
+  /// map median (45.7 dB); at most 0.3 m [rec].
+  double leakage_range_m = 0.25;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
