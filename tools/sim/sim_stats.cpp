@@ -36,8 +36,10 @@ std::string g_write_path;  // --write: the simulated frames as ifx-txt (for an o
 int simulated(const std::string& what, long frames, unsigned long long seed) {
   sim::SimParams params = sim::recording_params();
   sim::Scene scene = sim::recording_scene(sim::RecordingScene::kUnsaturated);
+  hal::RadarConfig radar = sim::recording_radar_config();
   if (what == "sim:saturated") {
     scene = sim::recording_scene(sim::RecordingScene::kSaturated);
+    radar.pga_gain_code = sim::recording_pga_gain_code(sim::RecordingScene::kSaturated);
   } else if (what.rfind("sim:default:", 0) == 0) {
     params = sim::SimParams{};
     params.mount.tilt_up_deg = 0.0;
@@ -55,7 +57,6 @@ int simulated(const std::string& what, long frames, unsigned long long seed) {
     std::fprintf(stderr, "radavoid_sim_stats: unknown source '%s'\n", what.c_str());
     return 2;
   }
-  const hal::RadarConfig radar = sim::recording_radar_config();
   sim::IfSynthesizer synth;
   if (synth.configure(radar, params, seed) != sim::SimStatus::kOk) return 1;
   std::vector<std::uint16_t> codes(hal::frame_code_count(radar));

@@ -224,6 +224,7 @@ TEST(IfSynthesizer, TheIfChainSaturatesOnFlatTopsInsideTheAdcRange) {
   // channel means (+45, -118, +49, +73 from mid-scale). Gone with the TX off.
   SimParams quiet = p;
   quiet.receiver.thermal_noise_enabled = false;
+  quiet.receiver.leakage_range_m = 0.25;  // the calibrated profile's path
   const double real_means[4] = {45.0, -118.0, 49.0, 73.0};
   for (const bool tx : {true, false}) {
     hal::RadarConfig radar = kRadar;

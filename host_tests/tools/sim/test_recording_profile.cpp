@@ -32,15 +32,20 @@ constexpr double kRealChannelMeans[4] = {45.2, -117.9, 49.4, 73.3};
 // The four saturated recordings: flat-top share per recording (mean over its frames).
 constexpr double kRealFlatTopMin = 0.188;  // cb2db2dd
 constexpr double kRealFlatTopMax = 0.388;  // 51a42d64
+// The three static saturated ones (cb2db2dd, d8580731, 66fb6426; 51a42d64's
+// scene moves, its chirps differ by 680 codes rms): ranges of their means.
+constexpr double kRealSaturatedFloorDb[2] = {40.3, 42.0};
+constexpr double kRealSaturatedPeakDb[2] = {70.9, 74.3};
+constexpr double kRealSaturatedRidgeDb[2] = {54.9, 62.0};
 
 // Tolerances of the calibration (what "matched" means in the docs' table).
 constexpr double kLevelToleranceDb = 3.0;
 constexpr double kNearRangeToleranceDb = 4.0;
 constexpr double kChannelMeanToleranceCodes = 20.0;
 
-FrameStatistics simulated(RecordingScene kind, std::size_t frames, std::uint64_t seed, std::uint8_t pga_gain_code = 4) {
+FrameStatistics simulated(RecordingScene kind, std::size_t frames, std::uint64_t seed, int pga_gain_code = -1) {
   hal::RadarConfig radar = recording_radar_config();
-  radar.pga_gain_code = pga_gain_code;
+  radar.pga_gain_code = pga_gain_code < 0 ? recording_pga_gain_code(kind) : static_cast<std::uint8_t>(pga_gain_code);
   IfSynthesizer synth;
   EXPECT_EQ(synth.configure(radar, recording_params(), seed), SimStatus::kOk);
   const Scene scene = recording_scene(kind);
@@ -77,19 +82,32 @@ TEST(RecordingProfile, TheUnsaturatedSceneHasTheRecordingsStatistics) {
   }
 }
 
+void expect_like_the_saturated_recordings(const FrameStatistics& s, const char* what) {
+  EXPECT_GE(s.flat_top_share, kRealFlatTopMin - 0.03) << what;
+  EXPECT_LE(s.flat_top_share, kRealFlatTopMax) << what;
+  EXPECT_EQ(s.rail_share, 0.0) << what;
+  EXPECT_GE(s.map_median_db, kRealSaturatedFloorDb[0] - 1.5) << what;
+  EXPECT_LE(s.map_median_db, kRealSaturatedFloorDb[1] + 1.5) << what;
+  EXPECT_GE(s.peak_over_median_db, kRealSaturatedPeakDb[0] - kLevelToleranceDb) << what;
+  EXPECT_LE(s.peak_over_median_db, kRealSaturatedPeakDb[1] + kLevelToleranceDb) << what;
+  EXPECT_GE(s.ridge_over_median_db, kRealSaturatedRidgeDb[0] - kLevelToleranceDb) << what;
+  EXPECT_LE(s.ridge_over_median_db, kRealSaturatedRidgeDb[1] + kLevelToleranceDb) << what;
+}
+
 // The flat tops come from the IF chain's limit (13.5 / 4050), not from a share:
 // the strong reflector at 3 m puts a share inside the recordings' range on
-// them at x16, more at x32, none at x4; never a rail.
+// them at x32, more at x64, none at x8; never a rail.
 TEST(RecordingProfile, TheStrongReflectorSaturatesTheChainAsTheRecordingsDo) {
-  const FrameStatistics x16 = simulated(RecordingScene::kSaturated, 4, 1);
-  EXPECT_GE(x16.flat_top_share, kRealFlatTopMin - 0.03);
-  EXPECT_LE(x16.flat_top_share, kRealFlatTopMax);
-  EXPECT_EQ(x16.rail_share, 0.0);
-  EXPECT_NEAR(x16.peak_range_m, kRecordingStrongReflectorRangeM, 0.1);
-  const FrameStatistics x32 = simulated(RecordingScene::kSaturated, 2, 1, 5);
-  EXPECT_GT(x32.flat_top_share, x16.flat_top_share + 0.05);
-  const FrameStatistics x4 = simulated(RecordingScene::kSaturated, 2, 1, 2);
-  EXPECT_EQ(x4.flat_top_share, 0.0);
+  for (const std::uint64_t seed : {1U, 7U}) {
+    const FrameStatistics x32 = simulated(RecordingScene::kSaturated, 4, seed);
+    expect_like_the_saturated_recordings(x32, "simulated");
+    EXPECT_NEAR(x32.peak_range_m, kRecordingStrongReflectorRangeM, 0.25);
+    if (seed != 1U) continue;
+    const FrameStatistics x64 = simulated(RecordingScene::kSaturated, 2, seed, 6);
+    EXPECT_GT(x64.flat_top_share, x32.flat_top_share + 0.05);
+    const FrameStatistics x8 = simulated(RecordingScene::kSaturated, 2, seed, 3);
+    EXPECT_EQ(x8.flat_top_share, 0.0);
+  }
 }
 
 // The statistics themselves against numbers worked out here: white noise of
@@ -193,7 +211,8 @@ TEST(RecordingProfile, AgainstThePublicRecordings) {
   const struct {
     const char* commit;
     std::size_t frames;
-  } saturated[] = {{"cb2db2dd", 10}, {"51a42d64", 10}, {"d8580731", 5}, {"66fb6426", 1}};
+    bool static_scene;
+  } saturated[] = {{"cb2db2dd", 10, true}, {"51a42d64", 10, false}, {"d8580731", 5, true}, {"66fb6426", 1, true}};
   double lo = 1.0;
   double hi = 0.0;
   for (const auto& r : saturated) {
@@ -201,6 +220,14 @@ TEST(RecordingProfile, AgainstThePublicRecordings) {
     EXPECT_EQ(s.rail_share, 0.0) << r.commit;
     lo = std::min(lo, s.flat_top_share);
     hi = std::max(hi, s.flat_top_share);
+    if (!r.static_scene) continue;
+    EXPECT_GE(s.map_median_db, kRealSaturatedFloorDb[0] - 0.1) << r.commit;
+    EXPECT_LE(s.map_median_db, kRealSaturatedFloorDb[1] + 0.1) << r.commit;
+    EXPECT_GE(s.peak_over_median_db, kRealSaturatedPeakDb[0] - 0.1) << r.commit;
+    EXPECT_LE(s.peak_over_median_db, kRealSaturatedPeakDb[1] + 0.1) << r.commit;
+    EXPECT_GE(s.ridge_over_median_db, kRealSaturatedRidgeDb[0] - 0.1) << r.commit;
+    EXPECT_LE(s.ridge_over_median_db, kRealSaturatedRidgeDb[1] + 0.1) << r.commit;
+    expect_like_the_saturated_recordings(s, r.commit);
   }
   EXPECT_NEAR(lo, kRealFlatTopMin, 0.001);
   EXPECT_NEAR(hi, kRealFlatTopMax, 0.001);

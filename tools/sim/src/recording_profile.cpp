@@ -10,6 +10,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kRadarHeightM = 1.0;
 constexpr int kRoomObjects = 60;
 constexpr double kRoomObjectRcsM2 = 0.15;  // at 3 m
+constexpr double kSaturatedRoomScale = 4.0;
 
 Scene::PointTarget object_at(double range_m, double az_deg, double rcs_m2) {
   Scene::PointTarget t{};
@@ -23,6 +24,7 @@ SimParams recording_params() {
   SimParams p{};
   p.mount.tilt_up_deg = 0.0;
   p.mount.forward_offset_m = 0.0;
+  p.receiver.leakage_range_m = 0.25;  // the bound of the near-range cell (sim_params.hpp)
   return p;
 }
 
@@ -30,6 +32,10 @@ hal::RadarConfig recording_radar_config() {
   hal::RadarConfig r{};
   r.pga_gain_code = 4;  // x16
   return r;
+}
+
+std::uint8_t recording_pga_gain_code(RecordingScene kind) {
+  return kind == RecordingScene::kSaturated ? 5 : 4;
 }
 
 Scene recording_scene(RecordingScene kind) {
@@ -50,6 +56,9 @@ Scene recording_scene(RecordingScene kind) {
   // evenly over 1.5 to 15 m of range, inside the beam
   // (azimuth +-38 deg, around the radar's height), fixed per index. Past the
   // end wall they are the room beyond its partition (seen around it).
+  // The saturated recordings' rooms are fuller: their zero-Doppler column from
+  // 9 to 15 m lies 6 to 10 dB higher over the noise than the unsaturated one's.
+  const double room_scale = kind == RecordingScene::kSaturated ? kSaturatedRoomScale : 1.0;
   std::uint64_t state = 0x5EC0DE5ULL;
   const auto unit = [&state]() {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -59,12 +68,16 @@ Scene recording_scene(RecordingScene kind) {
     const double range_m = 1.5 + 13.5 * (static_cast<double>(i) + unit()) / kRoomObjects;
     const double az_deg = -38.0 + 76.0 * unit();
     const double area = (range_m / 3.0) * (range_m / 3.0);  // the beam's footprint on surfaces grows as R^2
-    const double rcs_m2 = -kRoomObjectRcsM2 * area * std::log(1.0 - unit());
+    const double rcs_m2 = -kRoomObjectRcsM2 * room_scale * area * std::log(1.0 - unit());
     Scene::PointTarget t = object_at(range_m, az_deg, rcs_m2);
     t.position_m.z += 0.6 * (unit() - 0.5);
     s.points.push_back(t);
   }
   if (kind == RecordingScene::kSaturated) {
+    // cb2db2dd's secondary static echoes (5.67 and 8.13 m, 65 dB over its map
+    // median at x32: 600 codes per channel), large flat surfaces
+    s.points.push_back(object_at(5.67, 8.0, 25.0));
+    s.points.push_back(object_at(8.13, -20.0, 110.0));  // seen past the partition
     s.points.push_back(object_at(kRecordingStrongReflectorRangeM, 0.0, kRecordingStrongReflectorRcsM2));
   }
   return s;

@@ -23,6 +23,8 @@
 /// kSaturated adds a strong reflector at 3.0 m on boresight (the saturated
 /// recordings' main echo: 3.07, 2.20, 3.45, 3.00 m), so strong that the IF
 /// chain saturates on about a quarter of the codes.
+#include <cstdint>
+
 #include "hal/radar_front_end.hpp"
 #include "sim/scene.hpp"
 #include "sim/sim_params.hpp"
@@ -36,12 +38,17 @@ enum class RecordingScene : std::uint8_t {
 
 /// RCS of the strong reflector of kSaturated [m^2] (a trihedral corner of
 /// about 0.25 m edge has this at 24 GHz).
-inline constexpr double kRecordingStrongReflectorRcsM2 = 100.0;
+inline constexpr double kRecordingStrongReflectorRcsM2 = 25.0;
 inline constexpr double kRecordingStrongReflectorRangeM = 3.0;
 
 [[nodiscard]] SimParams recording_params();
 /// The recordings' ramp as the repository reads them (16 x 64, default timing), PGA x16.
 [[nodiscard]] hal::RadarConfig recording_radar_config();
+/// The PGA gain code each kind was recorded at: 4 (x16) for the unsaturated
+/// frame; 5 (x32) for the saturated ones, whose noise off zero Doppler is 5 to
+/// 7 dB over the unsaturated frame's (the IF noise at twice the gain; their
+/// flat tops, where the chain's noise is cut off, hold 0.5 codes rms).
+[[nodiscard]] std::uint8_t recording_pga_gain_code(RecordingScene kind);
 [[nodiscard]] Scene recording_scene(RecordingScene kind);
 /// At rest at (0, 0, 1 m), looking along +x.
 [[nodiscard]] VehicleState recording_vehicle();

@@ -85,12 +85,15 @@ struct ReceiverParams {
   /// recordings' unsaturated frame (+45, -118, +49, +73 codes from mid-scale) [rec].
   std::array<double, 4> leakage_iq_codes_x16 = {31.0, -106.5, 43.0, 93.2};
   /// Equivalent range of the leakage path (half its extra length over the
-  /// mixer's own reference path, antenna coupling and near reflections of the
-  /// board's surroundings). Not resolvable in the recordings (0.75 m range
-  /// cells): chosen so the near-range cell (0.19 m, zero Doppler) of the
-  /// calibrated profile sits at the unsaturated recording's 46.3 dB over the
-  /// map median (45.7 dB); at most 0.3 m [rec].
-  double leakage_range_m = 0.25;
+  /// mixer's reference path: antenna coupling, near reflections of the board's
+  /// surroundings). Not resolvable in the recordings (0.75 m range cells); their
+  /// near-range cell (0.19 m, zero Doppler, 46.3 dB over the map median in the
+  /// unsaturated frame) bounds it to 0.25 m or less, which the calibrated
+  /// profile uses (sim/recording_profile.hpp). Default 0, a DC: any longer path
+  /// leaves a remainder after the per-chirp mean that the detector reports as a
+  /// static object at about 0.5 m (docs/simulation.md: what that does to the
+  /// closed loop). At most 0.3 m.
+  double leakage_range_m = 0.0;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
