@@ -165,11 +165,11 @@ class IfSynthesizer {
   double fs_hz_ = 0.0;
   double codes_per_sqrt_watt_ = 0.0;  ///< sqrt(2 R_ref) * chain gain * codes per volt
   double noise_sigma_codes_ = 0.0;
-  double noise_scale_ = 0.0;                            ///< per table entry: sigma / sqrt(2)
-  double flat_top_noise_scale_ = 0.0;                   ///< the ADC's noise alone, per table entry
+  double noise_scale_ = 0.0;                             ///< per table entry: sigma / sqrt(2)
+  double flat_top_noise_scale_ = 0.0;                    ///< the ADC's noise alone, per table entry
   std::array<std::complex<double>, 2> leakage_start_{};  ///< TX-to-RX leakage per RX at sample 0, this gain
   std::complex<double> leakage_step_{1.0, 0.0};          ///< its sample-to-sample rotation
-  static constexpr std::uint64_t kNoiseMask = 0xFFFFU;  ///< 65 536 table entries
+  static constexpr std::uint64_t kNoiseMask = 0xFFFFU;   ///< 65 536 table entries
   std::vector<double> noise_table_;
   double tx_power_w_ = 0.0;
   double peak_gain_ = 0.0;
