@@ -25,10 +25,12 @@ void print(const std::string& name, const sim::StatisticsSummary& s) {
   const sim::FrameStatistics r = s.result();
   std::printf(
       "%-22s frames %3zu  floor %5.1f dB (%4.2f codes rms)  peak/median %5.1f dB at %5.2f m  ridge %5.1f dB  "
-      "near range %5.1f dB  channel means %+6.1f %+6.1f %+6.1f %+6.1f  flat tops %5.1f %%  rails %4.2f %%\n",
+      "near range %5.1f dB  channel means %+6.1f %+6.1f %+6.1f %+6.1f  flat tops %5.1f %% (%4.2f codes rms)  rails "
+      "%4.2f %%\n",
       name.c_str(), s.frames, r.map_median_db, r.noise_rms_codes, r.peak_over_median_db, r.peak_range_m,
       r.ridge_over_median_db, r.near_range_over_median_db, r.channel_mean_codes[0], r.channel_mean_codes[1],
-      r.channel_mean_codes[2], r.channel_mean_codes[3], 100.0 * r.flat_top_share, 100.0 * r.rail_share);
+      r.channel_mean_codes[2], r.channel_mean_codes[3], 100.0 * r.flat_top_share, r.flat_top_noise_rms_codes,
+      100.0 * r.rail_share);
 }
 
 std::string g_write_path;  // --write: the simulated frames as ifx-txt (for an outside analysis)

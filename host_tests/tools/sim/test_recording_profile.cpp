@@ -37,6 +37,8 @@ constexpr double kRealFlatTopMax = 0.388;  // 51a42d64
 constexpr double kRealSaturatedFloorDb[2] = {40.3, 42.0};
 constexpr double kRealSaturatedPeakDb[2] = {70.9, 74.3};
 constexpr double kRealSaturatedRidgeDb[2] = {54.9, 62.0};
+// Chirp-to-chirp rms of the codes on a flat top in every chirp (the ADC's noise and quantisation).
+constexpr double kRealFlatTopNoiseRmsCodes[2] = {0.52, 0.56};
 
 // Tolerances of the calibration (what "matched" means in the docs' table).
 constexpr double kLevelToleranceDb = 3.0;
@@ -92,6 +94,8 @@ void expect_like_the_saturated_recordings(const FrameStatistics& s, const char* 
   EXPECT_LE(s.peak_over_median_db, kRealSaturatedPeakDb[1] + kLevelToleranceDb) << what;
   EXPECT_GE(s.ridge_over_median_db, kRealSaturatedRidgeDb[0] - kLevelToleranceDb) << what;
   EXPECT_LE(s.ridge_over_median_db, kRealSaturatedRidgeDb[1] + kLevelToleranceDb) << what;
+  EXPECT_GE(s.flat_top_noise_rms_codes, kRealFlatTopNoiseRmsCodes[0] - 0.1) << what;
+  EXPECT_LE(s.flat_top_noise_rms_codes, kRealFlatTopNoiseRmsCodes[1] + 0.1) << what;
 }
 
 // The flat tops come from the IF chain's limit (13.5 / 4050), not from a share:
@@ -227,6 +231,8 @@ TEST(RecordingProfile, AgainstThePublicRecordings) {
     EXPECT_LE(s.peak_over_median_db, kRealSaturatedPeakDb[1] + 0.1) << r.commit;
     EXPECT_GE(s.ridge_over_median_db, kRealSaturatedRidgeDb[0] - 0.1) << r.commit;
     EXPECT_LE(s.ridge_over_median_db, kRealSaturatedRidgeDb[1] + 0.1) << r.commit;
+    EXPECT_GE(s.flat_top_noise_rms_codes, kRealFlatTopNoiseRmsCodes[0] - 0.005) << r.commit;
+    EXPECT_LE(s.flat_top_noise_rms_codes, kRealFlatTopNoiseRmsCodes[1] + 0.005) << r.commit;
     expect_like_the_saturated_recordings(s, r.commit);
   }
   EXPECT_NEAR(lo, kRealFlatTopMin, 0.001);

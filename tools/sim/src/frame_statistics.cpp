@@ -147,6 +147,8 @@ bool frame_statistics(std::span<const std::uint16_t> codes, const hal::RadarConf
   // channels: means, flat tops, rails
   std::size_t flat = 0;
   std::size_t rails = 0;
+  double top_sum_sq = 0.0;
+  std::size_t top_dof = 0;
   for (std::size_t ch = 0; ch < 4; ++ch) {
     double sum = 0.0;
     std::uint16_t lo = 4095;
@@ -172,10 +174,32 @@ bool frame_statistics(std::span<const std::uint16_t> codes, const hal::RadarConf
         near_hi += c[i] + 4 >= hi ? 1U : 0U;
       }
     }
-    if (mean - lo >= 1024.0 && static_cast<double>(near_lo) > 0.05 * count) flat += near_lo;
-    if (hi - mean >= 1024.0 && static_cast<double>(near_hi) > 0.05 * count) flat += near_hi;
+    const bool lo_top = mean - lo >= 1024.0 && static_cast<double>(near_lo) > 0.05 * count;
+    const bool hi_top = hi - mean >= 1024.0 && static_cast<double>(near_hi) > 0.05 * count;
+    if (lo_top) flat += near_lo;
+    if (hi_top) flat += near_hi;
+    // samples on a flat top in every chirp: their spread from chirp to chirp
+    for (std::size_t i = 0; i < n && k_chirps > 1; ++i) {
+      bool all_lo = lo_top;
+      bool all_hi = hi_top;
+      double s1 = 0.0;
+      for (std::size_t k = 0; k < k_chirps; ++k) {
+        const std::uint16_t c = codes[(k * 4 + ch) * n + i];
+        all_lo = all_lo && c <= lo + 4;
+        all_hi = all_hi && c + 4 >= hi;
+        s1 += c;
+      }
+      if (!all_lo && !all_hi) continue;
+      const double m1 = s1 / static_cast<double>(k_chirps);
+      for (std::size_t k = 0; k < k_chirps; ++k) {
+        const double d = static_cast<double>(codes[(k * 4 + ch) * n + i]) - m1;
+        top_sum_sq += d * d;
+      }
+      top_dof += k_chirps - 1;
+    }
   }
   out.flat_top_share = static_cast<double>(flat) / static_cast<double>(codes.size());
+  out.flat_top_noise_rms_codes = top_dof == 0 ? 0.0 : std::sqrt(top_sum_sq / static_cast<double>(top_dof));
   out.rail_share = static_cast<double>(rails) / static_cast<double>(codes.size());
   return true;
 }
@@ -190,6 +214,7 @@ void StatisticsSummary::add(const FrameStatistics& s) noexcept {
   mean.near_range_over_median_db += s.near_range_over_median_db;
   for (std::size_t c = 0; c < 4; ++c) mean.channel_mean_codes[c] += s.channel_mean_codes[c];
   mean.flat_top_share += s.flat_top_share;
+  mean.flat_top_noise_rms_codes += s.flat_top_noise_rms_codes;
   mean.rail_share += s.rail_share;
 }
 
@@ -205,6 +230,7 @@ FrameStatistics StatisticsSummary::result() const noexcept {
   r.near_range_over_median_db *= f;
   for (auto& c : r.channel_mean_codes) c *= f;
   r.flat_top_share *= f;
+  r.flat_top_noise_rms_codes *= f;
   r.rail_share *= f;
   return r;
 }

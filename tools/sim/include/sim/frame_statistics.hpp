@@ -18,7 +18,8 @@
 ///  - flat tops: per channel, the codes within 4 of the channel's own minimum
 ///    (maximum) over the frame when that extreme holds more than 5 % of the
 ///    channel's codes and lies at least 1024 codes from the channel's mean
-///    (the detector's rule, written again here); share of all codes;
+///    (the detector's rule, written again here); share of all codes; and the
+///    chirp-to-chirp spread of the codes that sit on a flat top in every chirp;
 ///  - rails: share of codes at 0 or 4095.
 #include <array>
 #include <cstddef>
@@ -38,6 +39,9 @@ struct FrameStatistics {
   double near_range_over_median_db = 0.0;
   std::array<double, 4> channel_mean_codes{};  ///< RX1 I, RX1 Q, RX2 I, RX2 Q, minus 2048
   double flat_top_share = 0.0;
+  /// Codes on a flat top in every chirp of the frame: their rms deviation from
+  /// their mean over the chirps (unbiased), quantisation included; 0 without flat tops.
+  double flat_top_noise_rms_codes = 0.0;
   double rail_share = 0.0;
 };
 

@@ -63,15 +63,18 @@ struct ReceiverParams {
   double reference_impedance_ohm = 50.0;  ///< R_ref for power <-> voltage
   double adc_reference_v = 3.3;           ///< VADC full scale [P2G]
   double if_bias_v = 1.65;                ///< mid-scale bias of the IF [P2G]
-  double adc_noise_rms_codes = 0.7;       ///< VADC's own noise, per sample, in LSB [typ]
-  bool thermal_noise_enabled = true;      ///< false: no random noise at all (tests of the deterministic part)
+  /// VADC's own noise, per sample, in LSB: what is left on the recordings'
+  /// flat tops, where the IF chain's noise is cut off (0.52 to 0.56 codes rms
+  /// from chirp to chirp with the quantisation; 0.45 without) [rec].
+  double adc_noise_rms_codes = 0.45;
+  bool thermal_noise_enabled = true;  ///< false: no random noise at all (tests of the deterministic part)
   /// Static DC offset of each ADC channel (RX1 I, RX1 Q, RX2 I, RX2 Q), in LSB.
   std::array<double, 4> dc_offset_codes = {14.0, -9.0, 6.0, -17.0};
   /// Noise of the IF amplifiers (PGA112 and the op-amps around it) at the ADC,
   /// rms codes per channel at PGA x16, scaled with the PGA gain: with the RF
   /// chain's thermal noise and the ADC's own it makes the real board's noise
   /// floor (about 2.9 codes rms per channel at x16) [rec].
-  double if_noise_rms_codes_x16 = 2.7;
+  double if_noise_rms_codes_x16 = 2.75;
   /// TX-to-RX leakage: the transmitter's own signal reaching the mixers
   /// through the antennas' coupling and the chip, a very near static echo
   /// (delay of `leakage_range_m`, far below one range cell: its beat is a
