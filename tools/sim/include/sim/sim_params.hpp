@@ -63,21 +63,40 @@ struct ReceiverParams {
   double reference_impedance_ohm = 50.0;  ///< R_ref for power <-> voltage
   double adc_reference_v = 3.3;           ///< VADC full scale [P2G]
   double if_bias_v = 1.65;                ///< mid-scale bias of the IF [P2G]
-  double adc_noise_rms_codes = 0.7;       ///< VADC's own noise, per sample, in LSB [typ]
-  bool thermal_noise_enabled = true;      ///< false: no random noise at all (tests of the deterministic part)
+  /// VADC's own noise, per sample, in LSB: what is left on the recordings'
+  /// flat tops, where the IF chain's noise is cut off (0.52 to 0.56 codes rms
+  /// from chirp to chirp with the quantisation; 0.45 without) [rec].
+  double adc_noise_rms_codes = 0.45;
+  bool thermal_noise_enabled = true;  ///< false: no random noise at all (tests of the deterministic part)
   /// Static DC offset of each ADC channel (RX1 I, RX1 Q, RX2 I, RX2 Q), in LSB.
   std::array<double, 4> dc_offset_codes = {14.0, -9.0, 6.0, -17.0};
   /// Noise of the IF amplifiers (PGA112 and the op-amps around it) at the ADC,
   /// rms codes per channel at PGA x16, scaled with the PGA gain: with the RF
   /// chain's thermal noise and the ADC's own it makes the real board's noise
   /// floor (about 2.9 codes rms per channel at x16) [rec].
-  double if_noise_rms_codes_x16 = 2.7;
-  /// TX-to-RX leakage (the transmitter's own signal through the antennas'
-  /// coupling and the chip, delay near zero): a static DC per ADC channel
-  /// after the mixer, codes at PGA x16, scaled with the PGA gain. With
-  /// dc_offset_codes it gives the channel means of the real recordings'
-  /// unsaturated frame (+45, -118, +49, +73 codes from mid-scale) [rec].
-  std::array<double, 4> leakage_dc_codes_x16 = {31.0, -109.0, 43.0, 90.0};
+  double if_noise_rms_codes_x16 = 2.75;
+  /// TX-to-RX leakage: the transmitter's own signal reaching the mixers
+  /// through the antennas' coupling and the chip, a very near static echo
+  /// (delay of `leakage_range_m`, far below one range cell: its beat is a
+  /// fraction of a cycle per chirp, so it shows as a DC that bends a little
+  /// over the chirp). Given as what the channel means show: the leakage's I and
+  /// Q averaged over a chirp (RX1 I, RX1 Q, RX2 I, RX2 Q) in codes at PGA x16,
+  /// before the I/Q imbalance; scaled with the PGA gain, present only while
+  /// the TX transmits, the same on every chirp (the recordings' per-chirp means
+  /// vary by 0.2 to 0.9 codes rms: the noise's share). With dc_offset_codes
+  /// and the default imbalance it gives the channel means of the real
+  /// recordings' unsaturated frame (+45, -118, +49, +73 codes from mid-scale) [rec].
+  std::array<double, 4> leakage_iq_codes_x16 = {31.0, -106.5, 43.0, 93.2};
+  /// Equivalent range of the leakage path (half its extra length over the
+  /// mixer's reference path: antenna coupling, near reflections of the board's
+  /// surroundings). Not resolvable in the recordings (0.75 m range cells); their
+  /// near-range cell (0.19 m, zero Doppler, 46.3 dB over the map median in the
+  /// unsaturated frame) bounds it to 0.25 m or less, which the calibrated
+  /// profile uses (sim/recording_profile.hpp). Default 0, a DC: any longer path
+  /// leaves a remainder after the per-chirp mean that the detector reports as a
+  /// static object at about 0.5 m (docs/simulation.md: what that does to the
+  /// closed loop). At most 0.3 m.
+  double leakage_range_m = 0.0;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
