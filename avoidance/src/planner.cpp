@@ -48,6 +48,19 @@ constexpr float kMoverSpeed_mps = 0.3F;
 constexpr float kMaxGapFill_m = 1.0F;
 // A sector point this far outside an object's radius is that object.
 constexpr float kPointMergeMargin_m = 0.15F;
+// The way round (world path): free distance counted at most this far (the
+// occupancy reaches 5 m); the shortest look-ahead; the offset a switch of
+// side must gain.
+constexpr float kGuideCap_m = 4.0F;
+// Near-range evidence without a range: the radar's shortest (the world model's min_range_m).
+constexpr float kNearDefaultRange_m = 0.5F;
+// An obstacle whose surface is within this of the near range explains the evidence.
+constexpr float kNearExplained_m = 0.3F;
+constexpr float kGuideMinLook_m = 1.0F;
+constexpr float kGuideStep_rad = 7.5F * kPi / 180.0F;
+constexpr float kGuideSwitchCost_m = 1.2F;
+// The way round's side memory key of the occupancy's points (one structure).
+constexpr std::uint16_t kGuidePointsKey = 0xFFFFU;
 
 }  // namespace
 
@@ -65,6 +78,15 @@ PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
     repeatable::sincosf(a, sin_a, cos_a);
     ring_dirs_[k] = {cos_a, sin_a};
   }
+  // The way round's fan: 0, then +-1, +-2 ... steps (left first).
+  for (std::size_t k = 0; k < kPlannerGuideDirections; ++k) {
+    const float steps = static_cast<float>((k + 1U) / 2U);
+    const float a = (k % 2U == 1U ? 1.0F : -1.0F) * steps * kGuideStep_rad;
+    float sin_a = 0.0F;
+    float cos_a = 1.0F;
+    repeatable::sincosf(a, sin_a, cos_a);
+    guide_dirs_[k] = {cos_a, sin_a};
+  }
   counters_ = {};
   reset();
   initialised_ = true;
@@ -75,6 +97,9 @@ void Planner::reset() noexcept {
   for (auto& s : sides_) s = {};
   turn_side_ = 0;
   turn_idle_steps_ = 0;
+  guide_side_ = 0;
+  guide_idle_steps_ = 0;
+  guide_key_ = 0;
   sidestep_ = {};
   obstacle_count_ = 0;
   last_valid_ = false;
@@ -235,6 +260,7 @@ PlannerStatus Planner::process(const tracking::TrackList& tracks, Vec2 own_veloc
   }
   directions_known_ = false;
   near_obstacle_ = false;
+  guide_enabled_ = false;
   return run(own_velocity_mps, desired_velocity_mps, dt_s, tracks.timestamp_us, out);
 }
 
@@ -300,7 +326,20 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
   directions_known_ = world.directions_known;
   heading_rad_ = world.heading_rad;
   for (std::size_t k = 0; k < kWorldSectors; ++k) observed_age_s_[k] = world.observed_age_s[k];
+  // Near-range evidence (a clipped or saturated frame) that an obstacle the
+  // view holds explains (its surface within kNearExplained_m of the near
+  // range) is that obstacle, already avoided: braking for it too would stop
+  // a slalom beside every pole. Unexplained, it brakes.
   near_obstacle_ = world.near_obstacle;
+  if (near_obstacle_) {
+    const float near_m = world.near_range_m > 0.0F ? world.near_range_m : kNearDefaultRange_m;
+    for (std::uint8_t i = 0; i < obstacle_count_ && near_obstacle_; ++i) {
+      const Obstacle& o = obstacles_[i];
+      const float body_m = o.radius_base_m - config_.vehicle_radius_m - config_.safety_margin_m;
+      near_obstacle_ = !(norm(o.pos_m) - body_m <= near_m + kNearExplained_m);
+    }
+  }
+  guide_enabled_ = true;
   return run(own_velocity_mps, desired_velocity_mps, dt_s, world.timestamp_us, out);
 }
 
@@ -309,6 +348,17 @@ PlannerStatus Planner::refuse() noexcept {
   obstacle_count_ = 0;
   last_valid_ = false;  // the next command starts from the measured velocity
   return PlannerStatus::kInvalidInput;
+}
+
+bool Planner::unobserved(Vec2 v) const noexcept {
+  if (!directions_known_) return false;
+  float a = heading_rad_ + repeatable::atan2f(v.y, v.x);
+  constexpr float kTwoPi = 2.0F * kPi;
+  if (a < 0.0F) a += kTwoPi;
+  if (a >= kTwoPi) a -= kTwoPi;
+  auto k = static_cast<std::size_t>(a * (static_cast<float>(kWorldSectors) / kTwoPi));
+  if (k >= kWorldSectors) k = kWorldSectors - 1;
+  return observed_age_s_[k] > config_.unobserved_age_s;
 }
 
 Vec2 Planner::limit_unobserved(Vec2 v) const noexcept {
@@ -356,7 +406,121 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   return PlannerStatus::kOk;
 }
 
-void Planner::plan_vo(Vec2 desired, VelocityCommand& out) noexcept {
+float Planner::free_distance_m(Vec2 u, float cap_m) const noexcept {
+  // How far the vehicle's centre can fly along the unit direction u before
+  // it enters a static obstacle's grown disc (movers are the velocity
+  // obstacles' alone: where they will be is not where they are).
+  float best_m = cap_m;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+    const float b = dot(o.pos_m, u);
+    const float r = o.radius_outer_m;
+    const float c = dot(o.pos_m, o.pos_m) - r * r;
+    if (c <= 0.0F) {
+      if (b > 0.0F) return 0.0F;  // inside, going deeper
+      continue;
+    }
+    if (b <= 0.0F || b - r >= best_m) continue;  // behind, or not nearer than the best
+    const float disc = b * b - c;
+    if (disc < 0.0F) continue;
+    const float t = b - std::sqrt(disc);
+    if (t < best_m) best_m = t;
+  }
+  return best_m;
+}
+
+Vec2 Planner::guide(Vec2 desired, bool& guided) noexcept {
+  // The way round (world path): when a wall (the occupancy's points) blocks
+  // the desired direction within the look-ahead (the distance flown in the
+  // horizon, at least kGuideMinLook_m), the direction of a fan (the desired
+  // one and 12 either side, 7.5 degrees apart) that gets farthest along the
+  // desired one is flown instead: its free distance (to the first grown
+  // disc, at most kGuideCap_m; a direction not seen for unobserved_age_s
+  // counts only the look-ahead: unknown is not free) times the cosine of its
+  // offset. A gap narrower than the grown vehicle is closed (the discs
+  // overlap); a wall is gone round by its open end and a doorway found
+  // before the velocity obstacles would only slide along the nearest part.
+  // Switching the side (left or right of the desired direction) while the
+  // same structure blocks costs kGuideSwitchCost_m of progress (no chatter in
+  // front of a symmetric wall). The speed is the one that still stops within
+  // the chosen direction's free distance.
+  guided = false;
+  const float s = norm(desired);
+  const auto idle = [&]() {
+    if (guide_side_ != 0 && ++guide_idle_steps_ > config_.side_memory_steps) guide_side_ = 0;
+  };
+  if (!guide_enabled_ || !config_.way_round || !(s > 0.05F) || obstacle_count_ == 0U) {
+    idle();
+    return desired;
+  }
+  const Vec2 g = (1.0F / s) * desired;
+  float look_m = s * config_.horizon_s;
+  look_m = look_m < kGuideMinLook_m ? kGuideMinLook_m : (look_m > kGuideCap_m ? kGuideCap_m : look_m);
+  if (free_distance_m(g, look_m) >= look_m) {
+    idle();
+    return desired;
+  }
+  // The side is remembered for one blocking obstacle (a wall's points are
+  // one). Only a structure of the occupancy's points (a wall) is gone round
+  // this way: a pole or a person is the velocity obstacles' alone (they pass
+  // it as close as the margin allows, and keep near the line).
+  std::uint16_t blocker = 0;
+  float blocker_m = look_m;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+    const float t = time_to_collision_s(o.pos_m, g, o.radius_outer_m);  // at 1 m/s: a distance
+    if (t < blocker_m) {
+      blocker_m = t;
+      blocker = o.is_point ? kGuidePointsKey : o.id;
+    }
+  }
+  if (blocker != guide_key_) {
+    guide_side_ = 0;
+    guide_key_ = blocker;
+  }
+  if (blocker != kGuidePointsKey) return desired;
+  guided = true;
+  ++counters_.guided_steps;
+  // The fan: the direction that gets farthest along the desired one (free
+  // distance times the cosine of its offset).
+  const std::int8_t tie_side = config_.preferred_side == PreferredSide::kRight ? -1 : 1;
+  std::size_t best = 0;
+  float best_score = blocker_m;
+  float best_free_m = blocker_m;
+  for (std::size_t k = 1; k < kPlannerGuideDirections; ++k) {
+    const Vec2 c = guide_dirs_[k];
+    const Vec2 u{c.x * g.x - c.y * g.y, c.y * g.x + c.x * g.y};
+    float d_m = free_distance_m(u, kGuideCap_m);
+    // A direction the radar has not seen lately is not known to be free.
+    if (d_m > look_m && unobserved(u)) d_m = look_m;
+    const std::int8_t side = c.y > 0.0F ? 1 : -1;
+    float score = d_m * c.x;
+    if (guide_side_ != 0 && side != guide_side_) score -= kGuideSwitchCost_m;
+    if (guide_side_ == 0 && side != tie_side) score -= kPreferenceCost;
+    if (score > best_score) {
+      best = k;
+      best_score = score;
+      best_free_m = d_m;
+    }
+  }
+  if (best != 0U) {
+    const std::int8_t side = guide_dirs_[best].y > 0.0F ? 1 : -1;
+    if (guide_side_ != 0 && side != guide_side_) ++counters_.guide_side_switches;
+    guide_side_ = side;
+    guide_idle_steps_ = 0;
+  }
+  const Vec2 c = guide_dirs_[best];
+  const Vec2 u{c.x * g.x - c.y * g.y, c.y * g.x + c.x * g.y};
+  // Stopping within the free distance at half the largest acceleration.
+  const float stop_mps = std::sqrt(config_.max_accel_mps2 * best_free_m);
+  return (s < stop_mps ? s : stop_mps) * u;
+}
+
+void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
+  bool guided = false;
+  const Vec2 desired = guide(desired_in, guided);
   bool active[kMaxPlannerObstacles] = {};
   Vec2 target = desired;
   const Evaluation ev_desired = evaluate(desired);
@@ -457,7 +621,7 @@ void Planner::plan_vo(Vec2 desired, VelocityCommand& out) noexcept {
       }
       // The side of the whole manoeuvre (left or right of the desired
       // velocity): switching it costs hysteresis too (walls are many points).
-      const float turn = cross(desired, v);
+      const float turn = cross(desired_in, v);
       if (turn_side_ != 0 && ((turn_side_ > 0 && turn < -kTurnDeadband) || (turn_side_ < 0 && turn > kTurnDeadband))) {
         switches += 1.0F;
       }
@@ -483,8 +647,9 @@ void Planner::plan_vo(Vec2 desired, VelocityCommand& out) noexcept {
     out.all_colliding = !best_admissible;
     out.threat_track_id = best_admissible ? ev_desired.worst_id : best_ev.worst_id;
   }
+  if (guided) out.avoiding = true;
   // Remember the side of the manoeuvre, and of every object the desired velocity runs into.
-  const float turn = cross(desired, target);
+  const float turn = cross(desired_in, target);
   const std::int8_t turn_now = turn > kTurnDeadband ? 1 : (turn < -kTurnDeadband ? -1 : 0);
   if (out.avoiding && turn_now != 0) {
     if (turn_side_ != 0 && turn_now != turn_side_) ++counters_.side_switches;

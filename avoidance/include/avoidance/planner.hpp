@@ -75,6 +75,10 @@ struct PlannerConfig {
   std::uint16_t side_memory_steps = 50;                  ///< [avoid_side_memory] steps a side is remembered
   PreferredSide preferred_side = PreferredSide::kRight;  ///< [avoid_preferred_side]
   bool use_exact_ellipse = true;  ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
+  /// [avoid_way_round] world path: a wall (occupancy points) blocking the
+  /// desired direction within the look-ahead is gone round by the open
+  /// direction that gets farthest along the desired one (docs/method.md section 4).
+  bool way_round = true;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -111,6 +115,9 @@ struct PlannerCounters {
   std::uint32_t sidesteps = 0;             ///< sidestep manoeuvres started
   std::uint32_t side_switches = 0;         ///< VO: the manoeuvre's side flipped while avoiding
   std::uint32_t near_brake_steps = 0;      ///< steps braked for near-range evidence (a clipped frame)
+  std::uint32_t guided_steps = 0;          ///< world path: the desired direction blocked, the way round flown
+  std::uint32_t guide_side_switches = 0;   ///< the way round's side flipped
+  std::uint32_t narrow_steps = 0;          ///< steps planned with the margin reduced (a gap narrower than it)
 };
 
 class Planner {
@@ -180,6 +187,9 @@ class Planner {
                                   VelocityCommand& out) noexcept;
   [[nodiscard]] Vec2 limit_unobserved(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 limit_near(Vec2 v) const noexcept;
+  [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
+  [[nodiscard]] Vec2 guide(Vec2 desired, bool& guided) noexcept;
+  [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
   [[nodiscard]] float escape_speed_mps(const Obstacle& o) const noexcept;
@@ -198,6 +208,11 @@ class Planner {
   SideMemory sides_[kMaxTracks]{};
   Sidestep sidestep_{};
   Vec2 ring_dirs_[kAvoidanceRingSamples]{};
+  Vec2 guide_dirs_[kPlannerGuideDirections]{};  ///< (cos, sin) of the fan's offsets from the desired direction
+  bool guide_enabled_ = false;                  ///< the way round: world path only
+  std::int8_t guide_side_ = 0;                  ///< the way round's side: +1 left of the desired direction, -1 right
+  std::uint16_t guide_idle_steps_ = 0;
+  std::uint16_t guide_key_ = 0;  ///< the obstacle blocking the desired direction when the side was chosen
   Vec2 own_{};
   Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)
   bool last_valid_ = false;  ///< the previous step gave a command

@@ -40,6 +40,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "a direction not in the radar's view this long is unobserved, s"),
     keys::float_key("avoid_unobserved_speed_mps", &PlannerConfig::unobserved_speed_mps, 0.0F, false, 20.0F, false,
                     "largest speed toward an unobserved direction, m/s"),
+    keys::bool_key("avoid_way_round", &PlannerConfig::way_round,
+                   "go round a wall by the open direction farthest along the desired one"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

@@ -103,6 +103,9 @@ inline constexpr std::size_t kAvoidanceRingSamples = 16;
 /// direction, the ring, and two cone-edge (or escape) velocities for each of
 /// the nearest kMaxPlannerConeObstacles obstacles in the way.
 inline constexpr std::size_t kMaxAvoidanceCandidates = 5 + kAvoidanceRingSamples + 2 * kMaxPlannerConeObstacles;
+/// Part "plan" (issue 17): directions of the planner's way-round fan on the
+/// world model (the desired direction and 12 either side, 7.5 degrees apart).
+inline constexpr std::size_t kPlannerGuideDirections = 25;
 /// Exact libccd checks per planner step (each a few thousand instructions);
 /// beyond this an undecided check counts as a collision (conservative).
 inline constexpr std::size_t kMaxCcdChecksPerStep = 24;
