@@ -295,6 +295,36 @@ dsp::DetectionList one(std::uint64_t t_us, float range_m, float bearing_rad, flo
   return l;
 }
 
+TEST(Tracker, ABearingOutlierFarToTheSideIsNotTakenByACloseTrack) {
+  // An object 0.75 m away at 52 deg, tracked for 1.5 s (noise-free). Then one
+  // detection at its range and radial velocity but at 86 deg: a close
+  // walker's return at the wrong bearing, as the closed loop gives them (81
+  // and 86 deg for a walker at 50 deg). The bearing sigma at the object's
+  // true angle (0.035 + 0.1 x 0.91 = 0.126 rad) puts it 4.6 sigma off: no
+  // association. Taken from the outlier's own bearing (0.184 rad: 3.2 sigma)
+  // it passed the gate, pulled the track toward the edge of the view, and a
+  // few such frames ended it.
+  Tracker tr = make();
+  TrackList out;
+  const float b0 = 52.0F * 0.0174533F;
+  std::uint64_t t_us = 1'000'000U;
+  for (int f = 0; f < 30; ++f, t_us += 50'000U) {
+    ASSERT_EQ(tr.process(one(t_us, 0.75F, b0, 0.0F), EgoMotion{0.0F, 0.0F, 0.0F, true}, out), TrackerStatus::kOk);
+  }
+  ASSERT_EQ(out.count, 1);
+  ASSERT_EQ(out.items[0].state, TrackState::kConfirmed);
+  const std::uint16_t id = out.items[0].id;
+  ASSERT_EQ(tr.process(one(t_us, 0.75F, 86.0F * 0.0174533F, 0.0F), EgoMotion{0.0F, 0.0F, 0.0F, true}, out),
+            TrackerStatus::kOk);
+  const Track* t = nullptr;
+  for (std::uint8_t i = 0; i < out.count; ++i) {
+    if (out.items[i].id == id) t = &out.items[i];
+  }
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->misses, 1U) << "the outlier was associated";
+  EXPECT_NEAR(std::atan2(t->y_m, t->x_m), b0, 0.02F);
+}
+
 TEST(Tracker, StaticObjectAheadIsConfirmedWithZeroAbsoluteVelocity) {
   // Vehicle flying at 1 m/s toward a pole 6 m ahead (noise-free radar): the
   // track closes at 1 m/s relative, 0 over ground.

@@ -163,6 +163,111 @@ TEST(WorldModel, AStaticPoleReportsAStaticVelocityAndACrossingWalkerItsOwn) {
   EXPECT_GE(walker_ok, walker_frames * 8 / 10) << walker_ok << " of " << walker_frames;
 }
 
+TEST(WorldModel, AWalkerOnACollisionCourseIsNeverDecidedStaticAndAPoleBesideItIs) {
+  // The crossing scene: the vehicle flies along +x at 0.7 m/s (own velocity
+  // noisy, 0.1 m/s) and a walker crosses its path 3 m ahead, timed to reach
+  // the path when the vehicle does (a constant bearing: the collision
+  // course), at the slowest, a middle and the fastest walking speed of the
+  // scenario sets. A pole stands 1.2 m right of the path, 4 m ahead. Truth:
+  // the walker moves at (0, -v) over ground the whole time, the pole never.
+  for (const double v_walk : {0.6, 0.9, 1.2}) {
+    const double t_meet = 3.0 / 0.7;
+    Simulation sim({{3.0, v_walk * t_meet, 0.0, -v_walk}, {4.0, -1.2, 0.0, 0.0}}, test::SensorModel{}, 21U);
+    Pipeline p;
+    p.ego_noise_mps = 0.1;
+    sim.vehicle.body_vx = 0.7;
+    int walker_frames = 0;
+    int walker_static = 0;
+    int walker_velocity_ok = 0;
+    int pole_frames = 0;
+    int pole_static = 0;
+    // Until the walker is 0.8 m from the radar (closer, the synthetic sensor's
+    // minimum range and the view's edge end its detections).
+    while (sim.t < t_meet - 0.8 / std::hypot(0.7, v_walk)) {
+      p.frame(sim);
+      double bx = 0.0;
+      double by = 0.0;
+      true_body(sim, 3.0, v_walk * (t_meet - sim.t), bx, by);
+      if (const WorldObstacle* o = nearest_object(p.view, bx, by); o != nullptr && dist(*o, bx, by) < 0.5) {
+        ++walker_frames;
+        walker_static += o->is_static ? 1 : 0;
+        walker_velocity_ok += speed(*o, 0.0, -v_walk) < 0.35 ? 1 : 0;
+      }
+      true_body(sim, 4.0, -1.2, bx, by);
+      if (sim.t < 1.5 || std::fabs(std::atan2(by, bx)) > 1.0) continue;  // time to decide; well in view
+      if (const WorldObstacle* o = nearest_object(p.view, bx, by); o != nullptr && dist(*o, bx, by) < 0.5) {
+        ++pole_frames;
+        pole_static += o->is_static && speed(*o) < 0.1 ? 1 : 0;
+      }
+    }
+    ASSERT_GT(walker_frames, 40) << v_walk << " m/s";
+    EXPECT_EQ(walker_static, 0) << v_walk << " m/s: " << walker_static << " of " << walker_frames << " frames static";
+    EXPECT_GE(walker_velocity_ok, walker_frames * 8 / 10)
+        << v_walk << " m/s: " << walker_velocity_ok << " of " << walker_frames;
+    ASSERT_GT(pole_frames, 20) << v_walk << " m/s";
+    EXPECT_GE(pole_static, pole_frames - 2) << v_walk << " m/s: " << pole_static << " of " << pole_frames;
+  }
+}
+
+TEST(WorldModel, ANewTrackWhereALostWalkerIsExpectedContinuesItsObjectAndVelocity) {
+  // The tracker's output fed directly: a walker at (2, 1) moving at (0, -1)
+  // over ground, the vehicle hovering. Its track (id 1) is lost for 0.2 s,
+  // then a new track (id 2) is confirmed where the walker is, knowing only
+  // the radial part of its velocity (a fresh track: here almost none of it,
+  // the walker crossing the line of sight), with a large velocity variance.
+  WorldModel w;
+  ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+  WorldView v{};
+  const dsp::DetectionList none{};
+  WorldInput in;
+  in.ego.valid = true;
+  in.dt_s = 0.05F;
+  auto track = [](std::uint16_t id, double t, float vy, float vel_var) {
+    TrackList l{};
+    Track& k = l.items[0];
+    k.id = id;
+    k.state = TrackState::kConfirmed;
+    k.x_m = 2.0F;
+    k.y_m = static_cast<float>(1.0 - t);
+    k.vx_abs_mps = 0.0F;
+    k.vy_abs_mps = vy;
+    k.pos_cov_m2[0][0] = k.pos_cov_m2[1][1] = 0.01F;
+    k.vel_cov_m2ps2[0][0] = k.vel_cov_m2ps2[1][1] = vel_var;
+    k.abs_velocity_valid = true;
+    l.count = 1;
+    return l;
+  };
+  double t = 0.0;
+  for (int f = 0; f < 20; ++f, t += 0.05)
+    ASSERT_EQ(w.process(track(1, t, -1.0F, 0.02F), none, in, v), WorldModelStatus::kOk);
+  ASSERT_EQ(v.count, 1U);
+  const std::uint16_t id = v.items[0].id;
+  EXPECT_FALSE(v.items[0].is_static);
+  for (int f = 0; f < 4; ++f, t += 0.05) ASSERT_EQ(w.process(TrackList{}, none, in, v), WorldModelStatus::kOk);
+  ASSERT_EQ(w.process(track(2, t, -0.1F, 0.5F), none, in, v), WorldModelStatus::kOk);
+  t += 0.05;
+  int objects = 0;
+  const WorldObstacle* o = nullptr;
+  for (std::uint8_t i = 0; i < v.count; ++i) {
+    if (v.items[i].kind != WorldObstacleKind::kObject) continue;
+    ++objects;
+    o = &v.items[i];
+  }
+  ASSERT_EQ(objects, 1) << "the walker is one object";
+  EXPECT_EQ(o->id, id);
+  EXPECT_EQ(w.counters().objects_continued, 1U);
+  // The velocity: mostly the object's from before, not the new track's -0.1 m/s.
+  EXPECT_LT(speed(*o, 0.0, -1.0), 0.3) << "(" << o->vx_mps << ", " << o->vy_mps << ")";
+  // A track far from any lost object starts a new one.
+  TrackList far = track(3, t, 0.0F, 0.02F);
+  far.items[0].x_m = 6.0F;
+  far.items[1] = track(2, t, -0.2F, 0.4F).items[0];
+  far.count = 2;
+  ASSERT_EQ(w.process(far, none, in, v), WorldModelStatus::kOk);
+  EXPECT_EQ(w.counters().objects_continued, 1U);
+  EXPECT_EQ(w.counters().objects_created, 2U);
+}
+
 TEST(WorldModel, AnObjectThatIsNoLongerThereWhileInViewIsForgotten) {
   Simulation sim({{4.0, 0.0, 0.0, 0.0, 0.0, 1.5}}, test::SensorModel{}, 5U);
   Pipeline p;

@@ -83,6 +83,19 @@ MeasurementMatrix Tracker::measurement_noise(const dsp::Detection& d, float& noi
   return R;
 }
 
+MeasurementMatrix Tracker::pair_noise(const MeasurementMatrix& R, float noise_scale,
+                                      float predicted_bearing_rad) const noexcept {
+  // The bearing sigma grows toward the edge of the view with the true angle,
+  // best known from the track's prediction. Taken from the detection's own
+  // bearing, an outlier far to the side (the wrong lobe of a close, extended
+  // walker's return) would come with a sigma wide enough to pass the gate,
+  // pull the track out of the view and end it.
+  const float sb = config_.bearing_sigma_rad + config_.bearing_sigma_slope * std::fabs(predicted_bearing_rad);
+  MeasurementMatrix out = R;
+  out(1, 1) = noise_scale * sb * sb;
+  return out;
+}
+
 float Tracker::measurement_pos_trace(const Slot& s, float range_m, float bearing_rad) const noexcept {
   const float r2 = range_m * range_m;
   const float bearing = bearing_rad;
@@ -239,7 +252,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       if (!usable[i]) continue;
       const MeasurementVector nu = innovation(z[j], z_hat[i]);
       // Cheap necessary condition first: nu_k^2 / S_kk <= nu^T S^-1 nu.
-      const MeasurementMatrix S = HPHt[i] + R[j];
+      const MeasurementMatrix S = HPHt[i] + pair_noise(R[j], scale[j], z_hat[i](1));
       if (nu(0) * nu(0) > outer * S(0, 0) || nu(1) * nu(1) > outer * S(1, 1) || nu(2) * nu(2) > outer * S(2, 2)) {
         continue;
       }
@@ -267,7 +280,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       const auto j = static_cast<std::uint8_t>(col);
       StateVector<N> x = s.x.template head<N>();
       StateMatrix<N> P = s.P.template topLeftCorner<N, N>();
-      if (update_state<N>(x, P, innovation(z[j], z_hat[i]), H[i], R[j])) {
+      if (update_state<N>(x, P, innovation(z[j], z_hat[i]), H[i], pair_noise(R[j], scale[j], z_hat[i](1)))) {
         s.x.template head<N>() = x;
         s.P.template topLeftCorner<N, N>() = P;
         s.noise_scale = scale[j];

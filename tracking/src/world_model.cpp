@@ -14,8 +14,13 @@ constexpr float kTwoPi = 2.0F * kPi;
 constexpr float kAnchorMaxN = 40.0F;
 /// Variance of a measurement of weight 1 in the anchor (10 cm sigma).
 constexpr float kAnchorRefVar_m2 = 0.01F;
-/// Velocity sigma of the moving hypothesis (a walking person), m/s.
-constexpr float kMoverSpeedSigma_mps = 1.0F;
+/// The static/moving split of a track's speed over ground, m/s: above the
+/// speeds static poles' tracks show (the own-velocity error: 80 % of them
+/// below 0.2 m/s in the closed loop), below the slowest walker (0.6 m/s).
+constexpr float kSplitSpeed_mps = 0.35F;
+/// Largest weight of one frame's speed for "static" (a track at rest) and against it.
+constexpr float kMaxVelocityCredit = 1.5F;
+constexpr float kMaxVelocityLlr = 3.0F;
 /// Forgetting factor of the static/moving log-likelihood ratio per frame.
 constexpr float kLlrForgetting = 0.9F;
 /// Largest weight of one anchor residual against "static".
@@ -29,6 +34,10 @@ constexpr float kContinuation_m = 0.6F;
 /// Margins inside the view for "it should be seen there".
 constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
+/// A new track this far at most from where an unfollowed object is expected continues it, m.
+constexpr float kContinueMax_m = 0.8F;
+/// Random-walk rate of a walker's velocity (a prior velocity ages with it), m^2/s^3.
+constexpr float kVelocityWalk_m2ps3 = 0.5F;
 /// Returns closer than this to an object tracked this frame belong to it.
 constexpr float kObjectExclusion_m = 0.6F;
 
@@ -127,6 +136,49 @@ void WorldModel::dead_reckon(const WorldInput& in) noexcept {
   frame_drift_var_m2_ = 2.0F * sigma_v * sigma_v * config_.ego_corr_time_s * dt;
 }
 
+WorldModel::Object* WorldModel::continued_object(const TrackList& tracks, float wx_m, float wy_m,
+                                                 float track_var_m2) noexcept {
+  // A confirmed track that no object follows yet, where an object no track
+  // follows any more is expected: the same obstacle (a walker whose track
+  // was lost close to the vehicle and born again). The nearest such object
+  // within the gate, its expected position grown with the time unseen.
+  const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
+  Object* best = nullptr;
+  float best_d2 = config_.static_gate_sq;
+  const float floor2 = config_.static_floor_m * config_.static_floor_m;
+  for (auto& o : objects_) {
+    if (!o.used || o.seen_now) continue;
+    bool followed = false;
+    for (std::uint8_t i = 0; i < n; ++i) {
+      followed = followed || (tracks.items[i].state == TrackState::kConfirmed && tracks.items[i].id == o.track_id);
+    }
+    if (followed) continue;
+    const float unseen_s = t_s_ - o.seen_s;
+    const float ex = o.is_static ? o.anchor_x_m : o.x_m + o.vx_mps * unseen_s;
+    const float ey = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
+    const float var = track_var_m2 + 0.5F * (o.cov_m2[0][0] + o.cov_m2[1][1]) + o.drift_var_m2 + floor2 +
+                      (o.is_static ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
+    const float dx = wx_m - ex;
+    const float dy = wy_m - ey;
+    const float dist2 = dx * dx + dy * dy;
+    if (dist2 > kContinueMax_m * kContinueMax_m) continue;
+    const float d2 = dist2 / var;
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = &o;
+    }
+  }
+  if (best == nullptr) return nullptr;
+  if (!best->is_static) {
+    best->prior_vx_mps = best->vx_mps;
+    best->prior_vy_mps = best->vy_mps;
+    best->prior_var_m2ps2 = best->vel_var_m2ps2;
+    best->prior_s = best->seen_s;
+  }
+  ++counters_.objects_continued;
+  return best;
+}
+
 void WorldModel::update_objects(const TrackList& tracks) noexcept {
   for (auto& o : objects_) o.seen_now = false;
   const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
@@ -153,6 +205,10 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
         obj = &o;
         break;
       }
+    }
+    if (obj == nullptr) {
+      obj = continued_object(tracks, wx, wy, 0.5F * (wa + wd));
+      if (obj != nullptr) obj->track_id = t.id;
     }
     if (obj == nullptr) {
       // A free slot, else the least certain (oldest sighting) one.
@@ -188,18 +244,31 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
       const float sd = wd + anchor_var + floor2 + obj->drift_var_m2;
       const float det = sa * sd - sb * sb;
       const float d2 = det > 0.0F ? (sd * rx * rx - 2.0F * sb * rx * ry + sa * ry * ry) / det : 1e9F;
-      // Model comparison, static against moving: the log-likelihood ratio of
-      // the track's velocity over ground under "zero, up to the own-velocity
-      // error (static_speed_mps)" and under "anything a person does
-      // (kMoverSpeedSigma_mps)", plus the anchor residual's fit, summed with a
-      // forgetting factor (successive filtered velocities are correlated).
+      // Model comparison, static against moving, summed with a forgetting
+      // factor: the track's speed over ground against the split between a
+      // static object's (zero up to the own-velocity error) and a walker's,
+      // in units of its variance (pv + static_speed_mps^2), plus the anchor
+      // residual's fit. The moving hypothesis is a walker's speed, not a
+      // zero-mean spread of speeds: with the velocity variance a close
+      // walker's track carries (pv about 0.2 m^2/s^2), that spread made a
+      // walker at up to 1 m/s likelier static than moving, frame after
+      // frame; the forgetting sum turned that weak evidence into a firm
+      // "static", the walker was reported standing at its anchor and the
+      // planner passed in front of it.
       float dllr = 0.0F;
       if (t.abs_velocity_valid) {
         const float speed2 = t.vx_abs_mps * t.vx_abs_mps + t.vy_abs_mps * t.vy_abs_mps;
         const float pv = 0.5F * (t.vel_cov_m2ps2[0][0] + t.vel_cov_m2ps2[1][1]);
         const float vs = pv + config_.static_speed_mps * config_.static_speed_mps;
-        const float vm = pv + kMoverSpeedSigma_mps * kMoverSpeedSigma_mps;
-        dllr += repeatable::logf(vm / vs) - 0.5F * speed2 * (1.0F / vs - 1.0F / vm);
+        const float split2 = kSplitSpeed_mps * kSplitSpeed_mps;
+        float dv = 0.0F;
+        if (speed2 < split2) {
+          dv = kMaxVelocityCredit * (1.0F - speed2 / split2);
+        } else {
+          dv = -0.5F * (speed2 - split2) / vs;
+          dv = dv < -kMaxVelocityLlr ? -kMaxVelocityLlr : dv;
+        }
+        dllr += dv;
       }
       const float dpos = 0.5F * (0.5F * config_.static_gate_sq - d2);
       dllr += dpos < -kMaxPositionLlr ? -kMaxPositionLlr : (dpos > 1.0F ? 1.0F : dpos);
@@ -235,6 +304,21 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
       obj->vy_mps = s * t.vx_abs_mps + c * t.vy_abs_mps;
       const float vv = 0.5F * (t.vel_cov_m2ps2[0][0] + t.vel_cov_m2ps2[1][1]);
       obj->vel_var_m2ps2 = std::isfinite(vv) && vv < kUnknownVelVar_m2ps2 ? vv : kUnknownVelVar_m2ps2;
+      if (obj->prior_var_m2ps2 > 0.0F) {
+        // A track that continues an object another track followed: the new
+        // track knows little of the motion across the line of sight yet; the
+        // object's velocity from before (independent data), aged as a random
+        // walk, is fused with it until the new track knows better.
+        const float pvar = obj->prior_var_m2ps2 + kVelocityWalk_m2ps3 * (t_s_ - obj->prior_s);
+        if (pvar >= 0.5F * kUnknownVelVar_m2ps2 || pvar >= 4.0F * obj->vel_var_m2ps2) {
+          obj->prior_var_m2ps2 = 0.0F;
+        } else {
+          const float g = obj->vel_var_m2ps2 / (obj->vel_var_m2ps2 + pvar);
+          obj->vx_mps += g * (obj->prior_vx_mps - obj->vx_mps);
+          obj->vy_mps += g * (obj->prior_vy_mps - obj->vy_mps);
+          obj->vel_var_m2ps2 = obj->vel_var_m2ps2 * pvar / (obj->vel_var_m2ps2 + pvar);
+        }
+      }
     } else {
       obj->vx_mps = obj->vy_mps = 0.0F;
       obj->vel_var_m2ps2 = kUnknownVelVar_m2ps2;

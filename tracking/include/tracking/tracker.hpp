@@ -172,6 +172,9 @@ class Tracker {
   void manage() noexcept;
   void write_output(const EgoMotion& ego, bool ego_known, float ego_var, TrackList& out) const noexcept;
   [[nodiscard]] MeasurementMatrix measurement_noise(const dsp::Detection& d, float& noise_scale) const noexcept;
+  /// R of a detection paired with a track: the bearing variance at the track's predicted bearing.
+  [[nodiscard]] MeasurementMatrix pair_noise(const MeasurementMatrix& R, float noise_scale,
+                                             float predicted_bearing_rad) const noexcept;
   [[nodiscard]] float measurement_pos_trace(const Slot& s, float range_m, float bearing_rad) const noexcept;
   [[nodiscard]] bool in_fov(float range_m, float bearing_rad) const noexcept;
   [[nodiscard]] std::uint16_t next_id() noexcept;

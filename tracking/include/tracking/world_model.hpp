@@ -127,6 +127,7 @@ struct WorldModelCounters {
   std::uint32_t objects_dropped_full = 0;  ///< a new object replaced the least certain one
   std::uint32_t objects_forgotten = 0;     ///< age or uncertainty bound
   std::uint32_t objects_gone = 0;          ///< in view, no track
+  std::uint32_t objects_continued = 0;     ///< a new track took over an object whose track was lost
   std::uint32_t static_decisions = 0;      ///< moving -> static transitions
   std::uint32_t occupancy_points = 0;      ///< returns put into a sector
   std::uint32_t near_frames = 0;           ///< frames with near-range evidence
@@ -157,6 +158,10 @@ class WorldModel {
     float anchor_x_m = 0.0F;                            ///< static hypothesis: the mean world position
     float anchor_y_m = 0.0F;
     float anchor_n = 0.0F;      ///< measurements in the anchor (capped)
+    float prior_vx_mps = 0.0F;  ///< world frame: the velocity before a new track continued the object
+    float prior_vy_mps = 0.0F;
+    float prior_var_m2ps2 = 0.0F;  ///< its variance at prior_s; 0: no prior
+    float prior_s = 0.0F;
     float seen_s = 0.0F;        ///< model time of the last sighting
     float odo_seen_m = 0.0F;    ///< odometer at the last sighting
     float drift_var_m2 = 0.0F;  ///< dead-reckoning variance accumulated since then
@@ -186,6 +191,7 @@ class WorldModel {
 
   void dead_reckon(const WorldInput& in) noexcept;
   void update_objects(const TrackList& tracks) noexcept;
+  [[nodiscard]] Object* continued_object(const TrackList& tracks, float wx_m, float wy_m, float track_var_m2) noexcept;
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   void write_view(WorldView& out) const noexcept;
   [[nodiscard]] std::size_t sector_of(float wx_m, float wy_m) const noexcept;
