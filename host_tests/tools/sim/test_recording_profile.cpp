@@ -167,6 +167,13 @@ TEST(FrameStatistics, MeasureKnownInputs) {
   }
   ASSERT_TRUE(frame_statistics(codes, radar, tone));
   EXPECT_NEAR(tone.flat_top_share, 0.25 * static_cast<double>(k * (n / 5)) / static_cast<double>(k * n), 1e-9);
+  EXPECT_EQ(tone.flat_top_noise_rms_codes, 0.0);  // the same code in every chirp
+  // 14 and 15 on alternate chirps: deviations of 0.5 from the mean 14.5, unbiased rms 0.5 sqrt(16 / 15)
+  for (std::size_t c = 0; c < k; ++c) {
+    for (std::size_t i = 0; i < n / 5; ++i) codes[c * 4 * n + i] = static_cast<std::uint16_t>(14 + c % 2);
+  }
+  ASSERT_TRUE(frame_statistics(codes, radar, tone));
+  EXPECT_NEAR(tone.flat_top_noise_rms_codes, 0.5 * std::sqrt(16.0 / 15.0), 1e-9);
 }
 
 std::string recordings_dir() {
