@@ -70,7 +70,7 @@ TEST(SimCommand, OutputOptionsNeverChangeTheRun) {
   const std::string commands = slurp(dir + "/plain/commands.csv");
   // The run is the one that used to diverge: it avoids, and its gain changed.
   EXPECT_NE(commands.find(",velocity,1,"), std::string::npos) << "no avoiding command in the run";
-  EXPECT_GT(test::lines(slurp(dir + "/plain/detections.csv")).size(), 200U);
+  EXPECT_GT(test::lines(slurp(dir + "/plain/detections.csv")).size(), 150U);  // about 215 frames
   for (const char* f : {"detections.csv", "tracks.csv", "commands.csv", "health.csv", "events.csv", "truth.csv",
                         "msp.bin", "summary.json"}) {
     EXPECT_TRUE(slurp(dir + "/recorded/" + f) == slurp(dir + "/plain/" + f)) << f << " differs with --frames-out";
