@@ -136,23 +136,18 @@ void WorldModel::dead_reckon(const WorldInput& in) noexcept {
   frame_drift_var_m2_ = 2.0F * sigma_v * sigma_v * config_.ego_corr_time_s * dt;
 }
 
-WorldModel::Object* WorldModel::continued_object(const TrackList& tracks, float wx_m, float wy_m,
+WorldModel::Object* WorldModel::continued_object(const bool (&followed)[kMaxWorldObjects], float wx_m, float wy_m,
                                                  float track_var_m2) noexcept {
   // A confirmed track that no object follows yet, where an object no track
   // follows any more is expected: the same obstacle (a walker whose track
   // was lost close to the vehicle and born again). The nearest such object
   // within the gate, its expected position grown with the time unseen.
-  const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
   Object* best = nullptr;
   float best_d2 = config_.static_gate_sq;
   const float floor2 = config_.static_floor_m * config_.static_floor_m;
-  for (auto& o : objects_) {
-    if (!o.used || o.seen_now) continue;
-    bool followed = false;
-    for (std::uint8_t i = 0; i < n; ++i) {
-      followed = followed || (tracks.items[i].state == TrackState::kConfirmed && tracks.items[i].id == o.track_id);
-    }
-    if (followed) continue;
+  for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
+    Object& o = objects_[k];
+    if (!o.used || o.seen_now || followed[k]) continue;
     const float unseen_s = t_s_ - o.seen_s;
     const float ex = o.is_static ? o.anchor_x_m : o.x_m + o.vx_mps * unseen_s;
     const float ey = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
@@ -182,6 +177,14 @@ WorldModel::Object* WorldModel::continued_object(const TrackList& tracks, float 
 void WorldModel::update_objects(const TrackList& tracks) noexcept {
   for (auto& o : objects_) o.seen_now = false;
   const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
+  // Objects a confirmed track of this frame follows (none of them can be continued by another track).
+  bool followed[kMaxWorldObjects]{};
+  for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
+    for (std::uint8_t i = 0; i < n && objects_[k].used; ++i) {
+      followed[k] = followed[k] ||
+                    (tracks.items[i].state == TrackState::kConfirmed && tracks.items[i].id == objects_[k].track_id);
+    }
+  }
   for (std::uint8_t i = 0; i < n; ++i) {
     const Track& t = tracks.items[i];
     if (t.state != TrackState::kConfirmed) continue;
@@ -207,7 +210,7 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
       }
     }
     if (obj == nullptr) {
-      obj = continued_object(tracks, wx, wy, 0.5F * (wa + wd));
+      obj = continued_object(followed, wx, wy, 0.5F * (wa + wd));
       if (obj != nullptr) obj->track_id = t.id;
     }
     if (obj == nullptr) {

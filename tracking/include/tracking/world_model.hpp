@@ -191,7 +191,8 @@ class WorldModel {
 
   void dead_reckon(const WorldInput& in) noexcept;
   void update_objects(const TrackList& tracks) noexcept;
-  [[nodiscard]] Object* continued_object(const TrackList& tracks, float wx_m, float wy_m, float track_var_m2) noexcept;
+  [[nodiscard]] Object* continued_object(const bool (&followed)[kMaxWorldObjects], float wx_m, float wy_m,
+                                         float track_var_m2) noexcept;
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   void write_view(WorldView& out) const noexcept;
   [[nodiscard]] std::size_t sector_of(float wx_m, float wy_m) const noexcept;
