@@ -356,6 +356,108 @@ TEST(Tracker, UnknownEgoMotionIsFlaggedOnTheTracks) {
   EXPECT_EQ(tr.counters().ego_unknown_frames, 1U);
 }
 
+TEST(Tracker, ExtentCellsOfAWallNeverStartOrFeedATrack) {
+  // A wall 4 m ahead, seen as dsp::row_scan reports it: its peak (the nearest
+  // point, straight ahead) and extent cells one per range cell along it on
+  // both sides. The extent cells are no point targets: only the peak gives a
+  // track, and the track stays on the peak. The same cells without the flag
+  // (the wiring this test guards against) give tracks of their own.
+  for (const bool flagged : {true, false}) {
+    Tracker tr = make();
+    TrackList out;
+    const EgoMotion ego{0.0F, 0.0F, 0.0F, true};
+    for (int f = 0; f < 40; ++f) {
+      dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, 4.0F, 0.0F, 0.0F);
+      l.items[0].range_bin = 5;    // 0.75 m cells; the extent cells are in bins 5 and 6
+      l.items[0].doppler_bin = 3;  // a peak at another Doppler: not on the wall's ridge
+      for (const float y : {-2.5F, -1.5F, 1.5F, 2.5F}) {
+        dsp::Detection& d = l.items[l.count++];
+        d.range_m = std::hypot(4.0F, y);
+        d.bearing_rad = std::atan2(y, 4.0F);
+        d.snr_db = 20.0F;
+        d.range_bin = static_cast<std::uint16_t>(d.range_m / 0.75F);
+        d.doppler_bin = 0;
+        d.extent = flagged;
+      }
+      ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+    }
+    if (!flagged) {
+      EXPECT_EQ(out.count, 5);
+      EXPECT_EQ(tr.counters().extent_cells_skipped, 0U);
+      continue;
+    }
+    ASSERT_EQ(out.count, 1);
+    EXPECT_EQ(tr.counters().births, 1U);
+    EXPECT_EQ(tr.counters().extent_cells_skipped, 160U);
+    EXPECT_EQ(out.items[0].state, TrackState::kConfirmed);
+    EXPECT_NEAR(out.items[0].x_m, 4.0F, 1e-3F);
+    EXPECT_NEAR(out.items[0].y_m, 0.0F, 1e-3F);
+  }
+}
+
+TEST(Tracker, APeakNextToAnExtentCellIsPartOfThatRidgeAndStartsNoTrack) {
+  // The peak of a wall (its nearest point, 3 m ahead, range bin 4) with the
+  // wall's extent cells in bins 5 and 6 at its Doppler: the wall goes to the
+  // world model's occupancy, not to a point track. One Doppler bin off the
+  // ridge, or two range bins away, a peak is a point target again.
+  for (const int doppler : {0, 1, 2}) {
+    Tracker tr = make();
+    TrackList out;
+    const EgoMotion ego{0.0F, 0.0F, 0.0F, true};
+    for (int f = 0; f < 30; ++f) {
+      dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, 3.0F, 0.0F, 0.0F);
+      l.items[0].range_bin = 4;
+      l.items[0].doppler_bin = static_cast<std::uint16_t>(doppler);
+      for (const float y : {-2.0F, 2.0F, -2.8F, 2.8F}) {
+        dsp::Detection& d = l.items[l.count++];
+        d.range_m = std::hypot(3.0F, y);
+        d.bearing_rad = std::atan2(y, 3.0F);
+        d.snr_db = 20.0F;
+        d.range_bin = static_cast<std::uint16_t>(std::fabs(y) < 2.5F ? 5 : 6);
+        d.extent = true;
+      }
+      ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+    }
+    if (doppler <= 1) {
+      EXPECT_EQ(out.count, 0) << "Doppler bin " << doppler;
+      EXPECT_EQ(tr.counters().births_on_ridge, 30U);
+    } else {
+      EXPECT_EQ(out.count, 1);
+      EXPECT_EQ(tr.counters().births_on_ridge, 0U);
+    }
+  }
+}
+
+TEST(Tracker, OnlyDetectionsAtOrAboveTheBirthSnrStartTracksWeakerOnesStillFeedThem) {
+  TrackerConfig c;
+  c.birth_min_snr_db = 25.0F;
+  Tracker tr = make(c);
+  TrackList out;
+  const EgoMotion ego{0.0F, 0.0F, 0.0F, true};
+  std::uint64_t t_us = 1'000'000U;
+  dsp::DetectionList l = one(t_us, 5.0F, 0.0F, 0.0F);  // 20 dB
+  for (int f = 0; f < 10; ++f, t_us += 50'000U) {
+    l.timestamp_us = t_us;
+    ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+  }
+  EXPECT_EQ(out.count, 0);
+  EXPECT_EQ(tr.counters().births_weak, 10U);
+  l.items[0].snr_db = 25.0F;  // one strong detection starts it
+  l.timestamp_us = t_us;
+  t_us += 50'000U;
+  ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+  ASSERT_EQ(out.count, 1);
+  l.items[0].snr_db = 12.0F;  // weak ones keep it and confirm it
+  for (int f = 0; f < 20; ++f, t_us += 50'000U) {
+    l.timestamp_us = t_us;
+    ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+  }
+  ASSERT_EQ(out.count, 1);
+  EXPECT_EQ(out.items[0].state, TrackState::kConfirmed);
+  EXPECT_EQ(out.items[0].misses, 0U);
+  EXPECT_EQ(tr.counters().births, 1U);
+}
+
 TEST(Tracker, NonFiniteAndOutOfRangeDetectionsAreRejectedAndCounted) {
   Tracker tr = make();
   TrackList out;

@@ -222,6 +222,59 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
   EXPECT_GT(v.observed_age_s[kWorldSectors / 2], 1.0F);  // behind: never seen
 }
 
+TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {
+  // A wall from (1.5, -1) to (3.9, 2.2) (body = world: the vehicle hovers at
+  // the origin) as dsp::row_scan reports it: its peak at the nearest point
+  // (1.80 m, -33.7 deg, range bin 2 of 0.75 m) and one extent cell per range
+  // cell along it, at the cell's centre range (2.25, 3.0, 3.75 m: 0, 16.3 and
+  // 24.5 deg). The returns are 34 degrees apart near the peak: the sectors
+  // between them must be occupied too, on the wall, or a planner sees a gap.
+  // Without the extent flags (returns of unrelated points) nothing is filled.
+  const double ax = 1.5, ay = -1.0, dx = 0.6, dy = 0.8;  // the wall: a + t d, t in [0, 4]
+  const auto wall_distance = [&](double x, double y) { return std::fabs((x - ax) * dy - (y - ay) * dx); };
+  for (const bool flagged : {true, false}) {
+    WorldModel w;
+    ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+    WorldView v{};
+    const TrackList none{};
+    for (int f = 0; f < 10; ++f) {
+      dsp::DetectionList d{};
+      d.items[d.count++] = {std::hypot(1.5F, 1.0F), std::atan2(-1.0F, 1.5F), 0.0F, 40.0F, 2, 0, false};
+      for (int k = 3; k <= 5; ++k) {
+        const double r = 0.75 * k;
+        const double adot = ax * dx + ay * dy;
+        const double t = -adot + std::sqrt(adot * adot - (ax * ax + ay * ay) + r * r);
+        const double b = std::atan2(ay + t * dy, ax + t * dx);
+        d.items[d.count++] = {
+            static_cast<float>(r), static_cast<float>(b), 0.0F, 30.0F, static_cast<std::uint16_t>(k), 0, flagged};
+      }
+      WorldInput in;
+      in.ego.valid = true;
+      in.dt_s = 0.05F;
+      ASSERT_EQ(w.process(none, d, in, v), WorldModelStatus::kOk);
+    }
+    // Every sector the wall crosses holds a point on it (one point per
+    // sector: the nearest return in its direction), from the peak's sector
+    // 32 (-40..-30 deg) to the farthest cell's sector 2 (20..30 deg).
+    bool occupied[kWorldSectors] = {};
+    for (std::uint8_t i = 0; i < v.count; ++i) {
+      const WorldObstacle& o = v.items[i];
+      if (o.kind != WorldObstacleKind::kPoint) continue;
+      occupied[o.id - 0x8000U] = true;
+      const double x = o.x_m;
+      const double y = o.y_m;
+      EXPECT_LT(wall_distance(x, y), 0.05) << "sector " << (o.id - 0x8000U);
+    }
+    EXPECT_TRUE(occupied[32] && occupied[0] && occupied[1] && occupied[2]);  // the returns' own sectors
+    int between = 0;
+    for (const std::size_t k : {33U, 34U, 35U}) between += occupied[k] ? 1 : 0;
+    EXPECT_EQ(between, flagged ? 3 : 0);  // unflagged: a 34 degree gap in the wall
+    int elsewhere = 0;
+    for (std::size_t k = 3; k < 32; ++k) elsewhere += occupied[k] ? 1 : 0;
+    EXPECT_EQ(elsewhere, 0);
+  }
+}
+
 TEST(WorldModel, BadInputIsRefusedAndCounted) {
   WorldModel w;
   WorldView v{};

@@ -54,6 +54,10 @@ EgoVelocityStatus EgoVelocityEstimator::estimate(const dsp::DetectionList& detec
       bump(counters_.detections_rejected);
       continue;
     }
+    // An extended reflector's ridge cell (dsp::row_scan) is no point: its cell
+    // may hold several directions (a wall, the floor), so its bearing does not
+    // go with its radial velocity.
+    if (d.extent) continue;
     repeatable::sincosf(d.bearing_rad, sin_[n], cos_[n]);
     vr_[n] = d.radial_velocity_mps;
     ++n;

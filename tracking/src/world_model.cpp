@@ -31,6 +31,10 @@ constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
 /// Returns closer than this to an object tracked this frame belong to it.
 constexpr float kObjectExclusion_m = 0.6F;
+/// Two returns of neighbouring range cells of one ridge farther apart than
+/// this are not taken for one surface (a 0.75 m cell along a wall at 68 deg
+/// incidence).
+constexpr float kMaxChainGap_m = 2.0F;
 
 bool finite2(float a, float b) noexcept {
   return std::isfinite(a) && std::isfinite(b);
@@ -313,11 +317,16 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   // New returns that fit a static reflector.
   const std::uint8_t n =
       detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
-  const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
+  float ret_x[kMaxDetections];
+  float ret_y[kMaxDetections];
+  std::uint16_t ret_bin[kMaxDetections];
+  bool ret_extent[kMaxDetections];
+  std::size_t returns = 0;
   for (std::uint8_t i = 0; i < n; ++i) {
     const dsp::Detection& d = detections.items[i];
     if (!std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad) || !std::isfinite(d.radial_velocity_mps)) continue;
     if (d.range_m < config_.min_range_m || d.range_m > config_.occupancy_max_range_m) continue;
+    if (!(d.snr_db >= config_.occupancy_min_snr_db)) continue;
     float sb = 0.0F;
     float cb = 1.0F;
     repeatable::sincosf(d.bearing_rad, sb, cb);
@@ -339,74 +348,130 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
     }
     if (near_object) continue;
-    const std::size_t ks = sector_of(wx, wy);
-    Sector& s = sectors_[ks];
-    ++counters_.occupancy_points;
-    // A point within merge distance, in this sector or a neighbour (a
-    // reflector near a sector boundary): refreshed.
-    Sector* same = nullptr;
-    for (const std::size_t j : {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors}) {
-      Sector& c = sectors_[j];
-      const float dx = wx - c.x_m;
-      const float dy = wy - c.y_m;
-      if (same == nullptr && c.used && dx * dx + dy * dy <= merge2) same = &c;
-    }
-    if (same != nullptr) {
-      same->x_m += 0.3F * (wx - same->x_m);
-      same->y_m += 0.3F * (wy - same->y_m);
-      if (same->hits < 255U) ++same->hits;
-      same->seen_s = t_s_;
-      same->drift_var_m2 = 0.0F;
-      same->unseen_in_view_s = 0.0F;
-      continue;
-    }
-    if (s.used) {
-      const float dn = (wx - px_) * (wx - px_) + (wy - py_) * (wy - py_);
-      const float dm = (s.x_m - px_) * (s.x_m - px_) + (s.y_m - py_) * (s.y_m - py_);
-      if (dn >= dm) {
-        // Farther than what the sector holds; at about its range, the same
-        // structure (a wall's other part): the point is still there.
-        if (std::sqrt(dn) - std::sqrt(dm) < config_.occupancy_merge_m) s.unseen_in_view_s = 0.0F;
-        continue;
-      }
-    }
-    // New points only from far enough: the floor's return under the vehicle
-    // (about its height in range) fits no horizontal static point but comes
-    // close; nearer, a point is only refreshed (what is close was seen first
-    // from farther).
-    // Nearer, a return continuing a confirmed point of a neighbouring sector
-    // (a wall approached) starts one too.
-    if (d.range_m < config_.occupancy_min_new_range_m) {
-      const std::size_t k = sector_of(wx, wy);
-      bool continues = false;
-      for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
-        const Sector& n2 = sectors_[j];
-        const float dx = wx - n2.x_m;
-        const float dy = wy - n2.y_m;
-        continues = continues || (n2.used && n2.hits >= config_.occupancy_min_hits &&
-                                  dx * dx + dy * dy < kContinuation_m * kContinuation_m);
-      }
-      if (!continues) continue;
-    }
-    if (s.used && s.hits >= config_.occupancy_min_hits) {
-      // A nearer return than a confirmed point: a candidate, which replaces
-      // it once confirmed itself (one return of clutter erases nothing).
-      const float dx = wx - s.cand_x_m;
-      const float dy = wy - s.cand_y_m;
-      if (s.cand_hits > 0U && dx * dx + dy * dy <= merge2) {
-        ++s.cand_hits;
-      } else {
-        s.cand_x_m = wx;
-        s.cand_y_m = wy;
-        s.cand_hits = 1;
-      }
-      if (s.cand_hits >= config_.occupancy_min_hits) {
-        s = {s.cand_x_m, s.cand_y_m, t_s_, 0.0F, 0.0F, s.cand_hits, true};
-      }
-      continue;
-    }
-    s = {wx, wy, t_s_, 0.0F, 0.0F, 1, true};
+    ret_x[returns] = wx;
+    ret_y[returns] = wy;
+    ret_bin[returns] = d.range_bin;
+    ret_extent[returns] = d.extent;
+    ++returns;
+    add_return(wx, wy, d.range_m, false);
   }
+  // An extended reflector (dsp::row_scan's extent cells, one per range cell
+  // along it, and its peak) is one continuous obstacle: between the returns of
+  // two neighbouring range cells of one ridge, at least one an extent cell, the
+  // sectors the segment joining them crosses get the segment's point on their
+  // centre ray. Without it a wall seen at an angle (its cells 0.75 m apart in
+  // range, farther along the wall) would leave gaps a planner flies into.
+  for (std::size_t i = 0; i < returns; ++i) {
+    for (std::size_t j = i + 1U; j < returns; ++j) {
+      if (!ret_extent[i] && !ret_extent[j]) continue;
+      const int dbin = static_cast<int>(ret_bin[i]) - static_cast<int>(ret_bin[j]);
+      if (dbin != 1 && dbin != -1) continue;
+      fill_between(ret_x[i], ret_y[i], ret_x[j], ret_y[j]);
+    }
+  }
+}
+
+void WorldModel::fill_between(float ax, float ay, float bx, float by) noexcept {
+  const float sx = bx - ax;
+  const float sy = by - ay;
+  if (sx * sx + sy * sy > kMaxChainGap_m * kMaxChainGap_m) return;  // not one surface
+  const std::size_t ka = sector_of(ax, ay);
+  const std::size_t kb = sector_of(bx, by);
+  // The shorter way round from ka to kb; the sectors strictly between.
+  const std::size_t fwd = (kb + kWorldSectors - ka) % kWorldSectors;
+  const bool up = fwd <= kWorldSectors / 2U;
+  const std::size_t steps = up ? fwd : kWorldSectors - fwd;
+  for (std::size_t s = 1; s < steps && s < kWorldSectors / 2U; ++s) {
+    const std::size_t k = up ? (ka + s) % kWorldSectors : (ka + kWorldSectors - s) % kWorldSectors;
+    const float phi = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
+    float uy = 0.0F;
+    float ux = 1.0F;
+    repeatable::sincosf(phi, uy, ux);
+    // The ray p + r u meets a + t (b - a): r u - t s = a - p.
+    const float qx = ax - px_;
+    const float qy = ay - py_;
+    const float det = -ux * sy + uy * sx;
+    if (std::fabs(det) < 1e-6F) continue;
+    const float t = (ux * qy - uy * qx) / det;
+    const float r = (qx * -sy + qy * sx) / det;
+    if (!(t >= 0.0F && t <= 1.0F && r > 0.0F)) continue;
+    // A point of its own sector only (the segment's neighbouring points are
+    // closer to each other than the merge distance near the vehicle).
+    add_return(ax + t * sx, ay + t * sy, r, true);
+  }
+}
+
+void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only) noexcept {
+  const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
+  const std::size_t ks = sector_of(wx, wy);
+  Sector& s = sectors_[ks];
+  ++counters_.occupancy_points;
+  // A point within merge distance, in this sector or a neighbour (a
+  // reflector near a sector boundary): refreshed.
+  Sector* same = nullptr;
+  const std::size_t reach = own_sector_only ? 1U : 3U;
+  const std::size_t near_sectors[3] = {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors};
+  for (std::size_t q = 0; q < reach; ++q) {
+    Sector& c = sectors_[near_sectors[q]];
+    const float dx = wx - c.x_m;
+    const float dy = wy - c.y_m;
+    if (same == nullptr && c.used && dx * dx + dy * dy <= merge2) same = &c;
+  }
+  if (same != nullptr) {
+    same->x_m += 0.3F * (wx - same->x_m);
+    same->y_m += 0.3F * (wy - same->y_m);
+    if (same->hits < 255U) ++same->hits;
+    same->seen_s = t_s_;
+    same->drift_var_m2 = 0.0F;
+    same->unseen_in_view_s = 0.0F;
+    return;
+  }
+  if (s.used) {
+    const float dn = (wx - px_) * (wx - px_) + (wy - py_) * (wy - py_);
+    const float dm = (s.x_m - px_) * (s.x_m - px_) + (s.y_m - py_) * (s.y_m - py_);
+    if (dn >= dm) {
+      // Farther than what the sector holds; at about its range, the same
+      // structure (a wall's other part): the point is still there.
+      if (std::sqrt(dn) - std::sqrt(dm) < config_.occupancy_merge_m) s.unseen_in_view_s = 0.0F;
+      return;
+    }
+  }
+  // New points only from far enough: the floor's return under the vehicle
+  // (about its height in range) fits no horizontal static point but comes
+  // close; nearer, a point is only refreshed (what is close was seen first
+  // from farther).
+  // Nearer, a return continuing a confirmed point of a neighbouring sector
+  // (a wall approached) starts one too.
+  if (range_m < config_.occupancy_min_new_range_m) {
+    const std::size_t k = sector_of(wx, wy);
+    bool continues = false;
+    for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
+      const Sector& n2 = sectors_[j];
+      const float dx = wx - n2.x_m;
+      const float dy = wy - n2.y_m;
+      continues = continues || (n2.used && n2.hits >= config_.occupancy_min_hits &&
+                                dx * dx + dy * dy < kContinuation_m * kContinuation_m);
+    }
+    if (!continues) return;
+  }
+  if (s.used && s.hits >= config_.occupancy_min_hits) {
+    // A nearer return than a confirmed point: a candidate, which replaces
+    // it once confirmed itself (one return of clutter erases nothing).
+    const float dx = wx - s.cand_x_m;
+    const float dy = wy - s.cand_y_m;
+    if (s.cand_hits > 0U && dx * dx + dy * dy <= merge2) {
+      ++s.cand_hits;
+    } else {
+      s.cand_x_m = wx;
+      s.cand_y_m = wy;
+      s.cand_hits = 1;
+    }
+    if (s.cand_hits >= config_.occupancy_min_hits) {
+      s = {s.cand_x_m, s.cand_y_m, t_s_, 0.0F, 0.0F, s.cand_hits, true};
+    }
+    return;
+  }
+  s = {wx, wy, t_s_, 0.0F, 0.0F, 1, true};
 }
 
 void WorldModel::write_view(WorldView& out) const noexcept {

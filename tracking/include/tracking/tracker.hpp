@@ -96,6 +96,14 @@ struct TrackerConfig {
   /// space) to any track starts no new track; below
   /// gate_mahalanobis_sq it has no effect. [tracker.birth_exclusion_mahalanobis_sq]
   float birth_exclusion_mahalanobis_sq = 25.0F;
+  /// Track initiation above the detection threshold: a detection weaker
+  /// than this (snr_db) feeds tracks but starts none. 0: every detection may
+  /// start one (the 2-D CFAR's detections). With the row scan (cfar_kind =
+  /// row) 20 keeps the floor's diffuse return (9 to 16 dB over the row
+  /// median in the simulator) from starting tracks while poles, walls and
+  /// people within 5 m come at 40 dB or more (docs/method.md).
+  /// [tracker.birth_min_snr_db]
+  float birth_min_snr_db = 0.0F;
 
   // --- Ego-motion ----------------------------------------------------------
   /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]
@@ -130,10 +138,13 @@ struct TrackerCounters {
   std::uint32_t time_gap_resets = 0;           ///< |dt| > max_dt_s
   std::uint32_t detections_rejected = 0;       ///< NaN, out-of-range values
   std::uint32_t detection_count_invalid = 0;   ///< list count above its capacity (clamped)
+  std::uint32_t extent_cells_skipped = 0;      ///< Detection::extent cells: no track input (the world model's)
   std::uint32_t ego_rejected = 0;              ///< valid flag set but values non-finite or out of range
   std::uint32_t ego_unknown_frames = 0;        ///< frames predicted without ego motion
   std::uint32_t births = 0;
   std::uint32_t births_dropped_full = 0;  ///< births refused: kMaxTracks live
+  std::uint32_t births_weak = 0;          ///< unassigned detections below birth_min_snr_db: no birth
+  std::uint32_t births_on_ridge = 0;      ///< unassigned peaks next to an extent cell: no birth
   std::uint32_t confirmations = 0;
   std::uint32_t deaths_covariance = 0;
   std::uint32_t deaths_fov = 0;
@@ -193,7 +204,8 @@ class Tracker {
   // Per-frame working storage (static, sized by the capacities).
   std::array<dsp::Detection, kMaxDetections> dets_{};
   std::uint8_t det_count_ = 0;
-  std::array<bool, kMaxDetections> det_used_{};  ///< assigned, or inside some track's gate
+  std::array<bool, kMaxDetections> det_used_{};      ///< assigned, or inside some track's gate
+  std::array<bool, kMaxDetections> det_on_ridge_{};  ///< next to an extent cell: no birth
   AssignmentSolver::CostMatrix cost_{};
   AssignmentSolver::RowAssignment assignment_{};
   AssignmentSolver solver_{};

@@ -58,6 +58,8 @@ inline constexpr TrackerKey kTrackerKeys[] = {
                     "sigma of a valid ego velocity, m/s"),
     keys::float_key("tracker.max_dt_s", &TrackerConfig::max_dt_s, 0.0F, true, 10.0F, false,
                     "a longer frame gap resets the tracker, s"),
+    keys::float_key("tracker.birth_min_snr_db", &TrackerConfig::birth_min_snr_db, 0.0F, false, 60.0F, false,
+                    "weakest detection that starts a track, dB"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by

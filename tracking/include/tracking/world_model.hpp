@@ -62,8 +62,10 @@ struct WorldModelConfig {
   float occupancy_in_view_s = 1.0F;     ///< in view and not hit again this long: dropped
   float occupancy_merge_m = 0.35F;      ///< a return this close to a sector's point refreshes it
   std::uint8_t occupancy_min_hits = 3;  ///< [world.occupancy_min_hits] hits before a point is an obstacle
-  float point_sigma_m = 0.1F;           ///< position sigma of an occupancy point when seen
-  float fov_half_angle_rad = 1.134F;    ///< the radar's view (the tracker's), 65 deg
+  /// [world.occupancy_min_snr_db] weaker returns are left out (the floor's diffuse return, not an obstacle)
+  float occupancy_min_snr_db = 0.0F;
+  float point_sigma_m = 0.1F;         ///< position sigma of an occupancy point when seen
+  float fov_half_angle_rad = 1.134F;  ///< the radar's view (the tracker's), 65 deg
   float min_range_m = 0.5F;
   float max_range_m = 12.0F;
   float near_hold_s = 0.5F;  ///< [world.near_hold_s] near-range evidence is held this long
@@ -187,6 +189,11 @@ class WorldModel {
   void dead_reckon(const WorldInput& in) noexcept;
   void update_objects(const TrackList& tracks) noexcept;
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
+  /// One static return at a world position into its sector (range_m from the vehicle); it refreshes
+  /// a point within the merge distance in its sector or, unless own_sector_only, a neighbouring one.
+  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only) noexcept;
+  /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
+  void fill_between(float ax_m, float ay_m, float bx_m, float by_m) noexcept;
   void write_view(WorldView& out) const noexcept;
   [[nodiscard]] std::size_t sector_of(float wx_m, float wy_m) const noexcept;
   [[nodiscard]] bool in_view(float wx_m, float wy_m) const noexcept;

@@ -39,6 +39,8 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "an occupancy point unseen this long is dropped, s"),
     keys::integer_key("world.occupancy_min_hits", &WorldModelConfig::occupancy_min_hits, 1, 255,
                       "returns before an occupancy point is an obstacle"),
+    keys::float_key("world.occupancy_min_snr_db", &WorldModelConfig::occupancy_min_snr_db, 0.0F, false, 60.0F, false,
+                    "weakest return put into the occupancy, dB"),
     keys::float_key("world.near_hold_s", &WorldModelConfig::near_hold_s, 0.0F, false, 10.0F, false,
                     "near-range evidence (a clipped frame) is held this long, s"),
 };
