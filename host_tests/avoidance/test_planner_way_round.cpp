@@ -46,6 +46,7 @@ Flight fly(const std::vector<Segment>& walls, double wall_x, float speed_mps, in
   EXPECT_EQ(w.init({}), tracking::WorldModelStatus::kOk);
   Planner p;
   PlannerConfig c;
+  c.way_round = true;
   EXPECT_EQ(p.init(c), PlannerStatus::kOk);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);

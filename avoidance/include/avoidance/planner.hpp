@@ -75,10 +75,11 @@ struct PlannerConfig {
   std::uint16_t side_memory_steps = 50;                  ///< [avoid_side_memory] steps a side is remembered
   PreferredSide preferred_side = PreferredSide::kRight;  ///< [avoid_preferred_side]
   bool use_exact_ellipse = true;  ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
-  /// [avoid_way_round] world path: a wall (occupancy points) blocking the
+  /// [avoid_way_round] (off by default: with the radar's picture it still loses on
+  /// `wall` and `doorway`) world path: a wall (occupancy points) blocking the
   /// desired direction within the look-ahead is gone round by the open
   /// direction that gets farthest along the desired one (docs/method.md section 4).
-  bool way_round = true;
+  bool way_round = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
