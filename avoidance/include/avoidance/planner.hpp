@@ -118,7 +118,6 @@ struct PlannerCounters {
   std::uint32_t near_brake_steps = 0;      ///< steps braked for near-range evidence (a clipped frame)
   std::uint32_t guided_steps = 0;          ///< world path: the desired direction blocked, the way round flown
   std::uint32_t guide_side_switches = 0;   ///< the way round's side flipped
-  std::uint32_t narrow_steps = 0;          ///< steps planned with the margin reduced (a gap narrower than it)
 };
 
 class Planner {
