@@ -75,10 +75,11 @@ struct PlannerConfig {
   std::uint16_t side_memory_steps = 50;                  ///< [avoid_side_memory] steps a side is remembered
   PreferredSide preferred_side = PreferredSide::kRight;  ///< [avoid_preferred_side]
   bool use_exact_ellipse = true;  ///< [avoid_exact_ellipse]: refine anisotropic tracks with libccd
-  /// [avoid_way_round] world path: a wall (occupancy points) blocking the
+  /// [avoid_way_round] (off by default: with the radar's picture it still loses on
+  /// `wall` and `doorway`) world path: a wall (occupancy points) blocking the
   /// desired direction within the look-ahead is gone round by the open
   /// direction that gets farthest along the desired one (docs/method.md section 4).
-  bool way_round = true;
+  bool way_round = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -117,7 +118,6 @@ struct PlannerCounters {
   std::uint32_t near_brake_steps = 0;      ///< steps braked for near-range evidence (a clipped frame)
   std::uint32_t guided_steps = 0;          ///< world path: the desired direction blocked, the way round flown
   std::uint32_t guide_side_switches = 0;   ///< the way round's side flipped
-  std::uint32_t narrow_steps = 0;          ///< steps planned with the margin reduced (a gap narrower than it)
 };
 
 class Planner {
