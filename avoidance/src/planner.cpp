@@ -364,15 +364,7 @@ bool Planner::unobserved(Vec2 v) const noexcept {
 Vec2 Planner::limit_unobserved(Vec2 v) const noexcept {
   if (!directions_known_) return v;
   const float s = norm(v);
-  if (!(s > config_.unobserved_speed_mps)) return v;
-  // The direction of v in the world frame, and the age of its sector.
-  float a = heading_rad_ + repeatable::atan2f(v.y, v.x);
-  constexpr float kTwoPi = 2.0F * kPi;
-  if (a < 0.0F) a += kTwoPi;
-  if (a >= kTwoPi) a -= kTwoPi;
-  auto k = static_cast<std::size_t>(a * (static_cast<float>(kWorldSectors) / kTwoPi));
-  if (k >= kWorldSectors) k = kWorldSectors - 1;
-  if (observed_age_s_[k] <= config_.unobserved_age_s) return v;
+  if (!(s > config_.unobserved_speed_mps) || !unobserved(v)) return v;
   return (config_.unobserved_speed_mps / s) * v;
 }
 
