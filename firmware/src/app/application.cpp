@@ -129,7 +129,7 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   const tracking::WorldInput world_in{motion.ego, motion.dt_s, accepted, near, near_range_m};
   if (world_.process(r.tracks, r.detections, world_in, r.world) != tracking::WorldModelStatus::kOk) stage_error(r);
 
-  const avoidance::Vec2 desired = mission_.desired_mps(streaming, own_motion_.velocity_mps().y, motion.dt_s);
+  const avoidance::Vec2 desired = mission_.desired_mps(streaming, own_motion_.velocity_mps(), motion.dt_s);
   const avoidance::Vec2 own = own_motion_.finite_velocity_mps();
   avoidance::VelocityCommand velocity;
   if (r.faults == 0 &&

@@ -33,6 +33,10 @@ inline constexpr keys::Key<AppConfig> kAppKeys[] = {
                     "the FC's velocity loop time constant, s"),
     keys::float_key("track_return_gain_per_s", &AppConfig::track_return_gain_per_s, 0.0F, false, 5.0F, false,
                     "return to the original line, m/s per m"),
+    keys::float_key("goal_ahead_m", &AppConfig::goal_ahead_m, 0.0F, false, 1000.0F, false,
+                    "mission goal ahead of the engagement point, m (0: none, fly the line)"),
+    keys::float_key("goal_left_m", &AppConfig::goal_left_m, -1000.0F, false, 1000.0F, false,
+                    "mission goal left of the engagement line, m"),
 };
 
 // Where each stage's configuration lives in FirmwareConfig (each type once).

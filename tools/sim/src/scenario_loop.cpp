@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace radavoid::sim {
 namespace {
@@ -175,6 +176,13 @@ LoopStart ScenarioLoop::start(const fw::config::FirmwareConfig& base, std::uint6
   *config_ = base;
   config_->planner.vehicle_radius_m = static_cast<float>(plant_->scenario().radius_m);
   config_->app.cruise_speed_mps = static_cast<float>(plant_->scenario().speed_mps);
+  // The mission's goal: the scenario's, in the start pose's frame (x ahead, y left).
+  const Scenario& sc = plant_->scenario();
+  const double yaw_rad = sc.start_yaw_deg * std::numbers::pi / 180.0;
+  const double gx = sc.goal_x_m - sc.start_x_m;
+  const double gy = sc.goal_y_m - sc.start_y_m;
+  config_->app.goal_ahead_m = static_cast<float>(std::max(0.0, std::cos(yaw_rad) * gx + std::sin(yaw_rad) * gy));
+  config_->app.goal_left_m = static_cast<float>(-std::sin(yaw_rad) * gx + std::cos(yaw_rad) * gy);
   if (app_->init(*config_, error) != fw::AppStatus::kOk) return LoopStart::kConfigRefused;
   if (synth_.configure(radar_->config(), SimParams{}, seed) != SimStatus::kOk) return LoopStart::kSimRefused;
   const std::uint64_t period_us = static_cast<std::uint64_t>(config_->radar.frame_period_ms) * 1000U;

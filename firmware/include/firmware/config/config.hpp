@@ -44,6 +44,12 @@ struct AppConfig {
   /// [track_return_gain_per_s] sideways speed back to the original line
   /// per metre of offset (0: keep flying parallel after an avoidance).
   float track_return_gain_per_s = 0.5F;
+  /// [goal_ahead_m, goal_left_m] the mission's goal, from where our commands
+  /// took over, along the line then (ahead) and to its left; goal_ahead_m 0:
+  /// no goal (straight ahead and back onto the line). With a goal the desired
+  /// velocity aims at it at the cruise speed until it is passed (mission.hpp).
+  float goal_ahead_m = 0.0F;
+  float goal_left_m = 0.0F;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
   /// (max_gain_code is the radar's pga_gain_code, set by derived()).
   GainControlConfig agc{};
