@@ -76,8 +76,8 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   // 6.8 m along, 0.9 m to the left: the goal is 1.2 m ahead and 0.9 m right.
   const avoidance::Vec2 d = m.desired_mps(true, {6.8F, 0.9F}, 1.0F);
   EXPECT_TRUE(m.aiming_at_goal());
-  EXPECT_NEAR(std::hypot(d.x, d.y), 1.5F, 1e-5F);      // the cruise speed
-  EXPECT_NEAR(d.x, 1.5F * 1.2F / 1.5F, 1e-5F);         // along (1.2, -0.9) / 1.5 m
+  EXPECT_NEAR(std::hypot(d.x, d.y), 1.5F, 1e-5F);  // the cruise speed
+  EXPECT_NEAR(d.x, 1.5F * 1.2F / 1.5F, 1e-5F);     // along (1.2, -0.9) / 1.5 m
   EXPECT_NEAR(d.y, -1.5F * 0.9F / 1.5F, 1e-5F);
   // A goal beside the line: aimed at as well.
   c.goal_left_m = 2.0F;
