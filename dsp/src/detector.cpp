@@ -219,6 +219,7 @@ void Detector::detect(DetectionList& out) noexcept {
                               .range_tap_phase = tap_phase_,
                               .doppler_tap_phase = doppler_tap_phase_};
   const std::uint32_t dn = geom_.doppler_fft_points;
+  const bool row = config_.cfar_kind == CfarKind::kDopplerRow;
   for (std::size_t i = 0; i < out.count; ++i) {
     Detection& d = out.items[i];
     const std::uint32_t m = d.doppler_bin;
@@ -233,6 +234,8 @@ void Detector::detect(DetectionList& out) noexcept {
     const std::size_t cell = static_cast<std::size_t>(b) * kNumRx * dn + doppler_position_[m];  // RX1; RX2 dn later
     d.bearing_rad = monopulse_bearing_rad(cube_[cell], cube_[cell + dn], geom_.wavelength_m, config_.rx_spacing_m,
                                           config_.angle_offset_deg);
+    // The row scan's hits: one bearing or several (monopulse.hpp).
+    if (row) d.bearing_ambiguous = monopulse_ambiguous(cube_.data() + cell, dn, kNumRx * dn, value_scale_ + b);
   }
   counters_.detections_dropped += out.stats.detections_dropped;
   out.stats.overflow_events = overflow_events_;

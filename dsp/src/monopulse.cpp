@@ -20,4 +20,32 @@ float monopulse_bearing_rad(std::uint32_t x1, std::uint32_t x2, float wavelength
   return repeatable::asinf(s) - angle_offset_deg * (kPi / 180.0F);
 }
 
+bool monopulse_ambiguous(const std::uint32_t* rx1, std::size_t rx2_offset, std::size_t bin_stride,
+                         const float (*scale)[kNumRx]) noexcept {
+  float r11 = 0.0F;
+  float r22 = 0.0F;
+  float re = 0.0F;
+  float im = 0.0F;
+  const std::uint32_t* c = rx1 - bin_stride;
+  for (int k = -1; k <= 1; ++k, c += bin_stride) {
+    const std::uint32_t x1 = c[0];
+    const std::uint32_t x2 = c[rx2_offset];
+    const float s1 = scale[k][0];
+    const float s2 = scale[k][1];
+    const float s12 = s1 * s2;
+    // |X1|^2, |X2|^2 (as the power map: unsigned), and X2 conj(X1) with its
+    // imaginary part negated (X1's halves swapped): the same |R12|.
+    const auto p1 = static_cast<std::uint32_t>(simd::smuad(x1, x1));
+    const auto p2 = static_cast<std::uint32_t>(simd::smuad(x2, x2));
+    const std::uint32_t x1_swapped = (x1 >> 16U) | (x1 << 16U);
+    r11 += static_cast<float>(p1) * (s1 * s1);
+    r22 += static_cast<float>(p2) * (s2 * s2);
+    re += static_cast<float>(simd::smuad(x2, x1)) * s12;
+    im += static_cast<float>(simd::smusd(x2, x1_swapped)) * s12;
+  }
+  // 2 |R12| < (1 - misfit) (R11 + R22), squared (both sides >= 0).
+  const float fit = (1.0F - kMaxBearingMisfit) * (r11 + r22);
+  return 4.0F * (re * re + im * im) < fit * fit;
+}
+
 }  // namespace radavoid::dsp

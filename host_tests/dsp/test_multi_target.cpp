@@ -573,4 +573,76 @@ TEST(MultiTarget, WallGivesDetectionsAlongItsExtent) {
   }
 }
 
+// Two RX give one bearing per cell: two reflectors at different bearings in
+// one range-Doppler cell (a corridor's two walls at one range) give a bearing
+// between them. Detection::bearing_ambiguous says so (monopulse.hpp); one
+// reflector, or two at one bearing, does not set it. 30 dB per reflector,
+// static; the hit nearest the pair (within one range cell) is scored.
+struct AmbiguityScore {
+  int frames = 0;
+  int hits = 0;
+  int ambiguous = 0;
+  [[nodiscard]] double share() const { return hits > 0 ? static_cast<double>(ambiguous) / hits : 0.0; }
+};
+
+AmbiguityScore ambiguity_of(const DetectorConfig& c, unsigned seed, double bearing_a, double bearing_b,
+                            double max_offset_cells, bool two) {
+  const Geometry g = geometry_of(c);
+  Rig rig(c);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> range(1.5, 12.0), phase(0.0, 2.0 * M_PI),
+      offset(-max_offset_cells, max_offset_cells);
+  AmbiguityScore s;
+  DetectionList out;
+  for (int f = 0; f < 200; ++f) {
+    const double r = range(rng);
+    std::vector<Point> pts{{r, bearing_a, 0.0, amplitude_for(c, 30.0), phase(rng)}};
+    if (two) pts.push_back({r + offset(rng) * g.bin_m, bearing_b, 0.0, amplitude_for(c, 30.0), phase(rng)});
+    const std::vector<std::uint16_t> codes = make_frame(c, pts, kSigma, rng);
+    EXPECT_EQ(rig.run(c, codes, out), DetectorStatus::kOk);
+    ++s.frames;
+    const Detection* best = nullptr;
+    for (std::size_t i = 0; i < out.count; ++i) {
+      const Detection& d = out.items[i];
+      if (std::fabs(d.range_m - r) > g.bin_m) continue;
+      if (best == nullptr || d.snr_db > best->snr_db) best = &d;
+    }
+    if (best == nullptr) continue;
+    ++s.hits;
+    if (best->bearing_ambiguous) ++s.ambiguous;
+  }
+  return s;
+}
+
+TEST(MultiTarget, ACellHoldingTwoBearingsIsMarkedAmbiguous) {
+  const DetectorConfig c = row_scan();
+  // One reflector anywhere in the view.
+  for (const double b : {0.0, 0.5, -0.9}) {
+    const AmbiguityScore one = ambiguity_of(c, 41U, b, 0.0, 0.0, false);
+    std::printf("  one reflector at %.1f rad: %d hits in %d frames, %.3f ambiguous\n", b, one.hits, one.frames,
+                one.share());
+    EXPECT_GE(one.hits, 195);
+    EXPECT_LE(one.share(), 0.02) << b;
+  }
+  // Two at one bearing (a person's torso and arm), up to 0.4 cell apart.
+  const AmbiguityScore same = ambiguity_of(c, 42U, 0.3, 0.3, 0.4, true);
+  // (Measured 0.021: where their echoes cancel, the cells are near the noise.)
+  std::printf("  two at one bearing: %d hits, %.3f ambiguous\n", same.hits, same.share());
+  EXPECT_LE(same.share(), 0.05);
+  // A corridor: two walls at +-30 degrees at one range (up to 0.3 cell apart),
+  // and a pole 20 degrees from a wall.
+  const AmbiguityScore corridor = ambiguity_of(c, 43U, 0.52, -0.52, 0.3, true);
+  const AmbiguityScore pole = ambiguity_of(c, 44U, 0.1, 0.45, 0.3, true);
+  std::printf("  corridor +-30 deg: %d hits, %.3f ambiguous; pole and wall 20 deg apart: %d hits, %.3f\n",
+              corridor.hits, corridor.share(), pole.hits, pole.share());
+  // (Measured 0.865 and 0.665: the rest are cells where one reflector's echo
+  // dominates, or both fall on one bearing's fit by chance.)
+  EXPECT_GE(corridor.share(), 0.8);
+  EXPECT_GE(pole.share(), 0.6);
+  // The 2-D CFAR kinds leave the flag alone.
+  DetectorConfig ca = c;
+  ca.cfar_kind = CfarKind::kCellAveraging;
+  EXPECT_EQ(ambiguity_of(ca, 43U, 0.52, -0.52, 0.3, true).ambiguous, 0);
+}
+
 }  // namespace

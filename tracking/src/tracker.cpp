@@ -203,7 +203,9 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
   // point; in a corridor a cell holding both walls, whose one bearing lies
   // between them): it feeds a track it falls in the gate of but starts none.
   for (std::uint8_t j = 0; j < det_count_; ++j) {
-    det_on_ridge_[j] = false;
+    // A hit whose cell holds several bearings (dsp::Detection::bearing_ambiguous)
+    // is treated the same way: its bearing may be between two reflectors.
+    det_on_ridge_[j] = dets_[j].bearing_ambiguous;
     for (std::size_t e = 0; e < n_extent && !det_on_ridge_[j]; ++e) {
       const int db = static_cast<int>(extent_cells[e] >> 16U) - static_cast<int>(dets_[j].range_bin);
       const int dd = static_cast<int>(extent_cells[e] & 0xFFFFU) - static_cast<int>(dets_[j].doppler_bin);

@@ -414,6 +414,9 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
     if (!std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad) || !std::isfinite(d.radial_velocity_mps)) continue;
     if (d.range_m < config_.min_range_m || d.range_m > config_.occupancy_max_range_m) continue;
     if (!(d.snr_db >= config_.occupancy_min_snr_db)) continue;
+    // A range without a direction (a cell holding several bearings, the
+    // reported one between them): no point (a corridor ghost otherwise).
+    if (d.bearing_ambiguous) continue;
     float sb = 0.0F;
     float cb = 1.0F;
     repeatable::sincosf(d.bearing_rad, sb, cb);

@@ -21,6 +21,13 @@ struct Detection {
   /// A cell along an extended reflector's ridge that is not a peak of its own
   /// (dsp::row_scan): range_m is the cell's centre, not interpolated.
   bool extent = false;
+  /// The row scan only (cfar_kind = row): the two RX channels of the hit's
+  /// three range cells do not fit one bearing (dsp::monopulse_ambiguous): the
+  /// cells hold reflectors at different bearings (two walls of a corridor, a
+  /// wall and a pole at one range and Doppler), and bearing_rad lies between
+  /// them, where there may be nothing. A range without a direction: no point
+  /// for the occupancy, no track birth.
+  bool bearing_ambiguous = false;
 };
 
 /// Per-frame statistics reported with the detections.
