@@ -401,5 +401,33 @@ TEST(WorldModel, BadInputIsRefusedAndCounted) {
   EXPECT_EQ(v.count, 0U);
 }
 
+// (ghost, issue 16) A return whose cell holds two bearings (dsp::Detection::
+// bearing_ambiguous: a corridor's two walls at one range, the bearing between
+// them) is a range without a direction: it puts no point in the occupancy.
+// The same return unmarked does (the test can fail both ways).
+TEST(WorldModel, AReturnOfAmbiguousBearingPutsNoPointInTheOccupancy) {
+  for (const bool ambiguous : {true, false}) {
+    WorldModel w;
+    ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+    WorldView v{};
+    const TrackList none{};
+    for (int f = 0; f < 10; ++f) {
+      dsp::DetectionList d{};
+      dsp::Detection& r = d.items[d.count++];
+      r.range_m = 2.5F;  // dead ahead, between walls at +-30 degrees
+      r.snr_db = 40.0F;
+      r.range_bin = 3;
+      r.bearing_ambiguous = ambiguous;
+      WorldInput in;
+      in.ego.valid = true;
+      in.dt_s = 0.05F;
+      ASSERT_EQ(w.process(none, d, in, v), WorldModelStatus::kOk);
+    }
+    int points = 0;
+    for (std::uint8_t i = 0; i < v.count; ++i) points += v.items[i].kind == WorldObstacleKind::kPoint ? 1 : 0;
+    EXPECT_EQ(points, ambiguous ? 0 : 1) << ambiguous;
+  }
+}
+
 }  // namespace
 }  // namespace radavoid::tracking
