@@ -86,7 +86,20 @@ add_test(NAME qemu_app_difference_is_detected
   COMMAND ${CMAKE_COMMAND} -DTOOL=${RADAVOID_HOST_APP_VECTORS} -DELF=$<TARGET_FILE:qemu_app_on_m4>
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence_perturbed -DPERTURB_FRAME=30
           -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
-set_tests_properties(qemu_app_matches_host qemu_app_difference_is_detected PROPERTIES TIMEOUT 300)
+# The same with the row scan (cfar_kind = row, its tracker and world keys, a
+# wall: extent cells compared too) on the same stimulus recipe (60 frames, 3
+# saturated), and its changed-frame check; the comparison's refusal of a
+# one-ulp, extent-flag or one-detection difference: app_vectors_tests.
+add_test(NAME qemu_app_row_matches_host
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${RADAVOID_HOST_APP_VECTORS} -DELF=$<TARGET_FILE:qemu_app_on_m4>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence_row -DCFAR_KIND=row
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
+add_test(NAME qemu_app_row_difference_is_detected
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${RADAVOID_HOST_APP_VECTORS} -DELF=$<TARGET_FILE:qemu_app_on_m4>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/app_equivalence_row_perturbed -DCFAR_KIND=row -DPERTURB_FRAME=30
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/app_equivalence.cmake)
+set_tests_properties(qemu_app_matches_host qemu_app_difference_is_detected qemu_app_row_matches_host
+  qemu_app_row_difference_is_detected PROPERTIES TIMEOUT 300)
 # USB CDC-ACM function (issue 11) on the M4F: descriptors, requests, SerialPort.
 radavoid_qemu_image(qemu_usb_on_m4 test_usb_on_m4.cpp)
 target_link_libraries(qemu_usb_on_m4 PRIVATE radavoid_qtest radavoid_hal_usb)

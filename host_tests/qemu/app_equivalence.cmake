@@ -1,12 +1,14 @@
 # cmake -DTOOL=<radavoid_app_vectors> -DELF=<qemu_app_on_m4.elf> -DDIR=<work dir>
-#       [-DFRAMES=n] [-DPERTURB_FRAME=k] -P app_equivalence.cmake
+#       [-DFRAMES=n] [-DPERTURB_FRAME=k] [-DCFAR_KIND=ca|row] -P app_equivalence.cmake
 # The application on the emulated Cortex-M4F against the host build, on the
 # same frames: the host tool makes a closed-loop stimulus and runs it through
 # the host's application; the QEMU image runs it through the M4F's; the tool
 # compares the two: detections, tracks and commands bit for bit, the FC bytes
 # with their times, the log stream and the health counters byte for byte. With PERTURB_FRAME the
 # image gets a copy in which frame k differs, and the test passes only when
-# the comparison FAILS (the check can see a difference).
+# the comparison FAILS (the check can see a difference). CFAR_KIND (default ca)
+# is the detector of the closed loop and of the configuration in the stimulus;
+# with row the scene has a wall too and the comparison requires extent cells.
 cmake_minimum_required(VERSION 3.25)
 foreach(v TOOL ELF DIR)
   if(NOT DEFINED ${v})
@@ -20,6 +22,13 @@ endif()
 if(NOT DEFINED FRAMES)
   set(FRAMES 60)
 endif()
+if(NOT DEFINED CFAR_KIND)
+  set(CFAR_KIND ca)
+endif()
+set(compare_options)
+if(CFAR_KIND STREQUAL "row")
+  set(compare_options --require-extents)
+endif()
 file(REMOVE_RECURSE "${DIR}")
 file(MAKE_DIRECTORY "${DIR}/m4")
 
@@ -30,7 +39,7 @@ function(run what)
   set(${what}_status "${status}" PARENT_SCOPE)
 endfunction()
 
-run(generate ${TOOL} generate --out ${DIR}/app_stimulus.bin --frames ${FRAMES})
+run(generate ${TOOL} generate --out ${DIR}/app_stimulus.bin --frames ${FRAMES} --cfar-kind ${CFAR_KIND})
 if(NOT generate_status STREQUAL "0")
   message(FATAL_ERROR "app_equivalence: generating the stimulus failed (${generate_status})")
 endif()
@@ -51,7 +60,7 @@ run(qemu bash ${CMAKE_CURRENT_LIST_DIR}/../../tools/qemu-run.sh ${ELF})
 if(NOT qemu_status STREQUAL "0")
   message(FATAL_ERROR "app_equivalence: the QEMU image failed (${qemu_status})")
 endif()
-run(compare ${TOOL} compare ${DIR}/app_results_host.bin ${DIR}/m4/app_results_m4.bin)
+run(compare ${TOOL} compare ${DIR}/app_results_host.bin ${DIR}/m4/app_results_m4.bin ${compare_options})
 if(DEFINED PERTURB_FRAME)
   if(compare_status STREQUAL "0")
     message(FATAL_ERROR "app_equivalence: frame ${PERTURB_FRAME} was changed for the M4F, yet the comparison passed")

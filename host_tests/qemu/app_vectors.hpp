@@ -49,7 +49,7 @@ inline constexpr std::uint32_t kTickUs = 1000U;
 inline constexpr std::size_t kMaxPayloadBytes = kMaxFrameCodes * 2U;
 /// Largest frame result record (every detection and track, the command).
 inline constexpr std::size_t kMaxFrameResultBytes =
-    64U + kMaxDetections * 20U + kMaxTracks * 70U + 64U + kMaxRcChannels * 2U;
+    64U + kMaxDetections * 21U + kMaxTracks * 70U + 64U + kMaxRcChannels * 2U;
 /// The driver stops after this many 1 ms turns whatever the stimulus says.
 inline constexpr std::uint64_t kMaxTurns = 3'600'000U;
 
@@ -175,6 +175,7 @@ inline void encode_frame_result(const fw::FrameResult& r, Writer& w) noexcept {
     w.f32(x.snr_db);
     w.u16(x.range_bin);
     w.u16(x.doppler_bin);
+    w.u8(x.extent ? 1U : 0U);
   }
   const tracking::TrackList& t = r.tracks;
   w.u64(t.timestamp_us);
@@ -243,6 +244,7 @@ inline bool decode_frame_result(std::span<const std::uint8_t> bytes, fw::FrameRe
     x.snr_db = rd.f32();
     x.range_bin = rd.u16();
     x.doppler_bin = rd.u16();
+    x.extent = rd.u8() != 0U;
   }
   tracking::TrackList& t = r.tracks;
   t.timestamp_us = rd.u64();

@@ -182,6 +182,8 @@ class Comparer {
       bits(d + " snr_db", x.snr_db, y.snr_db);
       same(d + " range_bin", x.range_bin, y.range_bin);
       same(d + " doppler_bin", x.doppler_bin, y.doppler_bin);
+      same(d + " extent", static_cast<int>(x.extent), static_cast<int>(y.extent));
+      if (x.extent) ++rep_.extent_detections;
     }
     rep_.detections += a.detections.count;
     // Tracks: the same tracks, bit for bit.
@@ -260,6 +262,17 @@ bool generate_stimulus(const GenerateOptions& options, std::vector<std::uint8_t>
   scenario.obstacles.push_back({sim::PoleObstacle{0.0, 0.0, 0.25, 0.0, 0.0}, sim::ObstacleType::kPole});
   scenario.obstacles.push_back({sim::PoleObstacle{1.5, -0.6, 0.25, 0.0, 0.0}, sim::ObstacleType::kPole});
   auto config = std::make_unique<fw::config::FirmwareConfig>();
+  if (options.cfar_kind == dsp::CfarKind::kDopplerRow) {
+    // The row scan with the keys docs/method.md runs it with, and a wall
+    // across the view 6.3 m ahead of the start: its ridge gives extent cells.
+    config->detector.cfar_kind = dsp::CfarKind::kDopplerRow;
+    config->tracker.birth_min_snr_db = 20.0F;
+    config->world.occupancy_min_snr_db = 20.0F;
+    scenario.walls.push_back(sim::WallObstacle{3.5, -2.5, 3.5, 2.5, 0.1});
+    scenario.goal_reachable = false;  // the goal (4, 0) lies behind it
+  } else {
+    config->detector.cfar_kind = options.cfar_kind;
+  }
   // As `radavoid sim`: the FC model's velocity mode, the scenario's vehicle.
   config->shaper.fc_max_speed_mps = static_cast<float>(sim::VehicleConfig{}.manual_speed_mps);
   config->planner.vehicle_radius_m = static_cast<float>(scenario.radius_m);

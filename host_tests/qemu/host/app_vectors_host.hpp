@@ -9,11 +9,19 @@
 #include <string>
 #include <vector>
 
+#include "dsp/cfar.hpp"
+
 namespace radavoid::test::app_vectors {
 
 struct GenerateOptions {
   std::uint32_t frames = 60;  ///< radar frames (50 ms each at the default frame period)
   std::uint64_t seed = 1;     ///< the radar simulator's noise
+  /// The detector of the run (and of the configuration in the stimulus). The
+  /// row scan (kDopplerRow) comes with its stages' keys as docs/method.md
+  /// measures it (tracker.birth_min_snr_db = world.occupancy_min_snr_db = 20)
+  /// and a wall across the view beyond the poles, so that extent cells are
+  /// part of what is compared.
+  dsp::CfarKind cfar_kind = dsp::CfarKind::kCellAveraging;
 };
 
 /// A closed loop (scene simulator, the application on the emulated HAL, the
@@ -35,6 +43,7 @@ struct CompareReport {
   std::vector<std::string> mismatches;  ///< the first few, one line each
   std::uint32_t frames = 0;
   std::uint32_t detections = 0;
+  std::uint32_t extent_detections = 0;       ///< of those, extent cells (row scan: along a wall's ridge)
   std::uint32_t confirmed_track_frames = 0;  ///< sum over frames of confirmed tracks
   std::uint32_t avoiding_frames = 0;
   std::uint32_t saturated_frames = 0;  ///< frames the detector flagged saturated (flat tops)

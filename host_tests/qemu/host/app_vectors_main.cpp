@@ -1,9 +1,12 @@
 // radavoid_app_vectors: the host's half of the application's host-versus-
 // Cortex-M4F test (host_tests/qemu/app_equivalence.cmake runs it).
-//   generate --out STIMULUS [--frames N] [--seed S]   closed-loop run -> stimulus
+//   generate --out STIMULUS [--frames N] [--seed S] [--cfar-kind ca|row]
+//                                                      closed-loop run -> stimulus
 //   run --stimulus STIMULUS --results RESULTS          the host build of the application on it
 //   perturb --in STIMULUS --out STIMULUS2 --frame K    flip every code's LSB in frame K
-//   compare HOST_RESULTS M4_RESULTS                    exit 0 when they agree
+//   compare HOST_RESULTS M4_RESULTS [--require-extents]
+//                                                      exit 0 when they agree (and the run exercised
+//                                                      what it must: with --require-extents, extent cells)
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -42,10 +45,10 @@ const char* option(int argc, char** argv, const char* name) {
 
 int usage() {
   std::fputs(
-      "usage: radavoid_app_vectors generate --out STIMULUS [--frames N] [--seed S]\n"
+      "usage: radavoid_app_vectors generate --out STIMULUS [--frames N] [--seed S] [--cfar-kind ca|row]\n"
       "       radavoid_app_vectors run --stimulus STIMULUS --results RESULTS\n"
       "       radavoid_app_vectors perturb --in STIMULUS --out STIMULUS2 --frame K\n"
-      "       radavoid_app_vectors compare HOST_RESULTS M4_RESULTS\n",
+      "       radavoid_app_vectors compare HOST_RESULTS M4_RESULTS [--require-extents]\n",
       stderr);
   return 2;
 }
@@ -63,12 +66,22 @@ int main(int argc, char** argv) {
     if (const char* f = option(argc, argv, "--frames"))
       o.frames = static_cast<std::uint32_t>(std::strtoul(f, nullptr, 10));
     if (const char* s = option(argc, argv, "--seed")) o.seed = std::strtoull(s, nullptr, 10);
+    if (const char* k = option(argc, argv, "--cfar-kind")) {
+      const std::string kind = k;
+      if (kind == "row") {
+        o.cfar_kind = radavoid::dsp::CfarKind::kDopplerRow;
+      } else if (kind != "ca") {
+        std::fprintf(stderr, "generate: --cfar-kind is ca or row, not %s\n", k);
+        return 2;
+      }
+    }
     std::vector<std::uint8_t> stimulus;
     if (!generate_stimulus(o, stimulus, error) || !write_file(out, stimulus)) {
       std::fprintf(stderr, "generate: %s\n", error.empty() ? "cannot write the output" : error.c_str());
       return 1;
     }
-    std::printf("generate: %u frames, %zu bytes in %s\n", o.frames, stimulus.size(), out);
+    std::printf("generate: %u frames, cfar_kind %s, %zu bytes in %s\n", o.frames,
+                o.cfar_kind == radavoid::dsp::CfarKind::kDopplerRow ? "row" : "ca", stimulus.size(), out);
     return 0;
   }
   if (cmd == "run") {
@@ -102,7 +115,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (cmd == "compare" && argc == 4) {
+  const bool require_extents = argc == 5 && std::string(argv[4]) == "--require-extents";
+  if (cmd == "compare" && (argc == 4 || require_extents)) {
     std::vector<std::uint8_t> a;
     std::vector<std::uint8_t> b;
     if (!read_file(argv[2], a) || !read_file(argv[3], b)) {
@@ -111,10 +125,10 @@ int main(int argc, char** argv) {
     }
     const CompareReport r = compare_results(a, b);
     std::printf(
-        "compare: %u frames (%u saturated), %u detections, %u confirmed-track frames, %u valid commands, %u avoiding "
-        "frames, %llu bytes to the FC, %llu log bytes (log %s)\n",
-        r.frames, r.saturated_frames, r.detections, r.confirmed_track_frames, r.valid_commands, r.avoiding_frames,
-        static_cast<unsigned long long>(r.fc_bytes), static_cast<unsigned long long>(r.log_bytes),
+        "compare: %u frames (%u saturated), %u detections (%u extent cells), %u confirmed-track frames, %u valid "
+        "commands, %u avoiding frames, %llu bytes to the FC, %llu log bytes (log %s)\n",
+        r.frames, r.saturated_frames, r.detections, r.extent_detections, r.confirmed_track_frames, r.valid_commands,
+        r.avoiding_frames, static_cast<unsigned long long>(r.fc_bytes), static_cast<unsigned long long>(r.log_bytes),
         r.log_identical ? "identical" : "differs");
     std::printf(
         "compare: largest difference (must be 0): tracks %.3g, commands %.3g; "
@@ -127,10 +141,11 @@ int main(int argc, char** argv) {
     }
     // A run that exercised nothing proves nothing.
     if (r.frames == 0 || r.detections == 0 || r.confirmed_track_frames == 0 || r.avoiding_frames == 0 ||
-        r.fc_bytes == 0 || r.saturated_frames == 0) {
+        r.fc_bytes == 0 || r.saturated_frames == 0 || (require_extents && r.extent_detections == 0)) {
       std::printf(
-          "compare: the stimulus does not exercise detections, confirmed tracks, avoidance, saturated frames and the "
-          "FC link\n");
+          "compare: the stimulus does not exercise detections%s, confirmed tracks, avoidance, saturated frames and "
+          "the FC link\n",
+          require_extents ? " (extent cells among them)" : "");
       return 1;
     }
     std::printf("compare: the Cortex-M4F build agrees with the host build\n");

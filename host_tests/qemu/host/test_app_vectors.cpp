@@ -98,6 +98,31 @@ TEST(AppVectorsCompare, ADetectionOneUlpApartIsAMismatch) {
   EXPECT_FALSE(compare_results(a.bytes(), b.bytes()).equal);
 }
 
+TEST(AppVectorsCompare, AnExtentFlagOrAMissingDetectionIsAMismatch) {
+  Results a;
+  a.frame->detections.items[1].extent = true;
+  std::array<std::uint8_t, kMaxFrameResultBytes> buf{};
+  Writer w(buf);
+  encode_frame_result(*a.frame, w);
+  fw::FrameResult back;
+  ASSERT_TRUE(decode_frame_result(w.bytes(), back));
+  EXPECT_FALSE(back.detections.items[0].extent);
+  EXPECT_TRUE(back.detections.items[1].extent);
+  const CompareReport same = compare_results(a.bytes(), a.bytes());
+  EXPECT_TRUE(same.equal);
+  EXPECT_EQ(same.extent_detections, 1U);
+  Results peak;  // the same cell reported as a peak instead of an extent cell
+  EXPECT_FALSE(compare_results(a.bytes(), peak.bytes()).equal);
+  Results fewer = Results();
+  fewer.frame->detections.items[1].extent = true;
+  fewer.frame->detections.count = 1;  // one detection less
+  EXPECT_FALSE(compare_results(a.bytes(), fewer.bytes()).equal);
+  Results range = Results();
+  range.frame->detections.items[1].extent = true;
+  range.frame->detections.items[1].range_m = std::nextafter(6.5F, 7.0F);
+  EXPECT_FALSE(compare_results(a.bytes(), range.bytes()).equal);
+}
+
 TEST(AppVectorsCompare, ATrackFloatOneUlpApartIsAMismatch) {
   Results a;
   Results b;
@@ -177,6 +202,35 @@ TEST(AppVectorsHost, TheHostRunIsDeterministicAndSeesAPerturbedFrame) {
   std::vector<std::uint8_t> third;
   ASSERT_TRUE(run_on_host(perturbed, third, error)) << error;
   EXPECT_FALSE(compare_results(first, third).equal);
+}
+
+// The row scan's stimulus (as qemu_app_row_matches_host makes it): the
+// configuration in the stimulus says row with its keys, the saturated frame
+// is there, and the wall gives extent cells (so the M4F run compares them).
+TEST(AppVectorsHost, TheRowScanStimulusHasExtentCellsAndASaturatedFrame) {
+  GenerateOptions o;
+  o.frames = 24;
+  o.cfar_kind = dsp::CfarKind::kDopplerRow;
+  std::vector<std::uint8_t> stimulus;
+  std::string error;
+  ASSERT_TRUE(generate_stimulus(o, stimulus, error)) << error;
+  Reader h(stimulus);
+  ASSERT_EQ(h.u32(), kStimulusMagic);
+  const std::uint32_t text_bytes = h.u32();
+  ASSERT_LE(8U + text_bytes, stimulus.size());
+  const std::string text(reinterpret_cast<const char*>(stimulus.data()) + 8, text_bytes);
+  EXPECT_NE(text.find("cfar_kind = row"), std::string::npos);
+  EXPECT_NE(text.find("tracker.birth_min_snr_db = 20"), std::string::npos);
+  EXPECT_NE(text.find("world.occupancy_min_snr_db = 20"), std::string::npos);
+  std::vector<std::uint8_t> first;
+  std::vector<std::uint8_t> second;
+  ASSERT_TRUE(run_on_host(stimulus, first, error)) << error;
+  ASSERT_TRUE(run_on_host(stimulus, second, error)) << error;
+  const CompareReport same = compare_results(first, second);
+  EXPECT_TRUE(same.equal);
+  EXPECT_EQ(same.frames, 24U);
+  EXPECT_EQ(same.saturated_frames, 1U);
+  EXPECT_GT(same.extent_detections, 0U);
 }
 
 }  // namespace
