@@ -7,6 +7,7 @@
 #include "common/portable_math.hpp"
 #include "dsp/detector_keys.hpp"
 #include "dsp/fft.hpp"
+#include "dsp/simd.hpp"
 
 namespace radavoid::dsp {
 namespace {
@@ -202,6 +203,31 @@ void Detector::strongest_cell(DetectionList& out) const noexcept {
   out.count = 1;
 }
 
+// The three-point range offset of a peak (interpolation.hpp) alone, for the
+// saturated frame's peaks beyond kMaxRefinedSaturatedPeaks. Where range_offset
+// has no refinement steps (zero padding, other windows, the two-point ratio
+// at bins 1 and 2) it is range_offset itself.
+float Detector::coarse_range_offset(const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m) const noexcept {
+  const WindowKind w = config_.range_window;
+  if (config_.range_zero_padding > 1U || (w != WindowKind::kHann && w != WindowKind::kRectangular) ||
+      geom_.first_bin + b <= 2U) {
+    return range_offset(config_, geom_, spectrum, b, m, 0.0F);
+  }
+  const std::uint32_t dn = geom_.doppler_fft_points;
+  const std::uint32_t position = doppler_position_[m];
+  CellValue cells[3][kNumRx];
+  for (std::uint32_t j = 0; j < 3U; ++j) {
+    const std::uint32_t bj = b + j - 1U;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const std::uint32_t x = cube_[(static_cast<std::size_t>(bj) * kNumRx + rx) * dn + position];
+      const float scale = value_scale_[bj][rx];
+      cells[j][rx] = {static_cast<float>(simd::portable::lo(x)) * scale,
+                      static_cast<float>(simd::portable::hi(x)) * scale};
+    }
+  }
+  return three_point_offset(w, cells[0], cells[1], cells[2]);
+}
+
 // The stages in the order of the signal chain: the power map and its noise
 // floor, the CFAR scan, then per hit the interpolation and the monopulse.
 void Detector::detect(DetectionList& out) noexcept {
@@ -219,13 +245,22 @@ void Detector::detect(DetectionList& out) noexcept {
                               .range_tap_phase = tap_phase_,
                               .doppler_tap_phase = doppler_tap_phase_};
   const std::uint32_t dn = geom_.doppler_fft_points;
-  for (std::size_t i = 0; i < out.count; ++i) {
-    Detection& d = out.items[i];
+  // Per detection: Doppler and range offsets, velocity, bearing. `refine`:
+  // the full range refinement, else the three-point offset (counted).
+  const auto measure = [&](Detection& d, bool refine) {
     const std::uint32_t m = d.doppler_bin;
     const std::uint32_t b = d.range_bin - geom_.first_bin;
     const float dd = doppler_offset(config_, geom_, spectrum, b, m);
     // An extent cell (not a peak) is reported at its centre.
-    const float dr = d.extent ? 0.0F : range_offset(config_, geom_, spectrum, b, m, dd);
+    float dr = 0.0F;
+    if (!d.extent) {
+      if (refine) {
+        dr = range_offset(config_, geom_, spectrum, b, m, dd);
+      } else {
+        dr = coarse_range_offset(spectrum, b, m);
+        ++out.stats.coarse_ranges;
+      }
+    }
     d.range_m = (static_cast<float>(d.range_bin) + dr) * geom_.range_bin_m;
     const auto signed_m = static_cast<float>(
         m < dn / 2U ? static_cast<std::int32_t>(m) : static_cast<std::int32_t>(m) - static_cast<std::int32_t>(dn));
@@ -233,8 +268,32 @@ void Detector::detect(DetectionList& out) noexcept {
     const std::size_t cell = static_cast<std::size_t>(b) * kNumRx * dn + doppler_position_[m];  // RX1; RX2 dn later
     d.bearing_rad = monopulse_bearing_rad(cube_[cell], cube_[cell + dn], geom_.wavelength_m, config_.rx_spacing_m,
                                           config_.angle_offset_deg);
+  };
+  if (!saturated_) {
+    for (std::size_t i = 0; i < out.count; ++i) measure(out.items[i], true);
+  } else {
+    // The full refinement for the nearest and the strongest peak only
+    // (kMaxRefinedSaturatedPeaks); strongest by the cell's power (the row
+    // scan's snr_db is over its own row's median, and a saturated echo's row
+    // holds its harmonics).
+    static_assert(kMaxRefinedSaturatedPeaks == 2U, "the nearest and the strongest peak");
+    std::size_t nearest = out.count;
+    std::size_t strongest = out.count;
+    float strongest_power = -1.0F;
+    for (std::size_t i = 0; i < out.count; ++i) {
+      const Detection& d = out.items[i];
+      if (d.extent) continue;
+      if (nearest == out.count || d.range_bin < out.items[nearest].range_bin) nearest = i;
+      const float power = map_[static_cast<std::size_t>(d.range_bin - geom_.first_bin) * dn + d.doppler_bin];
+      if (power > strongest_power) {
+        strongest_power = power;
+        strongest = i;
+      }
+    }
+    for (std::size_t i = 0; i < out.count; ++i) measure(out.items[i], i == nearest || i == strongest);
   }
   counters_.detections_dropped += out.stats.detections_dropped;
+  counters_.coarse_ranges += out.stats.coarse_ranges;
   out.stats.overflow_events = overflow_events_;
 }
 

@@ -52,13 +52,14 @@ inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noex
 }
 
 // Codes on the flat tops of one ADC channel (ch = its block in the chirp,
-// 0..3), read again from the frame: the channel's own extremes over the frame,
-// then the codes within the tolerance of each, a flat top when they hold more
-// than the configured share and the extreme lies at least the configured swing
-// from the channel's mean. Codes on the rails (0, 4095) are left to
-// count_clipped. About 5 instructions per code (two codes per word); only for
-// a frame whose chirps swing that far (the caller's gate); kept out of line, out
-// of the hot loop's registers.
+// 0..3), read again from the frame: the channel's own extremes over the
+// frame, then the codes within the tolerance of each, a flat top when they
+// hold more than the configured share and the extreme lies at least the
+// configured swing from the channel's mean (a side without that swing is not
+// counted at all). Codes on the rails (0, 4095) are left to count_clipped.
+// About 3 instructions per code for the extremes and 2 per code and side
+// counted (two codes per word); only for a frame whose chirps swing that far
+// (the caller's gate); kept out of line, out of the hot loop's registers.
 [[gnu::noinline]] std::uint32_t count_flat_tops(const DetectorConfig& config, const std::uint16_t* codes,
                                                 std::uint32_t ch) noexcept {
   const std::uint32_t n = config.samples_per_chirp;
@@ -74,32 +75,50 @@ inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noex
   }
   const std::uint32_t total = n * chirps;
   const auto mean = static_cast<std::uint32_t>(sum / total);
+  const std::uint32_t swing = config.flat_top_min_swing_codes;
+  const bool lo_side = mean >= lo + swing;
+  const bool hi_side = hi >= mean + swing;
+  if (!lo_side && !hi_side) return 0U;
   const std::uint32_t tol = config.flat_top_tolerance_codes;
   const std::uint32_t lo_top = lo + tol;                  // codes <= lo_top: on the low flat top
   const std::uint32_t hi_top = hi > tol ? hi - tol : 0U;  // codes >= hi_top: on the high one
-  // Two codes per word: a lane of (lo_top - x) - 1 or (hi_top - 1) - x is
-  // negative (its sign bit set) exactly when the code is on that top (codes
-  // and limits below 2^12: no lane overflows); the sign bits, moved to bits 0
-  // and 16, add up per lane (at most 2^15 codes per channel: no carry).
+  // Two codes per word: a lane of (lo_top + 1) - x or x - (hi_top - 1) is at
+  // least 1 exactly when the code is on that top (codes and limits below 2^12:
+  // no lane overflows); USAT16 #1 makes it 1 or 0, and the lanes add up (at
+  // most 2^15 codes per channel: no carry). A side without its swing is not
+  // read (its limit passes no lane).
   constexpr u32 kOnes = 0x00010001U;
-  const u32 lo_limit = (lo_top + 1U) * kOnes;
-  const u32 hi_limit = ((hi_top - 1U) & 0xFFFFU) * kOnes;
+  const u32 lo_limit = lo_side ? (lo_top + 1U) * kOnes : 0U;
+  const u32 hi_limit = hi_side ? ((hi_top - 1U) & 0xFFFFU) * kOnes : 0x7FFF7FFFU;
   u32 n_lo2 = 0U;
   u32 n_hi2 = 0U;
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* p = codes + (static_cast<std::size_t>(c) * kNumAdcChannels + ch) * n;
-    for (const std::uint16_t* const end = p + n; p < end; p += 4) {
-      const u32 w[2] = {load_pair(p), load_pair(p + 2)};
-      for (const u32 x : w) {
-        n_lo2 += (simd::sub16(x, lo_limit) >> 15U) & kOnes;
-        n_hi2 += (simd::sub16(hi_limit, x) >> 15U) & kOnes;
+    const std::uint16_t* const end = p + n;
+    if (lo_side && hi_side) {
+      for (; p < end; p += 8) {
+        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
+        for (const u32 x : w) {
+          n_lo2 += simd::usat16_1(simd::sub16(lo_limit, x));
+          n_hi2 += simd::usat16_1(simd::sub16(x, hi_limit));
+        }
+      }
+    } else if (lo_side) {
+      for (; p < end; p += 8) {
+        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
+        for (const u32 x : w) n_lo2 += simd::usat16_1(simd::sub16(lo_limit, x));
+      }
+    } else {
+      for (; p < end; p += 8) {
+        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
+        for (const u32 x : w) n_hi2 += simd::usat16_1(simd::sub16(x, hi_limit));
       }
     }
   }
   std::uint32_t n_lo = (n_lo2 & 0xFFFFU) + (n_lo2 >> 16U);
   std::uint32_t n_hi = (n_hi2 & 0xFFFFU) + (n_hi2 >> 16U);
   // Codes on the rails are count_clipped's: only a channel whose extreme is a rail has any to take out.
-  if (lo == 0U || hi >= 4095U) {
+  if ((lo_side && lo == 0U) || (hi_side && hi >= 4095U)) {
     for (std::uint32_t c = 0; c < chirps; ++c) {
       const std::uint16_t* p = codes + (static_cast<std::size_t>(c) * kNumAdcChannels + ch) * n;
       for (std::uint32_t k = 0; k < n; ++k) {
@@ -109,10 +128,9 @@ inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noex
     }
   }
   const float least = config.flat_top_min_share * static_cast<float>(total);
-  const std::uint32_t swing = config.flat_top_min_swing_codes;
   std::uint32_t flat = 0;
-  if (mean >= lo + swing && static_cast<float>(n_lo) > least) flat += n_lo;
-  if (hi >= mean + swing && static_cast<float>(n_hi) > least) flat += n_hi;
+  if (lo_side && static_cast<float>(n_lo) > least) flat += n_lo;
+  if (hi_side && static_cast<float>(n_hi) > least) flat += n_hi;
   return flat;
 }
 
@@ -214,7 +232,9 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   // costs a compare on the others. A rejected (invalid-code) frame skips it.
   std::uint32_t flat_top = 0;
   if (any >= config.flat_top_min_swing_codes && (ored & 0xF000U) == 0U) {
-    for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) flat_top += count_flat_tops(config, codes, ch);
+    for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
+      flat_top += count_flat_tops(config, codes, ch);
+    }
   }
   return {any, ored, clipped, flat_top};
 }

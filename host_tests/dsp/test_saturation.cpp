@@ -160,3 +160,68 @@ TEST(Saturation, TheConfiguredShareAndSwingDecide) {
 }
 
 }  // namespace
+
+// Clipped on one side only (asymmetric clipping): every fifth code of each
+// channel on the high levels, the others near mid-scale, so the low extreme
+// lies within the swing of the mean and only the high side is read. Exactly
+// the codes on the levels are counted.
+TEST(Saturation, AFlatTopOnOneSideAloneIsCounted) {
+  const DetectorConfig c{};
+  synth::Rig rig;
+  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  std::mt19937 rng(21);
+  synth::Scene s;
+  s.noise_sigma_lsb = 4.0;
+  s.targets = {{3.0, 0.1, 0.0, 100.0}};
+  auto codes = synth::make_frame(c, s, rng);
+  std::uniform_int_distribution<int> high(4048, 4052);
+  for (std::size_t k = 0; k < codes.size(); k += 5) codes[k] = static_cast<std::uint16_t>(high(rng));
+  const std::size_t on_high =
+      static_cast<std::size_t>(std::count_if(codes.begin(), codes.end(), [](std::uint16_t v) { return v >= 4048; }));
+  ASSERT_GT(*std::min_element(codes.begin(), codes.end()), 1800U);  // no low flat top, no low swing
+  DetectionList out;
+  ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+  EXPECT_TRUE(out.saturated);
+  EXPECT_EQ(out.stats.flat_top_samples, on_high);
+}
+
+// A saturated frame's many peaks (the row scan passes the clipped echo's
+// harmonics): the nearest and the strongest get the full range refinement,
+// every other peak the three-point offset, counted; the nearest range is the
+// tone's (f_b = 2 R S / c) as on a clean frame, and the frame is flagged.
+TEST(Saturation, OnlyTheNearestAndStrongestPeaksOfASaturatedFrameAreRefined) {
+  DetectorConfig c{};
+  c.cfar_kind = radavoid::dsp::CfarKind::kDopplerRow;
+  synth::Rig rig;
+  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  std::mt19937 rng(16);
+  synth::Scene s;
+  s.noise_sigma_lsb = 4.0;
+  s.targets = {{1.9, 0.0, 0.0, 2680.0}, {5.6, 0.2, 0.0, 300.0}};
+  const auto codes = saturate(synth::make_frame(c, s, rng), rng);
+  DetectionList out;
+  ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+  ASSERT_TRUE(out.saturated);
+  std::uint32_t peaks = 0;
+  for (std::size_t i = 0; i < out.count; ++i) peaks += out.items[i].extent ? 0U : 1U;
+  ASSERT_GT(peaks, 2U) << "the case needs more peaks than are refined";
+  // The clipped echo is both the nearest and the strongest: one peak refined.
+  EXPECT_EQ(out.stats.coarse_ranges, peaks - 1U);
+  EXPECT_EQ(rig.detector.counters().coarse_ranges, peaks - 1U);
+  const auto* d = nearest(out);
+  ASSERT_NE(d, nullptr);
+  EXPECT_NEAR(d->range_m, 1.9, 0.12);
+  // Every peak still within half a range bin of its cell (the three-point
+  // offset is clamped to [-0.5, 0.5] bins).
+  const float bin_m = rig.detector.derived().range_bin_m;
+  for (std::size_t i = 0; i < out.count; ++i) {
+    EXPECT_LE(std::fabs(out.items[i].range_m - static_cast<float>(out.items[i].range_bin) * bin_m),
+              0.5F * bin_m + 1e-4F);
+  }
+  // The same frame unsaturated (the tone below the levels): every peak refined.
+  s.targets[0].amplitude_lsb = 1500.0;
+  const auto clean = synth::make_frame(c, s, rng);
+  ASSERT_EQ(rig.detector.process(synth::view(c, clean), out), DetectorStatus::kOk);
+  EXPECT_FALSE(out.saturated);
+  EXPECT_EQ(out.stats.coarse_ranges, 0U);
+}

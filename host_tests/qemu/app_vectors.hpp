@@ -164,6 +164,7 @@ inline void encode_frame_result(const fw::FrameResult& r, Writer& w) noexcept {
   w.u32(d.stats.overflow_events);
   w.u32(d.stats.detections_dropped);
   w.u32(d.stats.flat_top_samples);
+  w.u32(d.stats.coarse_ranges);
   w.u8(d.saturated ? 1U : 0U);
   const std::uint8_t nd = d.count <= kMaxDetections ? d.count : static_cast<std::uint8_t>(kMaxDetections);
   w.u8(nd);
@@ -233,6 +234,7 @@ inline bool decode_frame_result(std::span<const std::uint8_t> bytes, fw::FrameRe
   d.stats.overflow_events = rd.u32();
   d.stats.detections_dropped = rd.u32();
   d.stats.flat_top_samples = rd.u32();
+  d.stats.coarse_ranges = rd.u32();
   d.saturated = rd.u8() != 0U;
   d.count = rd.u8();
   if (d.count > kMaxDetections) return false;

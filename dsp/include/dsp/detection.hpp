@@ -32,6 +32,9 @@ struct FrameStats {
   std::uint32_t flat_top_samples = 0;
   std::uint32_t overflow_events = 0;     ///< fixed-point saturations in the kernels
   std::uint32_t detections_dropped = 0;  ///< detections beyond kMaxDetections (strongest kept)
+  /// Peaks of a saturated frame given the three-point range offset only,
+  /// without the full range refinement (Detector, kMaxRefinedSaturatedPeaks).
+  std::uint32_t coarse_ranges = 0;
 };
 
 struct DetectionList {

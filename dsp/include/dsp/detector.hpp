@@ -152,7 +152,16 @@ struct DetectorCounters {
   std::uint32_t silent_frames = 0;
   std::uint32_t detections_dropped = 0;
   std::uint32_t saturated_frames = 0;  ///< accepted frames with flat tops or codes on the rails
+  std::uint32_t coarse_ranges = 0;     ///< FrameStats::coarse_ranges summed
 };
+
+/// A saturated frame's peaks given the full range refinement (the periodogram
+/// steps of interpolation.hpp): its nearest and its strongest. Its other peaks
+/// (harmonics of the clipped echo, intermodulation, weaker echoes) get the
+/// three-point offset alone, counted in FrameStats::coarse_ranges: clipping
+/// keeps the beat frequency, so the nearest range is measured as on a clean
+/// frame, and the frame's cost stays bounded however many harmonics pass.
+inline constexpr std::size_t kMaxRefinedSaturatedPeaks = 2;
 
 class Detector {
  public:
@@ -191,6 +200,9 @@ class Detector {
   void detect(DetectionList& out) noexcept;
   /// A saturated frame without a CFAR hit: its strongest cell (detector.cpp).
   void strongest_cell(DetectionList& out) const noexcept;
+  /// The range offset of peak (b, m) without the refinement steps (detector.cpp).
+  [[nodiscard]] float coarse_range_offset(const SpectrumView& spectrum, std::uint32_t b,
+                                          std::uint32_t m) const noexcept;
 
   DetectorConfig config_{};
   DetectorGeometry geom_{};

@@ -88,6 +88,12 @@ namespace portable {
 [[nodiscard]] inline u32 add16(u32 a, u32 b) noexcept {
   return static_cast<u32>(__uadd16(static_cast<uint16x2_t>(a), static_cast<uint16x2_t>(b)));
 }
+/// Each signed lane saturated to 0..1 (USAT16 #1): 1 where the lane is >= 1, else 0.
+[[nodiscard]] inline u32 usat16_1(u32 a) noexcept {
+  // The builtin itself: arm_acle.h's __usat16 macro stores the builtin's
+  // unsigned result in a signed variable (-Wsign-conversion).
+  return static_cast<u32>(__builtin_arm_usat16(static_cast<int16x2_t>(a), 1));
+}
 /// a.lo*b.lo + a.hi*b.hi + acc.
 [[nodiscard]] inline std::int32_t smlad(u32 a, u32 b, std::int32_t acc) noexcept {
   return __smlad(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
@@ -159,6 +165,10 @@ namespace portable {
 }
 [[nodiscard]] constexpr u32 add16(u32 a, u32 b) noexcept {
   return ((a + b) & 0xFFFFU) | (((a >> 16) + (b >> 16)) << 16);
+}
+[[nodiscard]] constexpr u32 usat16_1(u32 a) noexcept {
+  using namespace portable;
+  return (lo(a) >= 1 ? 1U : 0U) | (hi(a) >= 1 ? 0x10000U : 0U);
 }
 // Only called with |products| < 2^30 and a small accumulator: no wrap.
 [[nodiscard]] constexpr std::int32_t smlad(u32 a, u32 b, std::int32_t acc) noexcept {

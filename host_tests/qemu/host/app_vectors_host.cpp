@@ -168,6 +168,7 @@ class Comparer {
     same(f + " overflows", a.detections.stats.overflow_events, b.detections.stats.overflow_events);
     same(f + " dropped", a.detections.stats.detections_dropped, b.detections.stats.detections_dropped);
     same(f + " flat tops", a.detections.stats.flat_top_samples, b.detections.stats.flat_top_samples);
+    same(f + " coarse ranges", a.detections.stats.coarse_ranges, b.detections.stats.coarse_ranges);
     same(f + " saturated", static_cast<int>(a.detections.saturated), static_cast<int>(b.detections.saturated));
     if (a.detections.saturated) ++rep_.saturated_frames;
     same(f + " detections", static_cast<int>(a.detections.count), static_cast<int>(b.detections.count));
