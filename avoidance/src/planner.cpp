@@ -61,6 +61,38 @@ constexpr float kGuideStep_rad = 7.5F * kPi / 180.0F;
 constexpr float kGuideSwitchCost_m = 1.2F;
 // The way round's side memory key of the occupancy's points (one structure).
 constexpr std::uint16_t kGuidePointsKey = 0xFFFFU;
+// The gap guide (world path): an opening is a gap between two static
+// obstacles neighbouring in bearing, wider than the fill closes, or the open
+// side of the first or last one (a wall's end) or of one whose neighbour is
+// farther round than kGapOpenAngle_rad. The passage: from the vehicle to a
+// point kGapApproach_m before the opening's centre (along its normal), then
+// to kGapBeyond_m past it. Every static obstacle must stay its body +
+// vehicle + margin from it (or no nearer than it already is); their grown
+// discs are shrunk to kGapCorridor_m short of it. A followed opening
+// matched within kGapMatch_m of its predicted centre is preferred by
+// kGapSwitchCost_m of detour; it is let go kGapPassed_m past its line.
+constexpr float kGapOpenAngle_rad = 60.0F * kPi / 180.0F;
+constexpr float kGapApproach_m = 0.5F;
+constexpr float kGapBeyond_m = 0.6F;
+constexpr float kGapCorridor_m = 0.05F;
+constexpr float kGapMatch_m = 0.5F;
+constexpr float kGapSwitchCost_m = 1.0F;
+constexpr float kGapPassed_m = 0.3F;
+// A wall end's passage point: this much beyond body + vehicle + margin.
+constexpr float kGapEndExtra_m = 0.1F;
+// Extra width a gap between two occupancy points must have.
+constexpr float kPointGapExtra_m = 0.2F;
+// Closest approach allowed whatever the vehicle's position: body + vehicle + this.
+constexpr float kGapMinClear_m = 0.05F;
+
+// Distance from point p to the segment [a, b].
+float segment_distance_m(Vec2 p, Vec2 a, Vec2 b) noexcept {
+  const Vec2 ab = b - a;
+  const float l2 = dot(ab, ab);
+  float t = l2 > 0.0F ? dot(p - a, ab) / l2 : 0.0F;
+  t = t < 0.0F ? 0.0F : (t > 1.0F ? 1.0F : t);
+  return norm(p - (a + t * ab));
+}
 
 }  // namespace
 
@@ -100,6 +132,7 @@ void Planner::reset() noexcept {
   guide_side_ = 0;
   guide_idle_steps_ = 0;
   guide_key_ = 0;
+  gap_active_ = false;
   sidestep_ = {};
   obstacle_count_ = 0;
   last_valid_ = false;
@@ -204,8 +237,8 @@ Planner::SideMemory* Planner::memory_for(std::uint16_t id) noexcept {
   return nullptr;
 }
 
-bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
-                           bool is_point) noexcept {
+bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id, bool is_point,
+                           bool is_fill) noexcept {
   if (!finite(p) || !finite(v) || !valid_covariance(cov) || !std::isfinite(radius_m)) return false;
   if (obstacle_count_ >= kMaxPlannerObstacles) return true;  // capacity: cannot happen with the view's bound
   const float a = cov[0][0];
@@ -233,6 +266,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.cov_m2[1][0] = b;
   o.id = id;
   o.is_point = is_point;
+  o.is_fill = is_fill;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
 }
@@ -301,8 +335,23 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     if (!(gap_m <= kMaxGapFill_m)) return true;
     const float cov[2][2] = {{0.5F * (a.pos_cov_m2[0][0] + b.pos_cov_m2[0][0]), 0.0F},
                              {0.0F, 0.5F * (a.pos_cov_m2[1][1] + b.pos_cov_m2[1][1])}};
-    const float r_m = a.radius_m > 0.5F * gap_m ? a.radius_m : 0.5F * gap_m;
-    return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, r_m, static_cast<std::uint16_t>(0xC000U + ka), true);
+    if (!config_.gap_guide) {
+      // Without the gap guide: a disc of half the gap, which closes openings
+      // narrower than two grown discs to the velocity obstacles.
+      const float r_m = a.radius_m > 0.5F * gap_m ? a.radius_m : 0.5F * gap_m;
+      return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, r_m, static_cast<std::uint16_t>(0xC000U + ka), true,
+                          true);
+    }
+    // With it: filled unless the vehicle with its margin either side fits
+    // between the two (an opening for the gap guide).
+    const float width_m = gap_m - a.radius_m - b.radius_m;
+    if (width_m >= 2.0F * (config_.vehicle_radius_m + config_.safety_margin_m)) return true;
+    // The points' own radius: the three discs (0.4 m and more, grown) overlap
+    // for any gap up to kMaxGapFill_m, so the wall is continuous; a disc of
+    // half the gap would grow it a second time (a 0.7 m gap's disc: 0.9 m
+    // against the points' 0.6 m) and close openings beside it.
+    return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, a.radius_m, static_cast<std::uint16_t>(0xC000U + ka), true,
+                        true);
   };
   for (std::uint8_t i = 0; i < world.count; ++i) {
     const tracking::WorldObstacle& w = world.items[i];
@@ -377,6 +426,7 @@ Vec2 Planner::limit_near(Vec2 v) const noexcept {
 PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, float dt_s, std::uint64_t timestamp_us,
                            VelocityCommand& out) noexcept {
   own_ = own_velocity_mps;
+  dt_s_ = dt_s;
   dv_max_mps_ = config_.max_accel_mps2 * dt_s;
   ccd_left_ = static_cast<std::uint32_t>(kMaxCcdChecksPerStep);
   const Vec2 desired = limit_near(limit_unobserved(clamp_speed(desired_velocity_mps)));
@@ -510,9 +560,203 @@ Vec2 Planner::guide(Vec2 desired, bool& guided) noexcept {
   return (s < stop_mps ? s : stop_mps) * u;
 }
 
+bool Planner::points_block(Vec2 g, float look_m, float* blocker_m, std::uint16_t* blocker) const noexcept {
+  // The nearest static obstacle the unit direction g runs into within
+  // look_m: true when it is one of the occupancy's points (a wall).
+  bool points = false;
+  float best_m = look_m;
+  std::uint16_t id = 0;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+    const float t = time_to_collision_s(o.pos_m, g, o.radius_outer_m);  // at 1 m/s: a distance
+    if (t < best_m) {
+      best_m = t;
+      points = o.is_point;
+      id = o.id;
+    }
+  }
+  if (blocker_m != nullptr) *blocker_m = best_m;
+  if (blocker != nullptr) *blocker = id;
+  return points;
+}
+
+Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
+  // The gap guide (constants above): when a wall (the occupancy's points)
+  // blocks the desired direction within the look-ahead, the velocity
+  // obstacles alone slide along the nearest discs or stop in front of them
+  // (stopping is the admissible velocity closest to one into the wall), and
+  // a gap narrower than two grown discs (1.2 m for the points' 0.6 m) is
+  // closed to them. So the openings are tested on the obstacles themselves:
+  // a gap is passable when it is at least 2 (vehicle_radius_m +
+  // safety_margin_m) wide and a passage through its middle keeps every
+  // static obstacle that far away; the best (shortest detour toward the
+  // desired direction, the one followed preferred) is flown, and the discs
+  // that reach into its passage are shrunk to it for this step.
+  guided = false;
+  float sh = 0.0F;
+  float ch = 1.0F;
+  repeatable::sincosf(heading_rad_, sh, ch);
+  const auto to_world = [&](Vec2 b) { return Vec2{ch * b.x - sh * b.y, sh * b.x + ch * b.y}; };
+  const auto to_body = [&](Vec2 w) { return Vec2{ch * w.x + sh * w.y, -sh * w.x + ch * w.y}; };
+  if (gap_active_) gap_centre_w_ = gap_centre_w_ - dt_s_ * to_world(own_);
+  const float s = norm(desired);
+  if (!guide_enabled_ || !config_.gap_guide || !(s > 0.05F) || obstacle_count_ == 0U) {
+    gap_active_ = false;
+    return desired;
+  }
+  const Vec2 g = (1.0F / s) * desired;
+  float look_m = s * config_.horizon_s;
+  look_m = look_m < kGuideMinLook_m ? kGuideMinLook_m : (look_m > kGuideCap_m ? kGuideCap_m : look_m);
+  const Vec2 followed = to_body(gap_centre_w_);
+  // Guided while the points block the desired direction, and through an
+  // opening already close (its line within kGapApproach_m): the desired
+  // direction may clear halfway through it.
+  if (!points_block(g, look_m, nullptr, nullptr) && !(gap_active_ && norm(followed) < kGapApproach_m + kGapBeyond_m)) {
+    gap_active_ = false;
+    return desired;
+  }
+  const float clear_m = config_.vehicle_radius_m + config_.safety_margin_m;
+  const auto body_m = [&](const Obstacle& o) {
+    return o.radius_base_m - config_.vehicle_radius_m - config_.safety_margin_m;
+  };
+  const auto is_static = [&](const Obstacle& o) {
+    return dot(o.vel_mps, o.vel_mps) <= kMoverSpeed_mps * kMoverSpeed_mps;
+  };
+  // The static obstacles (not the fills) by bearing.
+  std::uint8_t order[kMaxPlannerObstacles];
+  float bearing[kMaxPlannerObstacles];
+  std::size_t n = 0;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (o.is_fill || !is_static(o)) continue;
+    const float b = repeatable::atan2f(o.pos_m.y, o.pos_m.x);
+    std::size_t j = n++;
+    for (; j > 0 && bearing[j - 1] > b; --j) {
+      bearing[j] = bearing[j - 1];
+      order[j] = order[j - 1];
+    }
+    bearing[j] = b;
+    order[j] = i;
+  }
+  // The openings, the kMaxPlannerGapCandidates shortest detours kept.
+  struct Opening {
+    Vec2 centre;
+    Vec2 normal;  ///< unit, away from the vehicle
+    float cost_m;
+  };
+  Opening cand[kMaxPlannerGapCandidates];
+  std::size_t n_cand = 0;
+  const Vec2 far = kGuideCap_m * g;
+  const std::int8_t tie_side = config_.preferred_side == PreferredSide::kRight ? -1 : 1;
+  const auto consider = [&](Vec2 c, Vec2 nrm, bool check_seen) {
+    if (!(dot(c, g) > 0.0F)) return;  // behind: not a way on
+    if (check_seen && unobserved(c)) return;
+    float cost = norm(c) + norm(far - c);
+    // The followed opening is preferred; one on the other side of the
+    // desired direction costs as much again (the picture of a wall grows as
+    // it is approached: its ends move by more than the match distance).
+    const std::int8_t side = cross(g, c) > 0.0F ? 1 : -1;
+    if (gap_active_ && norm(c - followed) < kGapMatch_m) cost -= kGapSwitchCost_m;
+    if (gap_active_ && side != gap_side_) cost += kGapSwitchCost_m;
+    if (!gap_active_ && side != tie_side) cost += kPreferenceCost;
+    std::size_t j = n_cand < kMaxPlannerGapCandidates ? n_cand++ : kMaxPlannerGapCandidates;
+    for (; j > 0 && cand[j - 1].cost_m > cost; --j) {
+      if (j < kMaxPlannerGapCandidates) cand[j] = cand[j - 1];
+    }
+    if (j < kMaxPlannerGapCandidates) cand[j] = {c, nrm, cost};
+  };
+  const auto end_of = [&](const Obstacle& o, float side) {
+    const float d = norm(o.pos_m);
+    if (!(d > 0.0F)) return;
+    const Vec2 u = (1.0F / d) * o.pos_m;
+    const Vec2 t{-side * u.y, side * u.x};
+    consider(o.pos_m + (body_m(o) + clear_m + kGapEndExtra_m) * t, u, true);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Obstacle& a = obstacles_[order[k]];
+    if (k == 0U) end_of(a, -1.0F);
+    if (k + 1U == n) {
+      end_of(a, 1.0F);
+      continue;
+    }
+    const Obstacle& b = obstacles_[order[k + 1U]];
+    if (bearing[k + 1U] - bearing[k] > kGapOpenAngle_rad) {
+      end_of(a, 1.0F);
+      end_of(b, -1.0F);
+    }
+    const Vec2 ab = b.pos_m - a.pos_m;
+    const float d = norm(ab);
+    float width_m = d - body_m(a) - body_m(b);
+    // A point stands for the returns within the world model's merge
+    // distance (0.35 m) of it: a wall's edge may reach past it into the gap
+    // (a 0.5 m gap seen as 0.8 m). Between two points the width must spare
+    // kPointGapExtra_m more.
+    if (a.is_point && b.is_point) width_m -= kPointGapExtra_m;
+    if (!(width_m >= 2.0F * clear_m)) continue;  // too narrow (a wall's neighbouring points are filled)
+    const Vec2 u = (1.0F / d) * ab;
+    // b lies counter-clockwise of a (less than 180 degrees): (u.y, -u.x) points away.
+    consider(a.pos_m + (body_m(a) + 0.5F * width_m) * u, {u.y, -u.x}, false);
+  }
+  // The first opening with a clear passage.
+  for (std::size_t q = 0; q < n_cand; ++q) {
+    const Opening& op = cand[q];
+    const float ahead_m = dot(op.centre, op.normal);
+    if (ahead_m < -kGapPassed_m) continue;
+    const Vec2 exit = op.centre + kGapBeyond_m * op.normal;
+    const bool two = ahead_m > kGapApproach_m + 0.1F;
+    const Vec2 entry = two ? op.centre - kGapApproach_m * op.normal : Vec2{0.0F, 0.0F};
+    const auto path_m = [&](Vec2 p) {
+      const float d1 = segment_distance_m(p, {0.0F, 0.0F}, entry);
+      const float d2 = segment_distance_m(p, entry, exit);
+      return two ? (d1 < d2 ? d1 : d2) : d2;
+    };
+    bool clear = true;
+    for (std::uint8_t i = 0; i < obstacle_count_ && clear; ++i) {
+      const Obstacle& o = obstacles_[i];
+      if (!is_static(o)) continue;
+      const float need_full = body_m(o) + clear_m;
+      const float now_m = norm(o.pos_m) - 0.02F;
+      const float need_min = body_m(o) + config_.vehicle_radius_m + kGapMinClear_m;
+      float need = now_m < need_full ? now_m : need_full;
+      need = need > need_min ? need : need_min;
+      clear = path_m(o.pos_m) >= need;
+    }
+    if (!clear) continue;
+    // Chosen: shrink the discs reaching into the passage.
+    for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+      Obstacle& o = obstacles_[i];
+      if (!is_static(o)) continue;
+      const float cap_m = path_m(o.pos_m) - kGapCorridor_m;
+      if (cap_m >= o.radius_outer_m) continue;
+      o.radius_outer_m = cap_m;
+      if (o.radius_base_m > cap_m) o.radius_base_m = cap_m;
+      if (o.radius_inner_m > cap_m) o.radius_inner_m = cap_m;
+      o.anisotropic = false;
+    }
+    if (gap_active_ && !(norm(op.centre - followed) < kGapMatch_m)) ++counters_.gap_switches;
+    gap_active_ = true;
+    gap_side_ = cross(g, op.centre) > 0.0F ? 1 : -1;
+    gap_centre_w_ = to_world(op.centre);
+    ++counters_.gap_steps;
+    guided = true;
+    const Vec2 aim = two ? entry : exit;
+    const float aim_m = norm(aim);
+    if (!(aim_m > 1e-3F)) return desired;
+    const Vec2 u = (1.0F / aim_m) * aim;
+    // Stopping within the free distance along the aim at half the largest acceleration.
+    const float free_m = free_distance_m(u, kGuideCap_m);
+    const float stop_mps = std::sqrt(config_.max_accel_mps2 * free_m);
+    return (s < stop_mps ? s : stop_mps) * u;
+  }
+  gap_active_ = false;
+  return desired;
+}
+
 void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
   bool guided = false;
-  const Vec2 desired = guide(desired_in, guided);
+  Vec2 desired = gap_guide(desired_in, guided);
+  if (!guided) desired = guide(desired_in, guided);
   bool active[kMaxPlannerObstacles] = {};
   Vec2 target = desired;
   const Evaluation ev_desired = evaluate(desired);

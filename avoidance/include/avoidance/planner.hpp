@@ -80,6 +80,13 @@ struct PlannerConfig {
   /// desired direction within the look-ahead is gone round by the open
   /// direction that gets farthest along the desired one (docs/method.md section 4).
   bool way_round = false;
+  /// [avoid_gap_guide] world path: when the occupancy's points block the
+  /// desired direction, fly through the best opening (a gap between two
+  /// static obstacles at least 2 (vehicle_radius_m + safety_margin_m) wide,
+  /// tested on the obstacles themselves, or a wall's end) along a passage
+  /// clear of every static obstacle, the discs in the passage's way shrunk to
+  /// it (docs/method.md section 4).
+  bool gap_guide = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -118,6 +125,8 @@ struct PlannerCounters {
   std::uint32_t near_brake_steps = 0;      ///< steps braked for near-range evidence (a clipped frame)
   std::uint32_t guided_steps = 0;          ///< world path: the desired direction blocked, the way round flown
   std::uint32_t guide_side_switches = 0;   ///< the way round's side flipped
+  std::uint32_t gap_steps = 0;             ///< gap guide: steps flown toward an opening
+  std::uint32_t gap_switches = 0;          ///< gap guide: the opening changed while one was followed
 };
 
 class Planner {
@@ -159,6 +168,7 @@ class Planner {
     std::uint16_t id;
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
+    bool is_fill;      ///< the disc filling the gap between two neighbouring points
   };
 
   struct SideMemory {
@@ -181,7 +191,7 @@ class Planner {
   };
 
   [[nodiscard]] bool add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
-                                  bool is_point) noexcept;
+                                  bool is_point, bool is_fill = false) noexcept;
   [[nodiscard]] PlannerStatus refuse() noexcept;
   [[nodiscard]] PlannerStatus run(Vec2 own, Vec2 desired, float dt_s, std::uint64_t timestamp_us,
                                   VelocityCommand& out) noexcept;
@@ -189,6 +199,8 @@ class Planner {
   [[nodiscard]] Vec2 limit_near(Vec2 v) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 guide(Vec2 desired, bool& guided) noexcept;
+  [[nodiscard]] Vec2 gap_guide(Vec2 desired, bool& guided) noexcept;
+  [[nodiscard]] bool points_block(Vec2 g, float look_m, float* blocker_m, std::uint16_t* blocker) const noexcept;
   [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
@@ -213,6 +225,10 @@ class Planner {
   std::int8_t guide_side_ = 0;                  ///< the way round's side: +1 left of the desired direction, -1 right
   std::uint16_t guide_idle_steps_ = 0;
   std::uint16_t guide_key_ = 0;  ///< the obstacle blocking the desired direction when the side was chosen
+  bool gap_active_ = false;      ///< gap guide: an opening is being flown through
+  std::int8_t gap_side_ = 0;     ///< its side: +1 left of the desired direction, -1 right
+  Vec2 gap_centre_w_{};          ///< its centre relative to the vehicle, world-aligned axes (predicted each step)
+  float dt_s_ = 0.0F;
   Vec2 own_{};
   Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)
   bool last_valid_ = false;  ///< the previous step gave a command

@@ -42,6 +42,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "largest speed toward an unobserved direction, m/s"),
     keys::bool_key("avoid_way_round", &PlannerConfig::way_round,
                    "go round a wall by the open direction farthest along the desired one"),
+    keys::bool_key("avoid_gap_guide", &PlannerConfig::gap_guide,
+                   "fly through the best opening of a wall blocking the desired direction"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

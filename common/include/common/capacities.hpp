@@ -106,6 +106,10 @@ inline constexpr std::size_t kMaxAvoidanceCandidates = 5 + kAvoidanceRingSamples
 /// Part "plan" (issue 17): directions of the planner's way-round fan on the
 /// world model (the desired direction and 12 either side, 7.5 degrees apart).
 inline constexpr std::size_t kPlannerGuideDirections = 25;
+/// Part "gap" (issue 17): openings (a gap between two static obstacles, or a
+/// wall's end) the planner's gap guide checks for a clear passage per step,
+/// the best first.
+inline constexpr std::size_t kMaxPlannerGapCandidates = 8;
 /// Exact libccd checks per planner step (each a few thousand instructions);
 /// beyond this an undecided check counts as a collision (conservative).
 inline constexpr std::size_t kMaxCcdChecksPerStep = 24;

@@ -1,0 +1,186 @@
+// The planner's gap guide (PlannerConfig::gap_guide) given the true walls:
+// the view holds, for each of the world model's 10 degree sectors, the
+// nearest point of the walls (written here from the segments, in range
+// 0.5..5 m) as an occupancy point would be, the directions in the radar's
+// 65 degree view observed. The vehicle follows the command through a
+// first-order lag. The expectations are geometric: where the gap is, the
+// distance from the vehicle's disc to the walls, never the planner's output.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "avoidance/planner.hpp"
+#include "tracking/world_model.hpp"
+
+namespace radavoid::avoidance {
+namespace {
+
+struct Segment {
+  double ax, ay, bx, by;
+};
+
+constexpr double kPi = 3.14159265358979323846;
+
+double segment_distance(double px, double py, const Segment& s) {
+  const double dx = s.bx - s.ax;
+  const double dy = s.by - s.ay;
+  double t = ((px - s.ax) * dx + (py - s.ay) * dy) / (dx * dx + dy * dy);
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  return std::hypot(px - (s.ax + t * dx), py - (s.ay + t * dy));
+}
+
+// The ideal occupancy seen from (px, py), heading +x: per sector the nearest
+// wall point (walls sampled every 1 cm).
+tracking::WorldView true_view(const std::vector<Segment>& walls, double px, double py) {
+  tracking::WorldView v{};
+  double best[kWorldSectors];
+  double bx[kWorldSectors];
+  double by[kWorldSectors];
+  for (double& b : best) b = 1e9;
+  for (const Segment& s : walls) {
+    const double len = std::hypot(s.bx - s.ax, s.by - s.ay);
+    const int n = static_cast<int>(len / 0.01);
+    for (int i = 0; i <= n; ++i) {
+      const double t = static_cast<double>(i) / n;
+      const double x = s.ax + t * (s.bx - s.ax) - px;
+      const double y = s.ay + t * (s.by - s.ay) - py;
+      const double r = std::hypot(x, y);
+      if (r < 0.5 || r > 5.0) continue;
+      double a = std::atan2(y, x);
+      if (a < 0.0) a += 2.0 * kPi;
+      auto k = static_cast<std::size_t>(a / (2.0 * kPi) * kWorldSectors);
+      if (k >= kWorldSectors) k = kWorldSectors - 1;
+      if (r < best[k]) {
+        best[k] = r;
+        bx[k] = x;
+        by[k] = y;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const double centre = (static_cast<double>(k) + 0.5) * 2.0 * kPi / kWorldSectors;
+    const double rel = centre > kPi ? centre - 2.0 * kPi : centre;
+    v.observed_age_s[k] = std::fabs(rel) < 1.134 ? 0.0F : 100.0F;
+    if (best[k] > 1e8) continue;
+    tracking::WorldObstacle& w = v.items[v.count++];
+    w.x_m = static_cast<float>(bx[k]);
+    w.y_m = static_cast<float>(by[k]);
+    w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = 0.01F;  // the world model's point sigma, 0.1 m
+    w.radius_m = 0.05F;
+    w.id = static_cast<std::uint16_t>(0x8000U + k);
+    w.kind = tracking::WorldObstacleKind::kPoint;
+    w.is_static = true;
+    w.in_view = true;
+  }
+  v.directions_known = true;
+  return v;
+}
+
+struct Flight {
+  double min_clearance_m = 1e9;  ///< vehicle disc to the nearest wall
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double y_at_wall_m = 1e9;  ///< lateral position where the vehicle crossed x = wall_x (1e9: never)
+  double speed_mps = 0.0;    ///< at the end
+  double time_at_wall_s = 1e9;
+};
+
+// From the origin heading +x, asking for `speed` along +x.
+Flight fly(const std::vector<Segment>& walls, double wall_x, float speed_mps, int frames, bool gap_guide) {
+  Planner p;
+  PlannerConfig c;
+  c.gap_guide = gap_guide;
+  EXPECT_EQ(p.init(c), PlannerStatus::kOk);
+  constexpr double kDt = 0.05;
+  constexpr double kLag_s = 0.2;  // the FC's velocity loop
+  Flight f;
+  double px = 0.0, py = 0.0, vx = 0.0, vy = 0.0;
+  for (int k = 0; k < frames; ++k) {
+    const tracking::WorldView v = true_view(walls, px, py);
+    VelocityCommand out;
+    const Vec2 own{static_cast<float>(vx), static_cast<float>(vy)};
+    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kDt), out), PlannerStatus::kOk);
+    vx += (static_cast<double>(out.vx_mps) - vx) * kDt / kLag_s;
+    vy += (static_cast<double>(out.vy_mps) - vy) * kDt / kLag_s;
+    const double nx = px + vx * kDt;
+    const double ny = py + vy * kDt;
+    if (px < wall_x && nx >= wall_x && f.y_at_wall_m > 1e8) {
+      f.y_at_wall_m = ny;
+      f.time_at_wall_s = (k + 1) * kDt;
+    }
+    px = nx;
+    py = ny;
+    for (const Segment& s : walls) {
+      f.min_clearance_m =
+          std::fmin(f.min_clearance_m, segment_distance(px, py, s) - static_cast<double>(c.vehicle_radius_m));
+    }
+  }
+  f.x_m = px;
+  f.y_m = py;
+  f.speed_mps = std::hypot(vx, vy);
+  return f;
+}
+
+TEST(PlannerGap, AGap1p2mWideBesideThePathIsFlownThroughWithItsMargin) {
+  // A wall 3 m ahead, a gap from 0.3 m to 1.5 m left of the path: the
+  // grown discs of its edges (0.6 m each) would close it; the gap itself
+  // leaves 0.45 m either side of the vehicle's centre line, 0.3 m of
+  // clearance to the vehicle's disc.
+  const std::vector<Segment> walls{{3.0, -6.0, 3.0, 0.3}, {3.0, 1.5, 3.0, 7.0}};
+  const Flight f = fly(walls, 3.0, 0.8F, 500, true);
+  EXPECT_GT(f.x_m, 4.5) << "did not get through the gap in 25 s";
+  EXPECT_GT(f.y_at_wall_m, 0.3);
+  EXPECT_LT(f.y_at_wall_m, 1.5);
+  EXPECT_GT(f.min_clearance_m, 0.2);
+}
+
+TEST(PlannerGap, ADoorway1p1mWideStraightAheadIsFlownThroughOnTime) {
+  // 1.1 m straight ahead (0.4 m clearance at its centre; between two
+  // occupancy points the guide asks for 0.2 m more than the vehicle and its
+  // margins, so 1.0 m is its limit): through, near the centre, within 1.6 x
+  // the straight flight's time (3 m at 0.8 m/s).
+  const std::vector<Segment> walls{{3.0, -6.0, 3.0, -0.55}, {3.0, 0.55, 3.0, 6.0}};
+  const Flight f = fly(walls, 3.0, 0.8F, 400, true);
+  EXPECT_GT(f.x_m, 4.5) << "did not get through the doorway in 20 s";
+  EXPECT_LT(std::fabs(f.y_at_wall_m), 0.15);
+  EXPECT_GT(f.min_clearance_m, 0.2);
+  EXPECT_LT(f.time_at_wall_s, 1.6 * 3.0 / 0.8);
+}
+
+TEST(PlannerGap, ADoorwayFarBesideThePathIsFound) {
+  // A wall across the view, the only gap 1.3 m wide from 1.2 m to 2.5 m right of the path.
+  const std::vector<Segment> walls{{2.5, -7.0, 2.5, -2.5}, {2.5, -1.2, 2.5, 7.0}};
+  const Flight f = fly(walls, 2.5, 0.8F, 600, true);
+  EXPECT_GT(f.x_m, 4.0) << "did not get through the gap in 30 s";
+  EXPECT_LT(f.y_at_wall_m, -1.2);
+  EXPECT_GT(f.y_at_wall_m, -2.5);
+  EXPECT_GT(f.min_clearance_m, 0.2);
+}
+
+TEST(PlannerGap, AGapNarrowerThanTheVehiclePlusMarginsIsNotFlownThrough) {
+  // 0.6 m straight ahead: the vehicle with 0.2 m either side needs 0.7 m.
+  const std::vector<Segment> walls{{2.5, -7.0, 2.5, -0.3}, {2.5, 0.3, 2.5, 7.0}};
+  const Flight f = fly(walls, 2.5, 0.8F, 400, true);
+  EXPECT_GT(f.y_at_wall_m, 1e8) << "went through a gap it does not fit";
+  EXPECT_GT(f.min_clearance_m, 0.1) << "came closer to the wall than its margin allows";
+}
+
+TEST(PlannerGap, AWallWithNoWayRoundEndsInAStopWithoutContact) {
+  const std::vector<Segment> walls{{2.5, -9.0, 2.5, 9.0}};
+  const Flight f = fly(walls, 2.5, 1.0F, 400, true);
+  EXPECT_GT(f.y_at_wall_m, 1e8);
+  EXPECT_GT(f.min_clearance_m, 0.1);
+  EXPECT_LT(f.speed_mps, 0.1) << "still moving after 20 s";
+}
+
+TEST(PlannerGap, WithoutTheGuideThe1p2mGapIsNotPassed) {
+  // The reference for the first test: the velocity obstacles alone stop in
+  // front of the wall (a gap narrower than two grown discs is closed to them).
+  const std::vector<Segment> walls{{3.0, -6.0, 3.0, 0.3}, {3.0, 1.5, 3.0, 7.0}};
+  const Flight f = fly(walls, 3.0, 0.8F, 500, false);
+  EXPECT_GT(f.y_at_wall_m, 1e8);
+}
+
+}  // namespace
+}  // namespace radavoid::avoidance
