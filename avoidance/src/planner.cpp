@@ -61,6 +61,8 @@ constexpr float kGuideStep_rad = 7.5F * kPi / 180.0F;
 constexpr float kGuideSwitchCost_m = 1.2F;
 // The way round's side memory key of the occupancy's points (one structure).
 constexpr std::uint16_t kGuidePointsKey = 0xFFFFU;
+// The fills' ids: this plus the first point's sector (the points' are 0x8000 plus theirs).
+constexpr std::uint16_t kFillKey = 0xC000U;
 // The gap guide (world path): an opening is a gap between two static
 // obstacles neighbouring in bearing, wider than the fill closes, or the open
 // side of the first or last one (a wall's end) or of one whose neighbour is
@@ -237,8 +239,8 @@ Planner::SideMemory* Planner::memory_for(std::uint16_t id) noexcept {
   return nullptr;
 }
 
-bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id, bool is_point,
-                           bool is_fill) noexcept {
+bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
+                           bool is_point) noexcept {
   if (!finite(p) || !finite(v) || !valid_covariance(cov) || !std::isfinite(radius_m)) return false;
   if (obstacle_count_ >= kMaxPlannerObstacles) return true;  // capacity: cannot happen with the view's bound
   const float a = cov[0][0];
@@ -266,7 +268,6 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.cov_m2[1][0] = b;
   o.id = id;
   o.is_point = is_point;
-  o.is_fill = is_fill;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
 }
@@ -339,8 +340,7 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
       // Without the gap guide: a disc of half the gap, which closes openings
       // narrower than two grown discs to the velocity obstacles.
       const float r_m = a.radius_m > 0.5F * gap_m ? a.radius_m : 0.5F * gap_m;
-      return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, r_m, static_cast<std::uint16_t>(0xC000U + ka), true,
-                          true);
+      return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, r_m, static_cast<std::uint16_t>(kFillKey + ka), true);
     }
     // With it: filled unless the vehicle with its margin either side fits
     // between the two (an opening for the gap guide).
@@ -350,7 +350,7 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     // for any gap up to kMaxGapFill_m, so the wall is continuous; a disc of
     // half the gap would grow it a second time (a 0.7 m gap's disc: 0.9 m
     // against the points' 0.6 m) and close openings beside it.
-    return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, a.radius_m, static_cast<std::uint16_t>(0xC000U + ka), true,
+    return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, a.radius_m, static_cast<std::uint16_t>(kFillKey + ka),
                         true);
   };
   for (std::uint8_t i = 0; i < world.count; ++i) {
@@ -629,7 +629,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   std::size_t n = 0;
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
-    if (o.is_fill || !is_static(o)) continue;
+    if ((o.is_point && o.id >= kFillKey) || !is_static(o)) continue;  // not the fills
     const float b = repeatable::atan2f(o.pos_m.y, o.pos_m.x);
     std::size_t j = n++;
     for (; j > 0 && bearing[j - 1] > b; --j) {

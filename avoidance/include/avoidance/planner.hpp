@@ -168,7 +168,6 @@ class Planner {
     std::uint16_t id;
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
-    bool is_fill;      ///< the disc filling the gap between two neighbouring points
   };
 
   struct SideMemory {
@@ -191,7 +190,7 @@ class Planner {
   };
 
   [[nodiscard]] bool add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
-                                  bool is_point, bool is_fill = false) noexcept;
+                                  bool is_point) noexcept;
   [[nodiscard]] PlannerStatus refuse() noexcept;
   [[nodiscard]] PlannerStatus run(Vec2 own, Vec2 desired, float dt_s, std::uint64_t timestamp_us,
                                   VelocityCommand& out) noexcept;
