@@ -594,6 +594,10 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   // desired direction, the one followed preferred) is flown, and the discs
   // that reach into its passage are shrunk to it for this step.
   guided = false;
+  if (!guide_enabled_ || !config_.gap_guide) {
+    gap_active_ = false;
+    return desired;
+  }
   float sh = 0.0F;
   float ch = 1.0F;
   repeatable::sincosf(heading_rad_, sh, ch);
@@ -601,7 +605,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   const auto to_body = [&](Vec2 w) { return Vec2{ch * w.x + sh * w.y, -sh * w.x + ch * w.y}; };
   if (gap_active_) gap_centre_w_ = gap_centre_w_ - dt_s_ * to_world(own_);
   const float s = norm(desired);
-  if (!guide_enabled_ || !config_.gap_guide || !(s > 0.05F) || obstacle_count_ == 0U) {
+  if (!(s > 0.05F) || obstacle_count_ == 0U) {
     gap_active_ = false;
     return desired;
   }
