@@ -100,10 +100,8 @@ IfxReadStatus IfrbReader::read_frame(std::vector<std::uint16_t>& codes, std::uin
   for (std::size_t i = 0; i < values; ++i) values_[i] = be_f32(bytes_.data() + 4U + 4U * i);
   std::string reason;
   if (!ifx_values_to_codes(header_, values_, codes, reason)) {
-    drops_.add(reason);
-    detail_ = "frame " + std::to_string(frame_index_) + " (Frame_Number " + std::to_string(frame_number) +
-              "): " + reason + " (frame dropped)";
-    return IfxReadStatus::kBadFrame;
+    return drop(reason,
+                "frame " + std::to_string(frame_index_) + " (Frame_Number " + std::to_string(frame_number) + ")");
   }
   return IfxReadStatus::kOk;
 }

@@ -20,30 +20,20 @@
 #include <string>
 #include <vector>
 
-#include "drop_counts.hpp"
-#include "ifrt_reader.hpp"  // IfxReadStatus
 #include "ifx_recording.hpp"
 
 namespace radavoid::tools {
 
-class IfrbReader {
+class IfrbReader final : public IfxRecordingReader {
  public:
-  explicit IfrbReader(std::istream& in) : in_(in) {}
-  /// Reads and checks the header (check_ifx_header); false with `error`.
-  bool read_header(std::string& error);
-  [[nodiscard]] const IfxRecordingHeader& header() const noexcept { return header_; }
-  IfxReadStatus read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number);
-  [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
-  [[nodiscard]] const DropCounts& drops() const noexcept { return drops_; }
+  explicit IfrbReader(std::istream& in) : IfxRecordingReader(in) {}
+  bool read_header(std::string& error) override;
+  /// A dropped frame's detail() starts with its place in the file ("frame N").
+  IfxReadStatus read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number) override;
 
  private:
-  std::istream& in_;
-  IfxRecordingHeader header_{};
   std::uint64_t frame_index_ = 0;
-  std::string detail_;
-  DropCounts drops_;
   std::vector<std::uint8_t> bytes_;
-  std::vector<float> values_;
 };
 
 }  // namespace radavoid::tools

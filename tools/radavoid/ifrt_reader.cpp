@@ -147,12 +147,6 @@ bool IfrtReader::read_header(std::string& error) {
   return true;
 }
 
-IfxReadStatus IfrtReader::drop(const std::string& reason, std::size_t line) {
-  drops_.add(reason);
-  detail_ = "line " + std::to_string(line) + ": " + reason + " (frame dropped)";
-  return IfxReadStatus::kBadFrame;
-}
-
 IfxReadStatus IfrtReader::read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number) {
   const std::size_t expected = ifx_values_per_frame(header_);
   if (expected == 0) {

@@ -15,42 +15,26 @@
 #include <string>
 #include <vector>
 
-#include "drop_counts.hpp"
 #include "ifx_recording.hpp"
 
 namespace radavoid::tools {
 
-enum class IfxReadStatus : std::uint8_t {
-  kOk = 0,
-  kEndOfInput,
-  kBadFrame,  ///< dropped and counted (reason in detail()); go on reading
-  kFatal,     ///< cannot go on (detail() says why)
-};
-
-class IfrtReader {
+class IfrtReader final : public IfxRecordingReader {
  public:
-  explicit IfrtReader(std::istream& in) : in_(in) {}
-  /// Reads and checks the header (check_ifx_header); false with `error`.
-  bool read_header(std::string& error);
-  [[nodiscard]] const IfxRecordingHeader& header() const noexcept { return header_; }
-  /// The next frame as the firmware's codes, and its Frame_Number.
-  IfxReadStatus read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number);
-  /// Line number and reason of the last dropped frame.
-  [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
-  [[nodiscard]] const DropCounts& drops() const noexcept { return drops_; }
+  explicit IfrtReader(std::istream& in) : IfxRecordingReader(in) {}
+  bool read_header(std::string& error) override;
+  /// A dropped frame's detail() starts with its line number.
+  IfxReadStatus read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number) override;
 
  private:
   bool next_line();
-  IfxReadStatus drop(const std::string& reason, std::size_t line);
+  IfxReadStatus drop(const std::string& reason, std::size_t line) {
+    return IfxRecordingReader::drop(reason, "line " + std::to_string(line));
+  }
 
-  std::istream& in_;
-  IfxRecordingHeader header_{};
   std::string line_;
   bool have_line_ = false;  ///< line_ holds a line not yet used (a frame marker read ahead)
   std::size_t line_no_ = 0;
-  std::string detail_;
-  DropCounts drops_;
-  std::vector<float> values_;
 };
 
 /// `# Frame_Number = N` (N a whole number of at most 10 digits): true with N.

@@ -142,4 +142,10 @@ bool ifx_values_to_codes(const IfxRecordingHeader& h, std::span<const float> val
   return true;
 }
 
+IfxReadStatus IfxRecordingReader::drop(const std::string& reason, const std::string& where) {
+  drops_.add(reason);
+  detail_ = where + ": " + reason + " (frame dropped)";
+  return IfxReadStatus::kBadFrame;
+}
+
 }  // namespace radavoid::tools

@@ -15,12 +15,17 @@
 /// (a = antenna, n = sample). Infineon's formula for RX interleaved with
 /// complex interleaved samples (2) gives overlapping indices for two RX, so
 /// that layout is refused rather than guessed.
+///
+/// IfxRecordingReader is what both readers are: the header read and checked,
+/// then frame by frame the codes, a dropped frame counted with its reason.
 #include <cstddef>
 #include <cstdint>
+#include <istream>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "drop_counts.hpp"
 #include "hal/radar_front_end.hpp"
 
 namespace radavoid::tools {
@@ -68,5 +73,43 @@ void apply_ifx_header(const IfxRecordingHeader& h, hal::RadarConfig& radar);
 /// value is not a sample of the header's ADC.
 [[nodiscard]] bool ifx_values_to_codes(const IfxRecordingHeader& h, std::span<const float> values,
                                        std::vector<std::uint16_t>& codes, std::string& reason);
+
+enum class IfxReadStatus : std::uint8_t {
+  kOk = 0,
+  kEndOfInput,
+  kBadFrame,  ///< dropped and counted (reason in detail()); go on reading
+  kFatal,     ///< cannot go on (detail() says why)
+};
+
+/// A reader of one of the two formats (IfrtReader, IfrbReader): the interface
+/// replay and the fuzzers use, and the state both keep.
+class IfxRecordingReader {
+ public:
+  IfxRecordingReader(const IfxRecordingReader&) = delete;
+  IfxRecordingReader& operator=(const IfxRecordingReader&) = delete;
+  virtual ~IfxRecordingReader() = default;
+
+  /// Reads and checks the header (check_ifx_header); false with `error`.
+  virtual bool read_header(std::string& error) = 0;
+  /// The next frame as the firmware's codes, and its Frame_Number.
+  virtual IfxReadStatus read_frame(std::vector<std::uint16_t>& codes, std::uint32_t& frame_number) = 0;
+
+  [[nodiscard]] const IfxRecordingHeader& header() const noexcept { return header_; }
+  /// Where and why of the last dropped frame (or of the fatal error).
+  [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
+  [[nodiscard]] const DropCounts& drops() const noexcept { return drops_; }
+
+ protected:
+  explicit IfxRecordingReader(std::istream& in) : in_(in) {}
+  /// Counts a dropped frame under `reason`; detail() becomes
+  /// "<where>: <reason> (frame dropped)".
+  IfxReadStatus drop(const std::string& reason, const std::string& where);
+
+  std::istream& in_;
+  IfxRecordingHeader header_{};
+  std::string detail_;
+  DropCounts drops_;
+  std::vector<float> values_;  ///< one frame's values, the recording's layout
+};
 
 }  // namespace radavoid::tools
