@@ -96,8 +96,14 @@ float three_point_offset(WindowKind window, const CellValue (&lo)[kNumRx], const
 // dropping factors common to every offset d except sin(pi d):
 //   Z(k0 + d) ~ sin(pi d) sum_j Y(k0 + j) e^{j pi j / N} / sin(pi (d - j) / N).
 // The same interpolation across Doppler cells at the peak's Doppler offset
-// gives the values Y used here (no scalloping loss). Bins 0 and 1 carry the
-// per-chirp DC removal and are left out.
+// gives the values Y used here (no scalloping loss). Every kept bin within
+// kRangeTaps is used, bins 0 and 1 too: they hold the per-chirp DC removal and
+// the leakage, but leaving a bin out is not neutral. It takes its Dirichlet
+// kernel out of the sum, a sinc that is 0 at the other bins but has a slope of
+// about |Y| / (its distance) at the peak: bin 1 of the public recording
+// f763d0d2 (9 dB under its echo at bin 2.95, by its leakage) moved the maximum
+// by 0.22 bin (2.05 m against the zero-padded DFT's 2.22 m). With them the
+// sum is the zero-padded DFT of what the range stage transformed.
 namespace {
 constexpr float kMinOffset = 1.0e-4F;
 
@@ -130,8 +136,7 @@ float range_periodogram(const CellValue* tap_phase, std::uint32_t range_fft_poin
 
 bool tap_usable(const DetectorGeometry& geom, std::uint32_t b, std::int32_t j) noexcept {
   const std::int32_t idx = static_cast<std::int32_t>(b) + j;
-  return idx >= 0 && idx < static_cast<std::int32_t>(geom.range_bins) &&
-         geom.first_bin + static_cast<std::uint32_t>(idx) >= 2U;
+  return idx >= 0 && idx < static_cast<std::int32_t>(geom.range_bins);
 }
 
 }  // namespace
@@ -143,6 +148,28 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
   if (config.range_zero_padding > 1U || (w != WindowKind::kHann && w != WindowKind::kRectangular)) {
     return log_parabola_offset(s.map[(b - 1U) * dn + m], s.map[b * dn + m], s.map[(b + 1U) * dn + m]);
   }
+  if (geom.first_bin + b <= 2U) {
+    // Bins 0 and 1 carry the per-chirp DC removal (its Hann spectrum reaches
+    // bin 1, and the mean of a near echo is large); bins 2 and 3 are the
+    // echo's own: the exact two-point ratio of those two, X(k + 1) / X(k) =
+    // -(1 + d) / (2 - d) for Hann, d / (d - 1) rectangular (d from bin k = 2;
+    // exact in the large-N limit for any d, not only |d| <= 0.5).
+    const std::uint32_t k = 2U - geom.first_bin;
+    float num = 0.0F;
+    float den = 0.0F;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const CellValue at = value_at(s, dn, k, rx, m);
+      const CellValue next = value_at(s, dn, k + 1U, rx, m);
+      num -= next.re * at.re + next.im * at.im;
+      den += at.re * at.re + at.im * at.im;
+    }
+    if (!(den > 0.0F)) return 0.0F;
+    const float a = num / den;
+    const float d = w == WindowKind::kHann ? (2.0F * a - 1.0F) / (1.0F + a) : -a / (1.0F - a);
+    // Between bins 0.5 and 2.5: the DC removal can put the power's maximum at
+    // bin 1 for an echo nearer bin 2, and the other way round.
+    return std::clamp(d, -1.5F, 0.5F) + static_cast<float>(k) - static_cast<float>(b);
+  }
   CellValue lo[kNumRx];
   CellValue mid[kNumRx];
   CellValue hi[kNumRx];
@@ -150,20 +177,6 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
     lo[rx] = value_at(s, dn, b - 1U, rx, m);
     mid[rx] = value_at(s, dn, b, rx, m);
     hi[rx] = value_at(s, dn, b + 1U, rx, m);
-  }
-  if (geom.first_bin + b <= 2U) {
-    // Bin 1 carries the DC removal: the exact two-point ratio with the right
-    // neighbour, X(+1) / X(0) = -(1 + d) / (2 - d) for Hann, d / (d - 1) rectangular.
-    float num = 0.0F;
-    float den = 0.0F;
-    for (std::size_t rx = 0; rx < kNumRx; ++rx) {
-      num -= hi[rx].re * mid[rx].re + hi[rx].im * mid[rx].im;
-      den += mid[rx].re * mid[rx].re + mid[rx].im * mid[rx].im;
-    }
-    if (!(den > 0.0F)) return 0.0F;
-    const float a = num / den;
-    const float d = w == WindowKind::kHann ? (2.0F * a - 1.0F) / (1.0F + a) : -a / (1.0F - a);
-    return std::clamp(d, -0.5F, 0.5F);
   }
   float d = three_point_offset(w, lo, mid, hi);
   // Doppler interpolation weights at the peak's Doppler offset.
@@ -219,8 +232,9 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
   // whole reach (the three-point value far off: other echoes or saturation
   // harmonics within the three bins; at most kMaxCoarseRangeSteps, and only
   // one while fewer than kMinRefinementTaps taps are usable below the peak:
-  // there the truncated interpolation itself is biased), then a fine one.
+  // there the truncated interpolation is the less sure), then a fine one.
   float move = 0.0F;
+  float curvature = 0.0F;  // of the last three-point parabola, per bin^2 (< 0)
   // One parabolic step of reach h; false when the parabola is not concave.
   auto step = [&](float h) {
     const float pm = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d - h);
@@ -228,6 +242,7 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
     const float pp = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d + h);
     const float den = pm - 2.0F * p0 + pp;
     if (!(den < 0.0F)) return false;
+    curvature = den / (h * h);
     move = 0.5F * h * (pm - pp) / den;
     d += std::clamp(move, -h, h);
     return true;
@@ -239,7 +254,13 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
         if (!step(0.1F)) break;
       }
     }
-    (void)step(0.04F);
+    // The fine step (0.04 bin) from the slope between two points and the
+    // last coarse parabola's curvature (the periodogram's within 0.1 bin of
+    // its maximum): one evaluation fewer than a three-point fit.
+    constexpr float kFine = 0.04F;
+    const float pm = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d - kFine);
+    const float pp = range_periodogram(s.range_tap_phase, geom.range_fft_points, y, j_first, j_last, d + kFine);
+    d += std::clamp(0.5F * (pm - pp) / (kFine * curvature), -kFine, kFine);
   }
   return std::clamp(d, -0.5F, 0.5F);
 }

@@ -8,11 +8,12 @@
 /// bin, more than one only while a step moves by its whole reach, then a fine
 /// one) towards the maximum of the windowed periodogram interpolated from
 /// +-kRangeTaps range bins at the peak's (interpolated) Doppler frequency. Other windows and
-/// zero-padded spectra: Gaussian (log-parabolic) fit on the power map. Bins 0
-/// and 1 carry the per-chirp DC removal and are left out of the range
-/// spectrum (a peak at bin 1 or 2 uses an exact two-point ratio instead):
-/// below about 3 m (bin 4) the range is biased by up to 2.4 cm (measured from
-/// 1.5 m).
+/// zero-padded spectra: Gaussian (log-parabolic) fit on the power map. The
+/// range spectrum is interpolated from every kept bin within kRangeTaps, bins 0
+/// and 1 (the per-chirp DC removal) too: leaving one out biases the peak by
+/// about its amplitude over its distance. A peak at bin 1 or 2 uses the exact
+/// two-point ratio of bins 2 and 3 instead, the nearest the DC removal leaves
+/// as they are (host test DetectorAccuracy.NearRangeBiasAgainstAFloatReference).
 
 #include <cstddef>
 #include <cstdint>
@@ -37,9 +38,8 @@ inline constexpr std::int32_t kDopplerTaps = 2;  ///< Doppler cells each side us
 /// more while a step moves by its whole reach (range_offset()).
 inline constexpr unsigned kMaxCoarseRangeSteps = 4;
 /// More than one coarse step only with at least this many range taps usable
-/// below the peak (bins 0 and 1 are left out: from bin 5 up). Nearer, the
-/// truncated interpolation is biased by other echoes within kRangeTaps bins
-/// (up to 0.27 bin in the public recording f763d0d2 at 2.2 m).
+/// below the peak (from bin 3 up with min_range_m below one bin); with fewer,
+/// the interpolation truncated at the first kept bin is the less sure.
 inline constexpr std::int32_t kMinRefinementTaps = 3;
 
 /// The Doppler stage's output and the phases Detector::init computed.
@@ -70,7 +70,9 @@ struct SpectrumView {
                                    const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m) noexcept;
 
 /// Range offset in [-0.5, 0.5] of the hit at kept bin b (1..range_bins - 2),
-/// Doppler bin m, whose Doppler offset is `doppler_offset`.
+/// Doppler bin m, whose Doppler offset is `doppler_offset`; a hit at bin 1 or 2
+/// anywhere between bins 0.5 and 2.5 (offsets -1.5..1.5: the per-chirp DC
+/// removal can move the power's maximum to the other of the two).
 [[nodiscard]] float range_offset(const DetectorConfig& config, const DetectorGeometry& geometry,
                                  const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m,
                                  float doppler_offset) noexcept;

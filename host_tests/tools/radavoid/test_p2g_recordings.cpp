@@ -183,18 +183,24 @@ TEST(PublicRecordings, TheMainEchoOfEachAtItsRange) {
 
 // f763d0d2, the one frame that does not saturate: four static echoes of
 // about equal power (2.20, 3.56, 4.68, 6.56 m in the float analysis, the first
-// 37.7 dB over the median of the summed range profile); the one at 2.20 m found.
+// 37.7 dB over the median of the summed range profile); the one at 2.20 m found
+// within the main echoes' 5 cm.
 TEST(PublicRecordings, TheUnsaturatedFramesEchoAt2_20Found) {
   SKIP_WITHOUT_RECORDINGS();
   const Recording& r = kRecordings[3];
   const auto frames = replayed(r);
   ASSERT_EQ(frames.size(), r.frames) << "no detection at all in " << r.commit;
-  bool found = false;
+  const Row* nearest = nullptr;
   for (const Row& row : frames.begin()->second) {
-    found =
-        found || (std::fabs(row.range_m - r.main_echo_m) < kSecondaryTolerance_m && std::fabs(row.velocity_mps) < 0.2F);
+    if (std::fabs(row.velocity_mps) < 0.2F &&
+        (nearest == nullptr || std::fabs(row.range_m - r.main_echo_m) < std::fabs(nearest->range_m - r.main_echo_m)))
+      nearest = &row;
   }
-  EXPECT_TRUE(found) << "no static detection within 0.10 m of 2.20 m in " << r.commit;
+  ASSERT_NE(nearest, nullptr) << "no static detection in " << r.commit;
+  std::printf("%s: the static detection nearest %.2f m at %.3f m\n", r.commit, static_cast<double>(r.main_echo_m),
+              static_cast<double>(nearest->range_m));
+  // A main echo: the 5 cm (the float analysis gives 2.22 m, Hann, zero padding).
+  EXPECT_NEAR(nearest->range_m, r.main_echo_m, kMainTolerance_m) << r.commit;
 }
 
 TEST(PublicRecordings, TheSecondaryStaticEchoesOfCb2db2ddFound) {
