@@ -160,6 +160,7 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
     repeatable::sincosf(a, sin_a, cos_a);
     doppler_tap_phase_[l + kDopplerTaps] = {cos_a, sin_a};
   }
+  design_leakage_guard(config, geom_, leakage_guard_);
   counters_ = {};
   ready_ = true;
   return DetectorStatus::kOk;
@@ -287,6 +288,7 @@ DetectorStatus Detector::process(const FrameView& frame, DetectionList& out) noe
   out.saturated = saturated_;
   if (saturated_) ++counters_.saturated_frames;
   detect(out);
+  out.stats.leakage_dropped = apply_leakage_guard(config_, geom_, leakage_guard_, frame.codes.data(), map_.data(), out);
   ++counters_.frames_processed;
   return DetectorStatus::kOk;
 }

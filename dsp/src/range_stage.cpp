@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 
+#include "common/physics.hpp"
 #include "dsp/detector.hpp"
 #include "dsp/simd.hpp"
+#include "dsp/window.hpp"
 
 namespace radavoid::dsp {
 namespace {
@@ -217,6 +220,94 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) flat_top += count_flat_tops(config, codes, ch);
   }
   return {any, ored, clipped, flat_top};
+}
+
+// The leakage's remainder per unit chirp-mean power: a tone of the path's
+// beat (theta per sample), its chirp mean 1, minus that mean, windowed, at each
+// guarded bin; times the Doppler window's gain at Doppler 0 and +-1 (the same
+// on every chirp). At init() only: the C library's cos and sin are fine here.
+void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, LeakageGuard& guard) noexcept {
+  guard = {};
+  guard.enabled = config.leakage_range_m > 0.0F;
+  guard.margin = std::pow(10.0F, config.leakage_guard_db / 10.0F);
+  if (!guard.enabled) return;
+  const std::uint32_t n = config.samples_per_chirp;
+  const std::uint32_t chirps = config.chirps_per_frame;
+  const float slope_hz_per_s =
+      static_cast<float>(config.bandwidth_hz) / (static_cast<float>(config.chirp_time_us) * 1e-6F);
+  const float theta = 2.0F * kPi * 2.0F * config.leakage_range_m * slope_hz_per_s / kSpeedOfLight_mps /
+                      static_cast<float>(config.sample_rate_hz);
+  float mr = 0.0F;
+  float mi = 0.0F;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    mr += std::cos(theta * static_cast<float>(k));
+    mi += std::sin(theta * static_cast<float>(k));
+  }
+  mr /= static_cast<float>(n);
+  mi /= static_cast<float>(n);
+  const float mean2 = mr * mr + mi * mi;  // > 0.5 for a path up to 0.3 m
+  float doppler_gain[3] = {};
+  for (std::uint32_t m = 0; m < 3; ++m) {
+    const float f = m == 0 ? 0.0F : (m == 1 ? 1.0F : -1.0F) / static_cast<float>(geom.doppler_fft_points);
+    float gr = 0.0F;
+    float gi = 0.0F;
+    for (std::uint32_t c = 0; c < chirps; ++c) {
+      const float w = window_value(config.doppler_window, c, chirps);
+      gr += w * std::cos(2.0F * kPi * f * static_cast<float>(c));
+      gi -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
+    }
+    doppler_gain[m] = gr * gr + gi * gi;
+  }
+  for (std::uint32_t b = 0; b < kLeakageGuardBins; ++b) {
+    float zr = 0.0F;
+    float zi = 0.0F;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const float w = window_value(config.range_window, k, n);
+      const float xr = std::cos(theta * static_cast<float>(k)) - mr;
+      const float xi = std::sin(theta * static_cast<float>(k)) - mi;
+      const float a = -2.0F * kPi * static_cast<float>(b * k) / static_cast<float>(geom.range_fft_points);
+      zr += w * (xr * std::cos(a) - xi * std::sin(a));
+      zi += w * (xr * std::sin(a) + xi * std::cos(a));
+    }
+    for (std::uint32_t m = 0; m < 3; ++m) {
+      guard.remainder[b][m] = (zr * zr + zi * zi) / mean2 * doppler_gain[m];
+    }
+  }
+}
+
+std::uint32_t apply_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, const LeakageGuard& guard,
+                                  const std::uint16_t* codes, const float* map, DetectionList& out) noexcept {
+  if (!guard.enabled) return 0;
+  const std::uint32_t dn = geom.doppler_fft_points;
+  float mean_power = -1.0F;  // read from the codes at the first detection in the leakage's cells
+  std::uint32_t kept = 0;
+  for (std::uint32_t i = 0; i < out.count; ++i) {
+    const Detection& d = out.items[i];
+    const std::uint32_t m = d.doppler_bin;
+    const std::uint32_t dop = m == 0U ? 0U : (m == 1U ? 1U : (m == dn - 1U ? 2U : 3U));
+    bool leakage = false;
+    if (d.range_bin < kLeakageGuardBins && dop < 3U) {
+      if (mean_power < 0.0F) {
+        // The last chirp's channel means minus mid-scale (the leakage is the
+        // same on every chirp), I and Q of each RX.
+        const std::uint32_t n = config.samples_per_chirp;
+        const std::uint16_t* chirp =
+            codes + static_cast<std::size_t>(config.chirps_per_frame - 1U) * n * kNumAdcChannels;
+        mean_power = 0.0F;
+        for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
+          const BlockScan s = scan_block(chirp + static_cast<std::size_t>(ch) * n, n);
+          const float mean = static_cast<float>(s.sum) / static_cast<float>(n) - 2048.0F;
+          mean_power += mean * mean;
+        }
+      }
+      const float p = map[static_cast<std::size_t>(d.range_bin - geom.first_bin) * dn + m];
+      leakage = p < guard.margin * mean_power * guard.remainder[d.range_bin][dop];
+    }
+    if (!leakage) out.items[kept++] = d;
+  }
+  const std::uint32_t dropped = out.count - kept;
+  out.count = static_cast<std::uint8_t>(kept);
+  return dropped;
 }
 
 }  // namespace radavoid::dsp

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <random>
 
@@ -134,27 +135,215 @@ TEST(DetectorAccuracy, At30And40dBWithinTwiceCramerRao) {
   }
 }
 
-// Near the radar the per-chirp DC removal distorts bins 0 and 1: the range
-// stays within 3 cm from 1.5 m (bin 2) at a high SNR (measured bias up to 2.4 cm).
-TEST(DetectorAccuracy, NearRangeBiasBounded) {
+// The peak of a plain float zero-padded DFT of the same codes (the yardstick):
+// per chirp and RX the mean removed, periodic Hann over the samples and over
+// the chirps, the chirps summed at Doppler bin `doppler_bin`, the two RX powers
+// added, the range spectrum evaluated every 1/64 bin from `from_bin` to
+// `to_bin` and its maximum refined by a parabola; in metres.
+double float_reference_range_m(const DetectorConfig& c, const std::vector<std::uint16_t>& codes, double from_bin,
+                               double to_bin, int doppler_bin) {
+  const std::size_t n = c.samples_per_chirp;
+  const std::size_t m = c.chirps_per_frame;
+  std::vector<std::complex<double>> z(2 * n);  // [rx][sample], summed over the chirps
+  for (std::size_t k = 0; k < m; ++k) {
+    const double wd = 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(k) / static_cast<double>(m));
+    const std::complex<double> dop = std::polar(wd, -2.0 * M_PI * doppler_bin * static_cast<double>(k) / m);
+    for (std::size_t rx = 0; rx < 2; ++rx) {
+      const std::uint16_t* ci = &codes[k * n * 4 + 2 * rx * n];
+      const std::uint16_t* cq = ci + n;
+      double mi = 0.0, mq = 0.0;
+      for (std::size_t s = 0; s < n; ++s) {
+        mi += ci[s];
+        mq += cq[s];
+      }
+      mi /= static_cast<double>(n);
+      mq /= static_cast<double>(n);
+      for (std::size_t s = 0; s < n; ++s) {
+        const double wr = 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(s) / static_cast<double>(n));
+        z[rx * n + s] += dop * wr * std::complex<double>(ci[s] - mi, cq[s] - mq);
+      }
+    }
+  }
+  auto power = [&](double bin) {
+    double p = 0.0;
+    for (std::size_t rx = 0; rx < 2; ++rx) {
+      std::complex<double> v{};
+      for (std::size_t s = 0; s < n; ++s) v += z[rx * n + s] * std::polar(1.0, -2.0 * M_PI * bin * s / n);
+      p += std::norm(v);
+    }
+    return p;
+  };
+  constexpr double kStep = 1.0 / 64.0;
+  double best = from_bin;
+  for (double f = from_bin; f <= to_bin; f += kStep) best = power(f) > power(best) ? f : best;
+  const double l = power(best - kStep), p0 = power(best), r = power(best + kStep);
+  const double den = l - 2.0 * p0 + r;
+  if (den < 0.0) best += 0.5 * kStep * (l - r) / den;
+  const double slope = c.bandwidth_hz / (c.chirp_time_us * 1e-6);
+  return best * c.sample_rate_hz / static_cast<double>(n) * 299792458.0 / (2.0 * slope);
+}
+
+// Near the radar: a point target swept from 0.8 to 3 m (bins 1.1 to 4), static
+// and moving, against the truth and against the float zero-padded DFT of the
+// same codes. The per-chirp DC removal reshapes bins 0 and 1 (the float
+// reference's own peak is pulled by up to 8 cm within 1.5 m); the detector
+// uses every kept bin in its interpolation from bin 3 up and the two-point
+// ratio of bins 2 and 3 nearer, and stays within 1.5 cm of the truth at a high
+// SNR (0.8 cm measured; before, bins 0 and 1 left out, 2.4 cm from 1.5 m and
+// 6 cm nearer).
+TEST(DetectorAccuracy, NearRangeBiasAgainstAFloatReference) {
   const DetectorConfig c{};
   Rig rig;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  const double bin_m = 299792458.0 / (2.0 * c.bandwidth_hz);
   std::mt19937 rng(21);
   DetectionList out;
-  double worst = 0.0;
-  for (double r = 1.5; r < 3.0; r += 0.07) {
-    Scene s;
-    s.noise_sigma_lsb = 2.0;
-    s.targets = {{r, 0.1, 1.0, 40.0}};
-    const auto codes = synth::make_frame(c, s, rng);
-    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
-    const Detection* d = nearest(out, r, 1.0, 0.3);
-    ASSERT_NE(d, nullptr) << r;
-    EXPECT_NEAR(d->range_m, r, 0.03) << r;
-    worst = std::max(worst, std::abs(d->range_m - r));
+  double worst = 0.0, worst_reference = 0.0, worst_from_2 = 0.0;
+  std::printf("range m | velocity | detector error cm | float zero-padded DFT error cm\n");
+  for (const double v : {0.0, 1.0}) {
+    for (double r = 0.8; r < 3.0; r += 0.04) {
+      Scene s;
+      s.noise_sigma_lsb = 2.0;
+      s.targets = {{r, 0.1, v, 40.0}};
+      const auto codes = synth::make_frame(c, s, rng);
+      ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+      const Detection* d = nearest(out, r, v, 0.3);
+      ASSERT_NE(d, nullptr) << r;
+      const int doppler_bin = d->doppler_bin;
+      const double ref = float_reference_range_m(c, codes, r / bin_m - 0.6, r / bin_m + 0.6, doppler_bin);
+      const double err = d->range_m - r;
+      std::printf("%.2f | %.0f | %+.2f | %+.2f\n", r, v, 100.0 * err, 100.0 * (ref - r));
+      EXPECT_NEAR(d->range_m, r, 0.015) << r << " m, " << v << " m/s";
+      worst = std::max(worst, std::abs(err));
+      worst_reference = std::max(worst_reference, std::abs(ref - r));
+      // From bin 2 on the DC removal leaves the float reference near the truth:
+      // the detector is that interpolation.
+      if (r >= 2.0 * bin_m) {
+        EXPECT_NEAR(d->range_m, ref, 0.01) << r << " m, " << v << " m/s";
+        worst_from_2 = std::max(worst_from_2, std::abs(d->range_m - ref));
+      }
+    }
   }
-  std::printf("near range (1.5..3 m) worst range error %.4f m\n", worst);
+  std::printf(
+      "near range (0.8..3 m) worst range error %.4f m (float zero-padded DFT %.4f m); from 1.5 m "
+      "detector against the float DFT %.4f m\n",
+      worst, worst_reference, worst_from_2);
+}
+
+// The TX-to-RX leakage (range_stage.hpp, LeakageGuard): a static echo at the
+// public recordings' bound of 0.25 m whose chirp means are f763d0d2's (about
+// 130 codes per RX), the board's noise (2.9 codes per channel), a target at
+// 6 m (60 codes). Without the guard the
+// remainder after the per-chirp mean is a static "object" in bin 1 (0.75 m);
+// with it that one is dropped and the target stays.
+synth::Scene leakage_scene(double leakage_range_m) {
+  Scene s;
+  s.noise_sigma_lsb = 2.9 * std::sqrt(2.0);
+  // Chirp mean = amplitude x |D(beat)|, D the mean of the tone over the chirp (0.83 at 0.25 m).
+  s.targets = {{leakage_range_m, 0.0, 0.0, 160.0}, {6.0, 0.2, 0.0, 60.0}};
+  return s;
+}
+
+// A detection in range bins 0..2 (nothing but the leakage lies within 2.2 m).
+bool near_detection(const DetectionList& list) {
+  for (std::size_t i = 0; i < list.count; ++i) {
+    if (list.items[i].range_bin <= 2U) return true;
+  }
+  return false;
+}
+
+TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
+  for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
+    DetectorConfig off{};
+    off.cfar_kind = kind;
+    off.leakage_range_m = 0.0F;  // no guard
+    DetectorConfig on = off;
+    on.leakage_range_m = 0.25F;
+    Rig rig_off, rig_on;
+    ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
+    ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
+    std::mt19937 rng(5);
+    int ghosts_off = 0, ghosts_on = 0, target_on = 0, dropped = 0;
+    constexpr int kFrames = 20;
+    for (int f = 0; f < kFrames; ++f) {
+      const auto codes = synth::make_frame(off, leakage_scene(0.25), rng);
+      DetectionList out;
+      ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
+      ghosts_off += near_detection(out) ? 1 : 0;
+      ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out), DetectorStatus::kOk);
+      ghosts_on += near_detection(out) ? 1 : 0;
+      target_on += nearest(out, 6.0, 0.0, 0.1) != nullptr ? 1 : 0;
+      dropped += static_cast<int>(out.stats.leakage_dropped);
+    }
+    std::printf(
+        "cfar %d: a detection in range bins 0..2 in %d of %d frames without the guard, %d with it "
+        "(%d dropped); the 6 m target in %d\n",
+        static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, dropped, target_on);
+    // The row scan reports the remainder in every frame; the CA scan, whose
+    // training cells here hold the remainder's own skirt, not in this scene
+    // (in the simulator's, with the I/Q imbalance, it does: sim_tests,
+    // LeakageGuard.*).
+    if (kind == CfarKind::kDopplerRow) {
+      EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
+      EXPECT_GE(dropped, kFrames - 1);
+    }
+    EXPECT_EQ(ghosts_on, 0);
+    EXPECT_EQ(target_on, kFrames);
+  }
+}
+
+// What the guard predicts is what the map holds: a leakage alone (no noise),
+// its remainder in bins 0..2 at zero Doppler against the guard's table times
+// the chirp means' power, the means computed here from the codes.
+TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
+  DetectorConfig c{};
+  Rig rig;
+  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  LeakageGuard guard;
+  design_leakage_guard(c, rig.detector.derived(), guard);
+  ASSERT_TRUE(guard.enabled);
+  Scene s;
+  s.targets = {{0.25, 0.0, 0.0, 160.0}};
+  std::mt19937 rng(1);
+  const auto codes = synth::make_frame(c, s, rng);
+  DetectionList out;
+  ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+  const std::size_t n = c.samples_per_chirp;
+  double mean_power = 0.0;
+  for (std::size_t ch = 0; ch < 4; ++ch) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) sum += codes[(c.chirps_per_frame - 1) * n * 4 + ch * n + k];
+    mean_power += std::pow(sum / n - 2048.0, 2);
+  }
+  const std::uint32_t dn = rig.detector.derived().doppler_fft_points;
+  for (std::uint32_t b = 0; b < 3; ++b) {
+    for (std::uint32_t m : {0U, 1U, dn - 1U}) {
+      const double got = rig.detector.power_map()[(b - rig.detector.derived().first_bin) * dn + m];
+      const double predicted = mean_power * guard.remainder[b][m == 0U ? 0 : (m == 1U ? 1 : 2)];
+      EXPECT_NEAR(10.0 * std::log10(got / predicted), 0.0, 0.5) << "bin " << b << " Doppler " << m;
+    }
+  }
+}
+
+// Real near obstacles stay: static objects from 0.5 to 1.4 m with the leakage
+// present, kAmplitude codes (a 0.3 m^2 object, f763d0d2's 227 codes at 2.2 m,
+// gives 560 codes at 1.4 m and more nearer).
+TEST(LeakageGuard, NearObjectsAboveTheLeakageStay) {
+  DetectorConfig c{};
+  Rig rig;
+  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  std::mt19937 rng(9);
+  constexpr double kAmplitude = 300.0;
+  for (double r = 0.5; r < 1.45; r += 0.1) {
+    Scene s = leakage_scene(0.25);
+    s.targets.push_back({r, -0.1, 0.0, kAmplitude});
+    const auto codes = synth::make_frame(c, s, rng);
+    DetectionList out;
+    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+    const Detection* d = nearest(out, r, 0.0, 0.1);
+    ASSERT_NE(d, nullptr) << r << " m";
+    EXPECT_EQ(out.stats.leakage_dropped, 0U) << r << " m";
+  }
 }
 
 // Noise only: false alarms per frame stay at the order of Pfa x cells under test.

@@ -23,6 +23,11 @@ inline constexpr std::size_t kMaxFrameCodes = kMaxChirpsPerFrame * kMaxSamplesPe
 // --- Detection, tracking ----------------------------------------------------
 /// Detections reported per frame (the tracker's input list).
 inline constexpr std::size_t kMaxDetections = 32;
+// --- Part "near" of issue 16: the TX-to-RX leakage guard (dsp/range_stage.hpp)
+/// Range bins from 0 whose zero-Doppler detections the leakage guard checks:
+/// the remainder of a 0.25 m path after the per-chirp mean is 12, 22, 11 and
+/// -4 dB over its chirp mean's power in bins 0..3 (Hann, 64 samples).
+inline constexpr std::size_t kLeakageGuardBins = 4;
 /// Tracks kept by the tracker (tentative and confirmed together).
 inline constexpr std::size_t kMaxTracks = 16;
 

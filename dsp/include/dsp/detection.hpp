@@ -32,6 +32,7 @@ struct FrameStats {
   std::uint32_t flat_top_samples = 0;
   std::uint32_t overflow_events = 0;     ///< fixed-point saturations in the kernels
   std::uint32_t detections_dropped = 0;  ///< detections beyond kMaxDetections (strongest kept)
+  std::uint32_t leakage_dropped = 0;     ///< near static detections under the leakage's remainder (range_stage.hpp)
 };
 
 struct DetectionList {

@@ -95,6 +95,9 @@ struct DetectorConfig {
   std::uint16_t flat_top_tolerance_codes = 4;     ///< flat_top_tolerance_codes
   float flat_top_min_share = 0.05F;               ///< flat_top_min_share: of one channel's samples, at one extreme
   std::uint16_t flat_top_min_swing_codes = 1024;  ///< flat_top_min_swing_codes: extreme minus the channel's mean
+  // TX-to-RX leakage guard (range_stage.hpp; part "near" of issue 16).
+  float leakage_range_m = 0.25F;  ///< leakage_range_m: the board's leakage path (bound), 0 = no guard
+  float leakage_guard_db = 6.0F;  ///< leakage_guard_db: margin over the leakage's remainder
 };
 
 enum class [[nodiscard]] DetectorStatus : std::uint8_t{
@@ -228,6 +231,7 @@ class Detector {
   std::uint32_t overflow_events_ = 0;  ///< saturations in this frame (FFTs cannot saturate; see fft.cpp)
   int clutter_shift_ = 0;
   bool saturated_ = false;  ///< this frame saturated: the strongest cell stands in for an empty CFAR list
+  LeakageGuard leakage_guard_{};  ///< designed at init() (range_stage.hpp)
 };
 
 }  // namespace radavoid::dsp

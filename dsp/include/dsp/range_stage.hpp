@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "common/capacities.hpp"
+#include "dsp/detection.hpp"
 #include "dsp/fft.hpp"
 
 namespace radavoid::dsp {
@@ -74,5 +75,35 @@ struct RangeStageResult {
 RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometry& geometry,
                              const RangeStageTables& tables, const std::uint16_t* codes, std::uint32_t* fft_buffer,
                              std::uint32_t* cube, std::int8_t (*chirp_exponent)[kNumRx]) noexcept;
+
+/// The TX-to-RX leakage guard (docs/method.md, "Leakage"). The leakage is a
+/// static echo at a path far below one range cell (the Position2Go's at most
+/// config.leakage_range_m = 0.25 m, bounded by the public recordings), the same
+/// on every chirp, so it dominates each channel's chirp mean. The per-chirp mean
+/// removal takes out its DC but leaves a remainder in the first range bins at
+/// zero Doppler (bin 1, 0.5..0.75 m, the strongest) that the CFAR reports as a
+/// static object. The remainder of a path of leakage_range_m per unit power
+/// of the chirp mean is known from the windows alone: remainder[bin][Doppler
+/// 0, +1, -1], in the power map's unit per code^2, designed at init().
+struct LeakageGuard {
+  float remainder[kLeakageGuardBins][3] = {};
+  float margin = 0.0F;   ///< 10^(leakage_guard_db / 10)
+  bool enabled = false;  ///< leakage_range_m > 0
+};
+void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
+
+/// Drops the detections in the leakage's cells (range bins below
+/// kLeakageGuardBins, Doppler bins 0 and +-1) whose cell power is below
+/// margin x the remainder predicted from the frame's own chirp means (its last
+/// chirp's I and Q means minus mid-scale, summed |mean|^2 over the RX; the
+/// channels' DC offsets and near echoes add to it, so the prediction is an
+/// upper bound): a near object stronger than the leakage stays, and one
+/// nearer than the path (its own mean then dominates) gives a remainder that
+/// grows faster with its range than the leakage's (0.4 m: 7.7 dB over a
+/// 0.25 m path's). The codes are read (one chirp) only when a detection lies
+/// in those cells. Returns the number dropped; `map` is the power map.
+std::uint32_t apply_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry,
+                                  const LeakageGuard& guard, const std::uint16_t* codes, const float* map,
+                                  DetectionList& out) noexcept;
 
 }  // namespace radavoid::dsp
