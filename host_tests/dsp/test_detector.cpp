@@ -279,10 +279,9 @@ TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
         "cfar %d: a detection in range bins 0..2 in %d of %d frames without the guard, %d with it "
         "(%d dropped); the 6 m target in %d\n",
         static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, dropped, target_on);
-    // The row scan reports the remainder in every frame; the CA scan, whose
-    // training cells here hold the remainder's own skirt, not in this scene
-    // (in the simulator's, with the I/Q imbalance, it does: sim_tests,
-    // LeakageGuard.*).
+    // The row scan reports the remainder in every frame; the CA scan not in
+    // this scene (it did in the simulator's scenes: docs/simulation.md, the
+    // closed loop and the leakage's path).
     if (kind == CfarKind::kDopplerRow) {
       EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
       EXPECT_GE(dropped, kFrames - 1);
