@@ -91,13 +91,15 @@ struct ReceiverParams {
   /// mixer's reference path: antenna coupling, near reflections of the board's
   /// surroundings). Not resolvable in the recordings (0.75 m range cells); their
   /// near-range cell (0.19 m, zero Doppler, 46.3 dB over the map median in the
-  /// unsaturated frame) bounds it to 0.25 m or less: the default, so every
-  /// scenario and campaign meets the leakage a real board has. After the
-  /// per-chirp mean it leaves a remainder in the first range bins at zero
-  /// Doppler, which the detector's leakage guard (dsp/range_stage.hpp, key
-  /// leakage_range_m) keeps from being reported as a static object at about
-  /// 0.5 m (docs/simulation.md). 0 is a DC. At most 0.3 m.
-  double leakage_range_m = 0.25;
+  /// unsaturated frame) bounds it to 0.25 m or less, which the calibrated
+  /// profile uses (sim/recording_profile.hpp). Default 0, a DC: a longer path
+  /// leaves a remainder after the per-chirp mean in the first range bins at
+  /// zero Doppler; the detector's leakage guard (dsp/range_stage.hpp) keeps it
+  /// from being reported as an object, but the CA scan's training cells still
+  /// hold it and it masks echoes up to 5 bins away (docs/simulation.md: what
+  /// that does to the closed loop; the default takes 0.25 m once the remainder
+  /// is taken out of the map before the CFAR scan). At most 0.3 m.
+  double leakage_range_m = 0.0;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
