@@ -166,9 +166,9 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
     if (!(den > 0.0F)) return 0.0F;
     const float a = num / den;
     const float d = w == WindowKind::kHann ? (2.0F * a - 1.0F) / (1.0F + a) : -a / (1.0F - a);
-    // Between bins 0.5 and 2.5: the DC removal can put the power's maximum at
-    // bin 1 for an echo nearer bin 2, and the other way round.
-    return std::clamp(d, -1.5F, 0.5F) + static_cast<float>(k) - static_cast<float>(b);
+    // Within the peak's own cell: an extended echo (a wall) is no one tone,
+    // and the ratio must not carry it a bin away.
+    return std::clamp(d + static_cast<float>(k) - static_cast<float>(b), -0.5F, 0.5F);
   }
   CellValue lo[kNumRx];
   CellValue mid[kNumRx];

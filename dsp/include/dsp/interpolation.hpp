@@ -70,9 +70,7 @@ struct SpectrumView {
                                    const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m) noexcept;
 
 /// Range offset in [-0.5, 0.5] of the hit at kept bin b (1..range_bins - 2),
-/// Doppler bin m, whose Doppler offset is `doppler_offset`; a hit at bin 1 or 2
-/// anywhere between bins 0.5 and 2.5 (offsets -1.5..1.5: the per-chirp DC
-/// removal can move the power's maximum to the other of the two).
+/// Doppler bin m, whose Doppler offset is `doppler_offset`.
 [[nodiscard]] float range_offset(const DetectorConfig& config, const DetectorGeometry& geometry,
                                  const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m,
                                  float doppler_offset) noexcept;
