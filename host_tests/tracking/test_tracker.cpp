@@ -727,6 +727,93 @@ TEST(Tracker, CoastingConfirmedTrackPassingOutOfTheViewIsPredictedWithTheEgoMoti
   EXPECT_GE(tr.counters().coasting_outside_fov, static_cast<std::uint32_t>(frames_kept_outside));
 }
 
+// --- Movers (Doppler over ground) -------------------------------------------
+
+TEST(Tracker, AWalkerOnACollisionCourseFromBeyondTheViewIsTrackedThereAStaticPoleThereIsNot) {
+  // The vehicle flies along x at 0.5 m/s (ego known). A walker closes in at
+  // 1.2 m/s relative on a collision course from -78 deg: its bearing stays at
+  // -78 deg, beyond the 65 degree view, until it is beside the vehicle (the
+  // people set's late walkers). Its radial velocity over ground, -1.2 + 0.5
+  // cos 78 deg = -1.10 m/s, is a mover's (its velocity across the line of
+  // sight starts at 0 over ground and converges in 0.5 s). A static pole at
+  // +78 deg, 5 m, has a radial velocity over ground of 0: no track out there.
+  // Noise-free.
+  Tracker tr = make();
+  TrackList out;
+  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+  const float bw = -78.0F * 0.0174533F;
+  const float cw = std::cos(bw), sw = std::sin(bw);
+  const float px0 = 5.0F * std::cos(-bw), py = 5.0F * std::sin(-bw);
+  int first_confirmed = -1;
+  for (int f = 0; f < 40; ++f) {
+    const float t = 0.05F * static_cast<float>(f);
+    dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, 4.0F - 1.2F * t, bw, -1.2F);
+    const float px = px0 - 0.5F * t;
+    const float rp = std::hypot(px, py);
+    l.items[1] = l.items[0];
+    l.items[1].range_m = rp;
+    l.items[1].bearing_rad = std::atan2(py, px);
+    l.items[1].radial_velocity_mps = -0.5F * px / rp;
+    l.count = 2;
+    ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+    for (std::uint8_t i = 0; i < out.count; ++i) {
+      const Track& k = out.items[i];
+      ASSERT_LT(k.y_m, 0.0F) << "a track on the static pole beyond the view, frame " << f;
+      if (k.state != TrackState::kConfirmed) continue;
+      if (first_confirmed < 0) first_confirmed = f;
+      const float r = 4.0F - 1.2F * t;
+      EXPECT_NEAR(k.x_m, r * cw, 0.1F) << "frame " << f;
+      EXPECT_NEAR(k.y_m, r * sw, 0.1F) << "frame " << f;
+      // Over ground: v_ego + the relative velocity -1.2 u.
+      if (f < 10) continue;
+      EXPECT_NEAR(k.vx_abs_mps, 0.5F - 1.2F * cw, 0.3F) << "frame " << f;
+      EXPECT_NEAR(k.vy_abs_mps, -1.2F * sw, 0.3F) << "frame " << f;
+    }
+  }
+  std::printf("walker at -78 deg: confirmed at frame %d; %u wide births\n", first_confirmed,
+              tr.counters().births_mover_wide);
+  ASSERT_GE(first_confirmed, 0) << "the walker beyond the view was never tracked";
+  EXPECT_LE(first_confirmed, 10);  // within 0.5 s, 3.4 m away
+  EXPECT_EQ(tr.counters().births_mover_wide, 1U);
+}
+
+TEST(Tracker, AReturnWithAMoversDopplerIsConfirmedSoonerThanAStaticOneAtTheSamePlace) {
+  // The vehicle flies along x at 0.5 m/s. At 2.5 m and 50 deg: once a walker
+  // crossing to the right at 1 m/s over ground (radial velocity over ground
+  // -0.77 m/s), once a static pole (0). Noise-free, the same geometry for
+  // both in the first frames: only the Doppler differs. The walker's track is
+  // confirmed after mover_confirm_hits detections at mover_confirm_cov_ratio,
+  // the pole's no sooner than before (confirm_cov_ratio).
+  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+  TrackerConfig c{};
+  c.mover_confirm_cov_ratio = 0.6F;  // on (off by default: equal to confirm_cov_ratio)
+  const auto frames_to_confirm = [&ego, &c](float walker_vy_mps) {
+    Tracker tr = make(c);
+    TrackList out;
+    const float b0 = 50.0F * 0.0174533F;
+    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
+    for (int f = 0; f < 40; ++f) {
+      const float r = std::hypot(x, y);
+      // Relative velocity (-0.5, vy): its radial part.
+      const float vr = (-0.5F * x + walker_vy_mps * y) / r;
+      EXPECT_EQ(
+          tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, std::atan2(y, x), vr), ego, out),
+          TrackerStatus::kOk);
+      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f;
+      x -= 0.5F * 0.05F;
+      y += walker_vy_mps * 0.05F;
+    }
+    return -1;
+  };
+  const int walker = frames_to_confirm(-1.0F);
+  const int pole = frames_to_confirm(0.0F);
+  std::printf("confirmed at frame: walker %d, static pole %d\n", walker, pole);
+  ASSERT_GE(walker, 0);
+  ASSERT_GE(pole, 0);
+  EXPECT_EQ(walker, TrackerConfig{}.mover_confirm_hits - 1);  // the birth and two updates
+  EXPECT_GE(pole, walker + 3);
+}
+
 TEST(Tracker, InvalidConfigurationIsRefusedAndProcessReportsIt) {
   Tracker tr;
   TrackList out;

@@ -13,6 +13,13 @@ namespace {
 
 constexpr float kPi = 3.14159265358979F;
 constexpr float kInf = std::numeric_limits<float>::infinity();
+/// A mover's radial velocity over ground lies beyond this many sigmas of its noise (with the absolute
+/// floor mover_min_radial_speed_mps): 1.5 lets a walker's 0.5 m/s pass at the reference SNR (sigma
+/// 0.27 m/s with the own velocity's), while a static return passes once in 7 frames and its track's
+/// filtered estimate (confirmation needs mover_confirm_hits in a row) far more rarely.
+constexpr float kMoverSigmasSq = 1.5F * 1.5F;
+/// Consecutive missed frames a mover's track outside the view survives.
+constexpr std::uint32_t kWideViewMaxMisses = 1U;
 
 void bump(std::uint32_t& counter) noexcept {
   if (counter != std::numeric_limits<std::uint32_t>::max()) ++counter;
@@ -64,6 +71,39 @@ std::uint16_t Tracker::next_id() noexcept {
 bool Tracker::in_fov(float range_m, float bearing_rad) const noexcept {
   return range_m >= config_.min_range_m && range_m <= config_.max_range_m &&
          std::fabs(bearing_rad) <= config_.fov_half_angle_rad;
+}
+
+bool Tracker::in_mover_fov(float range_m, float bearing_rad) const noexcept {
+  const float half = config_.mover_fov_half_angle_rad > config_.fov_half_angle_rad ? config_.mover_fov_half_angle_rad
+                                                                                   : config_.fov_half_angle_rad;
+  return range_m >= config_.min_range_m && range_m <= config_.max_range_m && std::fabs(bearing_rad) <= half;
+}
+
+bool Tracker::mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float radial_var) const noexcept {
+  if (!ego.valid) return false;
+  // v_r = u . (v_abs - v_ego): the radial velocity over ground is u . v_abs = v_r + u . v_ego.
+  float c = 1.0F;
+  float s = 0.0F;
+  repeatable::sincosf(d.bearing_rad, s, c);
+  const float g = d.radial_velocity_mps + c * ego.vx_mps + s * ego.vy_mps;
+  const float g2 = g * g;
+  const float min2 = config_.mover_min_radial_speed_mps * config_.mover_min_radial_speed_mps;
+  return g2 >= min2 && g2 > kMoverSigmasSq * radial_var;
+}
+
+bool Tracker::mover_state(const Slot& t) const noexcept {
+  if (!frame_ego_known_) return false;
+  // The track's radial velocity over ground, u . v_abs, and its variance u^T P_v u: filtered over the
+  // track's detections, so one noisy Doppler neither makes nor unmakes a mover.
+  const float r = std::sqrt(t.x(0) * t.x(0) + t.x(1) * t.x(1));
+  if (!(r > 0.0F)) return false;
+  const float c = t.x(0) / r;
+  const float s = t.x(1) / r;
+  const float g = c * t.x(2) + s * t.x(3);
+  const float var = c * c * t.P(2, 2) + 2.0F * c * s * t.P(2, 3) + s * s * t.P(3, 3);
+  const float g2 = g * g;
+  const float min2 = config_.mover_min_radial_speed_mps * config_.mover_min_radial_speed_mps;
+  return g2 >= min2 && g2 > kMoverSigmasSq * var;
 }
 
 MeasurementMatrix Tracker::measurement_noise(const dsp::Detection& d, float& noise_scale) const noexcept {
@@ -161,6 +201,7 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
     used = {};
   }
   used.valid = ego_known;
+  frame_ego_known_ = ego_known;
   float sigma = config_.unknown_ego_velocity_sigma_mps;
   if (ego_known) sigma = ego.velocity_sigma_mps > 0.0F ? ego.velocity_sigma_mps : config_.ego_velocity_sigma_mps;
   frame_ego_var_ = sigma * sigma;
@@ -218,7 +259,10 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
   }
   manage();
   for (std::uint8_t j = 0; j < det_count_; ++j) {
-    if (det_used_[j] || !in_fov(dets_[j].range_m, dets_[j].bearing_rad)) continue;
+    if (det_used_[j]) continue;
+    // Outside the view only a mover's detection, inside the movers' view, starts a track.
+    const bool wide = !in_fov(dets_[j].range_m, dets_[j].bearing_rad);
+    if (wide && !(det_mover_[j] && in_mover_fov(dets_[j].range_m, dets_[j].bearing_rad))) continue;
     if (det_on_ridge_[j]) {
       bump(counters_.births_on_ridge);
       continue;
@@ -227,6 +271,7 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
       bump(counters_.births_weak);
       continue;
     }
+    if (wide && count_ < kMaxTracks) bump(counters_.births_mover_wide);
     birth(j, used);
   }
 
@@ -269,6 +314,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
   for (std::uint8_t j = 0; j < det_count_; ++j) {
     z[j] << dets_[j].range_m, dets_[j].bearing_rad, dets_[j].radial_velocity_mps;
     R[j] = measurement_noise(dets_[j], scale[j]);
+    det_mover_[j] = mover_doppler(dets_[j], ego, R[j](2, 2));
   }
 
   // Cost matrix (docs/method.md section 3): association block, then the
@@ -322,6 +368,9 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       }
     }
     s.misses = hit ? 0U : s.misses + 1U;
+    if (hit) {
+      s.mover_hits = mover_state(s) ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U) : 0U;
+    }
   }
 }
 
@@ -341,10 +390,19 @@ void Tracker::manage() noexcept {
     const float pos_trace = s.P(0, 0) + s.P(1, 1);
     const float meas_trace = measurement_pos_trace(s, range, bearing);
     const bool coast = config_.coast_outside_fov && s.state == TrackState::kConfirmed && range <= config_.max_range_m;
-    if (!in_fov(range, bearing) && !coast) {
+    // A mover's track lives in the movers' wider view while its detections come (one missed frame
+    // allowed): out there it is seen, not coasted (coast_outside_fov is that, and off by default).
+    const bool view =
+        in_fov(range, bearing) || (s.mover_hits > 0U && s.misses <= kWideViewMaxMisses && in_mover_fov(range, bearing));
+    // Doppler-gated confirmation: a run of mover hits is evidence no static clutter gives.
+    const float confirm_ratio =
+        s.mover_hits >= config_.mover_confirm_hits && config_.mover_confirm_cov_ratio > config_.confirm_cov_ratio
+            ? config_.mover_confirm_cov_ratio
+            : config_.confirm_cov_ratio;
+    if (!view && !coast) {
       bump(counters_.deaths_fov);
       keep[i] = false;
-    } else if (!in_fov(range, bearing)) {
+    } else if (!view) {
       // Unobservable, not gone: predicted until its covariance says otherwise.
       if (pos_trace > delete_trace) {
         bump(counters_.deaths_covariance);
@@ -356,9 +414,10 @@ void Tracker::manage() noexcept {
                (s.state == TrackState::kTentative && pos_trace > config_.tentative_delete_cov_ratio * meas_trace)) {
       bump(counters_.deaths_covariance);
       keep[i] = false;
-    } else if (s.state == TrackState::kTentative && pos_trace <= config_.confirm_cov_ratio * meas_trace) {
+    } else if (s.state == TrackState::kTentative && pos_trace <= confirm_ratio * meas_trace) {
       s.state = TrackState::kConfirmed;
       bump(counters_.confirmations);
+      if (pos_trace > config_.confirm_cov_ratio * meas_trace) bump(counters_.confirmations_mover);
     }
   }
   // Duplicates: two tracks whose positions and radial velocities agree
@@ -420,6 +479,7 @@ void Tracker::birth(std::uint8_t det, const EgoMotion& ego) noexcept {
   t = Slot{};
   t.id = next_id();
   t.noise_scale = scale;
+  t.mover_hits = det_mover_[det] ? 1U : 0U;
   t.x(0) = r * c;
   t.x(1) = r * s;
   // Only the radial part of the object's own velocity is measured:

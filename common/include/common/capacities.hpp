@@ -71,7 +71,7 @@ inline constexpr std::size_t kMaxFcBoxes = 152;
 
 // --- Log stream -------------------------------------------------------------
 /// Health counters in one health record.
-inline constexpr std::size_t kMaxHealthCounters = 40;
+inline constexpr std::size_t kMaxHealthCounters = 44;
 /// Characters of one event message (handshake result, fault reason, ...).
 inline constexpr std::size_t kMaxLogEventChars = 120;
 
@@ -128,7 +128,7 @@ static_assert(kAcquisitionFrameCodes <= kMaxFrameCodes);
 inline constexpr std::size_t kMaxHostCommandChars = 200;
 /// Longest reply text to the host (the health reply is the longest: every
 /// health counter with a 10-digit value; host_commands.cpp checks it fits).
-inline constexpr std::size_t kMaxHostReplyChars = 1000;
+inline constexpr std::size_t kMaxHostReplyChars = 1100;
 /// Bytes taken from the host-link port per main-loop turn (a command frame
 /// is at most about 210 bytes; the rest waits in the port's receive buffer).
 inline constexpr std::size_t kHostRxBytesPerStep = 256;

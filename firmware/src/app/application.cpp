@@ -123,7 +123,13 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
     }
   }
   if (near) r.faults &= static_cast<std::uint8_t>(~msp::kFaultStageError);
+  const std::uint32_t extent_before = tracker_.counters().extent_cells_skipped;
+  const std::uint32_t ridge_before = tracker_.counters().births_on_ridge;
   const tracking::TrackerStatus ts = tracker_.process(r.detections, motion.ego, r.tracks);
+  // Part "movers": the tracker's counters in the health table, as this frame's increments.
+  const tracking::TrackerCounters& tc = tracker_.counters();
+  health_.tracker_extent_cells += tc.extent_cells_skipped - extent_before;
+  health_.tracker_births_on_ridge += tc.births_on_ridge - ridge_before;
   if (ts == tracking::TrackerStatus::kNotInitialised || ts == tracking::TrackerStatus::kBadTimestep) stage_error(r);
   if (!guard_.tracks(r.tracks)) nonfinite(r);
   const tracking::WorldInput world_in{motion.ego, motion.dt_s, accepted, near, near_range_m};

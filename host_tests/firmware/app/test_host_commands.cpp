@@ -374,6 +374,9 @@ std::string expected_health_text(const Rig& r, std::uint32_t commands_ahead) {
   pair("saves", h.saves);
   pair("gain_changes", h.gain_changes);
   pair("saturated", h.saturated_frames);  // part "sat" of issue 16
+  // Part "movers" of issue 17.
+  pair("extent_cells_skipped", h.tracker_extent_cells);
+  pair("births_on_ridge", h.tracker_births_on_ridge);
   pair("recording", r.app->recording() ? 1U : 0U);
   return s + "stream=" + stream_text(r.app->link().telemetry().stream) +
          " config=" + source_text(r.app->config_source());

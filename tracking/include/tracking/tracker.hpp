@@ -105,6 +105,35 @@ struct TrackerConfig {
   /// [tracker.birth_min_snr_db]
   float birth_min_snr_db = 0.0F;
 
+  // --- Movers: returns whose Doppler says they move over ground ------------
+  /// A detection is a mover's when the ego motion is known and its radial
+  /// velocity over ground, g = v_r + u . v_ego (u the line of sight), is at
+  /// least this and beyond 1.5 sigma of its noise (the radial-velocity and
+  /// own-velocity variances); a track is a mover's when the same test on its
+  /// filtered state (u . v_abs, u^T P_v u) passes. Ego unknown: nothing is.
+  /// [tracker.mover_min_radial_speed_mps]
+  float mover_min_radial_speed_mps = 0.4F;
+  /// The view of movers, rad (at least fov_half_angle_rad; equal: off). A
+  /// walker on a collision course from the side keeps its bearing, often
+  /// beyond the 65 degree view until it is within a metre, while the
+  /// antenna's wide beam still shows it: outside the view but inside this
+  /// angle a mover's detection may start a track, and a mover's track lives
+  /// there while its detections come (one missed frame allowed; no
+  /// coasting). Static returns keep the view; below fov_half_angle_rad it is
+  /// the view. [tracker.mover_fov_half_angle_rad]
+  float mover_fov_half_angle_rad = 1.48F;
+  /// A tentative track that was a mover's after each of its last
+  /// mover_confirm_hits hits is confirmed at this looser ratio when it is
+  /// above confirm_cov_ratio (0.6: a walker 2.5 m away at 50 deg in 3 frames
+  /// instead of 9; static clutter keeps confirm_cov_ratio). Off by default
+  /// (equal to confirm_cov_ratio): a slow walker's track confirmed that early
+  /// carries too little velocity for the world model's static test (a 0.6 m/s
+  /// walker on a collision course decided static in 13 of 61 frames).
+  /// [tracker.mover_confirm_cov_ratio]
+  float mover_confirm_cov_ratio = 0.3F;
+  /// Consecutive mover hits a tentative track needs for mover_confirm_cov_ratio.
+  std::uint8_t mover_confirm_hits = 3;
+
   // --- Ego-motion ----------------------------------------------------------
   /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]
   float ego_velocity_sigma_mps = 0.1F;
@@ -146,6 +175,8 @@ struct TrackerCounters {
   std::uint32_t births_weak = 0;          ///< unassigned detections below birth_min_snr_db: no birth
   std::uint32_t births_on_ridge = 0;      ///< unassigned peaks next to an extent cell: no birth
   std::uint32_t confirmations = 0;
+  std::uint32_t confirmations_mover = 0;  ///< of which by the mover rule (mover_confirm_cov_ratio)
+  std::uint32_t births_mover_wide = 0;    ///< births of a mover's detection outside the view (mover_fov_half_angle_rad)
   std::uint32_t deaths_covariance = 0;
   std::uint32_t deaths_fov = 0;
   std::uint32_t coasting_outside_fov = 0;  ///< track-frames of confirmed tracks kept outside the view
@@ -173,6 +204,9 @@ class Tracker {
     std::uint32_t age_frames = 0;
     std::uint32_t misses = 0;
     float noise_scale = 1.0F;  ///< SNR variance scale of the last associated detection
+    /// Consecutive associated detections after which the track's radial velocity over ground said mover
+    /// (mover_state; 0: the last one said static); misses keep it.
+    std::uint8_t mover_hits = 0;
   };
   [[nodiscard]] const Slot& slot(std::uint8_t i) const noexcept { return slots_[i]; }
 
@@ -188,6 +222,12 @@ class Tracker {
                                              float predicted_bearing_rad) const noexcept;
   [[nodiscard]] float measurement_pos_trace(const Slot& s, float range_m, float bearing_rad) const noexcept;
   [[nodiscard]] bool in_fov(float range_m, float bearing_rad) const noexcept;
+  /// The view of a mover's track or detection (mover_fov_half_angle_rad).
+  [[nodiscard]] bool in_mover_fov(float range_m, float bearing_rad) const noexcept;
+  /// Whether a detection's Doppler says it moves over ground (mover_min_radial_speed_mps).
+  [[nodiscard]] bool mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float radial_var) const noexcept;
+  /// The same test on a track's filtered state: its radial velocity over ground and that velocity's variance.
+  [[nodiscard]] bool mover_state(const Slot& t) const noexcept;
   [[nodiscard]] std::uint16_t next_id() noexcept;
   void clear_tracks() noexcept;
 
@@ -199,7 +239,8 @@ class Tracker {
   EgoMotion last_ego_{};  ///< ego motion of the last processed frame (for rejected frames' output)
   bool last_ego_known_ = false;
   float last_ego_var_ = 0.0F;
-  float frame_ego_var_ = 0.0F;  ///< ego velocity variance of the current frame, m^2/s^2 per axis
+  float frame_ego_var_ = 0.0F;
+  bool frame_ego_known_ = false;  ///< ego velocity variance of the current frame, m^2/s^2 per axis
   std::uint8_t count_ = 0;
   std::array<Slot, kMaxTracks> slots_{};
   TrackerCounters counters_{};
@@ -209,6 +250,7 @@ class Tracker {
   std::uint8_t det_count_ = 0;
   std::array<bool, kMaxDetections> det_used_{};      ///< assigned, or inside some track's gate
   std::array<bool, kMaxDetections> det_on_ridge_{};  ///< next to an extent cell: no birth
+  std::array<bool, kMaxDetections> det_mover_{};     ///< Doppler of a mover (mover_doppler)
   AssignmentSolver::CostMatrix cost_{};
   AssignmentSolver::RowAssignment assignment_{};
   AssignmentSolver solver_{};

@@ -60,6 +60,12 @@ inline constexpr TrackerKey kTrackerKeys[] = {
                     "a longer frame gap resets the tracker, s"),
     keys::float_key("tracker.birth_min_snr_db", &TrackerConfig::birth_min_snr_db, 0.0F, false, 60.0F, false,
                     "weakest detection that starts a track, dB"),
+    keys::float_key("tracker.mover_min_radial_speed_mps", &TrackerConfig::mover_min_radial_speed_mps, 0.0F, false,
+                    10.0F, false, "a mover's detection: radial speed over ground at least this, m/s"),
+    keys::float_key("tracker.mover_fov_half_angle_rad", &TrackerConfig::mover_fov_half_angle_rad, 0.0F, true,
+                    0.5F * kPi, false, "view of movers' births and tracks, rad (the view or more)"),
+    keys::float_key("tracker.mover_confirm_cov_ratio", &TrackerConfig::mover_confirm_cov_ratio, 0.0F, true, 1.0F, true,
+                    "confirmation of a track with mover hits: trace(P) / trace(R) below this"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
@@ -84,6 +90,7 @@ inline constexpr TrackerKey kTrackerLimits[] = {
     keys::float_key("tracker.max_ego_speed_mps", &TrackerConfig::max_ego_speed_mps, 0.0F, true, 300.0F, false, ""),
     keys::float_key("tracker.max_ego_yaw_rate_rps", &TrackerConfig::max_ego_yaw_rate_rps, 0.0F, true, 100.0F, false,
                     ""),
+    keys::integer_key("tracker.mover_confirm_hits", &TrackerConfig::mover_confirm_hits, 1, 100, ""),
 };
 
 }  // namespace radavoid::tracking

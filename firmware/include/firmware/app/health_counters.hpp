@@ -51,6 +51,10 @@ struct AppHealth {
   std::uint32_t gain_changes = 0;     ///< IF gain changes by the AGC (radar reconfigured)
   // Part "sat" of issue 16: saturation inside the ADC range.
   std::uint32_t saturated_frames = 0;  ///< frames with flat tops (the receiver chain saturated inside the ADC range)
+  // Part "movers" of issue 17: the tracker's counters (tracking::TrackerCounters), added up frame by frame
+  // (the tracker's own restart at every configuration).
+  std::uint32_t tracker_extent_cells = 0;     ///< Detection::extent cells: no track input (the world model's)
+  std::uint32_t tracker_births_on_ridge = 0;  ///< unassigned peaks next to an extent cell: no birth
 };
 
 /// Health counter ids in the log's health records (kHealthCounters[id - 1]).
@@ -94,6 +98,9 @@ enum HealthId : std::uint8_t {
   kHealthGainChanges,
   // Part "sat" of issue 16.
   kHealthSaturatedFrames,
+  // Part "movers" of issue 17.
+  kHealthTrackerExtentCells,
+  kHealthTrackerBirthsOnRidge,
 };
 
 /// One health counter: its id, its name and where its value lives (a member
@@ -171,11 +178,14 @@ inline constexpr HealthCounterInfo kHealthCounters[] = {
     {kHealthGainChanges, "gain_changes", &AppHealth::gain_changes},
     // Part "sat" of issue 16.
     {kHealthSaturatedFrames, "saturated", &AppHealth::saturated_frames},
+    // Part "movers" of issue 17: the tracker's.
+    {kHealthTrackerExtentCells, "extent_cells_skipped", &AppHealth::tracker_extent_cells},
+    {kHealthTrackerBirthsOnRidge, "births_on_ridge", &AppHealth::tracker_births_on_ridge},
 };
 inline constexpr std::size_t kHealthCounterCount = sizeof(kHealthCounters) / sizeof(kHealthCounters[0]);
 static_assert(kHealthCounterCount <= kMaxHealthCounters, "a health record holds every counter");
-static_assert(kHealthCounterCount == kHealthSaturatedFrames, "one entry per id");
-static_assert(sizeof(AppHealth) == 28 * sizeof(std::uint32_t),
+static_assert(kHealthCounterCount == kHealthTrackerBirthsOnRidge, "one entry per id");
+static_assert(sizeof(AppHealth) == 30 * sizeof(std::uint32_t),
               "a new AppHealth counter needs its kHealthCounters entry");
 inline constexpr bool health_ids_in_order() noexcept {
   for (std::size_t i = 0; i < kHealthCounterCount; ++i) {
