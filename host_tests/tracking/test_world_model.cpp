@@ -380,6 +380,141 @@ TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {
   }
 }
 
+// A flight past a flat wall at an angle, detections as the radar gives them:
+// only the wall's specular point (the foot of the perpendicular from the
+// vehicle, while it lies on the wall and in the view), with the radial
+// velocity of a static point there, through the tracker into the world
+// model. The point slides along the wall with the vehicle: over ground it
+// moves, yet it is no mover. Or a pole at the same place (its glint does
+// not slide). The vehicle flies +x at 1 m/s from the origin, no turn.
+struct WallPass {
+  int surface_decisions = 0;
+  int frames_seen = 0;     // frames with an object within 0.4 m of the true return
+  int frames_moving = 0;   // ... reported moving (over 0.1 m/s, or not static)
+  int frames_surface = 0;  // ... with the object decided a surface
+  int wall_points = 0;     // the last view's occupancy points within 0.12 m of the wall line
+  int stray_points = 0;    // ... farther from it
+  int holes = 0;           // sectors without a point between the first and the last on the wall
+};
+
+WallPass fly_past(bool wall, unsigned seed, bool surface_test = true) {
+  // The wall through (3, 0) along (-0.707, 0.707) (its normal at 45 deg to the
+  // flight: the specular point ahead-left, sliding at 0.71 m/s along it), 4 m
+  // long either side; the pole (0.25 m radius) at that line's foot from the start.
+  const double ax = 3.0, ay = 0.0, ex = -std::sqrt(0.5), ey = std::sqrt(0.5);
+  const double pole_x = 1.5, pole_y = 1.5;
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  WorldModelConfig wc;
+  wc.surface_test = surface_test;
+  EXPECT_EQ(world.init(wc), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  WallPass out;
+  const double v = 1.0;
+  for (int f = 0; f < 36; ++f) {  // 1.8 m flown: the return from 2.1 m to 0.9 m (wall)
+    const double t = 0.05 * (f + 1);
+    const double qx = v * t;
+    double px = 0.0, py = 0.0;
+    if (wall) {
+      const double s = (qx - ax) * ex + (0.0 - ay) * ey;  // the foot's place along the wall
+      px = ax + s * ex;
+      py = ay + s * ey;
+    } else {
+      const double d = std::hypot(pole_x - qx, pole_y);
+      px = pole_x - 0.25 * (pole_x - qx) / d;
+      py = pole_y - 0.25 * pole_y / d;
+    }
+    const double bx = px - qx, by = py;
+    const double r = std::hypot(bx, by);
+    const double b = std::atan2(by, bx);
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
+                          static_cast<float>(b + 0.035 * g(rng)),
+                          static_cast<float>(-v * std::cos(b) + 0.05 * g(rng)),
+                          30.0F,
+                          0,
+                          0,
+                          false};
+    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
+    (void)tracker.process(d, ego, tracks);
+    WorldInput in;
+    in.ego = ego;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    if (f < 20) continue;  // confirmed, and a window of 0.3 m across the line of sight flown (0.42 s)
+    for (std::uint8_t i = 0; i < view.count; ++i) {
+      const WorldObstacle& o = view.items[i];
+      if (o.kind != WorldObstacleKind::kObject ||
+          std::hypot(static_cast<double>(o.x_m) - bx, static_cast<double>(o.y_m) - by) > 0.4)
+        continue;
+      ++out.frames_seen;
+      out.frames_moving += (!o.is_static || std::hypot(o.vx_mps, o.vy_mps) > 0.1F) ? 1 : 0;
+    }
+    for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
+      const WorldModel::Object& o = world.object(k);
+      out.frames_surface += o.used && o.is_surface ? 1 : 0;
+    }
+  }
+  out.surface_decisions = static_cast<int>(world.counters().surface_decisions);
+  // The occupancy at the end (body = world shifted by the vehicle's x).
+  const double qx = v * 0.05 * 36;
+  bool on_wall[kWorldSectors] = {};
+  for (std::uint8_t i = 0; i < view.count; ++i) {
+    const WorldObstacle& o = view.items[i];
+    if (o.kind != WorldObstacleKind::kPoint) continue;
+    const double wx = static_cast<double>(o.x_m) + qx;
+    const double wy = static_cast<double>(o.y_m);
+    const double off = std::fabs((wx - ax) * ey - (wy - ay) * ex);
+    if (off < 0.12) {
+      ++out.wall_points;
+      on_wall[o.id - 0x8000U] = true;
+    } else {
+      ++out.stray_points;
+    }
+  }
+  // The wall's sectors (world bearings 0 to 90 deg seen from the end point) are 0..8: no wrap.
+  int first = -1, last = -1;
+  for (int k = 0; k < static_cast<int>(kWorldSectors); ++k) {
+    if (!on_wall[k]) continue;
+    if (first < 0) first = k;
+    last = k;
+  }
+  for (int k = first; k >= 0 && k <= last; ++k) out.holes += on_wall[k] ? 0 : 1;
+  return out;
+}
+
+TEST(WorldModel, AWallsSpecularPointSlidingAlongItIsASurfaceNotAMover) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const WallPass w = fly_past(true, seed);
+    EXPECT_GE(w.surface_decisions, 1) << seed;
+    ASSERT_GT(w.frames_seen, 12) << seed;
+    // Over ground the track moves at 0.71 m/s along the wall; reported, it stands.
+    EXPECT_EQ(w.frames_moving, 0) << seed;
+    EXPECT_GE(w.frames_surface, w.frames_seen) << seed;
+    // One continuous obstacle in the occupancy: the stretch of wall its
+    // specular point slid over (about 0.9 m at 0.9 to 1.5 m: 5 or more
+    // sectors of 10 deg), every sector between its ends occupied, on the wall.
+    EXPECT_GE(w.wall_points, 5) << seed;
+    EXPECT_EQ(w.holes, 0) << seed;
+    EXPECT_EQ(w.stray_points, 0) << seed;
+  }
+}
+
+TEST(WorldModel, APolesGlintPassedTheSameWayIsNoSurface) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const WallPass p = fly_past(false, seed);
+    EXPECT_EQ(p.surface_decisions, 0) << seed;
+    EXPECT_EQ(p.frames_surface, 0) << seed;
+    ASSERT_GT(p.frames_seen, 12) << seed;
+    EXPECT_EQ(p.frames_moving, 0) << seed;
+  }
+}
+
 TEST(WorldModel, BadInputIsRefusedAndCounted) {
   WorldModel w;
   WorldView v{};

@@ -104,6 +104,12 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     truth = std::make_unique<sim::TruthCsvWriter>(*truth_file);
     fc_port.record_tx(&sent_to_fc);
   }
+  // world.csv: the world model's view the planner was given, every frame (body frame).
+  std::unique_ptr<std::ofstream> world_file;
+  if (!dir.empty()) {
+    world_file = std::make_unique<std::ofstream>(dir + "/world.csv");
+    *world_file << "frame,t_s,kind,id,x_m,y_m,vx_mps,vy_mps,sigma_m,static,in_view\n";
+  }
   if (!dir.empty()) {
     // The configuration the firmware ran with (scenario values included), for
     // `radavoid replay --config DIR/config.cfg`.
@@ -160,6 +166,14 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
       writer->detections(r.detections);
       writer->tracks(r.detections.frame_sequence, r.tracks);
       writer->command(r.detections.frame_sequence, r.sent);
+      for (std::uint8_t i = 0; world_file && i < r.world.count; ++i) {
+        const tracking::WorldObstacle& o = r.world.items[i];
+        *world_file << r.detections.frame_sequence << ',' << static_cast<double>(r.world.timestamp_us) * 1e-6 << ','
+                    << (o.kind == tracking::WorldObstacleKind::kPoint ? "point" : "object") << ',' << o.id << ','
+                    << o.x_m << ',' << o.y_m << ',' << o.vx_mps << ',' << o.vy_mps << ','
+                    << position_sigma_m(o.pos_cov_m2) << ',' << (o.is_static ? 1 : 0) << ',' << (o.in_view ? 1 : 0)
+                    << '\n';
+      }
       if (map_frame && *map_frame == r.detections.frame_sequence && r.detector_status == dsp::DetectorStatus::kOk &&
           !write_rd_map_csv(dir + "/rdmap.csv", r.detections.frame_sequence, app.detector(), error)) {
         return false;

@@ -8,7 +8,6 @@
 
 namespace radavoid::tracking {
 namespace {
-
 constexpr float kTwoPi = 2.0F * kPi;
 /// Anchor weight cap: the static mean follows a slow drift of the dead reckoning.
 constexpr float kAnchorMaxN = 40.0F;
@@ -44,6 +43,36 @@ constexpr float kObjectExclusion_m = 0.6F;
 /// this are not taken for one surface (a 0.75 m cell along a wall at 68 deg
 /// incidence).
 constexpr float kMaxChainGap_m = 2.0F;
+
+/// The specular-point test (WorldModel::update_surface): a window closes
+/// once the vehicle or the track has moved this far across the line of sight
+/// (or after kSurfaceWindow_s: no decision), m.
+constexpr float kSurfaceWindow_m = 0.3F;
+constexpr float kSurfaceWindow_s = 4.0F;
+/// The share of the vehicle's motion across the line of sight the track
+/// follows: a specular point's is 1, a static point's 0 (a pole's glint: its
+/// radius over its range); the track's position sigma across the line of
+/// sight (about 5 cm at the ranges that matter) makes it +-0.25.
+constexpr float kFollowMin = 0.5F;
+constexpr float kFollowMax = 2.0F;
+/// Largest mean speed over ground along the line of sight of a specular point's track, m/s.
+constexpr float kSurfaceRadial_mps = 0.3F;
+/// Weight of one window's decision; the sum is capped at +-kSurfaceLlrCap.
+/// One window decides (a pole taken for a wall becomes a segment about its
+/// own width); a contrary one undoes it.
+constexpr float kSurfaceCredit = 2.5F;
+constexpr float kSurfaceLlrCap = 5.0F;
+/// The sum at or above which an object is a surface's specular point (below 0: not).
+constexpr float kSurfaceLlrThreshold = 2.5F;
+/// Gain of the plane's normal and offset per measurement.
+constexpr float kPlaneGain = 0.2F;
+/// A surface's segment reaches this far beyond the specular points seen, m: a
+/// flat reflector that gives a specular return is wider than that point (its
+/// Fresnel zone, about 0.1 m at 2 m). More (0.3 m) made the vehicle stop in
+/// front of a wall whose end it had seen (wall 58 -> 44 %, 100 trials).
+constexpr float kSurfaceMargin_m = 0.1F;
+/// Longest segment of one surface put into the occupancy, m.
+constexpr float kMaxSurfaceExtent_m = 6.0F;
 
 bool finite2(float a, float b) noexcept {
   return std::isfinite(a) && std::isfinite(b);
@@ -179,7 +208,7 @@ WorldModel::Object* WorldModel::continued_object(const bool (&followed)[kMaxWorl
 }
 
 void WorldModel::update_objects(const TrackList& tracks) noexcept {
-  for (auto& o : objects_) o.seen_now = false;
+  for (auto& o : objects_) o.seen_now = o.measured_now = false;
   const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
   // Objects a confirmed track of this frame follows (none of them can be continued by another track).
   bool followed[kMaxWorldObjects]{};
@@ -336,10 +365,136 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
     // A track the tracker only predicts, in view: the object may be gone.
     obj->unseen_in_view_s = t.misses == 0 || !in_view(wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;
+    if (t.misses == 0) {
+      obj->measured_now = true;
+      update_surface(*obj, wx, wy);
+    }
     if (obj->unseen_in_view_s > config_.in_view_grace_s) {
       ++counters_.objects_gone;
       *obj = {};
     }
+  }
+}
+
+void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
+  if (!config_.surface_test) return;
+  // A wall's specular point: the radar sees a flat surface at the foot of the
+  // perpendicular from the vehicle, so the track on it lies on the surface's
+  // plane, its line of sight is the plane's normal, and as the vehicle moves
+  // across the line of sight the point slides along the plane with it (its
+  // world bearing stays), where a static point stays put (its bearing turns).
+  // The range rate is a static point's either way. The test, over a window
+  // that closes once the vehicle or the track has moved kSurfaceWindow_m
+  // across the line of sight (at the window's start): the share of the
+  // vehicle's motion the track followed. A specular point follows all of it,
+  // a static point none (a pole's glint its radius over its range), a walker
+  // moves on its own.
+  const float dx = wx - px_;
+  const float dy = wy - py_;
+  const float r = std::sqrt(dx * dx + dy * dy);
+  if (!(r > 1e-3F)) return;
+  const float ux = dx / r;
+  const float uy = dy / r;
+  const auto restart = [&]() {
+    o.ref_x_m = wx;
+    o.ref_y_m = wy;
+    o.ref_own_x_m = px_;
+    o.ref_own_y_m = py_;
+    o.ref_s = t_s_;
+    o.radial_sum_mps = 0.0F;
+    o.radial_n = 0.0F;
+  };
+  if (!o.plane_known) {
+    o.normal_x = ux;
+    o.normal_y = uy;
+    o.plane_m = ux * wx + uy * wy;
+    o.extent_lo_m = o.extent_hi_m = -uy * wx + ux * wy;
+    o.plane_known = true;
+    restart();
+    return;
+  }
+  // A specular point has a static point's range rate: no speed over ground
+  // along the line of sight (a walker on a collision course keeps its bearing
+  // too, but closes faster than a static point would).
+  o.radial_sum_mps += std::fabs(o.vx_mps * ux + o.vy_mps * uy);
+  o.radial_n += 1.0F;
+  // Across the line of sight at the window's start.
+  const float rx = o.ref_x_m - o.ref_own_x_m;
+  const float ry = o.ref_y_m - o.ref_own_y_m;
+  const float rr = std::sqrt(rx * rx + ry * ry);
+  const float tx = rr > 1e-3F ? -ry / rr : -uy;
+  const float ty = rr > 1e-3F ? rx / rr : ux;
+  const float own_m = tx * (px_ - o.ref_own_x_m) + ty * (py_ - o.ref_own_y_m);
+  const float track_m = tx * (wx - o.ref_x_m) + ty * (wy - o.ref_y_m);
+  const bool own_moved = std::fabs(own_m) >= kSurfaceWindow_m;
+  const bool track_moved = std::fabs(track_m) >= 2.0F * kSurfaceWindow_m;
+  if (own_moved || track_moved || t_s_ - o.ref_s > kSurfaceWindow_s) {
+    float d = 0.0F;
+    if (own_moved) {
+      const float ratio = track_m / own_m;
+      const bool radial_static = o.radial_sum_mps <= kSurfaceRadial_mps * o.radial_n;
+      d = ratio > kFollowMin && ratio < kFollowMax && radial_static ? kSurfaceCredit : -kSurfaceCredit;
+    } else if (track_moved) {
+      d = -kSurfaceCredit;  // it moved on its own (twice the window: a wall's track is noisy across the line of sight)
+    }
+    const float llr = o.surface_llr + d;
+    o.surface_llr = llr > kSurfaceLlrCap ? kSurfaceLlrCap : (llr < -kSurfaceLlrCap ? -kSurfaceLlrCap : llr);
+    const bool was = o.is_surface;
+    if (o.surface_llr >= kSurfaceLlrThreshold) o.is_surface = true;
+    if (o.surface_llr < 0.0F) o.is_surface = false;
+    if (o.is_surface && !was) {
+      ++counters_.surface_decisions;
+      // The window's specular points were on it.
+      o.extent_lo_m = o.extent_hi_m = -o.normal_y * o.ref_x_m + o.normal_x * o.ref_y_m;
+    }
+    restart();
+  }
+  float nx = o.normal_x + kPlaneGain * (ux - o.normal_x);
+  float ny = o.normal_y + kPlaneGain * (uy - o.normal_y);
+  const float nn = std::sqrt(nx * nx + ny * ny);
+  if (nn > 1e-3F) {
+    o.normal_x = nx / nn;
+    o.normal_y = ny / nn;
+  }
+  o.plane_m += kPlaneGain * (o.normal_x * wx + o.normal_y * wy - o.plane_m);
+  const float along = -o.normal_y * wx + o.normal_x * wy;
+  if (!o.is_surface) {
+    o.extent_lo_m = o.extent_hi_m = along;  // the extent counts from the decision
+    return;
+  }
+  if (along < o.extent_lo_m) o.extent_lo_m = along;
+  if (along > o.extent_hi_m) o.extent_hi_m = along;
+  // A long surface followed: the end farther from the point now gives way.
+  if (o.extent_hi_m - o.extent_lo_m > kMaxSurfaceExtent_m) {
+    if (o.extent_hi_m - along > along - o.extent_lo_m) {
+      o.extent_hi_m = o.extent_lo_m + kMaxSurfaceExtent_m;
+    } else {
+      o.extent_lo_m = o.extent_hi_m - kMaxSurfaceExtent_m;
+    }
+  }
+}
+
+void WorldModel::fill_surfaces() noexcept {
+  // Each surface seen this frame: the segment of its plane the specular
+  // points covered, kSurfaceMargin_m beyond at each end, one point per
+  // sector it crosses (the nearest of the sector's, as a return would be).
+  for (const Object& o : objects_) {
+    if (!o.used || !o.is_surface || !o.measured_now) continue;
+    const float cx = o.normal_x * o.plane_m;
+    const float cy = o.normal_y * o.plane_m;
+    const float tx = -o.normal_y;
+    const float ty = o.normal_x;
+    const float lo = o.extent_lo_m - kSurfaceMargin_m;
+    const float hi = o.extent_hi_m + kSurfaceMargin_m;
+    const float ax = cx + lo * tx;
+    const float ay = cy + lo * ty;
+    const float bx = cx + hi * tx;
+    const float by = cy + hi * ty;
+    const auto range = [&](float x, float y) { return std::sqrt((x - px_) * (x - px_) + (y - py_) * (y - py_)); };
+    if (range(ax, ay) > config_.occupancy_max_range_m && range(bx, by) > config_.occupancy_max_range_m) continue;
+    add_return(ax, ay, range(ax, ay), false, true);
+    add_return(bx, by, range(bx, by), false, true);
+    fill_between(ax, ay, bx, by, true);
   }
 }
 
@@ -429,7 +584,7 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
     // crossing the line of sight has the radial velocity of a static point).
     bool near_object = false;
     for (const Object& o : objects_) {
-      if (!o.used || !o.seen_now) continue;
+      if (!o.used || !o.seen_now || o.is_surface) continue;
       const float dx = wx - o.x_m;
       const float dy = wy - o.y_m;
       near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
@@ -458,10 +613,10 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   }
 }
 
-void WorldModel::fill_between(float ax, float ay, float bx, float by) noexcept {
+void WorldModel::fill_between(float ax, float ay, float bx, float by, bool surface) noexcept {
   const float sx = bx - ax;
   const float sy = by - ay;
-  if (sx * sx + sy * sy > kMaxChainGap_m * kMaxChainGap_m) return;  // not one surface
+  if (!surface && sx * sx + sy * sy > kMaxChainGap_m * kMaxChainGap_m) return;  // not one surface
   const std::size_t ka = sector_of(ax, ay);
   const std::size_t kb = sector_of(bx, by);
   // The shorter way round from ka to kb; the sectors strictly between.
@@ -484,11 +639,11 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by) noexcept {
     if (!(t >= 0.0F && t <= 1.0F && r > 0.0F)) continue;
     // A point of its own sector only (the segment's neighbouring points are
     // closer to each other than the merge distance near the vehicle).
-    add_return(ax + t * sx, ay + t * sy, r, true);
+    add_return(ax + t * sx, ay + t * sy, r, true, surface);
   }
 }
 
-void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only) noexcept {
+void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only, bool surface) noexcept {
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
   const std::size_t ks = sector_of(wx, wy);
   Sector& s = sectors_[ks];
@@ -505,9 +660,15 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
     if (same == nullptr && c.used && dx * dx + dy * dy <= merge2) same = &c;
   }
   if (same != nullptr) {
-    same->x_m += 0.3F * (wx - same->x_m);
-    same->y_m += 0.3F * (wy - same->y_m);
+    // A surface's point stays on its sector's centre ray (pulled toward a
+    // return in the next sector, it would leave its own and merge there).
+    if (!same->surface || surface) {
+      same->x_m += 0.3F * (wx - same->x_m);
+      same->y_m += 0.3F * (wy - same->y_m);
+    }
+    same->surface = same->surface || (surface && own_sector_only);
     if (same->hits < 255U) ++same->hits;
+    if (surface && same->hits < config_.occupancy_min_hits) same->hits = config_.occupancy_min_hits;
     same->seen_s = t_s_;
     same->drift_var_m2 = 0.0F;
     same->unseen_in_view_s = 0.0F;
@@ -529,7 +690,7 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // from farther).
   // Nearer, a return continuing a confirmed point of a neighbouring sector
   // (a wall approached) starts one too.
-  if (range_m < config_.occupancy_min_new_range_m) {
+  if (range_m < config_.occupancy_min_new_range_m && !surface) {
     const std::size_t k = sector_of(wx, wy);
     bool continues = false;
     for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
@@ -558,7 +719,10 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
     }
     return;
   }
-  s = {wx, wy, t_s_, 0.0F, 0.0F, 1, true};
+  // A surface's point comes from a confirmed track decided a surface: no
+  // clutter to wait out (its points change sectors every few frames close by).
+  s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
+  s.surface = surface && own_sector_only;
 }
 
 void WorldModel::write_view(WorldView& out) const noexcept {
@@ -575,10 +739,13 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     WorldObstacle& w = out.items[out.count++];
     const float since_m = odo_m_ - o.odo_seen_m;
     const float grow = o.drift_var_m2 + (config_.drift_per_m * since_m) * (config_.drift_per_m * since_m);
-    float wx = o.is_static ? o.anchor_x_m : o.x_m;
-    float wy = o.is_static ? o.anchor_y_m : o.y_m;
+    // A surface's specular point: where it was last seen, static (it slides
+    // with the vehicle, it is not a mover to pass behind or in front of).
+    const bool at_anchor = o.is_static && !o.is_surface;
+    float wx = at_anchor ? o.anchor_x_m : o.x_m;
+    float wy = at_anchor ? o.anchor_y_m : o.y_m;
     float vel_var_pos = 0.0F;
-    if (!o.is_static) {
+    if (!o.is_static && !o.is_surface) {
       const float unseen_s = t_s_ - o.seen_s;
       wx += o.vx_mps * unseen_s;
       wy += o.vy_mps * unseen_s;
@@ -589,14 +756,14 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     // A static object: the anchor's variance (many measurements), at least the static test's floor.
     const float floor2 = config_.static_floor_m * config_.static_floor_m;
     const float anchor_var = kAnchorRefVar_m2 / o.anchor_n > floor2 ? kAnchorRefVar_m2 / o.anchor_n : floor2;
-    const float a = o.is_static ? anchor_var : o.cov_m2[0][0];
-    const float b = o.is_static ? 0.0F : o.cov_m2[0][1];
-    const float d = o.is_static ? anchor_var : o.cov_m2[1][1];
+    const float a = at_anchor ? anchor_var : o.cov_m2[0][0];
+    const float b = at_anchor ? 0.0F : o.cov_m2[0][1];
+    const float d = at_anchor ? anchor_var : o.cov_m2[1][1];
     const float g = grow + vel_var_pos;
     w.pos_cov_m2[0][0] = c * c * a + 2.0F * c * s * b + s * s * d + g;
     w.pos_cov_m2[0][1] = w.pos_cov_m2[1][0] = -c * s * a + (c * c - s * s) * b + c * s * d;
     w.pos_cov_m2[1][1] = s * s * a - 2.0F * c * s * b + c * c * d + g;
-    if (o.is_static) {
+    if (o.is_static || o.is_surface) {
       w.vx_mps = w.vy_mps = 0.0F;
     } else {
       w.vx_mps = c * o.vx_mps + s * o.vy_mps;
@@ -605,7 +772,7 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     w.radius_m = 0.0F;
     w.id = o.id;
     w.kind = WorldObstacleKind::kObject;
-    w.is_static = o.is_static;
+    w.is_static = o.is_static || o.is_surface;
     w.in_view = o.seen_now;
   }
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
@@ -667,6 +834,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     }
   }
   update_occupancy(detections, in);
+  fill_surfaces();
   if (in.near_obstacle) {
     ++counters_.near_frames;
     near_s_ = t_s_;

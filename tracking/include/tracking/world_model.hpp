@@ -69,6 +69,9 @@ struct WorldModelConfig {
   float min_range_m = 0.5F;
   float max_range_m = 12.0F;
   float near_hold_s = 0.5F;  ///< [world.near_hold_s] near-range evidence is held this long
+  /// [world.surface_test] decide tracks on a wall's specular point (sliding along it with the
+  /// vehicle) surfaces: reported static, their plane's segment into the occupancy. Off: not tested.
+  bool surface_test = false;
 };
 
 enum class [[nodiscard]] WorldModelStatus : std::uint8_t{
@@ -131,6 +134,7 @@ struct WorldModelCounters {
   std::uint32_t objects_gone = 0;          ///< in view, no track
   std::uint32_t objects_continued = 0;     ///< a new track took over an object whose track was lost
   std::uint32_t static_decisions = 0;      ///< moving -> static transitions
+  std::uint32_t surface_decisions = 0;     ///< an object decided a surface's specular point
   std::uint32_t occupancy_points = 0;      ///< returns put into a sector
   std::uint32_t near_frames = 0;           ///< frames with near-range evidence
 };
@@ -171,6 +175,27 @@ class WorldModel {
     std::uint16_t track_id = 0;
     std::uint16_t id = 0;
     float static_llr = 0.0F;  ///< log-likelihood ratio static : moving (forgetting sum)
+    /// The specular point of a flat surface (a wall's nearest point, which
+    /// slides along it as the vehicle moves): its plane, world frame. The unit
+    /// normal (from the vehicle toward the surface: the line of sight),
+    /// the plane's offset along it, and the extent along the plane's tangent
+    /// (-normal_y, normal_x) that the track's positions covered.
+    float surface_llr = 0.0F;  ///< log-likelihood ratio specular point : static point (forgetting sum)
+    float normal_x = 1.0F;
+    float normal_y = 0.0F;
+    float plane_m = 0.0F;
+    float extent_lo_m = 0.0F;
+    float extent_hi_m = 0.0F;
+    float ref_x_m = 0.0F;  ///< the specular test's window: the track's world position at its start
+    float ref_y_m = 0.0F;
+    float ref_own_x_m = 0.0F;  ///< the vehicle's then
+    float ref_own_y_m = 0.0F;
+    float ref_s = 0.0F;           ///< model time then
+    float radial_sum_mps = 0.0F;  ///< the window's sum of |velocity over ground along the line of sight|
+    float radial_n = 0.0F;
+    bool is_surface = false;    ///< decided a surface's specular point: reported as occupancy, not as an object
+    bool plane_known = false;   ///< the plane fields hold a measurement
+    bool measured_now = false;  ///< its track had a detection this frame
     bool is_static = false;
     bool used = false;
     bool seen_now = false;
@@ -189,6 +214,7 @@ class WorldModel {
     float cand_x_m = 0.0F;  ///< a nearer return not confirmed yet
     float cand_y_m = 0.0F;
     std::uint8_t cand_hits = 0;
+    bool surface = false;  ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
@@ -198,9 +224,14 @@ class WorldModel {
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   /// One static return at a world position into its sector (range_m from the vehicle); it refreshes
   /// a point within the merge distance in its sector or, unless own_sector_only, a neighbouring one.
-  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only) noexcept;
+  /// A surface point (from a surface object's plane) starts a point at any range.
+  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, bool surface = false) noexcept;
   /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
-  void fill_between(float ax_m, float ay_m, float bx_m, float by_m) noexcept;
+  void fill_between(float ax_m, float ay_m, float bx_m, float by_m, bool surface = false) noexcept;
+  /// The specular-point test of one object's new world position (update_objects).
+  void update_surface(Object& obj, float wx_m, float wy_m) noexcept;
+  /// Every surface object seen this frame: its plane's segment into the occupancy.
+  void fill_surfaces() noexcept;
   void write_view(WorldView& out) const noexcept;
   [[nodiscard]] std::size_t sector_of(float wx_m, float wy_m) const noexcept;
   [[nodiscard]] bool in_view(float wx_m, float wy_m) const noexcept;
