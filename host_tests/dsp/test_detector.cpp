@@ -297,6 +297,7 @@ TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
 // the chirp means' power, the means computed here from the codes.
 TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   DetectorConfig c{};
+  c.leakage_range_m = 0.25F;  // the guard on (off by default)
   Rig rig;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
   LeakageGuard guard;
@@ -330,6 +331,7 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
 // gives 560 codes at 1.4 m and more nearer).
 TEST(LeakageGuard, NearObjectsAboveTheLeakageStay) {
   DetectorConfig c{};
+  c.leakage_range_m = 0.25F;  // the guard on (off by default)
   Rig rig;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
   std::mt19937 rng(9);
