@@ -12,23 +12,18 @@
 
 #include "avoidance/planner.hpp"
 #include "tracking/world_model.hpp"
+#include "wall_flight.hpp"
 
 namespace radavoid::avoidance {
 namespace {
 
-struct Segment {
-  double ax, ay, bx, by;
-};
+using test::advance;
+using test::Flight;
+using test::kFrameDt_s;
+using test::Segment;
+using test::Vehicle;
 
 constexpr double kPi = 3.14159265358979323846;
-
-double segment_distance(double px, double py, const Segment& s) {
-  const double dx = s.bx - s.ax;
-  const double dy = s.by - s.ay;
-  double t = ((px - s.ax) * dx + (py - s.ay) * dy) / (dx * dx + dy * dy);
-  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-  return std::hypot(px - (s.ax + t * dx), py - (s.ay + t * dy));
-}
 
 // The ideal occupancy seen from (px, py), heading +x: per sector the nearest
 // wall point (walls sampled every 1 cm).
@@ -77,48 +72,22 @@ tracking::WorldView true_view(const std::vector<Segment>& walls, double px, doub
   return v;
 }
 
-struct Flight {
-  double min_clearance_m = 1e9;  ///< vehicle disc to the nearest wall
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double y_at_wall_m = 1e9;  ///< lateral position where the vehicle crossed x = wall_x (1e9: never)
-  double speed_mps = 0.0;    ///< at the end
-  double time_at_wall_s = 1e9;
-};
-
 // From the origin heading +x, asking for `speed` along +x.
 Flight fly(const std::vector<Segment>& walls, double wall_x, float speed_mps, int frames, bool gap_guide) {
   Planner p;
   PlannerConfig c;
   c.gap_guide = gap_guide;
   EXPECT_EQ(p.init(c), PlannerStatus::kOk);
-  constexpr double kDt = 0.05;
-  constexpr double kLag_s = 0.2;  // the FC's velocity loop
   Flight f;
-  double px = 0.0, py = 0.0, vx = 0.0, vy = 0.0;
+  Vehicle veh;
+  int side = 0;
   for (int k = 0; k < frames; ++k) {
-    const tracking::WorldView v = true_view(walls, px, py);
+    const tracking::WorldView v = true_view(walls, veh.px, veh.py);
     VelocityCommand out;
-    const Vec2 own{static_cast<float>(vx), static_cast<float>(vy)};
-    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kDt), out), PlannerStatus::kOk);
-    vx += (static_cast<double>(out.vx_mps) - vx) * kDt / kLag_s;
-    vy += (static_cast<double>(out.vy_mps) - vy) * kDt / kLag_s;
-    const double nx = px + vx * kDt;
-    const double ny = py + vy * kDt;
-    if (px < wall_x && nx >= wall_x && f.y_at_wall_m > 1e8) {
-      f.y_at_wall_m = ny;
-      f.time_at_wall_s = (k + 1) * kDt;
-    }
-    px = nx;
-    py = ny;
-    for (const Segment& s : walls) {
-      f.min_clearance_m =
-          std::fmin(f.min_clearance_m, segment_distance(px, py, s) - static_cast<double>(c.vehicle_radius_m));
-    }
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    advance(veh, out, walls, wall_x, static_cast<double>(c.vehicle_radius_m), k, side, f);
   }
-  f.x_m = px;
-  f.y_m = py;
-  f.speed_mps = std::hypot(vx, vy);
   return f;
 }
 

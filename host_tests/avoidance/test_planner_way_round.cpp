@@ -12,30 +12,16 @@
 
 #include "avoidance/planner.hpp"
 #include "tracking/world_model.hpp"
+#include "wall_flight.hpp"
 
 namespace radavoid::avoidance {
 namespace {
 
-struct Segment {
-  double ax, ay, bx, by;
-};
-
-double segment_distance(double px, double py, const Segment& s) {
-  const double dx = s.bx - s.ax;
-  const double dy = s.by - s.ay;
-  double t = ((px - s.ax) * dx + (py - s.ay) * dy) / (dx * dx + dy * dy);
-  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-  return std::hypot(px - (s.ax + t * dx), py - (s.ay + t * dy));
-}
-
-struct Flight {
-  double min_clearance_m = 1e9;  ///< vehicle disc to the nearest wall
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double y_at_wall_m = 1e9;  ///< lateral position where the vehicle crossed x = wall_x (1e9: never)
-  double speed_mps = 0.0;    ///< at the end
-  int lateral_switches = 0;  ///< sign changes of the lateral velocity (|vy| > 0.1 m/s) before the wall
-};
+using test::advance;
+using test::Flight;
+using test::kFrameDt_s;
+using test::Segment;
+using test::Vehicle;
 
 // The vehicle starts at the origin heading +x and asks for `speed` along +x.
 // Each frame every wall gives its specular return (the foot of the
@@ -50,58 +36,38 @@ Flight fly(const std::vector<Segment>& walls, double wall_x, float speed_mps, in
   EXPECT_EQ(p.init(c), PlannerStatus::kOk);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  constexpr double kDt = 0.05;
-  constexpr double kLag_s = 0.2;  // the FC's velocity loop
   Flight f;
-  double px = 0.0, py = 0.0, vx = 0.0, vy = 0.0;
+  Vehicle veh;
   int side = 0;
   for (int k = 0; k < frames; ++k) {
     dsp::DetectionList d{};
     for (const Segment& s : walls) {
       const double wl2 = (s.bx - s.ax) * (s.bx - s.ax) + (s.by - s.ay) * (s.by - s.ay);
-      const double foot = ((px - s.ax) * (s.bx - s.ax) + (py - s.ay) * (s.by - s.ay)) / wl2;
+      const double foot = ((veh.px - s.ax) * (s.bx - s.ax) + (veh.py - s.ay) * (s.by - s.ay)) / wl2;
       int added = 0;
       for (int j = 0; j < 12 && added < 4 && d.count < kMaxDetections; ++j) {
         const double t = j == 0 ? foot : u(rng);
         if (t < 0.0 || t > 1.0) continue;
-        const double x = s.ax + t * (s.bx - s.ax) - px;
-        const double y = s.ay + t * (s.by - s.ay) - py;
+        const double x = s.ax + t * (s.bx - s.ax) - veh.px;
+        const double y = s.ay + t * (s.by - s.ay) - veh.py;
         const double r = std::hypot(x, y);
         const double b = std::atan2(y, x);
         if (std::fabs(b) > 1.13 || r > 5.0 || r < 0.5) continue;
-        const double vr = -(vx * x + vy * y) / r;
+        const double vr = -(veh.vx * x + veh.vy * y) / r;
         d.items[d.count++] = {static_cast<float>(r), static_cast<float>(b), static_cast<float>(vr), 20.0F, 0, 0};
         ++added;
       }
     }
     tracking::WorldInput in;
-    in.ego = {static_cast<float>(vx), static_cast<float>(vy), 0.0F, true, 0.05F};
-    in.dt_s = static_cast<float>(kDt);
+    in.ego = {static_cast<float>(veh.vx), static_cast<float>(veh.vy), 0.0F, true, 0.05F};
+    in.dt_s = static_cast<float>(kFrameDt_s);
     tracking::WorldView v{};
     EXPECT_EQ(w.process({}, d, in, v), tracking::WorldModelStatus::kOk);
     VelocityCommand out;
-    const Vec2 own{static_cast<float>(vx), static_cast<float>(vy)};
-    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kDt), out), PlannerStatus::kOk);
-    vx += (static_cast<double>(out.vx_mps) - vx) * kDt / kLag_s;
-    vy += (static_cast<double>(out.vy_mps) - vy) * kDt / kLag_s;
-    const double nx = px + vx * kDt;
-    const double ny = py + vy * kDt;
-    if (px < wall_x && nx >= wall_x && f.y_at_wall_m > 1e8) f.y_at_wall_m = ny;
-    px = nx;
-    py = ny;
-    if (px < wall_x && std::fabs(vy) > 0.1) {
-      const int s = vy > 0.0 ? 1 : -1;
-      if (side != 0 && s != side) ++f.lateral_switches;
-      side = s;
-    }
-    for (const Segment& s : walls) {
-      f.min_clearance_m =
-          std::fmin(f.min_clearance_m, segment_distance(px, py, s) - static_cast<double>(c.vehicle_radius_m));
-    }
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    advance(veh, out, walls, wall_x, static_cast<double>(c.vehicle_radius_m), k, side, f);
   }
-  f.x_m = px;
-  f.y_m = py;
-  f.speed_mps = std::hypot(vx, vy);
   return f;
 }
 
