@@ -10,6 +10,19 @@
 namespace radavoid::avoidance {
 namespace {
 
+// Inserts obstacle index `i` with `key` into the first `n` entries of
+// `keys` / `order`, kept ascending by key (n grows by one; the caller's
+// arrays hold kMaxPlannerObstacles, one entry per obstacle at most).
+void insert_by_key(float* keys, std::uint8_t* order, std::size_t& n, float key, std::uint8_t i) noexcept {
+  std::size_t j = n++;
+  for (; j > 0 && keys[j - 1] > key; --j) {
+    keys[j] = keys[j - 1];
+    order[j] = order[j - 1];
+  }
+  keys[j] = key;
+  order[j] = i;
+}
+
 bool finite(Vec2 v) noexcept {
   return std::isfinite(v.x) && std::isfinite(v.y);
 }
@@ -634,14 +647,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
     if ((o.is_point && o.id >= kFillKey) || !is_static(o)) continue;  // not the fills
-    const float b = repeatable::atan2f(o.pos_m.y, o.pos_m.x);
-    std::size_t j = n++;
-    for (; j > 0 && bearing[j - 1] > b; --j) {
-      bearing[j] = bearing[j - 1];
-      order[j] = order[j - 1];
-    }
-    bearing[j] = b;
-    order[j] = i;
+    insert_by_key(bearing, order, n, repeatable::atan2f(o.pos_m.y, o.pos_m.x), i);
   }
   // The openings, the kMaxPlannerGapCandidates shortest detours kept.
   struct Opening {
@@ -784,14 +790,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
       active[i] = collides_outer(obstacles_[i], desired);
       if (!active[i]) continue;
-      const float g = norm(obstacles_[i].pos_m) - obstacles_[i].radius_outer_m;
-      std::size_t j = n_active++;
-      for (; j > 0 && gap_m[j - 1] > g; --j) {
-        gap_m[j] = gap_m[j - 1];
-        order[j] = order[j - 1];
-      }
-      gap_m[j] = g;
-      order[j] = i;
+      insert_by_key(gap_m, order, n_active, norm(obstacles_[i].pos_m) - obstacles_[i].radius_outer_m, i);
     }
     for (std::size_t k = 0; k < n_active && k < kMaxPlannerConeObstacles; ++k) {
       const Obstacle& o = obstacles_[order[k]];
