@@ -106,6 +106,12 @@ float three_point_offset(WindowKind window, const CellValue (&lo)[kNumRx], const
 // sum is the zero-padded DFT of what the range stage transformed.
 namespace {
 constexpr float kMinOffset = 1.0e-4F;
+// The lowest offset reported for a peak at bin 1 (bin 0.25) and the ratio
+// that gives it (2 / (2 - kMinBin1Offset)^2).
+constexpr float kMinBin1Offset = -0.75F;
+constexpr float kMinBin1Ratio = 2.0F / ((2.0F - kMinBin1Offset) * (2.0F - kMinBin1Offset));
+// The highest (bin 1.625): the power's maximum stays at bin 1 up to about bin 1.55.
+constexpr float kMaxBin1Offset = 0.625F;
 
 float range_periodogram(const CellValue* tap_phase, std::uint32_t range_fft_points,
                         const CellValue (&y)[kNumRx][2 * kRangeTaps + 1], std::int32_t j_first, std::int32_t j_last,
@@ -149,26 +155,45 @@ float range_offset(const DetectorConfig& config, const DetectorGeometry& geom, c
     return log_parabola_offset(s.map[(b - 1U) * dn + m], s.map[b * dn + m], s.map[(b + 1U) * dn + m]);
   }
   if (geom.first_bin + b <= 2U) {
-    // Bins 0 and 1 carry the per-chirp DC removal (its Hann spectrum reaches
-    // bin 1, and the mean of a near echo is large); bins 2 and 3 are the
-    // echo's own: the exact two-point ratio of those two, X(k + 1) / X(k) =
-    // -(1 + d) / (2 - d) for Hann, d / (d - 1) rectangular (d from bin k = 2;
-    // exact in the large-N limit for any d, not only |d| <= 0.5).
-    const std::uint32_t k = 2U - geom.first_bin;
+    // A peak at bin 1 or 2: the exact two-point ratio of the peak's bin k and
+    // bin k + 1, a = -Re[X(k + 1) / X(k)] (both RX by least squares). The
+    // per-chirp mean removed before the window takes D(f) W(k) from every
+    // bin, D(f) the tone's own mean over the chirp, W the window's transform:
+    // only bins 0 and +-1 for Hann (W(1) = -N / 4), only bin 0 for rectangular.
+    //   Hann, bin 2:        a = (1 + d) / (2 - d)   (bins 2 and 3 as they are)
+    //   Hann, bin 1:        a = 2 / (2 - d)^2       (bin 1 with the removed
+    //                       mean's share: X(1) ~ (3 - f) / ((f - 1)(2 - f)),
+    //                       X(2) ~ 1 / ((f - 2)(f - 1)(3 - f)), f = 1 + d)
+    //   rectangular:        a = d / (1 - d)
+    // (large-N limit, exact for any d; within 0.002 bin at 64 samples). The
+    // ratio uses the peak's own bin and the next, not bins farther out: an
+    // extended echo (a wall) is no one tone, and its farther parts must not
+    // move the nearest peak away.
+    const bool bin1 = geom.first_bin + b == 1U;
     float num = 0.0F;
     float den = 0.0F;
     for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
-      const CellValue at = value_at(s, dn, k, rx, m);
-      const CellValue next = value_at(s, dn, k + 1U, rx, m);
+      const CellValue at = value_at(s, dn, b, rx, m);
+      const CellValue next = value_at(s, dn, b + 1U, rx, m);
       num -= next.re * at.re + next.im * at.im;
       den += at.re * at.re + at.im * at.im;
     }
     if (!(den > 0.0F)) return 0.0F;
     const float a = num / den;
-    const float d = w == WindowKind::kHann ? (2.0F * a - 1.0F) / (1.0F + a) : -a / (1.0F - a);
-    // Within the peak's own cell: an extended echo (a wall) is no one tone,
-    // and the ratio must not carry it a bin away.
-    return std::clamp(d + static_cast<float>(k) - static_cast<float>(b), -0.5F, 0.5F);
+    float d = 0.0F;
+    if (w == WindowKind::kRectangular) {
+      d = a / (1.0F + a);
+    } else if (!bin1) {
+      d = (2.0F * a - 1.0F) / (1.0F + a);
+    } else {
+      // d = 2 - sqrt(2 / a); a <= 2 / 2.75^2 (or not positive) is at or below
+      // the lower bound.
+      d = a > kMinBin1Ratio ? 2.0F - std::sqrt(2.0F / a) : kMinBin1Offset;
+    }
+    // Bin 1 reaches down to kMinBin1Offset: the DC removal keeps the power's
+    // maximum at bin 1 for an echo below bin 0.5, and a range held at the
+    // cell's edge there would stand still while the echo comes nearer.
+    return bin1 ? std::clamp(d, kMinBin1Offset, kMaxBin1Offset) : std::clamp(d, -0.5F, 0.5F);
   }
   CellValue lo[kNumRx];
   CellValue mid[kNumRx];

@@ -187,11 +187,11 @@ double float_reference_range_m(const DetectorConfig& c, const std::vector<std::u
 // and moving, against the truth and against the float zero-padded DFT of the
 // same codes. The per-chirp DC removal reshapes bins 0 and 1 (the float
 // reference's own peak is pulled by up to 8 cm within 1.5 m); the detector
-// uses every kept bin in its interpolation from bin 3 up and the two-point
-// ratio of bins 2 and 3 nearer (kept within the peak's cell), and stays within
-// 4 cm of the truth at a high SNR (0.8 cm but at 1.16 m, 3.6 cm, where the DC
-// removal puts the power's maximum in bin 1; before, bins 0 and 1 left out,
-// 2.4 cm from 1.5 m and 6.6 cm nearer).
+// uses every kept bin in its interpolation from bin 3 up and nearer the
+// two-point ratio of the peak's bin and the next (at bin 1 with the removed
+// mean's share), and stays within 4 cm of the truth at a high SNR (0.3 cm;
+// bins 0 and 1 left out, 2.4 cm from 1.5 m and 6.6 cm nearer; bins 2 and 3
+// for a peak at bin 1, held within its cell, 3.6 cm at 1.16 m).
 TEST(DetectorAccuracy, NearRangeBiasAgainstAFloatReference) {
   const DetectorConfig c{};
   Rig rig;
@@ -229,6 +229,141 @@ TEST(DetectorAccuracy, NearRangeBiasAgainstAFloatReference) {
       "near range (0.8..3 m) worst range error %.4f m (float zero-padded DFT %.4f m); from 1.5 m "
       "detector against the float DFT %.4f m\n",
       worst, worst_reference, worst_from_2);
+}
+
+// The maximum-likelihood range of one tone after the per-chirp mean removal
+// (the yardstick at bins 0 to 3, where that removal reshapes the spectrum):
+// per RX the chirps summed at Doppler bin `doppler_bin` (periodic Hann over
+// the chirps), y; the model of a tone at f bins with its chirp mean removed,
+// s_f = e^{j 2 pi f n / N} - mean; maximise sum_rx |<s_f, y - mean(y)>|^2 /
+// |s_f|^2 over f (every 1/256 bin from `from_bin` to `to_bin`, then a
+// parabola); no window over the samples (the estimate the data allow, not the
+// detector's spectrum); in metres.
+double float_ml_range_m(const DetectorConfig& c, const std::vector<std::uint16_t>& codes, double from_bin,
+                        double to_bin, int doppler_bin) {
+  const std::size_t n = c.samples_per_chirp;
+  const std::size_t m = c.chirps_per_frame;
+  std::vector<std::complex<double>> y(2 * n);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double wd = 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(k) / static_cast<double>(m));
+    const std::complex<double> dop = std::polar(wd, -2.0 * M_PI * doppler_bin * static_cast<double>(k) / m);
+    for (std::size_t rx = 0; rx < 2; ++rx) {
+      const std::uint16_t* ci = &codes[k * n * 4 + 2 * rx * n];
+      const std::uint16_t* cq = ci + n;
+      for (std::size_t s = 0; s < n; ++s) y[rx * n + s] += dop * std::complex<double>(ci[s], cq[s]);
+    }
+  }
+  for (std::size_t rx = 0; rx < 2; ++rx) {
+    std::complex<double> mean{};
+    for (std::size_t s = 0; s < n; ++s) mean += y[rx * n + s];
+    mean /= static_cast<double>(n);
+    for (std::size_t s = 0; s < n; ++s) y[rx * n + s] -= mean;
+  }
+  auto likelihood = [&](double f) {
+    std::vector<std::complex<double>> model(n);
+    std::complex<double> mean{};
+    for (std::size_t s = 0; s < n; ++s) {
+      model[s] = std::polar(1.0, 2.0 * M_PI * f * static_cast<double>(s) / static_cast<double>(n));
+      mean += model[s];
+    }
+    mean /= static_cast<double>(n);
+    double norm = 0.0;
+    for (std::size_t s = 0; s < n; ++s) {
+      model[s] -= mean;
+      norm += std::norm(model[s]);
+    }
+    double total = 0.0;
+    for (std::size_t rx = 0; rx < 2; ++rx) {
+      std::complex<double> dot{};
+      for (std::size_t s = 0; s < n; ++s) dot += std::conj(model[s]) * y[rx * n + s];
+      total += std::norm(dot);
+    }
+    return total / norm;
+  };
+  constexpr double kStep = 1.0 / 256.0;
+  double best = from_bin;
+  double best_value = likelihood(best);
+  for (double f = from_bin + kStep; f <= to_bin; f += kStep) {
+    const double v = likelihood(f);
+    if (v > best_value) {
+      best_value = v;
+      best = f;
+    }
+  }
+  const double l = likelihood(best - kStep), r = likelihood(best + kStep);
+  const double den = l - 2.0 * best_value + r;
+  if (den < 0.0) best += 0.5 * kStep * (l - r) / den;
+  const double slope = c.bandwidth_hz / (c.chirp_time_us * 1e-6);
+  return best * c.sample_rate_hz / static_cast<double>(n) * 299792458.0 / (2.0 * slope);
+}
+
+// The nearest detection's range, or a negative value without one.
+double nearest_range_m(const DetectionList& list) {
+  double best = -1.0;
+  for (std::size_t i = 0; i < list.count; ++i) {
+    if (best < 0.0 || list.items[i].range_m < best) best = list.items[i].range_m;
+  }
+  return best;
+}
+
+// The nearest bins 0.3 to 3 (0.23 to 2.25 m): a point target swept in
+// 1/16-bin steps against the maximum-likelihood range of the same codes (the
+// tone's chirp mean removed in the model, float_ml_range_m), and a near echo
+// with a farther one behind it against the truth. The per-chirp mean removal
+// takes D(f) W(k) from each bin (interpolation.cpp); a peak at bin 1 needs its
+// own ratio. The interpolation of 6d0800e failed both: a peak at bin 1
+// measured from bins 2 and 3 and held within bin 1's cell stood at 0.375 m for
+// a target nearer (0.23 m: 14 cm off), and a farther echo in bins 2 and 3
+// moved the near one by up to 25 cm (in the closed loop a wall's farther
+// parts put its nearest return at the cell's far edge, 1.125 m).
+TEST(DetectorAccuracy, NearPointAndNearPairAtBins1To3AgainstAFloatReference) {
+  const DetectorConfig c{};
+  Rig rig;
+  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  const double bin_m = 299792458.0 / (2.0 * c.bandwidth_hz);
+  std::mt19937 rng(17);
+  DetectionList out;
+  double worst_truth = 0.0, worst_ml = 0.0;
+  for (double f = 0.3125; f <= 3.0; f += 0.0625) {
+    const double r = f * bin_m;
+    Scene s;
+    s.noise_sigma_lsb = 2.0;
+    s.targets = {{r, 0.1, 0.0, 40.0}};
+    const auto codes = synth::make_frame(c, s, rng);
+    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+    const Detection* d = nearest(out, r, 0.0, 0.4);
+    ASSERT_NE(d, nullptr) << r;
+    const double ml = float_ml_range_m(c, codes, f - 0.3, f + 0.3, d->doppler_bin);
+    std::printf("point %.3f m (bin %.3f): peak bin %u, detector %+.2f cm, float ML %+.2f cm\n", r, f,
+                static_cast<unsigned>(d->range_bin), 100.0 * (d->range_m - r), 100.0 * (ml - r));
+    EXPECT_NEAR(ml, r, 0.01) << "the yardstick itself, " << r << " m";
+    EXPECT_NEAR(d->range_m, ml, 0.03) << r << " m";
+    worst_truth = std::max(worst_truth, std::abs(d->range_m - r));
+    worst_ml = std::max(worst_ml, std::abs(d->range_m - ml));
+  }
+  std::printf("point target 0.23..2.25 m: worst error %.4f m against the truth, %.4f m against the float ML\n",
+              worst_truth, worst_ml);
+  // The near echo with a second one 2.5 to 3 bins beyond it at another
+  // bearing, static, of the same cross-section (its amplitude down by the
+  // ranges squared): a pole before a wall, a wall's nearer part before its
+  // farther ones. The near one's range must come from its own bins, not
+  // from the farther echo's.
+  std::uniform_real_distribution<double> beyond_bins(2.5, 3.0);
+  double worst_pair = 0.0;
+  for (double f = 0.4375; f <= 2.0; f += 0.0625) {
+    const double r = f * bin_m;
+    const double far_m = (f + beyond_bins(rng)) * bin_m;
+    Scene s;
+    s.noise_sigma_lsb = 2.0;
+    s.targets = {{r, 0.1, 0.0, 40.0}, {far_m, -0.4, 0.0, 40.0 * (r / far_m) * (r / far_m)}};
+    const auto codes = synth::make_frame(c, s, rng);
+    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+    const double got = nearest_range_m(out);
+    std::printf("pair %.3f m + %.3f m: nearest detection %+.2f cm\n", r, far_m, 100.0 * (got - r));
+    EXPECT_NEAR(got, r, 0.06) << r << " m with an echo at " << far_m << " m";
+    worst_pair = std::max(worst_pair, std::abs(got - r));
+  }
+  std::printf("near echo 0.33..1.5 m with another 2.5..3 bins beyond: worst error %.4f m\n", worst_pair);
 }
 
 // The TX-to-RX leakage (range_stage.hpp, LeakageGuard): a static echo at the

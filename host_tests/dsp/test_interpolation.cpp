@@ -79,8 +79,10 @@ struct Spectrum {
   CellValue range_phase[2 * kRangeTaps + 1]{};
   CellValue doppler_phase[2 * kDopplerTaps + 1]{};
 
-  // noise_sigma: complex white noise per sample (E|n|^2 = sigma^2) in units of the target's amplitude.
-  Spectrum(const DetectorConfig& c, double kr, double km, double noise_sigma = 0.0, unsigned seed = 0)
+  // noise_sigma: complex white noise per sample (E|n|^2 = sigma^2) in units of the target's amplitude;
+  // remove_mean: each chirp's mean taken from its samples before the window, as the range stage does.
+  Spectrum(const DetectorConfig& c, double kr, double km, double noise_sigma = 0.0, unsigned seed = 0,
+           bool remove_mean = false)
       : config(c), geom(geometry(c)) {
     const std::uint32_t nr = geom.range_fft_points;
     const std::uint32_t dn = geom.doppler_fft_points;
@@ -100,10 +102,15 @@ struct Spectrum {
       const double wd = window_value(c.doppler_window, k, c.chirps_per_frame);
       for (std::size_t rx = 0; rx < kNumRx; ++rx) {
         std::vector<cd> x(ns);
+        cd mean{};
         for (std::uint32_t n = 0; n < ns; ++n) {
           const cd tone =
               std::polar(rx == 0 ? 1.0 : 0.7, 2.0 * M_PI * (kr * n / nr + km * k / dn) + (rx == 0 ? 0.4 : 1.9));
-          x[n] = static_cast<double>(window_value(c.range_window, n, ns)) * (tone + cd(noise(rng), noise(rng)));
+          x[n] = tone + cd(noise(rng), noise(rng));
+          mean += x[n] / static_cast<double>(ns);
+        }
+        for (std::uint32_t n = 0; n < ns; ++n) {
+          x[n] = static_cast<double>(window_value(c.range_window, n, ns)) * (remove_mean ? x[n] - mean : x[n]);
         }
         for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
           cd r{};
@@ -194,14 +201,23 @@ TEST(Interpolation, InNoiseTheRangeRefinementBeatsTheThreePointFormula) {
   EXPECT_LT(rmse_refined, 0.8 * rmse_three_point);
 }
 
+// A peak at bin 1 or 2, the per-chirp mean removed as the range stage does:
+// the two-point ratio of the peak's bin and the next, for Hann with the
+// removed mean's share in bin 1 (interpolation.cpp), for rectangular as it is
+// (its transform is 0 at bin 1). Bin 1 reaches from bin 0.25 to 1.625.
 TEST(Interpolation, NearestBinsUseTheTwoPointRatio) {
-  DetectorConfig c{};
-  c.min_range_m = 0.0F;
-  const Spectrum probe(c, 1.0, 3.0);
-  ASSERT_EQ(probe.geom.first_bin, 0U);
-  for (double dr : {-0.3, 0.0, 0.25, 0.45}) {
-    const Spectrum s(c, 1.0 + dr, 3.0);
-    EXPECT_NEAR(range_offset(c, s.geom, s.view(), 1U, 3U, 0.0F), dr, 0.02) << dr;
+  for (const WindowKind w : {WindowKind::kHann, WindowKind::kRectangular}) {
+    DetectorConfig c{};
+    c.min_range_m = 0.0F;
+    c.range_window = w;
+    const Spectrum probe(c, 1.0, 3.0);
+    ASSERT_EQ(probe.geom.first_bin, 0U);
+    for (double kr = 0.3; kr <= 2.45; kr += 0.05) {
+      const Spectrum s(c, kr, 3.0, 0.0, 0U, true);
+      const std::uint32_t b = kr < 1.55 ? 1U : 2U;
+      const float got = range_offset(c, s.geom, s.view(), b, 3U, 0.0F);
+      EXPECT_NEAR(b + got, kr, 0.005) << "window " << static_cast<int>(w) << ", bin " << kr;
+    }
   }
 }
 

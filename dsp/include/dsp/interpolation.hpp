@@ -12,8 +12,9 @@
 /// range spectrum is interpolated from every kept bin within kRangeTaps, bins 0
 /// and 1 (the per-chirp DC removal) too: leaving one out biases the peak by
 /// about its amplitude over its distance. A peak at bin 1 or 2 uses the exact
-/// two-point ratio of bins 2 and 3 instead, the nearest the DC removal leaves
-/// as they are (host test DetectorAccuracy.NearRangeBiasAgainstAFloatReference).
+/// two-point ratio of its own bin and the next instead, at bin 1 with the
+/// removed mean's share in it (host tests DetectorAccuracy.NearRangeBias... and
+/// NearPointAndNearPairAtBins1To3AgainstAFloatReference).
 
 #include <cstddef>
 #include <cstdint>
@@ -70,7 +71,9 @@ struct SpectrumView {
                                    const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m) noexcept;
 
 /// Range offset in [-0.5, 0.5] of the hit at kept bin b (1..range_bins - 2),
-/// Doppler bin m, whose Doppler offset is `doppler_offset`.
+/// Doppler bin m, whose Doppler offset is `doppler_offset`; a hit at bin 1 in
+/// [-0.75, 0.625] (the per-chirp mean removal keeps the power's maximum at bin
+/// 1 from about bin 0.2 to 1.55).
 [[nodiscard]] float range_offset(const DetectorConfig& config, const DetectorGeometry& geometry,
                                  const SpectrumView& spectrum, std::uint32_t b, std::uint32_t m,
                                  float doppler_offset) noexcept;
