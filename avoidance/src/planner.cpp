@@ -520,17 +520,10 @@ Vec2 Planner::guide(Vec2 desired, bool& guided) noexcept {
   // one). Only a structure of the occupancy's points (a wall) is gone round
   // this way: a pole or a person is the velocity obstacles' alone (they pass
   // it as close as the margin allows, and keep near the line).
-  std::uint16_t blocker = 0;
   float blocker_m = look_m;
-  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
-    const Obstacle& o = obstacles_[i];
-    if (dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
-    const float t = time_to_collision_s(o.pos_m, g, o.radius_outer_m);  // at 1 m/s: a distance
-    if (t < blocker_m) {
-      blocker_m = t;
-      blocker = o.is_point ? kGuidePointsKey : o.id;
-    }
-  }
+  const int nearest = nearest_static_along(g, look_m, blocker_m);
+  std::uint16_t blocker = 0;
+  if (nearest >= 0) blocker = obstacles_[nearest].is_point ? kGuidePointsKey : obstacles_[nearest].id;
   if (blocker != guide_key_) {
     guide_side_ = 0;
     guide_key_ = blocker;
@@ -573,25 +566,21 @@ Vec2 Planner::guide(Vec2 desired, bool& guided) noexcept {
   return (s < stop_mps ? s : stop_mps) * u;
 }
 
-bool Planner::points_block(Vec2 g, float look_m, float* blocker_m, std::uint16_t* blocker) const noexcept {
-  // The nearest static obstacle the unit direction g runs into within
-  // look_m: true when it is one of the occupancy's points (a wall).
-  bool points = false;
-  float best_m = look_m;
-  std::uint16_t id = 0;
+int Planner::nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept {
+  // The nearest static obstacle (movers are the velocity obstacles' alone)
+  // whose grown disc the unit direction g enters within look_m.
+  int nearest = -1;
+  distance_m = look_m;
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
     if (dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
     const float t = time_to_collision_s(o.pos_m, g, o.radius_outer_m);  // at 1 m/s: a distance
-    if (t < best_m) {
-      best_m = t;
-      points = o.is_point;
-      id = o.id;
+    if (t < distance_m) {
+      distance_m = t;
+      nearest = i;
     }
   }
-  if (blocker_m != nullptr) *blocker_m = best_m;
-  if (blocker != nullptr) *blocker = id;
-  return points;
+  return nearest;
 }
 
 Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
@@ -629,7 +618,10 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   // Guided while the points block the desired direction, and through an
   // opening already close (its line within kGapApproach_m): the desired
   // direction may clear halfway through it.
-  if (!points_block(g, look_m, nullptr, nullptr) && !(gap_active_ && norm(followed) < kGapApproach_m + kGapBeyond_m)) {
+  float blocker_m = look_m;
+  const int blocker = nearest_static_along(g, look_m, blocker_m);
+  const bool points_block = blocker >= 0 && obstacles_[blocker].is_point;
+  if (!points_block && !(gap_active_ && norm(followed) < kGapApproach_m + kGapBeyond_m)) {
     gap_active_ = false;
     return desired;
   }

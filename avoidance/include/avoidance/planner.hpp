@@ -199,7 +199,9 @@ class Planner {
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 guide(Vec2 desired, bool& guided) noexcept;
   [[nodiscard]] Vec2 gap_guide(Vec2 desired, bool& guided) noexcept;
-  [[nodiscard]] bool points_block(Vec2 g, float look_m, float* blocker_m, std::uint16_t* blocker) const noexcept;
+  /// The index of the nearest static obstacle whose grown disc the unit
+  /// direction g enters within look_m (-1: none) and that distance (look_m: none).
+  [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
   [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
