@@ -387,7 +387,11 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
   if (have_prev && first != prev && !fill(*prev, *first)) return refuse();
   directions_known_ = world.directions_known;
   heading_rad_ = world.heading_rad;
-  for (std::size_t k = 0; k < kWorldSectors; ++k) observed_age_s_[k] = world.observed_age_s[k];
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    observed_age_s_[k] = world.observed_age_s[k];
+    free_range_m_[k] = world.free_range_m[k];
+    free_age_s_[k] = world.free_age_s[k];
+  }
   // Near-range evidence (a clipped or saturated frame) that an obstacle the
   // view holds explains (its surface within kNearExplained_m of the near
   // range) is that obstacle, already avoided: braking for it too would stop
@@ -412,20 +416,41 @@ PlannerStatus Planner::refuse() noexcept {
   return PlannerStatus::kInvalidInput;
 }
 
-bool Planner::unobserved(Vec2 v) const noexcept {
-  if (!directions_known_) return false;
+std::size_t Planner::sector_toward(Vec2 v) const noexcept {
   float a = heading_rad_ + repeatable::atan2f(v.y, v.x);
   constexpr float kTwoPi = 2.0F * kPi;
   if (a < 0.0F) a += kTwoPi;
   if (a >= kTwoPi) a -= kTwoPi;
   auto k = static_cast<std::size_t>(a * (static_cast<float>(kWorldSectors) / kTwoPi));
-  if (k >= kWorldSectors) k = kWorldSectors - 1;
-  return observed_age_s_[k] > config_.unobserved_age_s;
+  return k < kWorldSectors ? k : kWorldSectors - 1;
+}
+
+bool Planner::unobserved(Vec2 v) const noexcept {
+  if (!directions_known_) return false;
+  return observed_age_s_[sector_toward(v)] > config_.unobserved_age_s;
+}
+
+bool Planner::seen_empty(Vec2 p, float range_m) const noexcept {
+  if (!directions_known_) return true;
+  const std::size_t k = sector_toward(p);
+  return free_age_s_[k] <= config_.seen_empty_age_s && free_range_m_[k] >= range_m;
 }
 
 Vec2 Planner::limit_unobserved(Vec2 v) const noexcept {
   if (!directions_known_) return v;
   const float s = norm(v);
+  if (config_.seen_empty_speed && s > config_.unobserved_speed_mps) {
+    // Stopping within the seen-empty range (less the vehicle and its margin)
+    // at half the largest acceleration; a stale record: not seen.
+    const std::size_t k = sector_toward(v);
+    float allowed = config_.unobserved_speed_mps;
+    if (free_age_s_[k] <= config_.seen_empty_age_s) {
+      const float room_m = free_range_m_[k] - config_.vehicle_radius_m - config_.safety_margin_m;
+      const float stop_mps = room_m > 0.0F ? std::sqrt(config_.max_accel_mps2 * room_m) : 0.0F;
+      allowed = stop_mps > allowed ? stop_mps : allowed;
+    }
+    if (s > allowed) return (allowed / s) * v;
+  }
   if (!(s > config_.unobserved_speed_mps) || !unobserved(v)) return v;
   return (config_.unobserved_speed_mps / s) * v;
 }
@@ -654,6 +679,9 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   const auto consider = [&](Vec2 c, Vec2 nrm, bool check_seen) {
     if (!(dot(c, g) > 0.0F)) return;  // behind: not a way on
     if (check_seen && unobserved(c)) return;
+    // Seen empty beyond it (a followed opening keeps its look: close by, its edges leave the view).
+    const bool was_followed = gap_active_ && norm(c - followed) < kGapMatch_m;
+    if (config_.gap_seen_empty && !was_followed && !seen_empty(c, norm(c) + kGapBeyond_m)) return;
     float cost = norm(c) + norm(far - c);
     // The followed opening is preferred; one on the other side of the
     // desired direction costs as much again (the picture of a wall grows as

@@ -26,8 +26,13 @@ using test::Vehicle;
 constexpr double kPi = 3.14159265358979323846;
 
 // The ideal occupancy seen from (px, py), heading +x: per sector the nearest
-// wall point (walls sampled every 1 cm).
-tracking::WorldView true_view(const std::vector<Segment>& walls, double px, double py) {
+// wall point (walls sampled every 1 cm). The seen-empty record of the view's
+// sectors: free up to that point, or to 5 m where there is none; with
+// `openings_looked_through` false, a sector of the view without a wall point
+// was not looked through (the radar saw nothing there because it did not
+// look: free to 0 m, the record old).
+tracking::WorldView true_view(const std::vector<Segment>& walls, double px, double py,
+                              bool openings_looked_through = true) {
   tracking::WorldView v{};
   double best[kWorldSectors];
   double bx[kWorldSectors];
@@ -56,7 +61,11 @@ tracking::WorldView true_view(const std::vector<Segment>& walls, double px, doub
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
     const double centre = (static_cast<double>(k) + 0.5) * 2.0 * kPi / kWorldSectors;
     const double rel = centre > kPi ? centre - 2.0 * kPi : centre;
-    v.observed_age_s[k] = std::fabs(rel) < 1.134 ? 0.0F : 100.0F;
+    const bool in_view = std::fabs(rel) < 1.134;
+    v.observed_age_s[k] = in_view ? 0.0F : 100.0F;
+    const bool looked = in_view && (best[k] < 1e8 || openings_looked_through);
+    v.free_range_m[k] = looked ? static_cast<float>(best[k] < 5.0 ? best[k] : 5.0) : 0.0F;
+    v.free_age_s[k] = looked ? 0.0F : 100.0F;
     if (best[k] > 1e8) continue;
     tracking::WorldObstacle& w = v.items[v.count++];
     w.x_m = static_cast<float>(bx[k]);
@@ -149,6 +158,71 @@ TEST(PlannerGap, WithoutTheGuideThe1p2mGapIsNotPassed) {
   const std::vector<Segment> walls{{3.0, -6.0, 3.0, 0.3}, {3.0, 1.5, 3.0, 7.0}};
   const Flight f = fly(walls, 3.0, 0.8F, 500, false);
   EXPECT_GT(f.y_at_wall_m, 1e8);
+}
+
+// (empty, issue 17) avoid_gap_seen_empty: the doorway above, 1.1 m straight
+// ahead, while the radar has not looked through it (no wall point there,
+// but nothing seen beyond either) is not steered into: the vehicle stays
+// short of the wall. Once looked through (the record says free to 5 m), the
+// same planner flies through it near its centre.
+TEST(PlannerGap, AGapNotSeenEmptyIsNotSteeredIntoOnceSeenEmptyItIs) {
+  const std::vector<Segment> walls{{3.0, -6.0, 3.0, -0.55}, {3.0, 0.55, 3.0, 6.0}};
+  Planner p;
+  PlannerConfig c;
+  c.gap_guide = true;
+  c.gap_seen_empty = true;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  Flight f;
+  Vehicle veh;
+  int side = 0;
+  double x_unseen = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const bool looked = k >= 250;
+    if (k == 250) x_unseen = veh.px;
+    const tracking::WorldView v = true_view(walls, veh.px, veh.py, looked);
+    VelocityCommand out;
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    ASSERT_EQ(p.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    advance(veh, out, walls, 3.0, static_cast<double>(c.vehicle_radius_m), k, side, f);
+    if (k == 249) {
+      EXPECT_GT(f.y_at_wall_m, 1e8) << "steered into a gap nobody looked through";
+      EXPECT_LT(veh.px + static_cast<double>(c.vehicle_radius_m), 3.0 - 0.1);
+    }
+  }
+  EXPECT_GT(x_unseen, 1.0) << "did not approach the wall at all";
+  EXPECT_GT(f.x_m, 4.5) << "did not get through the doorway once it was seen empty";
+  EXPECT_LT(std::fabs(f.y_at_wall_m), 0.15);
+  EXPECT_GT(f.min_clearance_m, 0.2);
+}
+
+// avoid_seen_empty_speed: toward a direction seen empty only to 1.2 m, the
+// speed settles where braking at half max_accel_mps2 stops within that range
+// less the vehicle and its margin (v^2 = a (1.2 - 0.35)); toward one seen
+// empty to 5 m the desired 1 m/s is kept.
+TEST(PlannerGap, TheSpeedTowardADirectionStopsWithinItsSeenEmptyRange) {
+  for (const float free_m : {1.2F, 5.0F}) {
+    Planner p;
+    PlannerConfig c;
+    c.seen_empty_speed = true;
+    ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+    tracking::WorldView v{};
+    v.directions_known = true;
+    for (std::size_t k = 0; k < kWorldSectors; ++k) {
+      v.observed_age_s[k] = 0.0F;
+      v.free_range_m[k] = 5.0F;
+      v.free_age_s[k] = 0.0F;
+    }
+    v.free_range_m[0] = v.free_range_m[kWorldSectors - 1U] = free_m;  // straight ahead (+x): both sides of 0
+    Vec2 own{1.0F, 0.01F};
+    VelocityCommand out;
+    for (int k = 0; k < 60; ++k) {
+      ASSERT_EQ(p.process(v, own, {1.0F, 0.01F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+    }
+    const double room = static_cast<double>(free_m) - 0.15 - 0.2;
+    const double expect = std::fmin(1.0, std::sqrt(2.0 * room));
+    EXPECT_NEAR(out.vx_mps, expect, 0.02) << free_m;
+  }
 }
 
 }  // namespace

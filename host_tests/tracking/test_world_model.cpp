@@ -564,5 +564,72 @@ TEST(WorldModel, AReturnOfAmbiguousBearingPutsNoPointInTheOccupancy) {
   }
 }
 
+// (empty, issue 17) The seen-empty record: a sector looked through with no
+// return is free to the range looked (world.free_max_range_m), and says
+// when; a sector holding a return is free only up to it, also after the
+// vehicle moved on without looking (the record shrinks by the distance
+// flown, never past the point kept there); a sector never looked through is
+// not free at all.
+TEST(WorldModel, ASectorLookedThroughWithNoReturnIsFreeToTheLookedRangeAndAges) {
+  WorldModel w;
+  WorldModelConfig c;
+  ASSERT_EQ(w.init(c), WorldModelStatus::kOk);
+  WorldView v{};
+  const TrackList none{};
+  // A static reflector 2.5 m away at 5 degrees left: world sector 0 (0..10 degrees).
+  const float bearing = 5.0F * static_cast<float>(kPiD) / 180.0F;
+  for (int f = 0; f < 20; ++f) {
+    dsp::DetectionList d{};
+    d.items[d.count++] = {2.5F, bearing, 0.0F, 30.0F, 3, 0};
+    WorldInput in;
+    in.ego.valid = true;
+    in.dt_s = 0.05F;
+    ASSERT_EQ(w.process(none, d, in, v), WorldModelStatus::kOk);
+  }
+  const std::size_t empty = 2;                    // 20..30 degrees: in view, no return
+  const std::size_t behind = kWorldSectors / 2U;  // never in view
+  EXPECT_NEAR(v.free_range_m[empty], c.free_max_range_m, 1e-4F);
+  EXPECT_LT(v.free_age_s[empty], 0.01F);
+  EXPECT_LE(v.free_range_m[0], 2.5F) << "free beyond the return";
+  EXPECT_GT(v.free_range_m[0], 2.0F) << "not free up to the return";
+  EXPECT_EQ(v.free_range_m[behind], 0.0F);
+  EXPECT_GT(v.free_age_s[behind], 100.0F);
+  // 1 s flying forward at 0.5 m/s without looking (the frames refused).
+  for (int f = 0; f < 20; ++f) {
+    WorldInput in;
+    in.ego.valid = true;
+    in.ego.vx_mps = 0.5F;
+    in.dt_s = 0.05F;
+    in.frame_accepted = false;
+    ASSERT_EQ(w.process(none, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+  }
+  EXPECT_NEAR(v.free_age_s[empty], 1.0F, 0.01F);
+  EXPECT_NEAR(v.free_range_m[empty], c.free_max_range_m - 0.5F, 0.01F);
+  // The reflector is 2.0 m away now (its point kept): not free beyond it.
+  EXPECT_LE(v.free_range_m[0], 2.0F);
+  EXPECT_GT(v.free_range_m[0], 1.5F);
+}
+
+// A range without a direction (an ambiguous bearing) leaves no sector of the view empty beyond it.
+TEST(WorldModel, AReturnOfAmbiguousBearingCapsEverySectorLookedThrough) {
+  WorldModel w;
+  ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+  WorldView v{};
+  dsp::DetectionList d{};
+  dsp::Detection& r = d.items[d.count++];
+  r.range_m = 1.8F;
+  r.snr_db = 40.0F;
+  r.range_bin = 2;
+  r.bearing_ambiguous = true;
+  WorldInput in;
+  in.ego.valid = true;
+  in.dt_s = 0.05F;
+  ASSERT_EQ(w.process(TrackList{}, d, in, v), WorldModelStatus::kOk);
+  for (const std::size_t k : {std::size_t{0}, std::size_t{3}, kWorldSectors - 4U}) {
+    EXPECT_LE(v.free_range_m[k], 1.8F) << k;
+    EXPECT_LT(v.free_age_s[k], 0.01F) << k;
+  }
+}
+
 }  // namespace
 }  // namespace radavoid::tracking

@@ -111,6 +111,8 @@ void WorldModel::reset() noexcept {
   for (auto& o : objects_) o = {};
   for (auto& s : sectors_) s = {};
   for (auto& t : observed_s_) t = -1e9F;
+  for (auto& f : free_m_) f = 0.0F;
+  for (auto& t : free_s_) t = -1e9F;
 }
 
 void WorldModel::to_world(float bx, float by, float& wx, float& wy) const noexcept {
@@ -164,6 +166,7 @@ void WorldModel::dead_reckon(const WorldInput& in) noexcept {
   repeatable::sincosf(psi_, sin_psi_, cos_psi_);
   const float step_m = std::sqrt(vx * vx + vy * vy) * dt;
   odo_m_ += step_m;
+  step_m_ = step_m;
   // A velocity error correlated over ego_corr_time_s integrates to a random
   // walk of variance rate 2 sigma^2 tau.
   frame_drift_var_m2_ = 2.0F * sigma_v * sigma_v * config_.ego_corr_time_s * dt;
@@ -728,11 +731,90 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   s.surface = surface && own_sector_only;
 }
 
+void WorldModel::update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept {
+  // What every sector held before this frame's look: shrunk by the distance
+  // flown (seen from elsewhere, the free range along a direction is at
+  // least this much shorter), and never past what the model keeps there
+  // (a point, an object): behind an obstacle nothing was seen.
+  const float width = kTwoPi / static_cast<float>(kWorldSectors);
+  float look_m[kWorldSectors];
+  bool looked[kWorldSectors];
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const float f = free_m_[k] - step_m_;
+    free_m_[k] = f > 0.0F ? f : 0.0F;
+    // Looked through this frame: the sector's centre well inside the view.
+    const float a = (static_cast<float>(k) + 0.5F) * width;
+    float rel = a - psi_;
+    if (rel > kPi) rel -= kTwoPi;
+    if (rel < -kPi) rel += kTwoPi;
+    looked[k] = in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad - kViewMargin_rad;
+    look_m[k] = config_.free_max_range_m;
+  }
+  const auto cap = [&](std::size_t k, float r_m) {
+    if (r_m < look_m[k]) look_m[k] = r_m > 0.0F ? r_m : 0.0F;
+    if (r_m < free_m_[k]) free_m_[k] = r_m > 0.0F ? r_m : 0.0F;
+  };
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const Sector& sec = sectors_[k];
+    if (!sec.used) continue;
+    const float dx = sec.x_m - px_;
+    const float dy = sec.y_m - py_;
+    cap(k, std::sqrt(dx * dx + dy * dy) - config_.point_sigma_m);  // binned in its sector this frame
+  }
+  for (const Object& o : objects_) {
+    if (!o.used) continue;
+    const float wx = o.is_static && !o.is_surface ? o.anchor_x_m : o.x_m;
+    const float wy = o.is_static && !o.is_surface ? o.anchor_y_m : o.y_m;
+    const float dx = wx - px_;
+    const float dy = wy - py_;
+    const float r = std::sqrt(dx * dx + dy * dy);
+    // Its body (a pole's, a person's, about 0.25 m) reaches into the neighbours close by.
+    const std::size_t k = sector_of(wx, wy);
+    cap(k, r - kObjectExclusion_m);
+    if (r < 3.0F) {
+      cap((k + 1U) % kWorldSectors, r - kObjectExclusion_m);
+      cap((k + kWorldSectors - 1U) % kWorldSectors, r - kObjectExclusion_m);
+    }
+  }
+  if (in.frame_accepted) {
+    // Every return of this frame: its sector is not empty beyond it; a range
+    // without a direction (bearing_ambiguous) caps every sector looked through.
+    const std::uint8_t n =
+        detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
+    for (std::uint8_t i = 0; i < n; ++i) {
+      const dsp::Detection& d = detections.items[i];
+      if (!std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad)) continue;
+      if (d.bearing_ambiguous) {
+        for (std::size_t k = 0; k < kWorldSectors; ++k) {
+          if (looked[k]) cap(k, d.range_m);
+        }
+        continue;
+      }
+      float sb = 0.0F;
+      float cb = 1.0F;
+      repeatable::sincosf(d.bearing_rad, sb, cb);
+      float wx = 0.0F;
+      float wy = 0.0F;
+      to_world(d.range_m * cb, d.range_m * sb, wx, wy);
+      cap(sector_of(wx, wy), d.range_m);
+    }
+  }
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    if (!looked[k]) continue;
+    free_m_[k] = look_m[k];
+    free_s_[k] = t_s_;
+  }
+}
+
 void WorldModel::write_view(WorldView& out) const noexcept {
   out.count = 0;
   out.heading_rad = psi_;
   out.directions_known = directions_known_;
-  for (std::size_t k = 0; k < kWorldSectors; ++k) out.observed_age_s[k] = t_s_ - observed_s_[k];
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    out.observed_age_s[k] = t_s_ - observed_s_[k];
+    out.free_range_m[k] = free_m_[k];
+    out.free_age_s[k] = t_s_ - free_s_[k];
+  }
   out.near_obstacle = near_s_ >= 0.0F && t_s_ - near_s_ <= config_.near_hold_s;
   out.near_range_m = near_range_m_;
   const float c = cos_psi_;
@@ -838,6 +920,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
   }
   update_occupancy(detections, in);
   fill_surfaces();
+  update_free(detections, in);
   if (in.near_obstacle) {
     ++counters_.near_frames;
     near_s_ = t_s_;

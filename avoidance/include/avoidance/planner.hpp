@@ -87,6 +87,17 @@ struct PlannerConfig {
   /// clear of every static obstacle, the discs in the passage's way shrunk to
   /// it (docs/method.md section 4).
   bool gap_guide = false;
+  /// [avoid_gap_seen_empty] the gap guide's openings (and wall ends) only
+  /// where the world model's seen-empty record of their direction is younger
+  /// than seen_empty_age_s and reaches past them (kGapBeyond_m): a gap is
+  /// one the radar looked through, not one where nothing looked.
+  bool gap_seen_empty = false;
+  /// [avoid_seen_empty_speed] world path: no velocity toward a direction
+  /// faster than stops (at half max_accel_mps2) within its seen-empty range
+  /// less the vehicle and its margin; a record older than seen_empty_age_s
+  /// allows unobserved_speed_mps only (the vehicle slows to look first).
+  bool seen_empty_speed = false;
+  float seen_empty_age_s = 3.0F;  ///< [avoid_seen_empty_age_s]
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -197,6 +208,10 @@ class Planner {
   [[nodiscard]] Vec2 limit_unobserved(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 limit_near(Vec2 v) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
+  /// The world sector the body direction v points into.
+  [[nodiscard]] std::size_t sector_toward(Vec2 v) const noexcept;
+  /// Whether the direction of p was seen empty, recently, at least to range_m (true without directions).
+  [[nodiscard]] bool seen_empty(Vec2 p, float range_m) const noexcept;
   [[nodiscard]] Vec2 guide(Vec2 desired, bool& guided) noexcept;
   [[nodiscard]] Vec2 gap_guide(Vec2 desired, bool& guided) noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
@@ -241,6 +256,8 @@ class Planner {
   bool near_obstacle_ = false;
   float heading_rad_ = 0.0F;
   float observed_age_s_[kWorldSectors]{};
+  float free_range_m_[kWorldSectors]{};  ///< the view's seen-empty record
+  float free_age_s_[kWorldSectors]{};
 };
 
 }  // namespace radavoid::avoidance

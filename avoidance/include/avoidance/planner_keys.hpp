@@ -44,6 +44,13 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                    "go round a wall by the open direction farthest along the desired one"),
     keys::bool_key("avoid_gap_guide", &PlannerConfig::gap_guide,
                    "fly through the best opening of a wall blocking the desired direction"),
+    // Seen empty (the world model's free_range_m / free_age_s), part `empty`:
+    keys::bool_key("avoid_gap_seen_empty", &PlannerConfig::gap_seen_empty,
+                   "the gap guide flies only into openings the radar has seen empty beyond them"),
+    keys::bool_key("avoid_seen_empty_speed", &PlannerConfig::seen_empty_speed,
+                   "no speed toward a direction faster than stops within its seen-empty range"),
+    keys::float_key("avoid_seen_empty_age_s", &PlannerConfig::seen_empty_age_s, 0.0F, true, 60.0F, false,
+                    "a seen-empty record older than this counts as not seen, s"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

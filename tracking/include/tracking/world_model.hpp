@@ -25,6 +25,13 @@
 ///    give no track. Each sector also keeps when its direction was last in
 ///    the radar's view (the planner refuses to fly fast into a direction not
 ///    seen recently).
+///  - Seen empty: per sector, how far the radar last looked through it and
+///    saw nothing (no return in that direction up to that range, within the
+///    view), and when: the free range of a look is its nearest return in the
+///    sector (any return: static, moving, a range without a direction caps
+///    every sector of the view), capped by the points and objects the model
+///    keeps there; out of view it shrinks with the distance flown. "No point
+///    there" because nothing looked is not "seen empty".
 ///  - Near-range evidence: a frame the detector refused because it clipped
 ///    (or, with the "sat" branch's flag, a saturated frame) says something
 ///    strong is close ahead; it is held for world.near_hold_s.
@@ -69,6 +76,8 @@ struct WorldModelConfig {
   float min_range_m = 0.5F;
   float max_range_m = 12.0F;
   float near_hold_s = 0.5F;  ///< [world.near_hold_s] near-range evidence is held this long
+  /// [world.free_max_range_m] farthest range a look with no return counts as seen empty
+  float free_max_range_m = 5.0F;
   /// [world.surface_test] decide tracks on a wall's specular point (sliding along it with the
   /// vehicle) surfaces: reported static, their plane's segment into the occupancy. Off: not tested.
   bool surface_test = false;
@@ -122,6 +131,11 @@ struct WorldView {
   bool near_obstacle = false;
   float near_range_m = 0.0F;
   bool directions_known = false;  ///< false: observed_age_s carries no information (everything allowed)
+  /// Seen empty: each world-aligned sector (as observed_age_s) was looked
+  /// through free_age_s ago and held no return up to free_range_m from the
+  /// vehicle (shrunk since by the distance flown; 0: never seen empty).
+  float free_range_m[kWorldSectors]{};
+  float free_age_s[kWorldSectors]{};
   std::uint64_t timestamp_us = 0;
 };
 
@@ -232,6 +246,8 @@ class WorldModel {
   void update_surface(Object& obj, float wx_m, float wy_m) noexcept;
   /// Every surface object seen this frame: its plane's segment into the occupancy.
   void fill_surfaces() noexcept;
+  /// The seen-empty record of this frame (after the occupancy and surfaces).
+  void update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   void write_view(WorldView& out) const noexcept;
   [[nodiscard]] std::size_t sector_of(float wx_m, float wy_m) const noexcept;
   [[nodiscard]] bool in_view(float wx_m, float wy_m) const noexcept;
@@ -257,6 +273,9 @@ class WorldModel {
   Object objects_[kMaxWorldObjects]{};
   Sector sectors_[kWorldSectors]{};
   float observed_s_[kWorldSectors]{};
+  float free_m_[kWorldSectors]{};  ///< seen empty to this range from the vehicle
+  float free_s_[kWorldSectors]{};  ///< model time of the look that set it
+  float step_m_ = 0.0F;            ///< distance flown this frame
 };
 
 }  // namespace radavoid::tracking

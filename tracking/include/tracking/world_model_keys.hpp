@@ -43,6 +43,8 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "weakest return put into the occupancy, dB"),
     keys::float_key("world.near_hold_s", &WorldModelConfig::near_hold_s, 0.0F, false, 10.0F, false,
                     "near-range evidence (a clipped frame) is held this long, s"),
+    keys::float_key("world.free_max_range_m", &WorldModelConfig::free_max_range_m, 0.0F, true, 50.0F, false,
+                    "farthest range a look with no return counts as seen empty, m"),
     keys::bool_key("world.surface_test", &WorldModelConfig::surface_test,
                    "decide tracks on a wall's specular point surfaces (static, their plane into the occupancy)"),
 };
