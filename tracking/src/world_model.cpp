@@ -790,13 +790,9 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
         }
         continue;
       }
-      float sb = 0.0F;
-      float cb = 1.0F;
-      repeatable::sincosf(d.bearing_rad, sb, cb);
-      float wx = 0.0F;
-      float wy = 0.0F;
-      to_world(d.range_m * cb, d.range_m * sb, wx, wy);
-      cap(sector_of(wx, wy), d.range_m);
+      // Its world bearing: the heading plus its bearing (from the vehicle, no atan2 needed).
+      auto k = static_cast<std::size_t>(wrap_2pi(psi_ + d.bearing_rad) / width);
+      cap(k < kWorldSectors ? k : kWorldSectors - 1U, d.range_m);
     }
   }
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
