@@ -425,19 +425,21 @@ TEST(Tracker, ExtentCellsOfAWallNeverStartOrFeedATrack) {
   }
 }
 
-TEST(Tracker, APeakNextToAnExtentCellIsPartOfThatRidgeAndStartsNoTrack) {
-  // The peak of a wall (its nearest point, 3 m ahead, range bin 4) with the
-  // wall's extent cells in bins 5 and 6 at its Doppler: the wall goes to the
-  // world model's occupancy, not to a point track. One Doppler bin off the
-  // ridge, or two range bins away, a peak is a point target again.
-  for (const int doppler : {0, 1, 2}) {
+TEST(Tracker, APeakNextToAnExtentCellStartsATrackUnlessItsCellHoldsTwoBearings) {
+  // A peak 3 m ahead (range bin 4) with extent cells in bins 5 and 6 at its
+  // Doppler: as the row scan reports two poles two range cells apart (the
+  // cell between them a ridge) or a wall's nearest point. The peak is a point
+  // target and gets a track; marked bearing_ambiguous (its cell holds the
+  // wall on both sides, or two walls of a corridor) it starts none.
+  for (const bool ambiguous : {false, true}) {
     Tracker tr = make();
     TrackList out;
     const EgoMotion ego{0.0F, 0.0F, 0.0F, true};
     for (int f = 0; f < 30; ++f) {
       dsp::DetectionList l = one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, 3.0F, 0.0F, 0.0F);
       l.items[0].range_bin = 4;
-      l.items[0].doppler_bin = static_cast<std::uint16_t>(doppler);
+      l.items[0].doppler_bin = 0;
+      l.items[0].bearing_ambiguous = ambiguous;
       for (const float y : {-2.0F, 2.0F, -2.8F, 2.8F}) {
         dsp::Detection& d = l.items[l.count++];
         d.range_m = std::hypot(3.0F, y);
@@ -448,12 +450,14 @@ TEST(Tracker, APeakNextToAnExtentCellIsPartOfThatRidgeAndStartsNoTrack) {
       }
       ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
     }
-    if (doppler <= 1) {
-      EXPECT_EQ(out.count, 0) << "Doppler bin " << doppler;
+    if (ambiguous) {
+      EXPECT_EQ(out.count, 0);
       EXPECT_EQ(tr.counters().births_on_ridge, 30U);
     } else {
-      EXPECT_EQ(out.count, 1);
+      ASSERT_EQ(out.count, 1);
       EXPECT_EQ(tr.counters().births_on_ridge, 0U);
+      EXPECT_EQ(out.items[0].state, TrackState::kConfirmed);
+      EXPECT_NEAR(out.items[0].x_m, 3.0F, 1e-3F);
     }
   }
 }

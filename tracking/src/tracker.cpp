@@ -214,8 +214,6 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
     if (status == TrackerStatus::kOk) status = TrackerStatus::kInputRejected;
   }
   det_count_ = 0;
-  std::array<std::uint32_t, kMaxDetections> extent_cells{};  // (range bin << 16) | Doppler bin
-  std::size_t n_extent = 0;
   for (std::size_t j = 0; j < n_in; ++j) {
     const dsp::Detection& d = detections.items[j];
     const bool ok = finite(d) && d.range_m > 0.0F && d.range_m <= config_.max_detection_range_m &&
@@ -232,27 +230,21 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
     // starts nor feeds a track; the world model's occupancy takes it.
     if (d.extent) {
       bump(counters_.extent_cells_skipped);
-      extent_cells[n_extent++] = (static_cast<std::uint32_t>(d.range_bin) << 16U) | d.doppler_bin;
       continue;
     }
     dets_[det_count_] = d;
     det_used_[det_count_] = false;
     ++det_count_;
   }
-  // A peak next to an extent cell (one range bin and at most one Doppler bin
-  // away) is a ripple or the end of that reflector's ridge (a wall's nearest
-  // point; in a corridor a cell holding both walls, whose one bearing lies
-  // between them): it feeds a track it falls in the gate of but starts none.
-  for (std::uint8_t j = 0; j < det_count_; ++j) {
-    // A hit whose cell holds several bearings (dsp::Detection::bearing_ambiguous)
-    // is treated the same way: its bearing may be between two reflectors.
-    det_on_ridge_[j] = dets_[j].bearing_ambiguous;
-    for (std::size_t e = 0; e < n_extent && !det_on_ridge_[j]; ++e) {
-      const int db = static_cast<int>(extent_cells[e] >> 16U) - static_cast<int>(dets_[j].range_bin);
-      const int dd = static_cast<int>(extent_cells[e] & 0xFFFFU) - static_cast<int>(dets_[j].doppler_bin);
-      det_on_ridge_[j] = db >= -1 && db <= 1 && dd >= -1 && dd <= 1;
-    }
-  }
+  // A hit whose cell holds several bearings (dsp::Detection::bearing_ambiguous;
+  // in a corridor a cell holding both walls, its one bearing between them)
+  // feeds a track it falls in the gate of but starts none. A peak next to an
+  // extent cell is a point target like any other: between two poles two or three
+  // range cells apart at one Doppler the row scan reports the cells between them as
+  // a ridge, and its peaks are the poles (refusing them a birth cost `slalom`
+  // its pole tracks; a wall's own peak whose cell holds the wall on both sides
+  // of its nearest point is marked ambiguous).
+  for (std::uint8_t j = 0; j < det_count_; ++j) det_on_ridge_[j] = dets_[j].bearing_ambiguous;
 
   if (config_.motion_model == MotionModel::kConstantVelocity) {
     run_frame<4>(used, dt_s);

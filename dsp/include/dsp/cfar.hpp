@@ -86,10 +86,16 @@ inline constexpr float kPairRatio = 0.125F;
 /// half a bin towards the cell) into a cell two bins from its peak; here 3 dB
 /// over it.
 inline constexpr float kSkirtRatio = 0.058F;
-/// Hann Doppler window, no Doppler zero padding: a single target puts at most
-/// 0.04 (-14 dB) of its peak two bins away; a cell there above the threshold
-/// and above this share of the peak is a second target (row_scan).
-inline constexpr float kShoulderRatio = 0.125F;
+/// Hann Doppler window, no Doppler zero padding: a single point target puts at
+/// most 0.04 (-14 dB) of its peak two bins away; a cell there above the
+/// threshold and above this share of the peak (-3 dB) is a second target
+/// (row_scan). Not lower: a walker's micro-Doppler (limbs moving against the
+/// torso) fills the cells beside its peak, and its side maxima 3 to 9 dB down
+/// were reported as second targets there (closed loop, `people`, 100 trials,
+/// seed 1, VO: 89 % at 0.125, 93 % at 0.25, 94 % at 0.5, 95 % with no second
+/// targets at all; two equal targets two bins apart are still found in 98.8 %
+/// of the frames, dsp_multi_target_tests).
+inline constexpr float kShoulderRatio = 0.5F;
 
 /// The highest sidelobe of a window's spectrum, dB below the main lobe
 /// (rectangular 13.3, Hann 31.5, Blackman 58.1, Blackman-Harris 92,

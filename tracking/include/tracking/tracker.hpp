@@ -173,7 +173,7 @@ struct TrackerCounters {
   std::uint32_t births = 0;
   std::uint32_t births_dropped_full = 0;  ///< births refused: kMaxTracks live
   std::uint32_t births_weak = 0;          ///< unassigned detections below birth_min_snr_db: no birth
-  std::uint32_t births_on_ridge = 0;      ///< unassigned peaks next to an extent cell: no birth
+  std::uint32_t births_on_ridge = 0;      ///< unassigned hits marked bearing_ambiguous: no birth
   std::uint32_t confirmations = 0;
   std::uint32_t confirmations_mover = 0;  ///< of which by the mover rule (mover_confirm_cov_ratio)
   std::uint32_t births_mover_wide = 0;    ///< births of a mover's detection outside the view (mover_fov_half_angle_rad)
@@ -249,7 +249,7 @@ class Tracker {
   std::array<dsp::Detection, kMaxDetections> dets_{};
   std::uint8_t det_count_ = 0;
   std::array<bool, kMaxDetections> det_used_{};      ///< assigned, or inside some track's gate
-  std::array<bool, kMaxDetections> det_on_ridge_{};  ///< next to an extent cell: no birth
+  std::array<bool, kMaxDetections> det_on_ridge_{};  ///< bearing_ambiguous: no birth
   std::array<bool, kMaxDetections> det_mover_{};     ///< Doppler of a mover (mover_doppler)
   AssignmentSolver::CostMatrix cost_{};
   AssignmentSolver::RowAssignment assignment_{};

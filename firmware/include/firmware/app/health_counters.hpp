@@ -54,7 +54,7 @@ struct AppHealth {
   // Part "movers" of issue 17: the tracker's counters (tracking::TrackerCounters), added up frame by frame
   // (the tracker's own restart at every configuration).
   std::uint32_t tracker_extent_cells = 0;     ///< Detection::extent cells: no track input (the world model's)
-  std::uint32_t tracker_births_on_ridge = 0;  ///< unassigned peaks next to an extent cell: no birth
+  std::uint32_t tracker_births_on_ridge = 0;  ///< unassigned hits marked bearing_ambiguous: no birth
 };
 
 /// Health counter ids in the log's health records (kHealthCounters[id - 1]).
