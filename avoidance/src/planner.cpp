@@ -57,6 +57,10 @@ constexpr float kSideDeadband = 1e-4F;
 constexpr float kTurnDeadband = 0.02F;
 // An obstacle faster than this over ground is a mover (passed behind).
 constexpr float kMoverSpeed_mps = 0.3F;
+// A mover's front discs (avoid_mover_headway_s) stop this short of the
+// vehicle's position; a path ahead shorter than kFrontMinExtent_m adds none.
+constexpr float kFrontClear_m = 0.1F;
+constexpr float kFrontMinExtent_m = 0.1F;
 // Gaps between neighbouring sector points up to this are filled.
 constexpr float kMaxGapFill_m = 1.0F;
 // A sector point this far outside an object's radius is that object.
@@ -412,6 +416,54 @@ PlannerStatus Planner::refuse() noexcept {
   return PlannerStatus::kInvalidInput;
 }
 
+void Planner::add_mover_fronts() noexcept {
+  // A mover's velocity obstacle widened on the side toward which it moves:
+  // kPlannerMoverFrontDiscs discs at its predicted positions p + v s, s up to
+  // mover_headway_s, each moving with it and grown like it. In the relative
+  // frame they make a capsule from the mover along its path, so a velocity
+  // that crosses the path ahead of it with less headway collides; the behind
+  // side (against its velocity) is unchanged. The capsule stops
+  // kFrontClear_m short of the vehicle's disc: where the mover's path runs
+  // through the vehicle, getting out of its way is its own disc's matter
+  // (a disc already round the vehicle would leave no admissible velocity).
+  if (!(config_.mover_headway_s > 0.0F)) return;
+  const std::uint8_t n = obstacle_count_;
+  std::size_t added = 0;
+  for (std::uint8_t i = 0; i < n; ++i) {
+    const Obstacle o = obstacles_[i];
+    const float v2 = dot(o.vel_mps, o.vel_mps);
+    if (o.is_point || !(v2 > kMoverSpeed_mps * kMoverSpeed_mps)) continue;
+    const float r_m = o.radius_outer_m;
+    const float c = dot(o.pos_m, o.pos_m) - (r_m + kFrontClear_m) * (r_m + kFrontClear_m);
+    if (c <= 0.0F) continue;  // the vehicle at the mover: its own disc decides
+    // First s > 0 with |p + v s| = r + clear (the path reaching the vehicle).
+    float s_max = config_.mover_headway_s;
+    const float b = dot(o.pos_m, o.vel_mps);
+    const float disc = b * b - v2 * c;
+    if (b < 0.0F && disc >= 0.0F) {
+      const float s_in = c / (-b + std::sqrt(disc));
+      if (s_in < s_max) s_max = s_in;
+    }
+    if (!(s_max * std::sqrt(v2) > kFrontMinExtent_m)) continue;
+    if (obstacle_count_ + kPlannerMoverFrontDiscs > kMaxPlannerObstacles ||
+        added + kPlannerMoverFrontDiscs > kMaxPlannerMoverFronts) {
+      ++counters_.mover_fronts_full;
+      continue;
+    }
+    for (std::size_t k = 1; k <= kPlannerMoverFrontDiscs; ++k) {
+      Obstacle& g = obstacles_[obstacle_count_++];
+      g = o;
+      g.pos_m = o.pos_m + (s_max * static_cast<float>(k) / static_cast<float>(kPlannerMoverFrontDiscs)) * o.vel_mps;
+      g.radius_base_m = r_m;
+      g.radius_inner_m = r_m;
+      g.anisotropic = false;
+      g.is_point = true;  // no side memory of its own: the mover's is the one
+      ++added;
+      ++counters_.mover_fronts;
+    }
+  }
+}
+
 bool Planner::unobserved(Vec2 v) const noexcept {
   if (!directions_known_) return false;
   float a = heading_rad_ + repeatable::atan2f(v.y, v.x);
@@ -446,6 +498,7 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   if (config_.mode == PlannerMode::kSidestep) {
     plan_sidestep(desired, dt_s, out);
   } else {
+    add_mover_fronts();
     plan_vo(desired, out);
   }
   if (near_obstacle_) {

@@ -67,6 +67,12 @@ struct PlannerConfig {
   /// [avoid_front_penalty_mps] cost added to a velocity that passes a mover
   /// (over 0.3 m/s) in front of it: a crossing person is passed behind.
   float front_penalty_mps = 0.6F;
+  /// [avoid_mover_headway_s] a mover (over 0.3 m/s) is grown along its
+  /// velocity by the path it walks in this time (discs at its predicted
+  /// positions, not reaching the vehicle): a velocity that crosses its path
+  /// ahead of it with less headway collides, so it is passed behind (its
+  /// velocity obstacle widened on the side toward which it moves). 0: off.
+  float mover_headway_s = 1.0F;
   /// [avoid_unobserved_age_s] a direction (world sector) the radar has not
   /// had in view for longer than this is unobserved ...
   float unobserved_age_s = 1.5F;
@@ -127,6 +133,8 @@ struct PlannerCounters {
   std::uint32_t guide_side_switches = 0;   ///< the way round's side flipped
   std::uint32_t gap_steps = 0;             ///< gap guide: steps flown toward an opening
   std::uint32_t gap_switches = 0;          ///< gap guide: the opening changed while one was followed
+  std::uint32_t mover_fronts = 0;          ///< discs added at movers' predicted positions (avoid_mover_headway_s)
+  std::uint32_t mover_fronts_full = 0;     ///< movers whose front discs found no room (kMaxPlannerObstacles)
 };
 
 class Planner {
@@ -192,6 +200,7 @@ class Planner {
   [[nodiscard]] bool add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
                                   bool is_point) noexcept;
   [[nodiscard]] PlannerStatus refuse() noexcept;
+  void add_mover_fronts() noexcept;
   [[nodiscard]] PlannerStatus run(Vec2 own, Vec2 desired, float dt_s, std::uint64_t timestamp_us,
                                   VelocityCommand& out) noexcept;
   [[nodiscard]] Vec2 limit_unobserved(Vec2 v) const noexcept;

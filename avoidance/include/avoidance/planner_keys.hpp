@@ -40,6 +40,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "a direction not in the radar's view this long is unobserved, s"),
     keys::float_key("avoid_unobserved_speed_mps", &PlannerConfig::unobserved_speed_mps, 0.0F, false, 20.0F, false,
                     "largest speed toward an unobserved direction, m/s"),
+    keys::float_key("avoid_mover_headway_s", &PlannerConfig::mover_headway_s, 0.0F, false, 3.0F, false,
+                    "a mover's path ahead of it in this time is avoided too (passed behind), s; 0: off"),
     keys::bool_key("avoid_way_round", &PlannerConfig::way_round,
                    "go round a wall by the open direction farthest along the desired one"),
     keys::bool_key("avoid_gap_guide", &PlannerConfig::gap_guide,

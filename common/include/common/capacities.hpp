@@ -95,9 +95,15 @@ inline constexpr std::size_t kMaxWorldObjects = 16;
 inline constexpr std::size_t kWorldSectors = 36;
 /// Obstacles in the world model's view to the planner: every object and every sector's point.
 inline constexpr std::size_t kMaxWorldObstacles = kMaxWorldObjects + kWorldSectors;
+// Part "behind" (issue 17): discs at a mover's predicted positions (avoid_mover_headway_s).
+/// Discs added along one mover's path ahead of it.
+inline constexpr std::size_t kPlannerMoverFrontDiscs = 2;
+/// Such discs per step at most (four movers' worth).
+inline constexpr std::size_t kMaxPlannerMoverFronts = 4 * kPlannerMoverFrontDiscs;
 /// Obstacles the planner checks: the view's, plus one filling the gap between
-/// each pair of neighbouring sector points (a wall stays one obstacle).
-inline constexpr std::size_t kMaxPlannerObstacles = kMaxWorldObstacles + kWorldSectors;
+/// each pair of neighbouring sector points (a wall stays one obstacle), plus
+/// the movers' front discs.
+inline constexpr std::size_t kMaxPlannerObstacles = kMaxWorldObstacles + kWorldSectors + kMaxPlannerMoverFronts;
 /// Obstacles (the nearest first) that add cone-edge candidates to the planner's choice.
 inline constexpr std::size_t kMaxPlannerConeObstacles = 24;
 // --- Avoidance -----------------------------------------------------------------
