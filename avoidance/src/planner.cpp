@@ -61,6 +61,7 @@ constexpr float kMoverSpeed_mps = 0.3F;
 // vehicle's position; a path ahead shorter than kFrontMinExtent_m adds none.
 constexpr float kFrontClear_m = 0.1F;
 constexpr float kFrontMinExtent_m = 0.1F;
+constexpr float kFrontAlongCos = 0.7071F;  // 45 degrees
 // Gaps between neighbouring sector points up to this are filled.
 constexpr float kMaxGapFill_m = 1.0F;
 // A sector point this far outside an object's radius is that object.
@@ -193,6 +194,10 @@ bool Planner::collides_outer(const Obstacle& o, Vec2 v) const noexcept {
 
 Planner::Evaluation Planner::evaluate(Vec2 v) noexcept {
   Evaluation ev;
+  // A mover's front discs make a velocity inadmissible; among inadmissible
+  // ones any that meets only them ranks above every real collision.
+  float front_s = kNoCollision_s;
+  std::uint16_t front_id = 0;
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
     const Vec2 w = v - o.vel_mps;
@@ -233,10 +238,22 @@ Planner::Evaluation Planner::evaluate(Vec2 v) noexcept {
       }
     }
     ev.admissible = false;
+    if (o.is_front) {
+      if (score < front_s) {
+        front_s = score;
+        front_id = o.id;
+      }
+      continue;
+    }
     if (score < ev.score_s) {
       ev.score_s = score;
       ev.worst_id = o.id;
     }
+  }
+  if (!ev.admissible && !std::isfinite(ev.score_s)) {
+    ev.front_only = true;
+    ev.score_s = config_.horizon_s + (front_s > 0.0F ? front_s : 0.0F);
+    ev.worst_id = front_id;
   }
   return ev;
 }
@@ -285,6 +302,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.cov_m2[1][0] = b;
   o.id = id;
   o.is_point = is_point;
+  o.is_front = false;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
 }
@@ -416,7 +434,7 @@ PlannerStatus Planner::refuse() noexcept {
   return PlannerStatus::kInvalidInput;
 }
 
-void Planner::add_mover_fronts() noexcept {
+void Planner::add_mover_fronts(Vec2 desired) noexcept {
   // A mover's velocity obstacle widened on the side toward which it moves:
   // kPlannerMoverFrontDiscs discs at its predicted positions p + v s, s up to
   // mover_headway_s, each moving with it and grown like it. In the relative
@@ -426,13 +444,18 @@ void Planner::add_mover_fronts() noexcept {
   // kFrontClear_m short of the vehicle's disc: where the mover's path runs
   // through the vehicle, getting out of its way is its own disc's matter
   // (a disc already round the vehicle would leave no admissible velocity).
+  // A mover walking along the desired direction (within 45 degrees, either
+  // way) is overtaken or met, not crossed: none (toward the vehicle they
+  // would close every way past it but back).
   if (!(config_.mover_headway_s > 0.0F)) return;
+  const float desired_mps = norm(desired);
   const std::uint8_t n = obstacle_count_;
   std::size_t added = 0;
   for (std::uint8_t i = 0; i < n; ++i) {
     const Obstacle o = obstacles_[i];
     const float v2 = dot(o.vel_mps, o.vel_mps);
     if (o.is_point || !(v2 > kMoverSpeed_mps * kMoverSpeed_mps)) continue;
+    if (std::fabs(dot(o.vel_mps, desired)) > kFrontAlongCos * std::sqrt(v2) * desired_mps) continue;
     const float r_m = o.radius_outer_m;
     const float c = dot(o.pos_m, o.pos_m) - (r_m + kFrontClear_m) * (r_m + kFrontClear_m);
     if (c <= 0.0F) continue;  // the vehicle at the mover: its own disc decides
@@ -458,6 +481,7 @@ void Planner::add_mover_fronts() noexcept {
       g.radius_inner_m = r_m;
       g.anisotropic = false;
       g.is_point = true;  // no side memory of its own: the mover's is the one
+      g.is_front = true;
       ++added;
       ++counters_.mover_fronts;
     }
@@ -498,7 +522,7 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   if (config_.mode == PlannerMode::kSidestep) {
     plan_sidestep(desired, dt_s, out);
   } else {
-    add_mover_fronts();
+    add_mover_fronts(desired);
     plan_vo(desired, out);
   }
   if (near_obstacle_) {
@@ -936,7 +960,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     }
     target = best;
     out.avoiding = true;
-    out.all_colliding = !best_admissible;
+    out.all_colliding = !best_admissible && !best_ev.front_only;
     out.threat_track_id = best_admissible ? ev_desired.worst_id : best_ev.worst_id;
   }
   if (guided) out.avoiding = true;
@@ -982,7 +1006,8 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
   out.vx_mps = v.x;
   out.vy_mps = v.y;
   const Evaluation ev_out = evaluate(v);
-  out.min_ttc_s = ev_out.admissible ? kNoCollision_s : (ev_out.score_s > 0.0F ? ev_out.score_s : 0.0F);
+  out.min_ttc_s =
+      ev_out.admissible || ev_out.front_only ? kNoCollision_s : (ev_out.score_s > 0.0F ? ev_out.score_s : 0.0F);
 }
 
 void Planner::plan_sidestep(Vec2 desired, float dt_s, VelocityCommand& out) noexcept {

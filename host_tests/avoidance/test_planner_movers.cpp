@@ -6,16 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "avoidance/planner.hpp"
 
 namespace radavoid::avoidance {
 namespace {
 
-constexpr double kDt_s = 0.05;   // 20 Hz, the radar's frame rate
-constexpr double kLag_s = 0.2;   // the FC's velocity loop
+constexpr double kDt_s = 0.05;      // 20 Hz, the radar's frame rate
+constexpr double kLag_s = 0.2;      // the FC's velocity loop
 constexpr double kContact_m = 0.4;  // vehicle 0.15 + person 0.25
 
 struct Mover {
@@ -24,8 +22,8 @@ struct Mover {
 
 struct Flight {
   double min_distance_m = 1e9;
-  bool crossed = false;        // the vehicle crossed the mover's line of walk
-  double mover_past_m = 0.0;   // then: the mover's position along its walk minus the crossing point's
+  bool crossed = false;       // the vehicle crossed the mover's line of walk
+  double mover_past_m = 0.0;  // then: the mover's position along its walk minus the crossing point's
   double vehicle_x_m = 0.0;
   int all_colliding = 0;
   std::uint32_t side_switches = 0;
@@ -64,7 +62,6 @@ Flight fly(const PlannerConfig& c, Mover m, double speed, double seconds, double
                         static_cast<float>(kDt_s), out),
               PlannerStatus::kOk);
     f.all_colliding += out.all_colliding ? 1 : 0;
-    if (getenv("TRACE")) printf("%5.2f veh %+.2f %+.2f cmd %+.2f %+.2f av%d ac%d sw%u\n", t, x, y, static_cast<double>(out.vx_mps), static_cast<double>(out.vy_mps), out.avoiding, out.all_colliding, p.counters().side_switches);
     cmd = {out.vx_mps, out.vy_mps};
     const double a = kDt_s / kLag_s;
     vx += a * (static_cast<double>(cmd.x) - vx);
@@ -112,7 +109,8 @@ void expect_passed_behind(const Flight& f) {
   // The walker had passed the crossing point by at least the contact distance.
   EXPECT_GT(f.mover_past_m, kContact_m) << "crossed " << -f.mover_past_m << " m ahead of the walker";
   EXPECT_EQ(f.all_colliding, 0);
-  EXPECT_EQ(f.side_switches, 0U);
+  // At most the one back to the line once the walker has passed.
+  EXPECT_LE(f.side_switches, 1U);
   EXPECT_GT(f.vehicle_x_m, 4.0) << "did not go on after the walker";
 }
 

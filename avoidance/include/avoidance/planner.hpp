@@ -176,6 +176,7 @@ class Planner {
     std::uint16_t id;
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
+    bool is_front;     ///< a mover's predicted position (add_mover_fronts): blocks, never ranks a collision
   };
 
   struct SideMemory {
@@ -195,12 +196,13 @@ class Planner {
     bool admissible = true;
     float score_s = kNoCollision_s;  ///< min over obstacles: ttc, or minus the closing speed inside
     std::uint16_t worst_id = 0;
+    bool front_only = false;  ///< inadmissible only for movers' front discs: score_s = horizon + their ttc
   };
 
   [[nodiscard]] bool add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
                                   bool is_point) noexcept;
   [[nodiscard]] PlannerStatus refuse() noexcept;
-  void add_mover_fronts() noexcept;
+  void add_mover_fronts(Vec2 desired) noexcept;
   [[nodiscard]] PlannerStatus run(Vec2 own, Vec2 desired, float dt_s, std::uint64_t timestamp_us,
                                   VelocityCommand& out) noexcept;
   [[nodiscard]] Vec2 limit_unobserved(Vec2 v) const noexcept;
