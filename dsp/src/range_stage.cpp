@@ -54,30 +54,54 @@ inline std::uint32_t count_clipped(const std::uint16_t* p, std::uint32_t n) noex
   return clipped;
 }
 
-// Codes on the flat tops of one ADC channel (ch = its block in the chirp,
-// 0..3), read again from the frame: the channel's own extremes over the
-// frame, then the codes within the tolerance of each, a flat top when they
-// hold more than the configured share and the extreme lies at least the
-// configured swing from the channel's mean (a side without that swing is not
-// counted at all). Codes on the rails (0, 4095) are left to count_clipped.
-// About 3 instructions per code for the extremes and 2 per code and side
-// counted (two codes per word); only for a frame whose chirps swing that far
-// (the caller's gate); kept out of line, out of the hot loop's registers.
-[[gnu::noinline]] std::uint32_t count_flat_tops(const DetectorConfig& config, const std::uint16_t* codes,
-                                                std::uint32_t ch) noexcept {
-  const std::uint32_t n = config.samples_per_chirp;
-  const std::uint32_t chirps = config.chirps_per_frame;
-  std::uint64_t sum = 0;
+// One ADC channel over the frame: the sum of its codes and its extremes.
+struct ChannelScan {
+  std::uint32_t sum = 0;  // at most 64 chirps x 256 codes below 2^12: < 2^26
   std::uint32_t lo = 0xFFFFU;
   std::uint32_t hi = 0U;
-  for (std::uint32_t c = 0; c < chirps; ++c) {
-    const BlockScan s = scan_block(codes + (static_cast<std::size_t>(c) * kNumAdcChannels + ch) * n, n);
-    sum += s.sum;
-    lo = std::min(lo, s.min_code);
-    hi = std::max(hi, s.max_code);
+};
+inline void add_block(ChannelScan& ch, const BlockScan& s) noexcept {
+  ch.sum += s.sum;
+  ch.lo = std::min(ch.lo, s.min_code);
+  ch.hi = std::max(ch.hi, s.max_code);
+}
+// The frame's channels, and the first block (chirp x RX in the range stage's
+// order) added to them.
+struct FrameChannels {
+  ChannelScan ch[kNumAdcChannels]{};
+  std::uint32_t first_added = 0;
+  bool started = false;
+};
+// One RX's I and Q blocks of chirp-RX block k added (out of the range stage's
+// hot loop and its registers: called only on a frame that swings that far).
+[[gnu::noinline]] void add_blocks(FrameChannels& f, std::uint32_t k, std::uint32_t ch_i, const BlockScan& si,
+                                  const BlockScan& sq) noexcept {
+  if (!f.started) {
+    f.started = true;
+    f.first_added = k;
   }
+  add_block(f.ch[ch_i], si);
+  add_block(f.ch[ch_i ^ 1U], sq);
+}
+
+// Codes on the flat tops of one ADC channel (ch = its block in the chirp,
+// 0..3), its sum and extremes over the frame already taken by the range
+// stage's own block scan: the codes within the tolerance of each extreme, a
+// flat top when they hold more than the configured share and the extreme lies
+// at least the configured swing from the channel's mean (a side without that
+// swing is not counted at all). Codes on the rails (0, 4095) are left to
+// count_clipped. One read of the channel's codes, 2 instructions per code and
+// side counted (two codes per word), and none for a channel without the swing;
+// only for a frame whose chirps swing that far (the caller's gate); kept out of
+// line, out of the hot loop's registers.
+[[gnu::noinline]] std::uint32_t count_flat_tops(const DetectorConfig& config, const std::uint16_t* codes,
+                                                std::uint32_t ch, const ChannelScan& scan) noexcept {
+  const std::uint32_t n = config.samples_per_chirp;
+  const std::uint32_t chirps = config.chirps_per_frame;
+  const std::uint32_t lo = scan.lo;
+  const std::uint32_t hi = scan.hi;
   const std::uint32_t total = n * chirps;
-  const auto mean = static_cast<std::uint32_t>(sum / total);
+  const std::uint32_t mean = scan.sum / total;
   const std::uint32_t swing = config.flat_top_min_swing_codes;
   const bool lo_side = mean >= lo + swing;
   const bool hi_side = hi >= mean + swing;
@@ -159,6 +183,14 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   const std::uint32_t bins = geom.range_bins;
   const std::size_t cube_stride = static_cast<std::size_t>(kNumRx) * dn;
   const bool window_in_range_stage = config.clutter_removal == ClutterRemoval::kOff;
+  // Flat tops (see the header): each channel's sum and extremes over the
+  // frame, from the block scans below, once the deviations OR-ed reach the
+  // minimum swing (nothing to add on a frame that never does); the blocks
+  // before (chirp x RX in the loop's order) are scanned again at the end, only
+  // for a frame that needs the count.
+  const std::uint32_t swing = config.flat_top_min_swing_codes;
+  FrameChannels channels{};
+  constexpr auto kRx = static_cast<std::uint32_t>(kNumRx);
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* chirp = codes + static_cast<std::size_t>(c) * n * kNumAdcChannels;
     // A chirp with Doppler weight 0 (the first of the periodic Hann and
@@ -179,6 +211,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       const std::uint32_t dev =
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
       any |= dev;
+      if (any >= swing) add_blocks(channels, c * kRx + rx, 2U * phys_rx + (config.iq_swap ? 1U : 0U), si, sq);
       u32* dst = cube + static_cast<std::size_t>(rx) * dn + c;
       if (unused_chirp) {
         // Its Doppler weight is 0 and no clutter mean needs it: no transform
@@ -224,7 +257,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
         // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
         cfft_q15_pruned(buf, tables.range_log2, shift - std::min(b, shift), tables.plan,
                         window_in_range_stage ? tables.doppler_window[c] : 32768, dst, e);
-        e -= static_cast<int>(kMaxRangeShift - shift);
+        e += static_cast<int>(shift) - static_cast<int>(kReferenceRangeShift);
       }
       chirp_exponent[c][rx] = static_cast<std::int8_t>(e);
     }
@@ -234,9 +267,18 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   // at least the largest deviation, so this gate never misses such a frame and
   // costs a compare on the others. A rejected (invalid-code) frame skips it.
   std::uint32_t flat_top = 0;
-  if (any >= config.flat_top_min_swing_codes && (ored & 0xF000U) == 0U) {
+  if (any >= swing && (ored & 0xF000U) == 0U) {
+    // The blocks before the aggregation started (both channels of an RX): scanned again.
+    const std::uint32_t first_added = channels.started ? channels.first_added : chirps * kRx;
+    for (std::uint32_t k = 0; k < first_added; ++k) {
+      const std::uint32_t rx = k % kRx;
+      const std::uint32_t ch = 2U * (config.rx_swap ? 1U - rx : rx);
+      const std::uint16_t* block = codes + (static_cast<std::size_t>(k / kRx) * kNumAdcChannels + ch) * n;
+      add_block(channels.ch[ch], scan_block(block, n));
+      add_block(channels.ch[ch + 1U], scan_block(block + n, n));
+    }
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
-      flat_top += count_flat_tops(config, codes, ch);
+      flat_top += count_flat_tops(config, codes, ch, channels.ch[ch]);
     }
   }
   return {any, ored, clipped, flat_top};

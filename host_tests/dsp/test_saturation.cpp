@@ -225,3 +225,102 @@ TEST(Saturation, OnlyTheNearestAndStrongestPeaksOfASaturatedFrameAreRefined) {
   EXPECT_FALSE(out.saturated);
   EXPECT_EQ(out.stats.coarse_ranges, 0U);
 }
+
+namespace {
+
+// The flat-top count as the header defines it, written plainly (every code
+// read per question): the frame gate (some chirp's I or Q lies the swing from
+// its rounded mean: the deviations OR-ed, as range_stage() documents), then
+// per ADC channel its extremes and mean over the frame, each side with the
+// swing counted (codes within the tolerance of the extreme, rails left out),
+// kept when more than the share.
+std::uint32_t reference_flat_tops(const DetectorConfig& c, const std::vector<std::uint16_t>& codes) {
+  const std::size_t n = c.samples_per_chirp;
+  const std::size_t chirps = c.chirps_per_frame;
+  auto block = [&](std::size_t chirp, std::size_t ch) { return codes.data() + (chirp * 4 + ch) * n; };
+  std::uint32_t any = 0;
+  for (std::size_t k = 0; k < chirps; ++k) {
+    for (std::size_t rx = 0; rx < 2; ++rx) {
+      std::uint32_t dev = 0;  // the largest deviation of the RX's I and Q from their rounded means
+      for (std::size_t ch = 2 * rx; ch < 2 * rx + 2; ++ch) {
+        const std::uint16_t* p = block(k, ch);
+        std::uint32_t sum = 0;
+        for (std::size_t i = 0; i < n; ++i) sum += p[i];
+        const std::uint32_t mean = (sum + static_cast<std::uint32_t>(n / 2)) / static_cast<std::uint32_t>(n);
+        for (std::size_t i = 0; i < n; ++i) dev = std::max<std::uint32_t>(dev, p[i] > mean ? p[i] - mean : mean - p[i]);
+      }
+      any |= dev;
+    }
+  }
+  if (any < c.flat_top_min_swing_codes) return 0;
+  std::uint32_t flat = 0;
+  for (std::size_t ch = 0; ch < 4; ++ch) {
+    std::uint32_t lo = 4095, hi = 0, sum = 0;
+    for (std::size_t k = 0; k < chirps; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t v = block(k, ch)[i];
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        sum += v;
+      }
+    }
+    const auto total = static_cast<std::uint32_t>(n * chirps);
+    const std::uint32_t mean = sum / total;
+    const std::uint32_t tol = c.flat_top_tolerance_codes;
+    std::uint32_t on_lo = 0, on_hi = 0;
+    for (std::size_t k = 0; k < chirps; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t v = block(k, ch)[i];
+        if (v != 0 && v <= lo + tol) ++on_lo;
+        if (v < 4095 && v + tol >= hi) ++on_hi;
+      }
+    }
+    const float least = c.flat_top_min_share * static_cast<float>(total);
+    if (mean >= lo + c.flat_top_min_swing_codes && static_cast<float>(on_lo) > least) flat += on_lo;
+    if (hi >= mean + c.flat_top_min_swing_codes && static_cast<float>(on_hi) > least) flat += on_hi;
+  }
+  return flat;
+}
+
+}  // namespace
+
+// The range stage takes each channel's extremes from its own block scan, from
+// the first chirp that swings on, and reads the earlier ones again only when
+// the frame needs the count: the count is the definition's, code for code, on
+// frames whose swing starts late, whose extreme moves late in the frame, with
+// codes on the rails, with the RX and I/Q order swapped, and without the swing.
+TEST(Saturation, TheFlatTopCountIsTheDefinitionsOnEveryFrame) {
+  std::mt19937 rng(31);
+  int flagged = 0;
+  for (int variant = 0; variant < 12; ++variant) {
+    DetectorConfig c{};
+    c.rx_swap = (variant & 1) != 0;
+    c.iq_swap = (variant & 2) != 0;
+    if (variant >= 8) c.flat_top_tolerance_codes = static_cast<std::uint16_t>(variant - 7);
+    synth::Rig rig;
+    ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+    synth::Scene s;
+    s.noise_sigma_lsb = 4.0;
+    s.targets = {{2.5, 0.0, 0.1, variant % 3 == 2 ? 900.0 : 2600.0}, {6.0, 0.3, -0.2, 400.0}};
+    auto codes = saturate(synth::make_frame(c, s, rng), rng);
+    const std::size_t n = c.samples_per_chirp;
+    const std::size_t chirp_codes = n * 4;
+    if (variant % 4 >= 1) {
+      // The first 3, 6 or 9 chirps (odd variants: and the next chirp's first RX) without the swing.
+      const std::size_t quiet = static_cast<std::size_t>(variant % 4) * 3U * chirp_codes + (variant % 2) * 2U * n;
+      for (std::size_t k = 0; k < quiet; ++k) codes[k] = static_cast<std::uint16_t>(2048 + (codes[k] - 2048) / 8);
+    }
+    if (variant % 3 == 0) {
+      // The low extreme of channel 2 moves down late in the frame; one code at each rail.
+      codes[11 * chirp_codes + 2 * n + 5] = 9;
+      codes[13 * chirp_codes + 3 * n + 7] = 0;
+      codes[14 * chirp_codes + 1 * n + 3] = 4095;
+    }
+    DetectionList out;
+    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk) << variant;
+    const std::uint32_t expected = reference_flat_tops(c, codes);
+    EXPECT_EQ(out.stats.flat_top_samples, expected) << variant;
+    flagged += expected > 0 ? 1 : 0;
+  }
+  EXPECT_GE(flagged, 8);  // the frames mean what they say: most have flat tops
+}

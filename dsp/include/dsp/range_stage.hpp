@@ -6,10 +6,12 @@
 /// checks the codes (12 bit, clipping, a dead front end).
 ///
 /// Scaling: with d the largest |code - mean| of the chirp's I and Q (d < 2^b),
-/// (code - mean) * w >> s with s = min(12, b + 3) is below 2^(b + 15 - s), so
-/// the FFT input has at least s - b bits of headroom (3 for every b <= 9, a
-/// weak chirp keeps its precision without a normalising pass); the chirp's
-/// exponent counts the 12 - s bits it was scaled up by. The cube word of a
+/// (code - mean) * w >> s with s = min(14, b + 3) is below 2^(b + 15 - s), so
+/// the FFT input has at least s - b bits of headroom (3 for every b <= 11, so
+/// for every code deviation below 2048: a weak chirp keeps its precision
+/// without a normalising pass, a saturated one's first stages need no extra
+/// halving pass); the chirp's exponent counts the 12 - s bits it was scaled up
+/// by (negative: scaled down). The cube word of a
 /// kept bin is then X / 2^(chirp exponent), X the windowed DFT of the codes
 /// minus their mean (times the chirp's Doppler weight / 32768 when no clutter
 /// removal is configured: the Doppler stage then has nothing left to weight).
@@ -31,7 +33,9 @@ struct DetectorGeometry;
 /// products are 0 with any table): SMULWB / SMULWT of these with a code
 /// difference give (d * w) >> s.
 inline constexpr unsigned kMinRangeShift = 4;
-inline constexpr unsigned kMaxRangeShift = 12;
+inline constexpr unsigned kMaxRangeShift = 14;
+/// The shift the chirp exponent is counted from (the cube's unit: 2^3 times the codes' with a q15 window).
+inline constexpr unsigned kReferenceRangeShift = 12;
 inline constexpr std::size_t kRangeWindowShifts = kMaxRangeShift - kMinRangeShift + 1;
 
 /// The exponent of a chirp that is all zeros (constant, or left out): below any real one.
