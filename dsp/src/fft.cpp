@@ -627,6 +627,11 @@ void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroo
                      std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept {
   RADAVOID_ASSERT(log2n >= kFftMinLog2 && log2n <= kFftMaxLog2 && data != nullptr && out != nullptr &&
                   input_headroom <= 15U && gain >= 0 && gain <= 32768 && plan.kind_end[3] <= plan.outputs.size());
+  cfft_q15_pruned_prechecked(data, log2n, input_headroom, plan, gain, out, block_exponent);
+}
+
+void cfft_q15_pruned_prechecked(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
+                                std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept {
   switch (log2n) {
     case 4:
       cfft_q15_pruned_fixed<4>(data, input_headroom, plan, gain, out, block_exponent);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/assert.hpp"
 #include "common/physics.hpp"
 #include "dsp/detector.hpp"
 #include "dsp/simd.hpp"
@@ -74,8 +75,9 @@ struct FrameChannels {
 };
 // One RX's I and Q blocks of chirp-RX block k added (out of the range stage's
 // hot loop and its registers: called only on a frame that swings that far).
-[[gnu::noinline]] void add_blocks(FrameChannels& f, std::uint32_t k, std::uint32_t ch_i, const BlockScan& si,
-                                  const BlockScan& sq) noexcept {
+// The scans by value (no address taken: they stay in the hot loop's registers).
+[[gnu::noinline]] void add_blocks(FrameChannels& f, std::uint32_t k, std::uint32_t ch_i, BlockScan si,
+                                  BlockScan sq) noexcept {
   if (!f.started) {
     f.started = true;
     f.first_added = k;
@@ -172,6 +174,12 @@ inline unsigned bit_width(std::uint32_t v) noexcept {
 RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometry& geom, const RangeStageTables& tables,
                              const std::uint16_t* codes, std::uint32_t* fft_buffer, std::uint32_t* cube,
                              std::int8_t (*chirp_exponent)[kNumRx]) noexcept {
+  // cfft_q15_pruned's preconditions, once per frame: the size, the buffers
+  // and the plan here; the input headroom (below kMaxRangeShift <= 15) and the
+  // gain (a q15 Doppler weight, checked per chirp) by construction.
+  static_assert(kMaxRangeShift <= 15U);
+  RADAVOID_ASSERT(tables.range_log2 >= kFftMinLog2 && tables.range_log2 <= kFftMaxLog2 && fft_buffer != nullptr &&
+                  cube != nullptr && tables.plan.kind_end[3] <= tables.plan.outputs.size());
   std::uint32_t any = 0;
   std::uint32_t ored = 0;
   std::uint32_t clipped = 0;
@@ -211,7 +219,8 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       const std::uint32_t dev =
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
       any |= dev;
-      if (any >= swing) add_blocks(channels, c * kRx + rx, 2U * phys_rx + (config.iq_swap ? 1U : 0U), si, sq);
+      if (any >= swing) [[unlikely]]
+        add_blocks(channels, c * kRx + rx, 2U * phys_rx + (config.iq_swap ? 1U : 0U), si, sq);
       u32* dst = cube + static_cast<std::size_t>(rx) * dn + c;
       if (unused_chirp) {
         // Its Doppler weight is 0 and no clutter mean needs it: no transform
@@ -255,8 +264,9 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
         // Only the kept bins leave the last stage, straight into the cube;
         // without clutter removal times the chirp's Doppler weight,
         // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
-        cfft_q15_pruned(buf, tables.range_log2, shift - std::min(b, shift), tables.plan,
-                        window_in_range_stage ? tables.doppler_window[c] : 32768, dst, e);
+        const std::int32_t gain = window_in_range_stage ? tables.doppler_window[c] : 32768;
+        RADAVOID_ASSERT(gain >= 0);
+        cfft_q15_pruned_prechecked(buf, tables.range_log2, shift - std::min(b, shift), tables.plan, gain, dst, e);
         e += static_cast<int>(shift) - static_cast<int>(kReferenceRangeShift);
       }
       chirp_exponent[c][rx] = static_cast<std::int8_t>(e);

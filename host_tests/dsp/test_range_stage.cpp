@@ -4,6 +4,7 @@
 // (no clutter removal); and its checks of the codes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -126,6 +127,22 @@ TEST(RangeStage, KeptBinsMatchTheFloatReference) {
       EXPECT_EQ(r.ored & 0xF000U, 0U);
       EXPECT_LT(error_db(rig, codes), -45.0) << variant << " " << amplitude;
     }
+  }
+}
+
+// Saturated chirps (the tones clipped at codes 14 and 4050, as the real board's
+// flat tops, |code - mean| up to 2036): scaled by 2^-14 into the FFT, they
+// keep 3 bits of headroom, and the kept bins stay within -60 dB of the
+// reference (measured -64.4 dB; a weak chirp's floor is -62 dB).
+TEST(RangeStage, SaturatedChirpsMatchTheFloatReference) {
+  const DetectorConfig c{};
+  RangeRig rig(c);
+  for (double amplitude : {2600.0, 6000.0}) {
+    auto codes = frame(c, amplitude, 4.0, 3);
+    for (auto& v : codes) v = static_cast<std::uint16_t>(std::clamp<int>(v, 14, 4050));
+    const RangeStageResult r = rig.run(codes);
+    EXPECT_GT(r.flat_top, codes.size() / 5U) << amplitude;  // the frame means what it says
+    EXPECT_LT(error_db(rig, codes), -60.0) << amplitude;
   }
 }
 

@@ -76,6 +76,12 @@ struct FftOutputPlan {
 void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
                      std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept;
 
+/// cfft_q15_pruned for a caller that makes sure of its preconditions itself
+/// (the range stage: once per frame for its chirps x RX transforms, the
+/// headroom and gain by construction): the same transform, without the checks.
+void cfft_q15_pruned_prechecked(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
+                                std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept;
+
 /// Complex q31 FFT for where q15 is not precise enough: interleaved
 /// (re, im) int32 pairs, 2^log2n of them (data.size() >= 2 N), radix-2
 /// decimation in frequency with the same block-floating-point rule (a stage

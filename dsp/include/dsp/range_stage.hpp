@@ -73,9 +73,11 @@ struct RangeStageResult {
 /// channel's own lowest (highest) code form a flat top when they are more than
 /// config.flat_top_min_share of its codes and that extreme lies at least
 /// config.flat_top_min_swing_codes below (above) the channel's mean; `flat_top`
-/// counts their codes (codes on the rails stay in `clipped` only). The count
-/// is made only when some chirp swings that far from its mean (a compare on
-/// every other frame), by a second read of that frame's codes.
+/// counts their codes (codes on the rails stay in `clipped` only). The
+/// channels' sums and extremes come from the stage's own block scans; the
+/// count is made only when some chirp swings that far from its mean (a compare
+/// on every other frame), by a second read of that frame's codes (and of the
+/// blocks before the first that swings, for their extremes).
 RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometry& geometry,
                              const RangeStageTables& tables, const std::uint16_t* codes, std::uint32_t* fft_buffer,
                              std::uint32_t* cube, std::int8_t (*chirp_exponent)[kNumRx]) noexcept;
