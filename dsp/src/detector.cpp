@@ -236,6 +236,8 @@ void Detector::detect(DetectionList& out) noexcept {
                  sort_, value_scale_);
   // The row scan reports its own noise floor (the median of the rows' medians).
   if (config_.cfar_kind != CfarKind::kDopplerRow) out.stats.noise_floor_db = noise_floor_db(sort_);
+  // The leakage's predicted remainder out of the map before the scan (range_stage.hpp).
+  out.stats.leakage_cleared = subtract_leakage(geom_, leakage_guard_, chirp_mean_power_, map_.data());
   cfar_scan(config_, geom_, {alpha_, os_rank_, cut_first_, cut_last_, range_sidelobe_ratio_, doppler_sidelobe_ratio_},
             map_, out);
   if (saturated_ && out.count == 0U) strongest_cell(out);
@@ -326,6 +328,7 @@ DetectorStatus Detector::process(const FrameView& frame, DetectionList& out) noe
       range_stage(config_, geom_, range_tables, frame.codes.data(), fft_.data(), cube_.data(), chirp_exponent_);
   out.stats.clipped_samples = codes.clipped;
   out.stats.flat_top_samples = codes.flat_top;
+  chirp_mean_power_ = codes.chirp_mean_power;
   if ((codes.ored & 0xF000F000U) != 0U) {
     ++counters_.invalid_codes;
     return DetectorStatus::kInvalidCodes;
@@ -350,7 +353,6 @@ DetectorStatus Detector::process(const FrameView& frame, DetectionList& out) noe
   out.saturated = saturated_;
   if (saturated_) ++counters_.saturated_frames;
   detect(out);
-  out.stats.leakage_dropped = apply_leakage_guard(config_, geom_, leakage_guard_, frame.codes.data(), map_.data(), out);
   ++counters_.frames_processed;
   return DetectorStatus::kOk;
 }

@@ -151,6 +151,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   std::uint32_t any = 0;
   std::uint32_t ored = 0;
   std::uint32_t clipped = 0;
+  std::uint32_t mean_power = 0;
   const std::uint32_t n = config.samples_per_chirp;
   const auto log2n = static_cast<unsigned>(std::countr_zero(n));  // n is a power of two
   const std::uint32_t chirps = config.chirps_per_frame;
@@ -175,6 +176,11 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
       const u32 mean_i = (si.sum + n / 2U) >> log2n;
       const u32 mean_q = (sq.sum + n / 2U) >> log2n;
+      if (c + 1U == chirps) {  // the leakage guard's scale (LeakageGuard)
+        const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
+        const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
+        mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
+      }
       if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
       const std::uint32_t dev =
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
@@ -239,16 +245,17 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       flat_top += count_flat_tops(config, codes, ch);
     }
   }
-  return {any, ored, clipped, flat_top};
+  return {any, ored, clipped, flat_top, mean_power};
 }
 
 // The leakage's remainder per unit chirp-mean power: a tone of the path's
 // beat (theta per sample), its chirp mean 1, minus that mean, windowed, at each
-// guarded bin; times the Doppler window's gain at Doppler 0 and +-1 (the same
-// on every chirp). At init() only: the C library's cos and sin are fine here.
+// bin below kLeakageMapBins; times the Doppler window's gain at Doppler 0 and
+// +-1 (the same on every chirp). At init() only: the C library's cos and sin
+// are fine here.
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, LeakageGuard& guard) noexcept {
   guard = {};
-  guard.enabled = config.leakage_range_m > 0.0F;
+  guard.enabled = config.leakage_range_m > 0.0F && config.clutter_removal == ClutterRemoval::kOff;
   guard.margin = std::pow(10.0F, config.leakage_guard_db / 10.0F);
   if (!guard.enabled) return;
   const std::uint32_t n = config.samples_per_chirp;
@@ -278,7 +285,7 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
     }
     doppler_gain[m] = gr * gr + gi * gi;
   }
-  for (std::uint32_t b = 0; b < kLeakageGuardBins; ++b) {
+  for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
     float zr = 0.0F;
     float zi = 0.0F;
     for (std::uint32_t k = 0; k < n; ++k) {
@@ -290,44 +297,31 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
       zi += w * (xr * std::sin(a) + xi * std::cos(a));
     }
     for (std::uint32_t m = 0; m < 3; ++m) {
-      guard.remainder[b][m] = (zr * zr + zi * zi) / mean2 * doppler_gain[m];
+      const float r = (zr * zr + zi * zi) / mean2 * doppler_gain[m];
+      guard.remainder[b][m] = r;
+      guard.clear_below[b][m] = b < kLeakageGuardBins ? guard.margin * r : r;
     }
   }
 }
 
-std::uint32_t apply_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, const LeakageGuard& guard,
-                                  const std::uint16_t* codes, const float* map, DetectionList& out) noexcept {
+std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                               float* map) noexcept {
   if (!guard.enabled) return 0;
   const std::uint32_t dn = geom.doppler_fft_points;
-  float mean_power = -1.0F;  // read from the codes at the first detection in the leakage's cells
-  std::uint32_t kept = 0;
-  for (std::uint32_t i = 0; i < out.count; ++i) {
-    const Detection& d = out.items[i];
-    const std::uint32_t m = d.doppler_bin;
-    const std::uint32_t dop = m == 0U ? 0U : (m == 1U ? 1U : (m == dn - 1U ? 2U : 3U));
-    bool leakage = false;
-    if (d.range_bin < kLeakageGuardBins && dop < 3U) {
-      if (mean_power < 0.0F) {
-        // The last chirp's channel means minus mid-scale (the leakage is the
-        // same on every chirp), I and Q of each RX.
-        const std::uint32_t n = config.samples_per_chirp;
-        const std::uint16_t* chirp =
-            codes + static_cast<std::size_t>(config.chirps_per_frame - 1U) * n * kNumAdcChannels;
-        mean_power = 0.0F;
-        for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
-          const BlockScan s = scan_block(chirp + static_cast<std::size_t>(ch) * n, n);
-          const float mean = static_cast<float>(s.sum) / static_cast<float>(n) - 2048.0F;
-          mean_power += mean * mean;
-        }
-      }
-      const float p = map[static_cast<std::size_t>(d.range_bin - geom.first_bin) * dn + m];
-      leakage = p < guard.margin * mean_power * guard.remainder[d.range_bin][dop];
+  const auto power = static_cast<float>(chirp_mean_power);
+  const std::uint32_t last = std::min<std::uint32_t>(kLeakageMapBins, geom.first_bin + geom.range_bins);
+  const std::uint32_t doppler[3] = {0U, 1U, dn - 1U};
+  std::uint32_t cleared = 0;
+  for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+    float* row = map + static_cast<std::size_t>(b - geom.first_bin) * dn;
+    for (std::uint32_t j = 0; j < 3U; ++j) {
+      const float p = row[doppler[j]];
+      const bool leakage = p < power * guard.clear_below[b][j];
+      row[doppler[j]] = leakage ? 0.0F : p - power * guard.remainder[b][j];
+      cleared += leakage ? 1U : 0U;
     }
-    if (!leakage) out.items[kept++] = d;
   }
-  const std::uint32_t dropped = out.count - kept;
-  out.count = static_cast<std::uint8_t>(kept);
-  return dropped;
+  return cleared;
 }
 
 }  // namespace radavoid::dsp

@@ -2,10 +2,12 @@
 // Cramer-Rao bounds computed here from the same parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "dsp/detector.hpp"
 #include "synthetic_frame.hpp"
@@ -234,9 +236,9 @@ TEST(DetectorAccuracy, NearRangeBiasAgainstAFloatReference) {
 // The TX-to-RX leakage (range_stage.hpp, LeakageGuard): a static echo at the
 // public recordings' bound of 0.25 m whose chirp means are f763d0d2's (about
 // 130 codes per RX), the board's noise (2.9 codes per channel), a target at
-// 6 m (60 codes). Without the guard the
-// remainder after the per-chirp mean is a static "object" in bin 1 (0.75 m);
-// with it that one is dropped and the target stays.
+// 6 m (60 codes). Without the guard the remainder after the per-chirp mean is
+// a static "object" in bin 1 (0.75 m); with it the remainder is taken out of
+// the map before the scan and the target stays.
 synth::Scene leakage_scene(double leakage_range_m) {
   Scene s;
   s.noise_sigma_lsb = 2.9 * std::sqrt(2.0);
@@ -245,10 +247,15 @@ synth::Scene leakage_scene(double leakage_range_m) {
   return s;
 }
 
-// A detection in range bins 0..2 (nothing but the leakage lies within 2.2 m).
+// A detection in the leakage's cells: range bins 0..2 (nothing but the
+// leakage lies within 2.2 m) at Doppler 0 or +-1 (a false alarm of the noise
+// elsewhere in those bins is the CFAR's, which the remainder no longer masks).
+bool leakage_cell(const Detection& d) {
+  return d.range_bin <= 2U && (d.doppler_bin <= 1U || d.doppler_bin == radavoid::kMinDopplerFftPoints - 1U);
+}
 bool near_detection(const DetectionList& list) {
   for (std::size_t i = 0; i < list.count; ++i) {
-    if (list.items[i].range_bin <= 2U) return true;
+    if (leakage_cell(list.items[i])) return true;
   }
   return false;
 }
@@ -264,42 +271,48 @@ TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
     ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
     ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
     std::mt19937 rng(5);
-    int ghosts_off = 0, ghosts_on = 0, target_on = 0, dropped = 0;
+    int ghosts_off = 0, ghosts_on = 0, target_on = 0, cleared = 0;
     constexpr int kFrames = 20;
     for (int f = 0; f < kFrames; ++f) {
       const auto codes = synth::make_frame(off, leakage_scene(0.25), rng);
       DetectionList out;
       ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
       ghosts_off += near_detection(out) ? 1 : 0;
+      EXPECT_EQ(out.stats.leakage_cleared, 0U);
       ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out), DetectorStatus::kOk);
       ghosts_on += near_detection(out) ? 1 : 0;
       target_on += nearest(out, 6.0, 0.0, 0.1) != nullptr ? 1 : 0;
-      dropped += static_cast<int>(out.stats.leakage_dropped);
+      cleared += static_cast<int>(out.stats.leakage_cleared);
     }
     std::printf(
         "cfar %d: a detection in range bins 0..2 in %d of %d frames without the guard, %d with it "
-        "(%d dropped); the 6 m target in %d\n",
-        static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, dropped, target_on);
+        "(%d map cells cleared); the 6 m target in %d\n",
+        static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, cleared, target_on);
     // The row scan reports the remainder in every frame; the CA scan not in
     // this scene (it did in the simulator's scenes: docs/simulation.md, the
     // closed loop and the leakage's path).
     if (kind == CfarKind::kDopplerRow) {
       EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
-      EXPECT_GE(dropped, kFrames - 1);
     }
+    EXPECT_GE(cleared, kFrames) << "the remainder's cells are cleared";
     EXPECT_EQ(ghosts_on, 0);
     EXPECT_EQ(target_on, kFrames);
   }
 }
 
 // What the guard predicts is what the map holds: a leakage alone (no noise),
-// its remainder in bins 0..2 at zero Doppler against the guard's table times
-// the chirp means' power, the means computed here from the codes.
+// its remainder in the bins below kLeakageMapBins at Doppler 0 and +-1 in the
+// map of a detector without the guard, against the guard's table times the
+// chirp means' power, the means computed here from the codes; a detector with
+// the guard clears those cells (the leakage alone is under the margin).
 TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   DetectorConfig c{};
-  c.leakage_range_m = 0.25F;  // the guard on (off by default)
-  Rig rig;
+  c.leakage_range_m = 0.25F;
+  DetectorConfig off = c;
+  off.leakage_range_m = 0.0F;
+  Rig rig, rig_off;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+  ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
   LeakageGuard guard;
   design_leakage_guard(c, rig.detector.derived(), guard);
   ASSERT_TRUE(guard.enabled);
@@ -308,7 +321,7 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   std::mt19937 rng(1);
   const auto codes = synth::make_frame(c, s, rng);
   DetectionList out;
-  ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+  ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
   const std::size_t n = c.samples_per_chirp;
   double mean_power = 0.0;
   for (std::size_t ch = 0; ch < 4; ++ch) {
@@ -317,11 +330,25 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
     mean_power += std::pow(sum / n - 2048.0, 2);
   }
   const std::uint32_t dn = rig.detector.derived().doppler_fft_points;
-  for (std::uint32_t b = 0; b < 3; ++b) {
+  const std::uint32_t first = rig.detector.derived().first_bin;
+  ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+  // Every cell below kLeakageGuardBins, and beyond it those the prediction exceeds.
+  EXPECT_GE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageGuardBins - first));
+  EXPECT_LE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageMapBins - first));
+  // Bins 0..4: the remainder over the codes' quantisation (bin 5's is 2.3
+  // codes^2 per cell against the 12-bit rounding's 1.5).
+  for (std::uint32_t b = first; b + 1U < radavoid::kLeakageMapBins; ++b) {
     for (std::uint32_t m : {0U, 1U, dn - 1U}) {
-      const double got = rig.detector.power_map()[(b - rig.detector.derived().first_bin) * dn + m];
+      const double got = rig_off.detector.power_map()[(b - first) * dn + m];
       const double predicted = mean_power * guard.remainder[b][m == 0U ? 0 : (m == 1U ? 1 : 2)];
       EXPECT_NEAR(10.0 * std::log10(got / predicted), 0.0, 0.5) << "bin " << b << " Doppler " << m;
+      // Cleared below kLeakageGuardBins; beyond, the prediction subtracted.
+      const double left = rig.detector.power_map()[(b - first) * dn + m];
+      if (b < radavoid::kLeakageGuardBins) {
+        EXPECT_EQ(left, 0.0) << "bin " << b << " Doppler " << m;
+      } else {
+        EXPECT_LT(left, 0.15 * got) << "bin " << b << " Doppler " << m;
+      }
     }
   }
 }
@@ -331,7 +358,7 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
 // gives 560 codes at 1.4 m and more nearer).
 TEST(LeakageGuard, NearObjectsAboveTheLeakageStay) {
   DetectorConfig c{};
-  c.leakage_range_m = 0.25F;  // the guard on (off by default)
+  c.leakage_range_m = 0.25F;
   Rig rig;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
   std::mt19937 rng(9);
@@ -344,7 +371,141 @@ TEST(LeakageGuard, NearObjectsAboveTheLeakageStay) {
     ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
     const Detection* d = nearest(out, r, 0.0, 0.1);
     ASSERT_NE(d, nullptr) << r << " m";
-    EXPECT_EQ(out.stats.leakage_dropped, 0U) << r << " m";
+  }
+}
+
+// The float yardstick for the leakage: the frame without the leakage (the same
+// noise), per-chirp mean removed, Hann over the samples and the chirps, the two
+// RX powers added, local maxima 10 dB over the map's median (the plain
+// peak picker). Returns the ranges of its peaks up to max_range_m.
+std::vector<double> float_reference_peaks(const DetectorConfig& c, const std::vector<std::uint16_t>& codes,
+                                          double max_range_m) {
+  const int n = c.samples_per_chirp;
+  const int m = c.chirps_per_frame;
+  const double bin_m = geometry(c).range_bin_m;
+  const int nb = static_cast<int>(std::floor(15.0 / bin_m)) + 2;
+  std::vector<double> power(static_cast<std::size_t>(nb) * m, 0.0);
+  std::vector<std::complex<double>> spec(static_cast<std::size_t>(nb) * m);
+  for (int rx = 0; rx < 2; ++rx) {
+    for (int k = 0; k < m; ++k) {
+      std::vector<std::complex<double>> x(n);
+      std::complex<double> mean{};
+      for (int i = 0; i < n; ++i) {
+        x[i] = {static_cast<double>(codes[k * n * 4 + 2 * rx * n + i]),
+                static_cast<double>(codes[k * n * 4 + (2 * rx + 1) * n + i])};
+        mean += x[i] / static_cast<double>(n);
+      }
+      for (int b = 0; b < nb; ++b) {
+        std::complex<double> acc{};
+        for (int i = 0; i < n; ++i) {
+          acc += (x[i] - mean) * (0.5 - 0.5 * std::cos(2.0 * M_PI * i / n)) * std::polar(1.0, -2.0 * M_PI * b * i / n);
+        }
+        spec[b * m + k] = acc * (0.5 - 0.5 * std::cos(2.0 * M_PI * k / m));
+      }
+    }
+    for (int b = 0; b < nb; ++b) {
+      for (int d = 0; d < m; ++d) {
+        std::complex<double> acc{};
+        for (int k = 0; k < m; ++k) acc += spec[b * m + k] * std::polar(1.0, -2.0 * M_PI * d * k / m);
+        power[b * m + d] += std::norm(acc);
+      }
+    }
+  }
+  std::vector<double> sorted(power);
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double limit = 10.0 * sorted[sorted.size() / 2];
+  std::vector<double> peaks;
+  for (int b = 1; b + 1 < nb && b * bin_m <= max_range_m; ++b) {
+    for (int d = 0; d < m; ++d) {
+      const double p = power[b * m + d];
+      bool peak = p > limit;
+      for (int db = -1; db <= 1 && peak; ++db) {
+        for (int dd = -1; dd <= 1 && peak; ++dd) {
+          if (db != 0 || dd != 0) peak = power[(b + db) * m + (d + dd + m) % m] < p;
+        }
+      }
+      if (peak) peaks.push_back(b * bin_m);
+    }
+  }
+  return peaks;
+}
+
+// Against the float yardstick: a scene with the leakage (0.25 m) and a weak
+// pole at 4.77 m (bin 6.4, 26 dB: its CA training cells reach the leakage's
+// bins) or, in every other frame, a near object between 0.5 and 1.4 m. Every peak
+// the float reference finds on the same frame without the leakage is
+// detected with the leakage present (the near object kept, the pole not
+// masked), and nothing else lies in bins 0..2 (the leakage's ghost gone).
+// Without the guard (printed) the CA scan loses the pole.
+TEST(LeakageGuard, TheFloatReferencesObjectsStayAndTheGhostGoes) {
+  for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
+    DetectorConfig on{};
+    on.cfar_kind = kind;
+    on.leakage_range_m = 0.25F;
+    DetectorConfig off = on;
+    off.leakage_range_m = 0.0F;
+    Rig rig_on, rig_off;
+    ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
+    ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
+    const double bin_m = geometry(on).range_bin_m;
+    std::mt19937 rng(17);
+    constexpr int kFrames = 24;
+    int ref_peaks = 0, found_on = 0, found_off = 0, ghosts_on = 0, ghosts_off = 0, pole_ref = 0, pole_on = 0,
+        pole_off = 0;
+    for (int f = 0; f < kFrames; ++f) {
+      const bool near = f % 2 == 1;
+      const double r = 0.5 + 0.9 * (f / 2) / (kFrames / 2 - 1);
+      Scene clean;
+      clean.noise_sigma_lsb = 2.9 * std::sqrt(2.0);
+      // The pole alone (a near object of 300 codes masks it by its own range
+      // sidelobes in the CA training cells, leakage or not), or the near object.
+      if (near) {
+        clean.targets = {{r, -0.1, 0.0, 300.0}};
+      } else {
+        clean.targets = {{4.77, 0.15, 0.0, 4.0}};
+      }
+      Scene leaky = clean;
+      leaky.targets.push_back({0.25, 0.0, 0.0, 160.0});
+      std::mt19937 same = rng;  // the same noise on both frames
+      const auto clean_codes = synth::make_frame(on, clean, same);
+      const auto codes = synth::make_frame(on, leaky, rng);
+      const std::vector<double> peaks = float_reference_peaks(on, clean_codes, 6.0);
+      DetectionList out_on, out_off;
+      ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out_on), DetectorStatus::kOk);
+      ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out_off), DetectorStatus::kOk);
+      for (const double p : peaks) {
+        // The reference's peaks at the objects (not the near object's range sidelobes).
+        const bool pole = std::abs(p - 4.77) < bin_m;
+        if (!pole && !(near && std::abs(p - r) < bin_m)) continue;
+        ++ref_peaks;
+        pole_ref += pole ? 1 : 0;
+        const bool on_found = nearest(out_on, p, 0.0, bin_m) != nullptr;
+        const bool off_found = nearest(out_off, p, 0.0, bin_m) != nullptr;
+        found_on += on_found ? 1 : 0;
+        found_off += off_found ? 1 : 0;
+        pole_on += pole && on_found ? 1 : 0;
+        pole_off += pole && off_found ? 1 : 0;
+        EXPECT_TRUE(on_found) << "frame " << f << ": the reference's peak at " << p << " m";
+      }
+      const auto ghost = [&](const DetectionList& list) {
+        for (std::size_t i = 0; i < list.count; ++i) {
+          const Detection& d = list.items[i];
+          if (leakage_cell(d) && (!near || std::abs(d.range_m - r) > bin_m)) return true;
+        }
+        return false;
+      };
+      ghosts_on += ghost(out_on) ? 1 : 0;
+      ghosts_off += ghost(out_off) ? 1 : 0;
+      if (near) {
+        EXPECT_NE(nearest(out_on, r, 0.0, 0.15), nullptr) << "the near object at " << r << " m";
+      }
+    }
+    std::printf(
+        "cfar %d, leakage 0.25 m: the float reference's %d peaks (the pole %d) detected %d (pole %d) with the "
+        "guard, %d (pole %d) without; a ghost in bins 0..2 in %d / %d frames with / without\n",
+        static_cast<int>(kind), ref_peaks, pole_ref, found_on, pole_on, found_off, pole_off, ghosts_on, ghosts_off);
+    EXPECT_GE(pole_ref, kFrames / 2 - 1) << "the yardstick sees the pole";
+    EXPECT_EQ(ghosts_on, 0);
   }
 }
 

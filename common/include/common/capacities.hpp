@@ -28,6 +28,11 @@ inline constexpr std::size_t kMaxDetections = 32;
 /// the remainder of a 0.25 m path after the per-chirp mean is 12, 22, 11 and
 /// -4 dB over its chirp mean's power in bins 0..3 (Hann, 64 samples).
 inline constexpr std::size_t kLeakageGuardBins = 4;
+/// Range bins from 0 out of whose Doppler 0 and +-1 cells the predicted
+/// leakage is subtracted before the CFAR scan (part "leak" of issue 16): that
+/// remainder in bins 4 and 5 is still -13 and -19 dB from bin 1's (12 and 6 dB
+/// over the board's noise with f763d0d2's chirp means).
+inline constexpr std::size_t kLeakageMapBins = 6;
 /// Tracks kept by the tracker (tentative and confirmed together).
 inline constexpr std::size_t kMaxTracks = 16;
 

@@ -42,7 +42,7 @@ struct FrameStats {
   /// Peaks of a saturated frame given the three-point range offset only,
   /// without the full range refinement (Detector, kMaxRefinedSaturatedPeaks).
   std::uint32_t coarse_ranges = 0;
-  std::uint32_t leakage_dropped = 0;  ///< near static detections under the leakage's remainder (range_stage.hpp)
+  std::uint32_t leakage_cleared = 0;  ///< power-map cells cleared as the leakage's remainder (range_stage.hpp)
 };
 
 struct DetectionList {

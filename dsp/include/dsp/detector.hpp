@@ -244,6 +244,7 @@ class Detector {
   int clutter_shift_ = 0;
   bool saturated_ = false;        ///< this frame saturated: the strongest cell stands in for an empty CFAR list
   LeakageGuard leakage_guard_{};  ///< designed at init() (range_stage.hpp)
+  std::uint32_t chirp_mean_power_ = 0;  ///< this frame's (RangeStageResult), the leakage's scale
 };
 
 }  // namespace radavoid::dsp

@@ -51,6 +51,9 @@ struct RangeStageResult {
   std::uint32_t ored = 0;      ///< the largest codes OR-ed (a bit above 11 means an invalid code)
   std::uint32_t clipped = 0;   ///< codes at 0 or 4095
   std::uint32_t flat_top = 0;  ///< codes on flat tops inside the range (see range_stage())
+  /// The last chirp's four channel means minus mid-scale (2048), squared and
+  /// summed, codes^2: the leakage's scale (LeakageGuard).
+  std::uint32_t chirp_mean_power = 0;
 };
 
 /// Runs the range stage over one frame of config.chirps_per_frame x
@@ -81,29 +84,38 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
 /// config.leakage_range_m = 0.25 m, bounded by the public recordings), the same
 /// on every chirp, so it dominates each channel's chirp mean. The per-chirp mean
 /// removal takes out its DC but leaves a remainder in the first range bins at
-/// zero Doppler (bin 1, 0.5..0.75 m, the strongest) that the CFAR reports as a
-/// static object. The remainder of a path of leakage_range_m per unit power
+/// zero Doppler (bin 1, 0.5..0.75 m, the strongest, about 47 dB over the
+/// board's noise; bin 4 still 12 dB) that the CFAR would report as a static
+/// object and whose cells would sit in the training cells of every cell up
+/// to 5 bins away. The remainder of a path of leakage_range_m per unit power
 /// of the chirp mean is known from the windows alone: remainder[bin][Doppler
-/// 0, +1, -1], in the power map's unit per code^2, designed at init().
+/// 0, +1, -1], in the power map's unit per code^2, designed at init() for the
+/// bins below kLeakageMapBins. Off (enabled false) with leakage_range_m 0 or
+/// with clutter removal (its background holds the static leakage already).
 struct LeakageGuard {
-  float remainder[kLeakageGuardBins][3] = {};
-  float margin = 0.0F;   ///< 10^(leakage_guard_db / 10)
-  bool enabled = false;  ///< leakage_range_m > 0
+  float remainder[kLeakageMapBins][3] = {};    ///< predicted cell power per unit chirp-mean power
+  float clear_below[kLeakageMapBins][3] = {};  ///< a cell under this (per unit) is cleared: margin x remainder in
+                                               ///< the bins below kLeakageGuardBins, the remainder itself beyond
+  float margin = 0.0F;                         ///< 10^(leakage_guard_db / 10)
+  bool enabled = false;                        ///< leakage_range_m > 0 and no clutter removal
 };
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
 
-/// Drops the detections in the leakage's cells (range bins below
-/// kLeakageGuardBins, Doppler bins 0 and +-1) whose cell power is below
-/// margin x the remainder predicted from the frame's own chirp means (its last
-/// chirp's I and Q means minus mid-scale, summed |mean|^2 over the RX; the
-/// channels' DC offsets and near echoes add to it, so the prediction is an
-/// upper bound): a near object stronger than the leakage stays, and one
-/// nearer than the path (its own mean then dominates) gives a remainder that
-/// grows faster with its range than the leakage's (0.4 m: 7.7 dB over a
-/// 0.25 m path's). The codes are read (one chirp) only when a detection lies
-/// in those cells. Returns the number dropped; `map` is the power map.
-std::uint32_t apply_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry,
-                                  const LeakageGuard& guard, const std::uint16_t* codes, const float* map,
-                                  DetectionList& out) noexcept;
+/// Takes the predicted leakage out of the power map before the CFAR scan, so
+/// that neither the scan's cell under test nor its training cells hold it.
+/// The prediction is the guard's table times the frame's own chirp-mean power
+/// (RangeStageResult::chirp_mean_power: the channels' DC offsets and near
+/// echoes add to it, so it is an upper bound of the leakage's share). Per cell
+/// of bins below kLeakageMapBins at Doppler 0 and +-1: under margin x the
+/// prediction (bins below kLeakageGuardBins; the prediction itself beyond,
+/// where it is small) the cell is the leakage and is cleared to 0; else the
+/// prediction is subtracted. So a near object stronger than the margin over
+/// the leakage stays (one nearer than the path: its own mean then dominates
+/// and its power grows faster with its range than the leakage's, 0.4 m: 7.7 dB
+/// over a 0.25 m path's), the leakage's remainder is no detection, and no
+/// cell near it is masked. Returns the number of cells cleared; `map` is the
+/// power map ([bin - first_bin][Doppler]).
+std::uint32_t subtract_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard,
+                               std::uint32_t chirp_mean_power, float* map) noexcept;
 
 }  // namespace radavoid::dsp
