@@ -310,16 +310,22 @@ std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard&
   const std::uint32_t dn = geom.doppler_fft_points;
   const auto power = static_cast<float>(chirp_mean_power);
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageMapBins, geom.first_bin + geom.range_bins);
-  const std::uint32_t doppler[3] = {0U, 1U, dn - 1U};
   std::uint32_t cleared = 0;
   for (std::uint32_t b = geom.first_bin; b < last; ++b) {
     float* row = map + static_cast<std::size_t>(b - geom.first_bin) * dn;
-    for (std::uint32_t j = 0; j < 3U; ++j) {
-      const float p = row[doppler[j]];
+    // The level a cleared cell takes: the lower of the bin's Doppler +-2 cells
+    // (no leakage there: the Doppler window's gain is 0 at +-2), so that the
+    // cells around it see noise in their training cells, not a hole.
+    const float fill = std::min(row[2], row[dn - 2U]);
+    const auto one = [&](float& cell, std::uint32_t j) {
+      const float p = cell;
       const bool leakage = p < power * guard.clear_below[b][j];
-      row[doppler[j]] = leakage ? 0.0F : p - power * guard.remainder[b][j];
+      cell = leakage ? fill : std::max(p - power * guard.remainder[b][j], fill);
       cleared += leakage ? 1U : 0U;
-    }
+    };
+    one(row[0], 0U);
+    one(row[1], 1U);
+    one(row[dn - 1U], 2U);
   }
   return cleared;
 }

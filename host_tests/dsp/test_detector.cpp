@@ -304,7 +304,8 @@ TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
 // its remainder in the bins below kLeakageMapBins at Doppler 0 and +-1 in the
 // map of a detector without the guard, against the guard's table times the
 // chirp means' power, the means computed here from the codes; a detector with
-// the guard clears those cells (the leakage alone is under the margin).
+// the guard clears those cells (the leakage alone is under the margin: they
+// take the lower of their bin's Doppler +-2 cells).
 TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   DetectorConfig c{};
   c.leakage_range_m = 0.25F;
@@ -344,8 +345,9 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
       EXPECT_NEAR(10.0 * std::log10(got / predicted), 0.0, 0.5) << "bin " << b << " Doppler " << m;
       // Cleared below kLeakageGuardBins; beyond, the prediction subtracted.
       const double left = rig.detector.power_map()[(b - first) * dn + m];
+      const float* row = rig.detector.power_map().data() + (b - first) * dn;
       if (b < radavoid::kLeakageGuardBins) {
-        EXPECT_EQ(left, 0.0) << "bin " << b << " Doppler " << m;
+        EXPECT_EQ(left, std::min(row[2], row[dn - 2U])) << "bin " << b << " Doppler " << m;
       } else {
         EXPECT_LT(left, 0.15 * got) << "bin " << b << " Doppler " << m;
       }

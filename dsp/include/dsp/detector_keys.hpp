@@ -75,11 +75,12 @@ inline constexpr DetectorKey kDetectorKeys[] = {
                     "flat top: more than this share of a channel's codes at one extreme"),
     keys::integer_key("flat_top_min_swing_codes", &DetectorConfig::flat_top_min_swing_codes, 64, 2048,
                       "flat top: the extreme at least this far from the channel's mean"),
-    // --- TX-to-RX leakage guard (part "near" of issue 16)
+    // --- TX-to-RX leakage guard (parts "near" and "leak" of issue 16)
     keys::float_key("leakage_range_m", &DetectorConfig::leakage_range_m, 0.0F, false, 0.3F, false,
-                    "the board's TX-to-RX leakage path, m (0: no leakage guard)"),
+                    "the board's TX-to-RX leakage path, m: its predicted remainder is taken out of the power map "
+                    "(0: no leakage guard)"),
     keys::float_key("leakage_guard_db", &DetectorConfig::leakage_guard_db, 0.0F, false, 40.0F, false,
-                    "a zero-Doppler detection in the first range bins exceeds the leakage's remainder by this, dB"),
+                    "a cell at Doppler 0/+-1 in range bins 0..3 under the predicted leakage plus this is cleared, dB"),
 };
 
 /// The frame geometry and timing the detector is given (the firmware copies

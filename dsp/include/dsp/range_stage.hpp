@@ -108,8 +108,10 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
 /// echoes add to it, so it is an upper bound of the leakage's share). Per cell
 /// of bins below kLeakageMapBins at Doppler 0 and +-1: under margin x the
 /// prediction (bins below kLeakageGuardBins; the prediction itself beyond,
-/// where it is small) the cell is the leakage and is cleared to 0; else the
-/// prediction is subtracted. So a near object stronger than the margin over
+/// where it is small) the cell is the leakage and is cleared (it takes the
+/// lower of its bin's Doppler +-2 cells, where the leakage has no power: a
+/// noise level, not a hole in the training cells around it); else the
+/// prediction is subtracted (down to that level at most). So a near object stronger than the margin over
 /// the leakage stays (one nearer than the path: its own mean then dominates
 /// and its power grows faster with its range than the leakage's, 0.4 m: 7.7 dB
 /// over a 0.25 m path's), the leakage's remainder is no detection, and no

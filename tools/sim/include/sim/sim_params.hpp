@@ -94,11 +94,11 @@ struct ReceiverParams {
   /// unsaturated frame) bounds it to 0.25 m or less, which the calibrated
   /// profile uses (sim/recording_profile.hpp). Default 0, a DC: a longer path
   /// leaves a remainder after the per-chirp mean in the first range bins at
-  /// zero Doppler; the detector's leakage guard (dsp/range_stage.hpp) keeps it
-  /// from being reported as an object, but the CA scan's training cells still
-  /// hold it and it masks echoes up to 5 bins away (docs/simulation.md: what
-  /// that does to the closed loop; the default takes 0.25 m once the remainder
-  /// is taken out of the map before the CFAR scan). At most 0.3 m.
+  /// zero Doppler (about 47 dB over the board's noise in bin 1); the detector's
+  /// leakage guard (dsp/range_stage.hpp) takes it out of the power map before
+  /// the CFAR scan, but with the path at 0.25 m and the guard on the closed
+  /// loop still loses `crossing` (docs/simulation.md, "The closed loop and the
+  /// leakage's path"), so the default stays 0. At most 0.3 m.
   double leakage_range_m = 0.0;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
