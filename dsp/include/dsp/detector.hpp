@@ -242,8 +242,8 @@ class Detector {
   int frame_exponent_ = 0;
   std::uint32_t overflow_events_ = 0;  ///< saturations in this frame (FFTs cannot saturate; see fft.cpp)
   int clutter_shift_ = 0;
-  bool saturated_ = false;        ///< this frame saturated: the strongest cell stands in for an empty CFAR list
-  LeakageGuard leakage_guard_{};  ///< designed at init() (range_stage.hpp)
+  bool saturated_ = false;              ///< this frame saturated: the strongest cell stands in for an empty CFAR list
+  LeakageGuard leakage_guard_{};        ///< designed at init() (range_stage.hpp)
   std::uint32_t chirp_mean_power_ = 0;  ///< this frame's (RangeStageResult), the leakage's scale
 };
 
