@@ -62,7 +62,7 @@ struct TrackerConfig {
 
   // --- Field of view (births inside it only; tracks leaving it die) -------
   float fov_half_angle_rad = 1.134F;  ///< 65 deg. [tracker.fov_half_angle_rad]
-  float min_range_m = 0.5F;           ///< below max_range_m. [tracker.min_range_m]
+  float min_range_m = 0.3F;           ///< below max_range_m; the detector's own nearest range. [tracker.min_range_m]
   float max_range_m = 12.0F;          ///< [tracker.max_range_m]
 
   // --- Birth and death -----------------------------------------------------

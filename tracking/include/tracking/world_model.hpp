@@ -73,7 +73,7 @@ struct WorldModelConfig {
   float occupancy_min_snr_db = 0.0F;
   float point_sigma_m = 0.1F;         ///< position sigma of an occupancy point when seen
   float fov_half_angle_rad = 1.134F;  ///< the radar's view (the tracker's), 65 deg
-  float min_range_m = 0.5F;
+  float min_range_m = 0.3F;
   float max_range_m = 12.0F;
   float near_hold_s = 0.5F;  ///< [world.near_hold_s] near-range evidence is held this long
   /// [world.free_max_range_m] farthest range a look with no return counts as seen empty
