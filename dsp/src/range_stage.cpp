@@ -216,11 +216,6 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
       const u32 mean_i = (si.sum + n / 2U) >> log2n;
       const u32 mean_q = (sq.sum + n / 2U) >> log2n;
-      if (c + 1U == chirps) {  // the leakage guard's scale (LeakageGuard)
-        const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
-        const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
-        mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
-      }
       if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
       const std::uint32_t dev =
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
@@ -295,6 +290,19 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
     }
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
       flat_top += count_flat_tops(config, codes, ch, channels.ch[ch]);
+    }
+  }
+  // The leakage guard's scale (LeakageGuard): the last chirp's channel means,
+  // read again here only when the guard is on (in the loop above every frame
+  // paid for it).
+  if (config.leakage_range_m > 0.0F && config.clutter_removal == ClutterRemoval::kOff && chirps > 0U) {
+    const std::uint16_t* last = codes + static_cast<std::size_t>(chirps - 1U) * n * kNumAdcChannels;
+    for (std::uint32_t ch = 0; ch < kNumAdcChannels; ch += 2U) {
+      const u32 mean_i = (scan_block(last + ch * n, n).sum + n / 2U) >> log2n;
+      const u32 mean_q = (scan_block(last + (ch + 1U) * n, n).sum + n / 2U) >> log2n;
+      const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
+      const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
+      mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
     }
   }
   return {any, ored, clipped, flat_top, mean_power};
