@@ -168,6 +168,12 @@ inline unsigned bit_width(std::uint32_t v) noexcept {
   return static_cast<unsigned>(std::bit_width(v));
 }
 
+// The leakage guard works on the map of a frame without clutter removal
+// (which takes the static leakage out itself) and a known leakage path.
+inline bool leakage_guard_on(const DetectorConfig& config) noexcept {
+  return config.leakage_range_m > 0.0F && config.clutter_removal == ClutterRemoval::kOff;
+}
+
 }  // namespace
 
 // Scaling: see the header.
@@ -293,9 +299,9 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
     }
   }
   // The leakage guard's scale (LeakageGuard): the last chirp's channel means,
-  // read again here only when the guard is on (in the loop above every frame
-  // paid for it).
-  if (config.leakage_range_m > 0.0F && config.clutter_removal == ClutterRemoval::kOff && chirps > 0U) {
+  // read again here only when the guard is on, so that the loop above carries
+  // nothing for it.
+  if (leakage_guard_on(config) && chirps > 0U) {
     const std::uint16_t* last = codes + static_cast<std::size_t>(chirps - 1U) * n * kNumAdcChannels;
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ch += 2U) {
       const u32 mean_i = (scan_block(last + ch * n, n).sum + n / 2U) >> log2n;
@@ -315,7 +321,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
 // are fine here.
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, LeakageGuard& guard) noexcept {
   guard = {};
-  guard.enabled = config.leakage_range_m > 0.0F && config.clutter_removal == ClutterRemoval::kOff;
+  guard.enabled = leakage_guard_on(config);
   guard.margin = std::pow(10.0F, config.leakage_guard_db / 10.0F);
   if (!guard.enabled) return;
   const std::uint32_t n = config.samples_per_chirp;
