@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -512,6 +513,131 @@ TEST(WorldModel, APolesGlintPassedTheSameWayIsNoSurface) {
     EXPECT_EQ(p.frames_surface, 0) << seed;
     ASSERT_GT(p.frames_seen, 12) << seed;
     EXPECT_EQ(p.frames_moving, 0) << seed;
+  }
+}
+
+// A wall at 45 degrees to the flight (the line through (4, 0) along
+// (-0.707, 0.707), its normal ahead-left), covering s_lo_m..s_hi_m along that
+// direction from (4, 0), flown past at 1 m/s along +x from the origin for
+// 2.4 m: the vehicle's foot on the line moves from s = 2.83 to 1.13 m, the
+// wall 2.83 to 1.13 m away. Detections as the radar gives them: the specular
+// point only, while the foot is on the wall. What the last view's occupancy
+// holds, measured against that segment.
+struct WallCover {
+  double seen_lo_m = 1e9;   // the foot's smallest s while it was on the wall (the stretch seen)
+  double seen_hi_m = -1e9;  // ... its largest
+  double point_lo_m = 1e9;  // the smallest s of an occupancy point on the wall line (within 0.12 m)
+  double point_hi_m = -1e9;
+  double max_gap_m = 0.0;  // the widest gap between the wall points of neighbouring sectors
+  int wall_points = 0;
+  int stray_points = 0;  // points off the line
+};
+
+WallCover fly_along(double s_lo_m, double s_hi_m, float extend_m, unsigned seed) {
+  const double ax = 4.0, ay = 0.0, ex = -std::sqrt(0.5), ey = std::sqrt(0.5);
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  WorldModelConfig wc;
+  wc.surface_test = true;
+  wc.surface_extend_m = extend_m;
+  EXPECT_EQ(world.init(wc), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  WallCover out;
+  const double v = 1.0;
+  const int frames = 48;
+  for (int f = 0; f < frames; ++f) {
+    const double qx = v * 0.05 * (f + 1);
+    const double s = (qx - ax) * ex + (0.0 - ay) * ey;  // the foot's place along the wall
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    if (s >= s_lo_m && s <= s_hi_m) {
+      out.seen_lo_m = std::min(out.seen_lo_m, s);
+      out.seen_hi_m = std::max(out.seen_hi_m, s);
+      const double bx = ax + s * ex - qx, by = ay + s * ey;
+      const double b = std::atan2(by, bx);
+      d.items[d.count++] = {static_cast<float>(std::hypot(bx, by) + 0.02 * g(rng)),
+                            static_cast<float>(b + 0.035 * g(rng)),
+                            static_cast<float>(-v * std::cos(b) + 0.05 * g(rng)),
+                            30.0F,
+                            0,
+                            0,
+                            false};
+    }
+    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
+    (void)tracker.process(d, ego, tracks);
+    WorldInput in;
+    in.ego = ego;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+  }
+  const double qx = v * 0.05 * frames;
+  double along[kWorldSectors];
+  bool on_wall[kWorldSectors] = {};
+  for (std::uint8_t i = 0; i < view.count; ++i) {
+    const WorldObstacle& o = view.items[i];
+    if (o.kind != WorldObstacleKind::kPoint) continue;
+    const double wx = static_cast<double>(o.x_m) + qx;
+    const double wy = static_cast<double>(o.y_m);
+    if (std::fabs((wx - ax) * ey - (wy - ay) * ex) > 0.12) {
+      ++out.stray_points;
+      continue;
+    }
+    const std::size_t k = o.id - 0x8000U;
+    along[k] = (wx - ax) * ex + (wy - ay) * ey;
+    on_wall[k] = true;
+    ++out.wall_points;
+    out.point_lo_m = std::min(out.point_lo_m, along[k]);
+    out.point_hi_m = std::max(out.point_hi_m, along[k]);
+  }
+  // The wall's sectors seen from the end point (world bearings about -20 to 140 deg) wrap at 0.
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const std::size_t j = (k + 1U) % kWorldSectors;
+    if (on_wall[k] && on_wall[j]) out.max_gap_m = std::max(out.max_gap_m, std::fabs(along[j] - along[k]));
+    if (on_wall[k] && !on_wall[j] && on_wall[(k + 2U) % kWorldSectors]) out.max_gap_m = 1e9;  // a hole
+  }
+  return out;
+}
+
+// Issue 17: a wall seen at an angle is one continuous obstacle to the
+// planner, beyond the stretch its specular point slid over (the wall goes on
+// along its plane; nothing says where it ends): the occupancy holds the true
+// wall's line at least 0.5 m past that stretch on the side the vehicle came
+// from, at least to the vehicle's own place along it on the side it slides
+// toward (within a sector's width), every sector between occupied and neighbouring points less than
+// the planner's fill distance (1 m) apart, nothing off the line. With the
+// extension off only the stretch seen is there.
+TEST(WorldModel, AWallSeenAtAnAngleContinuesAlongItsPlaneBeyondItsSpecularPoints) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const WallCover w = fly_along(-4.0, 8.0, 1.0F, seed);
+    ASSERT_LT(w.seen_lo_m, 1.2) << seed;
+    EXPECT_GE(w.wall_points, 6) << seed;
+    EXPECT_EQ(w.stray_points, 0) << seed;
+    EXPECT_GT(w.point_hi_m, w.seen_hi_m + 0.5) << seed;  // on the true wall, never seen
+    EXPECT_LT(w.point_lo_m, w.seen_lo_m + 0.2) << seed;  // a sector's ray from the foot
+    EXPECT_LT(w.max_gap_m, 1.0) << seed;
+    const WallCover off = fly_along(-4.0, 8.0, 0.0F, seed);
+    EXPECT_LT(off.point_hi_m, off.seen_hi_m + 0.2) << seed;
+  }
+}
+
+// ... and where the vehicle stood square on to the plane and got no return
+// (its foot past the wall's end), the wall ends: a wall ending at s = 1.6 m,
+// the vehicle's foot 0.47 m past that end at the last frame. The occupancy
+// reaches the end (within 0.15 m) but not 0.3 m past it; the extension
+// alone would put it 1 m past the last place seen.
+TEST(WorldModel, AWallsExtensionEndsWhereItsReturnWasMissingSquareOn) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const WallCover w = fly_along(1.6, 8.0, 1.0F, seed);
+    ASSERT_LT(w.seen_lo_m, 1.65) << seed;
+    EXPECT_GE(w.wall_points, 4) << seed;
+    EXPECT_EQ(w.stray_points, 0) << seed;
+    EXPECT_LT(w.point_lo_m, 1.6 + 0.15) << seed;
+    EXPECT_GT(w.point_lo_m, 1.6 - 0.3) << seed;
+    EXPECT_LT(w.max_gap_m, 1.0) << seed;
   }
 }
 

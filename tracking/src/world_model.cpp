@@ -73,6 +73,22 @@ constexpr float kPlaneGain = 0.2F;
 constexpr float kSurfaceMargin_m = 0.1F;
 /// Longest segment of one surface put into the occupancy, m.
 constexpr float kMaxSurfaceExtent_m = 6.0F;
+/// A surface's end (WorldModel::update_surface_ends): this many consecutive
+/// frames square on to its plane off its extent without a return near the
+/// foot of the perpendicular (range within kSurfaceFootRange_m, bearing
+/// within kSurfaceFootBearing_rad of the normal's). A specular return is the
+/// strongest a wall gives: one missing frame is noise, three are its end.
+constexpr std::uint8_t kSurfaceAbsentFrames = 3;
+constexpr float kSurfaceFootRange_m = 0.4F;
+constexpr float kSurfaceFootBearing_rad = 0.25F;
+/// A specular point seen this far beyond a surface's end belongs to the next
+/// stretch of the plane (a doorway's other jamb): the object follows that one.
+constexpr float kSurfaceNextPiece_m = 0.05F;
+/// A surface's specular point: along the plane within this of the vehicle's
+/// place (the foot of its perpendicular; the track's sigma across the line of
+/// sight is about 0.05 m at 1 m), and within this of the plane, m.
+constexpr float kSurfaceFootTol_m = 0.15F;
+constexpr float kSurfacePlaneTol_m = 0.3F;
 
 bool finite2(float a, float b) noexcept {
   return std::isfinite(a) && std::isfinite(b);
@@ -366,7 +382,8 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
     obj->odo_seen_m = odo_m_;
     obj->drift_var_m2 = 0.0F;
     // A track the tracker only predicts, in view: the object may be gone.
-    obj->unseen_in_view_s = t.misses == 0 || !in_view(wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
+    const bool expected = obj->is_surface && config_.surface_extend_m > 0.0F ? surface_expected(*obj) : in_view(wx, wy);
+    obj->unseen_in_view_s = t.misses == 0 || !expected ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;
     if (t.misses == 0) {
       obj->measured_now = true;
@@ -452,10 +469,23 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     }
     restart();
   }
+  // Decided a surface, only a specular point (its line of sight along the
+  // normal, on the plane) moves the plane and the extent: a track that
+  // slides on to a wall's end (its diffuse edge, seen obliquely) would turn
+  // the normal toward itself and carry the extent past the end.
+  // A specular point is the foot of the perpendicular from the vehicle: its
+  // place along the plane is the vehicle's.
+  if (o.is_surface && config_.surface_extend_m > 0.0F &&
+      (std::fabs((-o.normal_y * wx + o.normal_x * wy) - (-o.normal_y * px_ + o.normal_x * py_)) > kSurfaceFootTol_m ||
+       std::fabs(o.normal_x * wx + o.normal_y * wy - o.plane_m) > kSurfacePlaneTol_m)) {
+    return;
+  }
   float nx = o.normal_x + kPlaneGain * (ux - o.normal_x);
   float ny = o.normal_y + kPlaneGain * (uy - o.normal_y);
   const float nn = std::sqrt(nx * nx + ny * ny);
-  if (nn > 1e-3F) {
+  // Decided, with the extension: the normal stays the one the window measured
+  // (each later point's line of sight would turn it a little toward itself).
+  if (nn > 1e-3F && !(o.is_surface && config_.surface_extend_m > 0.0F)) {
     o.normal_x = nx / nn;
     o.normal_y = ny / nn;
   }
@@ -463,7 +493,21 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   const float along = -o.normal_y * wx + o.normal_x * wy;
   if (!o.is_surface) {
     o.extent_lo_m = o.extent_hi_m = along;  // the extent counts from the decision
+    o.absent_lo_m = -1e9F;
+    o.absent_hi_m = 1e9F;
+    o.absent_frames = 0;
     return;
+  }
+  // Past an end found before (the track went on across a gap): the object is
+  // the plane's next stretch, which begins beyond that end.
+  if (along > o.absent_hi_m + kSurfaceNextPiece_m && o.extent_hi_m < o.absent_hi_m) {
+    o.extent_lo_m = o.extent_hi_m = along;
+    o.absent_lo_m = o.absent_hi_m;
+    o.absent_hi_m = 1e9F;
+  } else if (along < o.absent_lo_m - kSurfaceNextPiece_m && o.extent_lo_m > o.absent_lo_m) {
+    o.extent_lo_m = o.extent_hi_m = along;
+    o.absent_hi_m = o.absent_lo_m;
+    o.absent_lo_m = -1e9F;
   }
   if (along < o.extent_lo_m) o.extent_lo_m = along;
   if (along > o.extent_hi_m) o.extent_hi_m = along;
@@ -477,18 +521,85 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   }
 }
 
+bool WorldModel::surface_expected(const Object& o) const noexcept {
+  if (!o.is_surface || !o.plane_known) return false;
+  const float d = o.plane_m - (o.normal_x * px_ + o.normal_y * py_);
+  const float along = -o.normal_y * px_ + o.normal_x * py_;
+  if (!(d > 0.0F) || along < o.extent_lo_m || along > o.extent_hi_m) return false;
+  return in_view(px_ + d * o.normal_x, py_ + d * o.normal_y);
+}
+
+void WorldModel::update_surface_ends(const dsp::DetectionList& detections, const WorldInput& in) noexcept {
+  // A wall returns at the foot of the perpendicular from the vehicle while
+  // that foot is on it; seen obliquely it gives (almost) nothing, so a
+  // direction seen empty ends nothing. Square on it is the strongest return
+  // there is: the vehicle standing off the surface's extent, its plane's foot
+  // in view and range, and no return there for kSurfaceAbsentFrames frames,
+  // the surface does not reach the vehicle's place along it. The nearest such
+  // place beyond each end of the extent bounds the surface's extension.
+  if (config_.surface_extend_m <= 0.0F || !in.frame_accepted) return;
+  const std::uint8_t n =
+      detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
+  for (Object& o : objects_) {
+    if (!o.used || !o.is_surface || !o.plane_known) continue;
+    const float d = o.plane_m - (o.normal_x * px_ + o.normal_y * py_);
+    const float along = -o.normal_y * px_ + o.normal_x * py_;
+    const float fx = px_ + d * o.normal_x;
+    const float fy = py_ + d * o.normal_y;
+    if (!(d > 0.0F) || d > config_.occupancy_max_range_m || !in_view(fx, fy) ||
+        (along >= o.extent_lo_m && along <= o.extent_hi_m)) {
+      o.absent_frames = 0;
+      continue;
+    }
+    float bx = 0.0F;
+    float by = 0.0F;
+    to_body(fx, fy, bx, by);
+    const float foot_bearing = repeatable::atan2f(by, bx);
+    bool returned = false;
+    for (std::uint8_t i = 0; i < n && !returned; ++i) {
+      const dsp::Detection& det = detections.items[i];
+      if (!std::isfinite(det.range_m) || !std::isfinite(det.bearing_rad)) continue;
+      const bool at_range = std::fabs(det.range_m - d) < kSurfaceFootRange_m;
+      // A range without a direction may be the wall's: counted as a return.
+      returned =
+          at_range && (det.bearing_ambiguous || std::fabs(det.bearing_rad - foot_bearing) < kSurfaceFootBearing_rad);
+    }
+    if (returned) {
+      o.absent_frames = 0;
+      continue;
+    }
+    if (o.absent_frames < 255U) ++o.absent_frames;
+    if (o.absent_frames < kSurfaceAbsentFrames) continue;
+    if (along > o.extent_hi_m && along < o.absent_hi_m) o.absent_hi_m = along;
+    if (along < o.extent_lo_m && along > o.absent_lo_m) o.absent_lo_m = along;
+  }
+}
+
 void WorldModel::fill_surfaces() noexcept {
-  // Each surface seen this frame: the segment of its plane the specular
-  // points covered, kSurfaceMargin_m beyond at each end, one point per
-  // sector it crosses (the nearest of the sector's, as a return would be).
+  // Each surface (seen this frame, or remembered with surface_extend_m): the
+  // segment of its plane the specular points covered, kSurfaceMargin_m beyond
+  // at each end, or surface_extend_m beyond up to the ends found, one point
+  // per sector it crosses (the nearest of the sector's, as a return would be).
+  const float extend = config_.surface_extend_m;
   for (const Object& o : objects_) {
-    if (!o.used || !o.is_surface || !o.measured_now) continue;
+    if (!o.used || !o.is_surface || !(o.measured_now || extend > 0.0F)) continue;
     const float cx = o.normal_x * o.plane_m;
     const float cy = o.normal_y * o.plane_m;
     const float tx = -o.normal_y;
     const float ty = o.normal_x;
-    const float lo = o.extent_lo_m - kSurfaceMargin_m;
-    const float hi = o.extent_hi_m + kSurfaceMargin_m;
+    float lo = o.extent_lo_m - kSurfaceMargin_m;
+    float hi = o.extent_hi_m + kSurfaceMargin_m;
+    if (extend > 0.0F) {
+      // The end the vehicle's foot is nearer (the one it slides toward) by
+      // surface_lead_m, the other by surface_extend_m.
+      const float along_v = -o.normal_y * px_ + o.normal_x * py_;
+      const bool hi_leads = o.extent_hi_m - along_v < along_v - o.extent_lo_m;
+      const float lead = config_.surface_lead_m < extend ? config_.surface_lead_m : extend;
+      const float lo_ext = o.extent_lo_m - (hi_leads ? extend : lead);
+      const float hi_ext = o.extent_hi_m + (hi_leads ? lead : extend);
+      lo = lo_ext > o.absent_lo_m ? lo_ext : (o.absent_lo_m < lo ? o.absent_lo_m : lo);
+      hi = hi_ext < o.absent_hi_m ? hi_ext : (o.absent_hi_m > hi ? o.absent_hi_m : hi);
+    }
     const float ax = cx + lo * tx;
     const float ay = cy + lo * ty;
     const float bx = cx + hi * tx;
@@ -498,6 +609,14 @@ void WorldModel::fill_surfaces() noexcept {
     add_return(ax, ay, range(ax, ay), false, true);
     add_return(bx, by, range(bx, by), false, true);
     fill_between(ax, ay, bx, by, true);
+  }
+  // With the extension every surface is filled each frame: a surface's point
+  // not filled again lies beyond an end found since (or its surface is
+  // forgotten), and goes.
+  if (extend > 0.0F) {
+    for (Sector& sec : sectors_) {
+      if (sec.used && sec.surface && sec.seen_s < t_s_) sec = {};
+    }
   }
 }
 
@@ -672,7 +791,7 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);
     }
-    same->surface = same->surface || (surface && own_sector_only);
+    same->surface = same->surface || (surface && (own_sector_only || config_.surface_extend_m > 0.0F));
     if (same->hits < 255U) ++same->hits;
     if (surface && same->hits < config_.occupancy_min_hits) same->hits = config_.occupancy_min_hits;
     same->seen_s = t_s_;
@@ -728,7 +847,7 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // A surface's point comes from a confirmed track decided a surface: no
   // clutter to wait out (its points change sectors every few frames close by).
   s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
-  s.surface = surface && own_sector_only;
+  s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
 }
 
 void WorldModel::update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept {
@@ -903,7 +1022,10 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
                       (o.is_static ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
     float wx = o.is_static ? o.anchor_x_m : o.x_m + o.vx_mps * unseen_s;
     float wy = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
-    if (in.frame_accepted && in_view(wx, wy)) {
+    // A surface's last specular point is no return to expect seen obliquely
+    // (its end passed): only while the vehicle's foot is on its extent.
+    const bool expected = o.is_surface && config_.surface_extend_m > 0.0F ? surface_expected(o) : in_view(wx, wy);
+    if (in.frame_accepted && expected) {
       o.unseen_in_view_s += in.dt_s;
     }
     if (unseen_s > config_.max_age_s || var > config_.max_sigma_m * config_.max_sigma_m) {
@@ -915,6 +1037,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     }
   }
   update_occupancy(detections, in);
+  update_surface_ends(detections, in);
   fill_surfaces();
   update_free(detections, in);
   if (in.near_obstacle) {

@@ -81,6 +81,12 @@ struct WorldModelConfig {
   /// [world.surface_test] decide tracks on a wall's specular point (sliding along it with the
   /// vehicle) surfaces: reported static, their plane's segment into the occupancy. Off: not tested.
   bool surface_test = false;
+  /// [world.surface_extend_m] a surface (surface_test) continues along its plane this far beyond
+  /// the specular points seen, into the occupancy, up to where its return was looked for square
+  /// on and missing (its end). 0: only the stretch seen.
+  float surface_extend_m = 0.0F;
+  /// [world.surface_lead_m] ... at the end the vehicle's foot is nearer (the one it slides toward), at most this.
+  float surface_lead_m = 0.1F;
 };
 
 enum class [[nodiscard]] WorldModelStatus : std::uint8_t{
@@ -207,9 +213,16 @@ class WorldModel {
     float ref_s = 0.0F;           ///< model time then
     float radial_sum_mps = 0.0F;  ///< the window's sum of |velocity over ground along the line of sight|
     float radial_n = 0.0F;
-    bool is_surface = false;    ///< decided a surface's specular point: reported as occupancy, not as an object
-    bool plane_known = false;   ///< the plane fields hold a measurement
-    bool measured_now = false;  ///< its track had a detection this frame
+    /// The surface's ends, along the tangent as extent_lo_m / extent_hi_m: the
+    /// nearest places beyond the extent where the vehicle stood square on to
+    /// the plane, in view and range, and got no return from it (the foot of
+    /// its perpendicular off the surface). +-1e9: not found yet.
+    float absent_lo_m = -1e9F;
+    float absent_hi_m = 1e9F;
+    std::uint8_t absent_frames = 0;  ///< consecutive frames square on without a return
+    bool is_surface = false;         ///< decided a surface's specular point: reported as occupancy, not as an object
+    bool plane_known = false;        ///< the plane fields hold a measurement
+    bool measured_now = false;       ///< its track had a detection this frame
     bool is_static = false;
     bool used = false;
     bool seen_now = false;
@@ -246,6 +259,10 @@ class WorldModel {
   void update_surface(Object& obj, float wx_m, float wy_m) noexcept;
   /// Every surface object seen this frame: its plane's segment into the occupancy.
   void fill_surfaces() noexcept;
+  /// Looks square on at each surface's plane this frame: a missing return off its extent is its end.
+  void update_surface_ends(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
+  /// A surface's specular return is expected this frame: the vehicle's foot on its extent, in view and range.
+  [[nodiscard]] bool surface_expected(const Object& o) const noexcept;
   /// The seen-empty record of this frame (after the occupancy and surfaces).
   void update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   void write_view(WorldView& out) const noexcept;

@@ -47,6 +47,11 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "farthest range a look with no return counts as seen empty, m"),
     keys::bool_key("world.surface_test", &WorldModelConfig::surface_test,
                    "decide tracks on a wall's specular point surfaces (static, their plane into the occupancy)"),
+    keys::float_key("world.surface_extend_m", &WorldModelConfig::surface_extend_m, 0.0F, false, 10.0F, false,
+                    "a surface continues along its plane this far beyond its specular points seen, up to its "
+                    "ends seen, m"),
+    keys::float_key("world.surface_lead_m", &WorldModelConfig::surface_lead_m, 0.0F, false, 10.0F, false,
+                    "... at the end the vehicle's foot is nearer, at most this, m"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
