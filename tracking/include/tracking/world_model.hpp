@@ -80,11 +80,11 @@ struct WorldModelConfig {
   float free_max_range_m = 5.0F;
   /// [world.surface_test] decide tracks on a wall's specular point (sliding along it with the
   /// vehicle) surfaces: reported static, their plane's segment into the occupancy. Off: not tested.
-  bool surface_test = false;
+  bool surface_test = true;
   /// [world.surface_extend_m] a surface (surface_test) continues along its plane this far beyond
   /// the specular points seen, into the occupancy, up to where its return was looked for square
   /// on and missing (its end). 0: only the stretch seen.
-  float surface_extend_m = 0.0F;
+  float surface_extend_m = 1.0F;
   /// [world.surface_lead_m] ... at the end the vehicle's foot is nearer (the one it slides toward), at most this.
   float surface_lead_m = 0.1F;
 };
