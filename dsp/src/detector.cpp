@@ -272,8 +272,12 @@ void Detector::detect(DetectionList& out) noexcept {
     const std::size_t cell = static_cast<std::size_t>(b) * kNumRx * dn + doppler_position_[m];  // RX1; RX2 dn later
     d.bearing_rad = monopulse_bearing_rad(cube_[cell], cube_[cell + dn], geom_.wavelength_m, config_.rx_spacing_m,
                                           config_.angle_offset_deg);
-    // The row scan's hits: one bearing or several (monopulse.hpp).
-    if (row) d.bearing_ambiguous = monopulse_ambiguous(cube_.data() + cell, dn, kNumRx * dn, value_scale_ + b);
+    // The row scan's hits: one bearing or several (monopulse.hpp). An extent
+    // cell never has a point's direction (detection.hpp): marked without the
+    // test.
+    if (row) {
+      d.bearing_ambiguous = d.extent || monopulse_ambiguous(cube_.data() + cell, dn, kNumRx * dn, value_scale_ + b);
+    }
   };
   if (!saturated_) {
     for (std::size_t i = 0; i < out.count; ++i) measure(out.items[i], true);

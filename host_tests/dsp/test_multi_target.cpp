@@ -646,3 +646,77 @@ TEST(MultiTarget, ACellHoldingTwoBearingsIsMarkedAmbiguous) {
 }
 
 }  // namespace
+
+namespace {
+
+// Poles in a row along the line of sight (the `slalom` set's geometry: 3 to 5
+// poles 1.2 to 2.0 m apart ahead, alternately up to 0.3 m either side of the
+// line, the first 1.5 to 2.5 m away, 50 dB there and R^-4 beyond, static).
+// Their spacing, 1.6 to 2.7 range cells, and the fall of their echoes with
+// range leave few range maxima: the cells between and on the farther poles
+// form a plateau, reported as extent cells. Scored: where an extent cell puts
+// a point (its cell centre, its monopulse bearing) against the poles' surfaces
+// (radius 0.2 m), and that each is marked bearing_ambiguous (detection.hpp).
+TEST(MultiTarget, PolesInARowAlongTheLineOfSightGiveExtentCellsWithoutADirection) {
+  const DetectorConfig c = row_scan();
+  Rig rig(c);
+  std::mt19937 rng(77U);
+  std::uniform_real_distribution<double> first(1.5, 2.5), spacing(1.2, 2.0), side(0.0, 0.3), phase(0, 2 * M_PI);
+  constexpr int kFrames = 200;
+  constexpr double kRadius_m = 0.2;
+  long extents = 0;
+  long unmarked = 0;
+  long off = 0;  // more than 0.3 m from every pole's surface
+  long nearest_found = 0;
+  DetectionList out;
+  for (int f = 0; f < kFrames; ++f) {
+    const int n = 3 + f % 3;
+    const double x0 = first(rng);
+    const double dx = spacing(rng);
+    double sign = (f % 2) != 0 ? 1.0 : -1.0;
+    std::vector<Point> pts;
+    for (int i = 0; i < n; ++i) {
+      const double x = x0 + i * dx;
+      const double y = sign * side(rng);
+      sign = -sign;
+      const double r = std::hypot(x, y);
+      const double snr = 50.0 - 40.0 * std::log10(r / x0);
+      pts.push_back({r, std::atan2(y, x), 0.0, amplitude_for(c, snr), phase(rng)});
+    }
+    EXPECT_EQ(rig.run(c, make_frame(c, pts, kSigma, rng), out), DetectorStatus::kOk);
+    const Geometry g = geometry_of(c);
+    bool found = false;
+    for (std::size_t i = 0; i < out.count; ++i) {
+      const Detection& d = out.items[i];
+      if (!d.extent) {
+        found = found || std::abs(d.range_m - pts[0].range_m) <= 0.5 * g.bin_m;
+        continue;
+      }
+      ++extents;
+      unmarked += d.bearing_ambiguous ? 0 : 1;
+      const double px = d.range_m * std::cos(d.bearing_rad);
+      const double py = d.range_m * std::sin(d.bearing_rad);
+      double nearest = 1e9;
+      for (const Point& p : pts) {
+        const double qx = p.range_m * std::cos(p.bearing_rad);
+        const double qy = p.range_m * std::sin(p.bearing_rad);
+        nearest = std::min(nearest, std::hypot(px - qx, py - qy) - kRadius_m);
+      }
+      off += nearest > 0.3 ? 1 : 0;
+    }
+    nearest_found += found ? 1 : 0;
+  }
+  std::printf(
+      "poles in a row: %.2f extent cells per frame, %.3f of them more than 0.3 m from every pole, "
+      "%ld unmarked; nearest pole found in %.3f of frames\n",
+      static_cast<double>(extents) / kFrames, extents > 0 ? static_cast<double>(off) / extents : 0.0, unmarked,
+      static_cast<double>(nearest_found) / kFrames);
+  // Measured 4.8 extent cells per frame, 0.51 of them more than 0.3 m from
+  // every pole: as points they would stand between the poles.
+  EXPECT_GE(extents, kFrames);  // the plateau: at least one per frame
+  EXPECT_GE(off, extents * 3 / 10);
+  EXPECT_EQ(unmarked, 0);
+  EXPECT_GE(nearest_found, kFrames * 97 / 100);
+}
+
+}  // namespace

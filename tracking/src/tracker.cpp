@@ -226,8 +226,9 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
     }
     // A cell along an extended reflector's ridge (dsp::row_scan) is no point
     // target: its range is the cell's centre and its cell may hold several
-    // directions (a wall on both sides of its nearest point). It neither
-    // starts nor feeds a track; the world model's occupancy takes it.
+    // directions (a wall on both sides of its nearest point, poles in a row
+    // along the line of sight). It neither starts nor feeds a track (it is
+    // marked bearing_ambiguous too: no occupancy point).
     if (d.extent) {
       bump(counters_.extent_cells_skipped);
       continue;

@@ -26,7 +26,13 @@ struct Detection {
   /// cells hold reflectors at different bearings (two walls of a corridor, a
   /// wall and a pole at one range and Doppler), and bearing_rad lies between
   /// them, where there may be nothing. A range without a direction: no point
-  /// for the occupancy, no track birth.
+  /// for the occupancy, no track birth. Every extent cell is marked too: its
+  /// cell holds a wall on both sides of its nearest point, or a wall at an
+  /// angle (a bearing per range cell: the test's misfit), or, when its three
+  /// cells fit one bearing, point targets lined up along the line of sight
+  /// that the scan did not resolve (poles 1.6 to 2.7 cells apart: their
+  /// skirts make a plateau), whose cell centre and mixed bearing put a point
+  /// between them (docs/method.md, row scan).
   bool bearing_ambiguous = false;
 };
 
