@@ -162,6 +162,7 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
     doppler_tap_phase_[l + kDopplerTaps] = {cos_a, sin_a};
   }
   design_leakage_guard(config, geom_, leakage_guard_);
+  leakage_estimate_ = {};
   counters_ = {};
   ready_ = true;
   return DetectorStatus::kOk;
@@ -171,6 +172,7 @@ void Detector::reset() noexcept {
   // The only state that outlives a frame (see the header): the background
   // is read only while valid, and the next accepted frame writes it whole.
   background_valid_ = false;
+  leakage_estimate_ = {};
 }
 
 std::span<const float> Detector::power_map() const noexcept {
@@ -232,12 +234,17 @@ float Detector::coarse_range_offset(const SpectrumView& spectrum, std::uint32_t 
 // The stages in the order of the signal chain: the power map and its noise
 // floor, the CFAR scan, then per hit the interpolation and the monopulse.
 void Detector::detect(DetectionList& out) noexcept {
+  // The learnt leakage out of the cube first (range_stage.hpp): the map, the
+  // interpolation and the monopulse then see what else is in its cells.
+  const std::uint32_t cancelled =
+      cancel_leakage(geom_, leakage_guard_, chirp_mean_power_, !saturated_,
+                     {cube_.data(), doppler_position_, doppler_exponent_, frame_exponent_}, leakage_estimate_);
   dsp::power_map(geom_, {cube_.data(), doppler_position_, doppler_exponent_, frame_exponent_, clutter_shift_}, map_,
                  sort_, value_scale_);
   // The row scan reports its own noise floor (the median of the rows' medians).
   if (config_.cfar_kind != CfarKind::kDopplerRow) out.stats.noise_floor_db = noise_floor_db(sort_);
   // The leakage's predicted remainder out of the map before the scan (range_stage.hpp).
-  out.stats.leakage_cleared = subtract_leakage(geom_, leakage_guard_, chirp_mean_power_, map_.data());
+  out.stats.leakage_cleared = subtract_leakage(geom_, leakage_guard_, chirp_mean_power_, map_.data(), cancelled);
   cfar_scan(config_, geom_, {alpha_, os_rank_, cut_first_, cut_last_, range_sidelobe_ratio_, doppler_sidelobe_ratio_},
             map_, out);
   if (saturated_ && out.count == 0U) strongest_cell(out);

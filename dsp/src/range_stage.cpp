@@ -10,6 +10,7 @@
 #include "dsp/detector.hpp"
 #include "dsp/simd.hpp"
 #include "dsp/window.hpp"
+#include "float_bits.hpp"
 
 namespace radavoid::dsp {
 namespace {
@@ -340,6 +341,7 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   mi /= static_cast<float>(n);
   const float mean2 = mr * mr + mi * mi;  // > 0.5 for a path up to 0.3 m
   float doppler_gain[3] = {};
+  float doppler_w[3][2] = {};
   for (std::uint32_t m = 0; m < 3; ++m) {
     const float f = m == 0 ? 0.0F : (m == 1 ? 1.0F : -1.0F) / static_cast<float>(geom.doppler_fft_points);
     float gr = 0.0F;
@@ -350,7 +352,18 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
       gi -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
     }
     doppler_gain[m] = gr * gr + gi * gi;
+    doppler_w[m][0] = gr;
+    doppler_w[m][1] = gi;
   }
+  for (std::uint32_t m = 0; m < 3; ++m) {
+    guard.doppler_ratio[m][0] = doppler_w[m][0] / doppler_w[0][0];  // W(0) is real (the window's sum)
+    guard.doppler_ratio[m][1] = doppler_w[m][1] / doppler_w[0][0];
+  }
+  // A Doppler +-1 cell is the leakage's only while it stands to its bin's
+  // Doppler 0 cell as a static echo does (the Doppler window's ratio, within
+  // kLeakageSpillTolerance): a mover there stands higher.
+  for (std::uint32_t m = 1; m < 3; ++m)
+    guard.spill_below[m] = kLeakageSpillTolerance * doppler_gain[m] / doppler_gain[0];
   for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
     float zr = 0.0F;
     float zi = 0.0F;
@@ -371,21 +384,23 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
 }
 
 std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
-                               float* map) noexcept {
+                               float* map, std::uint32_t cancelled_bins) noexcept {
   if (!guard.enabled) return 0;
   const std::uint32_t dn = geom.doppler_fft_points;
   const auto power = static_cast<float>(chirp_mean_power);
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageMapBins, geom.first_bin + geom.range_bins);
   std::uint32_t cleared = 0;
   for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+    if (((cancelled_bins >> (b - geom.first_bin)) & 1U) != 0U) continue;
     float* row = map + static_cast<std::size_t>(b - geom.first_bin) * dn;
     // The level a cleared cell takes: the lower of the bin's Doppler +-2 cells
     // (no leakage there: the Doppler window's gain is 0 at +-2), so that the
     // cells around it see noise in their training cells, not a hole.
     const float fill = std::min(row[2], row[dn - 2U]);
+    const float zero_doppler = row[0];  // before it is cleared: the Doppler +-1 cells' spill test
     const auto one = [&](float& cell, std::uint32_t j) {
       const float p = cell;
-      const bool leakage = p < power * guard.clear_below[b][j];
+      const bool leakage = p < power * guard.clear_below[b][j] && (j == 0U || p < zero_doppler * guard.spill_below[j]);
       cell = leakage ? fill : std::max(p - power * guard.remainder[b][j], fill);
       cleared += leakage ? 1U : 0U;
     };
@@ -394,6 +409,104 @@ std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard&
     one(row[dn - 1U], 2U);
   }
   return cleared;
+}
+
+namespace {
+// One cube word (q15 re, im) as a value times `scale`, and back (rounded, clamped).
+inline std::int32_t rounded_q15(float v) noexcept {
+  const float r = v + (v >= 0.0F ? 0.5F : -0.5F);
+  return std::clamp(static_cast<std::int32_t>(std::clamp(r, -32768.0F, 32767.0F)), -32768, 32767);
+}
+inline std::uint32_t cube_word(float re, float im) noexcept {
+  return (static_cast<std::uint32_t>(rounded_q15(re)) & 0xFFFFU) | (static_cast<std::uint32_t>(rounded_q15(im)) << 16U);
+}
+}  // namespace
+
+std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                             bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
+  if (!guard.enabled) return 0U;
+  const std::uint32_t dn = geom.doppler_fft_points;
+  const auto power = static_cast<float>(chirp_mean_power);
+  // A gain step (or the first frame): start over.
+  const bool same_gain = power < est.mean_power * kLeakageGainStep && power * kLeakageGainStep > est.mean_power;
+  // A chirp-mean power off the learnt one: a near mover moves the last
+  // chirp's means for a frame or two, a gain step for good; the frame is left
+  // to the power guard, and the estimate starts over after kLeakageSeedFrames
+  // such frames in a row (and on the first frame).
+  if (!same_gain) {
+    if (learn && (est.mean_power == 0.0F || ++est.off_gain_frames >= kLeakageSeedFrames)) {
+      est = {};
+      est.mean_power = power;
+    }
+    return 0U;
+  }
+  est.off_gain_frames = 0U;
+  const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
+  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
+  std::uint32_t cancelled = 0U;
+  bool learnt = false;
+  for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+    const std::uint32_t kb = b - geom.first_bin;
+    float inv_scale[kNumRx];
+    float xr[kNumRx];
+    float xi[kNumRx];
+    float p = 0.0F;
+    float d2 = 0.0F;
+    float ref = 0.0F;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const int e = in.frame_exponent + in.doppler_exponent[kb][rx] - 3;
+      const float scale = detail::pow2f(e);
+      inv_scale[rx] = detail::pow2f(-e);
+      const std::uint32_t w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[0]];
+      xr[rx] = static_cast<float>(static_cast<std::int16_t>(w & 0xFFFFU)) * scale;
+      xi[rx] = static_cast<float>(static_cast<std::int16_t>(w >> 16U)) * scale;
+      const float er = xr[rx] - est.re[b][rx];
+      const float ei = xi[rx] - est.im[b][rx];
+      p += xr[rx] * xr[rx] + xi[rx] * xi[rx];
+      d2 += er * er + ei * ei;
+      ref += est.re[b][rx] * est.re[b][rx] + est.im[b][rx] * est.im[b][rx];
+    }
+    std::uint8_t& confidence = est.confidence[b];
+    if (learn) {
+      if (ref > 0.0F && d2 <= kLeakageTolerance * ref) {
+        for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+          est.re[b][rx] += kLeakageAverageWeight * (xr[rx] - est.re[b][rx]);
+          est.im[b][rx] += kLeakageAverageWeight * (xi[rx] - est.im[b][rx]);
+        }
+        confidence = static_cast<std::uint8_t>(std::min<std::uint32_t>(confidence + 1U, kLeakageHoldFrames));
+        learnt = true;
+        est.held_frames[b] = 0U;
+      } else if (confidence >= kLeakageSeedFrames && est.held_frames[b] < kLeakageHoldFrames) {
+        ++est.held_frames[b];  // held: something else stands in the cell
+      } else if (p <= power * guard.margin * guard.remainder[b][0]) {
+        for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {  // a new candidate: the power guard explains the cell
+          est.re[b][rx] = xr[rx];
+          est.im[b][rx] = xi[rx];
+        }
+        confidence = 0U;
+        est.held_frames[b] = 0U;
+      } else {
+        confidence = 0U;  // held too long, and the cell is not the leakage's either
+      }
+    }
+    if (confidence < kLeakageSeedFrames) continue;
+    // The leakage out of Doppler 0 and +-1, both RX (a static echo's Doppler ratios).
+    for (std::uint32_t j = 0; j < 3U; ++j) {
+      const float gr = guard.doppler_ratio[j][0];
+      const float gi = guard.doppler_ratio[j][1];
+      for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+        std::uint32_t& w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[j]];
+        const float lr = est.re[b][rx] * gr - est.im[b][rx] * gi;
+        const float li = est.re[b][rx] * gi + est.im[b][rx] * gr;
+        const float vr = static_cast<float>(static_cast<std::int16_t>(w & 0xFFFFU)) - lr * inv_scale[rx];
+        const float vi = static_cast<float>(static_cast<std::int16_t>(w >> 16U)) - li * inv_scale[rx];
+        w = cube_word(vr, vi);
+      }
+    }
+    cancelled |= 1U << kb;
+  }
+  if (learnt) est.mean_power += kLeakageAverageWeight * (power - est.mean_power);
+  return cancelled;
 }
 
 }  // namespace radavoid::dsp

@@ -490,6 +490,53 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   }
 }
 
+// A walker closing on the radar through the leakage's cells (1.2 to 0.55 m at
+// -0.6 m/s, Doppler -0.8 cells), its echo within the power guard's 6 dB of
+// the leakage: the closed loop's crossing failures (docs/simulation.md). The
+// learnt leakage (LeakageEstimate: ten frames of the leakage alone first) is
+// taken out of the cube, so the walker keeps its range and velocity in every
+// frame; the power guard alone (the estimate forgotten before each frame:
+// Detector::reset) clears its cells or bends its velocity to the clamp in
+// most of them. After the walker, the leakage alone again gives no detection.
+TEST(LeakageGuard, ALearntLeakageKeepsANearWalker) {
+  DetectorConfig c{};
+  c.leakage_range_m = 0.25F;
+  Rig learnt, power_only;
+  ASSERT_EQ(learnt.init(c), DetectorStatus::kOk);
+  ASSERT_EQ(power_only.init(c), DetectorStatus::kOk);
+  std::mt19937 rng(3);
+  constexpr double kWalkerMps = -0.6;
+  constexpr double kFrameS = 0.05;
+  constexpr int kWalkerFrames = 22;
+  int kept_learnt = 0, kept_power = 0, ghosts = 0;
+  std::uint32_t seq = 0;
+  for (int f = 0; f < 10 + kWalkerFrames + 10; ++f, ++seq) {
+    Scene s = leakage_scene(0.25);
+    const bool walker = f >= 10 && f < 10 + kWalkerFrames;
+    const double r = 1.2 + kWalkerMps * kFrameS * (f - 10);
+    if (walker) s.targets.push_back({r, -0.3, kWalkerMps, 40.0});
+    const auto codes = synth::make_frame(c, s, rng);
+    DetectionList out;
+    ASSERT_EQ(learnt.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
+    const auto right = [&](const DetectionList& list) {
+      const Detection* d = nearest(list, r, kWalkerMps, 0.15);
+      return d != nullptr && std::abs(d->radial_velocity_mps - kWalkerMps) < 0.3;
+    };
+    if (walker) kept_learnt += right(out) ? 1 : 0;
+    if (!walker) ghosts += near_detection(out) ? 1 : 0;
+    power_only.detector.reset();
+    ASSERT_EQ(power_only.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
+    if (walker) kept_power += right(out) ? 1 : 0;
+  }
+  std::printf(
+      "walker 1.2..0.55 m through the leakage: right range and velocity in %d of %d frames with the learnt "
+      "leakage, %d with the power guard alone; leakage-only frames with a near detection: %d\n",
+      kept_learnt, kWalkerFrames, kept_power, ghosts);
+  EXPECT_GE(kept_learnt, kWalkerFrames - 1);
+  EXPECT_LE(kept_power, kWalkerFrames / 2) << "the scene no longer tests what the power guard misses";
+  EXPECT_EQ(ghosts, 0);
+}
+
 // Real near obstacles stay: static objects from 0.5 to 1.4 m with the leakage
 // present, kAmplitude codes (a 0.3 m^2 object, f763d0d2's 227 codes at 2.2 m,
 // gives 560 codes at 1.4 m and more nearer).

@@ -96,7 +96,7 @@ struct DetectorConfig {
   float flat_top_min_share = 0.05F;               ///< flat_top_min_share: of one channel's samples, at one extreme
   std::uint16_t flat_top_min_swing_codes = 1024;  ///< flat_top_min_swing_codes: extreme minus the channel's mean
   // TX-to-RX leakage guard (range_stage.hpp; parts "near" and "leak" of issue 16).
-  float leakage_range_m = 0.0F;   ///< leakage_range_m: the board's leakage path (bound), 0 = no guard (off by default)
+  float leakage_range_m = 0.26F;  ///< leakage_range_m: the board's leakage path (measured), 0 = no guard
   float leakage_guard_db = 6.0F;  ///< leakage_guard_db: margin over the leakage's remainder
 };
 
@@ -176,7 +176,9 @@ class Detector {
   /// for recovery inside the frame loop: the exponential clutter background
   /// (ClutterRemoval::kExponential) is marked empty, so the next accepted frame
   /// starts it afresh from its own means, exactly as the first frame after
-  /// init() does. Nothing else carries over from one frame to the next (every
+  /// init() does, and the learnt TX-to-RX leakage (LeakageEstimate) is
+  /// forgotten (the power guard stands in until it is learnt again). Nothing
+  /// else carries over from one frame to the next (every
   /// other buffer is rewritten by each frame before it is read), so after
   /// reset() the same frames give the same detections and power map, bit for
   /// bit, as after a fresh init() with the same configuration and workspace.
@@ -245,6 +247,7 @@ class Detector {
   bool saturated_ = false;              ///< this frame saturated: the strongest cell stands in for an empty CFAR list
   LeakageGuard leakage_guard_{};        ///< designed at init() (range_stage.hpp)
   std::uint32_t chirp_mean_power_ = 0;  ///< this frame's (RangeStageResult), the leakage's scale
+  LeakageEstimate leakage_estimate_{};  ///< learnt over frames (range_stage.hpp); reset() forgets it
 };
 
 }  // namespace radavoid::dsp

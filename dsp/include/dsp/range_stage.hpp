@@ -98,11 +98,24 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
 /// 0, +1, -1], in the power map's unit per code^2, designed at init() for the
 /// bins below kLeakageMapBins. Off (enabled false) with leakage_range_m 0 or
 /// with clutter removal (its background holds the static leakage already).
+/// How far (power ratio, 2 dB) a Doppler +-1 cell may stand over its bin's
+/// Doppler 0 cell times the Doppler window's ratio and still be the leakage's
+/// spill (LeakageGuard::spill_below).
+inline constexpr float kLeakageSpillTolerance = 1.585F;
 struct LeakageGuard {
   float remainder[kLeakageMapBins][3] = {};    ///< predicted cell power per unit chirp-mean power
   float clear_below[kLeakageMapBins][3] = {};  ///< a cell under this (per unit) is cleared: margin x remainder in
                                                ///< the bins below kLeakageGuardBins, the remainder itself beyond
+  /// Doppler +-1 (index 1, 2): a cell is cleared only under this times its
+  /// bin's Doppler 0 cell (the Doppler window's ratio of a static echo, times
+  /// kLeakageSpillTolerance): a mover at Doppler +-1 stands above its bin's
+  /// leakage spill and keeps its cell (only the prediction is subtracted).
+  float spill_below[3] = {};
   float margin = 0.0F;                         ///< 10^(leakage_guard_db / 10)
+  /// The Doppler window's transform at Doppler 0, +1, -1 over its value at 0
+  /// (re, im): a static echo's cube value at Doppler +-1 is its value at 0
+  /// times this.
+  float doppler_ratio[3][2] = {};
   bool enabled = false;                        ///< leakage_range_m > 0 and no clutter removal
 };
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
@@ -123,7 +136,61 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
 /// over a 0.25 m path's), the leakage's remainder is no detection, and no
 /// cell near it is masked. Returns the number of cells cleared; `map` is the
 /// power map ([bin - first_bin][Doppler]).
+/// Bins whose cells at Doppler 0 and +-1 it leaves alone (bit b - first_bin:
+/// cancel_leakage() took their leakage out of the cube already).
 std::uint32_t subtract_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard,
-                               std::uint32_t chirp_mean_power, float* map) noexcept;
+                               std::uint32_t chirp_mean_power, float* map, std::uint32_t cancelled_bins = 0U) noexcept;
+
+/// The leakage as the frames show it, learnt over frames (state that outlives
+/// a frame; Detector::reset() forgets it). The leakage is the one echo whose
+/// complex cube value at Doppler 0 stays the same from frame to frame (a fixed
+/// path and gain): a mover's, or any echo's while the vehicle moves, turns its
+/// phase between frames (0.3 m/s: 15 rad per 50 ms frame), so a slow average
+/// of the frames whose value stays within kLeakageTolerance of the average is
+/// the leakage's alone, and a near mover cannot bias it (it only holds the
+/// average). A chirp-mean power (the power guard's scale, which a near mover
+/// or a DC offset raises but a gain step moves by 6 dB) outside
+/// kLeakageGainStep of the one learnt with forgets it.
+struct LeakageEstimate {
+  float re[kLeakageGuardBins][kNumRx] = {};  ///< the leakage's cube value at Doppler 0, the power map's unit
+  float im[kLeakageGuardBins][kNumRx] = {};
+  float mean_power = 0.0F;                           ///< the chirp-mean power it was learnt with
+  std::uint8_t confidence[kLeakageGuardBins] = {};   ///< consistent frames, at most kLeakageHoldFrames
+  std::uint8_t held_frames[kLeakageGuardBins] = {};  ///< frames since the last consistent one
+  std::uint8_t off_gain_frames = 0;                  ///< frames in a row with the chirp-mean power off
+};
+/// A cell within this power ratio of the estimate (-10 dB) is the leakage's.
+inline constexpr float kLeakageTolerance = 0.1F;
+/// The estimate's averaging weight per consistent frame.
+inline constexpr float kLeakageAverageWeight = 0.125F;
+/// Consistent frames before the estimate is used; frames it is held while
+/// something else stands in its cell (5 s at 20 frames/s: a walker passing
+/// close), after which a cell the power guard explains seeds it afresh.
+inline constexpr std::uint8_t kLeakageSeedFrames = 3;
+inline constexpr std::uint8_t kLeakageHoldFrames = 100;
+/// A chirp-mean power more than this factor from the learnt one (4.5 dB; a
+/// PGA step is 6 dB, a near walker moved it by up to 3 dB) starts over.
+inline constexpr float kLeakageGainStep = 2.8F;
+
+/// The cube of one accepted frame, as the power map reads it.
+struct LeakageCube {
+  std::uint32_t* cube = nullptr;                            ///< [bin][rx][Doppler position]
+  const std::uint8_t* doppler_position = nullptr;           ///< per Doppler bin
+  const std::int8_t (*doppler_exponent)[kNumRx] = nullptr;  ///< per kept bin and RX
+  int frame_exponent = 0;
+};
+/// Takes the learnt leakage (LeakageEstimate) out of the cube's cells at
+/// Doppler 0 and +-1 of the bins below kLeakageGuardBins, in complex values,
+/// so that the power map, the interpolation and the monopulse see what else
+/// is there (a near object or mover keeps its own power, phase and bearing;
+/// the power guard's margin cleared a walker within 6 dB of the leakage).
+/// `learn`: the frame may update the estimate (not a saturated frame). Seeds
+/// the estimate from a frame whose Doppler 0 cell the power guard explains
+/// (under margin x its prediction), uses it after kLeakageSeedFrames
+/// consistent frames. Returns the bins cancelled (bit b - first_bin), which
+/// subtract_leakage() then leaves alone.
+std::uint32_t cancel_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard,
+                             std::uint32_t chirp_mean_power, bool learn, const LeakageCube& cube,
+                             LeakageEstimate& estimate) noexcept;
 
 }  // namespace radavoid::dsp

@@ -91,15 +91,14 @@ struct ReceiverParams {
   /// mixer's reference path: antenna coupling, near reflections of the board's
   /// surroundings). Not resolvable in the recordings (0.75 m range cells); their
   /// near-range cell (0.19 m, zero Doppler, 46.3 dB over the map median in the
-  /// unsaturated frame) bounds it to 0.25 m or less, which the calibrated
-  /// profile uses (sim/recording_profile.hpp). Default 0, a DC: a longer path
-  /// leaves a remainder after the per-chirp mean in the first range bins at
-  /// zero Doppler (about 47 dB over the board's noise in bin 1); the detector's
-  /// leakage guard (dsp/range_stage.hpp) takes it out of the power map before
-  /// the CFAR scan, but with the path at 0.25 m and the guard on the closed
-  /// loop still loses `crossing` (docs/simulation.md, "The closed loop and the
-  /// leakage's path"), so the default stays 0. At most 0.3 m.
-  double leakage_range_m = 0.0;
+  /// unsaturated frame) gives it: the calibrated profile with the measured
+  /// chirp means reaches 46.1 dB at 0.26 m (45.6 at 0.25, 46.5 at 0.27; seeds
+  /// 1 and 7), so 0.26 m [rec]. Its remainder after the per-chirp mean lies in
+  /// the first range bins at zero Doppler (about 47 dB over the board's noise
+  /// in bin 1); the detector's leakage guard (dsp/range_stage.hpp, on by
+  /// default with the same path) takes it out (docs/simulation.md, "The closed
+  /// loop and the leakage's path"). At most 0.3 m.
+  double leakage_range_m = 0.26;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
