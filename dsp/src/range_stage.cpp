@@ -415,7 +415,7 @@ namespace {
 // One cube word (q15 re, im) as a value times `scale`, and back (rounded, clamped).
 inline std::int32_t rounded_q15(float v) noexcept {
   const float r = v + (v >= 0.0F ? 0.5F : -0.5F);
-  return std::clamp(static_cast<std::int32_t>(std::clamp(r, -32768.0F, 32767.0F)), -32768, 32767);
+  return static_cast<std::int32_t>(std::clamp(r, -32768.0F, 32767.0F));
 }
 inline std::uint32_t cube_word(float re, float im) noexcept {
   return (static_cast<std::uint32_t>(rounded_q15(re)) & 0xFFFFU) | (static_cast<std::uint32_t>(rounded_q15(im)) << 16U);
