@@ -319,7 +319,10 @@ double nearest_range_m(const DetectionList& list) {
 // moved the near one by up to 25 cm (in the closed loop a wall's farther
 // parts put its nearest return at the cell's far edge, 1.125 m).
 TEST(DetectorAccuracy, NearPointAndNearPairAtBins1To3AgainstAFloatReference) {
-  const DetectorConfig c{};
+  // No leakage in these frames, so no leakage guard: a weak static echo at
+  // 0.23 m is what the guard takes for the leakage (LeakageGuard.* test it).
+  DetectorConfig c{};
+  c.leakage_range_m = 0.0F;
   Rig rig;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
   const double bin_m = 299792458.0 / (2.0 * c.bandwidth_hz);
