@@ -111,12 +111,12 @@ struct LeakageGuard {
   /// kLeakageSpillTolerance): a mover at Doppler +-1 stands above its bin's
   /// leakage spill and keeps its cell (only the prediction is subtracted).
   float spill_below[3] = {};
-  float margin = 0.0F;                         ///< 10^(leakage_guard_db / 10)
+  float margin = 0.0F;  ///< 10^(leakage_guard_db / 10)
   /// The Doppler window's transform at Doppler 0, +1, -1 over its value at 0
   /// (re, im): a static echo's cube value at Doppler +-1 is its value at 0
   /// times this.
   float doppler_ratio[3][2] = {};
-  bool enabled = false;                        ///< leakage_range_m > 0 and no clutter removal
+  bool enabled = false;  ///< leakage_range_m > 0 and no clutter removal
 };
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
 
