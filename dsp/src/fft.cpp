@@ -320,6 +320,68 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
   return acc;
 }
 
+// The first stage (sub-length N, one group) of the words WindowedCodes
+// describes: each input word made as it is read, two butterflies (p, p + 1)
+// per iteration from the same code pairs (SMULWB for p, SMULWT for p + 1), the
+// butterflies and their outputs radix4_stage's.
+template <unsigned S, std::uint32_t N>
+[[gnu::always_inline]] inline u32 radix4_first_windowed(u32* d, const u32* tw, const WindowedCodes& in) noexcept {
+  constexpr std::uint32_t Q = N / 4;
+  static_assert(Q % 2U == 0U);
+  const std::uint16_t* const ci = in.codes_i;
+  const std::uint16_t* const cq = in.codes_q;
+  const u32 mi = in.mean_i2;
+  const u32 mq = in.mean_q2;
+  const std::int32_t* const win = in.window;
+  u32 acc = 0;
+  const u32* t = tw;
+  for (std::uint32_t p = 0; p < Q; p += 2) {
+    // Butterfly p + 1's inputs wait in their own words (its outputs' places).
+    u32 xa[4];
+    for (std::uint32_t l = 0; l < 4U; ++l) {
+      const std::uint32_t k = p + l * Q;
+      const u32 vi = simd::sub16(simd::load_pair(ci + k), mi);
+      const u32 vq = simd::sub16(simd::load_pair(cq + k), mq);
+      xa[l] = simd::pack16(simd::smulwb(win[k], vi), simd::smulwb(win[k], vq));
+      d[k + 1U] = simd::pack16(simd::smulwt(win[k + 1U], vi), simd::smulwt(win[k + 1U], vq));
+    }
+    u32 y0 = 0;
+    u32 y1 = 0;
+    u32 y2 = 0;
+    u32 y3 = 0;
+    radix4_sums<S>(xa[0], xa[1], xa[2], xa[3], y0, y1, y2, y3);
+    if (p == 0U) {
+      // k = 0: every twiddle is 1 (radix4_stage's first butterfly of a group).
+      d[0] = y0;
+      d[Q] = y2;
+      d[2 * Q] = y1;
+      d[3 * Q] = y3;
+      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
+    } else {
+      const u32 z1 = twiddle(y2, t[1]);
+      const u32 z2 = twiddle(y1, t[0]);
+      const u32 z3 = twiddle(y3, t[2]);
+      d[p] = y0;
+      d[p + Q] = z1;
+      d[p + 2 * Q] = z2;
+      d[p + 3 * Q] = z3;
+      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
+    }
+    t += 3;
+    radix4_sums<S>(d[p + 1U], d[p + 1U + Q], d[p + 1U + 2 * Q], d[p + 1U + 3 * Q], y0, y1, y2, y3);
+    const u32 z1 = twiddle(y2, t[1]);
+    const u32 z2 = twiddle(y1, t[0]);
+    const u32 z3 = twiddle(y3, t[2]);
+    d[p + 1U] = y0;
+    d[p + 1U + Q] = z1;
+    d[p + 1U + 2 * Q] = z2;
+    d[p + 1U + 3 * Q] = z3;
+    acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
+    t += 3;
+  }
+  return acc;
+}
+
 // The last radix-4 stage (L = 4, all twiddles 1).
 template <unsigned S>
 [[gnu::always_inline]] inline u32 radix4_last(u32* d, std::uint32_t n) noexcept {
@@ -541,11 +603,12 @@ void pruned_last(const u32* d, const FftOutputPlan& plan, std::int32_t gain2, u3
   }
 }
 
+// The last stage of the pruned transforms, scaled from the headroom it starts from.
 template <unsigned kLog2N>
-void cfft_q15_pruned_fixed(std::uint32_t* data, unsigned input_headroom, const FftOutputPlan& plan, std::int32_t gain,
-                           std::uint32_t* out, int& block_exponent) noexcept {
-  int exponent = 0;
-  const unsigned s = last_stage_shift<kLog2N>(cfft_q15_front<kLog2N>(data, input_headroom, exponent));
+[[gnu::always_inline]] inline void pruned_tail(std::uint32_t* data, unsigned headroom, const FftOutputPlan& plan,
+                                               std::int32_t gain, std::uint32_t* out, int exponent,
+                                               int& block_exponent) noexcept {
+  const unsigned s = last_stage_shift<kLog2N>(headroom);
   constexpr bool kRadix4 = (kLog2N & 1U) == 0U;
   const std::int32_t gain2 = 2 * gain;
   if (gain == 32768) {
@@ -574,6 +637,41 @@ void cfft_q15_pruned_fixed(std::uint32_t* data, unsigned input_headroom, const F
     }
   }
   block_exponent = exponent + static_cast<int>(s);
+}
+
+template <unsigned kLog2N>
+void cfft_q15_pruned_fixed(std::uint32_t* data, unsigned input_headroom, const FftOutputPlan& plan, std::int32_t gain,
+                           std::uint32_t* out, int& block_exponent) noexcept {
+  int exponent = 0;
+  const unsigned headroom = cfft_q15_front<kLog2N>(data, input_headroom, exponent);
+  pruned_tail<kLog2N>(data, headroom, plan, gain, out, exponent, block_exponent);
+}
+
+// cfft_q15_pruned_fixed with the first stage reading the windowed codes
+// (input headroom 1..3: no input shift, at most 2 halvings in the first stage).
+template <unsigned kLog2N>
+void cfft_q15_pruned_windowed_fixed(const WindowedCodes& in, std::uint32_t* data, unsigned input_headroom,
+                                    const FftOutputPlan& plan, std::int32_t gain, std::uint32_t* out,
+                                    int& block_exponent) noexcept {
+  constexpr std::uint32_t n = 1U << kLog2N;
+  const unsigned s = 3U - input_headroom;
+  const u32* tw = kStageTwiddles.data() + (kLog2N == 3 ? 0 : kStageOffset[kLog2N]);
+  u32 acc = 0;
+  switch (s) {
+    case 0:
+      acc = radix4_first_windowed<0, n>(data, tw, in);
+      break;
+    case 1:
+      acc = radix4_first_windowed<1, n>(data, tw, in);
+      break;
+    default:
+      acc = radix4_first_windowed<2, n>(data, tw, in);
+      break;
+  }
+  int exponent = static_cast<int>(s);
+  unsigned headroom = simd::headroom_bits(acc);
+  twiddled_stages<kLog2N, kLog2N - 2U>(data, headroom, exponent);
+  pruned_tail<kLog2N>(data, headroom, plan, gain, out, exponent, block_exponent);
 }
 
 }  // namespace
@@ -650,6 +748,32 @@ void cfft_q15_pruned_prechecked(std::uint32_t* data, unsigned log2n, unsigned in
       break;
     default:
       cfft_q15_pruned_fixed<9>(data, input_headroom, plan, gain, out, block_exponent);
+      break;
+  }
+}
+
+void cfft_q15_pruned_windowed(const WindowedCodes& input, std::uint32_t* data, unsigned log2n, unsigned input_headroom,
+                              const FftOutputPlan& plan, std::int32_t gain, std::uint32_t* out,
+                              int& block_exponent) noexcept {
+  RADAVOID_ASSERT(input_headroom >= 1U && input_headroom <= 3U);
+  switch (log2n) {
+    case 4:
+      cfft_q15_pruned_windowed_fixed<4>(input, data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 5:
+      cfft_q15_pruned_windowed_fixed<5>(input, data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 6:
+      cfft_q15_pruned_windowed_fixed<6>(input, data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 7:
+      cfft_q15_pruned_windowed_fixed<7>(input, data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    case 8:
+      cfft_q15_pruned_windowed_fixed<8>(input, data, input_headroom, plan, gain, out, block_exponent);
+      break;
+    default:
+      cfft_q15_pruned_windowed_fixed<9>(input, data, input_headroom, plan, gain, out, block_exponent);
       break;
   }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "common/assert.hpp"
@@ -16,13 +17,7 @@ namespace {
 
 using simd::u32;
 
-// Two codes as one word (the blocks start at even offsets; the load is a
-// plain LDR, which the Cortex-M4 allows unaligned).
-inline u32 load_pair(const std::uint16_t* p) noexcept {
-  u32 w;
-  std::memcpy(&w, p, sizeof(w));
-  return w;
-}
+using simd::load_pair;  // the blocks start at even offsets
 
 // Sum, largest and smallest code of one block of n codes (n a multiple of
 // 32), two codes per word: per lane max(a, b) = b + (a -sat b) and
@@ -86,6 +81,30 @@ struct FrameChannels {
   add_block(f.ch[ch_i ^ 1U], sq);
 }
 
+// The flat-top counts of one block of n codes (n a multiple of 8, the block
+// word-aligned), two codes per word: a lane of lo_limit - x or x - hi_limit is
+// at least 1 exactly when the code is on that top (codes and limits below
+// 2^12: no lane overflows); USAT16 #1 makes it 1 or 0, and the lanes add up
+// (at most 2^15 codes per channel: no carry). Four words per iteration, read
+// as two LDRDs.
+template <bool kLo, bool kHi>
+[[gnu::always_inline]] inline void count_tops(const std::uint16_t* p, std::uint32_t n, u32 lo_limit, u32 hi_limit,
+                                              u32& n_lo2, u32& n_hi2) noexcept {
+  const auto* q = static_cast<const std::uint16_t*>(__builtin_assume_aligned(p, 4));
+  u32 lo_acc = n_lo2;
+  u32 hi_acc = n_hi2;
+  for (const std::uint16_t* const end = q + n; q < end; q += 8) {
+    u32 w[4];
+    std::memcpy(w, q, sizeof(w));
+    for (const u32 x : w) {
+      if constexpr (kLo) lo_acc += simd::usat16_1(simd::sub16(lo_limit, x));
+      if constexpr (kHi) hi_acc += simd::usat16_1(simd::sub16(x, hi_limit));
+    }
+  }
+  n_lo2 = lo_acc;
+  n_hi2 = hi_acc;
+}
+
 // Codes on the flat tops of one ADC channel (ch = its block in the chirp,
 // 0..3), its sum and extremes over the frame already taken by the range
 // stage's own block scan: the codes within the tolerance of each extreme, a
@@ -121,26 +140,24 @@ struct FrameChannels {
   const u32 hi_limit = hi_side ? ((hi_top - 1U) & 0xFFFFU) * kOnes : 0x7FFF7FFFU;
   u32 n_lo2 = 0U;
   u32 n_hi2 = 0U;
+  // Word-aligned codes (every block starts at an even code, so all of them
+  // are when the first is): two words per load.
+  const bool aligned = (reinterpret_cast<std::uintptr_t>(codes) & 3U) == 0U;
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* p = codes + (static_cast<std::size_t>(c) * kNumAdcChannels + ch) * n;
-    const std::uint16_t* const end = p + n;
-    if (lo_side && hi_side) {
-      for (; p < end; p += 8) {
-        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
-        for (const u32 x : w) {
-          n_lo2 += simd::usat16_1(simd::sub16(lo_limit, x));
-          n_hi2 += simd::usat16_1(simd::sub16(x, hi_limit));
-        }
-      }
-    } else if (lo_side) {
-      for (; p < end; p += 8) {
-        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
-        for (const u32 x : w) n_lo2 += simd::usat16_1(simd::sub16(lo_limit, x));
+    if (aligned) {
+      if (lo_side && hi_side) {
+        count_tops<true, true>(p, n, lo_limit, hi_limit, n_lo2, n_hi2);
+      } else if (lo_side) {
+        count_tops<true, false>(p, n, lo_limit, hi_limit, n_lo2, n_hi2);
+      } else {
+        count_tops<false, true>(p, n, lo_limit, hi_limit, n_lo2, n_hi2);
       }
     } else {
-      for (; p < end; p += 8) {
-        const u32 w[4] = {load_pair(p), load_pair(p + 2), load_pair(p + 4), load_pair(p + 6)};
-        for (const u32 x : w) n_hi2 += simd::usat16_1(simd::sub16(x, hi_limit));
+      for (std::uint32_t k = 0; k < n; k += 2) {
+        const u32 x = load_pair(p + k);
+        if (lo_side) n_lo2 += simd::usat16_1(simd::sub16(lo_limit, x));
+        if (hi_side) n_hi2 += simd::usat16_1(simd::sub16(x, hi_limit));
       }
     }
   }
@@ -198,6 +215,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   const std::uint32_t bins = geom.range_bins;
   const std::size_t cube_stride = static_cast<std::size_t>(kNumRx) * dn;
   const bool window_in_range_stage = config.clutter_removal == ClutterRemoval::kOff;
+  const bool unpadded = geom.range_fft_points == n;  // the windowed first stage (no zero padding)
   // Flat tops (see the header): each channel's sum and extremes over the
   // frame, from the block scans below, once the deviations OR-ed reach the
   // minimum swing (nothing to add on a frame that never does); the blocks
@@ -243,28 +261,10 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       // (d * w) >> shift as one SMULWB / SMULWT with the window scaled for this shift.
       const std::int32_t* win =
           tables.window_scaled + (std::max(shift, kMinRangeShift) - kMinRangeShift) * static_cast<std::size_t>(n);
-      {
-        const std::uint16_t* ci_codes = pi;
-        const std::uint16_t* cq_codes = pq;
-        u32* out = buf;
-        for (const std::int32_t* const win_end = win + n; win < win_end;
-             win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
-          // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15).
-          const u32 ci0 = simd::sub16(load_pair(ci_codes), mean_i2);
-          const u32 cq0 = simd::sub16(load_pair(cq_codes), mean_q2);
-          const u32 ci1 = simd::sub16(load_pair(ci_codes + 2), mean_i2);
-          const u32 cq1 = simd::sub16(load_pair(cq_codes + 2), mean_q2);
-          out[0] = simd::pack16(simd::smulwb(win[0], ci0), simd::smulwb(win[0], cq0));
-          out[1] = simd::pack16(simd::smulwt(win[1], ci0), simd::smulwt(win[1], cq0));
-          out[2] = simd::pack16(simd::smulwb(win[2], ci1), simd::smulwb(win[2], cq1));
-          out[3] = simd::pack16(simd::smulwt(win[3], ci1), simd::smulwt(win[3], cq1));
-        }
-      }
-      for (std::uint32_t k = n; k < geom.range_fft_points; ++k) buf[k] = 0U;
       int e = 0;
-      // A constant chirp (dev 0) is all zeros: the lowest exponent, so it
-      // never sets the frame's exponent.
       if (dev == 0U) {
+        // A constant chirp is all zeros: the lowest exponent, so it never
+        // sets the frame's exponent.
         e = kNoChirpExponent;
         for (std::uint32_t b2 = 0; b2 < bins; ++b2) dst[b2 * cube_stride] = 0U;
       } else {
@@ -273,7 +273,31 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
         // (x * w) >> 15 per lane, as the Doppler stage would (the same bits).
         const std::int32_t gain = window_in_range_stage ? tables.doppler_window[c] : 32768;
         RADAVOID_ASSERT(gain >= 0);
-        cfft_q15_pruned_prechecked(buf, tables.range_log2, shift - std::min(b, shift), tables.plan, gain, dst, e);
+        // Codes minus their mean fit in 13 bits; times the q15 window < 2^(b + 15): at least
+        // shift - b bits of headroom (2 or 3).
+        const unsigned headroom = shift - std::min(b, shift);
+        if (unpadded) {
+          // The window applied as the FFT's first stage reads the codes.
+          cfft_q15_pruned_windowed({pi, pq, mean_i2, mean_q2, win}, buf, tables.range_log2, headroom, tables.plan, gain,
+                                   dst, e);
+        } else {
+          const std::uint16_t* ci_codes = pi;
+          const std::uint16_t* cq_codes = pq;
+          u32* out = buf;
+          for (const std::int32_t* const win_end = win + n; win < win_end;
+               win += 4, ci_codes += 4, cq_codes += 4, out += 4) {
+            const u32 ci0 = simd::sub16(load_pair(ci_codes), mean_i2);
+            const u32 cq0 = simd::sub16(load_pair(cq_codes), mean_q2);
+            const u32 ci1 = simd::sub16(load_pair(ci_codes + 2), mean_i2);
+            const u32 cq1 = simd::sub16(load_pair(cq_codes + 2), mean_q2);
+            out[0] = simd::pack16(simd::smulwb(win[0], ci0), simd::smulwb(win[0], cq0));
+            out[1] = simd::pack16(simd::smulwt(win[1], ci0), simd::smulwt(win[1], cq0));
+            out[2] = simd::pack16(simd::smulwb(win[2], ci1), simd::smulwb(win[2], cq1));
+            out[3] = simd::pack16(simd::smulwt(win[3], ci1), simd::smulwt(win[3], cq1));
+          }
+          for (std::uint32_t k = n; k < geom.range_fft_points; ++k) buf[k] = 0U;
+          cfft_q15_pruned_prechecked(buf, tables.range_log2, headroom, tables.plan, gain, dst, e);
+        }
         e += static_cast<int>(shift) - static_cast<int>(kReferenceRangeShift);
       }
       chirp_exponent[c][rx] = static_cast<std::int8_t>(e);

@@ -1,6 +1,7 @@
 // The q15 FFT against a double-precision DFT computed here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -280,6 +281,82 @@ TEST(Fft, PrunedTransformGivesTheFullTransformsBits) {
           }
         }
         EXPECT_EQ(out.back(), kGuard);
+      }
+    }
+  }
+}
+
+// The windowed transform (the window applied as the first stage reads the
+// codes) against the window applied first, here in plain integer arithmetic
+// ((d * w) >> 16 per lane, the definition of SMULWB / SMULWT), and the full
+// transform: the same bits at every wanted bin and the same exponent, for
+// every size, both channel orders in memory, codes from a weak chirp to one
+// swinging the whole 12-bit range, at the scale the range stage uses.
+TEST(Fft, WindowedTransformGivesTheWindowedInputsFullTransformsBits) {
+  std::mt19937 rng(16);
+  for (unsigned l = kFftMinLog2; l <= kFftMaxLog2; ++l) {
+    const std::uint32_t n = 1U << l;
+    for (const int swing : {3, 60, 900, 2047, 2100}) {
+      for (int trial = 0; trial < 4; ++trial) {
+        // I and Q blocks side by side (Q first on odd trials), one code of offset: the pair loads
+        // are unaligned on trials 2 and 3.
+        std::vector<std::uint16_t> codes(2 * n + 2);
+        const std::size_t offset = trial >= 2 ? 1U : 0U;
+        std::uniform_int_distribution<int> v(std::max(0, 2048 - swing), std::min(4095, 2048 + swing));
+        for (auto& c : codes) c = static_cast<std::uint16_t>(v(rng));
+        const std::uint16_t* ci = codes.data() + offset + ((trial % 2) != 0 ? n : 0U);
+        const std::uint16_t* cq = codes.data() + offset + ((trial % 2) != 0 ? 0U : n);
+        // The range stage's scale: the chirp's mean, its largest deviation d < 2^b, shift min(14, b + 3).
+        std::int64_t si = 0;
+        std::int64_t sq = 0;
+        for (std::uint32_t k = 0; k < n; ++k) {
+          si += ci[k];
+          sq += cq[k];
+        }
+        const auto mi = static_cast<std::int32_t>((si + n / 2) >> l);
+        const auto mq = static_cast<std::int32_t>((sq + n / 2) >> l);
+        std::int32_t dev = 0;
+        for (std::uint32_t k = 0; k < n; ++k) dev = std::max({dev, std::abs(ci[k] - mi), std::abs(cq[k] - mq)});
+        if (dev == 0) continue;
+        unsigned b = 0;
+        while ((1 << b) <= dev) ++b;
+        const unsigned shift = std::min(14U, b + 3U);
+        const unsigned headroom = shift - std::min(b, shift);
+        ASSERT_GE(headroom, 1U);
+        ASSERT_LE(headroom, 3U);
+        // A Hann-like q15 window times 2^(16 - shift).
+        std::vector<std::int32_t> window(n);
+        for (std::uint32_t k = 0; k < n; ++k) {
+          const double w = 0.5 - 0.5 * std::cos(2.0 * 3.14159265358979 * k / n);
+          window[k] = static_cast<std::int32_t>(std::lround(w * 32767.0)) * (1 << (16U - shift));
+        }
+        std::vector<std::uint32_t> x(n);
+        for (std::uint32_t k = 0; k < n; ++k) {
+          const auto re = static_cast<std::int32_t>((static_cast<std::int64_t>(ci[k] - mi) * window[k]) >> 16);
+          const auto im = static_cast<std::int32_t>((static_cast<std::int64_t>(cq[k] - mq) * window[k]) >> 16);
+          x[k] = pack(re, im);
+        }
+        ASSERT_GE(block_headroom(x), headroom);
+        std::vector<std::uint32_t> full = x;
+        int e_full = 0;
+        cfft_q15_known_headroom(full.data(), l, headroom, false, e_full);
+        std::vector<FftOutput> outputs;
+        for (std::uint32_t k = 0; k < n; ++k) {
+          outputs.push_back({static_cast<std::uint16_t>(bit_reverse_index(k, l)), static_cast<std::uint16_t>(k)});
+        }
+        const FftOutputPlan plan = plan_pruned_outputs(outputs, l);
+        const std::int32_t gain = trial % 2 == 0 ? 32768 : 23170;
+        std::vector<std::uint32_t> out(n, 0xDEADBEEFU);
+        std::vector<std::uint32_t> work(n, 0U);
+        const WindowedCodes input{ci, cq, static_cast<std::uint32_t>(mi) * 0x10001U,
+                                  static_cast<std::uint32_t>(mq) * 0x10001U, window.data()};
+        int e = 0;
+        cfft_q15_pruned_windowed(input, work.data(), l, headroom, plan, gain, out.data(), e);
+        EXPECT_EQ(e, e_full) << "N " << n << " swing " << swing;
+        for (std::uint32_t k = 0; k < n; ++k) {
+          ASSERT_EQ(out[k], times_gain(full[bit_reverse_index(k, l)], gain))
+              << "N " << n << " swing " << swing << " bin " << k << " trial " << trial;
+        }
       }
     }
   }

@@ -82,6 +82,29 @@ void cfft_q15_pruned(std::uint32_t* data, unsigned log2n, unsigned input_headroo
 void cfft_q15_pruned_prechecked(std::uint32_t* data, unsigned log2n, unsigned input_headroom, const FftOutputPlan& plan,
                                 std::int32_t gain, std::uint32_t* out, int& block_exponent) noexcept;
 
+/// The input of cfft_q15_pruned_windowed: N codes of each of I and Q (word
+/// aligned or not: two codes are read as one word), their means in both lanes
+/// of a word, and the window times 2^(16 - s): input word k is
+/// ((code_i[k] - mean_i) * window[k]) >> 16 in its low lane and the same of Q
+/// in its high lane (the lanes of SMULWB / SMULWT).
+struct WindowedCodes {
+  const std::uint16_t* codes_i = nullptr;
+  const std::uint16_t* codes_q = nullptr;
+  std::uint32_t mean_i2 = 0;
+  std::uint32_t mean_q2 = 0;
+  const std::int32_t* window = nullptr;
+};
+
+/// cfft_q15_pruned_prechecked of the words WindowedCodes describes, the
+/// windowing done as the first stage reads its inputs (no pass that writes
+/// them to `data` first): the same outputs, bit for bit, and the same
+/// exponent. `data` holds N words of intermediate values afterwards. The
+/// caller makes sure of the preconditions: 16 <= N <= 512, every input lane
+/// below 2^(15 - input_headroom), input_headroom 1..3, 0 <= gain <= 32768.
+void cfft_q15_pruned_windowed(const WindowedCodes& input, std::uint32_t* data, unsigned log2n, unsigned input_headroom,
+                              const FftOutputPlan& plan, std::int32_t gain, std::uint32_t* out,
+                              int& block_exponent) noexcept;
+
 /// Complex q31 FFT for where q15 is not precise enough: interleaved
 /// (re, im) int32 pairs, 2^log2n of them (data.size() >= 2 N), radix-2
 /// decimation in frequency with the same block-floating-point rule (a stage

@@ -10,6 +10,7 @@
 /// (the layout of CMSIS-DSP's q15 complex buffers).
 
 #include <cstdint>
+#include <cstring>
 
 #if defined(__ARM_FEATURE_DSP) && __ARM_FEATURE_DSP
 #include <arm_acle.h>
@@ -281,6 +282,14 @@ namespace portable {
 /// Lane-wise arithmetic shift right of both halves by s (0..15).
 [[nodiscard]] constexpr u32 asr16(u32 x, unsigned s) noexcept {
   return portable::pack(portable::lo(x) >> s, portable::hi(x) >> s);
+}
+
+/// Two 16-bit codes as one word, p[0] in the low lane (a plain LDR on the
+/// target, which the Cortex-M4 allows unaligned).
+[[nodiscard]] inline u32 load_pair(const std::uint16_t* p) noexcept {
+  u32 w;
+  std::memcpy(&w, p, sizeof(w));
+  return w;
 }
 
 /// Bits that reveal how many lanes' magnitudes use: OR these over a block,
