@@ -98,7 +98,7 @@ constexpr float kGapCorridor_m = 0.05F;
 constexpr float kGapMatch_m = 0.5F;
 constexpr float kGapSwitchCost_m = 1.0F;
 constexpr float kGapPassed_m = 0.3F;
-// A wall end's passage point: this much beyond body + vehicle + margin.
+// A wall end's passage point: this much beyond the last obstacle's grown disc.
 constexpr float kGapEndExtra_m = 0.1F;
 // Extra width a gap between two occupancy points must have.
 constexpr float kPointGapExtra_m = 0.2F;
@@ -722,7 +722,23 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   // direction may clear halfway through it.
   float blocker_m = look_m;
   const int blocker = nearest_static_along(g, look_m, blocker_m);
-  const bool points_block = blocker >= 0 && obstacles_[blocker].is_point;
+  // A guide starts only for a wall: a fill, or a point with a filled
+  // neighbour (two neighbouring sectors' points the vehicle does not fit
+  // between). A lone point (a pole's, or a wall seen at one return) is the
+  // velocity obstacles' alone: between lone points the guide took the room
+  // between a slalom's poles for openings. An opening followed is followed
+  // while any point blocks.
+  bool points_block = false;
+  if (blocker >= 0 && obstacles_[blocker].is_point) {
+    const std::uint16_t id = obstacles_[blocker].id;
+    const auto sector = static_cast<std::uint16_t>(id - 0x8000U);
+    const auto before = static_cast<std::uint16_t>((sector + kWorldSectors - 1U) % kWorldSectors);
+    points_block = gap_active_ || id >= kFillKey;
+    for (std::uint8_t i = 0; i < obstacle_count_ && !points_block && id < kFillKey; ++i) {
+      const std::uint16_t f = obstacles_[i].id;
+      points_block = obstacles_[i].is_point && (f == kFillKey + sector || f == kFillKey + before);
+    }
+  }
   if (!points_block && !(gap_active_ && norm(followed) < kGapApproach_m + kGapBeyond_m)) {
     gap_active_ = false;
     return desired;
@@ -748,12 +764,13 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
     Vec2 centre;
     Vec2 normal;  ///< unit, away from the vehicle
     float cost_m;
+    bool end;  ///< a wall's end (the open side of the last obstacle seen), not a gap between two
   };
   Opening cand[kMaxPlannerGapCandidates];
   std::size_t n_cand = 0;
   const Vec2 far = kGuideCap_m * g;
   const std::int8_t tie_side = config_.preferred_side == PreferredSide::kRight ? -1 : 1;
-  const auto consider = [&](Vec2 c, Vec2 nrm, bool check_seen) {
+  const auto consider = [&](Vec2 c, Vec2 nrm, bool check_seen, bool end) {
     if (!(dot(c, g) > 0.0F)) return;  // behind: not a way on
     if (check_seen && unobserved(c)) return;
     // Seen empty beyond it (a followed opening keeps its look: close by, its edges leave the view).
@@ -771,14 +788,18 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
     for (; j > 0 && cand[j - 1].cost_m > cost; --j) {
       if (j < kMaxPlannerGapCandidates) cand[j] = cand[j - 1];
     }
-    if (j < kMaxPlannerGapCandidates) cand[j] = {c, nrm, cost};
+    if (j < kMaxPlannerGapCandidates) cand[j] = {c, nrm, cost, end};
   };
   const auto end_of = [&](const Obstacle& o, float side) {
     const float d = norm(o.pos_m);
     if (!(d > 0.0F)) return;
     const Vec2 u = (1.0F / d) * o.pos_m;
     const Vec2 t{-side * u.y, side * u.x};
-    consider(o.pos_m + (body_m(o) + clear_m + kGapEndExtra_m) * t, u, true);
+    // The radar's picture of a wall ends where its returns end, not
+    // necessarily where the wall does (a flat wall returns at its specular
+    // point; the parts seen at an angle return little): the end is passed
+    // outside the last obstacle's grown disc, not at the margin from its body.
+    consider(o.pos_m + (o.radius_outer_m + kGapEndExtra_m) * t, u, true, true);
   };
   for (std::size_t k = 0; k < n; ++k) {
     const Obstacle& a = obstacles_[order[k]];
@@ -803,7 +824,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
     if (!(width_m >= 2.0F * clear_m)) continue;  // too narrow (a wall's neighbouring points are filled)
     const Vec2 u = (1.0F / d) * ab;
     // b lies counter-clockwise of a (less than 180 degrees): (u.y, -u.x) points away.
-    consider(a.pos_m + (body_m(a) + 0.5F * width_m) * u, {u.y, -u.x}, false);
+    consider(a.pos_m + (body_m(a) + 0.5F * width_m) * u, {u.y, -u.x}, false, false);
   }
   // The first opening with a clear passage.
   for (std::size_t q = 0; q < n_cand; ++q) {
@@ -830,8 +851,9 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
       clear = path_m(o.pos_m) >= need;
     }
     if (!clear) continue;
-    // Chosen: shrink the discs reaching into the passage.
-    for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    // Chosen: shrink the discs reaching into the passage (a wall's end keeps
+    // them: its passage runs outside the last one's grown disc).
+    for (std::uint8_t i = 0; i < obstacle_count_ && !op.end; ++i) {
       Obstacle& o = obstacles_[i];
       if (!is_static(o)) continue;
       const float cap_m = path_m(o.pos_m) - kGapCorridor_m;

@@ -30,9 +30,9 @@ constexpr double kPi = 3.14159265358979323846;
 // sectors: free up to that point, or to 5 m where there is none; with
 // `openings_looked_through` false, a sector of the view without a wall point
 // was not looked through (the radar saw nothing there because it did not
-// look: free to 0 m, the record old).
+// look: free to 0 m, the record old). The points' sigma: point_sigma_m.
 tracking::WorldView true_view(const std::vector<Segment>& walls, double px, double py,
-                              bool openings_looked_through = true) {
+                              bool openings_looked_through = true, float point_sigma_m = 0.1F) {
   tracking::WorldView v{};
   double best[kWorldSectors];
   double bx[kWorldSectors];
@@ -70,7 +70,7 @@ tracking::WorldView true_view(const std::vector<Segment>& walls, double px, doub
     tracking::WorldObstacle& w = v.items[v.count++];
     w.x_m = static_cast<float>(bx[k]);
     w.y_m = static_cast<float>(by[k]);
-    w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = 0.01F;  // the world model's point sigma, 0.1 m
+    w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = point_sigma_m * point_sigma_m;  // the world model's: 0.1 m and up
     w.radius_m = 0.05F;
     w.id = static_cast<std::uint16_t>(0x8000U + k);
     w.kind = tracking::WorldObstacleKind::kPoint;
@@ -150,6 +150,93 @@ TEST(PlannerGap, AWallWithNoWayRoundEndsInAStopWithoutContact) {
   EXPECT_GT(f.y_at_wall_m, 1e8);
   EXPECT_GT(f.min_clearance_m, 0.1);
   EXPECT_LT(f.speed_mps, 0.1) << "still moving after 20 s";
+}
+
+// A wall whose picture ends short of the wall, as the radar's does: a flat
+// wall returns at its specular point and little where it is seen at an
+// angle, so the world model's points stop before the wall's end (here 0.5 m
+// before it), and the points away from the specular point carry a large
+// sigma (0.3 m, as the world model reports them there). The wall's end is
+// passed outside the last point's grown disc (its k sigma included, the
+// disc the velocity obstacles keep), not at the margin from its body (0.5 m
+// from the point, where the real wall still is).
+TEST(PlannerGap, AWallWhosePictureEndsShortOfTheWallIsGoneRoundClearOfIt) {
+  const std::vector<Segment> wall{{2.5, -0.9, 2.5, 7.0}};  // the wall: its end 0.9 m right of the path
+  const std::vector<Segment> seen{{2.5, -0.4, 2.5, 7.0}};  // its picture: 0.5 m short
+  Planner p;
+  PlannerConfig c;
+  c.gap_guide = true;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  Flight f;
+  Vehicle veh;
+  int side = 0;
+  for (int k = 0; k < 500; ++k) {
+    const tracking::WorldView v = true_view(seen, veh.px, veh.py, true, 0.3F);
+    VelocityCommand out;
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    ASSERT_EQ(p.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    advance(veh, out, wall, 2.5, static_cast<double>(c.vehicle_radius_m), k, side, f);
+  }
+  EXPECT_GT(f.x_m, 4.0) << "did not go round the wall in 25 s";
+  EXPECT_LT(f.y_at_wall_m, -0.9 - 0.15);
+  EXPECT_GT(f.min_clearance_m, 0.1) << "passed the wall's end closer than its margin";
+}
+
+// Two poles 2.5 m ahead, 0.9 m apart across the path, as the occupancy
+// holds them: one point each, in sectors that are not neighbours (no fill
+// between them), so no wall. The guide leaves lone points to the velocity
+// obstacles (between a slalom's poles it took the room beside a pole for a
+// wall's end): every command is the one the planner gives without it.
+TEST(PlannerGap, LonePointsAreLeftToTheVelocityObstacles) {
+  const double poles[2][2] = {{2.5, 0.45}, {2.5, -0.45}};
+  Planner with;
+  Planner without;
+  PlannerConfig c;
+  ASSERT_EQ(without.init(c), PlannerStatus::kOk);
+  c.gap_guide = true;
+  ASSERT_EQ(with.init(c), PlannerStatus::kOk);
+  Vehicle veh;
+  double min_clearance_m = 1e9;
+  for (int k = 0; k < 200; ++k) {
+    tracking::WorldView v{};
+    v.directions_known = true;
+    for (std::size_t s = 0; s < kWorldSectors; ++s) v.free_range_m[s] = 5.0F;
+    for (const auto& q : poles) {
+      const double x = q[0] - veh.px;
+      const double y = q[1] - veh.py;
+      double a = std::atan2(y, x);
+      if (a < 0.0) a += 2.0 * kPi;
+      const auto sector = static_cast<std::size_t>(a / (2.0 * kPi) * kWorldSectors) % kWorldSectors;
+      const auto id = static_cast<std::uint16_t>(0x8000U + sector);
+      min_clearance_m = std::fmin(min_clearance_m, std::hypot(x, y) - 0.15 - 0.05);
+      if (v.count == 1U && v.items[0].id == id) continue;  // the world model keeps one point a sector
+      tracking::WorldObstacle& w = v.items[v.count++];
+      w.x_m = static_cast<float>(x);
+      w.y_m = static_cast<float>(y);
+      w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = 0.01F;
+      w.radius_m = 0.05F;
+      w.id = id;
+      w.kind = tracking::WorldObstacleKind::kPoint;
+      w.is_static = true;
+      w.in_view = true;
+    }
+    if (k == 0) {
+      ASSERT_EQ(v.count, 2U) << "the poles must be lone points in sectors apart";
+    }
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    VelocityCommand a;
+    VelocityCommand b;
+    ASSERT_EQ(with.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), a), PlannerStatus::kOk);
+    ASSERT_EQ(without.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), b), PlannerStatus::kOk);
+    ASSERT_EQ(a.vx_mps, b.vx_mps) << k;
+    ASSERT_EQ(a.vy_mps, b.vy_mps) << k;
+    veh.vx += (static_cast<double>(a.vx_mps) - veh.vx) * kFrameDt_s / test::kFcLag_s;
+    veh.vy += (static_cast<double>(a.vy_mps) - veh.vy) * kFrameDt_s / test::kFcLag_s;
+    veh.px += veh.vx * kFrameDt_s;
+    veh.py += veh.vy * kFrameDt_s;
+  }
+  EXPECT_EQ(with.counters().gap_steps, 0U);
+  EXPECT_GT(min_clearance_m, 0.0) << "touched a pole";
 }
 
 TEST(PlannerGap, WithoutTheGuideThe1p2mGapIsNotPassed) {

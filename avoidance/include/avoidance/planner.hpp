@@ -86,12 +86,14 @@ struct PlannerConfig {
   /// desired direction within the look-ahead is gone round by the open
   /// direction that gets farthest along the desired one (docs/method.md section 4).
   bool way_round = false;
-  /// [avoid_gap_guide] world path: when the occupancy's points block the
-  /// desired direction, fly through the best opening (a gap between two
-  /// static obstacles at least 2 (vehicle_radius_m + safety_margin_m) wide,
-  /// tested on the obstacles themselves, or a wall's end) along a passage
-  /// clear of every static obstacle, the discs in the passage's way shrunk to
-  /// it (docs/method.md section 4).
+  /// [avoid_gap_guide] world path: when the occupancy's points of a wall (a
+  /// point with a filled neighbour; a lone point is the velocity obstacles'
+  /// alone) block the desired direction, fly through the best opening (a gap
+  /// between two static obstacles at least 2 (vehicle_radius_m +
+  /// safety_margin_m) wide, tested on the obstacles themselves, the discs in
+  /// the passage's way shrunk to it; or a wall's end, passed outside the last
+  /// obstacle's grown disc) along a passage clear of every static obstacle
+  /// (docs/method.md section 4).
   bool gap_guide = false;
   /// [avoid_gap_seen_empty] the gap guide's openings (and wall ends) only
   /// where the world model's seen-empty record of their direction is younger
