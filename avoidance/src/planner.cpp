@@ -105,6 +105,10 @@ constexpr float kPointGapExtra_m = 0.2F;
 // Closest approach allowed whatever the vehicle's position: body + vehicle + this.
 constexpr float kGapMinClear_m = 0.05F;
 
+// The largest speed limit a desired velocity can raise the step's to (the
+// ceiling of max_speed_mps and of the mission's cruise_speed_mps).
+constexpr float kSpeedCeiling_mps = 20.0F;
+
 // Distance from point p to the segment [a, b].
 float segment_distance_m(Vec2 p, Vec2 a, Vec2 b) noexcept {
   const Vec2 ab = b - a;
@@ -160,7 +164,16 @@ void Planner::reset() noexcept {
 
 Vec2 Planner::clamp_speed(Vec2 v) const noexcept {
   const float s = norm(v);
-  return s > config_.max_speed_mps ? (config_.max_speed_mps / s) * v : v;
+  return s > speed_limit_mps_ ? (speed_limit_mps_ / s) * v : v;
+}
+
+void Planner::set_speed_limit(Vec2 desired_mps) noexcept {
+  // The mission's cruise speed is what the flight is measured against (the
+  // straight flight's time): a cap below it would make every flight late.
+  // Bounded by the keys' ceiling (max_speed_mps and cruise_speed_mps alike).
+  const float s = norm(desired_mps);
+  speed_limit_mps_ =
+      s > config_.max_speed_mps ? (s < kSpeedCeiling_mps ? s : kSpeedCeiling_mps) : config_.max_speed_mps;
 }
 
 Vec2 Planner::rate_limit(Vec2 target) const noexcept {
@@ -288,7 +301,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   const float base_m = config_.vehicle_radius_m + radius_m + config_.safety_margin_m;
   const float outer_m = base_m + config_.k_sigma * sigma_max;
   // Out of reach within the horizon: it cannot constrain this step's choice.
-  const float reach_m = (config_.max_speed_mps + norm(v)) * config_.horizon_s;
+  const float reach_m = (speed_limit_mps_ + norm(v)) * config_.horizon_s;
   if (norm(p) - outer_m > reach_m) return true;
   Obstacle& o = obstacles_[obstacle_count_++];
   o.pos_m = p;
@@ -316,6 +329,7 @@ PlannerStatus Planner::process(const tracking::TrackList& tracks, Vec2 own_veloc
       tracks.count > kMaxTracks) {
     return refuse();
   }
+  set_speed_limit(desired_velocity_mps);
   // Every confirmed track must be sound: a NaN obstacle silently skipped
   // would be a silently wrong command.
   obstacle_count_ = 0;
@@ -343,6 +357,7 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
       world.count > kMaxWorldObstacles || !std::isfinite(world.heading_rad)) {
     return refuse();
   }
+  set_speed_limit(desired_velocity_mps);
   obstacle_count_ = 0;
   // Objects first (remembered tracks), then the occupancy's points: a point
   // inside an object's disc is that object (not checked twice); the gap
@@ -868,6 +883,10 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
   Vec2 target = desired;
   const Evaluation ev_desired = evaluate(desired);
   if (!ev_desired.admissible) {
+    // Going round: the candidates at most max_speed_mps (a free flight keeps
+    // its cruise; the rate limiter slows down to them at max_accel_mps2).
+    const float step_limit_mps = speed_limit_mps_;
+    if (speed_limit_mps_ > config_.max_speed_mps) speed_limit_mps_ = config_.max_speed_mps;
     Vec2 cand[kMaxAvoidanceCandidates];
     std::size_t n = 0;
     const auto add = [&](Vec2 v) {
@@ -878,7 +897,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     add(0.75F * desired);  // slowing down: the truncation cap
     add(0.5F * desired);
     add(0.25F * desired);
-    for (const Vec2& d : ring_dirs_) add(config_.max_speed_mps * d);
+    for (const Vec2& d : ring_dirs_) add(speed_limit_mps_ * d);
     // The obstacles the desired velocity runs into, the nearest (surface
     // distance) first: the first kMaxPlannerConeObstacles add their cone edges.
     std::uint8_t order[kMaxPlannerObstacles];
@@ -897,9 +916,9 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         // past the speed limit, where the leg meets the speed circle.
         for (const Vec2 dir : {legs.left, legs.right}) {
           Vec2 q = project_on_ray(desired, o.vel_mps, dir);
-          if (norm(q) > config_.max_speed_mps) {
+          if (norm(q) > speed_limit_mps_) {
             const float bb = dot(o.vel_mps, dir);
-            const float cc = dot(o.vel_mps, o.vel_mps) - config_.max_speed_mps * config_.max_speed_mps;
+            const float cc = dot(o.vel_mps, o.vel_mps) - speed_limit_mps_ * speed_limit_mps_;
             const float disc = bb * bb - cc;
             if (disc < 0.0F) continue;
             const float t = -bb + std::sqrt(disc);
@@ -914,7 +933,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         const Vec2 u = d > 0.0F ? (1.0F / d) * o.pos_m : Vec2{1.0F, 0.0F};
         const Vec2 w = desired - o.vel_mps;
         add(desired - (dot(w, u) + kLegPushFactor * escape_speed_mps(o) + kLegPush_m) * u);
-        add(o.vel_mps - config_.max_speed_mps * u);
+        add(o.vel_mps - speed_limit_mps_ * u);
       }
     }
     // Score: admissible candidates by distance to the desired velocity,
@@ -978,6 +997,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         best_ev = ev;
       }
     }
+    speed_limit_mps_ = step_limit_mps;
     target = best;
     out.avoiding = true;
     out.all_colliding = !best_admissible && !best_ev.front_only;

@@ -3,6 +3,7 @@
 // defects docs/method.md section 7 lists, and property tests on random input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -126,6 +127,33 @@ TEST(PlannerVo, FreeSpaceGivesTheDesiredVelocity) {
   EXPECT_FALSE(out.avoiding);
   EXPECT_FLOAT_EQ(out.vx_mps, 0.8F);
   EXPECT_FLOAT_EQ(out.vy_mps, 0.1F);
+}
+
+TEST(PlannerVo, ACruiseFasterThanMaxSpeedIsNotCapped) {
+  // max_speed_mps (1 m/s) is the floor of the step's limit, not a cap on
+  // the mission's cruise (the simulator's go up to 1.5 m/s): capped, every
+  // flight would be late against the straight flight at its cruise.
+  Planner p;
+  const PlannerConfig c = vo_config();
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  VelocityCommand out;
+  ASSERT_EQ(p.process(TrackList{}, {1.5F, 0.0F}, {1.5F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
+  EXPECT_FALSE(out.avoiding);
+  EXPECT_FLOAT_EQ(out.vx_mps, 1.5F);
+  // Going round a pole ahead: no faster than the cruise, and slowed at
+  // max_accel_mps2 to max_speed_mps (a free flight keeps the cruise; going
+  // round, the stopping distance counts), never to a crawl.
+  Vec2 own{1.5F, 0.0F};
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_EQ(p.process(list_of({confirmed(1, 3.0F - 1.5F * kDt_s * static_cast<float>(k), 0.05F)}), own, {1.5F, 0.0F},
+                        kDt_s, out),
+              PlannerStatus::kOk);
+    own = {out.vx_mps, out.vy_mps};
+    EXPECT_LE(norm(own), 1.5F * (1.0F + 1e-5F));
+  }
+  EXPECT_TRUE(out.avoiding);
+  EXPECT_GT(std::fabs(out.vy_mps), 0.2F);  // going round, not braking to a crawl
+  EXPECT_GT(norm(own), 0.95F * c.max_speed_mps);
 }
 
 TEST(PlannerVo, HeadOnInsideTheHorizonAvoids) {
@@ -520,12 +548,15 @@ TEST(PlannerProperty, RandomInputRespectsLimitsAndNeverGivesNan) {
       ASSERT_EQ(s, PlannerStatus::kOk);
       ASSERT_TRUE(out.valid);
       ASSERT_TRUE(std::isfinite(out.vx_mps) && std::isfinite(out.vy_mps));
+      // The step's speed limit: max_speed_mps, or the desired speed when
+      // faster (the mission's cruise is never capped below itself).
+      const float limit_mps = std::max(c.max_speed_mps, norm(desired));
       const float speed = norm({out.vx_mps, out.vy_mps});
-      ASSERT_LE(speed, c.max_speed_mps * (1.0F + 1e-5F));
+      ASSERT_LE(speed, limit_mps * (1.0F + 1e-5F));
       // The acceleration limit: from the previous command while commands are
       // continuous, from the measured velocity after a gap.
       const Vec2 ref = have_last ? last : own;
-      if (norm(ref) <= c.max_speed_mps) {
+      if (norm(ref) <= limit_mps) {
         ASSERT_LE(norm(Vec2{out.vx_mps, out.vy_mps} - ref), c.max_accel_mps2 * dt * (1.0F + 1e-4F) + 1e-6F);
       }
       last = {out.vx_mps, out.vy_mps};

@@ -53,11 +53,15 @@ struct PlannerConfig {
   float safety_margin_m = 0.2F;                       ///< [safety_margin_m]
   float k_sigma = 2.0F;                               ///< [avoid_k_sigma] growth per position sigma
   float horizon_s = 3.0F;                             ///< [avoid_horizon_s] truncation of the obstacles
-  float max_speed_mps = 1.0F;                         ///< [max_speed_mps]
-  float max_accel_mps2 = 2.0F;                        ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
-  float max_dt_s = 0.2F;                              ///< [avoid_max_dt_s] a longer step is invalid input
-  float hysteresis_mps = 0.15F;                       ///< [avoid_hysteresis_mps] cost added for switching side
-  float hysteresis_s = 0.3F;                          ///< [avoid_hysteresis_ttc_s] same when every choice collides
+  /// [max_speed_mps] the largest commanded speed, and the speed of the
+  /// avoidance's candidate ring; a desired velocity faster than this (the
+  /// mission's cruise speed) raises both to its speed for that step: the
+  /// planner never makes a free flight slower than its cruise.
+  float max_speed_mps = 1.0F;
+  float max_accel_mps2 = 2.0F;   ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
+  float max_dt_s = 0.2F;         ///< [avoid_max_dt_s] a longer step is invalid input
+  float hysteresis_mps = 0.15F;  ///< [avoid_hysteresis_mps] cost added for switching side
+  float hysteresis_s = 0.3F;     ///< [avoid_hysteresis_ttc_s] same when every choice collides
   /// [avoid_defer_penalty_mps] cost added to a velocity that is
   /// admissible only because its collision lies beyond the horizon (it still
   /// heads for an obstacle the desired velocity runs into). Without it the
@@ -154,9 +158,9 @@ class Planner {
   PlannerStatus init(const PlannerConfig& config) noexcept;
 
   /// One control step. `own_velocity_mps` is the vehicle's measured velocity,
-  /// `desired_velocity_mps` what the pilot or mission asks for (clamped to the
-  /// speed limit), `dt_s` the time since the previous step (0, max_dt_s].
-  /// Never allocates; on any status but kOk, out.valid is false.
+  /// `desired_velocity_mps` what the pilot or mission asks for (the step's
+  /// speed limit: max_speed_mps, or its own speed when faster, up to 20 m/s), `dt_s` the time since the previous step
+  /// (0, max_dt_s]. Never allocates; on any status but kOk, out.valid is false.
   PlannerStatus process(const tracking::TrackList& tracks, Vec2 own_velocity_mps, Vec2 desired_velocity_mps, float dt_s,
                         VelocityCommand& out) noexcept;
   /// The same on the world model's view: a velocity obstacle for every
@@ -230,6 +234,7 @@ class Planner {
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
   [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
+  void set_speed_limit(Vec2 desired_mps) noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
   [[nodiscard]] float escape_speed_mps(const Obstacle& o) const noexcept;
   [[nodiscard]] bool collides_outer(const Obstacle& o, Vec2 v) const noexcept;
@@ -260,6 +265,7 @@ class Planner {
   Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)
   bool last_valid_ = false;  ///< the previous step gave a command
   float dv_max_mps_ = 0.0F;
+  float speed_limit_mps_ = 0.0F;  ///< this step's: max_speed_mps, or the desired speed when faster
   std::uint32_t ccd_left_ = 0;
   std::int8_t turn_side_ = 0;  ///< the manoeuvre's side: +1 left of the desired velocity, -1 right, 0 none
   std::uint16_t turn_idle_steps_ = 0;

@@ -3,6 +3,15 @@
 #include <cmath>
 
 namespace radavoid::fw {
+namespace {
+
+// The sideways acceleration the approach to the goal may ask for: half the
+// planner's default max_accel_mps2 (the rest for the velocity obstacles).
+constexpr float kTurnAccel_mps2 = 1.0F;
+// Below this own speed the heading is undefined: no turn limit.
+constexpr float kTurnMinSpeed_mps = 0.2F;
+
+}  // namespace
 
 avoidance::Vec2 Mission::desired_mps(bool streaming, avoidance::Vec2 own_mps, float dt_s) noexcept {
   if (streaming) {
@@ -17,7 +26,7 @@ avoidance::Vec2 Mission::desired_mps(bool streaming, avoidance::Vec2 own_mps, fl
     lateral_offset_m_ = 0.0F;
   }
   aiming_ = config_.goal_ahead_m > 0.0F && along_m_ < config_.goal_ahead_m;
-  return aiming_ ? to_goal() : to_line();
+  return aiming_ ? to_goal(own_mps) : to_line();
 }
 
 avoidance::Vec2 Mission::to_line() const noexcept {
@@ -26,12 +35,27 @@ avoidance::Vec2 Mission::to_line() const noexcept {
   return {cruise, back_mps};
 }
 
-avoidance::Vec2 Mission::to_goal() const noexcept {
+avoidance::Vec2 Mission::to_goal(avoidance::Vec2 own_mps) const noexcept {
   // The goal in the line's frame, less the dead-reckoned position.
   const float dx = config_.goal_ahead_m - along_m_;  // > 0 here
   const float dy = config_.goal_left_m - lateral_offset_m_;
   const float d = std::sqrt(dx * dx + dy * dy);
-  const float k = config_.cruise_speed_mps / d;  // d >= dx > 0
+  // A goal off the own velocity by an angle theta at distance d is reached
+  // on the circle tangent to the velocity through it, of radius
+  // d / (2 sin theta): no faster than sqrt(a r) there, or the vehicle sweeps
+  // past it (an avoidance that left it beside the line close before the
+  // goal). Straight at the goal, or turned onto it, the cruise speed.
+  float speed = config_.cruise_speed_mps;
+  const float own = std::sqrt(own_mps.x * own_mps.x + own_mps.y * own_mps.y);
+  if (own > kTurnMinSpeed_mps) {
+    const float sin_theta = std::fabs(own_mps.x * dy - own_mps.y * dx) / (own * d);
+    const float cos_theta = (own_mps.x * dx + own_mps.y * dy) / (own * d);
+    // Behind the vehicle's velocity (cos < 0): the tightest turn, radius d / 2.
+    const float s = cos_theta < 0.0F ? 1.0F : sin_theta;
+    const float turn_mps = std::sqrt(kTurnAccel_mps2 * d / (2.0F * (s > 1e-6F ? s : 1e-6F)));
+    if (turn_mps < speed) speed = turn_mps;
+  }
+  const float k = speed / d;  // d >= dx > 0
   return {k * dx, k * dy};
 }
 

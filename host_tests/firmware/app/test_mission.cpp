@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "avoidance/planner.hpp"
 #include "firmware/app/mission.hpp"
+#include "firmware/config/config.hpp"
 
 namespace radavoid::fw {
 namespace {
@@ -76,14 +79,29 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   // 6.8 m along, 0.9 m to the left: the goal is 1.2 m ahead and 0.9 m right.
   const avoidance::Vec2 d = m.desired_mps(true, {6.8F, 0.9F}, 1.0F);
   EXPECT_TRUE(m.aiming_at_goal());
-  EXPECT_NEAR(std::hypot(d.x, d.y), 1.5F, 1e-5F);  // the cruise speed
-  EXPECT_NEAR(d.x, 1.5F * 1.2F / 1.5F, 1e-5F);     // along (1.2, -0.9) / 1.5 m
-  EXPECT_NEAR(d.y, -1.5F * 0.9F / 1.5F, 1e-5F);
-  // A goal beside the line: aimed at as well.
+  // Flying (6.8, 0.9) m/s, the goal 1.5 m away off that velocity by theta:
+  // the circle through it tangent to the velocity has radius 1.5 / (2 sin
+  // theta); at 1 m/s^2 sideways no faster than sqrt(r) there.
+  const double sin_theta = std::fabs(6.8 * -0.9 - 0.9 * 1.2) / (std::hypot(6.8, 0.9) * 1.5);
+  const double turn_mps = std::sqrt(1.0 * 1.5 / (2.0 * sin_theta));
+  ASSERT_LT(turn_mps, 1.5);
+  EXPECT_NEAR(std::hypot(d.x, d.y), turn_mps, 1e-4);
+  EXPECT_NEAR(d.x, turn_mps * 1.2 / 1.5, 1e-4);  // along (1.2, -0.9) / 1.5 m
+  EXPECT_NEAR(d.y, -turn_mps * 0.9 / 1.5, 1e-4);
+  // Turned onto the goal (flying (0.8, -0.6) m/s for 1 s: at (7.6, 0.3), the
+  // goal 0.5 m straight ahead along that velocity): the cruise speed.
+  const avoidance::Vec2 f = m.desired_mps(true, {0.8F, -0.6F}, 1.0F);
+  EXPECT_NEAR(std::hypot(f.x, f.y), 1.5F, 1e-4F);
+  EXPECT_NEAR(f.x, 1.5F * 0.8F, 1e-4F);
+  // Back to where the next check starts: (6.8, 0.9).
+  (void)m.desired_mps(true, {-0.8F, 0.6F}, 1.0F);
+  // A goal beside the line: aimed at as well (hovering: no turn limit).
   c.goal_left_m = 2.0F;
-  const avoidance::Vec2 e = m.desired_mps(true, {0.0F, 0.0F}, 0.05F);
-  EXPECT_NEAR(e.x, 1.5F * 1.2F / std::hypot(1.2F, 1.1F), 1e-5F);
-  EXPECT_NEAR(e.y, 1.5F * 1.1F / std::hypot(1.2F, 1.1F), 1e-5F);
+  const avoidance::Vec2 g = m.desired_mps(true, {0.0F, 0.0F}, 0.05F);
+  const float gx = 8.0F - m.along_m();
+  const float gy = 2.0F - m.lateral_offset_m();
+  EXPECT_NEAR(g.x, 1.5F * gx / std::hypot(gx, gy), 1e-4F);
+  EXPECT_NEAR(g.y, 1.5F * gy / std::hypot(gx, gy), 1e-4F);
 }
 
 // The slalom's failure: the last pole passed 1.2 m before the goal with the
@@ -113,6 +131,119 @@ TEST(Mission, ReachesTheGoalAfterTheLastObstacleLeftItBesideTheLine) {
   EXPECT_GT(v.x, 0.0F);
   EXPECT_NEAR(m.along_m(), x, 1e-3F);
   EXPECT_NEAR(m.lateral_offset_m(), y, 1e-3F);
+}
+
+// --- the mission through the planner: on time ------------------------------------
+// Issue 17: a successful flight reaches the goal within 1.6x the straight
+// flight's time (the distance at the cruise speed), no creeping, no
+// stop-and-go. The simulator's cruise speeds go up to 1.5 m/s.
+
+struct TimedFlight {
+  float time_s = 0.0F;           ///< until within kGoalReached_m of the goal (0: never)
+  float min_clearance_m = 1e9F;  ///< vehicle disc to the pole's disc
+  float slowest_after_ramp_mps = 1e9F;
+  float fastest_cmd_mps = 0.0F;
+};
+
+constexpr float kDt_s = 0.05F;          // the radar's frame period
+constexpr float kFcLag_s = 0.2F;        // the FC's velocity loop (first order)
+constexpr float kGoalReached_m = 0.5F;  // the simulator's goal radius
+constexpr float kGoal_m = 8.0F;
+constexpr float kPoleRadius_m = 0.25F;
+
+// The default firmware configuration at `cruise_mps`, a goal kGoal_m ahead,
+// an optional static pole (a confirmed track, 5 cm sigma) at `pole`; the
+// vehicle starts at rest and follows the command through the FC's lag.
+TimedFlight fly(float cruise_mps, bool with_pole, avoidance::Vec2 pole) {
+  config::FirmwareConfig fw{};
+  fw.app.cruise_speed_mps = cruise_mps;
+  fw.app.goal_ahead_m = kGoal_m;
+  Mission m{fw.app};
+  avoidance::Planner p;
+  TimedFlight f;
+  if (p.init(fw.planner) != avoidance::PlannerStatus::kOk) return f;
+  avoidance::Vec2 pos{};
+  avoidance::Vec2 vel{};
+  const float ramp_s = cruise_mps / fw.planner.max_accel_mps2 + 3.0F * kFcLag_s;
+  for (int k = 1; k < 2000; ++k) {
+    const avoidance::Vec2 desired = m.desired_mps(true, vel, kDt_s);
+    tracking::TrackList l;
+    if (with_pole) {
+      tracking::Track& t = l.items[l.count++];
+      t.id = 1;
+      t.state = tracking::TrackState::kConfirmed;
+      t.x_m = pole.x - pos.x;
+      t.y_m = pole.y - pos.y;
+      t.pos_cov_m2[0][0] = 0.05F * 0.05F;
+      t.pos_cov_m2[1][1] = 0.05F * 0.05F;
+    }
+    avoidance::VelocityCommand out;
+    if (p.process(l, vel, desired, kDt_s, out) != avoidance::PlannerStatus::kOk) return f;
+    f.fastest_cmd_mps = std::fmax(f.fastest_cmd_mps, std::hypot(out.vx_mps, out.vy_mps));
+    vel = vel + (kDt_s / kFcLag_s) * (avoidance::Vec2{out.vx_mps, out.vy_mps} - vel);
+    pos = pos + kDt_s * vel;
+    const float t_s = static_cast<float>(k) * kDt_s;
+    if (t_s > ramp_s) f.slowest_after_ramp_mps = std::fmin(f.slowest_after_ramp_mps, std::hypot(vel.x, vel.y));
+    if (with_pole) {
+      f.min_clearance_m = std::fmin(
+          f.min_clearance_m, std::hypot(pole.x - pos.x, pole.y - pos.y) - fw.planner.vehicle_radius_m - kPoleRadius_m);
+    }
+    if (std::hypot(kGoal_m - pos.x, pos.y) <= kGoalReached_m) {
+      f.time_s = t_s;
+      break;
+    }
+  }
+  return f;
+}
+
+TEST(MissionOnTime, OnAFreePathTheCommandIsTheCruiseSpeed) {
+  // Whatever the cruise speed the mission is sent at (the simulator's go up to
+  // 1.5 m/s), the default planner lets it through: a cap below it makes every
+  // flight late against the straight flight at that speed.
+  for (const float cruise : {0.5F, 0.8F, 1.0F, 1.5F}) {
+    const TimedFlight f = fly(cruise, false, {});
+    EXPECT_NEAR(f.fastest_cmd_mps, cruise, 1e-4F) << cruise;
+    EXPECT_GT(f.slowest_after_ramp_mps, 0.98F * cruise) << cruise;
+    // Kinematics: the ramp at max_accel plus the lag cost at most ~0.6 s
+    // against the straight flight (8 m, less the goal radius).
+    ASSERT_GT(f.time_s, 0.0F) << cruise;
+    EXPECT_LT(f.time_s, (kGoal_m - kGoalReached_m) / cruise + 0.6F) << cruise;
+  }
+}
+
+TEST(MissionOnTime, ADetourAroundOnePoleOnTheLineTakesAtMostOnePointSixTimesTheStraightTime) {
+  // A pole 4 m ahead, 5 cm off the line. The shortest way round keeps the
+  // grown radius (vehicle 0.15 + pole 0.25 + margin 0.2 + 2 sigma 0.1 =
+  // 0.7 m) from the pole's centre: two tangents and an arc. At the cruise
+  // speed that path is the kinematic bound; the flight (ramp, lag, the
+  // velocity obstacles' look-ahead) must stay within 1.6x the straight
+  // flight's time (8 m at the cruise speed), keep off the pole and never
+  // slow to a crawl (no stop-and-go).
+  const avoidance::Vec2 pole{4.0F, 0.05F};
+  const float r = 0.7F;
+  const float half = 4.0F;  // start to pole, pole to goal
+  const float tangent_m = std::sqrt(half * half - r * r);
+  const float arc_m = r * (3.14159265F - 2.0F * std::acos(r / half));
+  const float shortest_m = 2.0F * tangent_m + arc_m;
+  for (const float cruise : {0.5F, 1.0F, 1.5F}) {
+    const TimedFlight f = fly(cruise, true, pole);
+    const float straight_s = kGoal_m / cruise;
+    std::printf(
+        "cruise %.1f m/s: %.2f s (straight %.2f s, shortest way round %.2f s, ratio %.2f), clearance %.2f m, "
+        "slowest %.2f m/s\n",
+        static_cast<double>(cruise), static_cast<double>(f.time_s), static_cast<double>(straight_s),
+        static_cast<double>(shortest_m / cruise), static_cast<double>(f.time_s / straight_s),
+        static_cast<double>(f.min_clearance_m), static_cast<double>(f.slowest_after_ramp_mps));
+    ASSERT_GT(f.time_s, 0.0F) << cruise;
+    EXPECT_GE(f.time_s, (shortest_m - kGoalReached_m) / cruise) << cruise;  // nothing faster than physics
+    EXPECT_LE(f.time_s, 1.6F * straight_s) << cruise;
+    // And close to physics: the way round at the cruise, or at max_speed_mps
+    // where that is slower (going round is capped there), plus the ramp
+    // (cruise / 2 max_accel) and the lag, under 0.8 s.
+    EXPECT_LE(f.time_s, shortest_m / std::fmin(cruise, 1.0F) + 0.8F) << cruise;
+    EXPECT_GT(f.min_clearance_m, 0.2F) << cruise;
+    EXPECT_GT(f.slowest_after_ramp_mps, 0.5F * cruise) << cruise;
+  }
 }
 
 }  // namespace

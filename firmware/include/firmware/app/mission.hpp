@@ -6,7 +6,8 @@
 /// estimate while our commands stream, and forgotten when they do not (the
 /// pilot keeps authority through the FC's override switch).
 ///  - With a goal (goal_ahead_m > 0): straight at the goal point at the
-///    cruise speed, wherever an avoidance left the vehicle: the line is only
+///    cruise speed (slower only as much as the turn onto it needs: at most
+///    1 m/s^2 sideways), wherever an avoidance left the vehicle: the line is only
 ///    the pilot's intent, the goal is what counts. The planner's velocity
 ///    obstacles keep it clear of what was just passed. Once the goal is
 ///    passed (along the line), on along the line as without a goal.
@@ -43,7 +44,7 @@ class Mission {
 
  private:
   [[nodiscard]] avoidance::Vec2 to_line() const noexcept;
-  [[nodiscard]] avoidance::Vec2 to_goal() const noexcept;
+  [[nodiscard]] avoidance::Vec2 to_goal(avoidance::Vec2 own_mps) const noexcept;
 
   const config::AppConfig& config_;
   float lateral_offset_m_ = 0.0F;
