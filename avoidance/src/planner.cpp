@@ -108,6 +108,11 @@ constexpr float kGapMinClear_m = 0.05F;
 // The largest speed limit a desired velocity can raise the step's to (the
 // ceiling of max_speed_mps and of the mission's cruise_speed_mps).
 constexpr float kSpeedCeiling_mps = 20.0F;
+// A desired velocity faster than max_speed_mps keeps its speed only while it
+// passes every obstacle's grown disc by this much more within the horizon
+// (a wall's jamb seen late, a pole's position off by its sigma): near
+// obstacles the speed stays at max_speed_mps.
+constexpr float kRaisedSpeedClear_m = 0.5F;
 
 // Distance from point p to the segment [a, b].
 float segment_distance_m(Vec2 p, Vec2 a, Vec2 b) noexcept {
@@ -172,8 +177,27 @@ void Planner::set_speed_limit(Vec2 desired_mps) noexcept {
   // straight flight's time): a cap below it would make every flight late.
   // Bounded by the keys' ceiling (max_speed_mps and cruise_speed_mps alike).
   const float s = norm(desired_mps);
-  speed_limit_mps_ =
-      s > config_.max_speed_mps ? (s < kSpeedCeiling_mps ? s : kSpeedCeiling_mps) : config_.max_speed_mps;
+  speed_limit_mps_ = config_.follow_cruise && s > config_.max_speed_mps
+                         ? (s < kSpeedCeiling_mps ? s : kSpeedCeiling_mps)
+                         : config_.max_speed_mps;
+}
+
+Vec2 Planner::limit_raised_speed(Vec2 desired) noexcept {
+  // The step's limit above max_speed_mps (a cruise faster than it) holds in
+  // free space only: a desired velocity that comes within
+  // kRaisedSpeedClear_m of any obstacle's grown disc inside the horizon (or
+  // heads into a direction not seen lately) flies at max_speed_mps, with
+  // the stopping distance of the speed the avoidance is tuned for.
+  if (!(speed_limit_mps_ > config_.max_speed_mps)) return desired;
+  bool clear = !unobserved(desired);
+  for (std::uint8_t i = 0; i < obstacle_count_ && clear; ++i) {
+    const Obstacle& o = obstacles_[i];
+    clear = !(time_to_collision_s(o.pos_m, desired - o.vel_mps, o.radius_outer_m + kRaisedSpeedClear_m) <=
+              config_.horizon_s);
+  }
+  if (clear) return desired;
+  speed_limit_mps_ = config_.max_speed_mps;
+  return clamp_speed(desired);
 }
 
 Vec2 Planner::rate_limit(Vec2 target) const noexcept {
@@ -558,10 +582,11 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   dt_s_ = dt_s;
   dv_max_mps_ = config_.max_accel_mps2 * dt_s;
   ccd_left_ = static_cast<std::uint32_t>(kMaxCcdChecksPerStep);
-  const Vec2 desired = limit_near(limit_unobserved(clamp_speed(desired_velocity_mps)));
+  Vec2 desired = limit_near(limit_unobserved(clamp_speed(desired_velocity_mps)));
   if (config_.mode == PlannerMode::kSidestep) {
     plan_sidestep(desired, dt_s, out);
   } else {
+    desired = limit_raised_speed(desired);
     add_mover_fronts(desired);
     plan_vo(desired, out);
   }

@@ -134,12 +134,33 @@ TEST(PlannerVo, ACruiseFasterThanMaxSpeedIsNotCapped) {
   // the mission's cruise (the simulator's go up to 1.5 m/s): capped, every
   // flight would be late against the straight flight at its cruise.
   Planner p;
-  const PlannerConfig c = vo_config();
+  PlannerConfig c = vo_config();
   ASSERT_EQ(p.init(c), PlannerStatus::kOk);
   VelocityCommand out;
+  // Off (the default): capped at max_speed_mps.
+  ASSERT_EQ(p.process(TrackList{}, {1.0F, 0.0F}, {1.5F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
+  EXPECT_FLOAT_EQ(out.vx_mps, c.max_speed_mps);
+  c.follow_cruise = true;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
   ASSERT_EQ(p.process(TrackList{}, {1.5F, 0.0F}, {1.5F, 0.0F}, kDt_s, out), PlannerStatus::kOk);
   EXPECT_FALSE(out.avoiding);
   EXPECT_FLOAT_EQ(out.vx_mps, 1.5F);
+  // A pole passed 0.9 m beside the path (clear of its grown disc, 0.55 m +
+  // 2 sigma, by less than 0.5 m more): near obstacles the speed stays at
+  // max_speed_mps (a jamb seen late, a position off by its sigma), though
+  // the desired velocity is admissible.
+  ASSERT_EQ(p.process(list_of({confirmed(1, 2.0F, 0.9F, 0.0F, 0.0F, 0.05F)}), {1.5F, 0.0F}, {1.5F, 0.0F}, kDt_s, out),
+            PlannerStatus::kOk);
+  EXPECT_FALSE(out.avoiding);
+  EXPECT_LT(out.vx_mps, 1.5F);
+  EXPECT_NEAR(out.vx_mps, 1.5F - c.max_accel_mps2 * kDt_s, 1e-5F);  // slowing toward max_speed_mps
+  EXPECT_NEAR(out.vy_mps, 0.0F, 1e-6F);
+  // 2 m beside it: free space, the cruise.
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  ASSERT_EQ(p.process(list_of({confirmed(1, 2.0F, 2.0F, 0.0F, 0.0F, 0.05F)}), {1.5F, 0.0F}, {1.5F, 0.0F}, kDt_s, out),
+            PlannerStatus::kOk);
+  EXPECT_FLOAT_EQ(out.vx_mps, 1.5F);
+  p.reset();
   // Going round a pole ahead: no faster than the cruise, and slowed at
   // max_accel_mps2 to max_speed_mps (a free flight keeps the cruise; going
   // round, the stopping distance counts), never to a crawl.
@@ -513,6 +534,7 @@ TEST(PlannerProperty, RandomInputRespectsLimitsAndNeverGivesNan) {
   for (int mode = 0; mode < 2; ++mode) {
     PlannerConfig c = vo_config();
     c.mode = mode == 0 ? PlannerMode::kVelocityObstacle : PlannerMode::kSidestep;
+    c.follow_cruise = true;  // the larger limit: the desired speed when faster
     Planner p;
     ASSERT_EQ(p.init(c), PlannerStatus::kOk);
     Vec2 own{};

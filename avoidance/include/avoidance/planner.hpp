@@ -54,10 +54,15 @@ struct PlannerConfig {
   float k_sigma = 2.0F;                               ///< [avoid_k_sigma] growth per position sigma
   float horizon_s = 3.0F;                             ///< [avoid_horizon_s] truncation of the obstacles
   /// [max_speed_mps] the largest commanded speed, and the speed of the
-  /// avoidance's candidate ring; a desired velocity faster than this (the
-  /// mission's cruise speed) raises both to its speed for that step: the
-  /// planner never makes a free flight slower than its cruise.
+  /// avoidance's candidate ring; with follow_cruise a desired velocity
+  /// faster than this (the mission's cruise speed) raises the step's limit to
+  /// its speed while it passes every obstacle with room to spare: the planner
+  /// does not make a free flight slower than its cruise.
   float max_speed_mps = 1.0F;
+  /// [avoid_follow_cruise] the step's speed limit follows a desired speed
+  /// above max_speed_mps in free space (off: every command at most
+  /// max_speed_mps).
+  bool follow_cruise = false;
   float max_accel_mps2 = 2.0F;   ///< [max_accel_mps2] reachable set = |v - v_own| <= a dt
   float max_dt_s = 0.2F;         ///< [avoid_max_dt_s] a longer step is invalid input
   float hysteresis_mps = 0.15F;  ///< [avoid_hysteresis_mps] cost added for switching side
@@ -235,6 +240,7 @@ class Planner {
   [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
   void set_speed_limit(Vec2 desired_mps) noexcept;
+  [[nodiscard]] Vec2 limit_raised_speed(Vec2 desired) noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
   [[nodiscard]] float escape_speed_mps(const Obstacle& o) const noexcept;
   [[nodiscard]] bool collides_outer(const Obstacle& o, Vec2 v) const noexcept;

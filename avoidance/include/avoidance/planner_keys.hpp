@@ -34,6 +34,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "largest commanded speed, m/s"),
     keys::float_key("max_accel_mps2", &PlannerConfig::max_accel_mps2, 0.0F, true, 20.0F, false,
                     "largest commanded acceleration, m/s^2"),
+    keys::bool_key("avoid_follow_cruise", &PlannerConfig::follow_cruise,
+                   "a desired speed above max_speed_mps (the cruise) is flown in free space"),
     keys::enum_key<&PlannerConfig::preferred_side>("avoid_preferred_side", kPreferredSideNames,
                                                    "side taken when the geometry does not choose"),
     keys::float_key("avoid_unobserved_age_s", &PlannerConfig::unobserved_age_s, 0.0F, true, 60.0F, false,

@@ -7,9 +7,13 @@ namespace {
 
 // The sideways acceleration the approach to the goal may ask for: half the
 // planner's default max_accel_mps2 (the rest for the velocity obstacles).
-constexpr float kTurnAccel_mps2 = 1.0F;
+constexpr float kTurnAccel_mps2 = 0.5F;
 // Below this own speed the heading is undefined: no turn limit.
 constexpr float kTurnMinSpeed_mps = 0.2F;
+// A goal passed (along the line) closer than this is still flown to: the
+// vehicle swept past it beside it (an avoidance left it off the line, too
+// fast for the last turn). Farther, on along the line as without a goal.
+constexpr float kGoalCapture_m = 2.0F;
 
 }  // namespace
 
@@ -25,7 +29,18 @@ avoidance::Vec2 Mission::desired_mps(bool streaming, avoidance::Vec2 own_mps, fl
     along_m_ = 0.0F;
     lateral_offset_m_ = 0.0F;
   }
-  aiming_ = config_.goal_ahead_m > 0.0F && along_m_ < config_.goal_ahead_m;
+  if (!streaming) goal_reached_ = false;
+  aiming_ = false;
+  if (config_.goal_ahead_m > 0.0F && !goal_reached_) {
+    const float dx = config_.goal_ahead_m - along_m_;
+    const float dy = config_.goal_left_m - lateral_offset_m_;
+    const float d = std::sqrt(dx * dx + dy * dy);
+    if (d <= config_.goal_radius_m) {
+      goal_reached_ = true;  // reached: on along the line
+    } else {
+      aiming_ = dx > 0.0F || d <= kGoalCapture_m;
+    }
+  }
   return aiming_ ? to_goal(own_mps) : to_line();
 }
 
@@ -37,7 +52,7 @@ avoidance::Vec2 Mission::to_line() const noexcept {
 
 avoidance::Vec2 Mission::to_goal(avoidance::Vec2 own_mps) const noexcept {
   // The goal in the line's frame, less the dead-reckoned position.
-  const float dx = config_.goal_ahead_m - along_m_;  // > 0 here
+  const float dx = config_.goal_ahead_m - along_m_;
   const float dy = config_.goal_left_m - lateral_offset_m_;
   const float d = std::sqrt(dx * dx + dy * dy);
   // A goal off the own velocity by an angle theta at distance d is reached
@@ -55,7 +70,7 @@ avoidance::Vec2 Mission::to_goal(avoidance::Vec2 own_mps) const noexcept {
     const float turn_mps = std::sqrt(kTurnAccel_mps2 * d / (2.0F * (s > 1e-6F ? s : 1e-6F)));
     if (turn_mps < speed) speed = turn_mps;
   }
-  const float k = speed / d;  // d >= dx > 0
+  const float k = speed / d;  // d > goal_radius_m >= 0 here
   return {k * dx, k * dy};
 }
 

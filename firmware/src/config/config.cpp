@@ -37,6 +37,8 @@ inline constexpr keys::Key<AppConfig> kAppKeys[] = {
                     "mission goal ahead of the engagement point, m (0: none, fly the line)"),
     keys::float_key("goal_left_m", &AppConfig::goal_left_m, -1000.0F, false, 1000.0F, false,
                     "mission goal left of the engagement line, m"),
+    keys::float_key("goal_radius_m", &AppConfig::goal_radius_m, 0.0F, false, 100.0F, false,
+                    "the mission's goal counts as reached within this distance, m"),
 };
 
 // Where each stage's configuration lives in FirmwareConfig (each type once).

@@ -75,15 +75,16 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   c.cruise_speed_mps = 1.5F;
   c.goal_ahead_m = 8.0F;
   c.goal_left_m = 0.0F;
+  c.goal_radius_m = 0.2F;  // the checks below come within 0.5 m of it
   Mission m{c};
   // 6.8 m along, 0.9 m to the left: the goal is 1.2 m ahead and 0.9 m right.
   const avoidance::Vec2 d = m.desired_mps(true, {6.8F, 0.9F}, 1.0F);
   EXPECT_TRUE(m.aiming_at_goal());
   // Flying (6.8, 0.9) m/s, the goal 1.5 m away off that velocity by theta:
   // the circle through it tangent to the velocity has radius 1.5 / (2 sin
-  // theta); at 1 m/s^2 sideways no faster than sqrt(r) there.
+  // theta); at 0.5 m/s^2 sideways no faster than sqrt(0.5 r) there.
   const double sin_theta = std::fabs(6.8 * -0.9 - 0.9 * 1.2) / (std::hypot(6.8, 0.9) * 1.5);
-  const double turn_mps = std::sqrt(1.0 * 1.5 / (2.0 * sin_theta));
+  const double turn_mps = std::sqrt(0.5 * 1.5 / (2.0 * sin_theta));
   ASSERT_LT(turn_mps, 1.5);
   EXPECT_NEAR(std::hypot(d.x, d.y), turn_mps, 1e-4);
   EXPECT_NEAR(d.x, turn_mps * 1.2 / 1.5, 1e-4);  // along (1.2, -0.9) / 1.5 m
@@ -125,12 +126,46 @@ TEST(Mission, ReachesTheGoalAfterTheLastObstacleLeftItBesideTheLine) {
     closest_m = std::fmin(closest_m, std::hypot(8.0F - x, y));
     v = m.desired_mps(true, v, kDt);
   }
-  EXPECT_LT(closest_m, 0.1F);
-  // Passed: on along the line (no turning back to a point behind).
+  EXPECT_LT(closest_m, c.goal_radius_m);
+  // Reached: on along the line (no turning back to a point behind).
+  EXPECT_TRUE(m.goal_reached());
   EXPECT_FALSE(m.aiming_at_goal());
   EXPECT_GT(v.x, 0.0F);
   EXPECT_NEAR(m.along_m(), x, 1e-3F);
   EXPECT_NEAR(m.lateral_offset_m(), y, 1e-3F);
+}
+
+TEST(Mission, AGoalSweptPastBesideItIsTurnedBackToThenLeftOnceReached) {
+  config::AppConfig c{};
+  c.cruise_speed_mps = 1.5F;
+  c.goal_ahead_m = 8.0F;
+  Mission m{c};
+  // Swept past: 0.3 m beyond the goal along the line, 0.6 m to its right
+  // (0.67 m away, outside goal_radius_m 0.5 m), still flying on.
+  (void)m.desired_mps(true, {8.3F, -0.6F}, 1.0F);
+  const avoidance::Vec2 d = m.desired_mps(true, {1.0F, 0.0F}, 0.0F);
+  EXPECT_TRUE(m.aiming_at_goal());
+  EXPECT_FALSE(m.goal_reached());
+  EXPECT_LT(d.x, 0.0F);  // back toward it, not on along the line
+  EXPECT_GT(d.y, 0.0F);
+  // Behind the velocity: the tightest turn (radius d / 2 at 0.5 m/s^2 sideways).
+  EXPECT_NEAR(std::hypot(d.x, d.y), std::sqrt(0.5F * std::hypot(0.3F, 0.6F) / 2.0F), 1e-4F);
+  EXPECT_NEAR(d.y / d.x, 0.6F / -0.3F, 1e-4F);
+  // Within goal_radius_m: reached, on along the line, and it stays so.
+  (void)m.desired_mps(true, {-0.2F, 0.4F}, 1.0F);  // at (8.1, -0.2)
+  EXPECT_TRUE(m.goal_reached());
+  EXPECT_FALSE(m.aiming_at_goal());
+  const avoidance::Vec2 e = m.desired_mps(true, {0.0F, 0.0F}, 0.05F);
+  EXPECT_FLOAT_EQ(e.x, 1.5F);
+  // Passed farther than 2 m: on along the line as well.
+  Mission far{c};
+  (void)far.desired_mps(true, {8.5F, -2.2F}, 1.0F);
+  const avoidance::Vec2 f = far.desired_mps(true, {1.0F, 0.0F}, 0.0F);
+  EXPECT_FALSE(far.aiming_at_goal());
+  EXPECT_FLOAT_EQ(f.x, 1.5F);
+  // The stream stops: reached is forgotten with the position.
+  (void)m.desired_mps(false, {0.0F, 0.0F}, 0.05F);
+  EXPECT_FALSE(m.goal_reached());
 }
 
 // --- the mission through the planner: on time ------------------------------------
@@ -158,6 +193,7 @@ TimedFlight fly(float cruise_mps, bool with_pole, avoidance::Vec2 pole) {
   config::FirmwareConfig fw{};
   fw.app.cruise_speed_mps = cruise_mps;
   fw.app.goal_ahead_m = kGoal_m;
+  fw.planner.follow_cruise = true;
   Mission m{fw.app};
   avoidance::Planner p;
   TimedFlight f;
@@ -244,6 +280,37 @@ TEST(MissionOnTime, ADetourAroundOnePoleOnTheLineTakesAtMostOnePointSixTimesTheS
     EXPECT_GT(f.min_clearance_m, 0.2F) << cruise;
     EXPECT_GT(f.slowest_after_ramp_mps, 0.5F * cruise) << cruise;
   }
+}
+
+TEST(MissionOnTime, TheTurnOntoAGoalBesideTheLineReachesItThoughTheDeadReckoningLags) {
+  // The slalom's ending (seed 1, trials 6, 7, 39, 55, 69): the last pole
+  // passed 0.6 m before the goal with the vehicle 1 m beside the line, at
+  // 1.4 m/s, the cruise 1.5 m/s. The dead-reckoned position lags the true one
+  // along the line by 0.66 m (the own velocity is unknown before our commands
+  // stream and lags after), so the goal the mission aims at lies beyond the
+  // true one. The turn onto it must be slow enough to come within the
+  // simulator's 0.5 m of the true goal: at 1 m/s^2 sideways the vehicle swept
+  // past it at 0.50 m here (0.50 to 0.53 m in those trials) and flew on.
+  config::FirmwareConfig fw{};
+  fw.app.cruise_speed_mps = 1.5F;
+  fw.app.goal_ahead_m = kGoal_m;
+  fw.planner.follow_cruise = true;
+  Mission m{fw.app};
+  avoidance::Planner p;
+  ASSERT_EQ(p.init(fw.planner), avoidance::PlannerStatus::kOk);
+  avoidance::Vec2 pos{7.4F, -1.0F};
+  avoidance::Vec2 vel{1.4F, 0.0F};
+  (void)m.desired_mps(true, {7.4F - 0.66F, -1.0F}, 1.0F);  // the lagging dead reckoning
+  float closest_m = std::hypot(kGoal_m - pos.x, pos.y);
+  for (int k = 1; k < 120; ++k) {
+    const avoidance::Vec2 desired = m.desired_mps(true, vel, kDt_s);
+    avoidance::VelocityCommand out;
+    ASSERT_EQ(p.process(tracking::TrackList{}, vel, desired, kDt_s, out), avoidance::PlannerStatus::kOk);
+    vel = vel + (kDt_s / kFcLag_s) * (avoidance::Vec2{out.vx_mps, out.vy_mps} - vel);
+    pos = pos + kDt_s * vel;
+    closest_m = std::fmin(closest_m, std::hypot(kGoal_m - pos.x, pos.y));
+  }
+  EXPECT_LT(closest_m, kGoalReached_m - 0.02F);  // 0.454 m at 0.5 m/s^2
 }
 
 }  // namespace

@@ -10,7 +10,10 @@
 ///    1 m/s^2 sideways), wherever an avoidance left the vehicle: the line is only
 ///    the pilot's intent, the goal is what counts. The planner's velocity
 ///    obstacles keep it clear of what was just passed. Once the goal is
-///    passed (along the line), on along the line as without a goal.
+///    reached (within goal_radius_m), or passed (along the line) and more
+///    than 2 m away, on along the line as without a goal; a goal passed
+///    closer (swept past beside it) is turned back to (the planner slows
+///    toward directions the radar has not seen).
 ///  - Without a goal: straight ahead at the cruise speed, and back onto the
 ///    line (the paper's manoeuvre: sideways, then resume) at
 ///    track_return_gain_per_s x the offset.
@@ -41,6 +44,8 @@ class Mission {
   [[nodiscard]] float along_m() const noexcept { return along_m_; }
   /// True while the desired velocity aims at the goal point.
   [[nodiscard]] bool aiming_at_goal() const noexcept { return aiming_; }
+  /// True once the goal was within goal_radius_m (until the stream stops).
+  [[nodiscard]] bool goal_reached() const noexcept { return goal_reached_; }
 
  private:
   [[nodiscard]] avoidance::Vec2 to_line() const noexcept;
@@ -50,6 +55,7 @@ class Mission {
   float lateral_offset_m_ = 0.0F;
   float along_m_ = 0.0F;
   bool aiming_ = false;
+  bool goal_reached_ = false;
 };
 
 }  // namespace radavoid::fw

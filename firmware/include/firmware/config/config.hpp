@@ -50,6 +50,9 @@ struct AppConfig {
   /// velocity aims at it at the cruise speed until it is passed (mission.hpp).
   float goal_ahead_m = 0.0F;
   float goal_left_m = 0.0F;
+  /// [goal_radius_m] the goal counts as reached within this distance (the
+  /// simulator's success radius); then on along the line.
+  float goal_radius_m = 0.5F;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
   /// (max_gain_code is the radar's pga_gain_code, set by derived()).
   GainControlConfig agc{};
