@@ -182,7 +182,7 @@ void Planner::set_speed_limit(Vec2 desired_mps) noexcept {
                          : config_.max_speed_mps;
 }
 
-Vec2 Planner::limit_raised_speed(Vec2 desired) noexcept {
+Vec2 Planner::limit_raised_speed(Vec2 desired) const noexcept {
   // The step's limit above max_speed_mps (a cruise faster than it) holds in
   // free space only: a desired velocity that comes within
   // kRaisedSpeedClear_m of any obstacle's grown disc inside the horizon (or
@@ -195,9 +195,10 @@ Vec2 Planner::limit_raised_speed(Vec2 desired) noexcept {
     clear = !(time_to_collision_s(o.pos_m, desired - o.vel_mps, o.radius_outer_m + kRaisedSpeedClear_m) <=
               config_.horizon_s);
   }
-  if (clear) return desired;
-  speed_limit_mps_ = config_.max_speed_mps;
-  return clamp_speed(desired);
+  const float s = norm(desired);
+  if (clear || !(s > config_.max_speed_mps)) return desired;
+  // The step's limit stays: the output slows to this at max_accel_mps2.
+  return (config_.max_speed_mps / s) * desired;
 }
 
 Vec2 Planner::rate_limit(Vec2 target) const noexcept {

@@ -240,7 +240,7 @@ class Planner {
   [[nodiscard]] float free_distance_m(Vec2 u, float cap_m) const noexcept;
   [[nodiscard]] Vec2 clamp_speed(Vec2 v) const noexcept;
   void set_speed_limit(Vec2 desired_mps) noexcept;
-  [[nodiscard]] Vec2 limit_raised_speed(Vec2 desired) noexcept;
+  [[nodiscard]] Vec2 limit_raised_speed(Vec2 desired) const noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
   [[nodiscard]] float escape_speed_mps(const Obstacle& o) const noexcept;
   [[nodiscard]] bool collides_outer(const Obstacle& o, Vec2 v) const noexcept;
