@@ -24,7 +24,7 @@ SimParams recording_params() {
   SimParams p{};
   p.mount.tilt_up_deg = 0.0;
   p.mount.forward_offset_m = 0.0;
-  // The leakage path: the default (0.26 m, fitted to the near-range cell: sim_params.hpp).
+  p.receiver.leakage_range_m = 0.26;  // fitted to the near-range cell (sim_params.hpp)
   return p;
 }
 

@@ -95,10 +95,13 @@ struct ReceiverParams {
   /// chirp means reaches 46.1 dB at 0.26 m (45.6 at 0.25, 46.5 at 0.27; seeds
   /// 1 and 7), so 0.26 m [rec]. Its remainder after the per-chirp mean lies in
   /// the first range bins at zero Doppler (about 47 dB over the board's noise
-  /// in bin 1); the detector's leakage guard (dsp/range_stage.hpp, on by
-  /// default with the same path) takes it out (docs/simulation.md, "The closed
-  /// loop and the leakage's path"). At most 0.3 m.
-  double leakage_range_m = 0.26;
+  /// in bin 1); the detector's leakage guard (dsp/range_stage.hpp, with the
+  /// same path) takes it out (docs/simulation.md, "The closed loop and the
+  /// leakage's path"). The calibrated profile uses 0.26 m; the closed loop's
+  /// default stays 0 (a DC) while the guard is off by default: the guard does
+  /// not learn the leakage from recordings whose chirp means were removed by
+  /// the recording driver (ODA), docs/method.md. At most 0.3 m.
+  double leakage_range_m = 0.0;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
