@@ -442,7 +442,7 @@ inline std::int32_t rounded_q15(float v) noexcept {
   return static_cast<std::int32_t>(std::clamp(r, -32768.0F, 32767.0F));
 }
 inline std::uint32_t cube_word(float re, float im) noexcept {
-  return (static_cast<std::uint32_t>(rounded_q15(re)) & 0xFFFFU) | (static_cast<std::uint32_t>(rounded_q15(im)) << 16U);
+  return simd::portable::pack(rounded_q15(re), rounded_q15(im));
 }
 }  // namespace
 
@@ -482,8 +482,8 @@ std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& g
       const float scale = detail::pow2f(e);
       inv_scale[rx] = detail::pow2f(-e);
       const std::uint32_t w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[0]];
-      xr[rx] = static_cast<float>(static_cast<std::int16_t>(w & 0xFFFFU)) * scale;
-      xi[rx] = static_cast<float>(static_cast<std::int16_t>(w >> 16U)) * scale;
+      xr[rx] = static_cast<float>(simd::portable::lo(w)) * scale;
+      xi[rx] = static_cast<float>(simd::portable::hi(w)) * scale;
       const float er = xr[rx] - est.re[b][rx];
       const float ei = xi[rx] - est.im[b][rx];
       p += xr[rx] * xr[rx] + xi[rx] * xi[rx];
@@ -522,8 +522,8 @@ std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& g
         std::uint32_t& w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[j]];
         const float lr = est.re[b][rx] * gr - est.im[b][rx] * gi;
         const float li = est.re[b][rx] * gi + est.im[b][rx] * gr;
-        const float vr = static_cast<float>(static_cast<std::int16_t>(w & 0xFFFFU)) - lr * inv_scale[rx];
-        const float vi = static_cast<float>(static_cast<std::int16_t>(w >> 16U)) - li * inv_scale[rx];
+        const float vr = static_cast<float>(simd::portable::lo(w)) - lr * inv_scale[rx];
+        const float vi = static_cast<float>(simd::portable::hi(w)) - li * inv_scale[rx];
         w = cube_word(vr, vi);
       }
     }
