@@ -79,7 +79,9 @@ constexpr float kGuideStep_rad = 7.5F * kPi / 180.0F;
 constexpr float kGuideSwitchCost_m = 1.2F;
 // The way round's side memory key of the occupancy's points (one structure).
 constexpr std::uint16_t kGuidePointsKey = 0xFFFFU;
-// The fills' ids: this plus the first point's sector (the points' are 0x8000 plus theirs).
+// The occupancy points' ids: this plus their sector (tracking::WorldView).
+constexpr std::uint16_t kPointKey = 0x8000U;
+// The fills' ids: this plus the first point's sector.
 constexpr std::uint16_t kFillKey = 0xC000U;
 // The gap guide (world path): an opening is a gap between two static
 // obstacles neighbouring in bearing, wider than the fill closes, or the open
@@ -402,8 +404,8 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
   const tracking::WorldObstacle* prev = nullptr;
   const tracking::WorldObstacle* first = nullptr;
   const auto fill = [&](const tracking::WorldObstacle& a, const tracking::WorldObstacle& b) {
-    const std::uint16_t ka = static_cast<std::uint16_t>(a.id - 0x8000U);
-    const std::uint16_t kb = static_cast<std::uint16_t>(b.id - 0x8000U);
+    const std::uint16_t ka = static_cast<std::uint16_t>(a.id - kPointKey);
+    const std::uint16_t kb = static_cast<std::uint16_t>(b.id - kPointKey);
     if ((ka + 1U) % kWorldSectors != kb) return true;  // not neighbours
     const Vec2 pa{a.x_m, a.y_m};
     const Vec2 pb{b.x_m, b.y_m};
@@ -431,7 +433,7 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
   for (std::uint8_t i = 0; i < world.count; ++i) {
     const tracking::WorldObstacle& w = world.items[i];
     if (w.kind != tracking::WorldObstacleKind::kPoint) continue;
-    if (w.id < 0x8000U || w.id >= 0x8000U + kWorldSectors) return refuse();
+    if (w.id < kPointKey || w.id >= kPointKey + kWorldSectors) return refuse();
     const Vec2 p{w.x_m, w.y_m};
     bool inside = false;
     for (std::uint8_t j = 0; j < objects && !inside; ++j) {
@@ -772,7 +774,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   bool points_block = false;
   if (blocker >= 0 && obstacles_[blocker].is_point) {
     const std::uint16_t id = obstacles_[blocker].id;
-    const auto sector = static_cast<std::uint16_t>(id - 0x8000U);
+    const auto sector = static_cast<std::uint16_t>(id - kPointKey);
     const auto before = static_cast<std::uint16_t>((sector + kWorldSectors - 1U) % kWorldSectors);
     points_block = gap_active_ || id >= kFillKey;
     for (std::uint8_t i = 0; i < obstacle_count_ && !points_block && id < kFillKey; ++i) {
