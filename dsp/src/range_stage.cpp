@@ -21,14 +21,14 @@ using simd::u32;
 using simd::load_pair;  // the blocks start at even offsets
 
 // Sum, largest and smallest code of one block of n codes (n a multiple of
-// 32), two codes per word: per lane max(a, b) = b + (a -sat b) and
-// min(a, b) = a - (a -sat b) (UQSUB16, UADD16, USUB16 on the target).
+// 8), two codes per word: per lane max(a, b) = b + (a -sat b) and
+// min(a, b) = a - (a -sat b) (the portable form; the target's below).
 struct BlockScan {
   std::uint32_t sum;
   std::uint32_t max_code;
   std::uint32_t min_code;
 };
-inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
+inline BlockScan scan_block_portable(const std::uint16_t* p, std::uint32_t n) noexcept {
   std::int32_t sum = 0;
   u32 hi = 0U;
   u32 lo = 0xFFFFFFFFU;
@@ -42,6 +42,63 @@ inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
     }
   }
   return {static_cast<std::uint32_t>(sum), std::max(hi & 0xFFFFU, hi >> 16), std::min(lo & 0xFFFFU, lo >> 16)};
+}
+
+#if RADAVOID_DSP_INTRINSICS
+// The same on the target for a word-aligned block of a multiple of 16 codes:
+// eight words per iteration, read by two LDMs; per pair of words one USUB16
+// and two SELs give their lane-wise maximum and minimum (the GE flags say
+// which lane is larger), so four words cost 14 instructions for both extremes
+// where the saturating form above costs 16, and 4 SMLADs for the sum.
+inline BlockScan scan_block_words(const std::uint16_t* p, std::uint32_t n) noexcept {
+  const auto* w = static_cast<const u32*>(__builtin_assume_aligned(static_cast<const void*>(p), 4));
+  const u32* const end = w + n / 2U;
+  std::int32_t sum = 0;
+  u32 hi = 0U;
+  u32 lo = 0xFFFFFFFFU;
+  // LDM fills its registers in ascending order: four fixed ones.
+  register u32 a asm("r2");
+  register u32 b asm("r3");
+  register u32 c asm("r4");
+  register u32 d asm("r5");
+  u32 t = 0U;
+#define RADAVOID_SCAN4                                    \
+  "ldmia %[w]!, {%[a], %[b], %[c], %[d]}\n\t"             \
+  "smlad %[sum], %[a], %[ones], %[sum]\n\t"               \
+  "smlad %[sum], %[b], %[ones], %[sum]\n\t"               \
+  "smlad %[sum], %[c], %[ones], %[sum]\n\t"               \
+  "smlad %[sum], %[d], %[ones], %[sum]\n\t"               \
+  "usub16 %[t], %[a], %[b]\n\t" /* GE: a >= b per lane */ \
+  "sel %[t], %[a], %[b]\n\t"    /* t = max(a, b) */       \
+  "sel %[b], %[b], %[a]\n\t"    /* b = min(a, b) */       \
+  "usub16 %[a], %[c], %[d]\n\t"                           \
+  "sel %[a], %[c], %[d]\n\t" /* a = max(c, d) */          \
+  "sel %[d], %[d], %[c]\n\t" /* d = min(c, d) */          \
+  "usub16 %[c], %[t], %[a]\n\t"                           \
+  "sel %[t], %[t], %[a]\n\t" /* t = max of the four */    \
+  "usub16 %[c], %[b], %[d]\n\t"                           \
+  "sel %[b], %[d], %[b]\n\t" /* b = min of the four */    \
+  "usub16 %[c], %[t], %[hi]\n\t"                          \
+  "sel %[hi], %[t], %[hi]\n\t"                            \
+  "usub16 %[c], %[lo], %[b]\n\t"                          \
+  "sel %[lo], %[b], %[lo]\n\t"
+  asm volatile("1:\n\t" RADAVOID_SCAN4 RADAVOID_SCAN4
+               "cmp %[w], %[end]\n\t"
+               "bne 1b\n\t"
+               : [w] "+r"(w), [sum] "+r"(sum), [hi] "+r"(hi), [lo] "+r"(lo), [a] "=&r"(a), [b] "=&r"(b), [c] "=&r"(c),
+                 [d] "=&r"(d), [t] "=&r"(t)
+               : [end] "r"(end), [ones] "r"(0x00010001U)
+               : "cc", "memory");
+#undef RADAVOID_SCAN4
+  return {static_cast<std::uint32_t>(sum), std::max(hi & 0xFFFFU, hi >> 16), std::min(lo & 0xFFFFU, lo >> 16)};
+}
+#endif
+
+inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
+#if RADAVOID_DSP_INTRINSICS
+  if ((reinterpret_cast<std::uintptr_t>(p) & 3U) == 0U && n >= 16U && n % 16U == 0U) return scan_block_words(p, n);
+#endif
+  return scan_block_portable(p, n);
 }
 
 // Exact count of codes at 0 or 4095 in one block.
@@ -81,6 +138,47 @@ struct FrameChannels {
   add_block(f.ch[ch_i], si);
   add_block(f.ch[ch_i ^ 1U], sq);
 }
+
+#if RADAVOID_DSP_INTRINSICS
+// count_tops<true, true> (below) on the target: eight words per iteration, read by
+// two LDMs (n a multiple of 16, the block word-aligned): 6 instructions per
+// word for both sides, 0.5 for the loads and the loop.
+[[gnu::always_inline]] inline void count_tops_both_words(const std::uint16_t* p, std::uint32_t n, u32 lo_limit,
+                                                         u32 hi_limit, u32& n_lo2, u32& n_hi2) noexcept {
+  const auto* w = static_cast<const u32*>(__builtin_assume_aligned(static_cast<const void*>(p), 4));
+  const u32* const end = w + n / 2U;
+  u32 lo_acc = n_lo2;
+  u32 hi_acc = n_hi2;
+  register u32 a asm("r2");
+  register u32 b asm("r3");
+  register u32 c asm("r4");
+  register u32 d asm("r5");
+  u32 t = 0U;
+  // clang-format off
+#define RADAVOID_TOPS1(x)                      \
+  "ssub16 %[t], %[lim_lo], " x "\n\t"          \
+  "ssub16 " x ", " x ", %[lim_hi]\n\t"         \
+  "usat16 %[t], #1, %[t]\n\t"                 \
+  "usat16 " x ", #1, " x "\n\t"               \
+  "add %[lo_acc], %[lo_acc], %[t]\n\t"        \
+  "add %[hi_acc], %[hi_acc], " x "\n\t"
+#define RADAVOID_TOPS4                                  \
+  "ldmia %[w]!, {%[a], %[b], %[c], %[d]}\n\t"          \
+  RADAVOID_TOPS1("%[a]") RADAVOID_TOPS1("%[b]") RADAVOID_TOPS1("%[c]") RADAVOID_TOPS1("%[d]")
+  // clang-format on
+  asm volatile("1:\n\t" RADAVOID_TOPS4 RADAVOID_TOPS4
+               "cmp %[w], %[end]\n\t"
+               "bne 1b\n\t"
+               : [w] "+r"(w), [lo_acc] "+r"(lo_acc), [hi_acc] "+r"(hi_acc), [a] "=&r"(a), [b] "=&r"(b), [c] "=&r"(c),
+                 [d] "=&r"(d), [t] "=&r"(t)
+               : [end] "r"(end), [lim_lo] "r"(lo_limit), [lim_hi] "r"(hi_limit)
+               : "cc", "memory");
+#undef RADAVOID_TOPS4
+#undef RADAVOID_TOPS1
+  n_lo2 = lo_acc;
+  n_hi2 = hi_acc;
+}
+#endif
 
 // The flat-top counts of one block of n codes (n a multiple of 8, the block
 // word-aligned), two codes per word: a lane of lo_limit - x or x - hi_limit is
@@ -144,7 +242,18 @@ template <bool kLo, bool kHi>
   // Word-aligned codes (every block starts at an even code, so all of them
   // are when the first is): two words per load.
   const bool aligned = (reinterpret_cast<std::uintptr_t>(codes) & 3U) == 0U;
-  for (std::uint32_t c = 0; c < chirps; ++c) {
+#if RADAVOID_DSP_INTRINSICS
+  const bool words = aligned && lo_side && hi_side && n >= 16U && n % 16U == 0U;  // the usual saturated channel
+  if (words) {
+    const std::uint16_t* p = codes + static_cast<std::size_t>(ch) * n;
+    for (std::uint32_t c = 0; c < chirps; ++c, p += static_cast<std::size_t>(kNumAdcChannels) * n) {
+      count_tops_both_words(p, n, lo_limit, hi_limit, n_lo2, n_hi2);
+    }
+  }
+#else
+  constexpr bool words = false;
+#endif
+  for (std::uint32_t c = 0; c < (words ? 0U : chirps); ++c) {
     const std::uint16_t* p = codes + (static_cast<std::size_t>(c) * kNumAdcChannels + ch) * n;
     if (aligned) {
       if (lo_side && hi_side) {

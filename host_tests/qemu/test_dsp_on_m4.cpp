@@ -146,6 +146,42 @@ void detector_finds_target() {
   QCHECK(detector.counters().wrong_size == 1U);
 }
 
+// The flat-top count of dsp::RangeStageResult written out: per ADC channel,
+// the codes within the tolerance of its own extreme (rails left out), when
+// they are more than the share of its codes and the extreme lies the swing
+// from its mean.
+std::uint32_t flat_tops_by_definition(const dsp::DetectorConfig& c, const std::uint16_t* codes, std::uint32_t chirps,
+                                      std::uint32_t n) {
+  std::uint32_t flat = 0;
+  for (std::uint32_t ch = 0; ch < 4U; ++ch) {
+    std::uint32_t lo = 0xFFFFU;
+    std::uint32_t hi = 0;
+    std::uint32_t sum = 0;
+    for (std::uint32_t k = 0; k < chirps; ++k) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t v = codes[(k * 4U + ch) * n + i];
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        sum += v;
+      }
+    }
+    const std::uint32_t mean = sum / (chirps * n);
+    std::uint32_t n_lo = 0;
+    std::uint32_t n_hi = 0;
+    for (std::uint32_t k = 0; k < chirps; ++k) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t v = codes[(k * 4U + ch) * n + i];
+        n_lo += v <= lo + c.flat_top_tolerance_codes && v != 0U ? 1U : 0U;
+        n_hi += v + c.flat_top_tolerance_codes >= hi && v < 4095U ? 1U : 0U;
+      }
+    }
+    const float least = c.flat_top_min_share * static_cast<float>(chirps * n);
+    if (mean >= lo + c.flat_top_min_swing_codes && static_cast<float>(n_lo) > least) flat += n_lo;
+    if (hi >= mean + c.flat_top_min_swing_codes && static_cast<float>(n_hi) > least) flat += n_hi;
+  }
+  return flat;
+}
+
 // Saturation inside the ADC range on the target (part "sat" of issue 16): a
 // static tone far past the IF chain's limits, put on flat tops at 14 and 4050
 // as the real board does; counted apart from the rails, the frame flagged and
@@ -176,9 +212,21 @@ void detector_counts_flat_tops() {
   QCHECK(out.stats.clipped_samples == 0U);
   QCHECK(out.stats.flat_top_samples >= on_levels &&
          out.stats.flat_top_samples <= on_levels + 128U);  // a flank code repeats in all 16 chirps
+  // The count code for code as the definition says (the target's LDM kernels read these codes).
+  QCHECK(out.stats.flat_top_samples == flat_tops_by_definition(c, g_codes, 16, 64));
   bool found = false;
   for (std::uint32_t i = 0; i < out.count; ++i) found = found || std::fabs(out.items[i].range_m - range_m) < 0.1F;
   QCHECK(found);
+  // A flat top on one side only, and a frame that starts at an odd code (the portable paths).
+  for (std::uint32_t i = 0; i < 16U * 64U * 4U; ++i) g_codes[i] = std::max<std::uint16_t>(g_codes[i], 1500U);
+  QCHECK(detector.process({g_codes, 16, 64, 10, 0}, out) == dsp::DetectorStatus::kOk);
+  QCHECK(out.stats.flat_top_samples > 0U && out.stats.flat_top_samples == flat_tops_by_definition(c, g_codes, 16, 64));
+  static std::uint16_t shifted[16 * 64 * 4 + 1];
+  for (std::uint32_t i = 0; i < 16U * 64U * 4U; ++i) shifted[i + 1U] = g_codes[i];
+  const std::uint32_t aligned_count = out.stats.flat_top_samples;
+  QCHECK(detector.process({std::span<const std::uint16_t>(shifted + 1, 16U * 64U * 4U), 16, 64, 11, 0}, out) ==
+         dsp::DetectorStatus::kOk);
+  QCHECK(out.stats.flat_top_samples == aligned_count);
 }
 
 }  // namespace
