@@ -388,15 +388,17 @@ template <unsigned S>
   u32 acc = 0;
   for (std::uint32_t base = 0; base < n; base += 4) {
     u32* p = d + base;
+    u32 x0 = 0;
+    u32 x1 = 0;
+    u32 x2 = 0;
+    u32 x3 = 0;
+    simd::load4(p, x0, x1, x2, x3);
     u32 y0 = 0;
     u32 y1 = 0;
     u32 y2 = 0;
     u32 y3 = 0;
-    radix4_sums<S>(p[0], p[1], p[2], p[3], y0, y1, y2, y3);
-    p[0] = y0;
-    p[1] = y2;
-    p[2] = y1;
-    p[3] = y3;
+    radix4_sums<S>(x0, x1, x2, x3, y0, y1, y2, y3);
+    simd::store4(p, y0, y2, y1, y3);
     acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
   }
   return acc;
@@ -556,11 +558,11 @@ template <unsigned S, unsigned kKind, bool kGain>
     const std::uint32_t p = o->position;
     u32 v = 0;
     if (radix4) {
-      const u32* g = d + p;
-      const u32 a = g[0];
-      const u32 b = g[1];
-      const u32 c = g[2];
-      const u32 e = g[3];
+      u32 a = 0;
+      u32 b = 0;
+      u32 c = 0;
+      u32 e = 0;
+      simd::load4(d + p, a, b, c, e);
       if constexpr (kKind < 2) {
         const u32 s0 = S >= 1 ? simd::shadd16(a, c) : simd::qadd16(a, c);
         const u32 s1 = S >= 1 ? simd::shadd16(b, e) : simd::qadd16(b, e);

@@ -292,6 +292,51 @@ namespace portable {
   return w;
 }
 
+/// Four consecutive words from a word-aligned p (one LDM on the target, which
+/// fills its registers in ascending order: four fixed ones).
+#if RADAVOID_DSP_INTRINSICS
+[[gnu::always_inline]] inline void load4(const u32* p, u32& a, u32& b, u32& c, u32& d) noexcept {
+  register u32 r0 asm("r2");
+  register u32 r1 asm("r3");
+  register u32 r2 asm("r4");
+  register u32 r3 asm("r5");
+  asm("ldm %[p], {%[a], %[b], %[c], %[d]}"
+      : [a] "=r"(r0), [b] "=r"(r1), [c] "=r"(r2), [d] "=r"(r3)
+      : [p] "r"(p), "m"(*reinterpret_cast<const u32(*)[4]>(p)));
+  a = r0;
+  b = r1;
+  c = r2;
+  d = r3;
+}
+#else
+inline void load4(const u32* p, u32& a, u32& b, u32& c, u32& d) noexcept {
+  a = p[0];
+  b = p[1];
+  c = p[2];
+  d = p[3];
+}
+#endif
+
+/// Four words to a word-aligned p, a to p[0] (one STM on the target).
+#if RADAVOID_DSP_INTRINSICS
+[[gnu::always_inline]] inline void store4(u32* p, u32 a, u32 b, u32 c, u32 d) noexcept {
+  register u32 r0 asm("r2") = a;
+  register u32 r1 asm("r3") = b;
+  register u32 r2 asm("r4") = c;
+  register u32 r3 asm("r5") = d;
+  asm("stm %[p], {%[a], %[b], %[c], %[d]}"
+      : "=m"(*reinterpret_cast<u32(*)[4]>(p))
+      : [p] "r"(p), [a] "r"(r0), [b] "r"(r1), [c] "r"(r2), [d] "r"(r3));
+}
+#else
+inline void store4(u32* p, u32 a, u32 b, u32 c, u32 d) noexcept {
+  p[0] = a;
+  p[1] = b;
+  p[2] = c;
+  p[3] = d;
+}
+#endif
+
 /// Bits that reveal how many lanes' magnitudes use: OR these over a block,
 /// then `headroom_bits()` says how many redundant sign bits every lane had.
 [[nodiscard]] constexpr u32 magnitude_bits(u32 x) noexcept {
