@@ -94,9 +94,16 @@ inline BlockScan scan_block_words(const std::uint16_t* p, std::uint32_t n) noexc
 }
 #endif
 
-inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n) noexcept {
+// Whether the target's block kernels can read a frame's blocks: every block
+// starts at an even code, so all are word-aligned when the first is.
+inline bool word_blocks(const std::uint16_t* codes, std::uint32_t n) noexcept {
+  return (reinterpret_cast<std::uintptr_t>(codes) & 3U) == 0U && n >= 16U && n % 16U == 0U;
+}
+
+// `words`: word_blocks() of the frame.
+inline BlockScan scan_block(const std::uint16_t* p, std::uint32_t n, [[maybe_unused]] bool words) noexcept {
 #if RADAVOID_DSP_INTRINSICS
-  if ((reinterpret_cast<std::uintptr_t>(p) & 3U) == 0U && n >= 16U && n % 16U == 0U) return scan_block_words(p, n);
+  if (words) return scan_block_words(p, n);
 #endif
   return scan_block_portable(p, n);
 }
@@ -140,43 +147,53 @@ struct FrameChannels {
 }
 
 #if RADAVOID_DSP_INTRINSICS
-// count_tops<true, true> (below) on the target: eight words per iteration, read by
-// two LDMs (n a multiple of 16, the block word-aligned): 6 instructions per
-// word for both sides, 0.5 for the loads and the loop.
-[[gnu::always_inline]] inline void count_tops_both_words(const std::uint16_t* p, std::uint32_t n, u32 lo_limit,
-                                                         u32 hi_limit, u32& n_lo2, u32& n_hi2) noexcept {
-  const auto* w = static_cast<const u32*>(__builtin_assume_aligned(static_cast<const void*>(p), 4));
-  const u32* const end = w + n / 2U;
-  u32 lo_acc = n_lo2;
-  u32 hi_acc = n_hi2;
-  register u32 a asm("r2");
-  register u32 b asm("r3");
-  register u32 c asm("r4");
-  register u32 d asm("r5");
-  u32 t = 0U;
-  // clang-format off
-#define RADAVOID_TOPS1(x)                      \
-  "ssub16 %[t], %[lim_lo], " x "\n\t"          \
-  "ssub16 " x ", " x ", %[lim_hi]\n\t"         \
-  "usat16 %[t], #1, %[t]\n\t"                 \
-  "usat16 " x ", #1, " x "\n\t"               \
-  "add %[lo_acc], %[lo_acc], %[t]\n\t"        \
-  "add %[hi_acc], %[hi_acc], " x "\n\t"
+// count_tops<true, true> (below) on the target, over one channel's blocks of
+// every chirp (`chirps` blocks of n codes, `stride` codes apart; n a multiple
+// of 16, the blocks word-aligned): eight words per iteration, read by two
+// LDMs, 6 instructions per word for both sides and 0.5 for the loads and the
+// loop. The low top's indicators add up in bits 0..7 of each lane, the high
+// top's (shifted by 8) in bits 8..15: at most n / 2 <= 128 per lane and block,
+// taken out after each block. Out of line: its registers its own.
+[[gnu::noinline]] void count_tops_both_words(const std::uint16_t* p, std::uint32_t n, std::uint32_t chirps,
+                                             std::uint32_t stride, u32 lo_limit, u32 hi_limit, u32& n_lo2,
+                                             u32& n_hi2) noexcept {
+  RADAVOID_ASSERT(n >= 16U && n <= 256U && n % 16U == 0U);
+  u32 lo_sum = 0U;
+  u32 hi_sum = 0U;
+  for (std::uint32_t k = 0; k < chirps; ++k, p += stride) {
+    const auto* w = static_cast<const u32*>(__builtin_assume_aligned(static_cast<const void*>(p), 4));
+    const u32* const end = w + n / 2U;
+    u32 acc = 0U;
+    register u32 a asm("r2");
+    register u32 b asm("r3");
+    register u32 c asm("r4");
+    register u32 d asm("r5");
+    u32 t = 0U;
+    // clang-format off
+#define RADAVOID_TOPS1(x)                        \
+    "ssub16 %[t], %[lim_lo], " x "\n\t"          \
+    "ssub16 " x ", " x ", %[lim_hi]\n\t"         \
+    "usat16 %[t], #1, %[t]\n\t"                 \
+    "usat16 " x ", #1, " x "\n\t"               \
+    "add %[acc], %[acc], %[t]\n\t"              \
+    "add %[acc], %[acc], " x ", lsl #8\n\t"
 #define RADAVOID_TOPS4                                  \
-  "ldmia %[w]!, {%[a], %[b], %[c], %[d]}\n\t"          \
-  RADAVOID_TOPS1("%[a]") RADAVOID_TOPS1("%[b]") RADAVOID_TOPS1("%[c]") RADAVOID_TOPS1("%[d]")
-  // clang-format on
-  asm volatile("1:\n\t" RADAVOID_TOPS4 RADAVOID_TOPS4
-               "cmp %[w], %[end]\n\t"
-               "bne 1b\n\t"
-               : [w] "+r"(w), [lo_acc] "+r"(lo_acc), [hi_acc] "+r"(hi_acc), [a] "=&r"(a), [b] "=&r"(b), [c] "=&r"(c),
-                 [d] "=&r"(d), [t] "=&r"(t)
-               : [end] "r"(end), [lim_lo] "r"(lo_limit), [lim_hi] "r"(hi_limit)
-               : "cc", "memory");
+    "ldmia %[w]!, {%[a], %[b], %[c], %[d]}\n\t"        \
+    RADAVOID_TOPS1("%[a]") RADAVOID_TOPS1("%[b]") RADAVOID_TOPS1("%[c]") RADAVOID_TOPS1("%[d]")
+    // clang-format on
+    asm volatile("1:\n\t" RADAVOID_TOPS4 RADAVOID_TOPS4
+                 "cmp %[w], %[end]\n\t"
+                 "bne 1b\n\t"
+                 : [w] "+r"(w), [acc] "+r"(acc), [a] "=&r"(a), [b] "=&r"(b), [c] "=&r"(c), [d] "=&r"(d), [t] "=&r"(t)
+                 : [end] "r"(end), [lim_lo] "r"(lo_limit), [lim_hi] "r"(hi_limit)
+                 : "cc", "memory");
 #undef RADAVOID_TOPS4
 #undef RADAVOID_TOPS1
-  n_lo2 = lo_acc;
-  n_hi2 = hi_acc;
+    lo_sum += acc & 0x00FF00FFU;
+    hi_sum += (acc >> 8U) & 0x00FF00FFU;
+  }
+  n_lo2 += lo_sum;
+  n_hi2 += hi_sum;
 }
 #endif
 
@@ -243,12 +260,10 @@ template <bool kLo, bool kHi>
   // are when the first is): two words per load.
   const bool aligned = (reinterpret_cast<std::uintptr_t>(codes) & 3U) == 0U;
 #if RADAVOID_DSP_INTRINSICS
-  const bool words = aligned && lo_side && hi_side && n >= 16U && n % 16U == 0U;  // the usual saturated channel
+  const bool words = word_blocks(codes, n) && n <= 256U && lo_side && hi_side;  // the usual saturated channel
   if (words) {
-    const std::uint16_t* p = codes + static_cast<std::size_t>(ch) * n;
-    for (std::uint32_t c = 0; c < chirps; ++c, p += static_cast<std::size_t>(kNumAdcChannels) * n) {
-      count_tops_both_words(p, n, lo_limit, hi_limit, n_lo2, n_hi2);
-    }
+    count_tops_both_words(codes + static_cast<std::size_t>(ch) * n, n, chirps, kNumAdcChannels * n, lo_limit, hi_limit,
+                          n_lo2, n_hi2);
   }
 #else
   constexpr bool words = false;
@@ -334,17 +349,25 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   const std::uint32_t swing = config.flat_top_min_swing_codes;
   FrameChannels channels{};
   constexpr auto kRx = static_cast<std::uint32_t>(kNumRx);
+  const bool words = word_blocks(codes, n);
+  // Per RX, its I and Q blocks in a chirp (the swaps applied once).
+  std::uint32_t block_i[kNumRx];
+  std::uint32_t block_q[kNumRx];
+  for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+    const std::uint32_t phys_rx = config.rx_swap ? 1U - rx : rx;
+    block_i[rx] = (2U * phys_rx + (config.iq_swap ? 1U : 0U)) * n;
+    block_q[rx] = (2U * phys_rx + (config.iq_swap ? 0U : 1U)) * n;
+  }
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const std::uint16_t* chirp = codes + static_cast<std::size_t>(c) * n * kNumAdcChannels;
     // A chirp with Doppler weight 0 (the first of the periodic Hann and
     // Blackman windows) only needs its codes checked when no clutter mean is taken.
     const bool unused_chirp = tables.doppler_window[c] == 0 && config.clutter_removal == ClutterRemoval::kOff;
     for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
-      const std::uint32_t phys_rx = config.rx_swap ? 1U - rx : rx;
-      const std::uint16_t* pi = chirp + (2U * phys_rx + (config.iq_swap ? 1U : 0U)) * n;
-      const std::uint16_t* pq = chirp + (2U * phys_rx + (config.iq_swap ? 0U : 1U)) * n;
-      const BlockScan si = scan_block(pi, n);
-      const BlockScan sq = scan_block(pq, n);
+      const std::uint16_t* pi = chirp + block_i[rx];
+      const std::uint16_t* pq = chirp + block_q[rx];
+      const BlockScan si = scan_block(pi, n, words);
+      const BlockScan sq = scan_block(pq, n, words);
       ored |= si.max_code | sq.max_code;
       if (si.min_code == 0U || si.max_code >= 4095U) clipped += count_clipped(pi, n);
       if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
@@ -355,7 +378,7 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
       any |= dev;
       if (any >= swing) [[unlikely]]
-        add_blocks(channels, c * kRx + rx, 2U * phys_rx + (config.iq_swap ? 1U : 0U), si, sq);
+        add_blocks(channels, c * kRx + rx, block_i[rx] / n, si, sq);
       u32* dst = cube + static_cast<std::size_t>(rx) * dn + c;
       if (unused_chirp) {
         // Its Doppler weight is 0 and no clutter mean needs it: no transform
@@ -425,8 +448,8 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       const std::uint32_t rx = k % kRx;
       const std::uint32_t ch = 2U * (config.rx_swap ? 1U - rx : rx);
       const std::uint16_t* block = codes + (static_cast<std::size_t>(k / kRx) * kNumAdcChannels + ch) * n;
-      add_block(channels.ch[ch], scan_block(block, n));
-      add_block(channels.ch[ch + 1U], scan_block(block + n, n));
+      add_block(channels.ch[ch], scan_block(block, n, words));
+      add_block(channels.ch[ch + 1U], scan_block(block + n, n, words));
     }
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ++ch) {
       flat_top += count_flat_tops(config, codes, ch, channels.ch[ch]);
@@ -438,8 +461,8 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
   if (leakage_guard_on(config) && chirps > 0U) {
     const std::uint16_t* last = codes + static_cast<std::size_t>(chirps - 1U) * n * kNumAdcChannels;
     for (std::uint32_t ch = 0; ch < kNumAdcChannels; ch += 2U) {
-      const u32 mean_i = (scan_block(last + ch * n, n).sum + n / 2U) >> log2n;
-      const u32 mean_q = (scan_block(last + (ch + 1U) * n, n).sum + n / 2U) >> log2n;
+      const u32 mean_i = (scan_block(last + ch * n, n, words).sum + n / 2U) >> log2n;
+      const u32 mean_q = (scan_block(last + (ch + 1U) * n, n, words).sum + n / 2U) >> log2n;
       const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
       const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
       mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
