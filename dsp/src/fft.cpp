@@ -335,7 +335,9 @@ template <unsigned S, std::uint32_t N>
   const std::int32_t* const win = in.window;
   u32 acc = 0;
   const u32* t = tw;
-  for (std::uint32_t p = 0; p < Q; p += 2) {
+  // Fully unrolled up to 64 points (no counter, no test for p = 0 left; the
+  // larger sizes are not worth their code).
+  const auto pair = [&](std::uint32_t p) [[gnu::always_inline]] {
     // Butterfly p + 1's inputs wait in their own words (its outputs' places).
     u32 xa[4];
     for (std::uint32_t l = 0; l < 4U; ++l) {
@@ -378,6 +380,12 @@ template <unsigned S, std::uint32_t N>
     d[p + 1U + 3 * Q] = z3;
     acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
     t += 3;
+  };
+  if constexpr (Q <= 16U) {
+#pragma GCC unroll 8
+    for (std::uint32_t p = 0; p < Q; p += 2) pair(p);
+  } else {
+    for (std::uint32_t p = 0; p < Q; p += 2) pair(p);
   }
   return acc;
 }
