@@ -97,6 +97,40 @@ std::uint16_t g_codes[16 * 64 * 4];
 std::uint32_t g_samples[4096];
 float g_cells[2048];
 
+// The frame in g_codes through the detector as it is (word-aligned: the
+// target's LDM kernels for the code scan and the flat-top count) and one code
+// further on (odd-aligned: their portable forms): the same counts, detections
+// and power map, bit for bit.
+std::uint16_t g_shifted[16 * 64 * 4 + 1];
+float g_map[2048];
+bool same_at_odd_alignment(dsp::Detector& detector, std::uint16_t chirps, std::uint16_t n) {
+  const std::size_t count = static_cast<std::size_t>(chirps) * n * 4U;
+  static dsp::DetectionList a;
+  static dsp::DetectionList b;
+  if (detector.process({std::span<const std::uint16_t>(g_codes, count), chirps, n, 20, 0}, a) !=
+      dsp::DetectorStatus::kOk) {
+    return false;
+  }
+  const std::span<const float> map = detector.power_map();
+  if (map.size() > 2048U) return false;
+  std::copy(map.begin(), map.end(), g_map);
+  for (std::size_t i = 0; i < count; ++i) g_shifted[i + 1U] = g_codes[i];
+  if (detector.process({std::span<const std::uint16_t>(g_shifted + 1, count), chirps, n, 20, 0}, b) !=
+      dsp::DetectorStatus::kOk) {
+    return false;
+  }
+  bool same = a.count == b.count && a.saturated == b.saturated &&
+              a.stats.flat_top_samples == b.stats.flat_top_samples &&
+              a.stats.clipped_samples == b.stats.clipped_samples;
+  for (std::size_t i = 0; same && i < a.count; ++i) {
+    same = a.items[i].range_bin == b.items[i].range_bin && a.items[i].doppler_bin == b.items[i].doppler_bin &&
+           a.items[i].range_m == b.items[i].range_m && a.items[i].bearing_rad == b.items[i].bearing_rad;
+  }
+  const std::span<const float> map_b = detector.power_map();
+  for (std::size_t i = 0; same && i < map_b.size(); ++i) same = map_b[i] == g_map[i];
+  return same;
+}
+
 void detector_finds_target() {
   const dsp::DetectorConfig c{};
   const float range_m = 6.3F;
@@ -140,6 +174,7 @@ void detector_finds_target() {
   }
   QCHECK(found);
   QCHECK(out.frame_sequence == 7U);
+  QCHECK(same_at_odd_alignment(detector, 16, 64));
   // Bad input on the target too: a short frame is rejected and counted.
   QCHECK(detector.process({std::span<const std::uint16_t>(g_codes, 100), 16, 64, 8, 0}, out) ==
          dsp::DetectorStatus::kWrongFrameSize);
@@ -221,12 +256,18 @@ void detector_counts_flat_tops() {
   for (std::uint32_t i = 0; i < 16U * 64U * 4U; ++i) g_codes[i] = std::max<std::uint16_t>(g_codes[i], 1500U);
   QCHECK(detector.process({g_codes, 16, 64, 10, 0}, out) == dsp::DetectorStatus::kOk);
   QCHECK(out.stats.flat_top_samples > 0U && out.stats.flat_top_samples == flat_tops_by_definition(c, g_codes, 16, 64));
-  static std::uint16_t shifted[16 * 64 * 4 + 1];
-  for (std::uint32_t i = 0; i < 16U * 64U * 4U; ++i) shifted[i + 1U] = g_codes[i];
-  const std::uint32_t aligned_count = out.stats.flat_top_samples;
-  QCHECK(detector.process({std::span<const std::uint16_t>(shifted + 1, 16U * 64U * 4U), 16, 64, 11, 0}, out) ==
-         dsp::DetectorStatus::kOk);
-  QCHECK(out.stats.flat_top_samples == aligned_count);
+  QCHECK(same_at_odd_alignment(detector, 16, 64));
+  // The unclamped tone again (two-sided tops): the same on both paths.
+  for (std::uint32_t k = 0; k < 16; ++k) {
+    for (std::uint32_t ch = 0; ch < 4; ++ch) {
+      for (std::uint32_t n = 0; n < 64; ++n) {
+        const float ph = 2.0F * kPi * fb * static_cast<float>(n) / 213333.0F + (ch % 2U == 1U ? -0.5F * kPi : 0.0F);
+        g_codes[k * 256 + ch * 64 + n] =
+            static_cast<std::uint16_t>(std::lround(std::clamp(2048.0F + 2400.0F * std::cos(ph), 14.0F, 4050.0F)));
+      }
+    }
+  }
+  QCHECK(same_at_odd_alignment(detector, 16, 64));
 }
 
 }  // namespace
