@@ -274,6 +274,30 @@ inline u32 twiddle(u32 y, u32 w) noexcept {
   return simd::pack_q30(simd::smlsd(y, w, kHalf), simd::smladx(y, w, kHalf));
 }
 
+// A radix-4 butterfly's outputs to legs 0, Q, 2Q, 3Q of p (y0, y2, y1, y3:
+// bit-reversed order), their magnitude bits OR-ed into acc: without twiddles
+// (k = 0), or times the three twiddles at t (W^k, W^2k, W^3k).
+template <std::uint32_t Q>
+[[gnu::always_inline]] inline void untwiddled_outputs(u32* p, u32 y0, u32 y1, u32 y2, u32 y3, u32& acc) noexcept {
+  p[0] = y0;
+  p[Q] = y2;
+  p[2 * Q] = y1;
+  p[3 * Q] = y3;
+  acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
+}
+template <std::uint32_t Q>
+[[gnu::always_inline]] inline void twiddled_outputs(u32* p, u32 y0, u32 y1, u32 y2, u32 y3, const u32* t,
+                                                    u32& acc) noexcept {
+  const u32 z1 = twiddle(y2, t[1]);
+  const u32 z2 = twiddle(y1, t[0]);
+  const u32 z3 = twiddle(y3, t[2]);
+  p[0] = y0;
+  p[Q] = z1;
+  p[2 * Q] = z2;
+  p[3 * Q] = z3;
+  acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
+}
+
 // One twiddled radix-4 stage of sub-length L = 4Q over the whole buffer of N
 // words; returns the OR of magnitude bits of everything written. N and Q are
 // compile-time constants: the four legs of a butterfly are one pointer with
@@ -292,11 +316,7 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
       u32 y2 = 0;
       u32 y3 = 0;
       radix4_sums<S>(group[0], group[Q], group[2 * Q], group[3 * Q], y0, y1, y2, y3);
-      group[0] = y0;
-      group[Q] = y2;
-      group[2 * Q] = y1;
-      group[3 * Q] = y3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
+      untwiddled_outputs<Q>(group, y0, y1, y2, y3, acc);
     }
     const u32* t = tw + 3;
     u32* const end = group + Q;
@@ -306,15 +326,8 @@ template <unsigned S, std::uint32_t N, std::uint32_t Q>
       u32 y2 = 0;
       u32 y3 = 0;
       radix4_sums<S>(p[0], p[Q], p[2 * Q], p[3 * Q], y0, y1, y2, y3);
-      const u32 z1 = twiddle(y2, t[1]);
-      const u32 z2 = twiddle(y1, t[0]);
-      const u32 z3 = twiddle(y3, t[2]);
+      twiddled_outputs<Q>(p, y0, y1, y2, y3, t, acc);
       t += 3;
-      p[0] = y0;
-      p[Q] = z1;
-      p[2 * Q] = z2;
-      p[3 * Q] = z3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
     }
   }
   return acc;
@@ -353,32 +366,13 @@ template <unsigned S, std::uint32_t N>
     u32 y3 = 0;
     radix4_sums<S>(xa[0], xa[1], xa[2], xa[3], y0, y1, y2, y3);
     if (p == 0U) {
-      // k = 0: every twiddle is 1 (radix4_stage's first butterfly of a group).
-      d[0] = y0;
-      d[Q] = y2;
-      d[2 * Q] = y1;
-      d[3 * Q] = y3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(y1) | simd::magnitude_bits(y2) | simd::magnitude_bits(y3);
+      untwiddled_outputs<Q>(d, y0, y1, y2, y3, acc);  // k = 0: every twiddle is 1
     } else {
-      const u32 z1 = twiddle(y2, t[1]);
-      const u32 z2 = twiddle(y1, t[0]);
-      const u32 z3 = twiddle(y3, t[2]);
-      d[p] = y0;
-      d[p + Q] = z1;
-      d[p + 2 * Q] = z2;
-      d[p + 3 * Q] = z3;
-      acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
+      twiddled_outputs<Q>(d + p, y0, y1, y2, y3, t, acc);
     }
     t += 3;
     radix4_sums<S>(d[p + 1U], d[p + 1U + Q], d[p + 1U + 2 * Q], d[p + 1U + 3 * Q], y0, y1, y2, y3);
-    const u32 z1 = twiddle(y2, t[1]);
-    const u32 z2 = twiddle(y1, t[0]);
-    const u32 z3 = twiddle(y3, t[2]);
-    d[p + 1U] = y0;
-    d[p + 1U + Q] = z1;
-    d[p + 1U + 2 * Q] = z2;
-    d[p + 1U + 3 * Q] = z3;
-    acc |= simd::magnitude_bits(y0) | simd::magnitude_bits(z1) | simd::magnitude_bits(z2) | simd::magnitude_bits(z3);
+    twiddled_outputs<Q>(d + p + 1U, y0, y1, y2, y3, t, acc);
     t += 3;
   };
   if constexpr (Q <= 16U) {
