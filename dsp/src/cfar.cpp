@@ -109,6 +109,65 @@ void append_strongest(DetectionList& out, const Detection& d) noexcept {
   ++out.stats.detections_dropped;
 }
 
+// One comparator: x, y in ascending order.
+[[gnu::always_inline]] inline void order(std::uint32_t& x, std::uint32_t& y) noexcept {
+  const std::uint32_t lo = x < y ? x : y;
+  y = x < y ? y : x;
+  x = lo;
+}
+
+// Sorts 8 words ascending: the 19-comparator network (Knuth, TAOCP 5.3.4),
+// every input order the same work (written out: the words stay in registers).
+[[gnu::always_inline]] inline void sort8(std::uint32_t (&v)[8]) noexcept {
+  order(v[0], v[2]);
+  order(v[1], v[3]);
+  order(v[4], v[6]);
+  order(v[5], v[7]);
+  order(v[0], v[4]);
+  order(v[1], v[5]);
+  order(v[2], v[6]);
+  order(v[3], v[7]);
+  order(v[0], v[1]);
+  order(v[2], v[3]);
+  order(v[4], v[5]);
+  order(v[6], v[7]);
+  order(v[2], v[4]);
+  order(v[3], v[5]);
+  order(v[1], v[4]);
+  order(v[3], v[6]);
+  order(v[1], v[2]);
+  order(v[3], v[4]);
+  order(v[5], v[6]);
+}
+
+// The 8th smallest of a 16-cell row's bit patterns (row_scan's median for
+// doppler_fft_points = 16), the value std::nth_element would select: both
+// halves sorted, then the 8th smallest of their union is the smallest of
+// max(a[i - 1], b[7 - i]) over i = 0..8 (a[-1] = b[-1] = 0).
+[[gnu::always_inline]] inline std::uint32_t median16_bits(const float* row) noexcept {
+  std::uint32_t a[8];
+  std::uint32_t b[8];
+  for (std::uint32_t i = 0; i < 8U; ++i) {
+    a[i] = detail::bits_of(row + i);
+    b[i] = detail::bits_of(row + 8U + i);
+  }
+  sort8(a);
+  sort8(b);
+  std::uint32_t m = a[7] < b[7] ? a[7] : b[7];
+  const auto take = [&](std::uint32_t x, std::uint32_t y) {
+    const std::uint32_t larger = x > y ? x : y;
+    m = larger < m ? larger : m;
+  };
+  take(a[0], b[6]);
+  take(a[1], b[5]);
+  take(a[2], b[4]);
+  take(a[3], b[3]);
+  take(a[4], b[2]);
+  take(a[5], b[1]);
+  take(a[6], b[0]);
+  return m;
+}
+
 constexpr std::size_t kMaxRowCells =
     kMaxChirpsPerFrame > kMinDopplerFftPoints ? kMaxChirpsPerFrame : kMinDopplerFftPoints;
 static_assert(kMaxRowCells <= 64, "a row's cells are one 64-bit mask");
@@ -174,9 +233,15 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
   const std::uint32_t rank = dn / 2U - 1U;  // 0-based: the (dn/2)-th smallest
   for (std::uint32_t b = first; b <= last; ++b) {
     const float* row = map.data() + static_cast<std::size_t>(b) * dn;
-    for (std::uint32_t m = 0; m < dn; ++m) work[m] = detail::bits_of(row + m);
-    std::nth_element(work, work + rank, work + dn);
-    const float med = std::bit_cast<float>(work[rank]);
+    std::uint32_t med_bits = 0;
+    if (dn == 16U) {
+      med_bits = median16_bits(row);  // the same cell, at a cost that does not depend on the data
+    } else {
+      for (std::uint32_t m = 0; m < dn; ++m) work[m] = detail::bits_of(row + m);
+      std::nth_element(work, work + rank, work + dn);
+      med_bits = work[rank];
+    }
+    const float med = std::bit_cast<float>(med_bits);
     median[b] = med;
     const float t = threshold.alpha * med;
     limit[b] = detail::bits_of(&t);
@@ -201,7 +266,8 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
   const std::uint32_t plateau_first = geom.first_bin < 2U ? 2U - geom.first_bin : 0U;
   std::uint32_t run = 0;
   bool extents = false;
-  bool any_plateau = false;
+  std::uint32_t plateau_lo = last + 1U;  // the rows holding plateau cells: plateau_lo..plateau_hi
+  std::uint32_t plateau_hi = first;
   for (std::uint32_t b = first; b <= last; ++b) {
     const float* row = map.data() + static_cast<std::size_t>(b) * dn;
     const float* below = row - dn;
@@ -275,33 +341,44 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
     }
     ridge[b] = ridge_b;
     plateau[b] = plateau_b;
-    any_plateau = any_plateau || plateau_b != 0U;
+    if (plateau_b != 0U) {
+      plateau_lo = std::min(plateau_lo, b);
+      plateau_hi = b;
+    }
     // Extents need a run of rows with ridge cells at least min_rows long.
     run = ridge_b != 0U ? run + 1U : 0U;
     extents = extents || run >= min_rows;
   }
-  if (!extents || !any_plateau) return;
+  if (!extents || plateau_lo > plateau_hi) return;
   // Extended reflectors: ridges of at least min_rows rows, each row's cell
-  // within one Doppler bin (circular) of the previous row's.
+  // within one Doppler bin (circular) of the previous row's. A cell lies on
+  // such a ridge when min_rows consecutive rows of one include it, all within
+  // min_rows - 1 rows of it: only the rows lo..hi around the plateau cells
+  // are needed (the same cells as over the whole map).
+  const std::uint32_t lo = plateau_lo - first >= min_rows - 1U ? plateau_lo - (min_rows - 1U) : first;
+  const std::uint32_t hi = std::min(last, plateau_hi + (min_rows - 1U));
   auto widen = [&](std::uint64_t x) {
     const std::uint64_t up = ((x << 1U) | (x >> (dn - 1U))) & full;
     const std::uint64_t down = (x >> 1U) | ((x & 1U) << (dn - 1U));
     return x | up | down;
   };
-  // start[b]: cells starting a ridge of >= k rows upwards (k = 1 .. min_rows).
+  // start[b]: cells starting a ridge of >= k rows upwards (k = 1 .. min_rows;
+  // k = 1: ridge[b] itself, read in place).
   std::uint64_t start[kMaxDetectorRangeBins];
-  for (std::uint32_t b = first; b <= last; ++b) start[b] = ridge[b];
+  const std::uint64_t* starts = ridge;
   for (std::uint32_t k = 1; k < min_rows; ++k) {
-    for (std::uint32_t b = first; b <= last; ++b) start[b] = ridge[b] & widen(b < last ? start[b + 1U] : 0U);
+    // Rows in ascending order: start[b + 1] is still the previous k's.
+    for (std::uint32_t b = lo; b <= hi; ++b) start[b] = ridge[b] & widen(b < hi ? starts[b + 1U] : 0U);
+    starts = start;
   }
   // on[b]: the cells of those ridges.
-  std::uint64_t* on = start;  // rewritten in place, row by row
+  std::uint64_t on[kMaxDetectorRangeBins];
   std::uint64_t previous = 0;
-  for (std::uint32_t b = first; b <= last; ++b) {
-    previous = start[b] | (ridge[b] & widen(previous));
+  for (std::uint32_t b = lo; b <= hi; ++b) {
+    previous = starts[b] | (ridge[b] & widen(previous));
     on[b] = previous;
   }
-  for (std::uint32_t b = first; b <= last; ++b) {
+  for (std::uint32_t b = plateau_lo; b <= plateau_hi; ++b) {
     std::uint64_t extra = on[b] & plateau[b];
     const float* row = map.data() + static_cast<std::size_t>(b) * dn;
     while (extra != 0U) {

@@ -212,4 +212,50 @@ TEST(CfarScan, BeyondCapacityTheStrongestAreKeptAndTheRestCounted) {
   EXPECT_EQ(kept, std::vector<float>(strengths.begin(), strengths.begin() + kMaxDetections));
 }
 
+// The row scan's noise per row is the median of the row's cells, the
+// (n/2)-th smallest (cfar.hpp): checked through each row's peak SNR against
+// std::sort here, on rows of small integer noise (many ties) whose peak sits
+// anywhere in the row, for 16 cells (the sorting network) and 32
+// (std::nth_element).
+TEST(CfarScan, TheRowScansNoiseIsEachRowsMedian) {
+  for (const std::uint32_t chirps : {16U, 32U}) {
+    DetectorConfig c{};
+    c.cfar_kind = CfarKind::kDopplerRow;
+    c.chirps_per_frame = static_cast<std::uint16_t>(chirps);
+    ASSERT_EQ(validate(c), DetectorStatus::kOk);
+    const DetectorGeometry g = geometry(c);
+    const std::uint32_t dn = g.doppler_fft_points;
+    ASSERT_EQ(dn, chirps);
+    const float alpha = cfar_alpha(CfarKind::kOrderedStatistic, dn - 1U, dn / 2U, c.cfar_pfa);
+    ASSERT_GT(alpha, 5.0F);  // no noise cell (at most 5 x the median) passes
+    const float ratio = sidelobe_ratio(c.doppler_window, c.chebyshev_sidelobe_db);
+    const CfarThreshold t{alpha, 1U, 1U, g.range_bins - 2U, ratio, ratio};
+    std::mt19937 rng(chirps);
+    std::uniform_int_distribution<int> level(1, 5);
+    std::uniform_int_distribution<std::uint32_t> column(1, dn / 2U - 2U);
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<float> map(g.range_bins * dn);
+      for (auto& v : map) v = static_cast<float>(level(rng));
+      // One peak per row, inside alternate halves of the row: no two within a
+      // cell of each other (Doppler is circular), none in another's sidelobe mask.
+      std::vector<std::uint32_t> peak(g.range_bins);
+      for (std::uint32_t b = 0; b < g.range_bins; ++b) {
+        peak[b] = column(rng) + (b % 2U) * (dn / 2U);
+        map[b * dn + peak[b]] = 1000.0F;
+      }
+      DetectionList out;
+      cfar_scan(c, g, t, map, out);
+      ASSERT_EQ(out.count, t.cut_last - t.cut_first + 1U) << "trial " << trial;
+      for (std::size_t i = 0; i < out.count; ++i) {
+        const std::uint32_t b = out.items[i].range_bin - g.first_bin;
+        EXPECT_EQ(out.items[i].doppler_bin, peak[b]);
+        std::vector<float> row(map.begin() + b * dn, map.begin() + (b + 1U) * dn);
+        std::sort(row.begin(), row.end());
+        const double noise = static_cast<double>(row[dn / 2U - 1U]) / static_cast<double>(kGamma2MedianOverMean);
+        EXPECT_NEAR(out.items[i].snr_db, 10.0 * std::log10(1000.0 / noise), 1e-4) << "row " << b;
+      }
+    }
+  }
+}
+
 }  // namespace
