@@ -462,6 +462,38 @@ TEST(Tracker, APeakNextToAnExtentCellStartsATrackUnlessItsCellHoldsTwoBearings) 
   }
 }
 
+TEST(Tracker, AnAmbiguousHitMovesAStaticTrackOutsideTheBeamInRangeNotInBearing) {
+  // A pole 2 m away at -45 deg (outside the antenna's beam, as a pole the
+  // vehicle passes), tracked for 1 s. Then 5 frames of hits at its range but
+  // at -30 deg: marked bearing_ambiguous (a cell holding it and a neighbour
+  // at the same range) they leave the track's bearing within 3.5 deg (2.2);
+  // unmarked they pull it more than 10 deg towards -30 (13.4).
+  for (const bool ambiguous : {false, true}) {
+    Tracker tr = make();
+    TrackList out;
+    const EgoMotion ego{0.0F, 0.0F, 0.0F, true};
+    const float pole = -0.785398F;
+    const float hit = -0.523599F;
+    std::uint64_t t = 1'000'000U;
+    for (int f = 0; f < 20; ++f, t += 50'000U)
+      ASSERT_EQ(tr.process(one(t, 2.0F, pole, 0.0F), ego, out), TrackerStatus::kOk);
+    ASSERT_EQ(out.count, 1);
+    for (int f = 0; f < 5; ++f, t += 50'000U) {
+      dsp::DetectionList l = one(t, 2.1F, hit, 0.0F);
+      l.items[0].bearing_ambiguous = ambiguous;
+      ASSERT_EQ(tr.process(l, ego, out), TrackerStatus::kOk);
+    }
+    ASSERT_EQ(out.count, 1);
+    const float bearing = std::atan2(out.items[0].y_m, out.items[0].x_m);
+    EXPECT_NEAR(std::hypot(out.items[0].x_m, out.items[0].y_m), 2.1F, 0.08F);  // the range is taken
+    if (ambiguous) {
+      EXPECT_LT(std::fabs(bearing - pole), 0.061F) << bearing - pole;
+    } else {
+      EXPECT_GT(bearing - pole, 0.175F) << bearing - pole;
+    }
+  }
+}
+
 TEST(Tracker, OnlyDetectionsAtOrAboveTheBirthSnrStartTracksWeakerOnesStillFeedThem) {
   TrackerConfig c;
   c.birth_min_snr_db = 25.0F;

@@ -1,6 +1,7 @@
 #include "tracking/tracker.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -20,6 +21,15 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kMoverSigmasSq = 1.5F * 1.5F;
 /// Consecutive missed frames a mover's track outside the view survives.
 constexpr std::uint32_t kWideViewMaxMisses = 1U;
+/// A static track predicted more than kBeamHalfRad off the nose (outside the
+/// antenna's beam, about +-32 degrees) updated by a hit marked
+/// bearing_ambiguous takes its range and radial velocity, not its bearing
+/// (bearing sigma at least kAmbiguousBearingSigmaRad, about half the view):
+/// such a hit's cell holds two reflectors at one range, its bearing jumps
+/// between them, and it pulled a pole's track leaving the beam onto its
+/// neighbour, leaving the pole with no obstacle (docs/method.md, section 7).
+constexpr float kBeamHalfRad = 0.56F;
+constexpr float kAmbiguousBearingSigmaRad = 0.5F;
 
 void bump(std::uint32_t& counter) noexcept {
   if (counter != std::numeric_limits<std::uint32_t>::max()) ++counter;
@@ -353,7 +363,11 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       const auto j = static_cast<std::uint8_t>(col);
       StateVector<N> x = s.x.template head<N>();
       StateMatrix<N> P = s.P.template topLeftCorner<N, N>();
-      if (update_state<N>(x, P, innovation(z[j], z_hat[i]), H[i], pair_noise(R[j], scale[j], z_hat[i](1)))) {
+      MeasurementMatrix Rj = pair_noise(R[j], scale[j], z_hat[i](1));
+      if (dets_[j].bearing_ambiguous && s.mover_hits == 0U && std::fabs(z_hat[i](1)) > kBeamHalfRad) {
+        Rj(1, 1) = std::max(Rj(1, 1), kAmbiguousBearingSigmaRad * kAmbiguousBearingSigmaRad);
+      }
+      if (update_state<N>(x, P, innovation(z[j], z_hat[i]), H[i], Rj)) {
         s.x.template head<N>() = x;
         s.P.template topLeftCorner<N, N>() = P;
         s.noise_scale = scale[j];
