@@ -372,6 +372,7 @@ PlannerStatus Planner::process(const tracking::TrackList& tracks, Vec2 own_veloc
   directions_known_ = false;
   near_obstacle_ = false;
   guide_enabled_ = false;
+  blind_count_ = 0;
   return run(own_velocity_mps, desired_velocity_mps, dt_s, tracks.timestamp_us, out);
 }
 
@@ -455,6 +456,7 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     observed_age_s_[k] = world.observed_age_s[k];
     free_range_m_[k] = world.free_range_m[k];
     free_age_s_[k] = world.free_age_s[k];
+    blind_m_[k] = world.blind_m[k];
   }
   // Near-range evidence (a clipped or saturated frame) that an obstacle the
   // view holds explains (its surface within kNearExplained_m of the near
@@ -573,6 +575,48 @@ Vec2 Planner::limit_unobserved(Vec2 v) const noexcept {
   return (config_.unobserved_speed_mps / s) * v;
 }
 
+void Planner::prepare_blind() noexcept {
+  // A sector binds when the speed that still stops within the rest of the
+  // blind distance (at half max_accel_mps2, as the seen-empty speed) is below
+  // this step's speed limit; nothing binds without the world's directions.
+  blind_count_ = 0;
+  if (!directions_known_ || !(config_.blind_travel_m > 0.0F) || config_.mode != PlannerMode::kVelocityObstacle) return;
+  // Only the sectors abeam and behind (more than 90 degrees off the nose):
+  // flying forward, what lies ahead to the side was in view from farther
+  // back (a sector at 75 degrees gains a quarter of the distance flown
+  // straight ahead, which would end with every velocity with a forward part
+  // cut); flying sideways or backward, nothing there was.
+  constexpr float kTwoPi = 2.0F * kPi;
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const float room_m = config_.blind_travel_m - blind_m_[k];
+    const float allowed_mps = room_m > 0.0F ? std::sqrt(config_.max_accel_mps2 * room_m) : 0.0F;
+    if (!(allowed_mps < speed_limit_mps_)) continue;
+    float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors)) - heading_rad_;
+    if (a > kPi) a -= kTwoPi;
+    if (a < -kPi) a += kTwoPi;
+    if (std::fabs(a) < 0.5F * kPi) continue;
+    float sin_a = 0.0F;
+    float cos_a = 1.0F;
+    repeatable::sincosf(a, sin_a, cos_a);
+    blind_dir_[blind_count_] = {cos_a, sin_a};
+    blind_allowed_mps_[blind_count_] = allowed_mps;
+    ++blind_count_;
+  }
+}
+
+Vec2 Planner::limit_blind(Vec2 v) const noexcept {
+  // The component along each binding sector's direction cut to its allowed
+  // speed; a second pass for what cutting one sector gave its neighbours
+  // (the cuts only remove speed toward binding sectors: hovering always passes).
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::uint8_t i = 0; i < blind_count_; ++i) {
+      const float c = dot(v, blind_dir_[i]);
+      if (c > blind_allowed_mps_[i]) v = v - (c - blind_allowed_mps_[i]) * blind_dir_[i];
+    }
+  }
+  return v;
+}
+
 Vec2 Planner::limit_near(Vec2 v) const noexcept {
   // Something strong close ahead (a clipped frame): no forward speed.
   if (near_obstacle_ && v.x > 0.0F) v.x = 0.0F;
@@ -585,7 +629,8 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   dt_s_ = dt_s;
   dv_max_mps_ = config_.max_accel_mps2 * dt_s;
   ccd_left_ = static_cast<std::uint32_t>(kMaxCcdChecksPerStep);
-  Vec2 desired = limit_near(limit_unobserved(clamp_speed(desired_velocity_mps)));
+  prepare_blind();
+  Vec2 desired = limit_blind(limit_near(limit_unobserved(clamp_speed(desired_velocity_mps))));
   if (config_.mode == PlannerMode::kSidestep) {
     plan_sidestep(desired, dt_s, out);
   } else {
@@ -929,6 +974,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
   bool guided = false;
   Vec2 desired = gap_guide(desired_in, guided);
   if (!guided) desired = guide(desired_in, guided);
+  desired = limit_blind(desired);
   bool active[kMaxPlannerObstacles] = {};
   Vec2 target = desired;
   const Evaluation ev_desired = evaluate(desired);
@@ -940,7 +986,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     Vec2 cand[kMaxAvoidanceCandidates];
     std::size_t n = 0;
     const auto add = [&](Vec2 v) {
-      if (n < kMaxAvoidanceCandidates) cand[n++] = limit_near(limit_unobserved(clamp_speed(v)));
+      if (n < kMaxAvoidanceCandidates) cand[n++] = limit_blind(limit_near(limit_unobserved(clamp_speed(v))));
     };
     add({0.0F, 0.0F});  // braking to a hover
     add(own_);

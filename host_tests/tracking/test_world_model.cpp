@@ -759,3 +759,103 @@ TEST(WorldModel, AReturnOfAmbiguousBearingCapsEverySectorLookedThrough) {
 
 }  // namespace
 }  // namespace radavoid::tracking
+
+namespace radavoid::tracking {
+namespace {
+
+// (collide, issue 17) Blind travel: each world sector's blind_m is the
+// distance flown toward its centre direction since it was last in view. The
+// reference: the displacement written here (2 s at 0.5 m/s to the left, 1 m
+// along world y) times the cosine between y and each sector's centre.
+TEST(WorldModel, TheBlindTravelOfASectorIsTheDistanceFlownTowardItSinceItWasInView) {
+  WorldModel w;
+  ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+  WorldView v{};
+  for (int f = 0; f < 40; ++f) {
+    WorldInput in;
+    in.ego = {0.0F, 0.5F, 0.0F, true, 0.05F};
+    in.dt_s = 0.05F;
+    ASSERT_EQ(w.process(TrackList{}, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+  }
+  const double width = 2.0 * kPiD / static_cast<double>(kWorldSectors);
+  const std::size_t left = 9;     // 90..100 degrees: abeam left, never in view
+  const std::size_t right = 27;   // 270..280 degrees: abeam right
+  const std::size_t behind = 18;  // 180..190 degrees
+  EXPECT_NEAR(v.blind_m[left], 1.0 * std::sin((static_cast<double>(left) + 0.5) * width), 2e-3);
+  EXPECT_NEAR(v.blind_m[right], 1.0 * std::sin((static_cast<double>(right) + 0.5) * width), 2e-3);
+  EXPECT_NEAR(v.blind_m[behind], 1.0 * std::sin((static_cast<double>(behind) + 0.5) * width), 2e-3);
+  EXPECT_EQ(v.blind_m[0], 0.0F) << "in view: nothing blind";
+  // Refused frames observe nothing: flying on, the sector ahead goes blind too.
+  for (int f = 0; f < 10; ++f) {
+    WorldInput in;
+    in.ego = {0.4F, 0.0F, 0.0F, true, 0.05F};
+    in.dt_s = 0.05F;
+    in.frame_accepted = false;
+    ASSERT_EQ(w.process(TrackList{}, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+  }
+  EXPECT_NEAR(v.blind_m[0], 0.2 * std::cos(0.5 * width), 2e-3);
+  // Turning left by 90 degrees with the radar looking: the left sector comes into view.
+  for (int f = 0; f < 10; ++f) {
+    WorldInput in;
+    in.ego = {0.0F, 0.0F, static_cast<float>(kPiD), true, 0.05F};
+    in.dt_s = 0.05F;
+    ASSERT_EQ(w.process(TrackList{}, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+  }
+  EXPECT_EQ(v.blind_m[left], 0.0F);
+}
+
+// A static pole's track that slides off it (a wall's end seen past its last
+// specular point: the track follows another return away at 0.8 m/s): with
+// world.keep_anchor_m the pole's position stays an obstacle (an occupancy
+// point within 10 cm of the true position written here: the static mean
+// takes in the slid track's first positions, those inside the static gate);
+// without, nothing is left there.
+TEST(WorldModel, AStaticObjectDecidedMovingLeavesItsPositionAsAPointWhenClose) {
+  const float pole_x = 1.0F;
+  const float pole_y = 0.3F;
+  for (const float keep : {1.5F, 0.0F}) {
+    WorldModel w;
+    WorldModelConfig c;
+    c.keep_anchor_m = keep;
+    ASSERT_EQ(w.init(c), WorldModelStatus::kOk);
+    WorldView v{};
+    TrackList tl{};
+    tl.count = 1;
+    Track& t = tl.items[0];
+    t.id = 5;
+    t.state = TrackState::kConfirmed;
+    t.pos_cov_m2[0][0] = t.pos_cov_m2[1][1] = 0.0025F;
+    t.vel_cov_m2ps2[0][0] = t.vel_cov_m2ps2[1][1] = 0.01F;
+    t.abs_velocity_valid = true;
+    bool was_static = false;
+    for (int f = 0; f < 80; ++f) {
+      const bool moving = f >= 40;
+      t.x_m = pole_x;
+      t.y_m = pole_y + (moving ? 0.04F * static_cast<float>(f - 39) : 0.0F);
+      t.vy_abs_mps = moving ? 0.8F : 0.0F;
+      WorldInput in;
+      in.ego.valid = true;
+      in.dt_s = 0.05F;
+      ASSERT_EQ(w.process(tl, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+      if (f == 39) was_static = w.object(0).is_static || w.object(1).is_static;
+    }
+    ASSERT_TRUE(was_static) << "the pole was never decided static";
+    double nearest_point = 1e9;
+    bool object_moving = false;
+    for (std::uint8_t i = 0; i < v.count; ++i) {
+      const WorldObstacle& o = v.items[i];
+      if (o.kind == WorldObstacleKind::kPoint) nearest_point = std::fmin(nearest_point, dist(o, pole_x, pole_y));
+      if (o.kind == WorldObstacleKind::kObject) object_moving = object_moving || !o.is_static;
+    }
+    EXPECT_TRUE(object_moving) << "the slid track is a mover";
+    if (keep > 0.0F) {
+      EXPECT_LT(nearest_point, 0.1) << "the pole's position was let go";
+      EXPECT_EQ(w.counters().anchors_kept, 1U);
+    } else {
+      EXPECT_GT(nearest_point, 0.3) << "a point without the key";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace radavoid::tracking

@@ -110,6 +110,10 @@ WorldModelStatus WorldModel::init(const WorldModelConfig& c) noexcept {
                   keys::first_out_of_range(kWorldModelLimits, c) == nullptr && c.min_range_m < c.max_range_m;
   if (!ok) return WorldModelStatus::kInvalidConfig;
   config_ = c;
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
+    repeatable::sincosf(a, sector_uy_[k], sector_ux_[k]);
+  }
   counters_ = {};
   reset();
   initialised_ = true;
@@ -129,6 +133,8 @@ void WorldModel::reset() noexcept {
   for (auto& t : observed_s_) t = -1e9F;
   for (auto& f : free_m_) f = 0.0F;
   for (auto& t : free_s_) t = -1e9F;
+  for (auto& b : blind_m_) b = 0.0F;
+  step_wx_m_ = step_wy_m_ = 0.0F;
 }
 
 void WorldModel::to_world(float bx, float by, float& wx, float& wy) const noexcept {
@@ -176,8 +182,10 @@ void WorldModel::dead_reckon(const WorldInput& in) noexcept {
   float s_mid = 0.0F;
   float c_mid = 1.0F;
   repeatable::sincosf(wrap_2pi(psi_ + 0.5F * dpsi), s_mid, c_mid);
-  px_ += (c_mid * vx - s_mid * vy) * dt;
-  py_ += (s_mid * vx + c_mid * vy) * dt;
+  step_wx_m_ = (c_mid * vx - s_mid * vy) * dt;
+  step_wy_m_ = (s_mid * vx + c_mid * vy) * dt;
+  px_ += step_wx_m_;
+  py_ += step_wy_m_;
   psi_ = wrap_2pi(psi_ + dpsi);
   repeatable::sincosf(psi_, sin_psi_, cos_psi_);
   const float step_m = std::sqrt(vx * vx + vy * vy) * dt;
@@ -348,6 +356,12 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
       if (obj->static_llr > config_.static_llr_threshold) obj->is_static = true;
       if (obj->static_llr < 0.0F) obj->is_static = false;
       if (obj->is_static && !was_static) ++counters_.static_decisions;
+      if (was_static && !obj->is_static && !obj->is_surface) {
+        const float ax = obj->anchor_x_m - px_;
+        const float ay = obj->anchor_y_m - py_;
+        if (ax * ax + ay * ay < config_.keep_anchor_m * config_.keep_anchor_m)
+          keep_point(obj->anchor_x_m, obj->anchor_y_m);
+      }
     }
     obj->x_m = wx;
     obj->y_m = wy;
@@ -850,6 +864,27 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
 }
 
+void WorldModel::keep_point(float wx, float wy) noexcept {
+  Sector& s = sectors_[sector_of(wx, wy)];
+  if (s.used) {
+    const float dn = (wx - px_) * (wx - px_) + (wy - py_) * (wy - py_);
+    const float dm = (s.x_m - px_) * (s.x_m - px_) + (s.y_m - py_) * (s.y_m - py_);
+    if (dm <= dn && s.hits >= config_.occupancy_min_hits) return;  // a nearer confirmed point: the planner's nearest
+  }
+  s = {wx, wy, t_s_, 0.0F, 0.0F, config_.occupancy_min_hits, true};
+  ++counters_.anchors_kept;
+}
+
+void WorldModel::update_blind(const WorldInput& in) noexcept {
+  // Every sector gains this frame's displacement along its centre direction;
+  // one in view this frame (as observed_age_s counts it) starts again from 0.
+  // A refused frame observed nothing.
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    blind_m_[k] += step_wx_m_ * sector_ux_[k] + step_wy_m_ * sector_uy_[k];
+    if (in.frame_accepted && observed_s_[k] == t_s_) blind_m_[k] = 0.0F;
+  }
+}
+
 void WorldModel::update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept {
   // What every sector held before this frame's look: shrunk by the distance
   // flown (seen from elsewhere, the free range along a direction is at
@@ -929,6 +964,7 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     out.observed_age_s[k] = t_s_ - observed_s_[k];
     out.free_range_m[k] = free_m_[k];
     out.free_age_s[k] = t_s_ - free_s_[k];
+    out.blind_m[k] = blind_m_[k];
   }
   out.near_obstacle = near_s_ >= 0.0F && t_s_ - near_s_ <= config_.near_hold_s;
   out.near_range_m = near_range_m_;
@@ -1037,6 +1073,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     }
   }
   update_occupancy(detections, in);
+  update_blind(in);
   update_surface_ends(detections, in);
   fill_surfaces();
   update_free(detections, in);

@@ -115,6 +115,13 @@ struct PlannerConfig {
   /// allows unobserved_speed_mps only (the vehicle slows to look first).
   bool seen_empty_speed = false;
   float seen_empty_age_s = 3.0F;  ///< [avoid_seen_empty_age_s]
+  /// [avoid_blind_travel_m] world path (part `collide`): no velocity toward a
+  /// direction (world sector) faster than stops (at half max_accel_mps2)
+  /// within this distance of where the vehicle was when that direction was
+  /// last in the radar's view (the world model's blind_m): the vehicle never
+  /// flies farther than this into what it has not looked at (a wall beside it,
+  /// parallel to its path, returns only square on, outside the view). 0: off.
+  float blind_travel_m = 0.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -229,6 +236,10 @@ class Planner {
                                   VelocityCommand& out) noexcept;
   [[nodiscard]] Vec2 limit_unobserved(Vec2 v) const noexcept;
   [[nodiscard]] Vec2 limit_near(Vec2 v) const noexcept;
+  /// Blind travel (avoid_blind_travel_m): the sectors that bind this step, from blind_m_.
+  void prepare_blind() noexcept;
+  /// v with its component toward each binding sector cut to what stops within the rest of the distance.
+  [[nodiscard]] Vec2 limit_blind(Vec2 v) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
   /// The world sector the body direction v points into.
   [[nodiscard]] std::size_t sector_toward(Vec2 v) const noexcept;
@@ -283,6 +294,10 @@ class Planner {
   float observed_age_s_[kWorldSectors]{};
   float free_range_m_[kWorldSectors]{};  ///< the view's seen-empty record
   float free_age_s_[kWorldSectors]{};
+  float blind_m_[kWorldSectors]{};            ///< the view's blind travel (WorldView::blind_m)
+  Vec2 blind_dir_[kWorldSectors]{};           ///< this step's binding sectors: their direction, body frame
+  float blind_allowed_mps_[kWorldSectors]{};  ///< ... and the largest speed along it
+  std::uint8_t blind_count_ = 0;
 };
 
 }  // namespace radavoid::avoidance

@@ -55,6 +55,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                    "no speed toward a direction faster than stops within its seen-empty range"),
     keys::float_key("avoid_seen_empty_age_s", &PlannerConfig::seen_empty_age_s, 0.0F, true, 60.0F, false,
                     "a seen-empty record older than this counts as not seen, s"),
+    keys::float_key("avoid_blind_travel_m", &PlannerConfig::blind_travel_m, 0.0F, false, 20.0F, false,
+                    "farthest the vehicle flies toward a direction since it was last in view, m; 0: off"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

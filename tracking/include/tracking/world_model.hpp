@@ -87,6 +87,12 @@ struct WorldModelConfig {
   float surface_extend_m = 1.0F;
   /// [world.surface_lead_m] ... at the end the vehicle's foot is nearer (the one it slides toward), at most this.
   float surface_lead_m = 0.1F;
+  /// [world.keep_anchor_m] (part `collide`) a static object decided moving again
+  /// (its track slid off: a wall's end seen past its last specular point, a
+  /// track taken over by another return) leaves its static position in the
+  /// occupancy as a confirmed point when it is within this range of the
+  /// vehicle: what was there is not known to be gone. 0: off.
+  float keep_anchor_m = 0.0F;
 };
 
 enum class [[nodiscard]] WorldModelStatus : std::uint8_t{
@@ -142,6 +148,12 @@ struct WorldView {
   /// vehicle (shrunk since by the distance flown; 0: never seen empty).
   float free_range_m[kWorldSectors]{};
   float free_age_s[kWorldSectors]{};
+  /// Blind travel: how far the vehicle has flown toward each world-aligned
+  /// sector's centre direction (as observed_age_s) since that sector was last
+  /// in the radar's view, m (the displacement's component along it; negative:
+  /// away). 0 while in view. What lies there was never looked at from here:
+  /// a wall beside the vehicle, parallel to its path, is seen only square on.
+  float blind_m[kWorldSectors]{};
   std::uint64_t timestamp_us = 0;
 };
 
@@ -157,6 +169,7 @@ struct WorldModelCounters {
   std::uint32_t surface_decisions = 0;     ///< an object decided a surface's specular point
   std::uint32_t occupancy_points = 0;      ///< returns put into a sector
   std::uint32_t near_frames = 0;           ///< frames with near-range evidence
+  std::uint32_t anchors_kept = 0;          ///< static positions kept as points (keep_anchor_m)
 };
 
 class WorldModel {
@@ -263,6 +276,10 @@ class WorldModel {
   void update_surface_ends(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   /// A surface's specular return is expected this frame: the vehicle's foot on its extent, in view and range.
   [[nodiscard]] bool surface_expected(const Object& o) const noexcept;
+  /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
+  void keep_point(float wx_m, float wy_m) noexcept;
+  /// The blind travel of this frame (after the view's directions are marked observed).
+  void update_blind(const WorldInput& in) noexcept;
   /// The seen-empty record of this frame (after the occupancy and surfaces).
   void update_free(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   void write_view(WorldView& out) const noexcept;
@@ -293,6 +310,11 @@ class WorldModel {
   float free_m_[kWorldSectors]{};  ///< seen empty to this range from the vehicle
   float free_s_[kWorldSectors]{};  ///< model time of the look that set it
   float step_m_ = 0.0F;            ///< distance flown this frame
+  float step_wx_m_ = 0.0F;         ///< this frame's displacement, world frame
+  float step_wy_m_ = 0.0F;
+  float blind_m_[kWorldSectors]{};    ///< WorldView::blind_m
+  float sector_ux_[kWorldSectors]{};  ///< each sector's centre direction, world frame (init)
+  float sector_uy_[kWorldSectors]{};
 };
 
 }  // namespace radavoid::tracking

@@ -52,6 +52,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "ends seen, m"),
     keys::float_key("world.surface_lead_m", &WorldModelConfig::surface_lead_m, 0.0F, false, 10.0F, false,
                     "... at the end the vehicle's foot is nearer, at most this, m"),
+    keys::float_key("world.keep_anchor_m", &WorldModelConfig::keep_anchor_m, 0.0F, false, 20.0F, false,
+                    "a static object decided moving again this close leaves its position as an occupancy point, m; "
+                    "0: off"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by

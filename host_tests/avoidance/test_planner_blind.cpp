@@ -1,0 +1,137 @@
+// Blind travel (avoid_blind_travel_m, part `collide` of issue 17): the
+// planner never flies the vehicle farther than the configured distance into
+// a direction (abeam or behind) the radar has not had in view, and brakes
+// to a stop rather than go on. References: the distance and the stopping
+// speed written here (v^2 = 2 (a / 2) d, the half acceleration the planner
+// keeps for stopping), not the planner's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "avoidance/planner.hpp"
+#include "tracking/world_model.hpp"
+
+namespace radavoid::avoidance {
+namespace {
+
+Planner make(const PlannerConfig& c) {
+  Planner p;
+  EXPECT_EQ(p.init(c), PlannerStatus::kOk);
+  return p;
+}
+
+// A view with every direction observed long ago except ahead, nothing in it,
+// and `blind` metres of blind travel toward world sector `k`.
+tracking::WorldView blind_view(std::size_t k, float blind) {
+  tracking::WorldView v{};
+  v.directions_known = true;
+  for (std::size_t j = 0; j < kWorldSectors; ++j) v.observed_age_s[j] = 100.0F;
+  v.observed_age_s[0] = v.observed_age_s[kWorldSectors - 1U] = 0.0F;
+  v.blind_m[k] = blind;
+  return v;
+}
+
+TEST(PlannerBlind, TheSpeedTowardABlindSectorStopsWithinTheRestOfTheDistance) {
+  PlannerConfig c;
+  c.blind_travel_m = 1.0F;
+  c.unobserved_speed_mps = 1.0F;  // the unobserved cap out of the way
+  const std::size_t left = 9;     // world 90..100 degrees, centre 95
+  const double centre = 95.0 * 3.14159265358979323846 / 180.0;
+  // 0.9 m flown toward it: 0.1 m left, sqrt(a * 0.1) along its centre direction.
+  {
+    Planner p = make(c);
+    const tracking::WorldView v = blind_view(left, 0.9F);
+    Vec2 own{};
+    for (int f = 0; f < 40; ++f) {
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+    }
+    const double along = std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y);
+    EXPECT_NEAR(along, std::sqrt(static_cast<double>(c.max_accel_mps2) * 0.1), 0.01);
+  }
+  // Past the distance: nothing toward it (a hover), straight ahead untouched.
+  {
+    Planner p = make(c);
+    const tracking::WorldView v = blind_view(left, 1.2F);
+    Vec2 own{};
+    for (int f = 0; f < 40; ++f) {
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+    }
+    EXPECT_LE(std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y), 1e-3);
+    for (int f = 0; f < 40; ++f) {
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {1.0F, 0.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+    }
+    EXPECT_NEAR(own.x, 1.0F, 1e-3F);
+    EXPECT_NEAR(own.y, 0.0F, 1e-3F);
+  }
+  // Off (0): the velocity obstacles' command, 1 m/s to the left.
+  {
+    c.blind_travel_m = 0.0F;
+    Planner p = make(c);
+    const tracking::WorldView v = blind_view(left, 5.0F);
+    Vec2 own{};
+    for (int f = 0; f < 40; ++f) {
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+    }
+    EXPECT_NEAR(own.y, 1.0F, 1e-3F);
+  }
+}
+
+// The scenario of the `room` collisions: the pilot asks to fly sideways
+// along a wall the radar never sees (parallel to the path, abeam, outside
+// the view). The world model and planner in a closed loop with a vehicle
+// that flies the command: it gets no farther than the blind distance toward
+// the sector abeam (world 90..100 degrees, its centre 95) from where it
+// started, the wall 1.2 m to the left is never touched, nothing is flown
+// toward the sector once there (what is left of the pilot's wish is ahead,
+// 5 degrees off the sector's edge, in view), and it still flies ahead at once.
+TEST(PlannerBlind, FlyingSidewaysIntoWhatTheRadarNeverSawStopsWithinTheBlindDistance) {
+  const double blind_m = 1.0;
+  const double wall_y = 1.2;
+  PlannerConfig c;
+  c.blind_travel_m = static_cast<float>(blind_m);
+  Planner p = make(c);
+  tracking::WorldModel w;
+  ASSERT_EQ(w.init({}), tracking::WorldModelStatus::kOk);
+  double px = 0.0;
+  double py = 0.0;
+  double farthest = 0.0;  // along the sector's centre direction
+  double farthest_y = 0.0;
+  const double centre = 95.0 * 3.14159265358979323846 / 180.0;
+  Vec2 own{};
+  const auto fly = [&](Vec2 desired, int frames) {
+    for (int f = 0; f < frames; ++f) {
+      tracking::WorldInput in;
+      in.ego = {own.x, own.y, 0.0F, true, 0.05F};
+      in.dt_s = 0.05F;
+      tracking::WorldView v{};
+      ASSERT_EQ(w.process({}, {}, in, v), tracking::WorldModelStatus::kOk);
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, desired, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+      px += 0.05 * static_cast<double>(own.x);
+      py += 0.05 * static_cast<double>(own.y);
+      farthest = std::fmax(farthest, std::cos(centre) * px + std::sin(centre) * py);
+      farthest_y = std::fmax(farthest_y, py);
+    }
+  };
+  fly({0.0F, 1.0F}, 400);  // 20 s asking for 1 m/s to the left
+  EXPECT_LE(farthest, blind_m + 0.01);
+  EXPECT_GT(farthest, blind_m - 0.05) << "it should still go most of the way";
+  EXPECT_LT(farthest_y + static_cast<double>(c.vehicle_radius_m), wall_y) << "touched the wall";
+  EXPECT_LT(std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y), 1e-3)
+      << "still flying toward it";
+  fly({1.0F, 0.0F}, 40);  // ahead: seen, flown
+  EXPECT_NEAR(own.x, 1.0F, 1e-3F);
+  EXPECT_LE(farthest, blind_m + 0.01);
+}
+
+}  // namespace
+}  // namespace radavoid::avoidance
