@@ -236,7 +236,7 @@ float Detector::coarse_range_offset(const SpectrumView& spectrum, std::uint32_t 
 void Detector::detect(DetectionList& out) noexcept {
   // The learnt leakage out of the cube first (range_stage.hpp): the map, the
   // interpolation and the monopulse then see what else is in its cells.
-  const std::uint32_t cancelled =
+  const LeakageScale leakage =
       cancel_leakage(geom_, leakage_guard_, chirp_mean_power_, !saturated_,
                      {cube_.data(), doppler_position_, doppler_exponent_, frame_exponent_}, leakage_estimate_);
   dsp::power_map(geom_, {cube_.data(), doppler_position_, doppler_exponent_, frame_exponent_, clutter_shift_}, map_,
@@ -244,7 +244,8 @@ void Detector::detect(DetectionList& out) noexcept {
   // The row scan reports its own noise floor (the median of the rows' medians).
   if (config_.cfar_kind != CfarKind::kDopplerRow) out.stats.noise_floor_db = noise_floor_db(sort_);
   // The leakage's predicted remainder out of the map before the scan (range_stage.hpp).
-  out.stats.leakage_cleared = subtract_leakage(geom_, leakage_guard_, chirp_mean_power_, map_.data(), cancelled);
+  out.stats.leakage_cleared =
+      subtract_leakage(geom_, leakage_guard_, leakage.power, map_.data(), leakage.cancelled_bins);
   cfar_scan(config_, geom_, {alpha_, os_rank_, cut_first_, cut_last_, range_sidelobe_ratio_, doppler_sidelobe_ratio_},
             map_, out);
   if (saturated_ && out.count == 0U) strongest_cell(out);

@@ -241,6 +241,12 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
       const u32 mean_i = (si.sum + n / 2U) >> log2n;
       const u32 mean_q = (sq.sum + n / 2U) >> log2n;
+      // The leakage guard's scale (LeakageGuard): the last chirp's channel means.
+      if (c + 1U == chirps) {
+        const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
+        const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
+        mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
+      }
       if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
       const std::uint32_t dev =
           std::max({si.max_code - mean_i, mean_i - si.min_code, sq.max_code - mean_q, mean_q - sq.min_code});
@@ -323,19 +329,6 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       flat_top += count_flat_tops(config, codes, ch, channels.ch[ch]);
     }
   }
-  // The leakage guard's scale (LeakageGuard): the last chirp's channel means,
-  // read again here only when the guard is on, so that the loop above carries
-  // nothing for it.
-  if (leakage_guard_on(config) && chirps > 0U) {
-    const std::uint16_t* last = codes + static_cast<std::size_t>(chirps - 1U) * n * kNumAdcChannels;
-    for (std::uint32_t ch = 0; ch < kNumAdcChannels; ch += 2U) {
-      const u32 mean_i = (scan_block(last + ch * n, n).sum + n / 2U) >> log2n;
-      const u32 mean_q = (scan_block(last + (ch + 1U) * n, n).sum + n / 2U) >> log2n;
-      const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
-      const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
-      mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
-    }
-  }
   return {any, ored, clipped, flat_top, mean_power};
 }
 
@@ -388,6 +381,7 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   // kLeakageSpillTolerance): a mover there stands higher.
   for (std::uint32_t m = 1; m < 3; ++m)
     guard.spill_below[m] = kLeakageSpillTolerance * doppler_gain[m] / doppler_gain[0];
+  float norm = 0.0F;
   for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
     float zr = 0.0F;
     float zi = 0.0F;
@@ -404,14 +398,20 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
       guard.remainder[b][m] = r;
       guard.clear_below[b][m] = b < kLeakageGuardBins ? guard.margin * r : r;
     }
+    if (b < kLeakageGuardBins) {
+      // (zr + i zi) / (mr + i mi) times the Doppler window's gain at 0 (real).
+      guard.shape[b][0] = (zr * mr + zi * mi) / mean2 * doppler_w[0][0];
+      guard.shape[b][1] = (zi * mr - zr * mi) / mean2 * doppler_w[0][0];
+      if (b >= geom.first_bin && b < geom.first_bin + geom.range_bins) norm += guard.remainder[b][0];
+    }
   }
+  guard.shape_inv_norm = norm > 0.0F ? 1.0F / norm : 0.0F;
 }
 
-std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
-                               float* map, std::uint32_t cancelled_bins) noexcept {
+std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, float power, float* map,
+                               std::uint32_t cancelled_bins) noexcept {
   if (!guard.enabled) return 0;
   const std::uint32_t dn = geom.doppler_fft_points;
-  const auto power = static_cast<float>(chirp_mean_power);
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageMapBins, geom.first_bin + geom.range_bins);
   std::uint32_t cleared = 0;
   for (std::uint32_t b = geom.first_bin; b < last; ++b) {
@@ -446,11 +446,54 @@ inline std::uint32_t cube_word(float re, float im) noexcept {
 }
 }  // namespace
 
-std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
-                             bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
-  if (!guard.enabled) return 0U;
+LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                            bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
+  if (!guard.enabled) return {};
   const std::uint32_t dn = geom.doppler_fft_points;
-  const auto power = static_cast<float>(chirp_mean_power);
+  const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
+  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
+  // The Doppler 0 cells of the bins below kLeakageGuardBins, in the power map's unit.
+  float xr[kLeakageGuardBins][kNumRx];
+  float xi[kLeakageGuardBins][kNumRx];
+  float inv_scale[kLeakageGuardBins][kNumRx];
+  float cell_power[kLeakageGuardBins];
+  for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+    const std::uint32_t kb = b - geom.first_bin;
+    float p = 0.0F;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const int e = in.frame_exponent + in.doppler_exponent[kb][rx] - 3;
+      const float scale = detail::pow2f(e);
+      inv_scale[b][rx] = detail::pow2f(-e);
+      const std::uint32_t w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[0]];
+      xr[b][rx] = static_cast<float>(simd::portable::lo(w)) * scale;
+      xi[b][rx] = static_cast<float>(simd::portable::hi(w)) * scale;
+      p += xr[b][rx] * xr[b][rx] + xi[b][rx] * xi[b][rx];
+    }
+    cell_power[b] = p;
+  }
+  LeakageScale scale{0U, static_cast<float>(chirp_mean_power), chirp_mean_power <= kLeakageMeansRemovedPower};
+  // Chirp means removed (LeakageScale): the cells fitted to the leakage's
+  // shape per RX, c = sum of conj(shape) x; the fit explains |c|^2 / |shape|^2
+  // of their power, with chirp means of power |c|^2 / |shape|^4.
+  bool seeds = true;
+  if (scale.means_removed) {
+    float fitted = 0.0F;
+    float total = 0.0F;
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      float cr = 0.0F;
+      float ci = 0.0F;
+      for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+        cr += guard.shape[b][0] * xr[b][rx] + guard.shape[b][1] * xi[b][rx];
+        ci += guard.shape[b][0] * xi[b][rx] - guard.shape[b][1] * xr[b][rx];
+      }
+      fitted += cr * cr + ci * ci;
+    }
+    for (std::uint32_t b = geom.first_bin; b < last; ++b) total += cell_power[b];
+    const float explained = fitted * guard.shape_inv_norm;
+    seeds = total > 0.0F && explained >= (1.0F - kLeakageShapeTolerance) * total;
+    scale.power = seeds ? explained * guard.shape_inv_norm : est.mean_power;
+  }
+  const float power = scale.power;
   // A gain step (or the first frame): start over.
   const bool same_gain = power < est.mean_power * kLeakageGainStep && power * kLeakageGainStep > est.mean_power;
   // A chirp-mean power off the learnt one: a near mover moves the last
@@ -458,35 +501,21 @@ std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& g
   // to the power guard, and the estimate starts over after kLeakageSeedFrames
   // such frames in a row (and on the first frame).
   if (!same_gain) {
-    if (learn && (est.mean_power == 0.0F || ++est.off_gain_frames >= kLeakageSeedFrames)) {
+    if (learn && seeds && (est.mean_power == 0.0F || ++est.off_gain_frames >= kLeakageSeedFrames)) {
       est = {};
       est.mean_power = power;
     }
-    return 0U;
+    return scale;
   }
   est.off_gain_frames = 0U;
-  const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
-  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
-  std::uint32_t cancelled = 0U;
   bool learnt = false;
   for (std::uint32_t b = geom.first_bin; b < last; ++b) {
     const std::uint32_t kb = b - geom.first_bin;
-    float inv_scale[kNumRx];
-    float xr[kNumRx];
-    float xi[kNumRx];
-    float p = 0.0F;
     float d2 = 0.0F;
     float ref = 0.0F;
     for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
-      const int e = in.frame_exponent + in.doppler_exponent[kb][rx] - 3;
-      const float scale = detail::pow2f(e);
-      inv_scale[rx] = detail::pow2f(-e);
-      const std::uint32_t w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[0]];
-      xr[rx] = static_cast<float>(simd::portable::lo(w)) * scale;
-      xi[rx] = static_cast<float>(simd::portable::hi(w)) * scale;
-      const float er = xr[rx] - est.re[b][rx];
-      const float ei = xi[rx] - est.im[b][rx];
-      p += xr[rx] * xr[rx] + xi[rx] * xi[rx];
+      const float er = xr[b][rx] - est.re[b][rx];
+      const float ei = xi[b][rx] - est.im[b][rx];
       d2 += er * er + ei * ei;
       ref += est.re[b][rx] * est.re[b][rx] + est.im[b][rx] * est.im[b][rx];
     }
@@ -494,18 +523,18 @@ std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& g
     if (learn) {
       if (ref > 0.0F && d2 <= kLeakageTolerance * ref) {
         for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
-          est.re[b][rx] += kLeakageAverageWeight * (xr[rx] - est.re[b][rx]);
-          est.im[b][rx] += kLeakageAverageWeight * (xi[rx] - est.im[b][rx]);
+          est.re[b][rx] += kLeakageAverageWeight * (xr[b][rx] - est.re[b][rx]);
+          est.im[b][rx] += kLeakageAverageWeight * (xi[b][rx] - est.im[b][rx]);
         }
         confidence = static_cast<std::uint8_t>(std::min<std::uint32_t>(confidence + 1U, kLeakageHoldFrames));
         learnt = true;
         est.held_frames[b] = 0U;
       } else if (confidence >= kLeakageSeedFrames && est.held_frames[b] < kLeakageHoldFrames) {
         ++est.held_frames[b];  // held: something else stands in the cell
-      } else if (p <= power * guard.margin * guard.remainder[b][0]) {
+      } else if (seeds && cell_power[b] <= power * guard.margin * guard.remainder[b][0]) {
         for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {  // a new candidate: the power guard explains the cell
-          est.re[b][rx] = xr[rx];
-          est.im[b][rx] = xi[rx];
+          est.re[b][rx] = xr[b][rx];
+          est.im[b][rx] = xi[b][rx];
         }
         confidence = 0U;
         est.held_frames[b] = 0U;
@@ -522,15 +551,15 @@ std::uint32_t cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& g
         std::uint32_t& w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + position[j]];
         const float lr = est.re[b][rx] * gr - est.im[b][rx] * gi;
         const float li = est.re[b][rx] * gi + est.im[b][rx] * gr;
-        const float vr = static_cast<float>(simd::portable::lo(w)) - lr * inv_scale[rx];
-        const float vi = static_cast<float>(simd::portable::hi(w)) - li * inv_scale[rx];
+        const float vr = static_cast<float>(simd::portable::lo(w)) - lr * inv_scale[b][rx];
+        const float vi = static_cast<float>(simd::portable::hi(w)) - li * inv_scale[b][rx];
         w = cube_word(vr, vi);
       }
     }
-    cancelled |= 1U << kb;
+    scale.cancelled_bins |= 1U << kb;
   }
   if (learnt) est.mean_power += kLeakageAverageWeight * (power - est.mean_power);
-  return cancelled;
+  return scale;
 }
 
 }  // namespace radavoid::dsp

@@ -398,44 +398,67 @@ bool near_detection(const DetectionList& list) {
   return false;
 }
 
-TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
-  for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
-    DetectorConfig off{};
-    off.cfar_kind = kind;
-    off.leakage_range_m = 0.0F;  // no guard
-    DetectorConfig on = off;
-    on.leakage_range_m = 0.25F;
-    Rig rig_off, rig_on;
-    ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
-    ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
-    std::mt19937 rng(5);
-    int ghosts_off = 0, ghosts_on = 0, target_on = 0, cleared = 0;
-    constexpr int kFrames = 20;
-    for (int f = 0; f < kFrames; ++f) {
-      const auto codes = synth::make_frame(off, leakage_scene(0.25), rng);
-      DetectionList out;
-      ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
-      ghosts_off += near_detection(out) ? 1 : 0;
-      EXPECT_EQ(out.stats.leakage_cleared, 0U);
-      ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out), DetectorStatus::kOk);
-      ghosts_on += near_detection(out) ? 1 : 0;
-      target_on += nearest(out, 6.0, 0.0, 0.1) != nullptr ? 1 : 0;
-      cleared += static_cast<int>(out.stats.leakage_cleared);
-    }
-    std::printf(
-        "cfar %d: a detection in range bins 0..2 in %d of %d frames without the guard, %d with it "
-        "(%d map cells cleared); the 6 m target in %d\n",
-        static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, cleared, target_on);
-    // The row scan reports the remainder in every frame; the CA scan not in
-    // this scene (it did in the simulator's scenes: docs/simulation.md, the
-    // closed loop and the leakage's path).
-    if (kind == CfarKind::kDopplerRow) {
-      EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
-    }
-    EXPECT_GE(cleared, kFrames) << "the remainder's cells are cleared";
-    EXPECT_EQ(ghosts_on, 0);
-    EXPECT_EQ(target_on, kFrames);
+// The frame as a recording whose driver removed every chirp's mean (the ODA
+// data set's radar.csv) reads back: each channel's codes minus their mean over
+// the chirp, rounded, mid-scale (2048) put back, as tools/radavoid/oda_csv.hpp
+// does. The leakage's DC is gone with the means; its remainder is not.
+std::vector<std::uint16_t> without_chirp_means(const DetectorConfig& c, std::vector<std::uint16_t> codes) {
+  const std::size_t n = c.samples_per_chirp;
+  for (std::size_t block = 0; block < codes.size() / n; ++block) {
+    std::uint16_t* x = codes.data() + block * n;
+    double mean = 0.0;
+    for (std::size_t k = 0; k < n; ++k) mean += x[k] / static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k) x[k] = static_cast<std::uint16_t>(std::lround(x[k] - mean + 2048.0));
   }
+  return codes;
+}
+enum class Codes { kRaw, kMeansRemoved };
+const char* name(Codes k) {
+  return k == Codes::kRaw ? "raw codes" : "chirp means removed";
+}
+std::vector<std::uint16_t> as_recorded(const DetectorConfig& c, std::vector<std::uint16_t> codes, Codes k) {
+  return k == Codes::kRaw ? codes : without_chirp_means(c, std::move(codes));
+}
+
+TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
+  for (const Codes recorded : {Codes::kRaw, Codes::kMeansRemoved})
+    for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
+      DetectorConfig off{};
+      off.cfar_kind = kind;
+      off.leakage_range_m = 0.0F;  // no guard
+      DetectorConfig on = off;
+      on.leakage_range_m = 0.25F;
+      Rig rig_off, rig_on;
+      ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
+      ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
+      std::mt19937 rng(5);
+      int ghosts_off = 0, ghosts_on = 0, target_on = 0, cleared = 0;
+      constexpr int kFrames = 20;
+      for (int f = 0; f < kFrames; ++f) {
+        const auto codes = as_recorded(off, synth::make_frame(off, leakage_scene(0.25), rng), recorded);
+        DetectionList out;
+        ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
+        ghosts_off += near_detection(out) ? 1 : 0;
+        EXPECT_EQ(out.stats.leakage_cleared, 0U);
+        ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out), DetectorStatus::kOk);
+        ghosts_on += near_detection(out) ? 1 : 0;
+        target_on += nearest(out, 6.0, 0.0, 0.1) != nullptr ? 1 : 0;
+        cleared += static_cast<int>(out.stats.leakage_cleared);
+      }
+      std::printf(
+          "%s, cfar %d: a detection in range bins 0..2 in %d of %d frames without the guard, %d with it "
+          "(%d map cells cleared); the 6 m target in %d\n",
+          name(recorded), static_cast<int>(kind), ghosts_off, kFrames, ghosts_on, cleared, target_on);
+      // The row scan reports the remainder in every frame; the CA scan not in
+      // this scene (it did in the simulator's scenes: docs/simulation.md, the
+      // closed loop and the leakage's path).
+      if (kind == CfarKind::kDopplerRow) {
+        EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
+      }
+      EXPECT_GE(cleared, kFrames) << "the remainder's cells are cleared";
+      EXPECT_EQ(ghosts_on, 0);
+      EXPECT_EQ(target_on, kFrames);
+    }
 }
 
 // What the guard predicts is what the map holds: a leakage alone (no noise),
@@ -502,62 +525,138 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
 // Detector::reset) clears its cells or bends its velocity to the clamp in
 // most of them. After the walker, the leakage alone again gives no detection.
 TEST(LeakageGuard, ALearntLeakageKeepsANearWalker) {
-  DetectorConfig c{};
-  c.leakage_range_m = 0.25F;
-  Rig learnt, power_only;
-  ASSERT_EQ(learnt.init(c), DetectorStatus::kOk);
-  ASSERT_EQ(power_only.init(c), DetectorStatus::kOk);
-  std::mt19937 rng(3);
-  constexpr double kWalkerMps = -0.6;
-  constexpr double kFrameS = 0.05;
-  constexpr int kWalkerFrames = 22;
-  int kept_learnt = 0, kept_power = 0, ghosts = 0;
-  std::uint32_t seq = 0;
-  for (int f = 0; f < 10 + kWalkerFrames + 10; ++f, ++seq) {
-    Scene s = leakage_scene(0.25);
-    const bool walker = f >= 10 && f < 10 + kWalkerFrames;
-    const double r = 1.2 + kWalkerMps * kFrameS * (f - 10);
-    if (walker) s.targets.push_back({r, -0.3, kWalkerMps, 40.0});
-    const auto codes = synth::make_frame(c, s, rng);
-    DetectionList out;
-    ASSERT_EQ(learnt.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
-    const auto right = [&](const DetectionList& list) {
-      const Detection* d = nearest(list, r, kWalkerMps, 0.15);
-      return d != nullptr && std::abs(d->radial_velocity_mps - kWalkerMps) < 0.3;
-    };
-    if (walker) kept_learnt += right(out) ? 1 : 0;
-    if (!walker) ghosts += near_detection(out) ? 1 : 0;
-    power_only.detector.reset();
-    ASSERT_EQ(power_only.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
-    if (walker) kept_power += right(out) ? 1 : 0;
+  for (const Codes recorded : {Codes::kRaw, Codes::kMeansRemoved}) {
+    DetectorConfig c{};
+    c.leakage_range_m = 0.25F;
+    Rig learnt, power_only;
+    ASSERT_EQ(learnt.init(c), DetectorStatus::kOk);
+    ASSERT_EQ(power_only.init(c), DetectorStatus::kOk);
+    std::mt19937 rng(3);
+    constexpr double kWalkerMps = -0.6;
+    constexpr double kFrameS = 0.05;
+    constexpr int kWalkerFrames = 22;
+    int kept_learnt = 0, kept_power = 0, ghosts = 0;
+    std::uint32_t seq = 0;
+    for (int f = 0; f < 10 + kWalkerFrames + 10; ++f, ++seq) {
+      Scene s = leakage_scene(0.25);
+      const bool walker = f >= 10 && f < 10 + kWalkerFrames;
+      const double r = 1.2 + kWalkerMps * kFrameS * (f - 10);
+      if (walker) s.targets.push_back({r, -0.3, kWalkerMps, 40.0});
+      const auto codes = as_recorded(c, synth::make_frame(c, s, rng), recorded);
+      DetectionList out;
+      ASSERT_EQ(learnt.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
+      const auto right = [&](const DetectionList& list) {
+        const Detection* d = nearest(list, r, kWalkerMps, 0.15);
+        return d != nullptr && std::abs(d->radial_velocity_mps - kWalkerMps) < 0.3;
+      };
+      if (walker) kept_learnt += right(out) ? 1 : 0;
+      if (!walker) ghosts += near_detection(out) ? 1 : 0;
+      power_only.detector.reset();
+      ASSERT_EQ(power_only.detector.process(synth::view(c, codes, seq), out), DetectorStatus::kOk);
+      if (walker) kept_power += right(out) ? 1 : 0;
+    }
+    std::printf(
+        "%s: walker 1.2..0.55 m through the leakage: right range and velocity in %d of %d frames with the learnt "
+        "leakage, %d with the power guard alone; leakage-only frames with a near detection: %d\n",
+        name(recorded), kept_learnt, kWalkerFrames, kept_power, ghosts);
+    EXPECT_GE(kept_learnt, kWalkerFrames - 1) << name(recorded);
+    // Without its chirp means a frame the walker stands in does not fit the
+    // leakage's shape: the power guard alone then has no scale and clears nothing.
+    if (recorded == Codes::kRaw) {
+      EXPECT_LE(kept_power, kWalkerFrames / 2) << "the scene no longer tests what the power guard misses";
+    }
+    EXPECT_EQ(ghosts, 0) << name(recorded);
   }
-  std::printf(
-      "walker 1.2..0.55 m through the leakage: right range and velocity in %d of %d frames with the learnt "
-      "leakage, %d with the power guard alone; leakage-only frames with a near detection: %d\n",
-      kept_learnt, kWalkerFrames, kept_power, ghosts);
-  EXPECT_GE(kept_learnt, kWalkerFrames - 1);
-  EXPECT_LE(kept_power, kWalkerFrames / 2) << "the scene no longer tests what the power guard misses";
-  EXPECT_EQ(ghosts, 0);
 }
 
 // Real near obstacles stay: static objects from 0.5 to 1.4 m with the leakage
 // present, kAmplitude codes (a 0.3 m^2 object, f763d0d2's 227 codes at 2.2 m,
 // gives 560 codes at 1.4 m and more nearer).
 TEST(LeakageGuard, NearObjectsAboveTheLeakageStay) {
+  for (const Codes recorded : {Codes::kRaw, Codes::kMeansRemoved}) {
+    DetectorConfig c{};
+    c.leakage_range_m = 0.25F;
+    Rig rig;
+    ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+    std::mt19937 rng(9);
+    constexpr double kAmplitude = 300.0;
+    for (double r = 0.5; r < 1.45; r += 0.1) {
+      Scene s = leakage_scene(0.25);
+      s.targets.push_back({r, -0.1, 0.0, kAmplitude});
+      const auto codes = as_recorded(c, synth::make_frame(c, s, rng), recorded);
+      DetectionList out;
+      ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+      const Detection* d = nearest(out, r, 0.0, 0.1);
+      ASSERT_NE(d, nullptr) << r << " m, " << name(recorded);
+    }
+  }
+}
+
+// Without its chirp means a frame has no power guard of its own: its scale is
+// the fit of its bins 0..3 to the leakage's shape (LeakageScale). The fit
+// holds for the leakage (and noise) alone, and gives the level the codes' own
+// chirp means give: on the same frames without their means the guard clears
+// the remainder from the first frame on, learns it after three, and every
+// detection is the raw codes' (range within 1 cm, the same Doppler bin).
+TEST(LeakageGuard, WithoutItsChirpMeansTheLeakageIsGuardedAsOnTheCodes) {
   DetectorConfig c{};
   c.leakage_range_m = 0.25F;
-  Rig rig;
-  ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
-  std::mt19937 rng(9);
-  constexpr double kAmplitude = 300.0;
-  for (double r = 0.5; r < 1.45; r += 0.1) {
-    Scene s = leakage_scene(0.25);
-    s.targets.push_back({r, -0.1, 0.0, kAmplitude});
-    const auto codes = synth::make_frame(c, s, rng);
-    DetectionList out;
-    ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
-    const Detection* d = nearest(out, r, 0.0, 0.1);
-    ASSERT_NE(d, nullptr) << r << " m";
+  Rig raw, removed;
+  ASSERT_EQ(raw.init(c), DetectorStatus::kOk);
+  ASSERT_EQ(removed.init(c), DetectorStatus::kOk);
+  std::mt19937 rng(21);
+  int same = 0, cleared_raw = 0, cleared_removed = 0;
+  constexpr int kFrames = 12;
+  for (int f = 0; f < kFrames; ++f) {
+    const auto codes = synth::make_frame(c, leakage_scene(0.25), rng);
+    const auto stripped = without_chirp_means(c, codes);
+    DetectionList a, b;
+    ASSERT_EQ(raw.detector.process(synth::view(c, codes), a), DetectorStatus::kOk);
+    ASSERT_EQ(removed.detector.process(synth::view(c, stripped), b), DetectorStatus::kOk);
+    EXPECT_FALSE(near_detection(b)) << "frame " << f;
+    ASSERT_NE(nearest(b, 6.0, 0.0, 0.1), nullptr) << "frame " << f;
+    cleared_raw += static_cast<int>(a.stats.leakage_cleared);
+    cleared_removed += static_cast<int>(b.stats.leakage_cleared);
+    bool all = a.count == b.count;
+    for (std::size_t i = 0; all && i < a.count; ++i) {
+      all =
+          a.items[i].doppler_bin == b.items[i].doppler_bin && std::abs(a.items[i].range_m - b.items[i].range_m) < 0.01F;
+    }
+    same += all ? 1 : 0;
+  }
+  std::printf("chirp means removed: %d of %d frames detect as the raw codes; %d / %d map cells cleared\n", same,
+              kFrames, cleared_removed, cleared_raw);
+  EXPECT_EQ(same, kFrames);
+  EXPECT_GT(cleared_removed, 0) << "the first frames' remainder, cleared by the power guard";
+}
+
+// The shape is what keeps a static near object out of the estimate: a vehicle
+// at rest before an object at 0.5 to 1.4 m, no leakage, chirp means removed
+// (so no chirp mean bounds the seed), 12 frames each (the same echo in every
+// frame: consistent, as the leakage is). Its cells do not fit the leakage's
+// shape (0.5 m: -17.9 dB left over, the fit takes -20), so it is never taken
+// for the leakage and stays in every frame.
+TEST(LeakageGuard, WithoutItsChirpMeansAStaticNearObjectIsNotTakenForTheLeakage) {
+  DetectorConfig c{};
+  c.leakage_range_m = 0.25F;
+  std::mt19937 rng(4);
+  for (double r = 0.5; r < 1.45; r += 0.3) {
+    Rig rig;
+    ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
+    Scene s;
+    s.noise_sigma_lsb = 2.9 * std::sqrt(2.0);
+    s.targets = {{r, 0.1, 0.0, 300.0}};
+    int kept = 0, cleared = 0;
+    constexpr int kFrames = 12;
+    for (int f = 0; f < kFrames; ++f) {
+      const auto codes = without_chirp_means(c, synth::make_frame(c, s, rng));
+      DetectionList out;
+      ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
+      kept += nearest(out, r, 0.0, 0.1) != nullptr ? 1 : 0;
+      cleared += static_cast<int>(out.stats.leakage_cleared);
+    }
+    EXPECT_EQ(kept, kFrames) << r << " m";
+    EXPECT_EQ(cleared, 0) << r << " m";
   }
 }
 

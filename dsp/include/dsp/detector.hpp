@@ -96,7 +96,7 @@ struct DetectorConfig {
   float flat_top_min_share = 0.05F;               ///< flat_top_min_share: of one channel's samples, at one extreme
   std::uint16_t flat_top_min_swing_codes = 1024;  ///< flat_top_min_swing_codes: extreme minus the channel's mean
   // TX-to-RX leakage guard (range_stage.hpp; parts "near" and "leak" of issue 16).
-  float leakage_range_m = 0.0F;   ///< leakage_range_m: the leakage path (0.26 m measured), 0 = no guard (default)
+  float leakage_range_m = 0.26F;  ///< leakage_range_m: the leakage path (0.26 m measured, default), 0 = no guard
   float leakage_guard_db = 6.0F;  ///< leakage_guard_db: margin over the leakage's remainder
 };
 

@@ -116,7 +116,13 @@ struct LeakageGuard {
   /// (re, im): a static echo's cube value at Doppler +-1 is its value at 0
   /// times this.
   float doppler_ratio[3][2] = {};
-  bool enabled = false;  ///< leakage_range_m > 0 and no clutter removal
+  /// The leakage's cube value at Doppler 0 per unit complex chirp mean (re,
+  /// im; |shape|^2 = remainder[b][0]) in the bins below kLeakageGuardBins: a
+  /// frame whose chirp means were removed before the detector (LeakageScale)
+  /// gives the leakage's level as the fit of its cells to this shape.
+  float shape[kLeakageGuardBins][2] = {};
+  float shape_inv_norm = 0.0F;  ///< 1 / the sum of |shape|^2 over the kept bins below kLeakageGuardBins
+  bool enabled = false;         ///< leakage_range_m > 0 and no clutter removal
 };
 void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
 
@@ -138,8 +144,10 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
 /// power map ([bin - first_bin][Doppler]).
 /// Bins whose cells at Doppler 0 and +-1 it leaves alone (bit b - first_bin:
 /// cancel_leakage() took their leakage out of the cube already).
-std::uint32_t subtract_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard,
-                               std::uint32_t chirp_mean_power, float* map, std::uint32_t cancelled_bins = 0U) noexcept;
+/// `power`: the leakage's scale, code^2 (the frame's chirp-mean power, or
+/// LeakageScale::power where the chirp means were removed).
+std::uint32_t subtract_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard, float power, float* map,
+                               std::uint32_t cancelled_bins = 0U) noexcept;
 
 /// The leakage as the frames show it, learnt over frames (state that outlives
 /// a frame; Detector::reset() forgets it). The leakage is the one echo whose
@@ -172,6 +180,30 @@ inline constexpr std::uint8_t kLeakageHoldFrames = 100;
 /// PGA step is 6 dB, a near walker moved it by up to 3 dB) starts over.
 inline constexpr float kLeakageGainStep = 2.8F;
 
+/// Recordings whose chirp means the recording driver removed (the ODA data
+/// set's radar.csv; its reader puts mid-scale back): every channel's mean
+/// within a code of 2048, a chirp-mean power of at most this. A raw frame
+/// never has one so low: the Position2Go's DC offsets alone give hundreds of
+/// code^2 at any gain, its leakage about 23 000 at PGA x16.
+inline constexpr std::uint32_t kLeakageMeansRemovedPower = 4U;
+/// Such a frame's leakage level: the Doppler 0 cells of the bins below
+/// kLeakageGuardBins fitted to LeakageGuard::shape per RX (least squares), when
+/// the fit leaves at most this share of their power (-20 dB: the leakage and
+/// noise leave -30 dB or less; an echo at 0.42 m or farther alone leaves more,
+/// 0.75 m -13 dB; the shapes of paths 0.26 and R m, Hann, 16 x 64).
+inline constexpr float kLeakageShapeTolerance = 0.01F;
+
+/// The scale cancel_leakage() took the frame's leakage by, for
+/// subtract_leakage(): the frame's chirp-mean power; for a frame whose chirp
+/// means were removed (kLeakageMeansRemovedPower), the power of the chirp
+/// means its cells fit (kLeakageShapeTolerance), else the one the estimate was
+/// learnt with (0 before one was).
+struct LeakageScale {
+  std::uint32_t cancelled_bins = 0U;  ///< bins cancelled (bit b - first_bin), which subtract_leakage() leaves alone
+  float power = 0.0F;                 ///< code^2
+  bool means_removed = false;         ///< the frame's chirp means were removed before the detector
+};
+
 /// The cube of one accepted frame, as the power map reads it.
 struct LeakageCube {
   std::uint32_t* cube = nullptr;                            ///< [bin][rx][Doppler position]
@@ -187,10 +219,11 @@ struct LeakageCube {
 /// `learn`: the frame may update the estimate (not a saturated frame). Seeds
 /// the estimate from a frame whose Doppler 0 cell the power guard explains
 /// (under margin x its prediction), uses it after kLeakageSeedFrames
-/// consistent frames. Returns the bins cancelled (bit b - first_bin), which
-/// subtract_leakage() then leaves alone.
-std::uint32_t cancel_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard,
-                             std::uint32_t chirp_mean_power, bool learn, const LeakageCube& cube,
-                             LeakageEstimate& estimate) noexcept;
+/// consistent frames. A frame whose chirp means were removed gives no power
+/// guard to seed from: its scale is the fit of its cells to the leakage's
+/// shape (LeakageScale), and only a frame that fits seeds. Returns the bins
+/// cancelled and the scale.
+LeakageScale cancel_leakage(const DetectorGeometry& geometry, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                            bool learn, const LeakageCube& cube, LeakageEstimate& estimate) noexcept;
 
 }  // namespace radavoid::dsp

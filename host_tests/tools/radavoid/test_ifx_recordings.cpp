@@ -299,7 +299,11 @@ TEST(IfxRecordings, BadAndTruncatedFramesAreCountedPerReasonGarbageIsAClearError
 
 // radar.csv as the ODA data set's script writes it: a first line `time [ns]`,
 // then per frame the time and rx1_re[L], rx1_im[L], rx2_re[L], rx2_im[L],
-// each value = code / 4095 x 211.2 with every chirp's mean removed.
+// each value = code / 4095 x 211.2 with every chirp's mean removed. The
+// simulator's frames carry the board's TX-to-RX leakage (0.26 m): without
+// the chirp means the leakage guard takes its scale from the fit of the near
+// cells to the leakage's shape (dsp/range_stage.hpp, LeakageScale), so
+// neither copy reports the leakage's remainder as an object.
 TEST(IfxRecordings, OdaRadarCsvAsTheDataSetWroteItIsRecognisedAndAccepted) {
   const std::string dir = test::fresh_test_dir();
   const Frames frames = pole_frames();
@@ -329,6 +333,10 @@ TEST(IfxRecordings, OdaRadarCsvAsTheDataSetWroteItIsRecognisedAndAccepted) {
   ASSERT_GE(plain.size(), 18U);
   EXPECT_NEAR(std::stod(oda[5][2]), std::stod(plain[5][2]), 0.02);
   EXPECT_NEAR(std::stod(oda[5][3]), std::stod(plain[5][3]), 1.0);
+  // Nothing within 2 m but the leakage: no detection there in either copy.
+  for (const auto* rows : {&oda, &plain}) {
+    for (const auto& row : *rows) EXPECT_GT(std::stod(row[2]), 2.0) << (rows == &oda ? "oda" : "codes");
+  }
 }
 
 // A 1 frame/s recording: detection and tracking run, the planner refuses

@@ -97,11 +97,9 @@ struct ReceiverParams {
   /// the first range bins at zero Doppler (about 47 dB over the board's noise
   /// in bin 1); the detector's leakage guard (dsp/range_stage.hpp, with the
   /// same path) takes it out (docs/simulation.md, "The closed loop and the
-  /// leakage's path"). The calibrated profile uses 0.26 m; the closed loop's
-  /// default stays 0 (a DC) while the guard is off by default: the guard does
-  /// not learn the leakage from recordings whose chirp means were removed by
-  /// the recording driver (ODA), docs/method.md. At most 0.3 m.
-  double leakage_range_m = 0.0;
+  /// leakage's path"). The calibrated profile and the closed loop both use
+  /// 0.26 m, the detector's default guard the same path. At most 0.3 m.
+  double leakage_range_m = 0.26;
   /// Where the IF chain saturates before the ADC's rails: codes below
   /// saturation_low_codes (above saturation_high_codes) sit on a flat top at
   /// that level plus the ADC's noise. Position2Go: 12..15 and 4048..4052 [rec].
