@@ -135,7 +135,9 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   const tracking::WorldInput world_in{motion.ego, motion.dt_s, accepted, near, near_range_m};
   if (world_.process(r.tracks, r.detections, world_in, r.world) != tracking::WorldModelStatus::kOk) stage_error(r);
 
-  const avoidance::Vec2 desired = mission_.desired_mps(streaming, own_motion_.velocity_mps(), motion.dt_s);
+  const bool switch_off = t.override_switch == msp::OverrideSwitch::kOff;
+  const MissionLink who{streaming && !switch_off && t.applied != msp::ApplyState::kNotApplied, switch_off};
+  const avoidance::Vec2 desired = mission_.desired_mps(who, own_motion_.velocity_mps(), motion.dt_s);
   const avoidance::Vec2 own = own_motion_.finite_velocity_mps();
   avoidance::VelocityCommand velocity;
   if (r.faults == 0 &&

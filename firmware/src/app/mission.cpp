@@ -17,19 +17,42 @@ constexpr float kGoalCapture_m = 2.0F;
 
 }  // namespace
 
-avoidance::Vec2 Mission::desired_mps(bool streaming, avoidance::Vec2 own_mps, float dt_s) noexcept {
-  if (streaming) {
+void Mission::forget() noexcept {
+  along_m_ = 0.0F;
+  lateral_offset_m_ = 0.0F;
+  goal_reached_ = false;
+  handover_s_ = 0.0F;
+}
+
+avoidance::Vec2 Mission::desired_mps(const MissionLink& link, avoidance::Vec2 own_mps, float dt_s) noexcept {
+  // Dead-reckoned while our commands fly, and (mission_from_engagement)
+  // during the hand-over before them: the pilot engaged (the switch not
+  // reported off) and our stream not started yet. Once a stream of ours
+  // ended, the pilot flies: forgotten until the switch is seen off again
+  // (then the next engagement's hand-over counts) or our stream resumes.
+  bool reckon = link.ours;
+  if (link.ours) {
+    handover_allowed_ = false;
+  } else if (link.pilot_switch_off) {
+    handover_allowed_ = true;
+  } else if (was_ours_) {
+    handover_allowed_ = false;  // our stream ended: the pilot took over
+  } else if (handover_allowed_ && config_.mission_from_engagement) {
+    reckon = true;
+    handover_s_ += dt_s;
+    if (handover_s_ > kMaxHandover_s) forget();  // a hand-over that never ends: start again from here
+  }
+  was_ours_ = link.ours;
+  if (reckon) {
     along_m_ += own_mps.x * dt_s;
     lateral_offset_m_ += own_mps.y * dt_s;
   } else {
-    along_m_ = 0.0F;
-    lateral_offset_m_ = 0.0F;
+    forget();
   }
   if (!std::isfinite(along_m_) || !std::isfinite(lateral_offset_m_)) {
     along_m_ = 0.0F;
     lateral_offset_m_ = 0.0F;
   }
-  if (!streaming) goal_reached_ = false;
   aiming_ = false;
   if (config_.goal_ahead_m > 0.0F && !goal_reached_) {
     const float dx = config_.goal_ahead_m - along_m_;

@@ -67,6 +67,42 @@ bool OwnMotion::fc_velocity(const msp::Telemetry& fc, std::uint64_t timestamp_us
   return true;
 }
 
+bool OwnMotion::pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp_us,
+                               avoidance::Vec2& v_mps) const noexcept {
+  const avoidance::ShaperConfig& sh = config_.shaper;
+  if (!config_.app.own_velocity_pilot || sh.mode != avoidance::CommandMode::kVelocity) return false;
+  if (fc.fc_rc_us == 0 || timestamp_us < fc.fc_rc_us || timestamp_us - fc.fc_rc_us >= kPilotSticksFresh_us ||
+      fc.fc_rc.count < 3U) {
+    return false;
+  }
+  // The shaper's mapping inverted: a deflection inside the FC's deadband asks
+  // for nothing, beyond it (d - band) / (half - band) of fc_max_speed_mps.
+  const float half = static_cast<float>(sh.stick_half_range_us);
+  const float band = static_cast<float>(sh.stick_deadband_us);
+  const auto fraction = [&](std::uint16_t us) {
+    const float d = static_cast<float>(us) - static_cast<float>(sh.rc_centre_us);
+    const float beyond = std::fabs(d) - band;
+    if (!(beyond > 0.0F) || !(half > band)) return 0.0F;
+    const float f = std::fmin(1.0F, beyond / (half - band));
+    return d > 0.0F ? f : -f;
+  };
+  // MSP_RC in the FC's internal order: roll (above centre: right, -y), pitch (above centre: forward).
+  v_mps = {fraction(fc.fc_rc.us[1]) * sh.fc_max_speed_mps, -fraction(fc.fc_rc.us[0]) * sh.fc_max_speed_mps};
+  return true;
+}
+
+float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept {
+  // The FC's velocity loop: a first order lag of fc_velocity_lag_s from the
+  // last velocity, however it was measured. What the lag state started from
+  // is forgotten as (1 - alpha) per step.
+  const float alpha = std::fmin(1.0F, dt_s / config_.app.fc_velocity_lag_s);
+  velocity_mps_.x += alpha * (target_mps.x - velocity_mps_.x);
+  velocity_mps_.y += alpha * (target_mps.y - velocity_mps_.y);
+  const float keep = 1.0F - alpha;
+  lag_start_var_m2ps2_ *= keep * keep;
+  return std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + lag_start_var_m2ps2_);
+}
+
 OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool accepted, const msp::Telemetry& fc,
                                  const avoidance::StickCommand& previous, std::uint64_t timestamp_us) noexcept {
   OwnMotionFrame out;
@@ -82,7 +118,13 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
       accepted && estimator_.estimate(detections, estimate) == tracking::EgoVelocityStatus::kOk && estimate.valid;
   const float radar_sigma =
       have_radar ? std::sqrt(std::fmax(estimate.cov_m2ps2[0][0], estimate.cov_m2ps2[1][1])) : 0.0F;
-  const bool have_command = fc.stream == msp::StreamState::kStreaming && previous.valid;
+  // Our commands fly while streamed, unless the FC is known to ignore them
+  // (the pilot's switch off, MSP_RC contradicting them): then, as before the
+  // stream, the pilot's sticks.
+  const bool fc_ignores = fc.override_switch == msp::OverrideSwitch::kOff || fc.applied == msp::ApplyState::kNotApplied;
+  const bool have_command = fc.stream == msp::StreamState::kStreaming && previous.valid && !fc_ignores;
+  avoidance::Vec2 pilot_v{};
+  const bool have_pilot = !have_command && pilot_setpoint(fc, timestamp_us, pilot_v);
 
   VelocitySource source = VelocitySource::kNone;
   float sigma = kUnknownVelocitySigma_mps;
@@ -94,33 +136,42 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
     source = VelocitySource::kRadar;
     sigma = radar_sigma;
   }
-  if (have_command && source == VelocitySource::kNone) {  // a model, not a measurement: last
-    source = VelocitySource::kCommand;
-    sigma = kCommandedVelocitySigma_mps;
+  if (source == VelocitySource::kNone) {  // a model, not a measurement: last
+    if (have_command) source = VelocitySource::kCommand;
+    if (have_pilot) source = VelocitySource::kPilot;
   }
   switch (source) {
     case VelocitySource::kFc:
       velocity_mps_ = fc_v;
+      lag_start_var_m2ps2_ = sigma * sigma;
       ++frames_from_fc_;
       break;
     case VelocitySource::kRadar:
       velocity_mps_ = {estimate.vx_mps, estimate.vy_mps};
+      lag_start_var_m2ps2_ = sigma * sigma;
       ++health_.ego_from_radar;
       break;
-    case VelocitySource::kCommand: {
+    case VelocitySource::kCommand:
       // Too few static objects for the radar's own estimate (the paper's arena
       // has one or two poles) and no GPS: while our commands are streamed the
-      // vehicle follows the commanded velocity through the FC's velocity loop,
-      // a first order lag of fc_velocity_lag_s (from the last velocity, however
-      // it was measured). Taking the command itself would make a static pole
-      // seem to move the way the vehicle is about to go, and the planner would
-      // switch sides every few frames.
-      const float alpha = std::fmin(1.0F, out.dt_s / config_.app.fc_velocity_lag_s);
-      velocity_mps_.x += alpha * (previous.vx_cmd_mps - velocity_mps_.x);
-      velocity_mps_.y += alpha * (previous.vy_cmd_mps - velocity_mps_.y);
+      // vehicle follows the commanded velocity through the FC's velocity loop.
+      // Taking the command itself would make a static pole seem to move the
+      // way the vehicle is about to go, and the planner would switch sides
+      // every few frames.
+      sigma = follow_lag({previous.vx_cmd_mps, previous.vy_cmd_mps}, out.dt_s);
       break;
-    }
+    case VelocitySource::kPilot:
+      // Before our stream (or while the FC ignores it) the FC flies the
+      // pilot's sticks: the lag runs on them, so the stream starts from the
+      // vehicle's velocity, not from 0.
+      // With nothing known before (no source yet), the sticks are taken as
+      // held: the vehicle at their set-point (the lag's state unknown).
+      if (velocity_source_ == VelocitySource::kNone) velocity_mps_ = pilot_v;
+      sigma = follow_lag(pilot_v, out.dt_s);
+      ++frames_from_pilot_;
+      break;
     case VelocitySource::kNone:
+      lag_start_var_m2ps2_ = kUnknownVelocitySigma_mps * kUnknownVelocitySigma_mps;
       break;
   }
   if (source != VelocitySource::kNone) {

@@ -39,6 +39,11 @@ inline constexpr keys::Key<AppConfig> kAppKeys[] = {
                     "mission goal left of the engagement line, m"),
     keys::float_key("goal_radius_m", &AppConfig::goal_radius_m, 0.0F, false, 100.0F, false,
                     "the mission's goal counts as reached within this distance, m"),
+    // Part "ownvel": the own velocity and the mission's position across the takeover.
+    keys::bool_key("own_velocity_pilot", &AppConfig::own_velocity_pilot,
+                   "velocity mode: the pilot's sticks (MSP_RC) through the FC's lag before our commands"),
+    keys::bool_key("mission_from_engagement", &AppConfig::mission_from_engagement,
+                   "the mission's position from the pilot's engagement, the flight before our stream included"),
 };
 
 // Where each stage's configuration lives in FirmwareConfig (each type once).

@@ -13,11 +13,14 @@
 namespace radavoid::fw {
 namespace {
 
+constexpr MissionLink kOurs{true, false};    // our commands fly
+constexpr MissionLink kPilots{false, true};  // the pilot's switch is off: the pilot flies
+
 TEST(Mission, StraightAheadAtTheCruiseSpeedWhileNotStreaming) {
   config::AppConfig c{};
   c.cruise_speed_mps = 1.5F;
   Mission m{c};
-  const avoidance::Vec2 d = m.desired_mps(false, {1.0F, 0.7F}, 0.05F);
+  const avoidance::Vec2 d = m.desired_mps(kPilots, {1.0F, 0.7F}, 0.05F);
   EXPECT_EQ(d.x, 1.5F);
   EXPECT_EQ(d.y, 0.0F);
   EXPECT_EQ(m.lateral_offset_m(), 0.0F);
@@ -27,17 +30,17 @@ TEST(Mission, StraightAheadAtTheCruiseSpeedWhileNotStreaming) {
 TEST(Mission, BackTowardsTheLineInProportionToTheOffsetAtMostTheCruiseSpeed) {
   config::AppConfig c{};  // cruise 0.8 m/s, return gain 0.5 /s, no goal
   Mission m{c};
-  avoidance::Vec2 d = m.desired_mps(true, {0.8F, 0.5F}, 1.0F);  // 0.5 m to the left
+  avoidance::Vec2 d = m.desired_mps(kOurs, {0.8F, 0.5F}, 1.0F);  // 0.5 m to the left
   EXPECT_FLOAT_EQ(m.lateral_offset_m(), 0.5F);
   EXPECT_FLOAT_EQ(m.along_m(), 0.8F);
   EXPECT_FLOAT_EQ(d.x, 0.8F);
   EXPECT_FLOAT_EQ(d.y, -0.25F);
   EXPECT_FALSE(m.aiming_at_goal());
-  d = m.desired_mps(true, {0.8F, -4.5F}, 1.0F);  // 4 m to the right: limited to the cruise speed
+  d = m.desired_mps(kOurs, {0.8F, -4.5F}, 1.0F);  // 4 m to the right: limited to the cruise speed
   EXPECT_FLOAT_EQ(m.lateral_offset_m(), -4.0F);
   EXPECT_FLOAT_EQ(d.y, 0.8F);
   // The stream stops (the pilot took over): the line is forgotten.
-  d = m.desired_mps(false, {0.0F, 0.0F}, 0.05F);
+  d = m.desired_mps(kPilots, {0.0F, 0.0F}, 0.05F);
   EXPECT_EQ(m.lateral_offset_m(), 0.0F);
   EXPECT_EQ(m.along_m(), 0.0F);
   EXPECT_EQ(d.y, 0.0F);
@@ -46,14 +49,14 @@ TEST(Mission, BackTowardsTheLineInProportionToTheOffsetAtMostTheCruiseSpeed) {
 TEST(Mission, ANonFiniteOffsetStartsAgainFromTheLine) {
   config::AppConfig c{};
   Mission m{c};
-  (void)m.desired_mps(true, {0.8F, 0.5F}, 1.0F);
-  avoidance::Vec2 d = m.desired_mps(true, {0.8F, NAN}, 0.05F);
+  (void)m.desired_mps(kOurs, {0.8F, 0.5F}, 1.0F);
+  avoidance::Vec2 d = m.desired_mps(kOurs, {0.8F, NAN}, 0.05F);
   EXPECT_EQ(m.lateral_offset_m(), 0.0F);
   EXPECT_EQ(m.along_m(), 0.0F);
   EXPECT_EQ(d.y, 0.0F);
   c.goal_ahead_m = 5.0F;
-  (void)m.desired_mps(true, {0.8F, 0.5F}, 1.0F);
-  d = m.desired_mps(true, {INFINITY, 0.0F}, 0.05F);
+  (void)m.desired_mps(kOurs, {0.8F, 0.5F}, 1.0F);
+  d = m.desired_mps(kOurs, {INFINITY, 0.0F}, 0.05F);
   EXPECT_EQ(m.along_m(), 0.0F);
   EXPECT_TRUE(std::isfinite(d.x) && std::isfinite(d.y));
   EXPECT_FLOAT_EQ(d.x, c.cruise_speed_mps);  // the goal straight ahead again
@@ -65,7 +68,7 @@ TEST(Mission, FollowsTheConfigurationInForce) {
   Mission m{c};
   c.cruise_speed_mps = 2.0F;  // re-configured: the reference sees it
   c.track_return_gain_per_s = 0.0F;
-  const avoidance::Vec2 d = m.desired_mps(true, {0.0F, 1.0F}, 1.0F);
+  const avoidance::Vec2 d = m.desired_mps(kOurs, {0.0F, 1.0F}, 1.0F);
   EXPECT_EQ(d.x, 2.0F);
   EXPECT_EQ(d.y, 0.0F);  // gain 0: keeps flying parallel
 }
@@ -78,7 +81,7 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   c.goal_radius_m = 0.2F;  // the checks below come within 0.5 m of it
   Mission m{c};
   // 6.8 m along, 0.9 m to the left: the goal is 1.2 m ahead and 0.9 m right.
-  const avoidance::Vec2 d = m.desired_mps(true, {6.8F, 0.9F}, 1.0F);
+  const avoidance::Vec2 d = m.desired_mps(kOurs, {6.8F, 0.9F}, 1.0F);
   EXPECT_TRUE(m.aiming_at_goal());
   // Flying (6.8, 0.9) m/s, the goal 1.5 m away off that velocity by theta:
   // the circle through it tangent to the velocity has radius 1.5 / (2 sin
@@ -91,14 +94,14 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   EXPECT_NEAR(d.y, -turn_mps * 0.9 / 1.5, 1e-4);
   // Turned onto the goal (flying (0.8, -0.6) m/s for 1 s: at (7.6, 0.3), the
   // goal 0.5 m straight ahead along that velocity): the cruise speed.
-  const avoidance::Vec2 f = m.desired_mps(true, {0.8F, -0.6F}, 1.0F);
+  const avoidance::Vec2 f = m.desired_mps(kOurs, {0.8F, -0.6F}, 1.0F);
   EXPECT_NEAR(std::hypot(f.x, f.y), 1.5F, 1e-4F);
   EXPECT_NEAR(f.x, 1.5F * 0.8F, 1e-4F);
   // Back to where the next check starts: (6.8, 0.9).
-  (void)m.desired_mps(true, {-0.8F, 0.6F}, 1.0F);
+  (void)m.desired_mps(kOurs, {-0.8F, 0.6F}, 1.0F);
   // A goal beside the line: aimed at as well (hovering: no turn limit).
   c.goal_left_m = 2.0F;
-  const avoidance::Vec2 g = m.desired_mps(true, {0.0F, 0.0F}, 0.05F);
+  const avoidance::Vec2 g = m.desired_mps(kOurs, {0.0F, 0.0F}, 0.05F);
   const float gx = 8.0F - m.along_m();
   const float gy = 2.0F - m.lateral_offset_m();
   EXPECT_NEAR(g.x, 1.5F * gx / std::hypot(gx, gy), 1e-4F);
@@ -116,7 +119,7 @@ TEST(Mission, ReachesTheGoalAfterTheLastObstacleLeftItBesideTheLine) {
   c.goal_ahead_m = 8.0F;
   Mission m{c};
   constexpr float kDt = 0.05F;
-  avoidance::Vec2 v = m.desired_mps(true, {6.8F, 0.9F}, 1.0F);
+  avoidance::Vec2 v = m.desired_mps(kOurs, {6.8F, 0.9F}, 1.0F);
   float x = 6.8F;
   float y = 0.9F;
   float closest_m = std::hypot(8.0F - x, y);
@@ -124,7 +127,7 @@ TEST(Mission, ReachesTheGoalAfterTheLastObstacleLeftItBesideTheLine) {
     x += v.x * kDt;
     y += v.y * kDt;
     closest_m = std::fmin(closest_m, std::hypot(8.0F - x, y));
-    v = m.desired_mps(true, v, kDt);
+    v = m.desired_mps(kOurs, v, kDt);
   }
   EXPECT_LT(closest_m, c.goal_radius_m);
   // Reached: on along the line (no turning back to a point behind).
@@ -142,8 +145,8 @@ TEST(Mission, AGoalSweptPastBesideItIsTurnedBackToThenLeftOnceReached) {
   Mission m{c};
   // Swept past: 0.3 m beyond the goal along the line, 0.6 m to its right
   // (0.67 m away, outside goal_radius_m 0.5 m), still flying on.
-  (void)m.desired_mps(true, {8.3F, -0.6F}, 1.0F);
-  const avoidance::Vec2 d = m.desired_mps(true, {1.0F, 0.0F}, 0.0F);
+  (void)m.desired_mps(kOurs, {8.3F, -0.6F}, 1.0F);
+  const avoidance::Vec2 d = m.desired_mps(kOurs, {1.0F, 0.0F}, 0.0F);
   EXPECT_TRUE(m.aiming_at_goal());
   EXPECT_FALSE(m.goal_reached());
   EXPECT_LT(d.x, 0.0F);  // back toward it, not on along the line
@@ -152,19 +155,19 @@ TEST(Mission, AGoalSweptPastBesideItIsTurnedBackToThenLeftOnceReached) {
   EXPECT_NEAR(std::hypot(d.x, d.y), std::sqrt(0.5F * std::hypot(0.3F, 0.6F) / 2.0F), 1e-4F);
   EXPECT_NEAR(d.y / d.x, 0.6F / -0.3F, 1e-4F);
   // Within goal_radius_m: reached, on along the line, and it stays so.
-  (void)m.desired_mps(true, {-0.2F, 0.4F}, 1.0F);  // at (8.1, -0.2)
+  (void)m.desired_mps(kOurs, {-0.2F, 0.4F}, 1.0F);  // at (8.1, -0.2)
   EXPECT_TRUE(m.goal_reached());
   EXPECT_FALSE(m.aiming_at_goal());
-  const avoidance::Vec2 e = m.desired_mps(true, {0.0F, 0.0F}, 0.05F);
+  const avoidance::Vec2 e = m.desired_mps(kOurs, {0.0F, 0.0F}, 0.05F);
   EXPECT_FLOAT_EQ(e.x, 1.5F);
   // Passed farther than 2 m: on along the line as well.
   Mission far{c};
-  (void)far.desired_mps(true, {8.5F, -2.2F}, 1.0F);
-  const avoidance::Vec2 f = far.desired_mps(true, {1.0F, 0.0F}, 0.0F);
+  (void)far.desired_mps(kOurs, {8.5F, -2.2F}, 1.0F);
+  const avoidance::Vec2 f = far.desired_mps(kOurs, {1.0F, 0.0F}, 0.0F);
   EXPECT_FALSE(far.aiming_at_goal());
   EXPECT_FLOAT_EQ(f.x, 1.5F);
   // The stream stops: reached is forgotten with the position.
-  (void)m.desired_mps(false, {0.0F, 0.0F}, 0.05F);
+  (void)m.desired_mps(kPilots, {0.0F, 0.0F}, 0.05F);
   EXPECT_FALSE(m.goal_reached());
 }
 
@@ -202,7 +205,7 @@ TimedFlight fly(float cruise_mps, bool with_pole, avoidance::Vec2 pole) {
   avoidance::Vec2 vel{};
   const float ramp_s = cruise_mps / fw.planner.max_accel_mps2 + 3.0F * kFcLag_s;
   for (int k = 1; k < 2000; ++k) {
-    const avoidance::Vec2 desired = m.desired_mps(true, vel, kDt_s);
+    const avoidance::Vec2 desired = m.desired_mps(kOurs, vel, kDt_s);
     tracking::TrackList l;
     if (with_pole) {
       tracking::Track& t = l.items[l.count++];
@@ -300,10 +303,10 @@ TEST(MissionOnTime, TheTurnOntoAGoalBesideTheLineReachesItThoughTheDeadReckoning
   ASSERT_EQ(p.init(fw.planner), avoidance::PlannerStatus::kOk);
   avoidance::Vec2 pos{7.4F, -1.0F};
   avoidance::Vec2 vel{1.4F, 0.0F};
-  (void)m.desired_mps(true, {7.4F - 0.66F, -1.0F}, 1.0F);  // the lagging dead reckoning
+  (void)m.desired_mps(kOurs, {7.4F - 0.66F, -1.0F}, 1.0F);  // the lagging dead reckoning
   float closest_m = std::hypot(kGoal_m - pos.x, pos.y);
   for (int k = 1; k < 120; ++k) {
-    const avoidance::Vec2 desired = m.desired_mps(true, vel, kDt_s);
+    const avoidance::Vec2 desired = m.desired_mps(kOurs, vel, kDt_s);
     avoidance::VelocityCommand out;
     ASSERT_EQ(p.process(tracking::TrackList{}, vel, desired, kDt_s, out), avoidance::PlannerStatus::kOk);
     vel = vel + (kDt_s / kFcLag_s) * (avoidance::Vec2{out.vx_mps, out.vy_mps} - vel);
@@ -311,6 +314,54 @@ TEST(MissionOnTime, TheTurnOntoAGoalBesideTheLineReachesItThoughTheDeadReckoning
     closest_m = std::fmin(closest_m, std::hypot(kGoal_m - pos.x, pos.y));
   }
   EXPECT_LT(closest_m, kGoalReached_m - 0.02F);  // 0.454 m at 0.5 m/s^2
+}
+
+TEST(Mission, TheFlightBeforeOurStreamCountsFromThePilotsEngagement) {
+  config::AppConfig c{};
+  c.mission_from_engagement = true;
+  c.goal_ahead_m = 3.0F;
+  Mission m{c};
+  constexpr MissionLink kHandover{false, false};  // the switch on (or not read yet), our stream not started
+  // 0.5 s of hand-over at 1 m/s forward, 0.2 m/s left, then our stream: x = v t throughout.
+  for (int i = 0; i < 10; ++i) (void)m.desired_mps(kHandover, {1.0F, 0.2F}, 0.05F);
+  EXPECT_NEAR(m.along_m(), 0.5F, 1e-5F);
+  EXPECT_NEAR(m.lateral_offset_m(), 0.1F, 1e-5F);
+  for (int i = 0; i < 10; ++i) (void)m.desired_mps(kOurs, {1.0F, -0.2F}, 0.05F);
+  EXPECT_NEAR(m.along_m(), 1.0F, 1e-5F);
+  EXPECT_NEAR(m.lateral_offset_m(), 0.0F, 1e-5F);
+  // The goal 3 m from the engagement: reached 2.5 m after it (0.5 m radius), not 2.5 m after the stream's start.
+  for (int i = 0; i < 29; ++i) (void)m.desired_mps(kOurs, {1.0F, 0.0F}, 0.05F);
+  EXPECT_NEAR(m.along_m(), 2.45F, 1e-4F);
+  EXPECT_FALSE(m.goal_reached());
+  for (int i = 0; i < 2; ++i) (void)m.desired_mps(kOurs, {1.0F, 0.0F}, 0.05F);
+  EXPECT_TRUE(m.goal_reached());
+  // Our stream ends, the switch still on: the pilot took over; forgotten, and no new hand-over reckoned
+  // until the pilot disengages (the switch seen off) and engages again.
+  (void)m.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
+  EXPECT_EQ(m.along_m(), 0.0F);
+  EXPECT_FALSE(m.goal_reached());
+  (void)m.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
+  EXPECT_EQ(m.along_m(), 0.0F);
+  (void)m.desired_mps(kPilots, {1.0F, 0.0F}, 0.05F);
+  EXPECT_EQ(m.along_m(), 0.0F);
+  (void)m.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
+  EXPECT_NEAR(m.along_m(), 0.05F, 1e-6F);
+}
+
+TEST(Mission, AHandOverThatNeverEndsStartsAgainAndWithoutTheKeyTheStreamsStartIsTheOrigin) {
+  config::AppConfig c{};
+  c.mission_from_engagement = true;
+  Mission m{c};
+  constexpr MissionLink kHandover{false, false};
+  const int frames = static_cast<int>(kMaxHandover_s / 0.05F) + 1;  // just past the longest hand-over
+  for (int i = 0; i < frames; ++i) (void)m.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
+  EXPECT_LT(m.along_m(), 0.2F);  // started again from where it was
+  config::AppConfig off{};       // the default: from the stream's first frame
+  Mission n{off};
+  for (int i = 0; i < 10; ++i) (void)n.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
+  EXPECT_EQ(n.along_m(), 0.0F);
+  (void)n.desired_mps(kOurs, {1.0F, 0.0F}, 0.05F);
+  EXPECT_NEAR(n.along_m(), 0.05F, 1e-6F);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "avoidance/command_shaper.hpp"
 #include "firmware/app/application.hpp"
 #include "firmware/app/own_motion.hpp"
 
@@ -86,7 +87,8 @@ TEST(OwnMotion, FollowsTheCommandsThroughTheFcsVelocityLagWhileStreaming) {
   ASSERT_TRUE(m.ego.valid);
   EXPECT_FLOAT_EQ(m.ego.vx_mps, 0.25F);
   EXPECT_FLOAT_EQ(m.ego.vy_mps, -0.1F);
-  EXPECT_FLOAT_EQ(m.ego.velocity_sigma_mps, 0.3F);
+  // The model's own 0.3 m/s, and the unknown start (1 m/s) the lag has forgotten a quarter of.
+  EXPECT_FLOAT_EQ(m.ego.velocity_sigma_mps, std::sqrt(0.3F * 0.3F + 0.75F * 0.75F));
   EXPECT_FLOAT_EQ(r.motion.velocity_mps().x, 0.25F);
   // A gap longer than the lag: all the way.
   EXPECT_FLOAT_EQ(r.at(2'100'000).ego.vx_mps, 1.0F);
@@ -195,7 +197,14 @@ TEST(OwnMotion, ReportsTheUncertaintyOfEachSource) {
   r.previous.valid = true;
   m = r.at(1'250'000);
   EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
-  EXPECT_FLOAT_EQ(m.velocity_sigma_mps, kCommandedVelocitySigma_mps);
+  // Its own sigma and the GPS's it started from, 50 ms of a 0.4 s lag later.
+  const float kept = 1.0F - 0.05F / 0.4F;
+  EXPECT_FLOAT_EQ(m.velocity_sigma_mps,
+                  std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + kept * kept * aged * aged));
+  // Long after, the model's own.
+  r.previous.vx_cmd_mps = 0.5F;
+  m = r.at(3'250'000);
+  EXPECT_NEAR(m.velocity_sigma_mps, kCommandedVelocitySigma_mps, 1e-6F);
 }
 
 TEST(OwnMotion, StaleFcVelocityFallsBackToTheRadarThenTheCommands) {
@@ -250,6 +259,114 @@ TEST(OwnMotion, TheMeasurementWithTheSmallerSigmaWins) {
   EXPECT_EQ(p.velocity_source, VelocitySource::kRadar);
   EXPECT_FLOAT_EQ(p.velocity_sigma_mps, radar_sigma);
   EXPECT_EQ(poor_gps.health.ego_from_radar, 1U);
+}
+
+// The FC reports the sticks it flies (MSP_RC, internal order roll, pitch, yaw, throttle) at t_us.
+void fc_flies(msp::Telemetry& fc, std::uint64_t t_us, std::uint16_t roll_us, std::uint16_t pitch_us) {
+  fc.fc_rc.count = 4;
+  fc.fc_rc.us[0] = roll_us;
+  fc.fc_rc.us[1] = pitch_us;
+  fc.fc_rc.us[2] = 1500;
+  fc.fc_rc.us[3] = 1500;
+  fc.fc_rc_us = t_us;
+}
+
+TEST(OwnMotion, BeforeOurStreamTheVelocityFollowsThePilotsSticksThroughTheFcsLag) {
+  OwnMotionRig r;
+  r.config.app.own_velocity_pilot = true;
+  r.config.shaper.fc_max_speed_mps = 2.0F;
+  r.config.shaper.stick_deadband_us = 20;
+  // Pitch 1720: 200 us beyond the 20 us deadband of 480: 2 m/s x 200 / 480 forward; roll 1400 (left): 80 / 480.
+  const float vx_set = 2.0F * 200.0F / 480.0F;
+  const float vy_set = 2.0F * 80.0F / 480.0F;
+  fc_flies(r.fc, 990'000, 1400, 1720);
+  r.fc.stream = msp::StreamState::kSilent;
+  OwnMotionFrame m = r.at(1'000'000);
+  ASSERT_EQ(m.velocity_source, VelocitySource::kPilot);
+  // Nothing known before: the sticks taken as held, the vehicle at their set-point, the start unknown.
+  EXPECT_NEAR(m.ego.vx_mps, vx_set, 1e-5F);
+  EXPECT_NEAR(m.ego.vy_mps, vy_set, 1e-5F);
+  const float kept = 1.0F - 0.05F / 0.4F;
+  EXPECT_FLOAT_EQ(m.velocity_sigma_mps, std::sqrt(0.09F + kept * kept * 1.0F));
+  // The pilot lets go (centred sticks, inside the deadband): a first-order lag of 0.4 s toward rest,
+  // v(t) = v0 exp(-t / 0.4) for the FC; the model's steps of 50 ms are (1 - 0.05 / 0.4) each.
+  fc_flies(r.fc, 1'040'000, 1510, 1490);
+  float vx_ref = vx_set;
+  for (std::uint64_t t = 1'050'000; t <= 1'400'000; t += 50'000) {
+    m = r.at(t);
+    vx_ref *= kept;
+    if (t % 200'000 == 0) fc_flies(r.fc, t, 1510, 1490);  // the next poll
+    ASSERT_EQ(m.velocity_source, VelocitySource::kPilot) << t;
+    EXPECT_NEAR(m.ego.vx_mps, vx_ref, 1e-5F);
+  }
+  const double exact = static_cast<double>(vx_set) * std::exp(-0.4 / 0.4);
+  EXPECT_NEAR(static_cast<double>(r.motion.velocity_mps().x), exact, 0.03);  // the FC's own exponential
+  EXPECT_EQ(r.motion.frames_from_pilot(), 9U);
+  // Our stream starts: the commands take over from the lag state, not from 0.
+  const float v0 = r.motion.velocity_mps().x;
+  r.fc.stream = msp::StreamState::kStreaming;
+  r.previous.valid = true;
+  r.previous.vx_cmd_mps = 1.0F;
+  m = r.at(1'450'000);
+  EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
+  EXPECT_NEAR(m.ego.vx_mps, v0 + (1.0F - v0) * 0.125F, 1e-5F);
+  // The FC ignores our stream (the switch off): the pilot's sticks again.
+  r.fc.override_switch = msp::OverrideSwitch::kOff;
+  EXPECT_EQ(r.at(1'500'000).velocity_source, VelocitySource::kPilot);
+  r.fc.override_switch = msp::OverrideSwitch::kOn;
+  r.fc.applied = msp::ApplyState::kNotApplied;
+  EXPECT_EQ(r.at(1'550'000).velocity_source, VelocitySource::kPilot);
+}
+
+TEST(OwnMotion, ThePilotsSticksOnlyFreshInVelocityModeAndWithTheKeyOn) {
+  const auto source = [](auto&& change) {
+    OwnMotionRig r;
+    r.config.app.own_velocity_pilot = true;
+    fc_flies(r.fc, 990'000, 1500, 1800);
+    change(r);
+    return r.at(1'000'000).velocity_source;
+  };
+  EXPECT_EQ(source([](OwnMotionRig&) {}), VelocitySource::kPilot);
+  EXPECT_EQ(source([](OwnMotionRig& r) { r.fc.fc_rc_us = 490'000; }), VelocitySource::kNone);  // 0.51 s old
+  EXPECT_EQ(source([](OwnMotionRig& r) { r.fc.fc_rc.count = 2; }), VelocitySource::kNone);     // no roll/pitch/yaw
+  EXPECT_EQ(source([](OwnMotionRig& r) { r.config.shaper.mode = avoidance::CommandMode::kAttitude; }),
+            VelocitySource::kNone);  // angle mode: the sticks are tilts, not velocities
+  EXPECT_EQ(source([](OwnMotionRig& r) { r.config.app.own_velocity_pilot = false; }), VelocitySource::kNone);
+  // A measurement wins over the model.
+  OwnMotionRig r;
+  r.config.app.own_velocity_pilot = true;
+  fc_flies(r.fc, 990'000, 1500, 1800);
+  EXPECT_EQ(r.at(1'000'000, static_scene(0.5F, 0.0F)).velocity_source, VelocitySource::kRadar);
+}
+
+TEST(OwnMotion, ThePilotsSetPointIsWhatTheShapersSticksAskFor) {
+  // The inverse of the shaper's velocity-mode mapping (deadband compensation included), to the microsecond.
+  OwnMotionRig r;
+  r.config.app.own_velocity_pilot = true;
+  r.config.shaper.fc_max_speed_mps = 2.0F;
+  r.config.shaper.stick_deadband_us = 30;
+  avoidance::CommandShaper shaper;
+  ASSERT_EQ(shaper.init(r.config.shaper), avoidance::ShaperStatus::kOk);
+  const float per_us = 2.0F / 470.0F;
+  std::uint64_t t = 1'000'000;
+  for (const avoidance::Vec2 v : {avoidance::Vec2{0.7F, -0.3F}, avoidance::Vec2{-1.2F, 0.9F}, avoidance::Vec2{}}) {
+    avoidance::ShaperInput in{};
+    in.velocity.vx_mps = v.x;
+    in.velocity.vy_mps = v.y;
+    in.velocity.valid = true;
+    in.dt_s = 0.05F;
+    avoidance::StickCommand sticks;
+    ASSERT_EQ(shaper.process(in, sticks), avoidance::ShaperStatus::kOk);
+    fc_flies(r.fc, t - 1000, sticks.roll_us, sticks.pitch_us);
+    OwnMotionRig fresh;  // nothing known: the set-point itself
+    fresh.config.shaper = r.config.shaper;
+    fresh.config.app.own_velocity_pilot = true;
+    fresh.fc = r.fc;
+    const OwnMotionFrame m = fresh.at(t);
+    EXPECT_NEAR(m.ego.vx_mps, v.x, per_us);
+    EXPECT_NEAR(m.ego.vy_mps, v.y, per_us);
+    t += 50'000;
+  }
 }
 
 }  // namespace

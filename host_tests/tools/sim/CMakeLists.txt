@@ -9,5 +9,5 @@ radavoid_gtest(sim_loop_tests
           test_scenario_sets.cpp test_flight_plant.cpp
   LIBS radavoid_sim radavoid_firmware_core radavoid_hal_emulated radavoid_tool_test_support)
 # The closed-loop rig (tools/rig) and the one-scenario loop on it.
-radavoid_gtest(rig_tests SOURCES test_main_loop_rig.cpp
+radavoid_gtest(rig_tests SOURCES test_main_loop_rig.cpp test_takeover.cpp
   LIBS radavoid_sim radavoid_rig radavoid_firmware_core radavoid_hal_emulated)

@@ -137,6 +137,8 @@ class Application {
   [[nodiscard]] const tracking::WorldModel& world_model() const noexcept { return world_; }
   [[nodiscard]] const avoidance::Planner& planner() const noexcept { return planner_; }
   [[nodiscard]] const config::FirmwareConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const OwnMotion& own_motion() const noexcept { return own_motion_; }
+  [[nodiscard]] const Mission& mission() const noexcept { return mission_; }
   [[nodiscard]] bool recording() const noexcept { return host_.recording(); }
   /// Where init_from_store() took the configuration from.
   [[nodiscard]] config::LoadSource config_source() const noexcept { return config_source_; }

@@ -1,10 +1,14 @@
 #pragma once
 /// @file
 /// The mission: the velocity the vehicle should fly when nothing is in the
-/// way. The position since our commands took over (the pilot's line: body x
+/// way. The position since the engagement point (the pilot's line: body x
 /// ahead, y left, at that moment) is dead-reckoned from the own-velocity
-/// estimate while our commands stream, and forgotten when they do not (the
-/// pilot keeps authority through the FC's override switch).
+/// estimate while our commands fly, and forgotten when the pilot has
+/// authority (the FC's override switch reported off, or our stream ended).
+/// The engagement point: with mission_from_engagement, where the pilot
+/// handed over (the first frame the switch was not reported off, at most
+/// kMaxHandover_s before our stream started: the flight in between, on the
+/// pilot's sticks, counts); without it, where our stream started.
 ///  - With a goal (goal_ahead_m > 0): straight at the goal point at the
 ///    cruise speed (slower only as much as the turn onto it needs: at most
 ///    1 m/s^2 sideways), wherever an avoidance left the vehicle: the line is only
@@ -25,6 +29,18 @@
 
 namespace radavoid::fw {
 
+/// Who flies the vehicle this frame, as the FC link tells.
+struct MissionLink {
+  /// Our commands fly: streamed, and the FC not known to ignore them.
+  bool ours = false;
+  /// The pilot's override switch is reported off (the pilot flies).
+  bool pilot_switch_off = false;
+};
+
+/// The longest hand-over (the pilot engaged, our stream not started yet)
+/// dead-reckoned; a longer one starts again from where it then is.
+inline constexpr float kMaxHandover_s = 2.0F;
+
 class Mission {
  public:
   /// `config`: the application's configuration in force (cruise_speed_mps,
@@ -33,14 +49,13 @@ class Mission {
   Mission(const Mission&) = delete;
   Mission& operator=(const Mission&) = delete;
 
-  /// One frame, `dt_s` after the previous one: `streaming` while our
-  /// commands are streamed to the FC, `own_mps` the own-velocity estimate
-  /// (body frame). Returns the desired velocity (body frame), at most the
-  /// cruise speed sideways.
-  [[nodiscard]] avoidance::Vec2 desired_mps(bool streaming, avoidance::Vec2 own_mps, float dt_s) noexcept;
-  /// Body y since our commands took over (dead-reckoned; 0 when not streaming).
+  /// One frame, `dt_s` after the previous one: `link` who flies the
+  /// vehicle, `own_mps` the own-velocity estimate (body frame). Returns the
+  /// desired velocity (body frame), at most the cruise speed sideways.
+  [[nodiscard]] avoidance::Vec2 desired_mps(const MissionLink& link, avoidance::Vec2 own_mps, float dt_s) noexcept;
+  /// Body y since the engagement point (dead-reckoned; 0 while the pilot has authority).
   [[nodiscard]] float lateral_offset_m() const noexcept { return lateral_offset_m_; }
-  /// Body x since our commands took over (dead-reckoned; 0 when not streaming).
+  /// Body x since the engagement point (dead-reckoned; 0 while the pilot has authority).
   [[nodiscard]] float along_m() const noexcept { return along_m_; }
   /// True while the desired velocity aims at the goal point.
   [[nodiscard]] bool aiming_at_goal() const noexcept { return aiming_; }
@@ -48,6 +63,7 @@ class Mission {
   [[nodiscard]] bool goal_reached() const noexcept { return goal_reached_; }
 
  private:
+  void forget() noexcept;
   [[nodiscard]] avoidance::Vec2 to_line() const noexcept;
   [[nodiscard]] avoidance::Vec2 to_goal(avoidance::Vec2 own_mps) const noexcept;
 
@@ -56,6 +72,9 @@ class Mission {
   float along_m_ = 0.0F;
   bool aiming_ = false;
   bool goal_reached_ = false;
+  bool was_ours_ = false;         ///< our commands flew in the last frame
+  bool handover_allowed_ = true;  ///< a hand-over may start (until a stream of ours ends)
+  float handover_s_ = 0.0F;       ///< time dead-reckoned before our stream started
 };
 
 }  // namespace radavoid::fw

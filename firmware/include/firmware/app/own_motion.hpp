@@ -14,13 +14,22 @@
 ///  - the radar itself (the static objects' Doppler,
 ///    tracking::EgoVelocityEstimator) when the frame was accepted and the
 ///    estimate is valid; its sigma from the estimate's covariance;
-///  - while our commands are streamed, the commanded velocity through the
-///    FC's velocity loop (a first-order lag of fc_velocity_lag_s), sigma
-///    kCommandedVelocitySigma_mps;
+///  - while our commands are streamed (and the FC is not known to ignore
+///    them: override switch off, MSP_RC contradicting them), the commanded
+///    velocity through the FC's velocity loop (a first-order lag of
+///    fc_velocity_lag_s);
+///  - otherwise, in velocity mode with own_velocity_pilot on, the pilot's
+///    sticks the FC reports (MSP_RC, younger than 0.5 s) as the FC's
+///    velocity set-point (the shaper's stick mapping inverted) through the
+///    same lag: before the stream starts the vehicle is flying, and the lag
+///    state at takeover is the pilot's, not 0;
 /// of the two measurements the one with the smaller sigma (a tie: the FC's),
-/// the command model only without either. Otherwise unknown
-/// (VelocitySource::kNone, sigma kUnknownVelocitySigma_mps). Yaw rate: from
-/// the flight controller's heading, while it is fresh (younger than 0.5 s).
+/// a model only without either. The models' sigma: kCommandedVelocitySigma_mps
+/// combined with what the lag state started from (a measurement's sigma,
+/// kUnknownVelocitySigma_mps without one), decaying with the lag. Otherwise
+/// unknown (VelocitySource::kNone, sigma kUnknownVelocitySigma_mps). Yaw
+/// rate: from the flight controller's heading, while it is fresh (younger
+/// than 0.5 s).
 ///
 /// What it remembers (the last velocity, heading and frame time) survives
 /// init(): a re-configuration keeps the vehicle's motion.
@@ -45,6 +54,7 @@ enum class VelocitySource : std::uint8_t {
   kFc,        ///< the FC's GPS ground speed and course (MSP_RAW_GPS)
   kRadar,     ///< the radar's Doppler on static returns
   kCommand,   ///< the commands through the FC's velocity lag
+  kPilot,     ///< the pilot's sticks (MSP_RC) through the FC's velocity lag (velocity mode)
 };
 
 /// 1-sigma of the FC's GPS velocity at DOP 1, m/s (a u-blox M8/M10 class
@@ -54,8 +64,11 @@ inline constexpr float kGpsVelocitySigma_mps = 0.15F;
 inline constexpr std::uint8_t kMinGpsSatellites = 5;
 /// 1-sigma of the velocity when no source has one (the planner's margin).
 inline constexpr float kUnknownVelocitySigma_mps = 1.0F;
-/// 1-sigma of the commanded velocity as the vehicle's velocity.
+/// 1-sigma of the commanded velocity as the vehicle's velocity (once the
+/// lag forgot where it started).
 inline constexpr float kCommandedVelocitySigma_mps = 0.3F;
+/// The FC's MSP_RC (the pilot's sticks) is used while younger than this.
+inline constexpr std::uint64_t kPilotSticksFresh_us = 500'000U;
 
 /// One frame's own motion.
 struct OwnMotionFrame {
@@ -96,12 +109,19 @@ class OwnMotion {
   [[nodiscard]] VelocitySource velocity_source() const noexcept { return velocity_source_; }
   /// Frames whose velocity came from the FC (since construction).
   [[nodiscard]] std::uint32_t frames_from_fc() const noexcept { return frames_from_fc_; }
+  /// Frames whose velocity came from the pilot's sticks (since construction).
+  [[nodiscard]] std::uint32_t frames_from_pilot() const noexcept { return frames_from_pilot_; }
 
  private:
   [[nodiscard]] float frame_interval_s(std::uint64_t timestamp_us) noexcept;
   /// The FC's GPS velocity in the body frame at timestamp_us, with its sigma; false when not usable.
   [[nodiscard]] static bool fc_velocity(const msp::Telemetry& fc, std::uint64_t timestamp_us, avoidance::Vec2& v_mps,
                                         float& sigma_mps) noexcept;
+  /// The velocity set-point the pilot's sticks ask of the FC (body frame); false when not usable.
+  [[nodiscard]] bool pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp_us,
+                                    avoidance::Vec2& v_mps) const noexcept;
+  /// One step of the FC's velocity lag toward `target_mps`; returns the model's sigma.
+  float follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept;
 
   const config::FirmwareConfig& config_;
   AppHealth& health_;
@@ -109,7 +129,11 @@ class OwnMotion {
   avoidance::Vec2 velocity_mps_{};
   float velocity_sigma_mps_ = kUnknownVelocitySigma_mps;
   VelocitySource velocity_source_ = VelocitySource::kNone;
+  /// Variance of the lag state from where it started (a measurement's, or
+  /// the unknown's), decaying by (1 - alpha)^2 per step of the lag.
+  float lag_start_var_m2ps2_ = kUnknownVelocitySigma_mps * kUnknownVelocitySigma_mps;
   std::uint32_t frames_from_fc_ = 0;
+  std::uint32_t frames_from_pilot_ = 0;
   std::uint64_t last_frame_time_us_ = 0;  ///< the last frame's own timestamp
   std::uint64_t last_yaw_us_ = 0;
   float last_yaw_deg_ = 0.0F;

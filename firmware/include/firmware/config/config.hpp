@@ -44,8 +44,8 @@ struct AppConfig {
   /// [track_return_gain_per_s] sideways speed back to the original line
   /// per metre of offset (0: keep flying parallel after an avoidance).
   float track_return_gain_per_s = 0.5F;
-  /// [goal_ahead_m, goal_left_m] the mission's goal, from where our commands
-  /// took over, along the line then (ahead) and to its left; goal_ahead_m 0:
+  /// [goal_ahead_m, goal_left_m] the mission's goal, from the engagement
+  /// point (mission.hpp), along the line then (ahead) and to its left; goal_ahead_m 0:
   /// no goal (straight ahead and back onto the line). With a goal the desired
   /// velocity aims at it at the cruise speed until it is passed (mission.hpp).
   float goal_ahead_m = 0.0F;
@@ -53,6 +53,15 @@ struct AppConfig {
   /// [goal_radius_m] the goal counts as reached within this distance (the
   /// simulator's success radius); then on along the line.
   float goal_radius_m = 0.5F;
+  /// Part "ownvel". [own_velocity_pilot] in velocity mode, before our
+  /// commands stream, the own velocity follows the pilot's sticks the FC
+  /// reports (MSP_RC) through fc_velocity_lag_s (own_motion.hpp). Off: on
+  /// in the closed loop `crossing` lost on-time trials (docs/method.md).
+  bool own_velocity_pilot = false;
+  /// [mission_from_engagement] the mission dead-reckons from the pilot's
+  /// engagement (the frames before our stream started included), not from
+  /// the stream's first frame (mission.hpp).
+  bool mission_from_engagement = false;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
   /// (max_gain_code is the radar's pga_gain_code, set by derived()).
   GainControlConfig agc{};

@@ -39,6 +39,8 @@ class FlightPlant final : public rig::FcSide {
   [[nodiscard]] FcModel& fc() { return fc_; }
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const VehicleModel& vehicle() const { return vehicle_; }
+  /// The vehicle itself (a test's start already in flight).
+  [[nodiscard]] VehicleModel& mutable_vehicle() { return vehicle_; }
   [[nodiscard]] const Clearance& last_clearance() const { return last_; }
   [[nodiscard]] const CollisionMonitor& monitor() const { return monitor_; }
   /// Within kGoalReachedM of the goal at some check so far.
