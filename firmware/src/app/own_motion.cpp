@@ -100,6 +100,8 @@ float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept {
   velocity_mps_.y += alpha * (target_mps.y - velocity_mps_.y);
   const float keep = 1.0F - alpha;
   lag_start_var_m2ps2_ *= keep * keep;
+  // With own_velocity_pilot off, the model's own sigma alone (as before the key).
+  if (!config_.app.own_velocity_pilot) return kCommandedVelocitySigma_mps;
   return std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + lag_start_var_m2ps2_);
 }
 

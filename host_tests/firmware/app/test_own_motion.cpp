@@ -87,8 +87,7 @@ TEST(OwnMotion, FollowsTheCommandsThroughTheFcsVelocityLagWhileStreaming) {
   ASSERT_TRUE(m.ego.valid);
   EXPECT_FLOAT_EQ(m.ego.vx_mps, 0.25F);
   EXPECT_FLOAT_EQ(m.ego.vy_mps, -0.1F);
-  // The model's own 0.3 m/s, and the unknown start (1 m/s) the lag has forgotten a quarter of.
-  EXPECT_FLOAT_EQ(m.ego.velocity_sigma_mps, std::sqrt(0.3F * 0.3F + 0.75F * 0.75F));
+  EXPECT_FLOAT_EQ(m.ego.velocity_sigma_mps, 0.3F);  // own_velocity_pilot off: the model's own sigma
   EXPECT_FLOAT_EQ(r.motion.velocity_mps().x, 0.25F);
   // A gap longer than the lag: all the way.
   EXPECT_FLOAT_EQ(r.at(2'100'000).ego.vx_mps, 1.0F);
@@ -197,14 +196,31 @@ TEST(OwnMotion, ReportsTheUncertaintyOfEachSource) {
   r.previous.valid = true;
   m = r.at(1'250'000);
   EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
-  // Its own sigma and the GPS's it started from, 50 ms of a 0.4 s lag later.
+  EXPECT_FLOAT_EQ(m.velocity_sigma_mps, kCommandedVelocitySigma_mps);  // own_velocity_pilot off
+}
+
+TEST(OwnMotion, WithThePilotsSticksTheModelsSigmaCarriesWhatTheLagStartedFrom) {
+  OwnMotionRig r;
+  r.config.app.own_velocity_pilot = true;
+  fc_reports(r.fc, 999'000, 1.0F, 0.0F, 0.0F);
+  const float gps = r.at(1'000'000).velocity_sigma_mps;
+  // The GPS stops; our commands: the model's own sigma and the GPS's it started from, 50 ms of a 0.4 s lag later.
+  r.fc = msp::Telemetry{};
+  r.fc.stream = msp::StreamState::kStreaming;
+  r.previous.valid = true;
+  const OwnMotionFrame m = r.at(1'050'000);
+  EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
   const float kept = 1.0F - 0.05F / 0.4F;
   EXPECT_FLOAT_EQ(m.velocity_sigma_mps,
-                  std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + kept * kept * aged * aged));
-  // Long after, the model's own.
-  r.previous.vx_cmd_mps = 0.5F;
-  m = r.at(3'250'000);
-  EXPECT_NEAR(m.velocity_sigma_mps, kCommandedVelocitySigma_mps, 1e-6F);
+                  std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + kept * kept * gps * gps));
+  // Long after (a gap longer than the lag), the model's own.
+  EXPECT_NEAR(r.at(3'050'000).velocity_sigma_mps, kCommandedVelocitySigma_mps, 1e-6F);
+  // Unknown in between (no source): the lag starts again from the unknown's 1 m/s.
+  r.previous.valid = false;
+  EXPECT_EQ(r.at(3'100'000).velocity_source, VelocitySource::kNone);
+  r.previous.valid = true;
+  EXPECT_FLOAT_EQ(r.at(3'150'000).velocity_sigma_mps,
+                  std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + kept * kept));
 }
 
 TEST(OwnMotion, StaleFcVelocityFallsBackToTheRadarThenTheCommands) {

@@ -24,9 +24,10 @@
 ///    same lag: before the stream starts the vehicle is flying, and the lag
 ///    state at takeover is the pilot's, not 0;
 /// of the two measurements the one with the smaller sigma (a tie: the FC's),
-/// a model only without either. The models' sigma: kCommandedVelocitySigma_mps
-/// combined with what the lag state started from (a measurement's sigma,
-/// kUnknownVelocitySigma_mps without one), decaying with the lag. Otherwise
+/// a model only without either. The models' sigma: kCommandedVelocitySigma_mps,
+/// with own_velocity_pilot combined with what the lag state started from (a
+/// measurement's sigma, kUnknownVelocitySigma_mps without one), decaying with
+/// the lag. Otherwise
 /// unknown (VelocitySource::kNone, sigma kUnknownVelocitySigma_mps). Yaw
 /// rate: from the flight controller's heading, while it is fresh (younger
 /// than 0.5 s).
