@@ -50,6 +50,11 @@ void CommandShaper::reset() noexcept {
   heading_ref_set_ = false;
 }
 
+float CommandShaper::nose_offset_rad(float heading_deg) const noexcept {
+  if (!heading_ref_set_ || !std::isfinite(heading_deg)) return 0.0F;
+  return wrap_deg(heading_ref_deg_ - heading_deg) / kDegPerRad;
+}
+
 std::uint16_t CommandShaper::to_stick(float fraction) noexcept {
   // fraction of full deflection, [-1, 1]; outside is saturated. A deflection
   // inside the FC's deadband would be ignored there, so any non-zero command
@@ -90,13 +95,19 @@ ShaperStatus CommandShaper::process(const ShaperInput& in, StickCommand& out) no
 
   // Yaw hold: the heading at engagement is the reference. Compass heading
   // grows clockwise; a positive error needs a clockwise (negative, z up) rate.
+  // While the planner asks the nose to look elsewhere (look_rad from the
+  // current nose, counter-clockwise positive) that is the target instead;
+  // the held heading stays the reference to come back to.
   float yaw_rate_dps = 0.0F;
   if (config_.yaw_hold && in.heading_valid) {
     if (!heading_ref_set_) {
       heading_ref_deg_ = in.heading_deg;
       heading_ref_set_ = true;
     }
-    const float error_deg = wrap_deg(heading_ref_deg_ - in.heading_deg);
+    const bool look = in.velocity.look && std::isfinite(in.velocity.look_rad) &&
+                      std::fabs(in.velocity.look_rad) <= 0.5F * kPi + 1e-3F;
+    const float target_deg = look ? in.heading_deg - in.velocity.look_rad * kDegPerRad : heading_ref_deg_;
+    const float error_deg = wrap_deg(target_deg - in.heading_deg);
     yaw_rate_dps = clampf(-config_.yaw_gain_per_s * error_deg, -config_.yaw_rate_limit_dps, config_.yaw_rate_limit_dps);
   }
 

@@ -107,6 +107,31 @@ constexpr float kPointGapExtra_m = 0.2F;
 // Closest approach allowed whatever the vehicle's position: body + vehicle + this.
 constexpr float kGapMinClear_m = 0.05F;
 
+// The wall follow (avoid_wall_follow, part "wallend"). A wall: this many
+// occupancy points (not fills) within kFollowWallReach_m of the
+// obstacle blocking the desired direction, on a line (is_wall). The follow starts once the wall's grown
+// disc is within kFollowStart_m along the desired direction, keeps the
+// face's grown disc kFollowStandoff_m away (closing or opening at
+// kFollowStandoffGain_per_s per metre off, at most kFollowStandoffSpeed_mps),
+// chooses the side whose seen end is kFollowEndMargin_m nearer the desired
+// line, and ends a leg where the face's way on turns toward the side
+// followed by more than asin(kFollowCornerSin) (a corner).
+constexpr std::size_t kFollowWallPoints = 4;
+constexpr float kFollowWallReach_m = 1.2F;
+constexpr float kFollowWallThick_m = 0.1F;
+constexpr float kFollowWallLong_m = 0.25F;
+constexpr float kFollowStart_m = 0.8F;
+constexpr float kFollowStandoff_m = 0.1F;
+constexpr float kFollowStandoffGain_per_s = 1.0F;
+constexpr float kFollowStandoffSpeed_mps = 0.3F;
+// Opening the standoff: at most this (the velocity obstacles keep the disc).
+constexpr float kFollowBackSpeed_mps = 0.1F;
+constexpr float kFollowEndMargin_m = 0.3F;
+constexpr float kFollowCornerSin = 0.866F;
+// Slower than this for kFollowStuck_s in front of a static obstacle: followed as a wall.
+constexpr float kFollowStuckSpeed_mps = 0.1F;
+constexpr float kFollowStuck_s = 2.0F;
+
 // The largest speed limit a desired velocity can raise the step's to (the
 // ceiling of max_speed_mps and of the mission's cruise_speed_mps).
 constexpr float kSpeedCeiling_mps = 20.0F;
@@ -164,6 +189,10 @@ void Planner::reset() noexcept {
   guide_idle_steps_ = 0;
   guide_key_ = 0;
   gap_active_ = false;
+  follow_side_ = 0;
+  follow_leg_ = 0;
+  follow_idle_steps_ = 0;
+  follow_stuck_s_ = 0.0F;
   sidestep_ = {};
   obstacle_count_ = 0;
   last_valid_ = false;
@@ -925,9 +954,205 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   return desired;
 }
 
+bool Planner::is_wall(std::uint8_t i) const noexcept {
+  // The occupancy points (not the fills: a fill is in line with its two
+  // points whatever they are) within kFollowWallReach_m of the obstacle: at
+  // least kFollowWallPoints of them, on a line (their spread
+  // across it, as a standard deviation, at most kFollowWallThick_m, along it
+  // at least kFollowWallLong_m). A pole's scattered returns are no wall.
+  const Vec2 p = obstacles_[i].pos_m;
+  const auto near = [&](const Obstacle& o) {
+    return o.is_point && !o.is_front && o.id < kFillKey && norm(o.pos_m - p) <= kFollowWallReach_m;
+  };
+  std::size_t n = 0;
+  Vec2 sum{};
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    if (!near(obstacles_[j])) continue;
+    ++n;
+    sum = sum + obstacles_[j].pos_m;
+  }
+  if (n < kFollowWallPoints) return false;
+  const Vec2 mean = (1.0F / static_cast<float>(n)) * sum;
+  float sxx = 0.0F;
+  float sxy = 0.0F;
+  float syy = 0.0F;
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    if (!near(obstacles_[j])) continue;
+    const Vec2 d = obstacles_[j].pos_m - mean;
+    sxx += d.x * d.x;
+    sxy += d.x * d.y;
+    syy += d.y * d.y;
+  }
+  const float inv = 1.0F / static_cast<float>(n);
+  const float half = 0.5F * (sxx - syy) * inv;
+  const float mid = 0.5F * (sxx + syy) * inv;
+  const float r = std::sqrt(half * half + sxy * sxy * inv * inv);
+  return mid - r <= kFollowWallThick_m * kFollowWallThick_m && mid + r >= kFollowWallLong_m * kFollowWallLong_m;
+}
+
+Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
+  // The velocity obstacles choose the admissible velocity nearest the
+  // desired one: in front of a wall whose end the radar has not seen that is
+  // a slide along its nearest part toward whichever side looks open (the
+  // far end as often as the near one: the radar sees a flat wall at its
+  // specular point only), and a stop wherever the goal comes to lie behind
+  // the slide (hovering is then nearer the desired velocity than going on),
+  // at the wall's end too, short of the room to pass it. So a wall blocking
+  // the desired direction is followed along its face on one side, chosen
+  // once and kept, until the desired direction is clear of it: the side
+  // whose seen end is nearer the desired line, else the one the manoeuvre
+  // already turned to, else preferred_side. After wall_follow_leg_m along it
+  // the other side, once, for twice that beyond where the follow began; after
+  // that a stop (a wall with no way round). The speed is the desired one,
+  // toward an unobserved direction at most unobserved_speed_mps (with yaw
+  // hold the face's direction is one); the velocity obstacles refine it.
+  guided = false;
+  follow_look_ = false;
+  if (!guide_enabled_ || !config_.wall_follow) {
+    follow_side_ = 0;
+    follow_leg_ = 0;
+    return desired;
+  }
+  float sh = 0.0F;
+  float ch = 1.0F;
+  repeatable::sincosf(heading_rad_, sh, ch);
+  const auto to_world = [&](Vec2 b) { return Vec2{ch * b.x - sh * b.y, sh * b.x + ch * b.y}; };
+  if (follow_leg_ == 1U || follow_leg_ == 2U) follow_travel_m_ += dt_s_ * dot(to_world(own_), follow_dir_w_);
+  const auto idle = [&]() {
+    if (follow_side_ != 0 && ++follow_idle_steps_ > config_.side_memory_steps) {
+      follow_side_ = 0;
+      follow_leg_ = 0;
+      follow_stuck_s_ = 0.0F;
+    }
+    return desired;
+  };
+  const float s = norm(desired);
+  if (!(s > 0.05F)) return idle();
+  const Vec2 g = (1.0F / s) * desired;
+  float look_m = s * config_.horizon_s;
+  look_m = look_m < kGuideMinLook_m ? kGuideMinLook_m : (look_m > kGuideCap_m ? kGuideCap_m : look_m);
+  float blocker_m = look_m;
+  const int nearest = obstacle_count_ == 0U ? -1 : nearest_static_along(g, look_m, blocker_m);
+  if (nearest < 0) {
+    follow_stuck_s_ = 0.0F;
+    // Stopped at a wall with no way round: stopped until the desired
+    // direction is seen empty (the wall's picture may fade or turn into a
+    // mover while the vehicle waits in front of it).
+    if (follow_leg_ >= 3U && !seen_empty(g, look_m)) {
+      guided = true;
+      return {0.0F, 0.0F};
+    }
+    return idle();
+  }
+  // A wall (its occupancy points), the wall being followed, or anything
+  // static the vehicle has waited in front of for kFollowStuck_s (a wall
+  // seen as one return, not yet judged a surface, looks like a pole).
+  const bool close = blocker_m <= kFollowStart_m;
+  follow_stuck_s_ = close && norm(own_) < kFollowStuckSpeed_mps ? follow_stuck_s_ + dt_s_ : 0.0F;
+  if (follow_side_ == 0 &&
+      !(close && (is_wall(static_cast<std::uint8_t>(nearest)) || follow_stuck_s_ >= kFollowStuck_s))) {
+    return desired;
+  }
+  follow_idle_steps_ = 0;
+  const auto is_static = [](const Obstacle& o) {
+    return !o.is_front && !(dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps);
+  };
+  if (follow_side_ == 0) {
+    // The seen extent either side of the desired line, over the static
+    // obstacles at the blocker's depth (within kFollowWallReach_m of it along g).
+    const Vec2 left{-g.y, g.x};
+    const Vec2 pb = obstacles_[nearest].pos_m;
+    float ext_left_m = 0.0F;
+    float ext_right_m = 0.0F;
+    for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+      const Obstacle& o = obstacles_[i];
+      if (!is_static(o) || std::fabs(dot(o.pos_m - pb, g)) > kFollowWallReach_m) continue;
+      const float l = dot(o.pos_m, left);
+      if (l + o.radius_outer_m > ext_left_m) ext_left_m = l + o.radius_outer_m;
+      if (o.radius_outer_m - l > ext_right_m) ext_right_m = o.radius_outer_m - l;
+    }
+    std::int8_t side = config_.preferred_side == PreferredSide::kRight ? -1 : 1;
+    if (ext_left_m + kFollowEndMargin_m < ext_right_m) {
+      side = 1;
+    } else if (ext_right_m + kFollowEndMargin_m < ext_left_m) {
+      side = -1;
+    } else if (turn_side_ != 0) {
+      side = turn_side_;
+    }
+    follow_side_ = side;
+    follow_leg_ = 1;
+    follow_travel_m_ = 0.0F;
+    follow_leg_limit_m_ = config_.wall_follow_leg_m;
+    follow_dir_w_ = {};
+  }
+  guided = true;
+  ++counters_.follow_steps;
+  // The face: the static obstacle whose grown disc is nearest.
+  int face = -1;
+  float face_gap_m = 0.0F;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (!is_static(o)) continue;
+    const float gap_m = norm(o.pos_m) - o.radius_outer_m;
+    if (face < 0 || gap_m < face_gap_m) {
+      face = i;
+      face_gap_m = gap_m;
+    }
+  }
+  const Vec2 pf = obstacles_[face].pos_m;  // face >= 0: the blocker is static
+  const float df = norm(pf);
+  const Vec2 n = df > 1e-3F ? (1.0F / df) * pf : g;
+  // The nose: the face's normal turned wall_follow_look_deg toward the way
+  // along it (square on to the face once stopped), at most 90 degrees from
+  // where it points now.
+  const auto look = [&](float toward) {
+    if (!(config_.wall_follow_look_deg > 0.0F)) return;
+    float a = repeatable::atan2f(n.y, n.x) + toward * config_.wall_follow_look_deg * (kPi / 180.0F);
+    const float cap = 0.5F * kPi;
+    follow_look_ = true;
+    follow_look_rad_ = a > cap ? cap : (a < -cap ? -cap : a);
+  };
+  if (follow_leg_ >= 3U) {  // followed both ways to no end: stop in front of it
+    look(0.0F);
+    return {0.0F, 0.0F};
+  }
+  const float side_f = static_cast<float>(follow_side_);
+  Vec2 t{-side_f * n.y, side_f * n.x};
+  const Vec2 t_w = to_world(t);
+  if (!(dot(follow_dir_w_, follow_dir_w_) > 0.0F)) follow_dir_w_ = t_w;
+  // A corner: the face's way on turned toward the side followed (a wall
+  // across the way along it). Going round the wall's end turns it the other
+  // way (toward the wall), which is what the follow is for.
+  const bool corner = side_f * cross(follow_dir_w_, t_w) > kFollowCornerSin;
+  if (follow_travel_m_ >= follow_leg_limit_m_ || corner) {
+    // The leg is spent, or the face turned (a corner): the other side once, then a stop.
+    if (follow_leg_ == 1U) {
+      ++counters_.follow_reversals;
+      follow_side_ = static_cast<std::int8_t>(-follow_side_);
+      follow_leg_ = 2;
+      follow_leg_limit_m_ = (follow_travel_m_ > 0.0F ? follow_travel_m_ : 0.0F) + 2.0F * config_.wall_follow_leg_m;
+      follow_travel_m_ = 0.0F;
+      t = -1.0F * t;
+      follow_dir_w_ = -1.0F * t_w;
+    } else {
+      ++counters_.follow_stops;
+      follow_leg_ = 3;
+      look(0.0F);
+      return {0.0F, 0.0F};
+    }
+  }
+  look(static_cast<float>(follow_side_));
+  float vn = kFollowStandoffGain_per_s * (face_gap_m - kFollowStandoff_m);
+  vn = vn > kFollowStandoffSpeed_mps ? kFollowStandoffSpeed_mps
+                                     : (vn < -kFollowBackSpeed_mps ? -kFollowBackSpeed_mps : vn);
+  return limit_unobserved(clamp_speed(s * t + vn * n));
+}
+
 void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
   bool guided = false;
+  follow_look_ = false;
   Vec2 desired = gap_guide(desired_in, guided);
+  if (!guided) desired = wall_follow(desired_in, guided);
   if (!guided) desired = guide(desired_in, guided);
   bool active[kMaxPlannerObstacles] = {};
   Vec2 target = desired;
@@ -1054,6 +1279,8 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     out.threat_track_id = best_admissible ? ev_desired.worst_id : best_ev.worst_id;
   }
   if (guided) out.avoiding = true;
+  out.look = follow_look_;
+  out.look_rad = follow_look_ ? follow_look_rad_ : 0.0F;
   // Remember the side of the manoeuvre, and of every object the desired velocity runs into.
   const float turn = cross(desired_in, target);
   const std::int8_t turn_now = turn > kTurnDeadband ? 1 : (turn < -kTurnDeadband ? -1 : 0);

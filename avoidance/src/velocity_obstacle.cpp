@@ -2,10 +2,20 @@
 
 #include <cmath>
 
+#include "common/portable_math.hpp"
+
 namespace radavoid::avoidance {
 
 float norm(Vec2 a) noexcept {
   return std::sqrt(dot(a, a));
+}
+
+Vec2 rotated(Vec2 a, float angle_rad) noexcept {
+  if (angle_rad == 0.0F) return a;
+  float s = 0.0F;
+  float c = 1.0F;
+  repeatable::sincosf(angle_rad, s, c);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
 }
 
 float time_to_collision_s(Vec2 rel_pos_m, Vec2 closing_vel_mps, float radius_m) noexcept {

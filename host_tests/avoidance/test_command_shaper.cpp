@@ -174,6 +174,35 @@ TEST(CommandShaperYaw, RateIsLimited) {
   EXPECT_FLOAT_EQ(out.yaw_rate_cmd_dps, -30.0F);
 }
 
+TEST(CommandShaperYaw, ALookRequestTurnsTheNoseAndTheHeldHeadingStaysTheReference) {
+  // Held 90 deg. The planner asks the nose 0.3 rad (17.19 deg) to the left
+  // (counter-clockwise): +17.19 deg/s at 1 /s. Turned 10 deg left (heading
+  // 80 deg) the nose is 10 deg off the held heading; the request gone, the
+  // hold turns it back clockwise at 10 deg/s.
+  CommandShaper s;
+  ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
+  StickCommand out;
+  ShaperInput in = input(0.0F, 0.0F);
+  in.heading_valid = true;
+  in.heading_deg = 90.0F;
+  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  EXPECT_FLOAT_EQ(s.nose_offset_rad(90.0F), 0.0F);
+  in.velocity.look = true;
+  in.velocity.look_rad = 0.3F;
+  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  EXPECT_NEAR(out.yaw_rate_cmd_dps, 0.3 * 180.0 / 3.14159265358979, 1e-3);
+  EXPECT_NEAR(s.nose_offset_rad(80.0F), 10.0 * 3.14159265358979 / 180.0, 1e-5);
+  in.velocity.look = false;
+  in.heading_deg = 80.0F;
+  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  EXPECT_NEAR(out.yaw_rate_cmd_dps, -10.0F, 1e-3F);
+  // A request beyond 90 degrees or not finite is no request: the hold.
+  in.velocity.look = true;
+  in.velocity.look_rad = 2.0F;
+  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  EXPECT_NEAR(out.yaw_rate_cmd_dps, -10.0F, 1e-3F);
+}
+
 TEST(CommandShaperInput, NoCommandUpstreamGivesNoCommandAndResets) {
   CommandShaper s;
   ShaperConfig c;

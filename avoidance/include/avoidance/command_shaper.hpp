@@ -78,6 +78,11 @@ class CommandShaper {
   ShaperStatus process(const ShaperInput& in, StickCommand& out) noexcept;
   /// Forgets the rate-limiter state and the held heading.
   void reset() noexcept;
+  /// How far the nose at `heading_deg` (MSP_ATTITUDE yaw) is turned from the
+  /// held heading, rad, positive to the left (counter-clockwise); 0 while no
+  /// heading is held. The planner's look requests (VelocityCommand::look)
+  /// turn it; the mission's line frame is the held heading's.
+  [[nodiscard]] float nose_offset_rad(float heading_deg) const noexcept;
   [[nodiscard]] const ShaperCounters& counters() const noexcept { return counters_; }
 
  private:

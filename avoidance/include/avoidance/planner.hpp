@@ -115,6 +115,24 @@ struct PlannerConfig {
   /// allows unobserved_speed_mps only (the vehicle slows to look first).
   bool seen_empty_speed = false;
   float seen_empty_age_s = 3.0F;  ///< [avoid_seen_empty_age_s]
+  /// [avoid_wall_follow] world path: when a wall (four or more occupancy
+  /// points in line about the obstacle blocking the desired direction, or
+  /// anything static the vehicle has waited in front of for 2 s) blocks it,
+  /// follow the wall along its face on one side, chosen once (the side whose
+  /// seen end is nearer the desired line, else the side already turned to,
+  /// else preferred_side) and kept, at the desired speed (toward an
+  /// unobserved direction at most unobserved_speed_mps), until the desired
+  /// direction is clear of it; after wall_follow_leg_m along it the other
+  /// side once, and after that leg a stop (a wall with no way round)
+  /// (docs/method.md section 4).
+  bool wall_follow = false;
+  float wall_follow_leg_m = 1.5F;  ///< [avoid_wall_follow_leg_m] the first side's leg, m
+  /// [avoid_wall_follow_look_deg] while following, the nose is asked to turn
+  /// this far from the face's normal toward the way it follows
+  /// (VelocityCommand::look): with the 65 degree half view both the wall's
+  /// foot and the way along it are then in view, so the way along it is
+  /// observed and flown at the desired speed. 0: the heading stays held.
+  float wall_follow_look_deg = 35.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -138,7 +156,12 @@ struct VelocityCommand {
   bool all_colliding = false;         ///< VO: no admissible choice; this one collides latest
   float min_ttc_s = kNoCollision_s;   ///< time to collision of the chosen velocity (inf: none in horizon)
   std::uint16_t threat_track_id = 0;  ///< the track that constrains the choice (when avoiding)
-  std::uint64_t timestamp_us = 0;     ///< the track list's timestamp
+  /// The wall follow asks the nose to look where it goes: the nose's wanted
+  /// direction relative to its current one, rad, positive to the left
+  /// (counter-clockwise seen from above), at most 90 degrees either way.
+  bool look = false;
+  float look_rad = 0.0F;
+  std::uint64_t timestamp_us = 0;  ///< the track list's timestamp
 };
 
 struct PlannerCounters {
@@ -157,6 +180,10 @@ struct PlannerCounters {
   std::uint32_t gap_switches = 0;          ///< gap guide: the opening changed while one was followed
   std::uint32_t mover_fronts = 0;          ///< discs added at movers' predicted positions (avoid_mover_headway_s)
   std::uint32_t mover_fronts_full = 0;     ///< movers whose front discs found no room (kMaxPlannerObstacles)
+  // Part "wallend" (avoid_wall_follow):
+  std::uint32_t follow_steps = 0;      ///< steps flown along a wall blocking the desired direction
+  std::uint32_t follow_reversals = 0;  ///< the followed side given up for the other (leg spent, or a corner)
+  std::uint32_t follow_stops = 0;      ///< walls followed both ways to no end: stopped in front of them
 };
 
 class Planner {
@@ -236,6 +263,12 @@ class Planner {
   [[nodiscard]] bool seen_empty(Vec2 p, float range_m) const noexcept;
   [[nodiscard]] Vec2 guide(Vec2 desired, bool& guided) noexcept;
   [[nodiscard]] Vec2 gap_guide(Vec2 desired, bool& guided) noexcept;
+  /// The wall follow (avoid_wall_follow): the velocity along the wall that
+  /// blocks the desired direction, or `desired` (guided false).
+  [[nodiscard]] Vec2 wall_follow(Vec2 desired, bool& guided) noexcept;
+  /// Whether the static obstacle i is part of a wall: kFollowWallPoints
+  /// occupancy points within kFollowWallReach_m of it, on a line.
+  [[nodiscard]] bool is_wall(std::uint8_t i) const noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
   /// direction g enters within look_m (-1: none) and that distance (look_m: none).
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
@@ -268,6 +301,16 @@ class Planner {
   bool gap_active_ = false;      ///< gap guide: an opening is being flown through
   std::int8_t gap_side_ = 0;     ///< its side: +1 left of the desired direction, -1 right
   Vec2 gap_centre_w_{};          ///< its centre relative to the vehicle, world-aligned axes (predicted each step)
+  // The wall follow's state (part "wallend").
+  std::int8_t follow_side_ = 0;          ///< +1: along the wall to the left of the desired direction, -1 right, 0 none
+  std::uint8_t follow_leg_ = 0;          ///< 1 the first side, 2 the other, 3 stopped (no way round found)
+  float follow_travel_m_ = 0.0F;         ///< flown along the leg's direction since it began
+  float follow_leg_limit_m_ = 0.0F;      ///< the leg ends after this
+  Vec2 follow_dir_w_{};                  ///< the leg's direction along the wall, world-aligned axes
+  std::uint16_t follow_idle_steps_ = 0;  ///< steps with no wall in the desired direction
+  float follow_stuck_s_ = 0.0F;          ///< waited in front of a static obstacle (kFollowStuck_s)
+  bool follow_look_ = false;             ///< this step's look request (VelocityCommand::look)
+  float follow_look_rad_ = 0.0F;
   float dt_s_ = 0.0F;
   Vec2 own_{};
   Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)

@@ -55,6 +55,13 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                    "no speed toward a direction faster than stops within its seen-empty range"),
     keys::float_key("avoid_seen_empty_age_s", &PlannerConfig::seen_empty_age_s, 0.0F, true, 60.0F, false,
                     "a seen-empty record older than this counts as not seen, s"),
+    // Part "wallend":
+    keys::bool_key("avoid_wall_follow", &PlannerConfig::wall_follow,
+                   "follow a wall blocking the desired direction along its face, one side then the other, to its end"),
+    keys::float_key("avoid_wall_follow_leg_m", &PlannerConfig::wall_follow_leg_m, 0.0F, true, 20.0F, false,
+                    "the wall follow's first leg along the wall before the other side, m"),
+    keys::float_key("avoid_wall_follow_look_deg", &PlannerConfig::wall_follow_look_deg, 0.0F, false, 60.0F, false,
+                    "following a wall, the nose turned this far from its normal toward the way along it, deg; 0: held"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

@@ -38,6 +38,8 @@ struct Vec2 {
   return a.x * b.y - a.y * b.x;
 }
 [[nodiscard]] float norm(Vec2 a) noexcept;
+/// a turned by angle_rad counter-clockwise (a itself, bit for bit, at 0).
+[[nodiscard]] Vec2 rotated(Vec2 a, float angle_rad) noexcept;
 
 /// "Never" as a time to collision.
 inline constexpr float kNoCollision_s = std::numeric_limits<float>::infinity();

@@ -135,7 +135,12 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
   const tracking::WorldInput world_in{motion.ego, motion.dt_s, accepted, near, near_range_m};
   if (world_.process(r.tracks, r.detections, world_in, r.world) != tracking::WorldModelStatus::kOk) stage_error(r);
 
-  const avoidance::Vec2 desired = mission_.desired_mps(streaming, own_motion_.velocity_mps(), motion.dt_s);
+  // Part "wallend": the mission's line frame is the held heading's; the planner's look requests turn the
+  // nose off it (the wall follow), so the own velocity goes into that frame and the desired one comes back.
+  const float nose_rad = motion.heading_fresh ? shaper_.nose_offset_rad(t.attitude.yaw_deg) : 0.0F;
+  const avoidance::Vec2 desired = avoidance::rotated(
+      mission_.desired_mps(streaming, avoidance::rotated(own_motion_.velocity_mps(), nose_rad), motion.dt_s),
+      -nose_rad);
   const avoidance::Vec2 own = own_motion_.finite_velocity_mps();
   avoidance::VelocityCommand velocity;
   if (r.faults == 0 &&

@@ -1,0 +1,150 @@
+// The planner's wall follow (PlannerConfig::wall_follow) given a wall's
+// picture as the world model holds it: per 10 degree sector the nearest
+// point of the segments the radar has seen (0.5..5 m), the directions in the
+// 65 degree half view observed, the others not (the heading held). The
+// vehicle follows the command through a first-order lag. The expectations
+// are geometric (where the vehicle crossed the wall's line, its distance to
+// the true wall) and the unobserved rule (no speed over
+// unobserved_speed_mps toward a direction outside the view), never the
+// planner's own output.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "avoidance/planner.hpp"
+#include "tracking/world_model.hpp"
+#include "wall_flight.hpp"
+
+namespace radavoid::avoidance {
+namespace {
+
+using test::advance;
+using test::Flight;
+using test::kFrameDt_s;
+using test::kPi;
+using test::Segment;
+using test::true_view;
+using test::Vehicle;
+
+struct FollowFlight {
+  Flight f;
+  double fastest_unobserved_mps = 0.0;  ///< the largest command speed toward a direction 70 deg or more off the nose
+  PlannerCounters counters{};
+};
+
+// From the origin heading +x, asking for `speed` along +x; `seen` is the
+// wall's picture, `walls` the true walls.
+FollowFlight fly(const std::vector<Segment>& walls, const std::vector<Segment>& seen, double wall_x, float speed_mps,
+                 int frames) {
+  Planner p;
+  PlannerConfig c;
+  c.wall_follow = true;
+  c.wall_follow_look_deg = 0.0F;  // this vehicle holds its heading
+  EXPECT_EQ(p.init(c), PlannerStatus::kOk);
+  FollowFlight r;
+  Vehicle veh;
+  int side = 0;
+  for (int k = 0; k < frames; ++k) {
+    const tracking::WorldView v = true_view(seen, veh.px, veh.py);
+    VelocityCommand out;
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    EXPECT_EQ(p.process(v, own, {speed_mps, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    const double speed = std::hypot(static_cast<double>(out.vx_mps), static_cast<double>(out.vy_mps));
+    if (speed > 1e-3 &&
+        std::fabs(std::atan2(static_cast<double>(out.vy_mps), static_cast<double>(out.vx_mps))) >= 70.0 * kPi / 180.0) {
+      r.fastest_unobserved_mps = std::fmax(r.fastest_unobserved_mps, speed);
+    }
+    advance(veh, out, walls, wall_x, static_cast<double>(c.vehicle_radius_m), k, side, r.f);
+  }
+  r.counters = p.counters();
+  return r;
+}
+
+TEST(PlannerWallFollow, AWallWithOneSeenEndIsFollowedToThatEndNeverFastIntoTheUnobserved) {
+  // A wall 2.5 m ahead from 0.6 m left of the path to far right of it (its
+  // picture reaches as far as the view does): the way on is round its left
+  // end, against the preferred side (right). The vehicle goes there without
+  // switching, passes outside the end with its margin, never commands more
+  // than unobserved_speed_mps (0.3 m/s) toward a direction outside the view.
+  const std::vector<Segment> walls{{2.5, -8.0, 2.5, 0.6}};
+  const FollowFlight r = fly(walls, walls, 2.5, 0.8F, 600);
+  EXPECT_GT(r.f.x_m, 4.0) << "did not get past the wall in 30 s";
+  EXPECT_GT(r.f.y_at_wall_m, 0.6 + 0.15) << "crossed the wall's line beside its end";
+  EXPECT_GT(r.f.min_clearance_m, 0.2);
+  EXPECT_EQ(r.f.lateral_switches, 0);
+  EXPECT_LE(r.fastest_unobserved_mps, 0.3 + 1e-3) << "accelerated into an unobserved direction";
+  EXPECT_GT(r.counters.follow_steps, 0U);
+  EXPECT_EQ(r.counters.follow_reversals, 0U);
+}
+
+TEST(PlannerWallFollow, TheWallIsFollowedPastTheGoalSideToItsEndWhereTheVelocityObstaclesStop) {
+  // The same wall, its end 1.2 m to the right, the path's side with the
+  // goal given as slightly left of ahead: once the slide has gone right
+  // (the nearer seen end) the goal lies behind it, and hovering is nearer
+  // the desired velocity than going on; followed, the vehicle goes on to
+  // the end and round it.
+  const std::vector<Segment> walls{{2.5, -1.2, 2.5, 8.0}};
+  Planner p;
+  PlannerConfig c;
+  c.wall_follow = true;
+  c.wall_follow_look_deg = 0.0F;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  Flight f;
+  Vehicle veh;
+  int side = 0;
+  for (int k = 0; k < 600; ++k) {
+    const tracking::WorldView v = true_view(walls, veh.px, veh.py);
+    VelocityCommand out;
+    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+    // The goal 6 m ahead, 0.3 m left of the path: the desired velocity aims at it.
+    const double gx = 6.0 - veh.px;
+    const double gy = 0.3 - veh.py;
+    const double d = std::hypot(gx, gy);
+    const Vec2 desired{static_cast<float>(0.8 * gx / d), static_cast<float>(0.8 * gy / d)};
+    ASSERT_EQ(p.process(v, own, desired, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+    advance(veh, out, walls, 2.5, static_cast<double>(c.vehicle_radius_m), k, side, f);
+  }
+  EXPECT_GT(f.x_m, 4.0) << "stopped in front of the wall";
+  EXPECT_LT(f.y_at_wall_m, -1.2 - 0.15) << "crossed the wall's line beside its end";
+  EXPECT_GT(f.min_clearance_m, 0.2);
+}
+
+TEST(PlannerWallFollow, AWallWithNoWayRoundIsFollowedBothWaysThenEndsInAStopWithoutContact) {
+  const std::vector<Segment> walls{{2.5, -12.0, 2.5, 12.0}};
+  const FollowFlight r = fly(walls, walls, 2.5, 1.0F, 1600);
+  EXPECT_GT(r.f.y_at_wall_m, 1e8) << "crossed the wall";
+  EXPECT_GT(r.f.min_clearance_m, 0.1);
+  EXPECT_LT(r.f.speed_mps, 0.05) << "still moving after 80 s";
+  EXPECT_EQ(r.counters.follow_reversals, 1U);
+  EXPECT_EQ(r.counters.follow_stops, 1U);
+  EXPECT_LE(r.fastest_unobserved_mps, 0.3 + 1e-3);
+}
+
+TEST(PlannerWallFollow, TheNoseIsAskedToLookAlongTheWayItFollows) {
+  // 0.6 m in front of a wall whose end is 0.6 m to the left (the way on):
+  // the request turns the nose left of the wall's normal (ahead), by the
+  // configured 35 degrees, so the way along the wall comes into view.
+  const std::vector<Segment> walls{{0.6, -8.0, 0.6, 0.6}};
+  Planner p;
+  PlannerConfig c;
+  c.wall_follow = true;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  VelocityCommand out;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(p.process(true_view(walls, 0.0, 0.0), {}, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out),
+              PlannerStatus::kOk);
+  }
+  ASSERT_TRUE(out.look);
+  EXPECT_NEAR(static_cast<double>(out.look_rad), 35.0 * kPi / 180.0, 10.0 * kPi / 180.0);
+  EXPECT_GT(out.vy_mps, 0.0F);
+  // Off, the heading stays held.
+  c.wall_follow_look_deg = 0.0F;
+  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+  ASSERT_EQ(p.process(true_view(walls, 0.0, 0.0), {}, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out),
+            PlannerStatus::kOk);
+  EXPECT_FALSE(out.look);
+}
+
+}  // namespace
+}  // namespace radavoid::avoidance
