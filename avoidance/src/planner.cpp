@@ -120,6 +120,7 @@ constexpr std::size_t kFollowWallPoints = 4;
 constexpr float kFollowWallReach_m = 1.2F;
 constexpr float kFollowWallThick_m = 0.1F;
 constexpr float kFollowWallLong_m = 0.25F;
+constexpr float kFollowWallAlongCos = 0.7071F;
 constexpr float kFollowStart_m = 0.8F;
 constexpr float kFollowStandoff_m = 0.1F;
 constexpr float kFollowStandoffGain_per_s = 1.0F;
@@ -954,7 +955,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   return desired;
 }
 
-bool Planner::is_wall(std::uint8_t i) const noexcept {
+bool Planner::is_wall(std::uint8_t i, Vec2 along) const noexcept {
   // The occupancy points (not the fills: a fill is in line with its two
   // points whatever they are) within kFollowWallReach_m of the obstacle: at
   // least kFollowWallPoints of them, on a line (their spread
@@ -987,7 +988,16 @@ bool Planner::is_wall(std::uint8_t i) const noexcept {
   const float half = 0.5F * (sxx - syy) * inv;
   const float mid = 0.5F * (sxx + syy) * inv;
   const float r = std::sqrt(half * half + sxy * sxy * inv * inv);
-  return mid - r <= kFollowWallThick_m * kFollowWallThick_m && mid + r >= kFollowWallLong_m * kFollowWallLong_m;
+  if (!(mid - r <= kFollowWallThick_m * kFollowWallThick_m && mid + r >= kFollowWallLong_m * kFollowWallLong_m)) {
+    return false;
+  }
+  // Across the desired direction (within 45 degrees of square to it), not
+  // along it: a slalom's row of poles is in line too.
+  const float lambda = mid + r;
+  Vec2 major{sxy * inv, lambda - sxx * inv};  // (A - lambda I) null vector
+  if (!(norm(major) > 1e-6F)) major = {lambda - syy * inv, sxy * inv};
+  const float m = norm(major);
+  return !(m > 1e-6F) || std::fabs(dot(major, along)) <= kFollowWallAlongCos * m;
 }
 
 Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
@@ -1050,7 +1060,7 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   const bool close = blocker_m <= kFollowStart_m;
   follow_stuck_s_ = close && norm(own_) < kFollowStuckSpeed_mps ? follow_stuck_s_ + dt_s_ : 0.0F;
   if (follow_side_ == 0 &&
-      !(close && (is_wall(static_cast<std::uint8_t>(nearest)) || follow_stuck_s_ >= kFollowStuck_s))) {
+      !(close && (is_wall(static_cast<std::uint8_t>(nearest), g) || follow_stuck_s_ >= kFollowStuck_s))) {
     return desired;
   }
   follow_idle_steps_ = 0;

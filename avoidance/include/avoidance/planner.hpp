@@ -267,8 +267,9 @@ class Planner {
   /// blocks the desired direction, or `desired` (guided false).
   [[nodiscard]] Vec2 wall_follow(Vec2 desired, bool& guided) noexcept;
   /// Whether the static obstacle i is part of a wall: kFollowWallPoints
-  /// occupancy points within kFollowWallReach_m of it, on a line.
-  [[nodiscard]] bool is_wall(std::uint8_t i) const noexcept;
+  /// occupancy points within kFollowWallReach_m of it, on a line across
+  /// the unit direction `along` (the desired one).
+  [[nodiscard]] bool is_wall(std::uint8_t i, Vec2 along) const noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
   /// direction g enters within look_m (-1: none) and that distance (look_m: none).
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
