@@ -15,8 +15,10 @@ namespace radavoid::hal::emulated {
 
 class EmulatedConfigFlash final : public ConfigFlash {
  public:
-  /// XMC4700-like defaults are large; tests use small banks for speed.
-  explicit EmulatedConfigFlash(std::size_t bank_bytes = 4096, std::size_t page_bytes = 256,
+  /// The XMC4700's banks are 256 KiB; the default here is smaller (for speed)
+  /// but holds the longest configuration text (kMaxConfigTextBytes) and its
+  /// header page, so a save never fails for the emulation's sake.
+  explicit EmulatedConfigFlash(std::size_t bank_bytes = 16384, std::size_t page_bytes = 256,
                                std::uint8_t erased_value = 0x00);
 
   [[nodiscard]] std::size_t bank_bytes() const noexcept override { return bank_bytes_; }
