@@ -350,6 +350,10 @@ template <unsigned S, std::uint32_t N>
   const u32* t = tw;
   // Fully unrolled up to 64 points (no counter, no test for p = 0 left; the
   // larger sizes are not worth their code).
+#if defined(__clang__)  // clang (the fuzz build) takes the lambda's attribute for its type and ignores it
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wignored-attributes"
+#endif
   const auto pair = [&](std::uint32_t p) [[gnu::always_inline]] {
     // Butterfly p + 1's inputs wait in their own words (its outputs' places).
     u32 xa[4];
@@ -375,6 +379,9 @@ template <unsigned S, std::uint32_t N>
     twiddled_outputs<Q>(d + p + 1U, y0, y1, y2, y3, t, acc);
     t += 3;
   };
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
   if constexpr (Q <= 16U) {
 #pragma GCC unroll 8
     for (std::uint32_t p = 0; p < Q; p += 2) pair(p);
