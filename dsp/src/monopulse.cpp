@@ -13,8 +13,10 @@ float monopulse_bearing_rad(std::uint32_t x1, std::uint32_t x2, float wavelength
   using simd::portable::hi;
   using simd::portable::lo;
   // X2 * conj(X1): its argument is psi_rx2 - psi_rx1 (docs/interfaces.md).
-  const auto re = static_cast<float>(lo(x2) * lo(x1) + hi(x2) * hi(x1));
-  const auto im = static_cast<float>(hi(x2) * lo(x1) - lo(x2) * hi(x1));
+  // Each product fits an int; their sum may not (two of -32768 squared), so
+  // the sums are taken in float.
+  const float re = static_cast<float>(lo(x2) * lo(x1)) + static_cast<float>(hi(x2) * hi(x1));
+  const float im = static_cast<float>(hi(x2) * lo(x1)) - static_cast<float>(lo(x2) * hi(x1));
   const float dpsi = repeatable::atan2f(im, re);
   const float s = std::clamp(dpsi * wavelength_m / (2.0F * kPi * rx_spacing_m), -1.0F, 1.0F);
   return repeatable::asinf(s) - angle_offset_deg * (kPi / 180.0F);

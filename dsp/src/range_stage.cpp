@@ -373,11 +373,13 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
       if (sq.min_code == 0U || sq.max_code >= 4095U) clipped += count_clipped(pq, n);
       const u32 mean_i = (si.sum + n / 2U) >> log2n;
       const u32 mean_q = (sq.sum + n / 2U) >> log2n;
-      // The leakage guard's scale (LeakageGuard): the last chirp's channel means.
+      // The leakage guard's scale (LeakageGuard): the last chirp's channel
+      // means. Unsigned: a chirp with codes over 12 bits (a rejected frame)
+      // wraps here instead of overflowing; its frame never uses the scale.
       if (c + 1U == chirps) {
-        const std::int32_t di = static_cast<std::int32_t>(mean_i) - 2048;
-        const std::int32_t dq = static_cast<std::int32_t>(mean_q) - 2048;
-        mean_power += static_cast<std::uint32_t>(di * di + dq * dq);
+        const u32 di = mean_i - 2048U;
+        const u32 dq = mean_q - 2048U;
+        mean_power += di * di + dq * dq;
       }
       if (((si.max_code | sq.max_code) & 0xF000U) != 0U) continue;  // rejected frame: skip the arithmetic
       const std::uint32_t dev =
