@@ -31,6 +31,15 @@ tracking::WorldView blind_view(std::size_t k, float blind) {
   return v;
 }
 
+// 40 frames (2 s) of asking `desired` with the vehicle flying each command.
+void fly(Planner& p, const tracking::WorldView& v, Vec2 desired, Vec2& own) {
+  for (int f = 0; f < 40; ++f) {
+    VelocityCommand out;
+    ASSERT_EQ(p.process(v, own, desired, 0.05F, out), PlannerStatus::kOk);
+    own = {out.vx_mps, out.vy_mps};
+  }
+}
+
 TEST(PlannerBlind, TheSpeedTowardABlindSectorStopsWithinTheRestOfTheDistance) {
   PlannerConfig c;
   c.blind_travel_m = 1.0F;
@@ -42,11 +51,7 @@ TEST(PlannerBlind, TheSpeedTowardABlindSectorStopsWithinTheRestOfTheDistance) {
     Planner p = make(c);
     const tracking::WorldView v = blind_view(left, 0.9F);
     Vec2 own{};
-    for (int f = 0; f < 40; ++f) {
-      VelocityCommand out;
-      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
-      own = {out.vx_mps, out.vy_mps};
-    }
+    fly(p, v, {0.0F, 1.0F}, own);
     const double along = std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y);
     EXPECT_NEAR(along, std::sqrt(static_cast<double>(c.max_accel_mps2) * 0.1), 0.01);
   }
@@ -55,17 +60,9 @@ TEST(PlannerBlind, TheSpeedTowardABlindSectorStopsWithinTheRestOfTheDistance) {
     Planner p = make(c);
     const tracking::WorldView v = blind_view(left, 1.2F);
     Vec2 own{};
-    for (int f = 0; f < 40; ++f) {
-      VelocityCommand out;
-      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
-      own = {out.vx_mps, out.vy_mps};
-    }
+    fly(p, v, {0.0F, 1.0F}, own);
     EXPECT_LE(std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y), 1e-3);
-    for (int f = 0; f < 40; ++f) {
-      VelocityCommand out;
-      ASSERT_EQ(p.process(v, own, {1.0F, 0.0F}, 0.05F, out), PlannerStatus::kOk);
-      own = {out.vx_mps, out.vy_mps};
-    }
+    fly(p, v, {1.0F, 0.0F}, own);
     EXPECT_NEAR(own.x, 1.0F, 1e-3F);
     EXPECT_NEAR(own.y, 0.0F, 1e-3F);
   }
@@ -75,11 +72,7 @@ TEST(PlannerBlind, TheSpeedTowardABlindSectorStopsWithinTheRestOfTheDistance) {
     Planner p = make(c);
     const tracking::WorldView v = blind_view(left, 5.0F);
     Vec2 own{};
-    for (int f = 0; f < 40; ++f) {
-      VelocityCommand out;
-      ASSERT_EQ(p.process(v, own, {0.0F, 1.0F}, 0.05F, out), PlannerStatus::kOk);
-      own = {out.vx_mps, out.vy_mps};
-    }
+    fly(p, v, {0.0F, 1.0F}, own);
     EXPECT_NEAR(own.y, 1.0F, 1e-3F);
   }
 }
