@@ -80,7 +80,7 @@ constexpr float kGuideSwitchCost_m = 1.2F;
 // The way round's side memory key of the occupancy's points (one structure).
 constexpr std::uint16_t kGuidePointsKey = 0xFFFFU;
 // The occupancy points' ids: this plus their sector (tracking::WorldView).
-constexpr std::uint16_t kPointKey = 0x8000U;
+constexpr std::uint16_t kPointKey = tracking::kWorldPointIdBase;
 // The fills' ids: this plus the first point's sector.
 constexpr std::uint16_t kFillKey = 0xC000U;
 // The gap guide (world path): an opening is a gap between two static

@@ -151,7 +151,7 @@ TEST(PlannerGap, LonePointsAreLeftToTheVelocityObstacles) {
       double a = std::atan2(y, x);
       if (a < 0.0) a += 2.0 * kPi;
       const auto sector = static_cast<std::size_t>(a / (2.0 * kPi) * kWorldSectors) % kWorldSectors;
-      const auto id = static_cast<std::uint16_t>(0x8000U + sector);
+      const auto id = static_cast<std::uint16_t>(tracking::kWorldPointIdBase + sector);
       min_clearance_m = std::fmin(min_clearance_m, std::hypot(x, y) - 0.15 - 0.05);
       if (v.count == 1U && v.items[0].id == id) continue;  // the world model keeps one point a sector
       tracking::WorldObstacle& w = v.items[v.count++];

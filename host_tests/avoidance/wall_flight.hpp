@@ -75,7 +75,7 @@ inline tracking::WorldView true_view(const std::vector<Segment>& walls, double p
     w.y_m = static_cast<float>(by[k]);
     w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = point_sigma_m * point_sigma_m;  // the world model's: 0.1 m and up
     w.radius_m = 0.05F;
-    w.id = static_cast<std::uint16_t>(0x8000U + k);
+    w.id = static_cast<std::uint16_t>(tracking::kWorldPointIdBase + k);
     w.kind = tracking::WorldObstacleKind::kPoint;
     w.is_static = true;
     w.in_view = true;

@@ -366,10 +366,10 @@ TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {
     for (std::uint8_t i = 0; i < v.count; ++i) {
       const WorldObstacle& o = v.items[i];
       if (o.kind != WorldObstacleKind::kPoint) continue;
-      occupied[o.id - 0x8000U] = true;
+      occupied[o.id - kWorldPointIdBase] = true;
       const double x = o.x_m;
       const double y = o.y_m;
-      EXPECT_LT(wall_distance(x, y), 0.05) << "sector " << (o.id - 0x8000U);
+      EXPECT_LT(wall_distance(x, y), 0.05) << "sector " << (o.id - kWorldPointIdBase);
     }
     EXPECT_TRUE(occupied[32] && occupied[0] && occupied[1] && occupied[2]);  // the returns' own sectors
     int between = 0;
@@ -473,7 +473,7 @@ WallPass fly_past(bool wall, unsigned seed, bool surface_test = true) {
     const double off = std::fabs((wx - ax) * ey - (wy - ay) * ex);
     if (off < 0.12) {
       ++out.wall_points;
-      on_wall[o.id - 0x8000U] = true;
+      on_wall[o.id - kWorldPointIdBase] = true;
     } else {
       ++out.stray_points;
     }
@@ -586,7 +586,7 @@ WallCover fly_along(double s_lo_m, double s_hi_m, float extend_m, unsigned seed)
       ++out.stray_points;
       continue;
     }
-    const std::size_t k = o.id - 0x8000U;
+    const std::size_t k = o.id - kWorldPointIdBase;
     along[k] = (wx - ax) * ex + (wy - ay) * ey;
     on_wall[k] = true;
     ++out.wall_points;

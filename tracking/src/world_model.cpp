@@ -1021,7 +1021,7 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     w.pos_cov_m2[0][1] = w.pos_cov_m2[1][0] = 0.0F;
     w.vx_mps = w.vy_mps = 0.0F;
     w.radius_m = 0.05F;
-    w.id = static_cast<std::uint16_t>(0x8000U + k);
+    w.id = static_cast<std::uint16_t>(kWorldPointIdBase + k);
     w.kind = WorldObstacleKind::kPoint;
     w.is_static = true;
     w.in_view = sec.unseen_in_view_s == 0.0F && sec.seen_s == t_s_;

@@ -118,6 +118,10 @@ enum class WorldObstacleKind : std::uint8_t {
   kPoint = 1,   ///< an occupancy sector's point (part of something extended)
 };
 
+/// The occupancy points' ids (WorldObstacle::id): this plus their sector;
+/// the objects' ids stay below it.
+inline constexpr std::uint16_t kWorldPointIdBase = 0x8000U;
+
 /// One obstacle for the planner, body frame of this frame.
 struct WorldObstacle {
   float x_m = 0.0F;
@@ -126,7 +130,7 @@ struct WorldObstacle {
   float vy_mps = 0.0F;
   float pos_cov_m2[2][2] = {{0.0F, 0.0F}, {0.0F, 0.0F}};
   float radius_m = 0.0F;  ///< 0: the planner's obstacle_radius_m (objects); points carry their own
-  std::uint16_t id = 0;   ///< objects: 1..; points: 0x8000 + sector
+  std::uint16_t id = 0;   ///< objects: 1..; points: kWorldPointIdBase + sector
   WorldObstacleKind kind = WorldObstacleKind::kObject;
   bool is_static = false;
   bool in_view = false;  ///< updated from a track this frame
