@@ -130,76 +130,66 @@ TEST(CommandShaperAttitude, TotalTiltStaysInsideTheBankLimit) {
   EXPECT_GT(std::hypot(pitch, roll), 9.8);
 }
 
-TEST(CommandShaperYaw, HoldsTheHeadingFoundAtEngagementInDegrees) {
+// The yaw tests' set-up: a shaper with the default configuration, standing
+// still, engaged at a heading (the reference it then holds).
+class CommandShaperYaw : public ::testing::Test {
+ protected:
+  void engage(float heading_deg) {
+    ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
+    in.heading_valid = true;
+    step(heading_deg);
+  }
+  void step(float heading_deg) {
+    in.heading_deg = heading_deg;
+    ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  }
+  CommandShaper s;
+  StickCommand out;
+  ShaperInput in = input(0.0F, 0.0F);
+};
+
+TEST_F(CommandShaperYaw, HoldsTheHeadingFoundAtEngagementInDegrees) {
   // Reference 90 deg, heading drifts to 100 deg (clockwise): error -10 deg,
   // gain 1 /s -> +10 deg/s counter-clockwise -> yaw stick below centre by
   // 10 / 200 * 500 = 25 us. (In rad/s units by mistake it would be 0.17 deg/s.)
-  CommandShaper s;
-  ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
-  StickCommand out;
-  ShaperInput in = input(0.0F, 0.0F);
-  in.heading_valid = true;
-  in.heading_deg = 90.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  engage(90.0F);
   EXPECT_EQ(out.yaw_us, 1500);
-  in.heading_deg = 100.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  step(100.0F);
   EXPECT_FLOAT_EQ(out.yaw_rate_cmd_dps, 10.0F);
   EXPECT_EQ(out.yaw_us, 1475);
 }
 
-TEST(CommandShaperYaw, HeadingErrorWrapsAcrossNorth) {
-  CommandShaper s;
-  ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
-  StickCommand out;
-  ShaperInput in = input(0.0F, 0.0F);
-  in.heading_valid = true;
-  in.heading_deg = 355.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
-  in.heading_deg = 5.0F;  // 10 deg clockwise of the reference, not 350 the other way
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+TEST_F(CommandShaperYaw, HeadingErrorWrapsAcrossNorth) {
+  engage(355.0F);
+  step(5.0F);  // 10 deg clockwise of the reference, not 350 the other way
   EXPECT_NEAR(out.yaw_rate_cmd_dps, 10.0F, 1e-3F);
 }
 
-TEST(CommandShaperYaw, RateIsLimited) {
-  CommandShaper s;
-  ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
-  StickCommand out;
-  ShaperInput in = input(0.0F, 0.0F);
-  in.heading_valid = true;
-  in.heading_deg = 0.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
-  in.heading_deg = 270.0F;  // 90 deg counter-clockwise of the reference
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+TEST_F(CommandShaperYaw, RateIsLimited) {
+  engage(0.0F);
+  step(270.0F);  // 90 deg counter-clockwise of the reference
   EXPECT_FLOAT_EQ(out.yaw_rate_cmd_dps, -30.0F);
 }
 
-TEST(CommandShaperYaw, ALookRequestTurnsTheNoseAndTheHeldHeadingStaysTheReference) {
+TEST_F(CommandShaperYaw, ALookRequestTurnsTheNoseAndTheHeldHeadingStaysTheReference) {
   // Held 90 deg. The planner asks the nose 0.3 rad (17.19 deg) to the left
   // (counter-clockwise): +17.19 deg/s at 1 /s. Turned 10 deg left (heading
   // 80 deg) the nose is 10 deg off the held heading; the request gone, the
   // hold turns it back clockwise at 10 deg/s.
-  CommandShaper s;
-  ASSERT_EQ(s.init(ShaperConfig{}), ShaperStatus::kOk);
-  StickCommand out;
-  ShaperInput in = input(0.0F, 0.0F);
-  in.heading_valid = true;
-  in.heading_deg = 90.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  engage(90.0F);
   EXPECT_FLOAT_EQ(s.nose_offset_rad(90.0F), 0.0F);
   in.velocity.look = true;
   in.velocity.look_rad = 0.3F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  step(90.0F);
   EXPECT_NEAR(out.yaw_rate_cmd_dps, 0.3 * 180.0 / 3.14159265358979, 1e-3);
   EXPECT_NEAR(s.nose_offset_rad(80.0F), 10.0 * 3.14159265358979 / 180.0, 1e-5);
   in.velocity.look = false;
-  in.heading_deg = 80.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  step(80.0F);
   EXPECT_NEAR(out.yaw_rate_cmd_dps, -10.0F, 1e-3F);
   // A request beyond 90 degrees or not finite is no request: the hold.
   in.velocity.look = true;
   in.velocity.look_rad = 2.0F;
-  ASSERT_EQ(s.process(in, out), ShaperStatus::kOk);
+  step(80.0F);
   EXPECT_NEAR(out.yaw_rate_cmd_dps, -10.0F, 1e-3F);
 }
 
