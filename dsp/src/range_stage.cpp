@@ -491,21 +491,24 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   mr /= static_cast<float>(n);
   mi /= static_cast<float>(n);
   const float mean2 = mr * mr + mi * mi;  // > 0.5 for a path up to 0.3 m
-  float doppler_gain[3] = {};
+  // The Doppler window's transform at Doppler 0, +1, -1: one pass over the
+  // chirps for the three (each sum in the same order as alone: the same
+  // bits), the window's value once per chirp; at Doppler 0 the angle is 0
+  // (cos 1, sin 0, as the library gives them).
   float doppler_w[3][2] = {};
-  for (std::uint32_t m = 0; m < 3; ++m) {
-    const float f = m == 0 ? 0.0F : (m == 1 ? 1.0F : -1.0F) / static_cast<float>(geom.doppler_fft_points);
-    float gr = 0.0F;
-    float gi = 0.0F;
-    for (std::uint32_t c = 0; c < chirps; ++c) {
-      const float w = window_value(config.doppler_window, c, chirps);
-      gr += w * std::cos(2.0F * kPi * f * static_cast<float>(c));
-      gi -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
+  for (std::uint32_t c = 0; c < chirps; ++c) {
+    const float w = window_value(config.doppler_window, c, chirps);
+    doppler_w[0][0] += w * 1.0F;
+    doppler_w[0][1] -= w * 0.0F;
+    for (std::uint32_t m = 1; m < 3; ++m) {
+      const float f = (m == 1 ? 1.0F : -1.0F) / static_cast<float>(geom.doppler_fft_points);
+      doppler_w[m][0] += w * std::cos(2.0F * kPi * f * static_cast<float>(c));
+      doppler_w[m][1] -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
     }
-    doppler_gain[m] = gr * gr + gi * gi;
-    doppler_w[m][0] = gr;
-    doppler_w[m][1] = gi;
   }
+  float doppler_gain[3] = {};
+  for (std::uint32_t m = 0; m < 3; ++m)
+    doppler_gain[m] = doppler_w[m][0] * doppler_w[m][0] + doppler_w[m][1] * doppler_w[m][1];
   for (std::uint32_t m = 0; m < 3; ++m) {
     guard.doppler_ratio[m][0] = doppler_w[m][0] / doppler_w[0][0];  // W(0) is real (the window's sum)
     guard.doppler_ratio[m][1] = doppler_w[m][1] / doppler_w[0][0];
@@ -515,18 +518,29 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   // kLeakageSpillTolerance): a mover there stands higher.
   for (std::uint32_t m = 1; m < 3; ++m)
     guard.spill_below[m] = kLeakageSpillTolerance * doppler_gain[m] / doppler_gain[0];
+  // The tone, its mean taken out, windowed, transformed at each bin below
+  // kLeakageMapBins: one pass over the samples for all the bins (each bin's
+  // sum in the same order as alone: the same bits), the tone and the window
+  // once per sample; at b k = 0 the angle is -0 (cos 1, sin -0, as the
+  // library gives them).
+  float zr_bin[kLeakageMapBins] = {};
+  float zi_bin[kLeakageMapBins] = {};
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const float w = window_value(config.range_window, k, n);
+    const float xr = std::cos(theta * static_cast<float>(k)) - mr;
+    const float xi = std::sin(theta * static_cast<float>(k)) - mi;
+    for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
+      const float a = -2.0F * kPi * static_cast<float>(b * k) / static_cast<float>(geom.range_fft_points);
+      const float cos_a = b * k == 0U ? 1.0F : std::cos(a);
+      const float sin_a = b * k == 0U ? -0.0F : std::sin(a);
+      zr_bin[b] += w * (xr * cos_a - xi * sin_a);
+      zi_bin[b] += w * (xr * sin_a + xi * cos_a);
+    }
+  }
   float norm = 0.0F;
   for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
-    float zr = 0.0F;
-    float zi = 0.0F;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const float w = window_value(config.range_window, k, n);
-      const float xr = std::cos(theta * static_cast<float>(k)) - mr;
-      const float xi = std::sin(theta * static_cast<float>(k)) - mi;
-      const float a = -2.0F * kPi * static_cast<float>(b * k) / static_cast<float>(geom.range_fft_points);
-      zr += w * (xr * std::cos(a) - xi * std::sin(a));
-      zi += w * (xr * std::sin(a) + xi * std::cos(a));
-    }
+    const float zr = zr_bin[b];
+    const float zi = zi_bin[b];
     for (std::uint32_t m = 0; m < 3; ++m) {
       const float r = (zr * zr + zi * zi) / mean2 * doppler_gain[m];
       guard.remainder[b][m] = r;
