@@ -13,6 +13,45 @@ namespace radavoid::dsp {
 
 using simd::u32;
 
+namespace {
+
+// The clutter mean out of one row and the Doppler window applied,
+// ((x - mean) w) >> (15 + cs) clamped to q15, saturations counted; returns the
+// magnitude bits of the row. `Wide`: the products' type, int32 while |mean|
+// <= 2^15 (|x - mean| <= 2^16 and w < 2^15: the product fits), int64 for an
+// exponential background far above this frame's level.
+template <typename Wide>
+u32 remove_clutter(u32* row, std::uint32_t chirps, const std::int16_t* window, Wide mean_re, Wide mean_im, unsigned cs,
+                   std::uint32_t& overflow_events) noexcept {
+  u32 acc = 0;
+  for (std::uint32_t c = 0; c < chirps; ++c) {
+    const Wide w = window[c];
+    const Wide re = (simd::portable::lo(row[c]) - mean_re) * w;
+    const Wide im = (simd::portable::hi(row[c]) - mean_im) * w;
+    const Wide re_s = re >> (15U + cs);
+    const Wide im_s = im >> (15U + cs);
+    const Wide re_c = std::clamp<Wide>(re_s, -32768, 32767);
+    const Wide im_c = std::clamp<Wide>(im_s, -32768, 32767);
+    // Only an exponential background far from this frame's level can saturate here.
+    overflow_events += (re_c != re_s ? 1U : 0U) + (im_c != im_s ? 1U : 0U);
+    const u32 v = simd::portable::pack(static_cast<std::int32_t>(re_c), static_cast<std::int32_t>(im_c));
+    row[c] = v;
+    acc |= simd::magnitude_bits(v);
+  }
+  return acc;
+}
+
+// The exponential background (2^0 units) in units of `unit`, rounded. Beyond
+// 2^40 every chirp of nonzero weight saturates (|x - mean| w >> 16 >= 2^24)
+// and one of weight 0 is 0 whatever the mean: the clamp changes no output,
+// and keeps the products in int64 and the rounding defined.
+inline std::int64_t background_mean(float absolute, float unit) noexcept {
+  constexpr float kLimit = 1099511627776.0F;  // 2^40
+  return std::llround(std::clamp(absolute / unit, -kLimit, kLimit));
+}
+
+}  // namespace
+
 // Per kept range bin and RX: align the chirps' exponents, clutter removal,
 // Doppler window, Doppler FFT (in place, bit-reversed order).
 DopplerStageResult doppler_stage(const DetectorConfig& config, const DetectorGeometry& geom,
@@ -41,8 +80,8 @@ DopplerStageResult doppler_stage(const DetectorConfig& config, const DetectorGeo
   for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
     for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
       u32* row = cube + (static_cast<std::size_t>(b) * kNumRx + rx) * dn;
-      std::int32_t mean_re = 0;
-      std::int32_t mean_im = 0;
+      std::int64_t mean_re = 0;
+      std::int64_t mean_im = 0;
       if (config.clutter_removal != ClutterRemoval::kOff) {
         std::int32_t sum_re = 0;
         std::int32_t sum_im = 0;
@@ -54,14 +93,16 @@ DopplerStageResult doppler_stage(const DetectorConfig& config, const DetectorGeo
           sum_im += simd::portable::hi(v);
         }
         const auto nc = static_cast<std::int32_t>(chirps);
-        mean_re = sum_re / nc;
-        mean_im = sum_im / nc;
+        const std::int32_t frame_mean_re = sum_re / nc;
+        const std::int32_t frame_mean_im = sum_im / nc;
+        mean_re = frame_mean_re;
+        mean_im = frame_mean_im;
         if (config.clutter_removal == ClutterRemoval::kExponential) {
           // The background is kept in units of 2^0 (absolute), the mean is in 2^e_max.
           float* bg = background.data() + (static_cast<std::size_t>(b) * kNumRx + rx) * 2U;
           const float unit = detail::pow2f(e_max);
-          const float m_re = static_cast<float>(mean_re) * unit;
-          const float m_im = static_cast<float>(mean_im) * unit;
+          const float m_re = static_cast<float>(frame_mean_re) * unit;
+          const float m_im = static_cast<float>(frame_mean_im) * unit;
           if (!background_valid) {
             bg[0] = m_re;
             bg[1] = m_im;
@@ -69,26 +110,18 @@ DopplerStageResult doppler_stage(const DetectorConfig& config, const DetectorGeo
             bg[0] += alpha * (m_re - bg[0]);
             bg[1] += alpha * (m_im - bg[1]);
           }
-          mean_re = static_cast<std::int32_t>(std::lround(bg[0] / unit));
-          mean_im = static_cast<std::int32_t>(std::lround(bg[1] / unit));
+          mean_re = background_mean(bg[0], unit);
+          mean_im = background_mean(bg[1], unit);
         }
       }
       u32 acc = 0;
       if (config.clutter_removal != ClutterRemoval::kOff) {
-        for (std::uint32_t c = 0; c < chirps; ++c) {
-          const std::int32_t w = tables.doppler_window[c];
-          // |x - mean| < 2^16: one extra halving keeps it in q15.
-          const std::int32_t re = (simd::portable::lo(row[c]) - mean_re) * w;
-          const std::int32_t im = (simd::portable::hi(row[c]) - mean_im) * w;
-          const std::int32_t re_s = re >> (15U + cs);
-          const std::int32_t im_s = im >> (15U + cs);
-          const std::int32_t re_c = std::clamp<std::int32_t>(re_s, -32768, 32767);
-          const std::int32_t im_c = std::clamp<std::int32_t>(im_s, -32768, 32767);
-          // Only an exponential background far from this frame's level can saturate here.
-          overflow_events += (re_c != re_s ? 1U : 0U) + (im_c != im_s ? 1U : 0U);
-          const u32 v = simd::portable::pack(re_c, im_c);
-          row[c] = v;
-          acc |= simd::magnitude_bits(v);
+        constexpr std::int64_t kNarrowMean = 32768;
+        if (mean_re >= -kNarrowMean && mean_re <= kNarrowMean && mean_im >= -kNarrowMean && mean_im <= kNarrowMean) {
+          acc = remove_clutter<std::int32_t>(row, chirps, tables.doppler_window, static_cast<std::int32_t>(mean_re),
+                                             static_cast<std::int32_t>(mean_im), cs, overflow_events);
+        } else {
+          acc = remove_clutter<std::int64_t>(row, chirps, tables.doppler_window, mean_re, mean_im, cs, overflow_events);
         }
       } else if (aligned[rx]) {
         // Windowed in the range stage and every chirp has the frame's

@@ -1,6 +1,8 @@
 #include "dsp/monopulse.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 
 #include "common/physics.hpp"
 #include "common/portable_math.hpp"
@@ -42,7 +44,11 @@ bool monopulse_ambiguous(const std::uint32_t* rx1, std::size_t rx2_offset, std::
     const std::uint32_t x1_swapped = (x1 >> 16U) | (x1 << 16U);
     r11 += static_cast<float>(p1) * (s1 * s1);
     r22 += static_cast<float>(p2) * (s2 * s2);
-    re += static_cast<float>(simd::smuad(x2, x1)) * s12;
+    // X2 conj(X1)'s real part wraps (as SMUAD does) only for two products of
+    // -32768 squared, 2^31 read as -2^31: no true sum reaches -2^31
+    // (2 x -32768 x 32767 at least), so that one value is read back as 2^31.
+    const std::int32_t dot = simd::smuad(x2, x1);
+    re += (dot == std::numeric_limits<std::int32_t>::min() ? 2147483648.0F : static_cast<float>(dot)) * s12;
     im += static_cast<float>(simd::smusd(x2, x1_swapped)) * s12;
   }
   // 2 |R12| < (1 - misfit) (R11 + R22), squared (both sides >= 0).

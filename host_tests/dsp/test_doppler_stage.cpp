@@ -179,6 +179,61 @@ TEST(DopplerStage, ExponentialBackgroundStartsFromTheMeansThenFollowsThem) {
   EXPECT_LT(error_db(rig, r.frame_exponent, background, true), -45.0);
 }
 
+// A background far above the frame (strong frames, then one 2^15 weaker:
+// the exponent fell from 3 to -12): its mean is about 2^28 of this frame's
+// units, (x - mean) w far beyond an int (the products once overflowed), and
+// nearly every chirp of nonzero weight saturates at -32768 or 32767, counted. The
+// inputs the stage must transform are written here in int64, and the output
+// is their DFT.
+TEST(DopplerStage, ABackgroundFarAboveTheFrameSaturatesItsChirps) {
+  DetectorConfig c{};
+  c.clutter_removal = ClutterRemoval::kExponential;
+  c.clutter_alpha = 0.25F;
+  DopplerRig rig(c);
+  std::mt19937 rng(12);
+  rig.fill(rng, 30000, {3});
+  (void)rig.run(false);
+  rig.fill(rng, 20000, {-12});
+  const DopplerStageResult r = rig.run(true);
+  EXPECT_EQ(r.frame_exponent, -12);
+  const std::uint32_t dn = rig.geom.doppler_fft_points;
+  const double unit = std::ldexp(1.0, r.frame_exponent);
+  std::uint32_t saturated = 0;
+  double err = 0.0, sig = 0.0, far = 0.0;
+  for (std::uint32_t b = 0; b < rig.geom.range_bins; ++b) {
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      const float* bg = rig.background.data() + (b * kNumRx + rx) * 2U;
+      const std::int64_t mean[2] = {std::llround(bg[0] / unit), std::llround(bg[1] / unit)};
+      far = std::max(far, static_cast<double>(std::max(std::llabs(mean[0]), std::llabs(mean[1]))));
+      std::vector<cd> x(rig.config.chirps_per_frame);
+      for (std::uint32_t k = 0; k < rig.config.chirps_per_frame; ++k) {
+        const std::uint32_t word = rig.input[(b * kNumRx + rx) * dn + k];
+        const std::int64_t v[2] = {simd::portable::lo(word), simd::portable::hi(word)};
+        double out[2];
+        for (int part = 0; part < 2; ++part) {
+          const std::int64_t shifted = ((v[part] - mean[part]) * rig.window[k]) >> 16;
+          const std::int64_t clamped = std::clamp<std::int64_t>(shifted, -32768, 32767);
+          saturated += clamped != shifted ? 1U : 0U;
+          out[part] = static_cast<double>(clamped);
+        }
+        x[k] = cd(out[0], out[1]) * std::ldexp(1.0, r.frame_exponent + 1);
+      }
+      for (std::uint32_t m = 0; m < dn; ++m) {
+        cd want{};
+        for (std::uint32_t k = 0; k < x.size(); ++k) want += x[k] * std::polar(1.0, -2.0 * M_PI * m * k / dn);
+        err += std::norm(rig.output(b, rx, m, r.frame_exponent) - want);
+        sig += std::norm(want);
+      }
+    }
+  }
+  EXPECT_GT(far, 1.0e6) << "the background stands far above the frame";
+  // Nearly every chirp but the Hann window's first (weight 0), both parts
+  // (a row whose background is under about 420 keeps its lightest chirps).
+  EXPECT_GT(saturated, 0.95 * rig.geom.range_bins * kNumRx * 2U * (rig.config.chirps_per_frame - 1U));
+  EXPECT_EQ(r.overflow_events, saturated);
+  EXPECT_LT(10.0 * std::log10(err / sig), -45.0);
+}
+
 TEST(PowerMap, IsTheSumOfBothChannelsPowersInTheCodesUnit) {
   DetectorConfig c{};
   const DetectorGeometry g = geometry(c);

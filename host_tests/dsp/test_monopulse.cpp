@@ -9,6 +9,7 @@
 #include "dsp/simd.hpp"
 
 namespace {
+using namespace radavoid;
 using namespace radavoid::dsp;
 
 constexpr double kLambda = 0.01239;   // about 24.2 GHz
@@ -63,6 +64,41 @@ TEST(Monopulse, OffsetSubtractedAndImpossiblePhasesClampedToNinetyDegrees) {
   EXPECT_NEAR(monopulse_bearing_rad(x1, cell(10000.0, -1.0), kLambda, 0.001F, 0.0F), -M_PI / 2.0, 1e-6);
   // Equal phases: boresight.
   EXPECT_EQ(monopulse_bearing_rad(x1, x1, kLambda, kSpacing, 0.0F), 0.0F);
+}
+
+// monopulse_ambiguous against its definition in double: three range cells
+// (the hit's bin in the middle), misfit 1 - 2 |R12| / (R11 + R22) above
+// kMaxBearingMisfit. The middle cell at the largest cube word, -32768 - 32768j
+// in both RX: its X2 conj(X1) has real part 2^31, which an int sum (SMUAD)
+// wraps to -2^31; one bearing there (X2 = X1 in all three cells) is still one
+// bearing, and X2's phase turning from cell to cell is still two.
+TEST(Monopulse, TheBearingTestHoldsAtTheLargestCubeWord) {
+  const std::uint32_t extreme = simd::portable::pack(-32768, -32768);
+  const float scale[3][kNumRx] = {{1.0F, 1.0F}, {0.5F, 0.5F}, {1.0F, 1.0F}};
+  const auto misfit = [&](const std::uint32_t(&cells)[3][kNumRx]) {
+    using simd::portable::hi;
+    using simd::portable::lo;
+    double r11 = 0.0, r22 = 0.0, re = 0.0, im = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double s = scale[k][0];  // both RX alike here
+      const double a1 = lo(cells[k][0]) * s, b1 = hi(cells[k][0]) * s;
+      const double a2 = lo(cells[k][1]) * s, b2 = hi(cells[k][1]) * s;
+      r11 += a1 * a1 + b1 * b1;
+      r22 += a2 * a2 + b2 * b2;
+      re += a2 * a1 + b2 * b1;
+      im += b2 * a1 - a2 * b1;
+    }
+    return 1.0 - 2.0 * std::hypot(re, im) / (r11 + r22);
+  };
+  // [bin][rx], one Doppler cell: RX2 one word after RX1, the next bin two.
+  const std::uint32_t one[3][kNumRx] = {
+      {cell(10000.0, 0.3), cell(10000.0, 0.3)}, {extreme, extreme}, {cell(12000.0, -1.0), cell(12000.0, -1.0)}};
+  EXPECT_LT(misfit(one), 1e-9);
+  EXPECT_FALSE(monopulse_ambiguous(&one[1][0], 1, kNumRx, &scale[1]));
+  const std::uint32_t two[3][kNumRx] = {
+      {cell(10000.0, 0.3), cell(10000.0, 1.3)}, {extreme, extreme}, {cell(12000.0, -1.0), cell(12000.0, 0.5)}};
+  EXPECT_GT(misfit(two), kMaxBearingMisfit);
+  EXPECT_TRUE(monopulse_ambiguous(&two[1][0], 1, kNumRx, &scale[1]));
 }
 
 }  // namespace

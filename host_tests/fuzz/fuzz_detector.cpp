@@ -1,6 +1,9 @@
 // The detector on arbitrary frames (any codes, including values above 12 bits,
 // clipped, constant or noise-like): no crash, and every detection it reports
-// is finite and inside the configured range and the field of view.
+// is finite and inside the configured range and the field of view. Four
+// detectors, the first byte picks one: the default (CA-CFAR, leakage guard),
+// the row scan (its bearing test), and the two clutter removals (the
+// exponential background carries over from input to input, as over frames).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -11,13 +14,26 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace radavoid;
-  static dsp::Detector detector;
-  static std::array<std::uint32_t, 1 << 15> samples{};
-  static std::array<float, 1 << 14> cells{};
-  static dsp::DetectorConfig config{};
+  constexpr std::size_t kDetectors = 4;
+  struct Slot {
+    dsp::Detector detector;
+    std::array<std::uint32_t, 1 << 15> samples{};
+    std::array<float, 1 << 14> cells{};
+    dsp::DetectorConfig config{};
+  };
+  static std::array<Slot, kDetectors> slots{};
   static const bool ready = [] {
-    return dsp::required_sample_words(config) <= samples.size() && dsp::required_cells(config) <= cells.size() &&
-           detector.init(config, {samples, cells}) == dsp::DetectorStatus::kOk;
+    slots[1].config.cfar_kind = dsp::CfarKind::kDopplerRow;
+    slots[2].config.clutter_removal = dsp::ClutterRemoval::kExponential;
+    slots[3].config.clutter_removal = dsp::ClutterRemoval::kFrameMean;
+    for (Slot& slot : slots) {
+      if (dsp::required_sample_words(slot.config) > slot.samples.size() ||
+          dsp::required_cells(slot.config) > slot.cells.size() ||
+          slot.detector.init(slot.config, {slot.samples, slot.cells}) != dsp::DetectorStatus::kOk) {
+        return false;
+      }
+    }
+    return true;
   }();
   FUZZ_CHECK(ready);
   // The input, repeated, fills one 16 x 64 frame; the first byte picks the
@@ -26,6 +42,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static std::array<std::uint16_t, kCodes> codes{};
   if (size < 3) return 0;
   const bool any_value = (data[0] & 0x0F) == 0;
+  Slot& slot = slots[(data[0] >> 4U) % kDetectors];
+  dsp::Detector& detector = slot.detector;
+  const dsp::DetectorConfig& config = slot.config;
   for (std::size_t i = 0; i < kCodes; ++i) {
     const std::size_t k = 1 + (2 * i) % (size - 2);
     const auto v = static_cast<std::uint16_t>(data[k] | (data[k + 1] << 8));
