@@ -50,6 +50,53 @@ inline std::int64_t background_mean(float absolute, float unit) noexcept {
   return std::llround(std::clamp(absolute / unit, -kLimit, kLimit));
 }
 
+// One row's clutter removed (its chirps aligned to e_max, the clutter mean
+// out, the Doppler window applied); returns its magnitude bits. `bg`: the
+// row's exponential background (re, im; 2^0 units), nullptr for the frame
+// mean. Out of line: the hot loop without clutter removal keeps its registers.
+[[gnu::noinline]] u32 clutter_removed(const DetectorConfig& config, const DopplerStageTables& tables,
+                                      const std::int8_t (*chirp_exponent)[kNumRx], std::uint32_t rx, int e_max,
+                                      u32* row, float* bg, bool background_valid,
+                                      std::uint32_t& overflow_events) noexcept {
+  const std::uint32_t chirps = config.chirps_per_frame;
+  std::int32_t sum_re = 0;
+  std::int32_t sum_im = 0;
+  for (std::uint32_t c = 0; c < chirps; ++c) {
+    const auto d = static_cast<unsigned>(e_max - chirp_exponent[c][rx]);
+    const u32 v = simd::asr16(row[c], d > 15U ? 15U : d);
+    row[c] = v;
+    sum_re += simd::portable::lo(v);
+    sum_im += simd::portable::hi(v);
+  }
+  const auto nc = static_cast<std::int32_t>(chirps);
+  const std::int32_t frame_mean_re = sum_re / nc;
+  const std::int32_t frame_mean_im = sum_im / nc;
+  std::int64_t mean_re = frame_mean_re;
+  std::int64_t mean_im = frame_mean_im;
+  if (bg != nullptr) {
+    // The background is kept in units of 2^0 (absolute), the mean is in 2^e_max.
+    const float unit = detail::pow2f(e_max);
+    const float m_re = static_cast<float>(frame_mean_re) * unit;
+    const float m_im = static_cast<float>(frame_mean_im) * unit;
+    if (!background_valid) {
+      bg[0] = m_re;
+      bg[1] = m_im;
+    } else {
+      bg[0] += config.clutter_alpha * (m_re - bg[0]);
+      bg[1] += config.clutter_alpha * (m_im - bg[1]);
+    }
+    mean_re = background_mean(bg[0], unit);
+    mean_im = background_mean(bg[1], unit);
+  }
+  const auto cs = static_cast<unsigned>(tables.clutter_shift);
+  constexpr std::int64_t kNarrowMean = 32768;
+  if (mean_re >= -kNarrowMean && mean_re <= kNarrowMean && mean_im >= -kNarrowMean && mean_im <= kNarrowMean) {
+    return remove_clutter<std::int32_t>(row, chirps, tables.doppler_window, static_cast<std::int32_t>(mean_re),
+                                        static_cast<std::int32_t>(mean_im), cs, overflow_events);
+  }
+  return remove_clutter<std::int64_t>(row, chirps, tables.doppler_window, mean_re, mean_im, cs, overflow_events);
+}
+
 }  // namespace
 
 // Per kept range bin and RX: align the chirps' exponents, clutter removal,
@@ -75,54 +122,15 @@ DopplerStageResult doppler_stage(const DetectorConfig& config, const DetectorGeo
       aligned[rx] = aligned[rx] && (chirp_exponent[c][rx] == e_max || tables.doppler_window[c] == 0);
     }
   }
-  const auto cs = static_cast<unsigned>(tables.clutter_shift);
-  const float alpha = config.clutter_alpha;
   for (std::uint32_t b = 0; b < geom.range_bins; ++b) {
     for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
       u32* row = cube + (static_cast<std::size_t>(b) * kNumRx + rx) * dn;
-      std::int64_t mean_re = 0;
-      std::int64_t mean_im = 0;
-      if (config.clutter_removal != ClutterRemoval::kOff) {
-        std::int32_t sum_re = 0;
-        std::int32_t sum_im = 0;
-        for (std::uint32_t c = 0; c < chirps; ++c) {
-          const auto d = static_cast<unsigned>(e_max - chirp_exponent[c][rx]);
-          const u32 v = simd::asr16(row[c], d > 15U ? 15U : d);
-          row[c] = v;
-          sum_re += simd::portable::lo(v);
-          sum_im += simd::portable::hi(v);
-        }
-        const auto nc = static_cast<std::int32_t>(chirps);
-        const std::int32_t frame_mean_re = sum_re / nc;
-        const std::int32_t frame_mean_im = sum_im / nc;
-        mean_re = frame_mean_re;
-        mean_im = frame_mean_im;
-        if (config.clutter_removal == ClutterRemoval::kExponential) {
-          // The background is kept in units of 2^0 (absolute), the mean is in 2^e_max.
-          float* bg = background.data() + (static_cast<std::size_t>(b) * kNumRx + rx) * 2U;
-          const float unit = detail::pow2f(e_max);
-          const float m_re = static_cast<float>(frame_mean_re) * unit;
-          const float m_im = static_cast<float>(frame_mean_im) * unit;
-          if (!background_valid) {
-            bg[0] = m_re;
-            bg[1] = m_im;
-          } else {
-            bg[0] += alpha * (m_re - bg[0]);
-            bg[1] += alpha * (m_im - bg[1]);
-          }
-          mean_re = background_mean(bg[0], unit);
-          mean_im = background_mean(bg[1], unit);
-        }
-      }
       u32 acc = 0;
       if (config.clutter_removal != ClutterRemoval::kOff) {
-        constexpr std::int64_t kNarrowMean = 32768;
-        if (mean_re >= -kNarrowMean && mean_re <= kNarrowMean && mean_im >= -kNarrowMean && mean_im <= kNarrowMean) {
-          acc = remove_clutter<std::int32_t>(row, chirps, tables.doppler_window, static_cast<std::int32_t>(mean_re),
-                                             static_cast<std::int32_t>(mean_im), cs, overflow_events);
-        } else {
-          acc = remove_clutter<std::int64_t>(row, chirps, tables.doppler_window, mean_re, mean_im, cs, overflow_events);
-        }
+        float* bg = config.clutter_removal == ClutterRemoval::kExponential
+                        ? background.data() + (static_cast<std::size_t>(b) * kNumRx + rx) * 2U
+                        : nullptr;
+        acc = clutter_removed(config, tables, chirp_exponent, rx, e_max, row, bg, background_valid, overflow_events);
       } else if (aligned[rx]) {
         // Windowed in the range stage and every chirp has the frame's
         // exponent: only the headroom.
