@@ -111,6 +111,14 @@ double error_db(const DopplerRig& rig, int frame_exponent, const std::vector<cd>
   return 10.0 * std::log10(err / sig);
 }
 
+// The exponential background's tests: a quarter of the way to each frame's means.
+DetectorConfig exponential_background() {
+  DetectorConfig c{};
+  c.clutter_removal = ClutterRemoval::kExponential;
+  c.clutter_alpha = 0.25F;
+  return c;
+}
+
 TEST(DopplerStage, WithoutClutterRemovalTheChirpsAreAlignedAndTransformed) {
   for (std::uint16_t chirps : {16, 8, 64}) {  // 8 chirps: zero-padded to 16 Doppler points
     DetectorConfig c{};
@@ -145,10 +153,7 @@ TEST(DopplerStage, FrameMeanRemovedAndWindowed) {
 }
 
 TEST(DopplerStage, ExponentialBackgroundStartsFromTheMeansThenFollowsThem) {
-  DetectorConfig c{};
-  c.clutter_removal = ClutterRemoval::kExponential;
-  c.clutter_alpha = 0.25F;
-  DopplerRig rig(c);
+  DopplerRig rig(exponential_background());
   std::mt19937 rng(8);
   rig.fill(rng, 20000, {2});
   std::vector<cd> background;
@@ -186,10 +191,7 @@ TEST(DopplerStage, ExponentialBackgroundStartsFromTheMeansThenFollowsThem) {
 // inputs the stage must transform are written here in int64, and the output
 // is their DFT.
 TEST(DopplerStage, ABackgroundFarAboveTheFrameSaturatesItsChirps) {
-  DetectorConfig c{};
-  c.clutter_removal = ClutterRemoval::kExponential;
-  c.clutter_alpha = 0.25F;
-  DopplerRig rig(c);
+  DopplerRig rig(exponential_background());
   std::mt19937 rng(12);
   rig.fill(rng, 30000, {3});
   (void)rig.run(false);
