@@ -529,6 +529,8 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
     const float w = window_value(config.range_window, k, n);
     const float xr = std::cos(theta * static_cast<float>(k)) - mr;
     const float xi = std::sin(theta * static_cast<float>(k)) - mi;
+    // Not unrolled: init code, 0.7 KB of flash less.
+#pragma GCC unroll 1
     for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
       const float a = -2.0F * kPi * static_cast<float>(b * k) / static_cast<float>(geom.range_fft_points);
       const float cos_a = b * k == 0U ? 1.0F : std::cos(a);
