@@ -102,6 +102,17 @@ float wrap_2pi(float a) noexcept {
   return a;
 }
 
+/// A surface's plane (WorldModel::Object's normal and offset) and a world
+/// position: the position's place along the plane's tangent (-normal_y,
+/// normal_x), and its distance to the plane along the normal (positive: the
+/// plane lies ahead of it along the normal, as from the vehicle that saw it).
+float along_plane(const WorldModel::Object& o, float x_m, float y_m) noexcept {
+  return -o.normal_y * x_m + o.normal_x * y_m;
+}
+float to_plane(const WorldModel::Object& o, float x_m, float y_m) noexcept {
+  return o.plane_m - (o.normal_x * x_m + o.normal_y * y_m);
+}
+
 }  // namespace
 
 WorldModelStatus WorldModel::init(const WorldModelConfig& c) noexcept {
@@ -396,8 +407,7 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
     obj->odo_seen_m = odo_m_;
     obj->drift_var_m2 = 0.0F;
     // A track the tracker only predicts, in view: the object may be gone.
-    const bool expected = obj->is_surface && config_.surface_extend_m > 0.0F ? surface_expected(*obj) : in_view(wx, wy);
-    obj->unseen_in_view_s = t.misses == 0 || !expected ? 0.0F : obj->unseen_in_view_s + dt_s_;
+    obj->unseen_in_view_s = t.misses == 0 || !return_expected(*obj, wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;
     if (t.misses == 0) {
       obj->measured_now = true;
@@ -442,7 +452,7 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     o.normal_x = ux;
     o.normal_y = uy;
     o.plane_m = ux * wx + uy * wy;
-    o.extent_lo_m = o.extent_hi_m = -uy * wx + ux * wy;
+    o.extent_lo_m = o.extent_hi_m = along_plane(o, wx, wy);
     o.plane_known = true;
     restart();
     return;
@@ -479,7 +489,7 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     if (o.is_surface && !was) {
       ++counters_.surface_decisions;
       // The window's specular points were on it.
-      o.extent_lo_m = o.extent_hi_m = -o.normal_y * o.ref_x_m + o.normal_x * o.ref_y_m;
+      o.extent_lo_m = o.extent_hi_m = along_plane(o, o.ref_x_m, o.ref_y_m);
     }
     restart();
   }
@@ -490,8 +500,8 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   // A specular point is the foot of the perpendicular from the vehicle: its
   // place along the plane is the vehicle's.
   if (o.is_surface && config_.surface_extend_m > 0.0F &&
-      (std::fabs((-o.normal_y * wx + o.normal_x * wy) - (-o.normal_y * px_ + o.normal_x * py_)) > kSurfaceFootTol_m ||
-       std::fabs(o.normal_x * wx + o.normal_y * wy - o.plane_m) > kSurfacePlaneTol_m)) {
+      (std::fabs(along_plane(o, wx, wy) - along_plane(o, px_, py_)) > kSurfaceFootTol_m ||
+       std::fabs(to_plane(o, wx, wy)) > kSurfacePlaneTol_m)) {
     return;
   }
   float nx = o.normal_x + kPlaneGain * (ux - o.normal_x);
@@ -503,8 +513,8 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     o.normal_x = nx / nn;
     o.normal_y = ny / nn;
   }
-  o.plane_m += kPlaneGain * (o.normal_x * wx + o.normal_y * wy - o.plane_m);
-  const float along = -o.normal_y * wx + o.normal_x * wy;
+  o.plane_m -= kPlaneGain * to_plane(o, wx, wy);
+  const float along = along_plane(o, wx, wy);
   if (!o.is_surface) {
     o.extent_lo_m = o.extent_hi_m = along;  // the extent counts from the decision
     o.absent_lo_m = -1e9F;
@@ -535,12 +545,21 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   }
 }
 
-bool WorldModel::surface_expected(const Object& o) const noexcept {
-  if (!o.is_surface || !o.plane_known) return false;
-  const float d = o.plane_m - (o.normal_x * px_ + o.normal_y * py_);
-  const float along = -o.normal_y * px_ + o.normal_x * py_;
-  if (!(d > 0.0F) || along < o.extent_lo_m || along > o.extent_hi_m) return false;
-  return in_view(px_ + d * o.normal_x, py_ + d * o.normal_y);
+WorldModel::Foot WorldModel::foot_on(const Object& o) const noexcept {
+  Foot f;
+  f.d_m = to_plane(o, px_, py_);
+  f.along_m = along_plane(o, px_, py_);
+  f.x_m = px_ + f.d_m * o.normal_x;
+  f.y_m = py_ + f.d_m * o.normal_y;
+  return f;
+}
+
+bool WorldModel::return_expected(const Object& o, float wx, float wy) const noexcept {
+  if (!o.is_surface || config_.surface_extend_m <= 0.0F) return in_view(wx, wy);
+  if (!o.plane_known) return false;
+  const Foot f = foot_on(o);
+  if (!(f.d_m > 0.0F) || f.along_m < o.extent_lo_m || f.along_m > o.extent_hi_m) return false;
+  return in_view(f.x_m, f.y_m);
 }
 
 void WorldModel::update_surface_ends(const dsp::DetectionList& detections, const WorldInput& in) noexcept {
@@ -556,18 +575,17 @@ void WorldModel::update_surface_ends(const dsp::DetectionList& detections, const
       detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
   for (Object& o : objects_) {
     if (!o.used || !o.is_surface || !o.plane_known) continue;
-    const float d = o.plane_m - (o.normal_x * px_ + o.normal_y * py_);
-    const float along = -o.normal_y * px_ + o.normal_x * py_;
-    const float fx = px_ + d * o.normal_x;
-    const float fy = py_ + d * o.normal_y;
-    if (!(d > 0.0F) || d > config_.occupancy_max_range_m || !in_view(fx, fy) ||
+    const Foot foot = foot_on(o);
+    const float d = foot.d_m;
+    const float along = foot.along_m;
+    if (!(d > 0.0F) || d > config_.occupancy_max_range_m || !in_view(foot.x_m, foot.y_m) ||
         (along >= o.extent_lo_m && along <= o.extent_hi_m)) {
       o.absent_frames = 0;
       continue;
     }
     float bx = 0.0F;
     float by = 0.0F;
-    to_body(fx, fy, bx, by);
+    to_body(foot.x_m, foot.y_m, bx, by);
     const float foot_bearing = repeatable::atan2f(by, bx);
     bool returned = false;
     for (std::uint8_t i = 0; i < n && !returned; ++i) {
@@ -606,7 +624,7 @@ void WorldModel::fill_surfaces() noexcept {
     if (extend > 0.0F) {
       // The end the vehicle's foot is nearer (the one it slides toward) by
       // surface_lead_m, the other by surface_extend_m.
-      const float along_v = -o.normal_y * px_ + o.normal_x * py_;
+      const float along_v = foot_on(o).along_m;
       const bool hi_leads = o.extent_hi_m - along_v < along_v - o.extent_lo_m;
       const float lead = config_.surface_lead_m < extend ? config_.surface_lead_m : extend;
       const float lo_ext = o.extent_lo_m - (hi_leads ? extend : lead);
@@ -1060,8 +1078,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     float wy = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
     // A surface's last specular point is no return to expect seen obliquely
     // (its end passed): only while the vehicle's foot is on its extent.
-    const bool expected = o.is_surface && config_.surface_extend_m > 0.0F ? surface_expected(o) : in_view(wx, wy);
-    if (in.frame_accepted && expected) {
+    if (in.frame_accepted && return_expected(o, wx, wy)) {
       o.unseen_in_view_s += in.dt_s;
     }
     if (unseen_s > config_.max_age_s || var > config_.max_sigma_m * config_.max_sigma_m) {

@@ -274,8 +274,19 @@ class WorldModel {
   void fill_surfaces() noexcept;
   /// Looks square on at each surface's plane this frame: a missing return off its extent is its end.
   void update_surface_ends(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
-  /// A surface's specular return is expected this frame: the vehicle's foot on its extent, in view and range.
-  [[nodiscard]] bool surface_expected(const Object& o) const noexcept;
+  /// The vehicle's foot on a surface's plane: its distance to the plane along the normal, its place
+  /// along the plane (as extent_lo_m / extent_hi_m), and the foot's world position.
+  struct Foot {
+    float d_m = 0.0F;
+    float along_m = 0.0F;
+    float x_m = 0.0F;
+    float y_m = 0.0F;
+  };
+  [[nodiscard]] Foot foot_on(const Object& o) const noexcept;
+  /// An object's return is expected this frame, the object at world (wx_m, wy_m): a surface's
+  /// (with surface_extend_m) while the vehicle's foot is on its extent and in view (seen
+  /// obliquely, past its end, a wall gives none), any other object's while it is in view.
+  [[nodiscard]] bool return_expected(const Object& o, float wx_m, float wy_m) const noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
   /// The blind travel of this frame (after the view's directions are marked observed).
