@@ -859,3 +859,200 @@ TEST(WorldModel, AStaticObjectDecidedMovingLeavesItsPositionAsAPointWhenClose) {
 
 }  // namespace
 }  // namespace radavoid::tracking
+
+namespace radavoid::tracking {
+namespace {
+
+// (surfends, issue 17) A wall seen at an angle while the vehicle flies past
+// its end. The wall lies on the line through (4, 0) along (-0.707, 0.707) from
+// s = 1.6 m (its end, E = (2.869, 1.131)) to s = 8 m; the vehicle flies along
+// +x at 1 m/s from the origin for 4 s. Detections as the radar gives them: the
+// specular point (the foot of the perpendicular from the vehicle) while the
+// foot is on the wall, sliding along it at 0.71 m/s; once the foot has passed
+// the end, the end's edge (the wall's nearest point, weaker, in 4 frames of 5)
+// while it is in view. Optionally a walker 0.3 m in front of the wall walks
+// along it toward its end and on past it at 1 m/s, from s = 2.3 m: at least
+// 0.53 m from the vehicle's foot (which follows at 0.71 m/s), never its return.
+struct EndPass {
+  int frames_past = 0;         // frames after the foot left the wall
+  int frames_end_missing = 0;  // ... without a static obstacle within 0.15 m of E
+  double worst_end_m = 0.0;    // the largest distance from E to its nearest static obstacle over them
+  int frames_on_wall = 0;      // object-frames within 0.3 m of the wall or 1 m beyond its end
+  int frames_on_wall_moving = 0;
+  int walker_frames = 0;  // frames an object is within 0.4 m of the walker (after 1 s)
+  int walker_moving = 0;  // ... reported moving, its velocity within 0.4 m/s of the walker's
+};
+
+EndPass fly_past_end(unsigned seed, bool walker, bool keep = true) {
+  const double ax = 4.0, ay = 0.0, ex = -std::sqrt(0.5), ey = std::sqrt(0.5);
+  const double s_end = 1.6, s_far = 8.0;
+  const double end_x = ax + s_end * ex, end_y = ay + s_end * ey;
+  const double nx = -ey, ny = ex;  // the wall's normal toward the vehicle's side, (-0.707, -0.707)
+  const double walker_v = 1.0;
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  WorldModelConfig wc;
+  wc.surface_keep = keep;
+  EXPECT_EQ(world.init(wc), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  EndPass out;
+  const double v = 1.0;
+  bool past = false;
+  for (int f = 0; f < 80; ++f) {
+    const double t = 0.05 * (f + 1);
+    const double qx = v * t;
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    const auto add = [&](double px, double py, double pvx, double pvy, float snr_db) {
+      const double bx = px - qx, by = py;
+      const double r = std::hypot(bx, by);
+      const double b = std::atan2(by, bx);
+      if (std::fabs(b) > 1.134 || r < 0.3) return;
+      const double vr = ((pvx - v) * bx + pvy * by) / r;
+      d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
+                            static_cast<float>(b + 0.035 * g(rng)),
+                            static_cast<float>(vr + 0.05 * g(rng)),
+                            snr_db,
+                            0,
+                            0,
+                            false};
+    };
+    const double s = (qx - ax) * ex + (0.0 - ay) * ey;  // the foot's place along the wall
+    if (s >= s_end && s <= s_far) {
+      add(ax + s * ex, ay + s * ey, 0.0, 0.0, 30.0F);
+    } else if (s < s_end && u(rng) < 0.8) {
+      add(end_x, end_y, 0.0, 0.0, 15.0F);
+    }
+    past = past || s < s_end;
+    const double ws = 2.3 - walker_v * t;
+    const double wx = ax + ws * ex + 0.3 * nx, wy = ay + ws * ey + 0.3 * ny;
+    if (walker && u(rng) < 0.9) add(wx, wy, -walker_v * ex, -walker_v * ey, 20.0F);
+    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
+    (void)tracker.process(d, ego, tracks);
+    WorldInput in;
+    in.ego = ego;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    // The view in world coordinates (body = world shifted by the vehicle's x, no turn).
+    double end_m = 1e9;
+    for (std::uint8_t i = 0; i < view.count; ++i) {
+      const WorldObstacle& o = view.items[i];
+      const double ox = static_cast<double>(o.x_m) + qx, oy = static_cast<double>(o.y_m);
+      if (o.is_static) end_m = std::min(end_m, std::hypot(ox - end_x, oy - end_y));
+      if (o.kind != WorldObstacleKind::kObject) continue;
+      const double os = (ox - ax) * ex + (oy - ay) * ey;
+      const double off = std::fabs((ox - ax) * ey - (oy - ay) * ex);
+      const double ww = std::hypot(ox - wx, oy - wy);
+      if (walker && t > 1.0 && ww < 0.4) {
+        ++out.walker_frames;
+        const double evx = static_cast<double>(o.vx_mps) + walker_v * ex;
+        const double evy = static_cast<double>(o.vy_mps) + walker_v * ey;
+        out.walker_moving += !o.is_static && std::hypot(evx, evy) < 0.4 ? 1 : 0;
+        continue;
+      }
+      // From the end of the first specular-point window (0.3 m across the line of sight, 0.42 s: f 20).
+      if (f >= 20 && off < 0.3 && os > s_end - 1.0 && os < s_far) {
+        ++out.frames_on_wall;
+        out.frames_on_wall_moving += o.is_static ? 0 : 1;
+      }
+    }
+    if (!past) continue;
+    ++out.frames_past;
+    out.worst_end_m = std::max(out.worst_end_m, end_m);
+    out.frames_end_missing += end_m < 0.15 ? 0 : 1;
+  }
+  return out;
+}
+
+// Its end stays a static obstacle at its true world position (within 0.15 m,
+// in every frame after the foot passed it, 2.3 m of flight and out of the
+// view), and no object on the wall or beyond its end is reported moving: the
+// specular point's track, sliding at 0.71 m/s over ground along the wall and
+// on past its end, is the wall's (its plane's), not a mover to dead-reckon away.
+TEST(WorldModel, AWallsEndStaysAStaticObstacleAtItsPlaceAfterItsSpecularPointSlidOffIt) {
+  for (const unsigned seed : {1U, 2U, 3U, 4U, 5U}) {
+    const EndPass e = fly_past_end(seed, false);
+    ASSERT_GT(e.frames_past, 40) << seed;
+    ASSERT_GT(e.frames_on_wall, 30) << seed;
+    EXPECT_EQ(e.frames_on_wall_moving, 0) << seed;
+    EXPECT_EQ(e.frames_end_missing, 0) << seed << ": worst " << e.worst_end_m << " m";
+  }
+}
+
+// ... and a walker walking along the wall 0.3 m in front of it is a mover
+// (its own velocity, within 0.4 m/s) in at least 90 % of the frames it is
+// seen, while the wall's end stays as before.
+TEST(WorldModel, AWalkerAlongAWallIsAMoverBesideTheWallsStaticEnd) {
+  for (const unsigned seed : {1U, 2U, 3U, 4U, 5U}) {
+    const EndPass e = fly_past_end(seed, true);
+    ASSERT_GT(e.walker_frames, 30) << seed;
+    EXPECT_GE(e.walker_moving, (9 * e.walker_frames) / 10)
+        << seed << ": " << e.walker_moving << " of " << e.walker_frames;
+    EXPECT_EQ(e.frames_on_wall_moving, 0) << seed;
+    EXPECT_EQ(e.frames_end_missing, 0) << seed << ": worst " << e.worst_end_m << " m";
+  }
+}
+
+}  // namespace
+}  // namespace radavoid::tracking
+
+namespace radavoid::tracking {
+namespace {
+
+// (surfends, issue 17) "Seen once, then gone": a pole abeam-left (1.5 m left,
+// 0.5 m ahead: outside the part of the view where it must be seen) tracked
+// for 2 s with a 5 cm sigma, decided static; its track then coasts for 5
+// frames, its covariance growing to 0.6 m^2 (as a track leaving the view
+// does), and ends. With world.static_forget_anchor the pole stays where it
+// is (its anchor, known to the static test's floor: 8 cm), 1 s later within
+// 0.1 m of its true place; without, it is forgotten the frame the track
+// ends (the last sighting's sigma, 0.77 m, past world.max_sigma_m).
+TEST(WorldModel, AStaticObjectIsForgottenOnItsAnchorsSigmaNotItsCoastingTracks) {
+  const float pole_x = 0.5F;
+  const float pole_y = 1.5F;
+  for (const bool anchor : {true, false}) {
+    WorldModel w;
+    WorldModelConfig c;
+    c.static_forget_anchor = anchor;
+    ASSERT_EQ(w.init(c), WorldModelStatus::kOk);
+    WorldView v{};
+    TrackList tl{};
+    Track& t = tl.items[0];
+    t.id = 3;
+    t.state = TrackState::kConfirmed;
+    t.x_m = pole_x;
+    t.y_m = pole_y;
+    t.vel_cov_m2ps2[0][0] = t.vel_cov_m2ps2[1][1] = 0.01F;
+    t.abs_velocity_valid = true;
+    for (int f = 0; f < 65; ++f) {
+      tl.count = f < 45 ? 1 : 0;
+      t.misses = f < 40 ? 0 : static_cast<std::uint8_t>(f - 39);
+      const float var = f < 40 ? 0.0025F : 0.0025F + 0.12F * static_cast<float>(f - 39);
+      t.pos_cov_m2[0][0] = t.pos_cov_m2[1][1] = var;
+      WorldInput in;
+      in.ego.valid = true;
+      in.dt_s = 0.05F;
+      ASSERT_EQ(w.process(tl, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+      if (f == 39) {
+        ASSERT_TRUE(w.object(0).is_static) << "the pole was never decided static";
+      }
+    }
+    const WorldObstacle* o = nearest_object(v, pole_x, pole_y);
+    if (anchor) {
+      ASSERT_NE(o, nullptr) << "the pole was forgotten";
+      EXPECT_LT(dist(*o, pole_x, pole_y), 0.1);
+      EXPECT_TRUE(o->is_static);
+    } else {
+      EXPECT_EQ(o, nullptr) << "kept without the key";
+      EXPECT_EQ(w.counters().objects_forgotten, 1U);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace radavoid::tracking

@@ -113,6 +113,14 @@ float to_plane(const WorldModel::Object& o, float x_m, float y_m) noexcept {
   return o.plane_m - (o.normal_x * x_m + o.normal_y * y_m);
 }
 
+/// A world position on a surface's plane (within kSurfacePlaneTol_m) along its
+/// extent, or at most reach_m beyond either end.
+bool on_surface(const WorldModel::Object& o, float x_m, float y_m, float reach_m) noexcept {
+  if (!o.plane_known || std::fabs(to_plane(o, x_m, y_m)) > kSurfacePlaneTol_m) return false;
+  const float along = along_plane(o, x_m, y_m);
+  return along >= o.extent_lo_m - reach_m && along <= o.extent_hi_m + reach_m;
+}
+
 }  // namespace
 
 WorldModelStatus WorldModel::init(const WorldModelConfig& c) noexcept {
@@ -219,11 +227,15 @@ WorldModel::Object* WorldModel::continued_object(const bool (&followed)[kMaxWorl
   for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
     Object& o = objects_[k];
     if (!o.used || o.seen_now || followed[k]) continue;
+    // A surface (surface_keep) is continued only by a track on its plane, along its extent and extension.
+    const bool surface = config_.surface_keep && o.is_surface;
+    if (surface && !on_surface(o, wx_m, wy_m, config_.surface_extend_m + kSurfaceMargin_m)) continue;
     const float unseen_s = t_s_ - o.seen_s;
-    const float ex = o.is_static ? o.anchor_x_m : o.x_m + o.vx_mps * unseen_s;
-    const float ey = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
+    const bool at_anchor = o.is_static && !surface;
+    const float ex = at_anchor ? o.anchor_x_m : o.x_m + (surface ? 0.0F : o.vx_mps * unseen_s);
+    const float ey = at_anchor ? o.anchor_y_m : o.y_m + (surface ? 0.0F : o.vy_mps * unseen_s);
     const float var = track_var_m2 + 0.5F * (o.cov_m2[0][0] + o.cov_m2[1][1]) + o.drift_var_m2 + floor2 +
-                      (o.is_static ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
+                      (o.is_static || surface ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
     const float dx = wx_m - ex;
     const float dy = wy_m - ey;
     const float dist2 = dx * dx + dy * dy;
@@ -448,6 +460,19 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     o.radial_sum_mps = 0.0F;
     o.radial_n = 0.0F;
   };
+  // (surface_keep) A surface's track that leaves its plane is the surface's no
+  // more (a mover passing, a return off the wall): it starts afresh, as a new
+  // object would; the surface's points stay in the occupancy (fill_surfaces).
+  if (config_.surface_keep && o.is_surface && std::fabs(to_plane(o, wx, wy)) > kSurfacePlaneTol_m) {
+    o.is_surface = false;
+    o.surface_llr = 0.0F;
+    o.plane_known = false;
+    o.static_llr = 0.0F;
+    o.is_static = false;
+    o.anchor_x_m = wx;
+    o.anchor_y_m = wy;
+    o.anchor_n = 1.0F;
+  }
   if (!o.plane_known) {
     o.normal_x = ux;
     o.normal_y = uy;
@@ -477,7 +502,13 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     if (own_moved) {
       const float ratio = track_m / own_m;
       const bool radial_static = o.radial_sum_mps <= kSurfaceRadial_mps * o.radial_n;
-      d = ratio > kFollowMin && ratio < kFollowMax && radial_static ? kSurfaceCredit : -kSurfaceCredit;
+      const bool follows = ratio > kFollowMin && ratio < kFollowMax && radial_static;
+      // (surface_keep) A surface's track at rest on its plane (at the wall's
+      // end, its specular point gone past it, or on a pole against it) is no
+      // evidence against it: static either way.
+      const bool rests_on_it = config_.surface_keep && o.is_surface && radial_static &&
+                               std::fabs(ratio) <= kFollowMin && std::fabs(to_plane(o, wx, wy)) <= kSurfacePlaneTol_m;
+      d = follows ? kSurfaceCredit : (rests_on_it ? 0.0F : -kSurfaceCredit);
     } else if (track_moved) {
       d = -kSurfaceCredit;  // it moved on its own (twice the window: a wall's track is noisy across the line of sight)
     }
@@ -638,16 +669,33 @@ void WorldModel::fill_surfaces() noexcept {
     const float by = cy + hi * ty;
     const auto range = [&](float x, float y) { return std::sqrt((x - px_) * (x - px_) + (y - py_) * (y - py_)); };
     if (range(ax, ay) > config_.occupancy_max_range_m && range(bx, by) > config_.occupancy_max_range_m) continue;
-    add_return(ax, ay, range(ax, ay), false, true);
-    add_return(bx, by, range(bx, by), false, true);
-    fill_between(ax, ay, bx, by, true);
+    for (Sector& sec : sectors_) sec.surface_end = sec.surface_end && sec.surface_id != o.id;
+    add_return(ax, ay, range(ax, ay), false, o.id);
+    add_return(bx, by, range(bx, by), false, o.id);
+    fill_between(ax, ay, bx, by, o.id);
+    for (const std::size_t k : {sector_of(ax, ay), sector_of(bx, by)}) {
+      sectors_[k].surface_end = sectors_[k].surface_end || (sectors_[k].surface && sectors_[k].surface_id == o.id);
+    }
   }
   // With the extension every surface is filled each frame: a surface's point
-  // not filled again lies beyond an end found since (or its surface is
-  // forgotten), and goes.
+  // not filled again lies beyond an end found since, and goes; or its surface
+  // is forgotten or no longer one: without surface_keep it goes too, with it
+  // the points at its segment's ends stay ordinary static points (the wall's
+  // ends are still there; the points between them went too: kept, the
+  // vehicle went round more and met the side walls abeam it never saw,
+  // room seed 1 collisions 19 -> 30 in 100 trials).
   if (extend > 0.0F) {
     for (Sector& sec : sectors_) {
-      if (sec.used && sec.surface && sec.seen_s < t_s_) sec = {};
+      if (!sec.used || !sec.surface || sec.seen_s >= t_s_) continue;
+      bool alive = false;
+      for (const Object& o : objects_) alive = alive || (o.used && o.is_surface && o.id == sec.surface_id);
+      if (config_.surface_keep && !alive && sec.surface_end) {
+        sec.surface = false;
+        sec.surface_id = 0;
+        sec.surface_end = false;
+      } else {
+        sec = {};
+      }
     }
   }
 }
@@ -770,7 +818,8 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   }
 }
 
-void WorldModel::fill_between(float ax, float ay, float bx, float by, bool surface) noexcept {
+void WorldModel::fill_between(float ax, float ay, float bx, float by, std::uint16_t surface_id) noexcept {
+  const bool surface = surface_id != 0U;
   const float sx = bx - ax;
   const float sy = by - ay;
   if (!surface && sx * sx + sy * sy > kMaxChainGap_m * kMaxChainGap_m) return;  // not one surface
@@ -796,11 +845,13 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by, bool surfa
     if (!(t >= 0.0F && t <= 1.0F && r > 0.0F)) continue;
     // A point of its own sector only (the segment's neighbouring points are
     // closer to each other than the merge distance near the vehicle).
-    add_return(ax + t * sx, ay + t * sy, r, true, surface);
+    add_return(ax + t * sx, ay + t * sy, r, true, surface_id);
   }
 }
 
-void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only, bool surface) noexcept {
+void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only,
+                            std::uint16_t surface_id) noexcept {
+  const bool surface = surface_id != 0U;
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
   const std::size_t ks = sector_of(wx, wy);
   Sector& s = sectors_[ks];
@@ -823,7 +874,10 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);
     }
-    same->surface = same->surface || (surface && (own_sector_only || config_.surface_extend_m > 0.0F));
+    if (surface && (own_sector_only || config_.surface_extend_m > 0.0F)) {
+      same->surface = true;
+      same->surface_id = surface_id;
+    }
     if (same->hits < 255U) ++same->hits;
     if (surface && same->hits < config_.occupancy_min_hits) same->hits = config_.occupancy_min_hits;
     same->seen_s = t_s_;
@@ -880,6 +934,7 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // clutter to wait out (its points change sectors every few frames close by).
   s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
+  s.surface_id = s.surface ? surface_id : std::uint16_t{0};
 }
 
 void WorldModel::keep_point(float wx, float wy) noexcept {
@@ -998,6 +1053,16 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     const bool at_anchor = o.is_static && !o.is_surface;
     float wx = at_anchor ? o.anchor_x_m : o.x_m;
     float wy = at_anchor ? o.anchor_y_m : o.y_m;
+    if (config_.surface_keep && o.is_surface && o.plane_known) {
+      // On its plane, within the stretch its specular points covered: a
+      // track slid on past the wall's end leaves the surface at that end.
+      float along = along_plane(o, wx, wy);
+      const float lo = o.extent_lo_m - kSurfaceMargin_m;
+      const float hi = o.extent_hi_m + kSurfaceMargin_m;
+      along = along < lo ? lo : (along > hi ? hi : along);
+      wx = o.normal_x * o.plane_m - o.normal_y * along;
+      wy = o.normal_y * o.plane_m + o.normal_x * along;
+    }
     float vel_var_pos = 0.0F;
     if (!o.is_static && !o.is_surface) {
       const float unseen_s = t_s_ - o.seen_s;
@@ -1071,11 +1136,22 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     o.drift_var_m2 += frame_drift_var_m2_;
     const float since_m = odo_m_ - o.odo_seen_m;
     const float unseen_s = t_s_ - o.seen_s;
-    const float var = 0.5F * (o.cov_m2[0][0] + o.cov_m2[1][1]) + o.drift_var_m2 +
-                      (config_.drift_per_m * since_m) * (config_.drift_per_m * since_m) +
-                      (o.is_static ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
-    float wx = o.is_static ? o.anchor_x_m : o.x_m + o.vx_mps * unseen_s;
-    float wy = o.is_static ? o.anchor_y_m : o.y_m + o.vy_mps * unseen_s;
+    // A surface (surface_keep) stays where it was last seen, as a static object would.
+    const bool surface = config_.surface_keep && o.is_surface;
+    // (static_forget_anchor) A static object is reported at its anchor with the
+    // anchor's variance (write_view), not with its last sighting's: a track's
+    // covariance grows as it coasts out of the view, and a pole seen for
+    // seconds was forgotten the frame its track ended.
+    const float floor2 = config_.static_floor_m * config_.static_floor_m;
+    const float anchor_var = kAnchorRefVar_m2 / o.anchor_n > floor2 ? kAnchorRefVar_m2 / o.anchor_n : floor2;
+    const float seen_var = config_.static_forget_anchor && o.is_static && !o.is_surface
+                               ? anchor_var
+                               : 0.5F * (o.cov_m2[0][0] + o.cov_m2[1][1]);
+    const float var = seen_var + o.drift_var_m2 + (config_.drift_per_m * since_m) * (config_.drift_per_m * since_m) +
+                      (o.is_static || surface ? 0.0F : o.vel_var_m2ps2 * unseen_s * unseen_s);
+    const bool at_anchor = o.is_static && !surface;
+    float wx = at_anchor ? o.anchor_x_m : o.x_m + (surface ? 0.0F : o.vx_mps * unseen_s);
+    float wy = at_anchor ? o.anchor_y_m : o.y_m + (surface ? 0.0F : o.vy_mps * unseen_s);
     // A surface's last specular point is no return to expect seen obliquely
     // (its end passed): only while the vehicle's foot is on its extent.
     if (in.frame_accepted && return_expected(o, wx, wy)) {

@@ -87,6 +87,19 @@ struct WorldModelConfig {
   float surface_extend_m = 1.0F;
   /// [world.surface_lead_m] ... at the end the vehicle's foot is nearer (the one it slides toward), at most this.
   float surface_lead_m = 0.1F;
+  /// [world.surface_keep] (part `surfends`) a surface stays static and its ends stay obstacles:
+  /// the track of a surface object on its plane is the surface's (at rest there, at its end or
+  /// sliding on past it, it is no evidence against it; it is reported on the plane within its
+  /// extent, never dead-reckoned, forgotten as a static object, continued only by a track on its
+  /// plane); a track that leaves the plane starts afresh; and a surface's occupancy points
+  /// outlive it as ordinary static points (its ends among them). Off: the surface's points go
+  /// with it, its track decides it as before.
+  bool surface_keep = false;
+  /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
+  /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
+  /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
+  /// seconds was forgotten the frame its track ended). Off: the last track's.
+  bool static_forget_anchor = false;
   /// [world.keep_anchor_m] (part `collide`) a static object decided moving again
   /// (its track slid off: a wall's end seen past its last specular point, a
   /// track taken over by another return) leaves its static position in the
@@ -255,6 +268,8 @@ class WorldModel {
     float cand_y_m = 0.0F;
     std::uint8_t cand_hits = 0;
     bool surface = false;  ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
+    std::uint16_t surface_id = 0;  ///< ... by that surface object (its id); 0: none
+    bool surface_end = false;      ///< ... at one of the ends of its segment
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
@@ -264,10 +279,10 @@ class WorldModel {
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
   /// One static return at a world position into its sector (range_m from the vehicle); it refreshes
   /// a point within the merge distance in its sector or, unless own_sector_only, a neighbouring one.
-  /// A surface point (from a surface object's plane) starts a point at any range.
-  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, bool surface = false) noexcept;
+  /// A surface point (from the plane of the surface object surface_id, 0: none) starts a point at any range.
+  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, std::uint16_t surface_id = 0) noexcept;
   /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
-  void fill_between(float ax_m, float ay_m, float bx_m, float by_m, bool surface = false) noexcept;
+  void fill_between(float ax_m, float ay_m, float bx_m, float by_m, std::uint16_t surface_id = 0) noexcept;
   /// The specular-point test of one object's new world position (update_objects).
   void update_surface(Object& obj, float wx_m, float wy_m) noexcept;
   /// Every surface object seen this frame: its plane's segment into the occupancy.

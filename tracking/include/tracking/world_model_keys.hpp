@@ -52,6 +52,12 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "ends seen, m"),
     keys::float_key("world.surface_lead_m", &WorldModelConfig::surface_lead_m, 0.0F, false, 10.0F, false,
                     "... at the end the vehicle's foot is nearer, at most this, m"),
+    keys::bool_key("world.surface_keep", &WorldModelConfig::surface_keep,
+                   "a surface stays static (its track on its plane is the surface's) and its points, its ends "
+                   "among them, outlive it as static points"),
+    keys::bool_key("world.static_forget_anchor", &WorldModelConfig::static_forget_anchor,
+                   "a static object is forgotten on its anchor's position sigma (as reported), not its last "
+                   "track's"),
     keys::float_key("world.keep_anchor_m", &WorldModelConfig::keep_anchor_m, 0.0F, false, 20.0F, false,
                     "a static object decided moving again this close leaves its position as an occupancy point, m; "
                     "0: off"),
