@@ -99,7 +99,7 @@ struct WorldModelConfig {
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
   /// seconds was forgotten the frame its track ended). Off: the last track's.
-  bool static_forget_anchor = false;
+  bool static_forget_anchor = true;
   /// [world.keep_anchor_m] (part `collide`) a static object decided moving again
   /// (its track slid off: a wall's end seen past its last specular point, a
   /// track taken over by another return) leaves its static position in the
@@ -264,12 +264,12 @@ class WorldModel {
     float unseen_in_view_s = 0.0F;
     std::uint8_t hits = 0;
     bool used = false;
-    float cand_x_m = 0.0F;  ///< a nearer return not confirmed yet
+    std::uint16_t surface_id = 0;  ///< a surface's point (below): that surface object's id; 0: none
+    float cand_x_m = 0.0F;         ///< a nearer return not confirmed yet
     float cand_y_m = 0.0F;
     std::uint8_t cand_hits = 0;
-    bool surface = false;  ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
-    std::uint16_t surface_id = 0;  ///< ... by that surface object (its id); 0: none
-    bool surface_end = false;      ///< ... at one of the ends of its segment
+    bool surface = false;      ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
+    bool surface_end = false;  ///< ... at one of the ends of its segment
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
