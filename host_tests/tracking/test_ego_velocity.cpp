@@ -190,5 +190,197 @@ TEST(EgoVelocity, InvalidConfigurationIsRefused) {
   EXPECT_EQ(est.estimate(dsp::DetectionList{}, out), EgoVelocityStatus::kNotInitialised);
 }
 
+// --- fuse(): the static returns one by one against a prior (the predicted own velocity) ---
+// The physics written here: a static reflector at bearing theta and elevation
+// el has v_r = -cos(el) (v_x cos(theta) + v_y sin(theta)); a pole's glint is at
+// the radar's height (el = 0), the floor at range R from height h at
+// el = -asin(h / R).
+
+namespace prior_fusion {
+
+constexpr float kHeight_m = 1.0F;
+
+float pole_vr(float vx, float vy, float bearing) {
+  return static_vr(vx, vy, bearing);
+}
+float floor_vr(float vx, float vy, float bearing, float range_m) {
+  const float s = kHeight_m / range_m;
+  return std::sqrt(1.0F - s * s) * static_vr(vx, vy, bearing);
+}
+
+EgoVelocityPrior prior_at(float vx, float vy, float sigma) {
+  EgoVelocityPrior p;
+  p.vx_mps = vx;
+  p.vy_mps = vy;
+  p.cov_m2ps2[0][0] = p.cov_m2ps2[1][1] = sigma * sigma;
+  p.cov_m2ps2[0][1] = p.cov_m2ps2[1][0] = 0.0F;
+  p.height_m = kHeight_m;
+  return p;
+}
+
+EgoVelocityEstimator make(float noise_sigma) {
+  EgoVelocityEstimator e;
+  EgoVelocityConfig c;
+  c.prior_fusion = true;
+  c.radial_velocity_sigma_mps = noise_sigma;
+  EXPECT_EQ(e.init(c), EgoVelocityStatus::kOk);
+  return e;
+}
+
+TEST(EgoVelocityFusion, ThreeStaticReturnsGiveTheVelocityWithinTheirNoisesBound) {
+  // Two poles and a floor patch (6 m) at -0.6, 0.1 and 0.6 rad, Doppler
+  // noise 0.05 m/s, the prior up to 0.3 m/s off per axis (its sigma 0.3). The bound from
+  // the physics alone: the information of three unit rows at those bearings
+  // over 0.05^2 plus the prior's, (P0^-1 + sum u u^T / s^2)^-1, computed here.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> speed(-1.5F, 1.5F);
+  std::normal_distribution<float> noise(0.0F, 0.05F);
+  std::uniform_real_distribution<float> prior_err(-0.3F, 0.3F);  // within the gate (3 sigma of 0.3 m/s)
+  EgoVelocityEstimator est = make(0.05F);
+  const float bearings[3] = {-0.6F, 0.1F, 0.6F};
+  double info[3] = {1.0 / 0.09, 0.0, 1.0 / 0.09};
+  for (const float bf : bearings) {
+    const double b = bf;
+    info[0] += std::cos(b) * std::cos(b) / 0.0025;
+    info[1] += std::cos(b) * std::sin(b) / 0.0025;
+    info[2] += std::sin(b) * std::sin(b) / 0.0025;
+  }
+  const double det = info[0] * info[2] - info[1] * info[1];
+  const double bound_x = std::sqrt(info[2] / det);
+  const double bound_y = std::sqrt(info[0] / det);
+  ASSERT_LT(bound_x, 0.05);  // far below the prior's 0.3: the returns carry it
+  ASSERT_LT(bound_y, 0.07);
+  double nees = 0.0;
+  const int trials = 400;
+  for (int t = 0; t < trials; ++t) {
+    const float vx = speed(rng), vy = 0.5F * speed(rng);
+    Scene s;
+    s.add(4.0F, bearings[0], pole_vr(vx, vy, bearings[0]) + noise(rng));
+    s.add(6.0F, bearings[1], floor_vr(vx, vy, bearings[1], 6.0F) + noise(rng));
+    s.add(3.0F, bearings[2], pole_vr(vx, vy, bearings[2]) + noise(rng));
+    EgoVelocityEstimate out;
+    ASSERT_EQ(est.fuse(s.list, prior_at(vx + prior_err(rng), vy + prior_err(rng), 0.3F), nullptr, out),
+              EgoVelocityStatus::kOk);
+    ASSERT_TRUE(out.valid);
+    EXPECT_EQ(out.inliers, 3);
+    // Within 4 sigma of the noise's bound (the elevation's spread widens it by under 20 %).
+    EXPECT_LE(std::fabs(out.vx_mps - vx), 4.0 * 1.2 * bound_x) << t;
+    EXPECT_LE(std::fabs(out.vy_mps - vy), 4.0 * 1.2 * bound_y) << t;
+    EXPECT_LE(std::sqrt(out.cov_m2ps2[0][0]), 1.2 * bound_x) << t;
+    EXPECT_LE(std::sqrt(out.cov_m2ps2[1][1]), 1.2 * bound_y) << t;
+    const double ex = out.vx_mps - vx, ey = out.vy_mps - vy;
+    const double a = out.cov_m2ps2[0][0], b = out.cov_m2ps2[0][1], c = out.cov_m2ps2[1][1];
+    nees += (c * ex * ex - 2.0 * b * ex * ey + a * ey * ey) / (a * c - b * b);
+  }
+  // The reported covariance is the error's (2 dof: mean 2), not optimistic.
+  EXPECT_LT(nees / trials, 2.6);
+  EXPECT_GT(nees / trials, 1.0);
+}
+
+TEST(EgoVelocityFusion, AMoverAmongStaticsIsGatedOut) {
+  // Three statics and a walker whose radial velocity is 0.6 m/s off the
+  // static model: inside the prior's gate (3 x 0.3 m/s), so only the
+  // consensus among the returns can leave it out.
+  EgoVelocityEstimator est = make(0.05F);
+  const float vx = 1.0F, vy = 0.2F;
+  Scene s;
+  s.add(4.0F, -0.5F, pole_vr(vx, vy, -0.5F));
+  s.add(3.5F, 0.05F, pole_vr(vx, vy, 0.05F) + 0.6F);  // the walker
+  s.add(5.0F, 0.2F, pole_vr(vx, vy, 0.2F) + 0.02F);
+  s.add(6.0F, 0.55F, pole_vr(vx, vy, 0.55F) - 0.02F);
+  EgoVelocityEstimate out;
+  ASSERT_EQ(est.fuse(s.list, prior_at(vx - 0.2F, vy + 0.15F, 0.3F), nullptr, out), EgoVelocityStatus::kOk);
+  EXPECT_EQ(out.inliers, 3);
+  EXPECT_NEAR(out.vx_mps, vx, 0.05F);
+  EXPECT_NEAR(out.vy_mps, vy, 0.1F);
+  // The same walker alone in the world model's movers: not used at all.
+  WorldView movers;
+  movers.count = 1;
+  movers.items[0].x_m = 3.5F * std::cos(0.05F);
+  movers.items[0].y_m = 3.5F * std::sin(0.05F);
+  movers.items[0].is_static = false;
+  Scene walker;
+  walker.add(3.5F, 0.05F, pole_vr(vx, vy, 0.05F) + 0.6F);
+  EXPECT_EQ(est.fuse(walker.list, prior_at(vx, vy, 0.3F), &movers, out), EgoVelocityStatus::kTooFewDetections);
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.vx_mps, vx);
+}
+
+TEST(EgoVelocityFusion, OneReturnConstrainsOnlyItsLineOfSight) {
+  // One pole at 45 deg: the velocity along its line of sight moves to what
+  // the return says; across it the prior stays, with the prior's variance.
+  EgoVelocityEstimator est = make(0.05F);
+  const float vx = 1.2F, vy = -0.3F;
+  const float b = 0.785398F;
+  Scene s;
+  s.add(5.0F, b, pole_vr(vx, vy, b));
+  const EgoVelocityPrior p = prior_at(vx + 0.25F, vy - 0.2F, 0.3F);
+  EgoVelocityEstimate out;
+  ASSERT_EQ(est.fuse(s.list, p, nullptr, out), EgoVelocityStatus::kOk);
+  ASSERT_TRUE(out.valid);
+  EXPECT_EQ(out.inliers, 1);
+  const float ux = std::cos(b), uy = std::sin(b);
+  const float along = out.vx_mps * ux + out.vy_mps * uy;
+  const float across = -out.vx_mps * uy + out.vy_mps * ux;
+  // Along: the truth within the return's noise (0.05, 3 sigma, and the floor's 2 % elevation spread).
+  EXPECT_NEAR(along, vx * ux + vy * uy, 0.15F);
+  // Across: the prior's, unchanged, and its variance 0.3^2.
+  EXPECT_NEAR(across, -p.vx_mps * uy + p.vy_mps * ux, 1e-5F);
+  const float var_across =
+      out.cov_m2ps2[0][0] * uy * uy - 2.0F * out.cov_m2ps2[0][1] * ux * uy + out.cov_m2ps2[1][1] * ux * ux;
+  EXPECT_NEAR(var_across, 0.09F, 1e-4F);
+  const float var_along =
+      out.cov_m2ps2[0][0] * ux * ux + 2.0F * out.cov_m2ps2[0][1] * ux * uy + out.cov_m2ps2[1][1] * uy * uy;
+  EXPECT_LT(var_along, 0.01F);
+  // Straight ahead: vy stays exactly the prior's.
+  Scene ahead;
+  ahead.add(5.0F, 0.0F, pole_vr(vx, vy, 0.0F));
+  ASSERT_EQ(est.fuse(ahead.list, p, nullptr, out), EgoVelocityStatus::kOk);
+  EXPECT_NEAR(out.vy_mps, p.vy_mps, 1e-6F);
+  EXPECT_NEAR(out.cov_m2ps2[1][1], p.cov_m2ps2[1][1], 1e-6F);
+  EXPECT_NEAR(out.vx_mps, vx, 0.15F);
+}
+
+TEST(EgoVelocityFusion, WithoutStaticReturnsThePriorIsUnchangedAndMarked) {
+  EgoVelocityEstimator est = make(0.05F);
+  const EgoVelocityPrior p = prior_at(0.8F, 0.1F, 0.3F);
+  EgoVelocityEstimate out;
+  // Nothing at all.
+  Scene none;
+  EXPECT_EQ(est.fuse(none.list, p, nullptr, out), EgoVelocityStatus::kTooFewDetections);
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.inliers, 0);
+  EXPECT_EQ(out.vx_mps, p.vx_mps);
+  EXPECT_EQ(out.vy_mps, p.vy_mps);
+  EXPECT_EQ(out.cov_m2ps2[0][0], p.cov_m2ps2[0][0]);
+  // Only the leakage (0.26 m, Doppler 0) and a mover 2 m/s off the static model: nothing within the gate.
+  Scene movers;
+  movers.add(0.26F, 0.0F, 0.0F);
+  movers.add(4.0F, 0.1F, pole_vr(0.8F, 0.1F, 0.1F) + 2.0F);
+  EXPECT_EQ(est.fuse(movers.list, p, nullptr, out), EgoVelocityStatus::kNoConsensus);
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.vx_mps, p.vx_mps);
+  EXPECT_EQ(out.vy_mps, p.vy_mps);
+  EXPECT_EQ(out.cov_m2ps2[1][1], p.cov_m2ps2[1][1]);
+  // A prior that is no prior.
+  EgoVelocityPrior bad = p;
+  bad.cov_m2ps2[0][0] = 0.0F;
+  EXPECT_EQ(est.fuse(movers.list, bad, nullptr, out), EgoVelocityStatus::kInvalidPrior);
+  EXPECT_FALSE(out.valid);
+  // A weak prior asks for two returns apart in bearing: one alone leaves it unchanged.
+  EgoVelocityPrior weak = prior_at(0.0F, 0.0F, 1.0F);
+  weak.min_returns = 2;
+  Scene one;
+  one.add(4.0F, 0.1F, pole_vr(0.8F, 0.1F, 0.1F));
+  EXPECT_NE(est.fuse(one.list, weak, nullptr, out), EgoVelocityStatus::kOk);
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.vx_mps, 0.0F);
+  one.add(5.0F, -0.5F, pole_vr(0.8F, 0.1F, -0.5F));
+  ASSERT_EQ(est.fuse(one.list, weak, nullptr, out), EgoVelocityStatus::kOk);
+  EXPECT_NEAR(out.vx_mps, 0.8F, 0.1F);
+}
+
+}  // namespace prior_fusion
+
 }  // namespace
 }  // namespace radavoid::tracking

@@ -30,3 +30,8 @@ add_test(NAME sim_speed_tool_runs COMMAND radavoid_sim_speed 20)
 add_executable(radavoid_sim_stats sim_stats.cpp)
 target_link_libraries(radavoid_sim_stats PRIVATE radavoid_sim radavoid_options)
 add_test(NAME sim_stats_tool_runs COMMAND radavoid_sim_stats --frames 2 sim:unsaturated sim:saturated)
+
+# Part "staticdop": the firmware's own velocity against the plant's true velocity per scenario set (not a test).
+add_executable(radavoid_own_velocity own_velocity_error.cpp)
+target_link_libraries(radavoid_own_velocity PRIVATE radavoid_sim radavoid_options)
+add_test(NAME own_velocity_tool_runs COMMAND radavoid_own_velocity --trials 1 paper)

@@ -100,7 +100,8 @@ void Application::process_frame(const hal::RawFrame& frame) noexcept {
 
   const msp::Telemetry& t = link_.telemetry();
   const bool streaming = t.stream == msp::StreamState::kStreaming;
-  const OwnMotionFrame motion = own_motion_.update(r.detections, accepted, t, r.command, frame.timestamp_us);
+  // r.world is still the last frame's view here (part "staticdop": its movers' returns are not static).
+  const OwnMotionFrame motion = own_motion_.update(r.detections, accepted, t, r.command, frame.timestamp_us, &r.world);
   // A clipped frame is evidence of something strong close ahead: for up to
   // world.near_hold_s of clipping in a row the planner brakes on it (the
   // stream goes on); longer, it is a fault of the front end (no command).

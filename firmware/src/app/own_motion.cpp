@@ -15,6 +15,10 @@ constexpr std::uint64_t kFcVelocityFresh_us = 500'000U;
 constexpr float kHeadingSigma_rad = 0.05F;
 /// Acceleration that ages a velocity measurement: sigma grows by this times its age.
 constexpr float kAgingAcceleration_mps2 = 1.0F;
+/// The FC's altitude (the radar's height above the floor for the static returns) is used while younger than this.
+constexpr std::uint64_t kAltitudeFresh_us = 1'000'000U;
+/// Below this altitude the height is taken as unknown (on the ground, or a baro's offset), m.
+constexpr float kMinFloorHeight_m = 0.2F;
 
 /// Heading difference b - a in degrees, wrapped to (-180, 180].
 float heading_delta_deg(float a, float b) noexcept {
@@ -105,8 +109,59 @@ float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept {
   return std::sqrt(kCommandedVelocitySigma_mps * kCommandedVelocitySigma_mps + lag_start_var_m2ps2_);
 }
 
+void OwnMotion::fuse_static_returns(const dsp::DetectionList& detections, const msp::Telemetry& fc,
+                                    std::uint64_t timestamp_us, float dt_s, const tracking::WorldView* world,
+                                    VelocitySource& source, float& sigma_mps, std::uint8_t& returns) noexcept {
+  const bool model = source == VelocitySource::kCommand || source == VelocitySource::kPilot;
+  if (model && !config_.ego.fuse_with_model) return;
+  tracking::EgoVelocityPrior prior;
+  // Without the FC or a model, the prior is weak: two returns apart in bearing (one may be a mover's).
+  if (source == VelocitySource::kNone) prior.min_returns = 2;
+  const avoidance::Vec2 v = finite_velocity_mps();
+  prior.vx_mps = v.x;
+  prior.vy_mps = v.y;
+  const float s = source == VelocitySource::kNone ? kUnknownVelocitySigma_mps : sigma_mps;
+  prior.cov_m2ps2[0][0] = prior.cov_m2ps2[1][1] = s * s;
+  prior.cov_m2ps2[0][1] = prior.cov_m2ps2[1][0] = 0.0F;
+  if (source == VelocitySource::kNone && velocity_source_ == VelocitySource::kRadar) {
+    // No other source, but the last frame's fused estimate: it, aged by a bounded acceleration (a random walk
+    // of kAgingAcceleration_mps2 * dt per frame), no more uncertain than the unknown.
+    const float q = kAgingAcceleration_mps2 * dt_s * kAgingAcceleration_mps2 * dt_s;
+    const float cap = kUnknownVelocitySigma_mps * kUnknownVelocitySigma_mps;
+    prior.cov_m2ps2[0][0] = std::fmin(fused_cov_m2ps2_[0] + q, cap);
+    prior.cov_m2ps2[1][1] = std::fmin(fused_cov_m2ps2_[2] + q, cap);
+    const float limit = std::sqrt(prior.cov_m2ps2[0][0] * prior.cov_m2ps2[1][1]);
+    prior.cov_m2ps2[0][1] = prior.cov_m2ps2[1][0] =
+        std::fmax(-0.99F * limit, std::fmin(fused_cov_m2ps2_[1], 0.99F * limit));
+  }
+  // The radar's height above the floor: the FC's altitude while fresh (the floor's returns come from below).
+  const bool altitude_fresh =
+      fc.altitude_us != 0 && timestamp_us >= fc.altitude_us && timestamp_us - fc.altitude_us < kAltitudeFresh_us;
+  if (altitude_fresh && std::isfinite(fc.altitude.altitude_m) && fc.altitude.altitude_m > kMinFloorHeight_m) {
+    prior.height_m = fc.altitude.altitude_m;
+  }
+  tracking::EgoVelocityEstimate e;
+  if (estimator_.fuse(detections, prior, world, e) != tracking::EgoVelocityStatus::kOk || !e.valid) return;
+  velocity_mps_ = {e.vx_mps, e.vy_mps};
+  fused_cov_m2ps2_[0] = e.cov_m2ps2[0][0];
+  fused_cov_m2ps2_[1] = e.cov_m2ps2[0][1];
+  fused_cov_m2ps2_[2] = e.cov_m2ps2[1][1];
+  // Per axis, the larger principal sigma: along a direction no return saw, the prior's.
+  const float a = e.cov_m2ps2[0][0];
+  const float c = e.cov_m2ps2[1][1];
+  const float b = e.cov_m2ps2[0][1];
+  const float half_diff = 0.5F * (a - c);
+  const float largest = 0.5F * (a + c) + std::sqrt(half_diff * half_diff + b * b);
+  sigma_mps = std::sqrt(std::fmax(largest, 0.0F));
+  lag_start_var_m2ps2_ = sigma_mps * sigma_mps;
+  source = VelocitySource::kRadar;
+  returns = e.inliers;
+  ++health_.ego_from_radar;
+}
+
 OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool accepted, const msp::Telemetry& fc,
-                                 const avoidance::StickCommand& previous, std::uint64_t timestamp_us) noexcept {
+                                 const avoidance::StickCommand& previous, std::uint64_t timestamp_us,
+                                 const tracking::WorldView* world) noexcept {
   OwnMotionFrame out;
   out.dt_s = frame_interval_s(timestamp_us);
   tracking::EgoMotion& ego = out.ego;
@@ -116,8 +171,11 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
   float fc_sigma = 0.0F;
   const bool have_fc = fc_velocity(fc, timestamp_us, fc_v, fc_sigma);
   tracking::EgoVelocityEstimate estimate;
-  const bool have_radar =
-      accepted && estimator_.estimate(detections, estimate) == tracking::EgoVelocityStatus::kOk && estimate.valid;
+  // With ego.prior_fusion the static returns are fused with the prediction below, not estimated alone.
+  const bool fusion = config_.ego.prior_fusion;
+  const bool have_radar = !fusion && accepted &&
+                          estimator_.estimate(detections, estimate) == tracking::EgoVelocityStatus::kOk &&
+                          estimate.valid;
   const float radar_sigma =
       have_radar ? std::sqrt(std::fmax(estimate.cov_m2ps2[0][0], estimate.cov_m2ps2[1][1])) : 0.0F;
   // Our commands fly while streamed, unless the FC is known to ignore them
@@ -176,6 +234,11 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
       lag_start_var_m2ps2_ = kUnknownVelocitySigma_mps * kUnknownVelocitySigma_mps;
       break;
   }
+  // Part "staticdop": the static returns against the prediction (the FC's, a model's, else the last velocity
+  // with the unknown's sigma), fused with it.
+  out.radar_returns = 0;
+  if (fusion && accepted)
+    fuse_static_returns(detections, fc, timestamp_us, out.dt_s, world, source, sigma, out.radar_returns);
   if (source != VelocitySource::kNone) {
     ego.vx_mps = velocity_mps_.x;
     ego.vy_mps = velocity_mps_.y;

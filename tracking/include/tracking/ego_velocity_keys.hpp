@@ -20,6 +20,16 @@ inline constexpr EgoVelocityKey kEgoVelocityKeys[] = {
                       "fewest inliers of a valid estimate"),
     keys::integer_key("ego.ransac_iterations", &EgoVelocityConfig::ransac_iterations, 1, kMaxEgoRansacIterations,
                       "RANSAC hypotheses"),
+    keys::bool_key("ego.prior_fusion", &EgoVelocityConfig::prior_fusion,
+                   "static returns one by one against the predicted own velocity (FC, command model), fused with it"),
+    keys::float_key("ego.prior_gate_sigma", &EgoVelocityConfig::prior_gate_sigma, 0.0F, true, 10.0F, false,
+                    "a static return's gate against the prediction, sigmas"),
+    keys::float_key("ego.min_range_m", &EgoVelocityConfig::min_range_m, 0.0F, false, 10.0F, false,
+                    "nearest return the fusion uses, m (the leakage, the near-range remainder)"),
+    keys::bool_key("ego.fuse_with_model", &EgoVelocityConfig::fuse_with_model,
+                   "static returns fused with the command model's prediction too (not only the FC's or none)"),
+    keys::bool_key("ego.static_tracks_only", &EgoVelocityConfig::static_tracks_only,
+                   "only returns at an obstacle the world model decided static are fused"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by

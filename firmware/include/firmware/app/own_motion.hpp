@@ -13,7 +13,8 @@
 ///    and the reply's age times a bounded acceleration;
 ///  - the radar itself (the static objects' Doppler,
 ///    tracking::EgoVelocityEstimator) when the frame was accepted and the
-///    estimate is valid; its sigma from the estimate's covariance;
+///    estimate is valid; its sigma from the estimate's covariance (with
+///    ego.prior_fusion off: the RANSAC alone, at least ego.min_inliers);
 ///  - while our commands are streamed (and the FC is not known to ignore
 ///    them: override switch off, MSP_RC contradicting them), the commanded
 ///    velocity through the FC's velocity loop (a first-order lag of
@@ -24,7 +25,12 @@
 ///    same lag: before the stream starts the vehicle is flying, and the lag
 ///    state at takeover is the pilot's, not 0;
 /// of the two measurements the one with the smaller sigma (a tie: the FC's),
-/// a model only without either. The models' sigma: kCommandedVelocitySigma_mps,
+/// a model only without either. With ego.prior_fusion (the default) the
+/// radar is no separate source: the static returns of an accepted frame are
+/// gated one by one against what the rest gives (the FC's, else a model's,
+/// else the last velocity with kUnknownVelocitySigma_mps) and fused with it
+/// (EgoVelocityEstimator::fuse); with one or more the source is kRadar and
+/// the sigma the fused covariance's larger principal one. The models' sigma: kCommandedVelocitySigma_mps,
 /// with own_velocity_pilot combined with what the lag state started from (a
 /// measurement's sigma, kUnknownVelocitySigma_mps without one), decaying with
 /// the lag. Otherwise
@@ -79,6 +85,8 @@ struct OwnMotionFrame {
   VelocitySource velocity_source = VelocitySource::kNone;  ///< where ego's velocity came from
   /// 1-sigma of the velocity per axis, m/s (kUnknownVelocitySigma_mps with kNone).
   float velocity_sigma_mps = kUnknownVelocitySigma_mps;
+  /// ego.prior_fusion: the static returns fused this frame (0: the prediction unchanged).
+  std::uint8_t radar_returns = 0;
 };
 
 class OwnMotion {
@@ -96,8 +104,11 @@ class OwnMotion {
   /// follows while streaming), `fc` the link's telemetry. Counts the frames
   /// missed since the previous one and the frames whose velocity came from
   /// the radar.
+  /// `world`: the world model's last view (ego.prior_fusion: the returns of what it decided moving are not
+  /// used), may be null.
   OwnMotionFrame update(const dsp::DetectionList& detections, bool accepted, const msp::Telemetry& fc,
-                        const avoidance::StickCommand& previous, std::uint64_t timestamp_us) noexcept;
+                        const avoidance::StickCommand& previous, std::uint64_t timestamp_us,
+                        const tracking::WorldView* world = nullptr) noexcept;
 
   /// The velocity last estimated (body frame, may be non-finite after a fault upstream).
   [[nodiscard]] avoidance::Vec2 velocity_mps() const noexcept { return velocity_mps_; }
@@ -121,6 +132,13 @@ class OwnMotion {
   /// The velocity set-point the pilot's sticks ask of the FC (body frame); false when not usable.
   [[nodiscard]] bool pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp_us,
                                     avoidance::Vec2& v_mps) const noexcept;
+  /// ego.prior_fusion: the static returns fused with the velocity this frame has (velocity_mps_, `sigma_mps`
+  /// from `source`; kNone: the last one with kUnknownVelocitySigma_mps, or the last frame's fused covariance
+  /// aged over `dt_s` when the last frame's came from the radar); with at least one, velocity_mps_,
+  /// `sigma_mps` (the covariance's larger principal sigma) and `source` (kRadar) become the fused ones.
+  void fuse_static_returns(const dsp::DetectionList& detections, const msp::Telemetry& fc, std::uint64_t timestamp_us,
+                           float dt_s, const tracking::WorldView* world, VelocitySource& source, float& sigma_mps,
+                           std::uint8_t& returns) noexcept;
   /// One step of the FC's velocity lag toward `target_mps`; returns the model's sigma.
   float follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept;
 
@@ -129,6 +147,8 @@ class OwnMotion {
   tracking::EgoVelocityEstimator estimator_;
   avoidance::Vec2 velocity_mps_{};
   float velocity_sigma_mps_ = kUnknownVelocitySigma_mps;
+  /// The last fused covariance (xx, xy, yy), m^2/s^2 (ego.prior_fusion).
+  float fused_cov_m2ps2_[3] = {0.0F, 0.0F, 0.0F};
   VelocitySource velocity_source_ = VelocitySource::kNone;
   /// Variance of the lag state from where it started (a measurement's, or
   /// the unknown's), decaying by (1 - alpha)^2 per step of the lag.
