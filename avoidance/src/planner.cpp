@@ -133,6 +133,23 @@ constexpr float kFollowCornerSin = 0.866F;
 constexpr float kFollowStuckSpeed_mps = 0.1F;
 constexpr float kFollowStuck_s = 2.0F;
 
+// The look toward the travel (avoid_look_travel, part "lookfirst"): it
+// starts for a velocity toward an unobserved direction held at
+// unobserved_speed_mps (at least kLookTravelCapShare of it) and turns the
+// nose until the travel is kLookTravelKeep_rad off it (the view's half
+// angle is 65 degrees, its sectors 10 degrees wide: well inside); it is held
+// while the travel is faster than kLookTravelHold_mps and more than
+// kLookTravelEnd_rad off the nose, at most 90 degrees of turn per request.
+constexpr float kLookTravelCapShare = 0.9F;
+constexpr float kLookTravelKeep_rad = 35.0F * kPi / 180.0F;
+constexpr float kLookTravelEnd_rad = 20.0F * kPi / 180.0F;
+constexpr float kLookTravelHold_mps = 0.15F;
+// With the look toward the travel, a direction more than this off the nose
+// counts as unobserved (the view's edge); cos of 45 degrees.
+constexpr float kLookSeenCos = 0.7071F;
+// No look toward the travel starts while a mover is nearer than this.
+constexpr float kLookTravelMoverRange_m = 4.0F;
+
 // The largest speed limit a desired velocity can raise the step's to (the
 // ceiling of max_speed_mps and of the mission's cruise_speed_mps).
 constexpr float kSpeedCeiling_mps = 20.0F;
@@ -194,6 +211,7 @@ void Planner::reset() noexcept {
   follow_leg_ = 0;
   follow_idle_steps_ = 0;
   follow_stuck_s_ = 0.0F;
+  travel_look_ = false;
   sidestep_ = {};
   obstacle_count_ = 0;
   last_valid_ = false;
@@ -577,6 +595,12 @@ std::size_t Planner::sector_toward(Vec2 v) const noexcept {
 
 bool Planner::unobserved(Vec2 v) const noexcept {
   if (!directions_known_) return false;
+  // With the look toward the travel, a direction at the view's edge (more
+  // than kLookSeen_rad off the nose) is not seen well enough to fly into
+  // fast either: the antenna's gain there is low, and a wall square on to it
+  // is not detected (a side wall reached sideways at 0.8 m/s, 60 degrees off
+  // the nose, never in the model); the look turns the nose toward it first.
+  if (look_allowed_ && v.x < kLookSeenCos * norm(v)) return true;
   return observed_age_s_[sector_toward(v)] > config_.unobserved_age_s;
 }
 
@@ -659,6 +683,17 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   dt_s_ = dt_s;
   dv_max_mps_ = config_.max_accel_mps2 * dt_s;
   ccd_left_ = static_cast<std::uint32_t>(kMaxCcdChecksPerStep);
+  // The look toward the travel (avoid_look_travel): world path, VO. A mover
+  // near (a walker the vehicle gets out of the way of) stays in view instead:
+  // turning the nose away from it loses its track (crossing: 6 collisions in
+  // 100 with the look, against 1); so does the cap at the view's edge.
+  look_allowed_ =
+      config_.look_travel && guide_enabled_ && directions_known_ && config_.mode == PlannerMode::kVelocityObstacle;
+  for (std::uint8_t i = 0; i < obstacle_count_ && look_allowed_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    look_allowed_ =
+        !(dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps && norm(o.pos_m) < kLookTravelMoverRange_m);
+  }
   prepare_blind();
   Vec2 desired = limit_blind(limit_near(limit_unobserved(clamp_speed(desired_velocity_mps))));
   if (config_.mode == PlannerMode::kSidestep) {
@@ -1000,7 +1035,41 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   return desired;
 }
 
-bool Planner::is_wall(std::uint8_t i, Vec2 along) const noexcept {
+void Planner::look_travel(Vec2 v) noexcept {
+  // Looking before flying sideways (avoid_look_travel): with the heading
+  // held, a direction more than about 60 degrees off the nose is out of the
+  // view, and the velocity toward it is held at unobserved_speed_mps; a wall
+  // beside the path is never seen. So a velocity held there turns the nose
+  // toward it, and the nose stays turned while the travel lasts: the
+  // direction flown is in view (observed: the cap lifts; its blind travel
+  // starts again from 0), the vehicle sees what it flies toward. A wall
+  // follow's own look comes first.
+  if (follow_look_ || !look_allowed_) {
+    travel_look_ = false;
+    return;
+  }
+  const float speed = norm(v);
+  const float bearing = speed > 1e-3F ? repeatable::atan2f(v.y, v.x) : 0.0F;
+  const float off = std::fabs(bearing);
+  if (!travel_look_) {
+    const bool held = speed >= kLookTravelCapShare * config_.unobserved_speed_mps && unobserved(v);
+    if (!held || !(off > kLookTravelKeep_rad)) return;
+
+    travel_look_ = true;
+    ++counters_.travel_looks;
+  } else if (!(speed > kLookTravelHold_mps) || !(off > kLookTravelEnd_rad)) {
+    travel_look_ = false;
+    return;
+  }
+  // The nose's wanted direction, from where it points now: the travel kLookTravelKeep_rad off it.
+  float a = bearing > 0.0F ? bearing - kLookTravelKeep_rad : bearing + kLookTravelKeep_rad;
+  if (bearing > 0.0F ? a < 0.0F : a > 0.0F) a = 0.0F;
+  const float cap = 0.5F * kPi;
+  follow_look_ = true;
+  follow_look_rad_ = a > cap ? cap : (a < -cap ? -cap : a);
+}
+
+bool Planner::is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept {
   // The occupancy points (not the fills: a fill is in line with its two
   // points whatever they are) within kFollowWallReach_m of the obstacle: at
   // least kFollowWallPoints of them, on a line (their spread
@@ -1042,7 +1111,30 @@ bool Planner::is_wall(std::uint8_t i, Vec2 along) const noexcept {
   Vec2 major{sxy * inv, lambda - sxx * inv};  // (A - lambda I) null vector
   if (!(norm(major) > 1e-6F)) major = {lambda - syy * inv, sxy * inv};
   const float m = norm(major);
-  return !(m > 1e-6F) || std::fabs(dot(major, along)) <= kFollowWallAlongCos * m;
+  if (m > 1e-6F && std::fabs(dot(major, along)) > kFollowWallAlongCos * m) return false;
+  if (!(reach_m > 0.0F) || !(m > 1e-6F)) return true;
+  // It blocks the way (avoid_wall_follow_blocking): the path along `along`
+  // crosses the line through the points within reach_m, inside the stretch
+  // the points cover grown by the vehicle and its margin (not the k sigma
+  // growth: a partition whose end the path clears by its margin is passed by
+  // the velocity obstacles, not followed). A side wall (its line met far
+  // ahead or behind) and a wall beside the path do not.
+  const Vec2 u = (1.0F / m) * major;
+  const float across = cross(u, along);  // sin of the path's angle to the line
+  if (!(std::fabs(across) > 1e-3F)) return false;
+  const float t_m = cross(u, mean) / across;  // origin + t along meets mean + s u
+  if (!(t_m > 0.0F && t_m <= reach_m)) return false;
+  const float s_cross = dot(t_m * along - mean, u);
+  float lo = 0.0F;
+  float hi = 0.0F;
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    if (!near(obstacles_[j])) continue;
+    const float a = dot(obstacles_[j].pos_m - mean, u);
+    lo = a < lo ? a : lo;
+    hi = a > hi ? a : hi;
+  }
+  const float clear_m = config_.vehicle_radius_m + config_.safety_margin_m;
+  return s_cross >= lo - clear_m && s_cross <= hi + clear_m;
 }
 
 Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
@@ -1105,7 +1197,11 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   const bool close = blocker_m <= kFollowStart_m;
   follow_stuck_s_ = close && norm(own_) < kFollowStuckSpeed_mps ? follow_stuck_s_ + dt_s_ : 0.0F;
   if (follow_side_ == 0 &&
-      !(close && (is_wall(static_cast<std::uint8_t>(nearest), g) || follow_stuck_s_ >= kFollowStuck_s))) {
+      !(close &&
+        (is_wall(static_cast<std::uint8_t>(nearest), g, config_.wall_follow_blocking ? look_m : 0.0F) ||
+         (follow_stuck_s_ >= kFollowStuck_s &&
+          (!config_.wall_follow_blocking ||
+           time_to_collision_s(obstacles_[nearest].pos_m, g, obstacles_[nearest].radius_base_m) <= look_m))))) {
     return desired;
   }
   follow_idle_steps_ = 0;
@@ -1135,6 +1231,7 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
       side = turn_side_;
     }
     follow_side_ = side;
+    ++counters_.follow_starts;
     follow_leg_ = 1;
     follow_travel_m_ = 0.0F;
     follow_leg_limit_m_ = config_.wall_follow_leg_m;
@@ -1162,7 +1259,11 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   // where it points now.
   const auto look = [&](float toward) {
     if (!(config_.wall_follow_look_deg > 0.0F)) return;
-    float a = repeatable::atan2f(n.y, n.x) + toward * config_.wall_follow_look_deg * (kPi / 180.0F);
+    // With avoid_look_travel: the way along the face kLookTravelKeep_rad off the nose (inside the
+    // well-seen part of the view), the face's normal the rest of the right angle.
+    const float look_rad =
+        config_.look_travel ? 0.5F * kPi - kLookTravelKeep_rad : config_.wall_follow_look_deg * (kPi / 180.0F);
+    float a = repeatable::atan2f(n.y, n.x) + toward * look_rad;
     const float cap = 0.5F * kPi;
     follow_look_ = true;
     follow_look_rad_ = a > cap ? cap : (a < -cap ? -cap : a);
@@ -1335,8 +1436,10 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     out.threat_track_id = best_admissible ? ev_desired.worst_id : best_ev.worst_id;
   }
   if (guided) out.avoiding = true;
+  look_travel(target);
   out.look = follow_look_;
   out.look_rad = follow_look_ ? follow_look_rad_ : 0.0F;
+  if (out.look) ++counters_.look_steps;
   // Remember the side of the manoeuvre, and of every object the desired velocity runs into.
   const float turn = cross(desired_in, target);
   const std::int8_t turn_now = turn > kTurnDeadband ? 1 : (turn < -kTurnDeadband ? -1 : 0);

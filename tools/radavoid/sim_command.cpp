@@ -58,6 +58,8 @@ struct TrialResult {
   sim::RunSummary summary;
   bool succeeded = false;
   int side_switches = 0;  ///< sim::SideSwitchCounter, sampled at every frame
+  avoidance::PlannerCounters
+      planner{};  ///< the planner's counters at the end (follow_starts, travel_looks, look_steps)
 };
 
 // One closed-loop run. Writes the CSV files, truth.csv and summary.json to
@@ -192,6 +194,7 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
   result.summary = plant.summary(loop->frames());
   result.succeeded = plant.succeeded();
   result.side_switches = sides.switches();
+  result.planner = loop->app().planner().counters();
   if (!dir.empty()) {
     if (!writer->close(error)) return false;
     std::ofstream scenario_file(dir + "/scenario.json");  // for `radavoid plot`
@@ -429,7 +432,7 @@ int sim_main(int argc, const char* const argv[]) {
   }
   std::ofstream trials(*out + "/trials.csv");
   trials << "trial,succeeded,collided,reached_goal,min_clearance_m,duration_s,frames,goal_reachable,time_ratio,"
-            "side_switches\n";
+            "side_switches,follow_starts,travel_looks,look_steps\n";
   const bool progress = ::isatty(STDERR_FILENO) != 0;
   std::vector<TrialRow> rows;
   rows.reserve(static_cast<std::size_t>(std::min(batch, 1'000'000ULL)));
@@ -451,7 +454,8 @@ int sim_main(int argc, const char* const argv[]) {
            << (r.summary.reached_goal ? 1 : 0) << ',' << r.summary.min_clearance_m << ',' << r.summary.duration_s << ','
            << r.summary.frames << ',' << (scenario.goal_reachable ? 1 : 0) << ',';
     if (r.summary.reached_goal) trials << row.time_ratio;  // empty when the goal was not reached
-    trials << ',' << r.side_switches << '\n';
+    trials << ',' << r.side_switches << ',' << r.planner.follow_starts << ',' << r.planner.travel_looks << ','
+           << r.planner.look_steps << '\n';
     if (progress) std::fprintf(stderr, "\rradavoid sim: %llu/%llu trials, %llu succeeded", i + 1, batch, ok);
   }
   if (progress) std::fprintf(stderr, "\n");

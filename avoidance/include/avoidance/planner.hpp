@@ -140,6 +140,22 @@ struct PlannerConfig {
   /// foot and the way along it are then in view, so the way along it is
   /// observed and flown at the desired speed. 0: the heading stays held.
   float wall_follow_look_deg = 35.0F;
+  /// [avoid_wall_follow_blocking] (part `lookfirst`) the wall follow starts
+  /// only at a wall that blocks the way: the desired path crosses the line of
+  /// its points within the look-ahead, inside the stretch they cover grown by
+  /// the vehicle and its margin (not a side wall along the path, not a
+  /// partition whose end the path clears); waited in front of something
+  /// static (a wall seen as one return), only when the path meets its body
+  /// with the margin (not its sigma growth) within the look-ahead.
+  bool wall_follow_blocking = false;
+  /// [avoid_look_travel] (part `lookfirst`) world path: a velocity toward a
+  /// direction not in view, held at unobserved_speed_mps, asks the nose to
+  /// turn toward it (VelocityCommand::look) until that direction is
+  /// kLookTravelKeep_rad off the nose, inside the view, and keeps asking while
+  /// the vehicle travels that way: it looks before it flies sideways fast
+  /// (the look ends when the travel slows or turns ahead, and the heading
+  /// comes back to the held one).
+  bool look_travel = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -191,6 +207,10 @@ struct PlannerCounters {
   std::uint32_t follow_steps = 0;      ///< steps flown along a wall blocking the desired direction
   std::uint32_t follow_reversals = 0;  ///< the followed side given up for the other (leg spent, or a corner)
   std::uint32_t follow_stops = 0;      ///< walls followed both ways to no end: stopped in front of them
+  // Part "lookfirst":
+  std::uint32_t follow_starts = 0;  ///< wall follows started (a side chosen)
+  std::uint32_t travel_looks = 0;   ///< looks toward the travel started (avoid_look_travel)
+  std::uint32_t look_steps = 0;     ///< steps with a look request (wall follow or travel)
 };
 
 class Planner {
@@ -277,10 +297,15 @@ class Planner {
   /// The wall follow (avoid_wall_follow): the velocity along the wall that
   /// blocks the desired direction, or `desired` (guided false).
   [[nodiscard]] Vec2 wall_follow(Vec2 desired, bool& guided) noexcept;
+  /// The look toward the travel v (avoid_look_travel): sets this step's look request.
+  void look_travel(Vec2 v) noexcept;
   /// Whether the static obstacle i is part of a wall: kFollowWallPoints
   /// occupancy points within kFollowWallReach_m of it, on a line across
   /// the unit direction `along` (the desired one).
-  [[nodiscard]] bool is_wall(std::uint8_t i, Vec2 along) const noexcept;
+  /// With reach_m > 0 (avoid_wall_follow_blocking) also: the path along
+  /// `along` crosses their line within reach_m, inside the stretch they cover
+  /// (grown by the vehicle and its margin).
+  [[nodiscard]] bool is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
   /// direction g enters within look_m (-1: none) and that distance (look_m: none).
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
@@ -323,6 +348,8 @@ class Planner {
   float follow_stuck_s_ = 0.0F;          ///< waited in front of a static obstacle (kFollowStuck_s)
   bool follow_look_ = false;             ///< this step's look request (VelocityCommand::look)
   float follow_look_rad_ = 0.0F;
+  bool travel_look_ = false;   ///< avoid_look_travel: the nose is turned toward the travel (held while it lasts)
+  bool look_allowed_ = false;  ///< this step: avoid_look_travel on, world path, no mover near
   float dt_s_ = 0.0F;
   Vec2 own_{};
   Vec2 last_cmd_{};          ///< previous output (the rate limiter's reference)

@@ -64,6 +64,11 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "the wall follow's first leg along the wall before the other side, m"),
     keys::float_key("avoid_wall_follow_look_deg", &PlannerConfig::wall_follow_look_deg, 0.0F, false, 60.0F, false,
                     "following a wall, the nose turned this far from its normal toward the way along it, deg; 0: held"),
+    // Part "lookfirst":
+    keys::bool_key("avoid_wall_follow_blocking", &PlannerConfig::wall_follow_blocking,
+                   "the wall follow starts only at a wall whose line the desired path crosses within the look-ahead"),
+    keys::bool_key("avoid_look_travel", &PlannerConfig::look_travel,
+                   "the nose turns toward a travel held slow by an unobserved direction, and stays while it lasts"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

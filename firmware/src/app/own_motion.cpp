@@ -91,14 +91,30 @@ bool OwnMotion::pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp
   return true;
 }
 
-float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept {
+float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s, float dpsi_rad) noexcept {
   // The FC's velocity loop: a first order lag of fc_velocity_lag_s from the
-  // last velocity, however it was measured. What the lag state started from
-  // is forgotten as (1 - alpha) per step.
+  // last velocity, however it was measured, held over ground (the FC's
+  // set-point is the body command turned with the nose). In the body frame,
+  // turning at w = dpsi / dt (counter-clockwise positive), with v as the
+  // complex number vx + i vy and the command c:
+  //   dv/dt = (c - v) / tau - i w v,
+  //   v(dt) = v_inf + (v(0) - v_inf) exp(-dt / tau) exp(-i dpsi),  v_inf = c / (1 + i w tau):
+  // what the velocity kept from before turns the other way in the body frame,
+  // and in a steady turn the velocity trails the command by atan(w tau).
+  // exp(-dt / tau) is taken as its first order, 1 - alpha (the step of the
+  // model without a turn). What the lag state started from is forgotten as
+  // (1 - alpha) per step.
   const float alpha = std::fmin(1.0F, dt_s / config_.app.fc_velocity_lag_s);
-  velocity_mps_.x += alpha * (target_mps.x - velocity_mps_.x);
-  velocity_mps_.y += alpha * (target_mps.y - velocity_mps_.y);
   const float keep = 1.0F - alpha;
+  const float wt = dt_s > 0.0F ? dpsi_rad / dt_s * config_.app.fc_velocity_lag_s : 0.0F;  // w tau
+  const float inv = 1.0F / (1.0F + wt * wt);
+  const avoidance::Vec2 v_inf{(target_mps.x + wt * target_mps.y) * inv, (target_mps.y - wt * target_mps.x) * inv};
+  const float c = std::cos(dpsi_rad);
+  const float s = std::sin(dpsi_rad);
+  const float rx = velocity_mps_.x - v_inf.x;
+  const float ry = velocity_mps_.y - v_inf.y;
+  velocity_mps_.x = v_inf.x + keep * (c * rx + s * ry);
+  velocity_mps_.y = v_inf.y + keep * (-s * rx + c * ry);
   lag_start_var_m2ps2_ *= keep * keep;
   // With own_velocity_pilot off, the model's own sigma alone (as before the key).
   if (!config_.app.own_velocity_pilot) return kCommandedVelocitySigma_mps;
@@ -127,6 +143,19 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
   const bool have_command = fc.stream == msp::StreamState::kStreaming && previous.valid && !fc_ignores;
   avoidance::Vec2 pilot_v{};
   const bool have_pilot = !have_command && pilot_setpoint(fc, timestamp_us, pilot_v);
+
+  out.heading_fresh = fc.attitude_us != 0 && timestamp_us - fc.attitude_us < kHeadingFresh_us;
+  if (out.heading_fresh && last_yaw_us_ != 0 && fc.attitude_us > last_yaw_us_) {
+    const float dt_yaw_s = static_cast<float>(fc.attitude_us - last_yaw_us_) * 1e-6F;
+    // MSP yaw is clockwise from north; the body frame's yaw rate is positive to the left.
+    ego.yaw_rate_rps = -heading_delta_deg(last_yaw_deg_, fc.attitude.yaw_deg) * kDegToRad / dt_yaw_s;
+  }
+  if (out.heading_fresh) {
+    last_yaw_deg_ = fc.attitude.yaw_deg;
+    last_yaw_us_ = fc.attitude_us;
+  }
+  // The turn of this frame (the world model integrates the same): the command model's lag turns with it.
+  const float dpsi_rad = ego.yaw_rate_rps * out.dt_s;
 
   VelocitySource source = VelocitySource::kNone;
   float sigma = kUnknownVelocitySigma_mps;
@@ -160,7 +189,7 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
       // Taking the command itself would make a static pole seem to move the
       // way the vehicle is about to go, and the planner would switch sides
       // every few frames.
-      sigma = follow_lag({previous.vx_cmd_mps, previous.vy_cmd_mps}, out.dt_s);
+      sigma = follow_lag({previous.vx_cmd_mps, previous.vy_cmd_mps}, out.dt_s, dpsi_rad);
       break;
     case VelocitySource::kPilot:
       // Before our stream (or while the FC ignores it) the FC flies the
@@ -169,7 +198,7 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
       // With nothing known before (no source yet), the sticks are taken as
       // held: the vehicle at their set-point (the lag's state unknown).
       if (velocity_source_ == VelocitySource::kNone) velocity_mps_ = pilot_v;
-      sigma = follow_lag(pilot_v, out.dt_s);
+      sigma = follow_lag(pilot_v, out.dt_s, dpsi_rad);
       ++frames_from_pilot_;
       break;
     case VelocitySource::kNone:
@@ -186,16 +215,6 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
   velocity_sigma_mps_ = sigma;
   out.velocity_source = source;
   out.velocity_sigma_mps = sigma;
-  out.heading_fresh = fc.attitude_us != 0 && timestamp_us - fc.attitude_us < kHeadingFresh_us;
-  if (out.heading_fresh && last_yaw_us_ != 0 && fc.attitude_us > last_yaw_us_) {
-    const float dt_yaw_s = static_cast<float>(fc.attitude_us - last_yaw_us_) * 1e-6F;
-    // MSP yaw is clockwise from north; the body frame's yaw rate is positive to the left.
-    ego.yaw_rate_rps = -heading_delta_deg(last_yaw_deg_, fc.attitude.yaw_deg) * kDegToRad / dt_yaw_s;
-  }
-  if (out.heading_fresh) {
-    last_yaw_deg_ = fc.attitude.yaw_deg;
-    last_yaw_us_ = fc.attitude_us;
-  }
   return out;
 }
 

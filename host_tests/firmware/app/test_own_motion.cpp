@@ -127,6 +127,57 @@ TEST(OwnMotion, YawRateFromTheHeadingWhileItIsFresh) {
   EXPECT_FALSE(r.at(1'500'000).heading_fresh);
 }
 
+// Part "lookfirst": the command model while the nose turns. The physics, written here: the FC holds a
+// velocity over ground, v_w' = (R(psi) c - v_w) / tau (its set-point the body command c turned with the
+// nose), integrated in 1 ms steps from rest; the body-frame velocity is R(-psi) v_w. The nose turns left
+// (MSP yaw decreasing) at 40 deg/s for 1.5 s, then holds; the heading is reported every frame.
+TEST(OwnMotion, TheCommandModelTurnsWithTheNoseAsTheFcsVelocityLagDoes) {
+  OwnMotionRig r;
+  r.fc.stream = msp::StreamState::kStreaming;
+  r.previous.valid = true;
+  r.previous.vx_cmd_mps = 0.8F;
+  r.previous.vy_cmd_mps = 0.3F;
+  const double tau = static_cast<double>(r.config.app.fc_velocity_lag_s);
+  const double rate = 40.0 * 3.14159265358979323846 / 180.0;  // rad/s, counter-clockwise
+  const auto psi_at = [&](double t) { return rate * (t < 1.5 ? t : 1.5); };
+  double vwx = 0.0;
+  double vwy = 0.0;
+  double t = 0.0;
+  double worst = 0.0;
+  double worst_unturned = 0.0;  // a model that ignores the turn: the plain lag toward c
+  double ux = 0.0;
+  double uy = 0.0;
+  for (int k = 1; k <= 50; ++k) {
+    for (int j = 0; j < 50; ++j) {  // 50 ms of physics
+      const double p = psi_at(t);
+      const double sx = std::cos(p) * 0.8 - std::sin(p) * 0.3;
+      const double sy = std::sin(p) * 0.8 + std::cos(p) * 0.3;
+      vwx += (sx - vwx) * 0.001 / tau;
+      vwy += (sy - vwy) * 0.001 / tau;
+      t += 0.001;
+    }
+    const double p = psi_at(t);
+    const double bx = std::cos(p) * vwx + std::sin(p) * vwy;
+    const double by = -std::sin(p) * vwx + std::cos(p) * vwy;
+    const auto t_us = static_cast<std::uint64_t>(1'000'000 + 50'000 * k);
+    r.fc.attitude_us = t_us;
+    r.fc.attitude.yaw_deg = static_cast<float>(std::fmod(720.0 - p * 180.0 / 3.14159265358979323846, 360.0));
+    const OwnMotionFrame m = r.at(t_us);
+    ASSERT_EQ(m.velocity_source, VelocitySource::kCommand);
+    ux += (0.8 - ux) * 0.125;
+    uy += (0.3 - uy) * 0.125;
+    if (k < 3) continue;  // the first headings give no rate yet
+    worst =
+        std::fmax(worst, std::hypot(static_cast<double>(m.ego.vx_mps) - bx, static_cast<double>(m.ego.vy_mps) - by));
+    worst_unturned = std::fmax(worst_unturned, std::hypot(ux - bx, uy - by));
+  }
+  EXPECT_LT(worst, 0.05) << "the command model leaves the FC's velocity lag under a turn";
+  EXPECT_GT(worst_unturned, 0.15);  // what the test would see of a model that ignores the turn
+  // After the turn (1 s of holding), both agree with the command again.
+  EXPECT_NEAR(r.motion.velocity_mps().x, 0.8F, 0.03F);
+  EXPECT_NEAR(r.motion.velocity_mps().y, 0.3F, 0.03F);
+}
+
 // --- the FC's own velocity (MSP_RAW_GPS) ---------------------------------------------
 
 // The FC reports a GPS solution and a heading, both received at t_us.

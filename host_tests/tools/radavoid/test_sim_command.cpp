@@ -193,7 +193,7 @@ TEST(SimCommand, TrialReproducesTheBatchTrialAndSummaryAgreesWithTrials) {
     std::vector<std::string> f;
     std::istringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
-    ASSERT_EQ(f.size(), 10U);
+    ASSERT_EQ(f.size(), 13U);
     clearance.push_back(std::stod(f[4]));
     switches += std::stoi(f[9]);
     EXPECT_EQ(f[8].empty(), f[3] == "0") << line;  // time_ratio only when the goal was reached

@@ -121,8 +121,9 @@ class OwnMotion {
   /// The velocity set-point the pilot's sticks ask of the FC (body frame); false when not usable.
   [[nodiscard]] bool pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp_us,
                                     avoidance::Vec2& v_mps) const noexcept;
-  /// One step of the FC's velocity lag toward `target_mps`; returns the model's sigma.
-  float follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept;
+  /// One step of the FC's velocity lag toward `target_mps` (body frame) while the nose turns
+  /// `dpsi_rad` (counter-clockwise); returns the model's sigma.
+  float follow_lag(avoidance::Vec2 target_mps, float dt_s, float dpsi_rad) noexcept;
 
   const config::FirmwareConfig& config_;
   AppHealth& health_;
