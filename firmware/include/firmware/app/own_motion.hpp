@@ -139,8 +139,9 @@ class OwnMotion {
   void fuse_static_returns(const dsp::DetectionList& detections, const msp::Telemetry& fc, std::uint64_t timestamp_us,
                            float dt_s, const tracking::WorldView* world, VelocitySource& source, float& sigma_mps,
                            std::uint8_t& returns) noexcept;
-  /// One step of the FC's velocity lag toward `target_mps`; returns the model's sigma.
-  float follow_lag(avoidance::Vec2 target_mps, float dt_s) noexcept;
+  /// One step of the FC's velocity lag toward `target_mps` (body frame) while the nose turns
+  /// `dpsi_rad` (counter-clockwise); returns the model's sigma.
+  float follow_lag(avoidance::Vec2 target_mps, float dt_s, float dpsi_rad) noexcept;
 
   const config::FirmwareConfig& config_;
   AppHealth& health_;
