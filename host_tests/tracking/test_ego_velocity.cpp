@@ -131,6 +131,38 @@ TEST(EgoVelocity, TooFewDetectionsAreInvalid) {
   EXPECT_FALSE(out.valid);
 }
 
+// A hit marked bearing_ambiguous (the row scan: its cell holds reflectors at
+// several bearings, its one monopulse bearing lies between them) does not obey
+// v_r = -(v_x cos + v_y sin) at its bearing: it stays out of the fit. Five
+// static points at the true velocity (1, 0) m/s, and eight marked hits whose
+// bearings are off so that they agree with (1, 0.6) among themselves: unmarked
+// they would outvote the five (the check that the test can fail).
+TEST(EgoVelocity, HitsMarkedBearingAmbiguousStayOutOfTheFit) {
+  for (const bool marked : {true, false}) {
+    auto est = make();
+    Scene s;
+    for (int k = 0; k < 5; ++k) {
+      const float b = 0.4F * static_cast<float>(k) - 0.8F;
+      s.add(3.0F, b, static_vr(1.0F, 0.0F, b));
+    }
+    for (int k = 0; k < 8; ++k) {
+      const float b = 0.2F * static_cast<float>(k) - 0.7F;
+      s.add(4.0F, b, static_vr(1.0F, 0.6F, b));
+      s.list.items[s.list.count - 1].bearing_ambiguous = marked;
+    }
+    EgoVelocityEstimate out;
+    ASSERT_EQ(est.estimate(s.list, out), EgoVelocityStatus::kOk) << marked;
+    ASSERT_TRUE(out.valid);
+    EXPECT_EQ(out.usable, marked ? 5U : 13U);
+    if (marked) {
+      EXPECT_NEAR(out.vx_mps, 1.0F, 0.01F);
+      EXPECT_NEAR(out.vy_mps, 0.0F, 0.01F);
+    } else {
+      EXPECT_GT(out.vy_mps, 0.1F);  // pulled toward the marked hits' 0.6 (measured 0.32)
+    }
+  }
+}
+
 TEST(EgoVelocity, BearingsAllAlikeAreIllConditioned) {
   // Every detection at nearly the same bearing: v_y is unobservable.
   auto est = make();

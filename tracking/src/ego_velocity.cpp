@@ -56,8 +56,10 @@ EgoVelocityStatus EgoVelocityEstimator::estimate(const dsp::DetectionList& detec
     }
     // An extended reflector's ridge cell (dsp::row_scan) is no point: its cell
     // may hold several directions (a wall, the floor), so its bearing does not
-    // go with its radial velocity.
-    if (d.extent) continue;
+    // go with its radial velocity. Nor does a hit whose cell holds several
+    // bearings (bearing_ambiguous: every extent cell, and peaks whose cells
+    // do not fit one bearing): its bearing lies between its reflectors.
+    if (d.extent || d.bearing_ambiguous) continue;
     repeatable::sincosf(d.bearing_rad, sin_[n], cos_[n]);
     vr_[n] = d.radial_velocity_mps;
     ++n;

@@ -363,11 +363,17 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       const auto j = static_cast<std::uint8_t>(col);
       StateVector<N> x = s.x.template head<N>();
       StateMatrix<N> P = s.P.template topLeftCorner<N, N>();
-      MeasurementMatrix Rj = pair_noise(R[j], scale[j], z_hat[i](1));
+      const MeasurementVector nu = innovation(z[j], z_hat[i]);
+      bool updated = false;
       if (dets_[j].bearing_ambiguous && s.mover_hits == 0U && std::fabs(z_hat[i](1)) > kBeamHalfRad) {
+        // Only such a hit's noise is modified (a copy with the bearing's widened).
+        MeasurementMatrix Rj = pair_noise(R[j], scale[j], z_hat[i](1));
         Rj(1, 1) = std::max(Rj(1, 1), kAmbiguousBearingSigmaRad * kAmbiguousBearingSigmaRad);
+        updated = update_state<N>(x, P, nu, H[i], Rj);
+      } else {
+        updated = update_state<N>(x, P, nu, H[i], pair_noise(R[j], scale[j], z_hat[i](1)));
       }
-      if (update_state<N>(x, P, innovation(z[j], z_hat[i]), H[i], Rj)) {
+      if (updated) {
         s.x.template head<N>() = x;
         s.P.template topLeftCorner<N, N>() = P;
         s.noise_scale = scale[j];
