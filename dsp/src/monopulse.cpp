@@ -24,10 +24,10 @@ float monopulse_bearing_rad(std::uint32_t x1, std::uint32_t x2, float wavelength
 
 bool monopulse_ambiguous(const std::uint32_t* rx1, std::size_t rx2_offset, std::size_t bin_stride,
                          const float (*scale)[kNumRx]) noexcept {
-  float r11 = 0.0F;
-  float r22 = 0.0F;
-  float re = 0.0F;
-  float im = 0.0F;
+  // Per range cell b - 1, b, b + 1: |X1|^2 + |X2|^2 and X2 conj(X1).
+  float power[3];
+  float re[3];
+  float im[3];
   const std::uint32_t* c = rx1 - bin_stride;
   for (int k = -1; k <= 1; ++k, c += bin_stride) {
     const std::uint32_t x1 = c[0];
@@ -40,14 +40,21 @@ bool monopulse_ambiguous(const std::uint32_t* rx1, std::size_t rx2_offset, std::
     const auto p1 = static_cast<std::uint32_t>(simd::smuad(x1, x1));
     const auto p2 = static_cast<std::uint32_t>(simd::smuad(x2, x2));
     const std::uint32_t x1_swapped = (x1 >> 16U) | (x1 << 16U);
-    r11 += static_cast<float>(p1) * (s1 * s1);
-    r22 += static_cast<float>(p2) * (s2 * s2);
-    re += static_cast<float>(simd::smuad(x2, x1)) * s12;
-    im += static_cast<float>(simd::smusd(x2, x1_swapped)) * s12;
+    power[k + 1] = static_cast<float>(p1) * (s1 * s1) + static_cast<float>(p2) * (s2 * s2);
+    re[k + 1] = static_cast<float>(simd::smuad(x2, x1)) * s12;
+    im[k + 1] = static_cast<float>(simd::smusd(x2, x1_swapped)) * s12;
   }
-  // 2 |R12| < (1 - misfit) (R11 + R22), squared (both sides >= 0).
-  const float fit = (1.0F - kMaxBearingMisfit) * (r11 + r22);
-  return 4.0F * (re * re + im * im) < fit * fit;
+  // Over the hit's cell and one neighbour: 2 |R12| < (1 - misfit) (R11 + R22),
+  // squared (both sides >= 0). Ambiguous when neither neighbour fits: another
+  // reflector's main lobe in one neighbour (a pole 1.5 cells nearer) is not
+  // this cell's second bearing.
+  const auto misfit = [&](int k) {
+    const float fit = (1.0F - kMaxBearingMisfit) * (power[1] + power[k]);
+    const float x = re[1] + re[k];
+    const float y = im[1] + im[k];
+    return 4.0F * (x * x + y * y) < fit * fit;
+  };
+  return misfit(0) && misfit(2);
 }
 
 }  // namespace radavoid::dsp

@@ -645,6 +645,56 @@ TEST(MultiTarget, ACellHoldingTwoBearingsIsMarkedAmbiguous) {
   EXPECT_EQ(ambiguity_of(ca, 43U, 0.52, -0.52, 0.3, true).ambiguous, 0);
 }
 
+// A pole behind a pole (the `paper` set's two poles, one ahead of the other
+// and 20 degrees apart: seed 7 trial 41 in the closed loop): the farther pole
+// 1.3 to 1.8 range cells behind the nearer, both static, 50 dB at the nearer
+// and R^-4 beyond. Where the farther pole is a peak of its own, its cell holds
+// one reflector; the nearer pole's main lobe fills only the range cell between
+// them. Scored: the farther pole's peak (within half a cell), and whether it
+// is marked bearing_ambiguous; the nearer pole's cell still fits its bearing.
+TEST(MultiTarget, APoleBehindAPoleIsAPeakWithItsOwnBearing) {
+  const DetectorConfig c = row_scan();
+  const Geometry g = geometry_of(c);
+  Rig rig(c);
+  std::mt19937 rng(78U);
+  std::uniform_real_distribution<double> first(2.0, 6.0), gap(1.3, 1.8), side(0.25, 0.45), phase(0, 2 * M_PI);
+  constexpr int kFrames = 200;
+  int far_peaks = 0;
+  int far_marked = 0;
+  int near_peaks = 0;
+  int near_marked = 0;
+  DetectionList out;
+  for (int f = 0; f < kFrames; ++f) {
+    const double r0 = first(rng);
+    const double r1 = r0 + gap(rng) * g.bin_m;
+    const double b0 = ((f % 2) != 0 ? 1.0 : -1.0) * side(rng);
+    const std::vector<Point> pts{{r0, b0, 0.0, amplitude_for(c, 50.0), phase(rng)},
+                                 {r1, 0.0, 0.0, amplitude_for(c, 50.0 - 40.0 * std::log10(r1 / r0)), phase(rng)}};
+    EXPECT_EQ(rig.run(c, make_frame(c, pts, kSigma, rng), out), DetectorStatus::kOk);
+    for (std::size_t i = 0; i < out.count; ++i) {
+      const Detection& d = out.items[i];
+      if (d.extent) continue;
+      if (std::abs(d.range_m - r1) <= 0.5 * g.bin_m) {
+        ++far_peaks;
+        far_marked += d.bearing_ambiguous ? 1 : 0;
+      } else if (std::abs(d.range_m - r0) <= 0.5 * g.bin_m) {
+        ++near_peaks;
+        near_marked += d.bearing_ambiguous ? 1 : 0;
+      }
+    }
+  }
+  std::printf("pole behind a pole: the far pole a peak in %d of %d frames, %d of them marked; the near one %d, %d\n",
+              far_peaks, kFrames, far_marked, near_peaks, near_marked);
+  // Measured 35 of 200 (the rest of the frames the nearer pole's main lobe
+  // leaves the farther no range maximum: an extent cell, or nothing); none
+  // marked (before the test took the better of the two neighbours: 35 of 35,
+  // and the nearer pole 98 of 200).
+  EXPECT_GE(far_peaks, kFrames / 8);
+  EXPECT_LE(far_marked, far_peaks / 20);
+  EXPECT_GE(near_peaks, kFrames * 97 / 100);
+  EXPECT_LE(near_marked, near_peaks / 20);
+}
+
 }  // namespace
 
 namespace {

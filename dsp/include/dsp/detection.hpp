@@ -22,7 +22,8 @@ struct Detection {
   /// (dsp::row_scan): range_m is the cell's centre, not interpolated.
   bool extent = false;
   /// The row scan only (cfar_kind = row): the two RX channels of the hit's
-  /// three range cells do not fit one bearing (dsp::monopulse_ambiguous): the
+  /// range cell with either neighbour do not fit one bearing
+  /// (dsp::monopulse_ambiguous): the
   /// cells hold reflectors at different bearings (two walls of a corridor, a
   /// wall and a pole at one range and Doppler), and bearing_rad lies between
   /// them, where there may be nothing. A range without a direction: no point

@@ -25,16 +25,18 @@ namespace radavoid::dsp {
 /// give a bearing between them, and their channels do not fit one bearing:
 /// their amplitudes differ, or (at slightly different ranges) their phase
 /// difference changes from one range cell to the next. The misfit over the
-/// hit's range cells b - 1, b, b + 1 at its Doppler bin, with
-/// R = sum of [X1 X2]^H [X1 X2]: 1 - 2 |R12| / (R11 + R22), 0 for one bearing
-/// and equal gains. Above this it is ambiguous. 0.05 passes an RX gain
+/// hit's range cell b and one neighbour (b - 1 or b + 1) at its Doppler bin,
+/// with R = sum of [X1 X2]^H [X1 X2]: 1 - 2 |R12| / (R11 + R22), 0 for one
+/// bearing and equal gains. Above this for both neighbours it is ambiguous
+/// (one neighbour may hold another reflector's main lobe: a pole 1.5 cells
+/// nearer, at another bearing, is not this cell's). 0.05 passes an RX gain
 /// mismatch up to 2.7 dB. Measured in the closed loop (docs/method.md): of
 /// the row scan's peaks within 5 m in four `room` trials, 1.3 % of those
 /// below it are more than 0.5 m from any surface, 25 % of those above it.
 inline constexpr float kMaxBearingMisfit = 0.05F;
 
-/// True when the hit's three range cells do not fit one bearing
-/// (kMaxBearingMisfit). `rx1`: the cube word (packed q15) of RX1 at the hit's
+/// True when neither pair of the hit's range cell and a neighbour fits one
+/// bearing (kMaxBearingMisfit). `rx1`: the cube word (packed q15) of RX1 at the hit's
 /// kept bin b and Doppler bin, RX2 `rx2_offset` words later, the next kept bin
 /// `bin_stride` words later (b - 1 and b + 1 must exist); `scale`: the cube
 /// word to map unit factors [bin][rx] at b (value_scale, power_map.hpp).
