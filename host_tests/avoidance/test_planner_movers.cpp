@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "avoidance/planner.hpp"
 
@@ -15,6 +16,7 @@ namespace {
 constexpr double kDt_s = 0.05;      // 20 Hz, the radar's frame rate
 constexpr double kLag_s = 0.2;      // the FC's velocity loop
 constexpr double kContact_m = 0.4;  // vehicle 0.15 + person 0.25
+constexpr double kWait_mps = 0.2;   // slower than this: waiting (stop-and-go)
 
 struct Mover {
   double x, y, vx, vy;  // world, m and m/s
@@ -28,6 +30,8 @@ struct Flight {
   int all_colliding = 0;
   std::uint32_t side_switches = 0;
   std::uint32_t fronts = 0;
+  double min_speed_mps = 1e9;  // the vehicle's, after the start
+  double slow_s = 0.0;         // time slower than kWait_mps (waiting)
 };
 
 // The vehicle starts at the origin at `speed` along x and asks for it all the
@@ -83,6 +87,9 @@ Flight fly(const PlannerConfig& c, Mover m, double speed, double seconds, double
       f.mover_past_m = along_mover - along_cross;
     }
     f.vehicle_x_m = x;
+    const double v_now = std::hypot(vx, vy);
+    f.min_speed_mps = std::fmin(f.min_speed_mps, v_now);
+    if (v_now < kWait_mps) f.slow_s += kDt_s;
   }
   f.side_switches = p.counters().side_switches;
   f.fronts = p.counters().mover_fronts;
@@ -174,6 +181,38 @@ TEST(PlannerMovers, AWalkerComingStraightAtTheVehicleLeavesAWayOut) {
   const Flight f = fly(PlannerConfig{}, Mover{3.5, 0.0, -1.0, 0.0}, 0.6, 4.0);
   EXPECT_EQ(f.all_colliding, 0);
   EXPECT_GT(f.min_distance_m, kContact_m);
+}
+
+TEST(PlannerMovers, ACrossingWalkerIsPassedBehindWithoutWaiting) {
+  // Part "behind". `crossing`'s collision courses (the walker at 0.8 to
+  // 1.2 m/s reaches the vehicle's line where the vehicle would be, 2.5 m
+  // ahead), at the set's slowest, middle and fastest commanded speeds
+  // (max_speed_mps caps it at 1 m/s), from either side. The geometry: the
+  // vehicle crosses the walker's line of walk behind the walker (its position
+  // along the walk then past the crossing point by more than the clearance
+  // the planner keeps: vehicle + person + margin), never nearer the walker than
+  // that less 5 cm, and never waits: its speed never falls below 0.2 m/s
+  // (the simulator's wait) nor below 40 % of the desired one, and it is as
+  // far on after 10 s as flying the desired speed for 8 s (no stop-and-go).
+  const PlannerConfig c;
+  const double clear_m = static_cast<double>(c.vehicle_radius_m + c.obstacle_radius_m + c.safety_margin_m);
+  for (const double speed : {0.5, 0.8, 1.0}) {
+    for (const double walk : {0.8, 1.0, 1.2}) {
+      for (const double dir : {-1.0, 1.0}) {
+        const double ahead_m = 2.5, t_meet = ahead_m / speed;
+        const Flight f = fly(c, Mover{ahead_m, -dir * walk * t_meet, 0.0, dir * walk}, speed, 10.0);
+        const std::string at =
+            "speed " + std::to_string(speed) + " walk " + std::to_string(walk) + " dir " + std::to_string(dir);
+        ASSERT_TRUE(f.crossed) << at;
+        EXPECT_GT(f.mover_past_m, clear_m) << at << ": crossed " << -f.mover_past_m << " m behind the walker";
+        EXPECT_GT(f.min_distance_m, clear_m - 0.05) << at;
+        EXPECT_EQ(f.slow_s, 0.0) << at;
+        EXPECT_GT(f.min_speed_mps, 0.4 * speed) << at;
+        EXPECT_GT(f.vehicle_x_m, 8.0 * speed) << at;
+        EXPECT_EQ(f.all_colliding, 0) << at;
+      }
+    }
+  }
 }
 
 TEST(PlannerMovers, TheHeadwayKeyIsRangeChecked) {

@@ -516,6 +516,62 @@ TEST(WorldModel, APolesGlintPassedTheSameWayIsNoSurface) {
   }
 }
 
+// A walker crossing the vehicle's path (part "behind"): the vehicle flies at
+// 1 m/s along +x, the walker at 0.8 m/s along -y from 3 m ahead and 1.5 m to
+// the left. Its line of sight turns slowly (the two close on each other),
+// its speed over ground along it is about 0.3 m/s (0.8 sin 27 deg, less as
+// the bearing falls), and it crosses the line of sight about 1.6 times as
+// fast as the vehicle does: a specular point follows the vehicle's motion
+// across the line of sight once (a ratio of 1, +-0.5 for two sigma of the
+// track's position across it), with no speed along it. With the ratio
+// allowed up to 2 the walker was decided a surface here for every seed: it
+// stood still to the planner (`crossing` trials 8, 12, 16, 18, 22 and 39 of
+// seed 1 with own_velocity_pilot), which flew along with it and waited.
+int walker_surface_frames(unsigned seed) {
+  const double v = 1.0, walk = 0.8, x0 = 3.0, y0 = 1.5;
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  EXPECT_EQ(world.init({}), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  int surface = 0;
+  for (int f = 0; f < 30; ++f) {  // 1.5 s: the walker from 1.5 m left to 0.3 m left of the path
+    const double t = 0.05 * (f + 1);
+    const double bx = x0 - v * t, by = y0 - walk * t;
+    const double r = std::hypot(bx, by);
+    const double b = std::atan2(by, bx);
+    // Radial velocity (positive receding): the relative velocity (-v, -walk) along the line of sight.
+    const double vr = (-v * bx - walk * by) / r;
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
+                          static_cast<float>(b + 0.035 * g(rng)),
+                          static_cast<float>(vr + 0.05 * g(rng)),
+                          30.0F,
+                          0,
+                          0,
+                          false};
+    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
+    (void)tracker.process(d, ego, tracks);
+    WorldInput in;
+    in.ego = ego;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
+      const WorldModel::Object& o = world.object(k);
+      surface += o.used && o.is_surface ? 1 : 0;
+    }
+  }
+  return surface;
+}
+
+TEST(WorldModel, AWalkerCrossingThePathIsNoSurface) {
+  for (const unsigned seed : {1U, 2U, 3U, 4U}) EXPECT_EQ(walker_surface_frames(seed), 0) << seed;
+}
+
 // A wall at 45 degrees to the flight (the line through (4, 0) along
 // (-0.707, 0.707), its normal ahead-left), covering s_lo_m..s_hi_m along that
 // direction from (4, 0), flown past at 1 m/s along +x from the origin for

@@ -58,7 +58,11 @@ struct TrialResult {
   sim::RunSummary summary;
   bool succeeded = false;
   int side_switches = 0;  ///< sim::SideSwitchCounter, sampled at every frame
+  double wait_s = 0.0;    ///< time below kWaitSpeed_mps after first moving faster (trials.csv wait_s)
 };
+
+// A vehicle slower than this, once it has flown faster, waits (stop-and-go).
+constexpr double kWaitSpeed_mps = 0.2;
 
 // One closed-loop run. Writes the CSV files, truth.csv and summary.json to
 // `dir` when it is not empty.
@@ -136,9 +140,16 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
   const std::uint64_t end_us = static_cast<std::uint64_t>(scenario.duration_s * 1e6);
   std::uint64_t last_turn_us = 0;
   sim::SideSwitchCounter sides;
+  bool moved = false;
   for (std::uint64_t t = rig::kTurnUs; t <= end_us; t += rig::kTurnUs) {
     last_turn_us = t;
     loop->begin_turn(t);
+    {
+      const auto& v = plant.vehicle().state();
+      const bool slow = std::hypot(v.vx_mps, v.vy_mps) < kWaitSpeed_mps;
+      if (!slow) moved = true;
+      if (slow && moved) result.wait_s += static_cast<double>(rig::kTurnUs) * 1e-6;
+    }
     if (session) {
       session->fc_bytes(t, fc_bytes);
       fc_bytes.clear();
@@ -230,6 +241,10 @@ BatchStats batch_stats(const std::vector<TrialRow>& rows) {
       s.on_time += r.time_ratio <= sim::kOnTimeFactor ? 1U : 0U;
     }
     s.side_switches += static_cast<std::size_t>(std::max(r.side_switches, 0));
+    if (r.goal_reachable) {  // a dead end's stop is its success, not a wait
+      s.wait_s += r.wait_s;
+      s.waited += r.wait_s >= 1.0 ? 1U : 0U;
+    }
     if (!r.goal_reachable) {
       ++s.dead_ends;
       s.dead_ends_stopped += r.collided ? 0U : 1U;
@@ -253,12 +268,14 @@ void write_batch_summary_json(std::ostream& os, const std::string& set, const st
                 "\"success_rate_pct\": %.2f, \"collisions\": %zu, \"reached_goal\": %zu, "
                 "\"min_clearance_m\": {\"min\": %.4f, \"p5\": %.4f, \"p50\": %.4f, \"p95\": %.4f}, "
                 "\"succeeded_at_goal\": %zu, \"on_time\": %zu, \"on_time_pct\": %.2f, \"side_switches\": %zu, "
-                "\"side_switches_per_trial\": %.3f, \"dead_ends\": %zu, \"dead_ends_stopped\": %zu}\n",
+                "\"side_switches_per_trial\": %.3f, \"dead_ends\": %zu, \"dead_ends_stopped\": %zu, "
+                "\"wait_s_per_trial\": %.3f, \"waited_1s\": %zu}\n",
                 set.c_str(), mode.c_str(), seed, s.trials, s.succeeded, pct(s.succeeded, s.trials), s.collisions,
                 s.reached_goal, s.clearance_min_m, s.clearance_p5_m, s.clearance_p50_m, s.clearance_p95_m,
                 s.succeeded_at_goal, s.on_time, pct(s.on_time, s.succeeded_at_goal), s.side_switches,
                 s.trials == 0 ? 0.0 : static_cast<double>(s.side_switches) / static_cast<double>(s.trials), s.dead_ends,
-                s.dead_ends_stopped);
+                s.dead_ends_stopped,
+                s.trials == s.dead_ends ? 0.0 : s.wait_s / static_cast<double>(s.trials - s.dead_ends), s.waited);
   os << b;
 }
 
@@ -429,7 +446,7 @@ int sim_main(int argc, const char* const argv[]) {
   }
   std::ofstream trials(*out + "/trials.csv");
   trials << "trial,succeeded,collided,reached_goal,min_clearance_m,duration_s,frames,goal_reachable,time_ratio,"
-            "side_switches\n";
+            "side_switches,wait_s\n";
   const bool progress = ::isatty(STDERR_FILENO) != 0;
   std::vector<TrialRow> rows;
   rows.reserve(static_cast<std::size_t>(std::min(batch, 1'000'000ULL)));
@@ -446,12 +463,13 @@ int sim_main(int argc, const char* const argv[]) {
     row.goal_reachable = scenario.goal_reachable;
     row.time_ratio = r.summary.reached_goal ? r.summary.duration_s / sim::straight_line_time_s(scenario) : 0.0;
     row.side_switches = r.side_switches;
+    row.wait_s = r.wait_s;
     rows.push_back(row);
     trials << i << ',' << (r.succeeded ? 1 : 0) << ',' << (r.summary.collided ? 1 : 0) << ','
            << (r.summary.reached_goal ? 1 : 0) << ',' << r.summary.min_clearance_m << ',' << r.summary.duration_s << ','
            << r.summary.frames << ',' << (scenario.goal_reachable ? 1 : 0) << ',';
     if (r.summary.reached_goal) trials << row.time_ratio;  // empty when the goal was not reached
-    trials << ',' << r.side_switches << '\n';
+    trials << ',' << r.side_switches << ',' << r.wait_s << '\n';
     if (progress) std::fprintf(stderr, "\rradavoid sim: %llu/%llu trials, %llu succeeded", i + 1, batch, ok);
   }
   if (progress) std::fprintf(stderr, "\n");

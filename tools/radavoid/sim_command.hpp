@@ -20,6 +20,7 @@ struct TrialRow {
   bool goal_reachable = true;  ///< false: a dead end, success is stopping without contact
   double time_ratio = 0.0;     ///< time to the goal / sim::straight_line_time_s (when reached_goal)
   int side_switches = 0;       ///< sim::SideSwitchCounter over the trial
+  double wait_s = 0.0;         ///< time slower than 0.2 m/s after first flying faster (stop-and-go)
 };
 
 /// A batch's figures: counts and the distribution of the per-trial minimum
@@ -40,6 +41,9 @@ struct BatchStats {
   std::size_t on_time = 0;
   /// The side switches of all trials together.
   std::size_t side_switches = 0;
+  /// The waits (TrialRow::wait_s) of all trials together, and the trials that waited 1 s or more.
+  double wait_s = 0.0;
+  std::size_t waited = 0;
   /// Trials whose goal is unreachable (dead ends), and those that ended
   /// without contact.
   std::size_t dead_ends = 0;

@@ -52,9 +52,12 @@ constexpr float kSurfaceWindow_s = 4.0F;
 /// The share of the vehicle's motion across the line of sight the track
 /// follows: a specular point's is 1, a static point's 0 (a pole's glint: its
 /// radius over its range); the track's position sigma across the line of
-/// sight (about 5 cm at the ranges that matter) makes it +-0.25.
+/// sight (about 5 cm at the ranges that matter) makes it +-0.25: two sigma
+/// either side. (Up to 2, a walker crossing the path, its line of sight
+/// turning slowly as it closes, crossing it 1.5 to 1.9 times as fast as the
+/// vehicle, was taken for a surface: part "behind".)
 constexpr float kFollowMin = 0.5F;
-constexpr float kFollowMax = 2.0F;
+constexpr float kFollowMax = 1.5F;
 /// Largest mean speed over ground along the line of sight of a specular point's track, m/s.
 constexpr float kSurfaceRadial_mps = 0.3F;
 /// Weight of one window's decision; the sum is capped at +-kSurfaceLlrCap.

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "avoidance/planner.hpp"
 #include "firmware/app/mission.hpp"
@@ -78,7 +77,8 @@ TEST(Mission, AimsAtTheGoalPointFromWhereverTheAvoidanceLeftTheVehicle) {
   c.cruise_speed_mps = 1.5F;
   c.goal_ahead_m = 8.0F;
   c.goal_left_m = 0.0F;
-  c.goal_radius_m = 0.2F;  // the checks below come within 0.5 m of it
+  c.goal_radius_m = 0.2F;             // the checks below come within 0.5 m of it
+  c.mission_from_engagement = false;  // aimed at the goal point itself (no capture cone)
   Mission m{c};
   // 6.8 m along, 0.9 m to the left: the goal is 1.2 m ahead and 0.9 m right.
   const avoidance::Vec2 d = m.desired_mps(kOurs, {6.8F, 0.9F}, 1.0F);
@@ -142,6 +142,7 @@ TEST(Mission, AGoalSweptPastBesideItIsTurnedBackToThenLeftOnceReached) {
   config::AppConfig c{};
   c.cruise_speed_mps = 1.5F;
   c.goal_ahead_m = 8.0F;
+  c.mission_from_engagement = false;  // aimed at the goal point itself (no capture cone)
   Mission m{c};
   // Swept past: 0.3 m beyond the goal along the line, 0.6 m to its right
   // (0.67 m away, outside goal_radius_m 0.5 m), still flying on.
@@ -297,6 +298,7 @@ TEST(MissionOnTime, TheTurnOntoAGoalBesideTheLineReachesItThoughTheDeadReckoning
   config::FirmwareConfig fw{};
   fw.app.cruise_speed_mps = 1.5F;
   fw.app.goal_ahead_m = kGoal_m;
+  fw.app.mission_from_engagement = false;  // that lag is this key's absence (aimed at the goal point)
   fw.planner.follow_cruise = true;
   Mission m{fw.app};
   avoidance::Planner p;
@@ -314,6 +316,83 @@ TEST(MissionOnTime, TheTurnOntoAGoalBesideTheLineReachesItThoughTheDeadReckoning
     closest_m = std::fmin(closest_m, std::hypot(kGoal_m - pos.x, pos.y));
   }
   EXPECT_LT(closest_m, kGoalReached_m - 0.02F);  // 0.454 m at 0.5 m/s^2
+}
+
+// Part "behind": with mission_from_engagement (the dead reckoning within
+// 0.2 m of the truth), the approach aims to pass within half goal_radius_m
+// of the goal, not at it: the directions within asin(0.25 / d) of the goal
+// reach it; outside them, the edge nearer the own velocity.
+TEST(Mission, WithTheEngagementsDeadReckoningTheApproachAimsWithinHalfTheGoalRadius) {
+  config::AppConfig c{};
+  c.cruise_speed_mps = 1.5F;
+  c.goal_ahead_m = 8.0F;
+  ASSERT_TRUE(c.mission_from_engagement);  // the default
+  Mission m{c};
+  // At (6.8, 0.9) flying 1.4 m/s along the line: the goal 1.5 m away, 36.87
+  // deg right of the velocity; the cone's half angle asin(0.25 / 1.5) = 9.59 deg.
+  (void)m.desired_mps(kOurs, {6.8F, 0.9F}, 1.0F);
+  const avoidance::Vec2 a = m.desired_mps(kOurs, {1.4F, 0.0F}, 0.0F);
+  const double goal_deg = std::atan2(-0.9, 1.2) * 180.0 / std::acos(-1.0);
+  const double half_deg = std::asin(0.25 / 1.5) * 180.0 / std::acos(-1.0);
+  const double aim_deg = std::atan2(static_cast<double>(a.y), static_cast<double>(a.x)) * 180.0 / std::acos(-1.0);
+  EXPECT_NEAR(aim_deg, goal_deg + half_deg, 1e-3);  // the edge nearer the velocity (left of the goal)
+  // The aimed line passes the goal at 0.25 m (on the velocity's side).
+  const double ax = static_cast<double>(a.x), ay = static_cast<double>(a.y);
+  const double ux = ax / std::hypot(ax, ay), uy = ay / std::hypot(ax, ay);
+  EXPECT_NEAR(std::fabs(1.2 * uy - -0.9 * ux), 0.25, 1e-4);
+  // The turn onto it: reached at the tangent point, 1.5 cos(9.59 deg) away, at 0.5 m/s^2 sideways.
+  const double turn_deg = std::fabs(aim_deg) * std::acos(-1.0) / 180.0;
+  const double reach_m = 1.5 * std::cos(half_deg * std::acos(-1.0) / 180.0);
+  EXPECT_NEAR(std::hypot(ax, ay), std::sqrt(0.5 * reach_m / (2.0 * std::sin(turn_deg))), 1e-4);
+  // Flying inside the cone (5 deg left of the goal): no turn, the cruise speed along the own velocity.
+  const double in_rad = (goal_deg + 5.0) * std::acos(-1.0) / 180.0;
+  const avoidance::Vec2 own{static_cast<float>(std::cos(in_rad)), static_cast<float>(std::sin(in_rad))};
+  const avoidance::Vec2 b = m.desired_mps(kOurs, own, 0.0F);
+  EXPECT_NEAR(b.x, 1.5F * own.x, 1e-4F);
+  EXPECT_NEAR(b.y, 1.5F * own.y, 1e-4F);
+}
+
+TEST(MissionOnTime, TheCaptureConeReachesTheGoalSoonerThanAimingAtIt) {
+  // The slalom's ending with mission_from_engagement (seed 1 trials 23, 37):
+  // the last pole (on the line 1.3 m before the goal, out of view: remembered
+  // with a 0.3 m sigma) passed with the vehicle 1.2 m beside the line 1.5 m
+  // before the goal, at 1 m/s. The dead reckoning lags by 0.14 m (its mean
+  // error with the key). Aiming within half the goal radius enters the
+  // simulator's 0.5 m of the true goal sooner than aiming at the goal point
+  // (the key off, no lag), whose turn closes on the pole's grown disc.
+  const auto fly = [](bool capture) {
+    config::FirmwareConfig fw{};
+    fw.app.cruise_speed_mps = 1.0F;
+    fw.app.goal_ahead_m = kGoal_m;
+    fw.app.mission_from_engagement = capture;
+    Mission m{fw.app};
+    avoidance::Planner p;
+    EXPECT_EQ(p.init(fw.planner), avoidance::PlannerStatus::kOk);
+    avoidance::Vec2 pos{kGoal_m - 1.5F, -1.2F};
+    avoidance::Vec2 vel{1.0F, 0.0F};
+    const avoidance::Vec2 pole{kGoal_m - 1.3F, 0.0F};
+    (void)m.desired_mps(kOurs, {pos.x - (capture ? 0.14F : 0.0F), pos.y}, 1.0F);
+    for (int k = 1; k < 200; ++k) {
+      const avoidance::Vec2 desired = m.desired_mps(kOurs, vel, kDt_s);
+      tracking::TrackList l;
+      tracking::Track& t = l.items[l.count++];
+      t.id = 1;
+      t.state = tracking::TrackState::kConfirmed;
+      t.x_m = pole.x - pos.x;
+      t.y_m = pole.y - pos.y;
+      t.pos_cov_m2[0][0] = t.pos_cov_m2[1][1] = 0.09F;
+      avoidance::VelocityCommand out;
+      EXPECT_EQ(p.process(l, vel, desired, kDt_s, out), avoidance::PlannerStatus::kOk);
+      vel = vel + (kDt_s / kFcLag_s) * (avoidance::Vec2{out.vx_mps, out.vy_mps} - vel);
+      pos = pos + kDt_s * vel;
+      if (std::hypot(kGoal_m - pos.x, pos.y) < kGoalReached_m - 0.02F) return static_cast<float>(k) * kDt_s;
+    }
+    return 1e9F;
+  };
+  const float with_s = fly(true);
+  const float without_s = fly(false);
+  EXPECT_LT(with_s, 3.0F);
+  EXPECT_LT(with_s, without_s - 0.1F) << with_s << " s against " << without_s << " s";  // 1.85 against 2.25 s
 }
 
 TEST(Mission, TheFlightBeforeOurStreamCountsFromThePilotsEngagement) {
@@ -356,7 +435,8 @@ TEST(Mission, AHandOverThatNeverEndsStartsAgainAndWithoutTheKeyTheStreamsStartIs
   const int frames = static_cast<int>(kMaxHandover_s / 0.05F) + 1;  // just past the longest hand-over
   for (int i = 0; i < frames; ++i) (void)m.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
   EXPECT_LT(m.along_m(), 0.2F);  // started again from where it was
-  config::AppConfig off{};       // the default: from the stream's first frame
+  config::AppConfig off{};       // without the key: from the stream's first frame
+  off.mission_from_engagement = false;
   Mission n{off};
   for (int i = 0; i < 10; ++i) (void)n.desired_mps(kHandover, {1.0F, 0.0F}, 0.05F);
   EXPECT_EQ(n.along_m(), 0.0F);

@@ -77,6 +77,7 @@ TEST(OwnMotion, TakesTheRadarsEstimateWhenTheFrameWasAccepted) {
 
 TEST(OwnMotion, FollowsTheCommandsThroughTheFcsVelocityLagWhileStreaming) {
   OwnMotionRig r;
+  r.config.app.own_velocity_pilot = false;  // the command model alone (on by default)
   r.previous.valid = true;
   r.previous.vx_cmd_mps = 1.0F;
   r.previous.vy_cmd_mps = -0.4F;
@@ -191,6 +192,7 @@ TEST(OwnMotion, ReportsTheUncertaintyOfEachSource) {
   const float aged = r.at(1'200'000).velocity_sigma_mps;  // the GPS reply 0.2 s old
   EXPECT_GT(aged, fresh + 0.1F);
   // The command model's.
+  r.config.app.own_velocity_pilot = false;  // (on by default)
   r.fc = msp::Telemetry{};
   r.fc.stream = msp::StreamState::kStreaming;
   r.previous.valid = true;

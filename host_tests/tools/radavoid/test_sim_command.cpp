@@ -160,7 +160,13 @@ TEST(SimCommand, BatchStatsCountOnTimeTrialsDeadEndsAndSideSwitches) {
   rows[2] = {false, true, true, -0.01, true, 1.1, 1};    // at the goal after contact: not a success
   rows[3] = {true, false, false, 0.3, false, 0.0, 2};    // dead end, stopped
   rows[4] = {false, true, false, -0.02, false, 0.0, 0};  // dead end, contact
+  // Waits (slower than 0.2 m/s after flying faster): the reachable goals' only.
+  rows[0].wait_s = 0.5;
+  rows[1].wait_s = 2.5;  // waited 1 s or more
+  rows[3].wait_s = 9.0;  // a dead end's stop: not counted
   const BatchStats s = batch_stats(rows);
+  EXPECT_DOUBLE_EQ(s.wait_s, 3.0);
+  EXPECT_EQ(s.waited, 1U);
   EXPECT_EQ(s.succeeded_at_goal, 2U);
   EXPECT_EQ(s.on_time, 1U);
   EXPECT_EQ(s.side_switches, 6U);
@@ -171,7 +177,9 @@ TEST(SimCommand, BatchStatsCountOnTimeTrialsDeadEndsAndSideSwitches) {
   const std::string j = os.str();
   EXPECT_NE(j.find("\"on_time\": 1, \"on_time_pct\": 50.00"), std::string::npos) << j;
   EXPECT_NE(j.find("\"side_switches_per_trial\": 1.200"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"dead_ends\": 2, \"dead_ends_stopped\": 1}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"dead_ends\": 2, \"dead_ends_stopped\": 1, \"wait_s_per_trial\": 1.000, \"waited_1s\": 1}"),
+            std::string::npos)
+      << j;
 }
 
 // --trial I is trial I of the batch: the same scenario and radar seed give
@@ -193,7 +201,8 @@ TEST(SimCommand, TrialReproducesTheBatchTrialAndSummaryAgreesWithTrials) {
     std::vector<std::string> f;
     std::istringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
-    ASSERT_EQ(f.size(), 10U);
+    ASSERT_EQ(f.size(), 11U);
+    EXPECT_GE(std::stod(f[10]), 0.0) << line;  // wait_s
     clearance.push_back(std::stod(f[4]));
     switches += std::stoi(f[9]);
     EXPECT_EQ(f[8].empty(), f[3] == "0") << line;  // time_ratio only when the goal was reached
