@@ -326,7 +326,7 @@ TEST(Mission, WithTheEngagementsDeadReckoningTheApproachAimsWithinHalfTheGoalRad
   config::AppConfig c{};
   c.cruise_speed_mps = 1.5F;
   c.goal_ahead_m = 8.0F;
-  ASSERT_TRUE(c.mission_from_engagement);  // the default
+  c.mission_from_engagement = true;
   Mission m{c};
   // At (6.8, 0.9) flying 1.4 m/s along the line: the goal 1.5 m away, 36.87
   // deg right of the velocity; the cone's half angle asin(0.25 / 1.5) = 9.59 deg.

@@ -13,8 +13,11 @@
 ///    cruise speed (slower only as much as the turn onto it needs: at most
 ///    1 m/s^2 sideways), wherever an avoidance left the vehicle: the line is only
 ///    the pilot's intent, the goal is what counts. The planner's velocity
-///    obstacles keep it clear of what was just passed. Once the goal is
-///    reached (within goal_radius_m), or passed (along the line) and more
+///    obstacles keep it clear of what was just passed. With
+///    mission_from_engagement (its dead reckoning within half goal_radius_m)
+///    aimed to pass within half goal_radius_m of the goal rather than at it
+///    (goal capture: the own velocity kept inside that cone, else its edge
+///    nearer the own velocity). Once the goal is reached (within goal_radius_m), or passed (along the line) and more
 ///    than 2 m away, on along the line as without a goal; a goal passed
 ///    closer (swept past beside it) is turned back to (the planner slows
 ///    toward directions the radar has not seen).

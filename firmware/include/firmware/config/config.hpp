@@ -55,13 +55,13 @@ struct AppConfig {
   float goal_radius_m = 0.5F;
   /// Part "ownvel". [own_velocity_pilot] in velocity mode, before our
   /// commands stream, the own velocity follows the pilot's sticks the FC
-  /// reports (MSP_RC) through fc_velocity_lag_s (own_motion.hpp). On by
-  /// default (part "behind", docs/method.md).
-  bool own_velocity_pilot = true;
+  /// reports (MSP_RC) through fc_velocity_lag_s (own_motion.hpp). Off: on
+  /// in the closed loop `crossing` lost on-time trials (docs/method.md).
+  bool own_velocity_pilot = false;
   /// [mission_from_engagement] the mission dead-reckons from the pilot's
   /// engagement (the frames before our stream started included), not from
-  /// the stream's first frame (mission.hpp). On by default (part "behind").
-  bool mission_from_engagement = true;
+  /// the stream's first frame (mission.hpp).
+  bool mission_from_engagement = false;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
   /// (max_gain_code is the radar's pga_gain_code, set by derived()).
   GainControlConfig agc{};
