@@ -54,6 +54,8 @@ DetectorStatus validate(const DetectorConfig& c) noexcept {
   // The rules that join several fields.
   if (static_cast<std::size_t>(c.samples_per_chirp) * c.range_zero_padding > kMaxRangeFftPoints) return bad;
   if (c.chirp_repetition_us < c.chirp_time_us) return bad;
+  // A leakage guard needs a path it can design for (range_stage.hpp).
+  if (c.leakage_range_m > 0.0F && c.leakage_range_m < kMinLeakageRange_m) return bad;
   // Every sample instant n / fs, n = 0..N-1, inside the up-chirp: (N - 1) / fs <= T
   // (the same rule as hal::validate).
   if ((static_cast<std::uint64_t>(c.samples_per_chirp) - 1U) * 1'000'000ULL >
@@ -161,7 +163,11 @@ DetectorStatus Detector::init(const DetectorConfig& config, DetectorWorkspace wo
     repeatable::sincosf(a, sin_a, cos_a);
     doppler_tap_phase_[l + kDopplerTaps] = {cos_a, sin_a};
   }
-  design_leakage_guard(config, geom_, leakage_guard_);
+  // The guard designed from the windows just designed (a Chebyshev window has no closed form).
+  if (!design_leakage_guard(config, geom_, std::span<const std::int16_t>(range_window_, config.samples_per_chirp),
+                            std::span<const std::int16_t>(doppler_window_, config.chirps_per_frame), leakage_guard_)) {
+    return DetectorStatus::kInvalidConfig;
+  }
   leakage_estimate_ = {};
   counters_ = {};
   ready_ = true;

@@ -471,13 +471,24 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
 // bin below kLeakageMapBins; times the Doppler window's gain at Doppler 0 and
 // +-1 (the same on every chirp). At init() only: the C library's cos and sin
 // are fine here.
-void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom, LeakageGuard& guard) noexcept {
+bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geom,
+                          std::span<const std::int16_t> range_window, std::span<const std::int16_t> doppler_window,
+                          LeakageGuard& guard) noexcept {
   guard = {};
   guard.enabled = leakage_guard_on(config);
   guard.margin = std::pow(10.0F, config.leakage_guard_db / 10.0F);
-  if (!guard.enabled) return;
+  if (!guard.enabled) return true;
   const std::uint32_t n = config.samples_per_chirp;
   const std::uint32_t chirps = config.chirps_per_frame;
+  RADAVOID_ASSERT(range_window.size() >= n && doppler_window.size() >= chirps);
+  // The window the stages apply: a closed-form kind's float value (its q15
+  // table is that value rounded; the guard's bits as designed from it before),
+  // a Chebyshev window's q15 table itself (no closed form per sample:
+  // window_value gives 0 for it, which left every table 0 and the guard inert).
+  const auto window_at = [](WindowKind kind, std::span<const std::int16_t> table, std::uint32_t k,
+                            std::uint32_t len) noexcept {
+    return kind == WindowKind::kChebyshev ? static_cast<float>(table[k]) / 32767.0F : window_value(kind, k, len);
+  };
   const float slope_hz_per_s =
       static_cast<float>(config.bandwidth_hz) / (static_cast<float>(config.chirp_time_us) * 1e-6F);
   const float theta = 2.0F * kPi * 2.0F * config.leakage_range_m * slope_hz_per_s / kSpeedOfLight_mps /
@@ -497,7 +508,7 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   // (cos 1, sin 0, as the library gives them).
   float doppler_w[3][2] = {};
   for (std::uint32_t c = 0; c < chirps; ++c) {
-    const float w = window_value(config.doppler_window, c, chirps);
+    const float w = window_at(config.doppler_window, doppler_window, c, chirps);
     doppler_w[0][0] += w * 1.0F;
     doppler_w[0][1] -= w * 0.0F;
     for (std::uint32_t m = 1; m < 3; ++m) {
@@ -526,7 +537,7 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   float zr_bin[kLeakageMapBins] = {};
   float zi_bin[kLeakageMapBins] = {};
   for (std::uint32_t k = 0; k < n; ++k) {
-    const float w = window_value(config.range_window, k, n);
+    const float w = window_at(config.range_window, range_window, k, n);
     const float xr = std::cos(theta * static_cast<float>(k)) - mr;
     const float xi = std::sin(theta * static_cast<float>(k)) - mi;
     // Not unrolled: init code, 0.7 KB of flash less.
@@ -556,6 +567,21 @@ void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
     }
   }
   guard.shape_inv_norm = norm > 0.0F ? 1.0F / norm : 0.0F;
+  // A guard that is on must be able to act: a finite design with some
+  // leakage predicted at Doppler 0 in the bins it clears (else it would be on
+  // and silently do nothing). validate()'s rules keep every valid
+  // configuration here (kMinLeakageRange_m); this is what init() checks.
+  bool acts = false;
+  bool finite = std::isfinite(guard.shape_inv_norm);
+  for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
+    acts = acts || (b < kLeakageGuardBins && guard.remainder[b][0] > 0.0F);
+    for (std::uint32_t m = 0; m < 3; ++m) finite = finite && std::isfinite(guard.clear_below[b][m]);
+  }
+  for (std::uint32_t m = 0; m < 3; ++m) {
+    finite = finite && std::isfinite(guard.spill_below[m]) && std::isfinite(guard.doppler_ratio[m][0]) &&
+             std::isfinite(guard.doppler_ratio[m][1]);
+  }
+  return acts && finite;
 }
 
 std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, float power, float* map,

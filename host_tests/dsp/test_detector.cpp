@@ -7,6 +7,7 @@
 #include <complex>
 #include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "dsp/detector.hpp"
@@ -467,16 +468,95 @@ TEST(LeakageGuard, TheLeakagesRemainderIsNoObject) {
 // chirp means' power, the means computed here from the codes; a detector with
 // the guard clears those cells (the leakage alone is under the margin: they
 // take the lower of their bin's Doppler +-2 cells).
-TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
+// The guard as Detector::init designs it: from the windows' q15 tables.
+LeakageGuard designed_guard(const DetectorConfig& c) {
+  std::vector<std::int16_t> range_window(c.samples_per_chirp), doppler_window(c.chirps_per_frame);
+  EXPECT_TRUE(design_window(c.range_window, range_window, c.chebyshev_sidelobe_db));
+  EXPECT_TRUE(design_window(c.doppler_window, doppler_window, c.chebyshev_sidelobe_db));
+  LeakageGuard guard;
+  EXPECT_TRUE(design_leakage_guard(c, geometry(c), range_window, doppler_window, guard));
+  return guard;
+}
+
+// With the default Hann windows and with Chebyshev ones (range, Doppler, both:
+// designed from their q15 tables; window_value has no Chebyshev, and before
+// its tables were all 0: nothing predicted, nothing cleared).
+class LeakageGuardWindows : public ::testing::TestWithParam<std::pair<WindowKind, WindowKind>> {};
+INSTANTIATE_TEST_SUITE_P(Windows, LeakageGuardWindows,
+                         ::testing::Values(std::pair{WindowKind::kHann, WindowKind::kHann},
+                                           std::pair{WindowKind::kChebyshev, WindowKind::kHann},
+                                           std::pair{WindowKind::kHann, WindowKind::kChebyshev},
+                                           std::pair{WindowKind::kChebyshev, WindowKind::kChebyshev}));
+
+// The board's leakage (0.26 m, leakage_scene) and the 6 m target, 20 frames,
+// raw codes, both CFAR kinds: with the guard the remainder's cells are
+// cleared in every frame, no detection stands in the leakage's cells
+// (leakage_cell) and the target is found in every frame, as with Hann;
+// without the guard the row scan reports the remainder. Not covered: a
+// Chebyshev Doppler window spreads a static echo beyond Doppler +-1 (its main
+// lobe, 60 dB, is +-2.5 cells wide at 16 chirps), and the guard clears 0 and
+// +-1 only: its Doppler +-2 cells in bin 1 (about 22 dB) stay (printed).
+TEST_P(LeakageGuardWindows, TheBoardsLeakageIsCancelledAndTheTargetFound) {
+  for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
+    DetectorConfig on{};
+    on.range_window = GetParam().first;
+    on.doppler_window = GetParam().second;
+    on.cfar_kind = kind;
+    ASSERT_FLOAT_EQ(on.leakage_range_m, 0.26F) << "the default: the board's path";
+    DetectorConfig off = on;
+    off.leakage_range_m = 0.0F;
+    Rig rig_on, rig_off;
+    ASSERT_EQ(rig_on.init(on), DetectorStatus::kOk);
+    ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
+    std::mt19937 rng(5);
+    int ghosts_off = 0, ghosts_on = 0, spill_on = 0, target_on = 0, cleared = 0;
+    // The leakage's Doppler +-2 cells in range bins 0..2 (leakage_cell has 0 and +-1).
+    const auto spill = [](const DetectionList& list) {
+      for (std::size_t i = 0; i < list.count; ++i) {
+        const Detection& d = list.items[i];
+        if (d.range_bin <= 2U && (d.doppler_bin == 2U || d.doppler_bin + 2U == radavoid::kMinDopplerFftPoints)) {
+          return true;
+        }
+      }
+      return false;
+    };
+    constexpr int kFrames = 20;
+    for (int f = 0; f < kFrames; ++f) {
+      const auto codes = synth::make_frame(on, leakage_scene(0.26), rng);
+      DetectionList out;
+      ASSERT_EQ(rig_off.detector.process(synth::view(off, codes), out), DetectorStatus::kOk);
+      ghosts_off += near_detection(out) ? 1 : 0;
+      ASSERT_EQ(rig_on.detector.process(synth::view(on, codes), out), DetectorStatus::kOk);
+      ghosts_on += near_detection(out) ? 1 : 0;
+      spill_on += spill(out) ? 1 : 0;
+      target_on += nearest(out, 6.0, 0.0, 0.1) != nullptr ? 1 : 0;
+      cleared += static_cast<int>(out.stats.leakage_cleared);
+    }
+    std::printf(
+        "windows %d/%d, cfar %d: a detection in the leakage's cells in %d of %d frames without the guard, %d with "
+        "it (%d map cells cleared; at Doppler +-2 in %d); the 6 m target in %d\n",
+        static_cast<int>(on.range_window), static_cast<int>(on.doppler_window), static_cast<int>(kind), ghosts_off,
+        kFrames, ghosts_on, cleared, spill_on, target_on);
+    if (kind == CfarKind::kDopplerRow) {
+      EXPECT_GE(ghosts_off, kFrames - 1) << "the remainder is a ghost without the guard";
+    }
+    EXPECT_GE(cleared, kFrames) << "the remainder's cells are cleared";
+    EXPECT_EQ(ghosts_on, 0);
+    EXPECT_EQ(target_on, kFrames);
+  }
+}
+
+TEST_P(LeakageGuardWindows, ThePredictedRemainderIsTheMaps) {
   DetectorConfig c{};
+  c.range_window = GetParam().first;
+  c.doppler_window = GetParam().second;
   c.leakage_range_m = 0.25F;
   DetectorConfig off = c;
   off.leakage_range_m = 0.0F;
   Rig rig, rig_off;
   ASSERT_EQ(rig.init(c), DetectorStatus::kOk);
   ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
-  LeakageGuard guard;
-  design_leakage_guard(c, rig.detector.derived(), guard);
+  const LeakageGuard guard = designed_guard(c);
   ASSERT_TRUE(guard.enabled);
   Scene s;
   s.targets = {{0.25, 0.0, 0.0, 160.0}};
@@ -498,20 +578,53 @@ TEST(LeakageGuard, ThePredictedRemainderIsTheMaps) {
   EXPECT_GE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageGuardBins - first));
   EXPECT_LE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageMapBins - first));
   // Bins 0..4: the remainder over the codes' quantisation (bin 5's is 2.3
-  // codes^2 per cell against the 12-bit rounding's 1.5).
+  // codes^2 per cell against the 12-bit rounding's 1.5). A Chebyshev range
+  // window's bin 4 lies in its -60 dB sidelobes, at the rounding's level: there
+  // the prediction is only not above the map's.
+  const bool chebyshev_range = c.range_window == WindowKind::kChebyshev;
   for (std::uint32_t b = first; b + 1U < radavoid::kLeakageMapBins; ++b) {
     for (std::uint32_t m : {0U, 1U, dn - 1U}) {
       const double got = rig_off.detector.power_map()[(b - first) * dn + m];
       const double predicted = mean_power * guard.remainder[b][m == 0U ? 0 : (m == 1U ? 1 : 2)];
-      EXPECT_NEAR(10.0 * std::log10(got / predicted), 0.0, 0.5) << "bin " << b << " Doppler " << m;
+      const double off_db = 10.0 * std::log10(got / predicted);
+      if (b < radavoid::kLeakageGuardBins || !chebyshev_range) {
+        EXPECT_NEAR(off_db, 0.0, 0.5) << "bin " << b << " Doppler " << m;
+      } else {
+        EXPECT_GE(off_db, -0.5) << "bin " << b << " Doppler " << m;
+      }
       // Cleared below kLeakageGuardBins; beyond, the prediction subtracted.
       const double left = rig.detector.power_map()[(b - first) * dn + m];
       const float* row = rig.detector.power_map().data() + (b - first) * dn;
       if (b < radavoid::kLeakageGuardBins) {
         EXPECT_EQ(left, std::min(row[2], row[dn - 2U])) << "bin " << b << " Doppler " << m;
-      } else {
+      } else if (!chebyshev_range) {
         EXPECT_LT(left, 0.15 * got) << "bin " << b << " Doppler " << m;
+      } else {
+        EXPECT_LE(left, got - 0.9 * predicted) << "bin " << b << " Doppler " << m;
       }
+    }
+  }
+}
+
+// A guard that is on must be able to act: a path below kMinLeakageRange_m is
+// refused (at 1e-30 m its float tables underflowed to 0 for every window:
+// the guard on and inert), the shortest allowed one and the board's are
+// designed with some remainder predicted, for each window kind.
+TEST(LeakageGuard, APathTooShortToDesignForIsRefused) {
+  for (const WindowKind w : {WindowKind::kRectangular, WindowKind::kHann, WindowKind::kBlackman,
+                             WindowKind::kBlackmanHarris, WindowKind::kChebyshev}) {
+    DetectorConfig c{};
+    c.range_window = w;
+    c.doppler_window = w;
+    Rig rig;
+    c.leakage_range_m = 1e-30F;
+    EXPECT_EQ(validate(c), DetectorStatus::kInvalidConfig) << static_cast<int>(w);
+    EXPECT_EQ(rig.init(c), DetectorStatus::kInvalidConfig) << static_cast<int>(w);
+    for (const float path_m : {kMinLeakageRange_m, 0.26F}) {
+      c.leakage_range_m = path_m;
+      ASSERT_EQ(rig.init(c), DetectorStatus::kOk) << static_cast<int>(w) << " " << path_m << " m";
+      const LeakageGuard guard = designed_guard(c);
+      EXPECT_GT(guard.remainder[1][0], 0.0F) << static_cast<int>(w) << " " << path_m << " m";
     }
   }
 }

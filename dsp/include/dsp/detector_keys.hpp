@@ -78,7 +78,7 @@ inline constexpr DetectorKey kDetectorKeys[] = {
     // --- TX-to-RX leakage guard (parts "near" and "leak" of issue 16)
     keys::float_key("leakage_range_m", &DetectorConfig::leakage_range_m, 0.0F, false, 0.3F, false,
                     "the board's TX-to-RX leakage path, m: its predicted remainder is taken out of the power map "
-                    "(0: no leakage guard)"),
+                    "(0: no leakage guard; else at least 0.01)"),
     keys::float_key("leakage_guard_db", &DetectorConfig::leakage_guard_db, 0.0F, false, 40.0F, false,
                     "a cell at Doppler 0/+-1 in range bins 0..3 under the predicted leakage plus this is cleared, dB"),
 };

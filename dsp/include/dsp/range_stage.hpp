@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "common/capacities.hpp"
 #include "dsp/detection.hpp"
@@ -124,7 +125,19 @@ struct LeakageGuard {
   float shape_inv_norm = 0.0F;  ///< 1 / the sum of |shape|^2 over the kept bins below kLeakageGuardBins
   bool enabled = false;         ///< leakage_range_m > 0 and no clutter removal
 };
-void design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry, LeakageGuard& guard) noexcept;
+/// Designs the guard for the windows the stages apply (`range_window`,
+/// `doppler_window`: the detector's q15 tables, at least samples_per_chirp and
+/// chirps_per_frame long; a Chebyshev window is read from its table). Returns
+/// false for a guard that is on but could not act (no finite, positive
+/// remainder at Doppler 0 below kLeakageGuardBins): init() refuses that
+/// configuration instead of running with a guard that does nothing.
+[[nodiscard]] bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& geometry,
+                                        std::span<const std::int16_t> range_window,
+                                        std::span<const std::int16_t> doppler_window, LeakageGuard& guard) noexcept;
+/// The shortest leakage path a guard may be designed for (0 turns it off):
+/// a nearer path is a DC the chirp mean takes out whole, and its remainder
+/// underflows the guard's float tables (at 1e-30 m every one was 0).
+inline constexpr float kMinLeakageRange_m = 0.01F;
 
 /// Takes the predicted leakage out of the power map before the CFAR scan, so
 /// that neither the scan's cell under test nor its training cells hold it.
