@@ -58,6 +58,11 @@ constexpr float kSurfaceWindow_s = 4.0F;
 /// vehicle, was taken for a surface: part "behind".)
 constexpr float kFollowMin = 0.5F;
 constexpr float kFollowMax = 1.5F;
+/// With surface_keep the bound is the old 2: a 45 deg wall flown past to its
+/// end gives windows between 1.5 and 2 as its point reaches the end (test
+/// WorldModel.AWallsEndStays...), and keeping surfaces is that key's aim; a
+/// walker crossing the path can then be taken for a surface again.
+constexpr float kFollowMaxSurfaceKeep = 2.0F;
 /// Largest mean speed over ground along the line of sight of a specular point's track, m/s.
 constexpr float kSurfaceRadial_mps = 0.3F;
 /// Weight of one window's decision; the sum is capped at +-kSurfaceLlrCap.
@@ -505,7 +510,8 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
     if (own_moved) {
       const float ratio = track_m / own_m;
       const bool radial_static = o.radial_sum_mps <= kSurfaceRadial_mps * o.radial_n;
-      const bool follows = ratio > kFollowMin && ratio < kFollowMax && radial_static;
+      const float follow_max = config_.surface_keep ? kFollowMaxSurfaceKeep : kFollowMax;
+      const bool follows = ratio > kFollowMin && ratio < follow_max && radial_static;
       // (surface_keep) A surface's track at rest on its plane (at the wall's
       // end, its specular point gone past it, or on a pole against it) is no
       // evidence against it: static either way.
