@@ -311,6 +311,10 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
         continue;
       }
       const float noise = median[b] * (1.0F / kGamma2MedianOverMean);
+      // No detection against a row whose median is 0 (most of its cells
+      // exactly zero: no noise, a degenerate frame), as cfar_scan: its SNR
+      // would be infinite.
+      if (!(noise > 0.0F)) continue;
       Detection d{};
       d.snr_db = 10.0F * repeatable::log10f(p / noise);
       d.range_bin = static_cast<std::uint16_t>(geom.first_bin + b);
@@ -379,7 +383,8 @@ void row_scan(const DetectorConfig& config, const DetectorGeometry& geom, const 
     on[b] = previous;
   }
   for (std::uint32_t b = plateau_lo; b <= plateau_hi; ++b) {
-    std::uint64_t extra = on[b] & plateau[b];
+    // A row whose median is 0 gives no extent cells either (as its peaks).
+    std::uint64_t extra = median[b] > 0.0F ? on[b] & plateau[b] : 0U;
     const float* row = map.data() + static_cast<std::size_t>(b) * dn;
     while (extra != 0U) {
       const auto m = static_cast<std::uint32_t>(std::countr_zero(extra));
