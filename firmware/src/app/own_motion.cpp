@@ -19,6 +19,9 @@ constexpr float kAgingAcceleration_mps2 = 1.0F;
 constexpr std::uint64_t kAltitudeFresh_us = 1'000'000U;
 /// Below this altitude the height is taken as unknown (on the ground, or a baro's offset), m.
 constexpr float kMinFloorHeight_m = 0.2F;
+/// The pilot's start from the FC's tilt: standard gravity, and tilts beyond this taken as no velocity-mode flight.
+constexpr float kGravity_mps2 = 9.80665F;
+constexpr float kMaxTilt_rad = 0.7853982F;  // 45 degrees
 
 /// Heading difference b - a in degrees, wrapped to (-180, 180].
 float heading_delta_deg(float a, float b) noexcept {
@@ -93,6 +96,23 @@ bool OwnMotion::pilot_setpoint(const msp::Telemetry& fc, std::uint64_t timestamp
   // MSP_RC in the FC's internal order: roll (above centre: right, -y), pitch (above centre: forward).
   v_mps = {fraction(fc.fc_rc.us[1]) * sh.fc_max_speed_mps, -fraction(fc.fc_rc.us[0]) * sh.fc_max_speed_mps};
   return true;
+}
+
+avoidance::Vec2 OwnMotion::pilot_start_mps(const msp::Telemetry& fc, std::uint64_t timestamp_us,
+                                           avoidance::Vec2 setpoint_mps) const noexcept {
+  const bool attitude_fresh =
+      fc.attitude_us != 0 && timestamp_us >= fc.attitude_us && timestamp_us - fc.attitude_us < kHeadingFresh_us;
+  const float pitch_rad = fc.attitude.pitch_deg * kDegToRad;
+  const float roll_rad = fc.attitude.roll_deg * kDegToRad;
+  if (!attitude_fresh || !(std::fabs(pitch_rad) < kMaxTilt_rad) || !(std::fabs(roll_rad) < kMaxTilt_rad)) {
+    return setpoint_mps;
+  }
+  // MSP pitch positive nose up (nose down accelerates forward), roll positive right wing down (to the right,
+  // body -y).
+  const float tau = config_.app.fc_velocity_lag_s;
+  const avoidance::Vec2 accel_mps2{-kGravity_mps2 * std::tan(pitch_rad), -kGravity_mps2 * std::tan(roll_rad)};
+  const avoidance::Vec2 v{setpoint_mps.x - tau * accel_mps2.x, setpoint_mps.y - tau * accel_mps2.y};
+  return std::isfinite(v.x) && std::isfinite(v.y) ? v : setpoint_mps;
 }
 
 float OwnMotion::follow_lag(avoidance::Vec2 target_mps, float dt_s, float dpsi_rad) noexcept {
@@ -255,7 +275,13 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
       // vehicle's velocity, not from 0.
       // With nothing known before (no source yet), the sticks are taken as
       // held: the vehicle at their set-point (the lag's state unknown).
-      if (velocity_source_ == VelocitySource::kNone) velocity_mps_ = pilot_v;
+      // Unless the FC's tilt says it is still getting there: in velocity mode the tilt is the FC's
+      // acceleration toward the set-point, (set-point - v) / tau, so v = set-point - tau g tan(tilt) (the
+      // drag's share of the tilt, a few degrees in steady flight, read as acceleration: biased low by tau
+      // times it). Taken as held, a vehicle still accelerating from rest (the simulator's trials: the first
+      // MSP_RC reply 0.25 s into the pilot's flight) started 0.5 m/s fast, 0.28 m/s rms at the stream's
+      // start.
+      if (velocity_source_ == VelocitySource::kNone) velocity_mps_ = pilot_start_mps(fc, timestamp_us, pilot_v);
       sigma = follow_lag(pilot_v, out.dt_s, dpsi_rad);
       ++frames_from_pilot_;
       break;

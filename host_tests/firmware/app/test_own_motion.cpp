@@ -387,6 +387,39 @@ TEST(OwnMotion, BeforeOurStreamTheVelocityFollowsThePilotsSticksThroughTheFcsLag
   EXPECT_EQ(r.at(1'550'000).velocity_source, VelocitySource::kPilot);
 }
 
+// The first sticks while the FC is still getting to their set-point (a pilot who just pushed them, the
+// simulator's trials from rest): the FC's velocity loop dv/dt = (set-point - v) / tau shows its acceleration as
+// the tilt, a = g tan(tilt), so the vehicle is at set-point - tau a, not at the set-point.
+TEST(OwnMotion, ThePilotsFirstSticksStartFromWhatTheFcsTiltSaysTheVehicleIsAt) {
+  OwnMotionRig r;
+  r.config.app.own_velocity_pilot = true;
+  r.config.shaper.fc_max_speed_mps = 2.0F;
+  fc_flies(r.fc, 990'000, 1400, 1750);  // 1 m/s forward, 0.4 m/s left
+  r.fc.stream = msp::StreamState::kSilent;
+  // Accelerating forward at 1.5 m/s^2 and left at 0.5 m/s^2: nose down, left wing down (MSP: nose up and right
+  // wing down positive).
+  const double g = 9.80665;
+  const double tau = 0.4;
+  const double ax = 1.5;
+  const double ay = 0.5;
+  r.fc.attitude.pitch_deg = static_cast<float>(-std::atan(ax / g) * 180.0 / 3.141592653589793);
+  r.fc.attitude.roll_deg = static_cast<float>(-std::atan(ay / g) * 180.0 / 3.141592653589793);
+  r.fc.attitude_us = 990'000;
+  const OwnMotionFrame m = r.at(1'000'000);
+  ASSERT_EQ(m.velocity_source, VelocitySource::kPilot);
+  // v0 = set-point - tau a, then the lag's first step of 50 ms toward the set-point: (1 - 0.05 / 0.4) of the rest.
+  const double kept = 1.0 - 0.05 / tau;
+  EXPECT_NEAR(m.ego.vx_mps, 1.0 - kept * tau * ax, 1e-4);
+  EXPECT_NEAR(m.ego.vy_mps, 0.4 - kept * tau * ay, 1e-4);
+  // A stale attitude (0.5 s old): the sticks taken as held.
+  OwnMotionRig stale;
+  stale.config.app.own_velocity_pilot = true;
+  stale.config.shaper.fc_max_speed_mps = 2.0F;
+  stale.fc = r.fc;
+  stale.fc.attitude_us = 500'000;
+  EXPECT_NEAR(stale.at(1'000'000).ego.vx_mps, 1.0F, 1e-5F);
+}
+
 TEST(OwnMotion, ThePilotsSticksOnlyFreshInVelocityModeAndWithTheKeyOn) {
   const auto source = [](auto&& change) {
     OwnMotionRig r;

@@ -104,6 +104,9 @@ TEST(Takeover, TheMissionsPositionAtTheGoalIsTheVehiclesWithinTheBlindStart) {
   const Takeover r = fly(1.5, false, sim_config());
   ASSERT_TRUE(r.reached_goal);
   EXPECT_LT(r.position_error_m, 0.25);
+  // The own velocity at the stream's start: the first sticks found the vehicle still accelerating from rest
+  // (0.25 s in); taken as held (at their set-point) it started 0.3 m/s fast, the FC's tilt tells how far it was.
+  EXPECT_LT(r.v_error_first_mps, 0.15);
   // Dead-reckoned from the stream's start with the velocity from 0: more than half a metre short.
   fw::config::FirmwareConfig off = sim_config();
   off.app.own_velocity_pilot = false;

@@ -23,7 +23,9 @@
 ///    sticks the FC reports (MSP_RC, younger than 0.5 s) as the FC's
 ///    velocity set-point (the shaper's stick mapping inverted) through the
 ///    same lag: before the stream starts the vehicle is flying, and the lag
-///    state at takeover is the pilot's, not 0;
+///    state at takeover is the pilot's, not 0 (the first sticks: their
+///    set-point less fc_velocity_lag_s times the acceleration the FC's tilt
+///    shows, MSP_ATTITUDE);
 /// of the two measurements the one with the smaller sigma (a tie: the FC's),
 /// a model only without either. With ego.prior_fusion (the default) the
 /// radar is no separate source: the static returns of an accepted frame are
@@ -139,6 +141,10 @@ class OwnMotion {
   void fuse_static_returns(const dsp::DetectionList& detections, const msp::Telemetry& fc, std::uint64_t timestamp_us,
                            float dt_s, const tracking::WorldView* world, VelocitySource& source, float& sigma_mps,
                            std::uint8_t& returns) noexcept;
+  /// The velocity the pilot's first sticks start the lag from (nothing known before): the set-point less
+  /// fc_velocity_lag_s times the acceleration the FC's tilt (MSP_ATTITUDE, fresh) shows; the set-point without it.
+  [[nodiscard]] avoidance::Vec2 pilot_start_mps(const msp::Telemetry& fc, std::uint64_t timestamp_us,
+                                                avoidance::Vec2 setpoint_mps) const noexcept;
   /// One step of the FC's velocity lag toward `target_mps` (body frame) while the nose turns
   /// `dpsi_rad` (counter-clockwise); returns the model's sigma.
   float follow_lag(avoidance::Vec2 target_mps, float dt_s, float dpsi_rad) noexcept;
