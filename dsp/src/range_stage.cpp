@@ -502,32 +502,72 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   mr /= static_cast<float>(n);
   mi /= static_cast<float>(n);
   const float mean2 = mr * mr + mi * mi;  // > 0.5 for a path up to 0.3 m
-  // The Doppler window's transform at Doppler 0, +1, -1: one pass over the
-  // chirps for the three (each sum in the same order as alone: the same
-  // bits), the window's value once per chirp; at Doppler 0 the angle is 0
-  // (cos 1, sin 0, as the library gives them).
-  float doppler_w[3][2] = {};
+  // The Doppler window's main lobe: a static echo's power |W(f)|^2 on a grid
+  // of a quarter Doppler cell from 0 to its first local minimum (the first
+  // null; the main lobe falls monotonically to it, and a sidelobe is about a
+  // cell wide or wider, so the grid's first minimum lies at the null within a
+  // quarter cell), the cells strictly inside it (Hann at 16 chirps: the null
+  // at 2, cells +-1; a Chebyshev window of 60 dB: at 2.53, cells +-1 and +-2,
+  // whose leakage the guard missed with +-1 only). Each grid point's sum by a
+  // rotation per chirp (init only; the null needs no more precision).
+  const std::uint32_t dn = geom.doppler_fft_points;
+  const std::uint32_t max_span = std::min(kLeakageMaxDopplerSpan, dn / 2U - 1U);
+  const auto doppler_power = [&](std::uint32_t quarter_cells) noexcept {
+    const float step = 2.0F * kPi * static_cast<float>(quarter_cells) / (4.0F * static_cast<float>(dn));
+    const float step_re = std::cos(step);
+    const float step_im = std::sin(step);
+    float rot_re = 1.0F;
+    float rot_im = 0.0F;
+    float re = 0.0F;
+    float im = 0.0F;
+    for (std::uint32_t c = 0; c < chirps; ++c) {
+      const float w = window_at(config.doppler_window, doppler_window, c, chirps);
+      re += w * rot_re;
+      im += w * rot_im;
+      const float next_re = rot_re * step_re - rot_im * step_im;
+      rot_im = rot_re * step_im + rot_im * step_re;
+      rot_re = next_re;
+    }
+    return re * re + im * im;
+  };
+  std::uint32_t null_quarters = 1U;
+  float here = doppler_power(1U);
+  for (std::uint32_t q = 2U; q <= 4U * (max_span + 1U); ++q) {
+    const float next = doppler_power(q);
+    if (next >= here) break;
+    here = next;
+    null_quarters = q;
+  }
+  // The cells m < the null (null_quarters / 4 cells), at least +-1.
+  guard.doppler_span = std::clamp((null_quarters + 3U) / 4U - 1U, 1U, max_span);
+  const std::uint32_t cells = 2U * guard.doppler_span + 1U;
+  // The Doppler window's transform at Doppler 0, +1, -1, +2, ...: one pass
+  // over the chirps for them all (each sum in the same order as alone: the
+  // same bits), the window's value once per chirp; at Doppler 0 the angle is
+  // 0 (cos 1, sin 0, as the library gives them).
+  float doppler_w[kLeakageDopplerCells][2] = {};
   for (std::uint32_t c = 0; c < chirps; ++c) {
     const float w = window_at(config.doppler_window, doppler_window, c, chirps);
     doppler_w[0][0] += w * 1.0F;
     doppler_w[0][1] -= w * 0.0F;
-    for (std::uint32_t m = 1; m < 3; ++m) {
-      const float f = (m == 1 ? 1.0F : -1.0F) / static_cast<float>(geom.doppler_fft_points);
+    for (std::uint32_t m = 1; m < cells; ++m) {
+      const auto cell = static_cast<float>((m + 1U) / 2U);
+      const float f = ((m & 1U) != 0U ? cell : -cell) / static_cast<float>(dn);
       doppler_w[m][0] += w * std::cos(2.0F * kPi * f * static_cast<float>(c));
       doppler_w[m][1] -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
     }
   }
-  float doppler_gain[3] = {};
-  for (std::uint32_t m = 0; m < 3; ++m)
+  float doppler_gain[kLeakageDopplerCells] = {};
+  for (std::uint32_t m = 0; m < cells; ++m)
     doppler_gain[m] = doppler_w[m][0] * doppler_w[m][0] + doppler_w[m][1] * doppler_w[m][1];
-  for (std::uint32_t m = 0; m < 3; ++m) {
+  for (std::uint32_t m = 0; m < cells; ++m) {
     guard.doppler_ratio[m][0] = doppler_w[m][0] / doppler_w[0][0];  // W(0) is real (the window's sum)
     guard.doppler_ratio[m][1] = doppler_w[m][1] / doppler_w[0][0];
   }
-  // A Doppler +-1 cell is the leakage's only while it stands to its bin's
+  // A Doppler +-m cell is the leakage's only while it stands to its bin's
   // Doppler 0 cell as a static echo does (the Doppler window's ratio, within
   // kLeakageSpillTolerance): a mover there stands higher.
-  for (std::uint32_t m = 1; m < 3; ++m)
+  for (std::uint32_t m = 1; m < cells; ++m)
     guard.spill_below[m] = kLeakageSpillTolerance * doppler_gain[m] / doppler_gain[0];
   // The tone, its mean taken out, windowed, transformed at each bin below
   // kLeakageMapBins: one pass over the samples for all the bins (each bin's
@@ -554,7 +594,7 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
     const float zr = zr_bin[b];
     const float zi = zi_bin[b];
-    for (std::uint32_t m = 0; m < 3; ++m) {
+    for (std::uint32_t m = 0; m < cells; ++m) {
       const float r = (zr * zr + zi * zi) / mean2 * doppler_gain[m];
       guard.remainder[b][m] = r;
       guard.clear_below[b][m] = b < kLeakageGuardBins ? guard.margin * r : r;
@@ -575,29 +615,35 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   bool finite = std::isfinite(guard.shape_inv_norm);
   for (std::uint32_t b = 0; b < kLeakageMapBins; ++b) {
     acts = acts || (b < kLeakageGuardBins && guard.remainder[b][0] > 0.0F);
-    for (std::uint32_t m = 0; m < 3; ++m) finite = finite && std::isfinite(guard.clear_below[b][m]);
+    for (std::uint32_t m = 0; m < cells; ++m) finite = finite && std::isfinite(guard.clear_below[b][m]);
   }
-  for (std::uint32_t m = 0; m < 3; ++m) {
+  for (std::uint32_t m = 0; m < cells; ++m) {
     finite = finite && std::isfinite(guard.spill_below[m]) && std::isfinite(guard.doppler_ratio[m][0]) &&
              std::isfinite(guard.doppler_ratio[m][1]);
   }
   return acts && finite;
 }
 
-std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, float power, float* map,
-                               std::uint32_t cancelled_bins) noexcept {
-  if (!guard.enabled) return 0;
+namespace {
+// subtract_leakage for a guard of Doppler span 1 (kWide false: Hann at 16
+// chirps and more, the default; the same code as before the span was the
+// window's) or wider (the cells +-2 .. +-doppler_span as well).
+template <bool kWide>
+std::uint32_t subtract_leakage_cells(const DetectorGeometry& geom, const LeakageGuard& guard, float power, float* map,
+                                     std::uint32_t cancelled_bins) noexcept {
   const std::uint32_t dn = geom.doppler_fft_points;
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageMapBins, geom.first_bin + geom.range_bins);
+  const std::uint32_t outside = kWide ? guard.doppler_span + 1U : 2U;
   std::uint32_t cleared = 0;
   for (std::uint32_t b = geom.first_bin; b < last; ++b) {
     if (((cancelled_bins >> (b - geom.first_bin)) & 1U) != 0U) continue;
     float* row = map + static_cast<std::size_t>(b - geom.first_bin) * dn;
-    // The level a cleared cell takes: the lower of the bin's Doppler +-2 cells
-    // (no leakage there: the Doppler window's gain is 0 at +-2), so that the
-    // cells around it see noise in their training cells, not a hole.
-    const float fill = std::min(row[2], row[dn - 2U]);
-    const float zero_doppler = row[0];  // before it is cleared: the Doppler +-1 cells' spill test
+    // The level a cleared cell takes: the lower of the bin's Doppler
+    // +-(span + 1) cells (past the Doppler window's main lobe: Hann's gain is
+    // 0 at +-2), so that the cells around it see noise in their training
+    // cells, not a hole.
+    const float fill = std::min(row[outside], row[dn - outside]);
+    const float zero_doppler = row[0];  // before it is cleared: the Doppler +-m cells' spill test
     const auto one = [&](float& cell, std::uint32_t j) {
       const float p = cell;
       const bool leakage = p < power * guard.clear_below[b][j] && (j == 0U || p < zero_doppler * guard.spill_below[j]);
@@ -607,8 +653,22 @@ std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard&
     one(row[0], 0U);
     one(row[1], 1U);
     one(row[dn - 1U], 2U);
+    if constexpr (kWide) {
+      for (std::uint32_t m = 2U; m <= guard.doppler_span; ++m) {
+        one(row[m], 2U * m - 1U);
+        one(row[dn - m], 2U * m);
+      }
+    }
   }
   return cleared;
+}
+}  // namespace
+
+std::uint32_t subtract_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, float power, float* map,
+                               std::uint32_t cancelled_bins) noexcept {
+  if (!guard.enabled) return 0;
+  return guard.doppler_span > 1U ? subtract_leakage_cells<true>(geom, guard, power, map, cancelled_bins)
+                                 : subtract_leakage_cells<false>(geom, guard, power, map, cancelled_bins);
 }
 
 namespace {
@@ -622,12 +682,25 @@ inline std::uint32_t cube_word(float re, float im) noexcept {
 }
 }  // namespace
 
-LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
-                            bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
-  if (!guard.enabled) return {};
+namespace {
+// cancel_leakage for a guard of Doppler span 1 or wider (kWide: as
+// subtract_leakage_cells).
+template <bool kWide>
+LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGuard& guard,
+                                  std::uint32_t chirp_mean_power, bool learn, const LeakageCube& in,
+                                  LeakageEstimate& est) noexcept {
   const std::uint32_t dn = geom.doppler_fft_points;
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
-  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
+  // The cube positions of the guard's Doppler cells (0, +1, -1, +2, -2, ...).
+  std::uint32_t position[kWide ? kLeakageDopplerCells : 3U] = {in.doppler_position[0], in.doppler_position[1],
+                                                               in.doppler_position[dn - 1U]};
+  const std::uint32_t cells = kWide ? 2U * guard.doppler_span + 1U : 3U;
+  if constexpr (kWide) {
+    for (std::uint32_t m = 2U; m <= guard.doppler_span; ++m) {
+      position[2U * m - 1U] = in.doppler_position[m];
+      position[2U * m] = in.doppler_position[dn - m];
+    }
+  }
   // The Doppler 0 cells of the bins below kLeakageGuardBins, in the power map's unit.
   float xr[kLeakageGuardBins][kNumRx];
   float xi[kLeakageGuardBins][kNumRx];
@@ -719,8 +792,8 @@ LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& gu
       }
     }
     if (confidence < kLeakageSeedFrames) continue;
-    // The leakage out of Doppler 0 and +-1, both RX (a static echo's Doppler ratios).
-    for (std::uint32_t j = 0; j < 3U; ++j) {
+    // The leakage out of Doppler 0 and +-1 (.. +-span), both RX (a static echo's Doppler ratios).
+    for (std::uint32_t j = 0; j < cells; ++j) {
       const float gr = guard.doppler_ratio[j][0];
       const float gi = guard.doppler_ratio[j][1];
       for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
@@ -736,6 +809,14 @@ LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& gu
   }
   if (learnt) est.mean_power += kLeakageAverageWeight * (power - est.mean_power);
   return scale;
+}
+}  // namespace
+
+LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                            bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
+  if (!guard.enabled) return {};
+  return guard.doppler_span > 1U ? cancel_leakage_cells<true>(geom, guard, chirp_mean_power, learn, in, est)
+                                 : cancel_leakage_cells<false>(geom, guard, chirp_mean_power, learn, in, est);
 }
 
 }  // namespace radavoid::dsp

@@ -480,22 +480,27 @@ LeakageGuard designed_guard(const DetectorConfig& c) {
 
 // With the default Hann windows and with Chebyshev ones (range, Doppler, both:
 // designed from their q15 tables; window_value has no Chebyshev, and before
-// its tables were all 0: nothing predicted, nothing cleared).
+// its tables were all 0: nothing predicted, nothing cleared), and the Doppler
+// windows whose main lobe is wider than Hann's (Blackman, Blackman-Harris).
 class LeakageGuardWindows : public ::testing::TestWithParam<std::pair<WindowKind, WindowKind>> {};
 INSTANTIATE_TEST_SUITE_P(Windows, LeakageGuardWindows,
                          ::testing::Values(std::pair{WindowKind::kHann, WindowKind::kHann},
                                            std::pair{WindowKind::kChebyshev, WindowKind::kHann},
                                            std::pair{WindowKind::kHann, WindowKind::kChebyshev},
-                                           std::pair{WindowKind::kChebyshev, WindowKind::kChebyshev}));
+                                           std::pair{WindowKind::kChebyshev, WindowKind::kChebyshev},
+                                           std::pair{WindowKind::kHann, WindowKind::kBlackman},
+                                           std::pair{WindowKind::kHann, WindowKind::kBlackmanHarris}));
 
 // The board's leakage (0.26 m, leakage_scene) and the 6 m target, 20 frames,
 // raw codes, both CFAR kinds: with the guard the remainder's cells are
 // cleared in every frame, no detection stands in the leakage's cells
-// (leakage_cell) and the target is found in every frame, as with Hann;
-// without the guard the row scan reports the remainder. Not covered: a
-// Chebyshev Doppler window spreads a static echo beyond Doppler +-1 (its main
-// lobe, 60 dB, is +-2.5 cells wide at 16 chirps), and the guard clears 0 and
-// +-1 only: its Doppler +-2 cells in bin 1 (about 22 dB) stay (printed).
+// (leakage_cell) nor in their Doppler +-2 and +-3 neighbours, and the target
+// is found in every frame, as with Hann; without the guard the row scan
+// reports the remainder. A Chebyshev Doppler window spreads a static echo
+// beyond Doppler +-1 (its main lobe, 60 dB, is +-2.5 cells wide at 16
+// chirps): when the guard cleared 0 and +-1 only, its Doppler +-2 cells in bin
+// 1 (about 22 dB) were a detection in 20 of 20 frames with the row scan, 6 of
+// 20 with CA (and 3 of 20 with CA and both windows Chebyshev).
 TEST_P(LeakageGuardWindows, TheBoardsLeakageIsCancelledAndTheTargetFound) {
   for (const CfarKind kind : {CfarKind::kCellAveraging, CfarKind::kDopplerRow}) {
     DetectorConfig on{};
@@ -510,13 +515,13 @@ TEST_P(LeakageGuardWindows, TheBoardsLeakageIsCancelledAndTheTargetFound) {
     ASSERT_EQ(rig_off.init(off), DetectorStatus::kOk);
     std::mt19937 rng(5);
     int ghosts_off = 0, ghosts_on = 0, spill_on = 0, target_on = 0, cleared = 0;
-    // The leakage's Doppler +-2 cells in range bins 0..2 (leakage_cell has 0 and +-1).
+    // The leakage's Doppler +-2 and +-3 cells in range bins 0..2 (leakage_cell has 0 and +-1).
     const auto spill = [](const DetectionList& list) {
       for (std::size_t i = 0; i < list.count; ++i) {
         const Detection& d = list.items[i];
-        if (d.range_bin <= 2U && (d.doppler_bin == 2U || d.doppler_bin + 2U == radavoid::kMinDopplerFftPoints)) {
-          return true;
-        }
+        const std::uint32_t from_zero =
+            std::min<std::uint32_t>(d.doppler_bin, radavoid::kMinDopplerFftPoints - d.doppler_bin);
+        if (d.range_bin <= 2U && (from_zero == 2U || from_zero == 3U)) return true;
       }
       return false;
     };
@@ -534,7 +539,7 @@ TEST_P(LeakageGuardWindows, TheBoardsLeakageIsCancelledAndTheTargetFound) {
     }
     std::printf(
         "windows %d/%d, cfar %d: a detection in the leakage's cells in %d of %d frames without the guard, %d with "
-        "it (%d map cells cleared; at Doppler +-2 in %d); the 6 m target in %d\n",
+        "it (%d map cells cleared; at Doppler +-2/+-3 in %d); the 6 m target in %d\n",
         static_cast<int>(on.range_window), static_cast<int>(on.doppler_window), static_cast<int>(kind), ghosts_off,
         kFrames, ghosts_on, cleared, spill_on, target_on);
     if (kind == CfarKind::kDopplerRow) {
@@ -542,6 +547,13 @@ TEST_P(LeakageGuardWindows, TheBoardsLeakageIsCancelledAndTheTargetFound) {
     }
     EXPECT_GE(cleared, kFrames) << "the remainder's cells are cleared";
     EXPECT_EQ(ghosts_on, 0);
+    // The leakage's cells beyond Doppler +-1 (the Doppler window's main lobe).
+    // Left there, the leakage was a detection frame after frame (20 of 20
+    // with the row scan); what stays is the CFAR's own false alarm in a row
+    // with more cells cleared: measured on seeds 5..8 at most 1 of 20 frames
+    // for any of these windows (9 to 13 dB over the row median, a different
+    // cell each time; Hann 0).
+    EXPECT_LE(spill_on, 1) << "the leakage's cells beyond Doppler +-1";
     EXPECT_EQ(target_on, kFrames);
   }
 }
@@ -573,19 +585,26 @@ TEST_P(LeakageGuardWindows, ThePredictedRemainderIsTheMaps) {
   }
   const std::uint32_t dn = rig.detector.derived().doppler_fft_points;
   const std::uint32_t first = rig.detector.derived().first_bin;
+  // The guard's Doppler cells: 0, +-1 .. +-doppler_span (index 0, 2k - 1, 2k).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cells = {{0U, 0U}};
+  for (std::uint32_t k = 1; k <= guard.doppler_span; ++k) {
+    cells.emplace_back(k, 2U * k - 1U);
+    cells.emplace_back(dn - k, 2U * k);
+  }
+  const std::uint32_t outside = guard.doppler_span + 1U;
   ASSERT_EQ(rig.detector.process(synth::view(c, codes), out), DetectorStatus::kOk);
   // Every cell below kLeakageGuardBins, and beyond it those the prediction exceeds.
-  EXPECT_GE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageGuardBins - first));
-  EXPECT_LE(out.stats.leakage_cleared, 3U * (radavoid::kLeakageMapBins - first));
+  EXPECT_GE(out.stats.leakage_cleared, cells.size() * (radavoid::kLeakageGuardBins - first));
+  EXPECT_LE(out.stats.leakage_cleared, cells.size() * (radavoid::kLeakageMapBins - first));
   // Bins 0..4: the remainder over the codes' quantisation (bin 5's is 2.3
   // codes^2 per cell against the 12-bit rounding's 1.5). A Chebyshev range
   // window's bin 4 lies in its -60 dB sidelobes, at the rounding's level: there
   // the prediction is only not above the map's.
   const bool chebyshev_range = c.range_window == WindowKind::kChebyshev;
   for (std::uint32_t b = first; b + 1U < radavoid::kLeakageMapBins; ++b) {
-    for (std::uint32_t m : {0U, 1U, dn - 1U}) {
+    for (const auto& [m, j] : cells) {
       const double got = rig_off.detector.power_map()[(b - first) * dn + m];
-      const double predicted = mean_power * guard.remainder[b][m == 0U ? 0 : (m == 1U ? 1 : 2)];
+      const double predicted = mean_power * guard.remainder[b][j];
       const double off_db = 10.0 * std::log10(got / predicted);
       if (b < radavoid::kLeakageGuardBins || !chebyshev_range) {
         EXPECT_NEAR(off_db, 0.0, 0.5) << "bin " << b << " Doppler " << m;
@@ -596,13 +615,69 @@ TEST_P(LeakageGuardWindows, ThePredictedRemainderIsTheMaps) {
       const double left = rig.detector.power_map()[(b - first) * dn + m];
       const float* row = rig.detector.power_map().data() + (b - first) * dn;
       if (b < radavoid::kLeakageGuardBins) {
-        EXPECT_EQ(left, std::min(row[2], row[dn - 2U])) << "bin " << b << " Doppler " << m;
+        EXPECT_EQ(left, std::min(row[outside], row[dn - outside])) << "bin " << b << " Doppler " << m;
       } else if (!chebyshev_range) {
         EXPECT_LT(left, 0.15 * got) << "bin " << b << " Doppler " << m;
       } else {
         EXPECT_LE(left, got - 0.9 * predicted) << "bin " << b << " Doppler " << m;
       }
     }
+  }
+}
+
+// The guard's Doppler span is the Doppler window's main lobe: the cells
+// inside the first null of the window's transform (its q15 table, in
+// double, on a grid of 1/256 cell here), at least 1 and at most
+// kLeakageMaxDopplerSpan. Hann at 16 chirps and more keeps the span 1 it had
+// (its null at 2 cells); a Chebyshev window's lobe grows with its sidelobe
+// level; fewer chirps (zero-padded to 16) widen every lobe.
+TEST(LeakageGuard, TheDopplerSpanIsTheDopplerWindowsMainLobe) {
+  struct Case {
+    WindowKind window;
+    float sidelobe_db;
+    std::uint32_t chirps;
+  };
+  const Case cases[] = {{WindowKind::kHann, 60.0F, 16},
+                        {WindowKind::kHann, 60.0F, 32},
+                        {WindowKind::kHann, 60.0F, 8},
+                        {WindowKind::kChebyshev, 100.0F, 8},
+                        {WindowKind::kRectangular, 60.0F, 16},
+                        {WindowKind::kBlackman, 60.0F, 16},
+                        {WindowKind::kBlackmanHarris, 60.0F, 16},
+                        {WindowKind::kChebyshev, 30.0F, 16},
+                        {WindowKind::kChebyshev, 60.0F, 16},
+                        {WindowKind::kChebyshev, 100.0F, 16},
+                        {WindowKind::kChebyshev, 60.0F, 32},
+                        {WindowKind::kChebyshev, 60.0F, 8}};
+  for (const Case& k : cases) {
+    DetectorConfig c{};
+    c.doppler_window = k.window;
+    c.chebyshev_sidelobe_db = k.sidelobe_db;
+    c.chirps_per_frame = k.chirps;
+    Rig rig;
+    ASSERT_EQ(rig.init(c), DetectorStatus::kOk) << static_cast<int>(k.window) << " " << k.chirps;
+    const LeakageGuard guard = designed_guard(c);
+    const std::uint32_t dn = geometry(c).doppler_fft_points;
+    std::vector<std::int16_t> w(c.chirps_per_frame);
+    ASSERT_TRUE(design_window(c.doppler_window, w, c.chebyshev_sidelobe_db));
+    const auto power = [&](double cells) {
+      std::complex<double> sum = 0.0;
+      for (std::uint32_t n = 0; n < w.size(); ++n) {
+        sum += static_cast<double>(w[n]) * std::polar(1.0, -2.0 * M_PI * cells * n / dn);
+      }
+      return std::norm(sum);
+    };
+    // The first local minimum from 0 (the null), in cells.
+    constexpr double kStep = 1.0 / 256.0;
+    double null_cells = kStep;
+    while (null_cells < dn / 2.0 && power(null_cells + kStep) < power(null_cells)) null_cells += kStep;
+    // A cell within 1/32 of the null holds nothing of the lobe (the q15
+    // rounding moves Blackman's null at 3 to 3.004, Blackman-Harris's at 4 to 4.023).
+    const auto inside = static_cast<std::uint32_t>(std::ceil(null_cells - 1.0 / 32.0)) - 1U;
+    const std::uint32_t expected = std::clamp<std::uint32_t>(inside, 1U, radavoid::dsp::kLeakageMaxDopplerSpan);
+    std::printf("Doppler window %d (%.0f dB), %u chirps: null at %.3f cells, span %u\n", static_cast<int>(k.window),
+                static_cast<double>(k.sidelobe_db), k.chirps, null_cells, guard.doppler_span);
+    EXPECT_EQ(guard.doppler_span, expected) << static_cast<int>(k.window) << " " << k.chirps;
   }
 }
 

@@ -80,7 +80,8 @@ inline constexpr DetectorKey kDetectorKeys[] = {
                     "the board's TX-to-RX leakage path, m: its predicted remainder is taken out of the power map "
                     "(0: no leakage guard; else at least 0.01)"),
     keys::float_key("leakage_guard_db", &DetectorConfig::leakage_guard_db, 0.0F, false, 40.0F, false,
-                    "a cell at Doppler 0/+-1 in range bins 0..3 under the predicted leakage plus this is cleared, dB"),
+                    "a cell in the Doppler window's main lobe (Doppler 0/+-1 with Hann) in range bins 0..3 under the "
+                    "predicted leakage plus this is cleared, dB"),
 };
 
 /// The frame geometry and timing the detector is given (the firmware copies

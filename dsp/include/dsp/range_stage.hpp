@@ -103,20 +103,40 @@ RangeStageResult range_stage(const DetectorConfig& config, const DetectorGeometr
 /// Doppler 0 cell times the Doppler window's ratio and still be the leakage's
 /// spill (LeakageGuard::spill_below).
 inline constexpr float kLeakageSpillTolerance = 1.585F;
+/// The widest Doppler span the guard covers (cells 0, +-1 .. +-this): half the
+/// smallest Doppler FFT less one, so the cells a cleared one takes its level
+/// from (span + 1) are never the span's own. A static echo's Doppler main lobe
+/// (the window's, LeakageGuard::doppler_span) is about that wide at the
+/// fewest chirps (8, zero-padded to 16): Chebyshev 100 dB +-6.3 cells (its
+/// null), Hann +-4.
+inline constexpr std::uint32_t kLeakageMaxDopplerSpan = static_cast<std::uint32_t>(kMinDopplerFftPoints) / 2U - 1U;
+/// The guard's Doppler cells: index 0 Doppler 0, 2m - 1 Doppler +m, 2m Doppler -m.
+inline constexpr std::uint32_t kLeakageDopplerCells = 2U * kLeakageMaxDopplerSpan + 1U;
 struct LeakageGuard {
-  float remainder[kLeakageMapBins][3] = {};    ///< predicted cell power per unit chirp-mean power
-  float clear_below[kLeakageMapBins][3] = {};  ///< a cell under this (per unit) is cleared: margin x remainder in
-                                               ///< the bins below kLeakageGuardBins, the remainder itself beyond
-  /// Doppler +-1 (index 1, 2): a cell is cleared only under this times its
+  /// Predicted cell power per unit chirp-mean power, per Doppler cell (index
+  /// 0, then +1, -1, +2, -2, ...: kLeakageDopplerCells), up to doppler_span.
+  float remainder[kLeakageMapBins][kLeakageDopplerCells] = {};
+  float clear_below[kLeakageMapBins][kLeakageDopplerCells] = {};  ///< a cell under this (per unit) is cleared:
+                                                                  ///< margin x remainder in the bins below
+                                                                  ///< kLeakageGuardBins, the remainder beyond
+  /// Doppler +-m (index 2m - 1, 2m): a cell is cleared only under this times its
   /// bin's Doppler 0 cell (the Doppler window's ratio of a static echo, times
-  /// kLeakageSpillTolerance): a mover at Doppler +-1 stands above its bin's
+  /// kLeakageSpillTolerance): a mover at Doppler +-m stands above its bin's
   /// leakage spill and keeps its cell (only the prediction is subtracted).
-  float spill_below[3] = {};
+  float spill_below[kLeakageDopplerCells] = {};
   float margin = 0.0F;  ///< 10^(leakage_guard_db / 10)
-  /// The Doppler window's transform at Doppler 0, +1, -1 over its value at 0
-  /// (re, im): a static echo's cube value at Doppler +-1 is its value at 0
+  /// The Doppler window's transform at each Doppler cell over its value at 0
+  /// (re, im): a static echo's cube value at Doppler +-m is its value at 0
   /// times this.
-  float doppler_ratio[3][2] = {};
+  float doppler_ratio[kLeakageDopplerCells][2] = {};
+  /// The Doppler cells +-1 .. +-doppler_span the guard works on besides 0: the
+  /// Doppler window's main lobe (a static echo's cells up to the first null of
+  /// the window's transform, found on a half-cell grid), at least 1 and at most
+  /// kLeakageMaxDopplerSpan. Hann and rectangular windows at 16 chirps: 1
+  /// (Hann's null at 2); Blackman 2; Blackman-Harris 3; Chebyshev
+  /// 60 dB at 16 chirps 2 (its null at 2.5 cells), 100 dB 3. A cleared cell
+  /// takes the lower of its bin's Doppler +-(doppler_span + 1) cells.
+  std::uint32_t doppler_span = 1U;
   /// The leakage's cube value at Doppler 0 per unit complex chirp mean (re,
   /// im; |shape|^2 = remainder[b][0]) in the bins below kLeakageGuardBins: a
   /// frame whose chirp means were removed before the detector (LeakageScale)
@@ -144,18 +164,19 @@ inline constexpr float kMinLeakageRange_m = 0.01F;
 /// The prediction is the guard's table times the frame's own chirp-mean power
 /// (RangeStageResult::chirp_mean_power: the channels' DC offsets and near
 /// echoes add to it, so it is an upper bound of the leakage's share). Per cell
-/// of bins below kLeakageMapBins at Doppler 0 and +-1: under margin x the
-/// prediction (bins below kLeakageGuardBins; the prediction itself beyond,
-/// where it is small) the cell is the leakage and is cleared (it takes the
-/// lower of its bin's Doppler +-2 cells, where the leakage has no power: a
-/// noise level, not a hole in the training cells around it); else the
+/// of bins below kLeakageMapBins at Doppler 0 and +-1 .. +-doppler_span: under
+/// margin x the prediction (bins below kLeakageGuardBins; the prediction itself
+/// beyond, where it is small) the cell is the leakage and is cleared (it takes
+/// the lower of its bin's Doppler +-(doppler_span + 1) cells, past the Doppler
+/// window's main lobe: a noise level, not a hole in the training cells around
+/// it); else the
 /// prediction is subtracted (down to that level at most). So a near object stronger than the margin over
 /// the leakage stays (one nearer than the path: its own mean then dominates
 /// and its power grows faster with its range than the leakage's, 0.4 m: 7.7 dB
 /// over a 0.25 m path's), the leakage's remainder is no detection, and no
 /// cell near it is masked. Returns the number of cells cleared; `map` is the
 /// power map ([bin - first_bin][Doppler]).
-/// Bins whose cells at Doppler 0 and +-1 it leaves alone (bit b - first_bin:
+/// Bins whose guarded cells it leaves alone (bit b - first_bin:
 /// cancel_leakage() took their leakage out of the cube already).
 /// `power`: the leakage's scale, code^2 (the frame's chirp-mean power, or
 /// LeakageScale::power where the chirp means were removed).
@@ -225,7 +246,7 @@ struct LeakageCube {
   int frame_exponent = 0;
 };
 /// Takes the learnt leakage (LeakageEstimate) out of the cube's cells at
-/// Doppler 0 and +-1 of the bins below kLeakageGuardBins, in complex values,
+/// Doppler 0 and +-1 .. +-doppler_span of the bins below kLeakageGuardBins, in complex values,
 /// so that the power map, the interpolation and the monopulse see what else
 /// is there (a near object or mover keeps its own power, phase and bearing;
 /// the power guard's margin cleared a walker within 6 dB of the leakage).
