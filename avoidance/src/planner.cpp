@@ -168,6 +168,17 @@ float segment_distance_m(Vec2 p, Vec2 a, Vec2 b) noexcept {
   return norm(p - (a + t * ab));
 }
 
+// The turn between the body and the world frame at the vehicle's heading
+// (world = R(heading) body), its sine and cosine taken once (the gap guide's
+// and the wall follow's remembered world-frame places).
+struct HeadingTurn {
+  float sh = 0.0F;
+  float ch = 1.0F;
+  explicit HeadingTurn(float heading_rad) noexcept { repeatable::sincosf(heading_rad, sh, ch); }
+  [[nodiscard]] Vec2 to_world(Vec2 b) const noexcept { return Vec2{ch * b.x - sh * b.y, sh * b.x + ch * b.y}; }
+  [[nodiscard]] Vec2 to_body(Vec2 w) const noexcept { return Vec2{ch * w.x + sh * w.y, -sh * w.x + ch * w.y}; }
+};
+
 }  // namespace
 
 PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
@@ -855,12 +866,8 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
     gap_active_ = false;
     return desired;
   }
-  float sh = 0.0F;
-  float ch = 1.0F;
-  repeatable::sincosf(heading_rad_, sh, ch);
-  const auto to_world = [&](Vec2 b) { return Vec2{ch * b.x - sh * b.y, sh * b.x + ch * b.y}; };
-  const auto to_body = [&](Vec2 w) { return Vec2{ch * w.x + sh * w.y, -sh * w.x + ch * w.y}; };
-  if (gap_active_) gap_centre_w_ = gap_centre_w_ - dt_s_ * to_world(own_);
+  const HeadingTurn turn(heading_rad_);
+  if (gap_active_) gap_centre_w_ = gap_centre_w_ - dt_s_ * turn.to_world(own_);
   const float s = norm(desired);
   if (!(s > 0.05F) || obstacle_count_ == 0U) {
     gap_active_ = false;
@@ -869,7 +876,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
   const Vec2 g = (1.0F / s) * desired;
   float look_m = s * config_.horizon_s;
   look_m = look_m < kGuideMinLook_m ? kGuideMinLook_m : (look_m > kGuideCap_m ? kGuideCap_m : look_m);
-  const Vec2 followed = to_body(gap_centre_w_);
+  const Vec2 followed = turn.to_body(gap_centre_w_);
   // Guided while the points block the desired direction, and through an
   // opening already close (its line within kGapApproach_m): the desired
   // direction may clear halfway through it.
@@ -1019,7 +1026,7 @@ Vec2 Planner::gap_guide(Vec2 desired, bool& guided) noexcept {
     if (gap_active_ && !(norm(op.centre - followed) < kGapMatch_m)) ++counters_.gap_switches;
     gap_active_ = true;
     gap_side_ = cross(g, op.centre) > 0.0F ? 1 : -1;
-    gap_centre_w_ = to_world(op.centre);
+    gap_centre_w_ = turn.to_world(op.centre);
     ++counters_.gap_steps;
     guided = true;
     const Vec2 aim = two ? entry : exit;
@@ -1160,11 +1167,8 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
     follow_leg_ = 0;
     return desired;
   }
-  float sh = 0.0F;
-  float ch = 1.0F;
-  repeatable::sincosf(heading_rad_, sh, ch);
-  const auto to_world = [&](Vec2 b) { return Vec2{ch * b.x - sh * b.y, sh * b.x + ch * b.y}; };
-  if (follow_leg_ == 1U || follow_leg_ == 2U) follow_travel_m_ += dt_s_ * dot(to_world(own_), follow_dir_w_);
+  const HeadingTurn turn(heading_rad_);
+  if (follow_leg_ == 1U || follow_leg_ == 2U) follow_travel_m_ += dt_s_ * dot(turn.to_world(own_), follow_dir_w_);
   const auto idle = [&]() {
     if (follow_side_ != 0 && ++follow_idle_steps_ > config_.side_memory_steps) {
       follow_side_ = 0;
@@ -1274,7 +1278,7 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   }
   const float side_f = static_cast<float>(follow_side_);
   Vec2 t{-side_f * n.y, side_f * n.x};
-  const Vec2 t_w = to_world(t);
+  const Vec2 t_w = turn.to_world(t);
   if (!(dot(follow_dir_w_, follow_dir_w_) > 0.0F)) follow_dir_w_ = t_w;
   // A corner: the face's way on turned toward the side followed (a wall
   // across the way along it). Going round the wall's end turns it the other

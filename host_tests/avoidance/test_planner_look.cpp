@@ -98,7 +98,7 @@ tracking::WorldView view_of(const std::vector<Segment>& walls, LookFlight& f) {
     w.y_m = static_cast<float>(-sn * bx[k] + c * by[k]);
     w.pos_cov_m2[0][0] = w.pos_cov_m2[1][1] = 0.01F;
     w.radius_m = 0.05F;
-    w.id = static_cast<std::uint16_t>(0x8000U + k);
+    w.id = static_cast<std::uint16_t>(tracking::kWorldPointIdBase + k);
     w.kind = tracking::WorldObstacleKind::kPoint;
     w.is_static = true;
   }

@@ -381,6 +381,32 @@ TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {
   }
 }
 
+// A return at range r, bearing b and radial velocity vr (m, rad, m/s,
+// positive receding) with the detector's noise (2 cm, 2 degrees, 5 cm/s; in
+// that order from g), at `snr_db`.
+dsp::Detection noisy_return(double r, double b, double vr, std::mt19937& rng, std::normal_distribution<double>& g,
+                            float snr_db = 30.0F) {
+  return {static_cast<float>(r + 0.02 * g(rng)),
+          static_cast<float>(b + 0.035 * g(rng)),
+          static_cast<float>(vr + 0.05 * g(rng)),
+          snr_db,
+          0,
+          0,
+          false};
+}
+
+// One 50 ms frame of the vehicle flying +x at v m/s, no turn: the
+// detections through the tracker, then the world model.
+void fly_frame(double v, const dsp::DetectionList& d, Tracker& tracker, TrackList& tracks, WorldModel& world,
+               WorldView& view) {
+  const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
+  (void)tracker.process(d, ego, tracks);
+  WorldInput in;
+  in.ego = ego;
+  in.dt_s = 0.05F;
+  EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+}
+
 // A flight past a flat wall at an angle, detections as the radar gives them:
 // only the wall's specular point (the foot of the perpendicular from the
 // vehicle, while it lies on the wall and in the view), with the radial
@@ -434,19 +460,8 @@ WallPass fly_past(bool wall, unsigned seed, bool surface_test = true) {
     const double b = std::atan2(by, bx);
     dsp::DetectionList d{};
     d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
-    d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
-                          static_cast<float>(b + 0.035 * g(rng)),
-                          static_cast<float>(-v * std::cos(b) + 0.05 * g(rng)),
-                          30.0F,
-                          0,
-                          0,
-                          false};
-    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
-    (void)tracker.process(d, ego, tracks);
-    WorldInput in;
-    in.ego = ego;
-    in.dt_s = 0.05F;
-    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    d.items[d.count++] = noisy_return(r, b, -v * std::cos(b), rng, g);
+    fly_frame(v, d, tracker, tracks, world, view);
     if (f < 20) continue;  // confirmed, and a window of 0.3 m across the line of sight flown (0.42 s)
     for (std::uint8_t i = 0; i < view.count; ++i) {
       const WorldObstacle& o = view.items[i];
@@ -547,19 +562,8 @@ int walker_surface_frames(unsigned seed) {
     const double vr = (-v * bx - walk * by) / r;
     dsp::DetectionList d{};
     d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
-    d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
-                          static_cast<float>(b + 0.035 * g(rng)),
-                          static_cast<float>(vr + 0.05 * g(rng)),
-                          30.0F,
-                          0,
-                          0,
-                          false};
-    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
-    (void)tracker.process(d, ego, tracks);
-    WorldInput in;
-    in.ego = ego;
-    in.dt_s = 0.05F;
-    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    d.items[d.count++] = noisy_return(r, b, vr, rng, g);
+    fly_frame(v, d, tracker, tracks, world, view);
     for (std::size_t k = 0; k < kMaxWorldObjects; ++k) {
       const WorldModel::Object& o = world.object(k);
       surface += o.used && o.is_surface ? 1 : 0;
@@ -615,20 +619,9 @@ WallCover fly_along(double s_lo_m, double s_hi_m, float extend_m, unsigned seed)
       out.seen_hi_m = std::max(out.seen_hi_m, s);
       const double bx = ax + s * ex - qx, by = ay + s * ey;
       const double b = std::atan2(by, bx);
-      d.items[d.count++] = {static_cast<float>(std::hypot(bx, by) + 0.02 * g(rng)),
-                            static_cast<float>(b + 0.035 * g(rng)),
-                            static_cast<float>(-v * std::cos(b) + 0.05 * g(rng)),
-                            30.0F,
-                            0,
-                            0,
-                            false};
+      d.items[d.count++] = noisy_return(std::hypot(bx, by), b, -v * std::cos(b), rng, g);
     }
-    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
-    (void)tracker.process(d, ego, tracks);
-    WorldInput in;
-    in.ego = ego;
-    in.dt_s = 0.05F;
-    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    fly_frame(v, d, tracker, tracks, world, view);
   }
   const double qx = v * 0.05 * frames;
   double along[kWorldSectors];
@@ -970,13 +963,7 @@ EndPass fly_past_end(unsigned seed, bool walker, bool keep = true) {
       const double b = std::atan2(by, bx);
       if (std::fabs(b) > 1.134 || r < 0.3) return;
       const double vr = ((pvx - v) * bx + pvy * by) / r;
-      d.items[d.count++] = {static_cast<float>(r + 0.02 * g(rng)),
-                            static_cast<float>(b + 0.035 * g(rng)),
-                            static_cast<float>(vr + 0.05 * g(rng)),
-                            snr_db,
-                            0,
-                            0,
-                            false};
+      d.items[d.count++] = noisy_return(r, b, vr, rng, g, snr_db);
     };
     const double s = (qx - ax) * ex + (0.0 - ay) * ey;  // the foot's place along the wall
     if (s >= s_end && s <= s_far) {
@@ -988,12 +975,7 @@ EndPass fly_past_end(unsigned seed, bool walker, bool keep = true) {
     const double ws = 2.3 - walker_v * t;
     const double wx = ax + ws * ex + 0.3 * nx, wy = ay + ws * ey + 0.3 * ny;
     if (walker && u(rng) < 0.9) add(wx, wy, -walker_v * ex, -walker_v * ey, 20.0F);
-    const EgoMotion ego{static_cast<float>(v), 0.0F, 0.0F, true, 0.05F};
-    (void)tracker.process(d, ego, tracks);
-    WorldInput in;
-    in.ego = ego;
-    in.dt_s = 0.05F;
-    EXPECT_EQ(world.process(tracks, d, in, view), WorldModelStatus::kOk);
+    fly_frame(v, d, tracker, tracks, world, view);
     // The view in world coordinates (body = world shifted by the vehicle's x, no turn).
     double end_m = 1e9;
     for (std::uint8_t i = 0; i < view.count; ++i) {

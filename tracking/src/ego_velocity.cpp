@@ -15,6 +15,17 @@ void bump(std::uint32_t& counter) noexcept {
   if (counter != std::numeric_limits<std::uint32_t>::max()) ++counter;
 }
 
+// A return the estimate can use at all: finite, in front (|bearing| <= 90
+// degrees), within the configured range and radial speed; else counted in
+// `rejected` (estimate() and fuse() alike).
+bool measurable(const dsp::Detection& d, const EgoVelocityConfig& c, std::uint32_t& rejected) noexcept {
+  const bool ok = std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) && std::isfinite(d.radial_velocity_mps) &&
+                  d.range_m > 0.0F && d.range_m <= c.max_range_m && std::fabs(d.bearing_rad) <= kHalfPi &&
+                  std::fabs(d.radial_velocity_mps) <= c.max_radial_velocity_mps;
+  if (!ok) bump(rejected);
+  return ok;
+}
+
 struct Fit {
   float vx = 0.0F;
   float vy = 0.0F;
@@ -47,13 +58,7 @@ EgoVelocityStatus EgoVelocityEstimator::estimate(const dsp::DetectionList& detec
   const std::size_t count = detections.count <= kMaxDetections ? detections.count : kMaxDetections;
   for (std::size_t j = 0; j < count; ++j) {
     const dsp::Detection& d = detections.items[j];
-    const bool ok = std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) && std::isfinite(d.radial_velocity_mps) &&
-                    d.range_m > 0.0F && d.range_m <= config_.max_range_m && std::fabs(d.bearing_rad) <= kHalfPi &&
-                    std::fabs(d.radial_velocity_mps) <= config_.max_radial_velocity_mps;
-    if (!ok) {
-      bump(counters_.detections_rejected);
-      continue;
-    }
+    if (!measurable(d, config_, counters_.detections_rejected)) continue;
     // An extended reflector's ridge cell (dsp::row_scan) is no point: its cell
     // may hold several directions (a wall, the floor), so its bearing does not
     // go with its radial velocity. Nor does a hit whose cell holds several
@@ -216,13 +221,7 @@ EgoVelocityStatus EgoVelocityEstimator::fuse(const dsp::DetectionList& detection
   const std::size_t count = detections.count <= kMaxDetections ? detections.count : kMaxDetections;
   for (std::size_t j = 0; j < count; ++j) {
     const dsp::Detection& d = detections.items[j];
-    const bool ok = std::isfinite(d.range_m) && std::isfinite(d.bearing_rad) && std::isfinite(d.radial_velocity_mps) &&
-                    d.range_m > 0.0F && d.range_m <= config_.max_range_m && std::fabs(d.bearing_rad) <= kHalfPi &&
-                    std::fabs(d.radial_velocity_mps) <= config_.max_radial_velocity_mps;
-    if (!ok) {
-      bump(counters_.detections_rejected);
-      continue;
-    }
+    if (!measurable(d, config_, counters_.detections_rejected)) continue;
     // A ridge cell or a hit whose bearing fits no one direction: its bearing
     // does not go with its radial velocity. The near range: the leakage.
     if (d.extent || d.bearing_ambiguous || d.range_m < config_.min_range_m) continue;

@@ -539,9 +539,8 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   // the normal toward itself and carry the extent past the end.
   // A specular point is the foot of the perpendicular from the vehicle: its
   // place along the plane is the vehicle's.
-  if (o.is_surface && config_.surface_extend_m > 0.0F &&
-      (std::fabs(along_plane(o, wx, wy) - along_plane(o, px_, py_)) > kSurfaceFootTol_m ||
-       std::fabs(to_plane(o, wx, wy)) > kSurfacePlaneTol_m)) {
+  if (extended_surface(o) && (std::fabs(along_plane(o, wx, wy) - along_plane(o, px_, py_)) > kSurfaceFootTol_m ||
+                              std::fabs(to_plane(o, wx, wy)) > kSurfacePlaneTol_m)) {
     return;
   }
   float nx = o.normal_x + kPlaneGain * (ux - o.normal_x);
@@ -549,7 +548,7 @@ void WorldModel::update_surface(Object& o, float wx, float wy) noexcept {
   const float nn = std::sqrt(nx * nx + ny * ny);
   // Decided, with the extension: the normal stays the one the window measured
   // (each later point's line of sight would turn it a little toward itself).
-  if (nn > 1e-3F && !(o.is_surface && config_.surface_extend_m > 0.0F)) {
+  if (nn > 1e-3F && !extended_surface(o)) {
     o.normal_x = nx / nn;
     o.normal_y = ny / nn;
   }
@@ -595,7 +594,7 @@ WorldModel::Foot WorldModel::foot_on(const Object& o) const noexcept {
 }
 
 bool WorldModel::return_expected(const Object& o, float wx, float wy) const noexcept {
-  if (!o.is_surface || config_.surface_extend_m <= 0.0F) return in_view(wx, wy);
+  if (!extended_surface(o)) return in_view(wx, wy);
   if (!o.plane_known) return false;
   const Foot f = foot_on(o);
   if (!(f.d_m > 0.0F) || f.along_m < o.extent_lo_m || f.along_m > o.extent_hi_m) return false;

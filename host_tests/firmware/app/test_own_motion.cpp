@@ -24,6 +24,16 @@ struct OwnMotionRig {
     return motion.update(d, accepted, fc, previous, t_us);
   }
   OwnMotionFrame at(std::uint64_t t_us) { return at(t_us, none); }
+  // Our stream on and the last command (previous) valid: the command model's input.
+  void stream_on() {
+    fc.stream = msp::StreamState::kStreaming;
+    previous.valid = true;
+  }
+  void stream_on(float vx_cmd_mps, float vy_cmd_mps = 0.0F) {
+    stream_on();
+    previous.vx_cmd_mps = vx_cmd_mps;
+    previous.vy_cmd_mps = vy_cmd_mps;
+  }
 };
 
 // Static objects seen from a vehicle moving at (vx, vy): v_r = -(vx cos b + vy sin b).
@@ -101,9 +111,7 @@ TEST(OwnMotion, FollowsTheCommandsThroughTheFcsVelocityLagWhileStreaming) {
 
 TEST(OwnMotion, NonFiniteVelocityIsZeroForThePlannerAndTheShaper) {
   OwnMotionRig r;
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
-  r.previous.vx_cmd_mps = NAN;
+  r.stream_on(NAN);
   (void)r.at(1'000'000);
   EXPECT_TRUE(std::isnan(r.motion.velocity_mps().x));
   EXPECT_EQ(r.motion.finite_velocity_mps().x, 0.0F);
@@ -134,10 +142,7 @@ TEST(OwnMotion, YawRateFromTheHeadingWhileItIsFresh) {
 // (MSP yaw decreasing) at 40 deg/s for 1.5 s, then holds; the heading is reported every frame.
 TEST(OwnMotion, TheCommandModelTurnsWithTheNoseAsTheFcsVelocityLagDoes) {
   OwnMotionRig r;
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
-  r.previous.vx_cmd_mps = 0.8F;
-  r.previous.vy_cmd_mps = 0.3F;
+  r.stream_on(0.8F, 0.3F);
   const double tau = static_cast<double>(r.config.app.fc_velocity_lag_s);
   const double rate = 40.0 * 3.14159265358979323846 / 180.0;  // rad/s, counter-clockwise
   const auto psi_at = [&](double t) { return rate * (t < 1.5 ? t : 1.5); };
@@ -245,8 +250,7 @@ TEST(OwnMotion, ReportsTheUncertaintyOfEachSource) {
   // The command model's.
   r.config.app.own_velocity_pilot = false;  // (on by default)
   r.fc = msp::Telemetry{};
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
+  r.stream_on();
   m = r.at(1'250'000);
   EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
   EXPECT_FLOAT_EQ(m.velocity_sigma_mps, kCommandedVelocitySigma_mps);  // own_velocity_pilot off
@@ -259,8 +263,7 @@ TEST(OwnMotion, WithThePilotsSticksTheModelsSigmaCarriesWhatTheLagStartedFrom) {
   const float gps = r.at(1'000'000).velocity_sigma_mps;
   // The GPS stops; our commands: the model's own sigma and the GPS's it started from, 50 ms of a 0.4 s lag later.
   r.fc = msp::Telemetry{};
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
+  r.stream_on();
   const OwnMotionFrame m = r.at(1'050'000);
   EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
   const float kept = 1.0F - 0.05F / 0.4F;
@@ -278,9 +281,7 @@ TEST(OwnMotion, WithThePilotsSticksTheModelsSigmaCarriesWhatTheLagStartedFrom) {
 
 TEST(OwnMotion, StaleFcVelocityFallsBackToTheRadarThenTheCommands) {
   OwnMotionRig r;
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
-  r.previous.vx_cmd_mps = 0.5F;
+  r.stream_on(0.5F);
   fc_reports(r.fc, 1'000'000, 1.0F, 0.0F, 0.0F);
   EXPECT_EQ(r.at(1'000'000).velocity_source, VelocitySource::kFc);
   EXPECT_FLOAT_EQ(r.motion.velocity_mps().x, 1.0F);
@@ -373,9 +374,7 @@ TEST(OwnMotion, BeforeOurStreamTheVelocityFollowsThePilotsSticksThroughTheFcsLag
   EXPECT_EQ(r.motion.frames_from_pilot(), 9U);
   // Our stream starts: the commands take over from the lag state, not from 0.
   const float v0 = r.motion.velocity_mps().x;
-  r.fc.stream = msp::StreamState::kStreaming;
-  r.previous.valid = true;
-  r.previous.vx_cmd_mps = 1.0F;
+  r.stream_on(1.0F);
   m = r.at(1'450'000);
   EXPECT_EQ(m.velocity_source, VelocitySource::kCommand);
   EXPECT_NEAR(m.ego.vx_mps, v0 + (1.0F - v0) * 0.125F, 1e-5F);

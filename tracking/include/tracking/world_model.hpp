@@ -302,6 +302,11 @@ class WorldModel {
     float y_m = 0.0F;
   };
   [[nodiscard]] Foot foot_on(const Object& o) const noexcept;
+  /// Decided a surface, and surfaces extended (surface_extend_m > 0): only its specular points move
+  /// it, its normal stays the window's, and its return is expected only where the vehicle's foot is.
+  [[nodiscard]] bool extended_surface(const Object& o) const noexcept {
+    return o.is_surface && config_.surface_extend_m > 0.0F;
+  }
   /// An object's return is expected this frame, the object at world (wx_m, wy_m): a surface's
   /// (with surface_extend_m) while the vehicle's foot is on its extent and in view (seen
   /// obliquely, past its end, a wall gives none), any other object's while it is in view.
