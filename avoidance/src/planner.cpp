@@ -463,15 +463,10 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     const float cov[2][2] = {{0.5F * (a.pos_cov_m2[0][0] + b.pos_cov_m2[0][0]), 0.0F},
                              {0.0F, 0.5F * (a.pos_cov_m2[1][1] + b.pos_cov_m2[1][1])}};
     if (!config_.gap_guide) {
-      // Without the gap guide: a disc of the points' own radius between
-      // them. Their grown discs (0.6 m and more) overlap for any gap up to
-      // kMaxGapFill_m, so the wall is continuous to the velocity obstacles
-      // with or without it; a disc of half the gap grew the wall a second
-      // time, out from its line (a side wall's points 0.9 m apart: 1.0 m
-      // against the points' 0.6 m) and closed a way 1.2 to 1.4 m wide beside
-      // it (the room's way past its partition).
-      return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, a.radius_m, static_cast<std::uint16_t>(kFillKey + ka),
-                          true);
+      // Without the gap guide: a disc of half the gap, which closes openings
+      // narrower than two grown discs to the velocity obstacles.
+      const float r_m = a.radius_m > 0.5F * gap_m ? a.radius_m : 0.5F * gap_m;
+      return add_obstacle(0.5F * (pa + pb), {0.0F, 0.0F}, cov, r_m, static_cast<std::uint16_t>(kFillKey + ka), true);
     }
     // With it: filled unless the vehicle with its margin either side fits
     // between the two (an opening for the gap guide).

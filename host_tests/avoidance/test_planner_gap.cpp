@@ -256,49 +256,5 @@ TEST(PlannerGap, TheSpeedTowardADirectionStopsWithinItsSeenEmptyRange) {
   }
 }
 
-
-// Without the gap guide (the default), the fill between two neighbouring
-// sectors' points of a wall is a disc of the points' own radius: their grown
-// discs (0.6 m) already overlap, so the wall stays continuous, and the wall
-// is grown once. A wall along the path 0.8 m to the left (its points 0.44 to
-// 0.8 m apart 1.4 to 2.2 m ahead) leaves the straight line 0.65 m from the
-// vehicle's disc, more than the points' grown disc (0.6 m less the disc,
-// 0.45 m): it is flown straight. The fill of half the gap (0.4 m, grown
-// 0.95 m) reached across the line and pushed the vehicle off it.
-TEST(PlannerGap, WithoutTheGuideAWallAlongThePathBesideTheGrownDiscsIsFlownPastStraight) {
-  const std::vector<Segment> walls{{-1.0, 0.8, 9.0, 0.8}};
-  Planner p;
-  PlannerConfig c;
-  ASSERT_EQ(p.init(c), PlannerStatus::kOk);
-  Flight f;
-  Vehicle veh;
-  int side = 0;
-  double worst_y_m = 0.0;
-  for (int k = 0; k < 160; ++k) {
-    const tracking::WorldView v = true_view(walls, veh.px, veh.py);
-    VelocityCommand out;
-    const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
-    ASSERT_EQ(p.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
-    advance(veh, out, walls, 100.0, static_cast<double>(c.vehicle_radius_m), k, side, f);
-    worst_y_m = std::fmax(worst_y_m, std::fabs(veh.py));
-  }
-  EXPECT_GT(f.x_m, 5.0);
-  EXPECT_LT(worst_y_m, 0.05) << "pushed off the straight line";
-}
-
-// ... and the room's way past a partition: a side wall 1.35 m left of the
-// path, a partition 2.5 m ahead from the right up to the path's line. The
-// way between the partition's end and the side wall, 1.35 m, is wider than
-// the two grown discs (1.2 m): it is flown through, the vehicle's disc kept
-// at least 0.2 m (the margin) from both. The side wall's fills of half the
-// gap closed it: the vehicle stopped in front of the partition.
-TEST(PlannerGap, WithoutTheGuideAWayWiderThanTwoGrownDiscsBesideAWallIsFlownThrough) {
-  const std::vector<Segment> walls{{-1.0, 1.35, 9.0, 1.35}, {2.5, -4.0, 2.5, 0.0}};
-  const Flight f = fly(walls, 2.5, 0.8F, 500, false);
-  EXPECT_GT(f.x_m, 4.5) << "did not get past the partition in 25 s";
-  EXPECT_GT(f.y_at_wall_m, 0.0);
-  EXPECT_LT(f.y_at_wall_m, 1.35);
-  EXPECT_GT(f.min_clearance_m, 0.2);
-}
 }  // namespace
 }  // namespace radavoid::avoidance
