@@ -1110,7 +1110,6 @@ TEST(WorldModel, AStaticObjectIsForgottenOnItsAnchorsSigmaNotItsCoastingTracks) 
   }
 }
 
-
 // A doorway's jamb approached sideways, as the closed loop's oracle shows it:
 // a wall across the path 2.5 m ahead, from y = -4 to its end at y = 0.6 (the
 // gap beyond it), returns every 0.2 m along its visible part within 5 m, the
@@ -1118,13 +1117,15 @@ TEST(WorldModel, AStaticObjectIsForgottenOnItsAnchorsSigmaNotItsCoastingTracks) 
 // forward and 0.4 m/s left, toward the end's line. The occupancy's point
 // nearest the end stays within 0.3 m of it in every frame the end is in view
 // (the planner's grown disc of a point, 0.6 m, then keeps the vehicle's disc,
-// 0.15 m, 0.15 m off the jamb): the points' pull toward the returns of
-// neighbouring sectors walked the wall's end point along the wall, away from
-// the end (0.45 m here; 0.65 m in doorway trial 2 of seed 1, which the oracle
-// flew into the jamb).
-TEST(WorldModel, AWallsEndSeenWhileFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
+// 0.15 m, 0.15 m off the jamb) with world.occupancy_own_sector_pull on: the
+// points' pull toward the returns of neighbouring sectors (the default) walks
+// the wall's end point along the wall, away from the end (0.45 m here; 0.65 m
+// in the oracle's doorway trial 2 of seed 1, flown into the jamb).
+TEST(WorldModel, WithTheOwnSectorPullAWallsEndSeenFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
   WorldModel w;
-  ASSERT_EQ(w.init({}), WorldModelStatus::kOk);
+  WorldModelConfig wc;
+  wc.occupancy_own_sector_pull = true;
+  ASSERT_EQ(w.init(wc), WorldModelStatus::kOk);
   WorldView v{};
   const TrackList none{};
   constexpr double kWallX = 2.5;
@@ -1160,8 +1161,8 @@ TEST(WorldModel, AWallsEndSeenWhileFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
     for (int i = 0; i < n && d.count < kMaxDetections; ++i) {
       // A static reflector's radial velocity: minus the own velocity along the line of sight.
       const double vr = -(kVx * std::cos(rets[i].b) + kVy * std::sin(rets[i].b));
-      d.items[d.count++] = {static_cast<float>(rets[i].r), static_cast<float>(rets[i].b), static_cast<float>(vr),
-                            30.0F, 0, 0};
+      d.items[d.count++] = {
+          static_cast<float>(rets[i].r), static_cast<float>(rets[i].b), static_cast<float>(vr), 30.0F, 0, 0};
     }
     WorldInput in;
     in.ego.valid = true;
@@ -1174,7 +1175,8 @@ TEST(WorldModel, AWallsEndSeenWhileFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
     double best_m = 1e9;
     for (std::uint8_t i = 0; i < v.count; ++i) {
       if (v.items[i].kind != WorldObstacleKind::kPoint) continue;
-      best_m = std::min(best_m, std::hypot(static_cast<double>(v.items[i].x_m) + px - kWallX, static_cast<double>(v.items[i].y_m) + py - kEndY));
+      best_m = std::min(best_m, std::hypot(static_cast<double>(v.items[i].x_m) + px - kWallX,
+                                           static_cast<double>(v.items[i].y_m) + py - kEndY));
     }
     worst_m = std::max(worst_m, best_m);
     ++frames_checked;

@@ -878,8 +878,9 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   }
   if (same != nullptr) {
     // A surface's point stays on its sector's centre ray (pulled toward a
-    // return in the next sector, it would leave its own and merge there).
-    if ((!same->surface || surface) && same == &s) {
+    // return in the next sector, it would leave its own and merge there);
+    // with occupancy_own_sector_pull only the own sector's returns move a point.
+    if ((!same->surface || surface) && (same == &s || !config_.occupancy_own_sector_pull)) {
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);
     }

@@ -95,6 +95,13 @@ struct WorldModelConfig {
   /// outlive it as ordinary static points (its ends among them). Off: the surface's points go
   /// with it, its track decides it as before.
   bool surface_keep = false;
+  /// [world.occupancy_own_sector_pull] a return moves only its own sector's point (30 % toward
+  /// it); a neighbouring sector's point within the merge distance is refreshed, not moved. Off:
+  /// moved too, which walks a wall's end point along the wall away from the end (returns on one
+  /// side of it only: 0.45 to 0.65 m when flying sideways toward a doorway's jamb) but pulls the
+  /// points back onto the returns where the own velocity drifts (the radar's `room` worse with it
+  /// on: 28 % / 22 collisions against 32 % / 18 at seed 1, 25 / 32 against 38 / 21 at seed 7).
+  bool occupancy_own_sector_pull = false;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for

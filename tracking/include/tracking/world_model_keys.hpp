@@ -56,6 +56,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                    "a surface stays static (its track on its plane is the surface's) and its points, its ends "
                    "among them, outlive it as static points; the specular-point test then accepts a track following up "
                    "to 2x the vehicle (not 1.5x: a crossing walker can pass for a surface)"),
+    keys::bool_key("world.occupancy_own_sector_pull", &WorldModelConfig::occupancy_own_sector_pull,
+                   "a return moves only its own sector's occupancy point (a neighbouring sector's is refreshed, "
+                   "not moved)"),
     keys::bool_key("world.static_forget_anchor", &WorldModelConfig::static_forget_anchor,
                    "a static object is forgotten on its anchor's position sigma (as reported), not its last "
                    "track's"),
