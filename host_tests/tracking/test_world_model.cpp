@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "scenario.hpp"
 #include "tracking/tracker.hpp"
@@ -326,6 +328,96 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
   EXPECT_TRUE(v.directions_known);
   EXPECT_LT(v.observed_age_s[0], 0.1F);                  // straight ahead (world x)
   EXPECT_GT(v.observed_age_s[kWorldSectors / 2], 1.0F);  // behind: never seen
+}
+
+// A hovering vehicle turns left by 60 degrees in 1 s (the world model's
+// heading dead-reckoned from the yaw rate); then holds. `wall`: a wall whose
+// foot lies 0.8 m from the vehicle at world bearing 100 degrees (out of the
+// 65 degree half view before the turn, in it after): two returns a frame at
+// random points within 0.35 m of the foot (ranges 0.80 to 0.87 m, all nearer
+// than world.occupancy_min_new_range_m), each while in the detector's view.
+// `false_bearing_deg` (when finite): besides, one static return at 0.9 m at
+// that world bearing every frame (a near false return). Returns the points of
+// the view after `frames` frames as world positions.
+std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, int frames, bool wall,
+                                                   double false_bearing_deg, bool turn = true) {
+  WorldModel w;
+  EXPECT_EQ(w.init(cfg), WorldModelStatus::kOk);
+  std::mt19937 rng(3U);
+  std::uniform_real_distribution<double> u(-0.35, 0.35);
+  const double foot = 100.0 * kPiD / 180.0;
+  const double nx = std::cos(foot);
+  const double ny = std::sin(foot);
+  WorldView v{};
+  double psi = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    const double rate = turn && f < 20 ? kPiD / 3.0 : 0.0;  // 60 deg in 20 frames of 0.05 s
+    psi += rate * 0.05;
+    dsp::DetectionList d{};
+    const auto add = [&](double wx, double wy) {
+      const double r = std::hypot(wx, wy);
+      double b = std::atan2(wy, wx) - psi;
+      b = std::atan2(std::sin(b), std::cos(b));
+      if (std::fabs(b) > 1.13) return;
+      d.items[d.count++] = {static_cast<float>(r), static_cast<float>(b), 0.0F, 20.0F, 1, 0};
+    };
+    for (int k = 0; wall && k < 2; ++k) {
+      const double t = u(rng);
+      add(0.8 * nx - t * ny, 0.8 * ny + t * nx);
+    }
+    if (std::isfinite(false_bearing_deg)) {
+      const double fb = false_bearing_deg * kPiD / 180.0;
+      add(0.9 * std::cos(fb), 0.9 * std::sin(fb));
+    }
+    WorldInput in;
+    in.ego = {0.0F, 0.0F, static_cast<float>(rate), true, 0.05F};
+    in.dt_s = 0.05F;
+    EXPECT_EQ(w.process(TrackList{}, d, in, v), WorldModelStatus::kOk);
+  }
+  EXPECT_NEAR(static_cast<double>(w.heading_rad()), psi, 1e-3);
+  std::vector<std::pair<double, double>> points;
+  for (std::uint8_t i = 0; i < v.count; ++i) {
+    if (v.items[i].kind != WorldObstacleKind::kPoint) continue;
+    const double bx = v.items[i].x_m;
+    const double by = v.items[i].y_m;
+    points.emplace_back(std::cos(psi) * bx - std::sin(psi) * by, std::sin(psi) * bx + std::cos(psi) * by);
+  }
+  return points;
+}
+
+TEST(WorldModel, AWallTurnedTowardCloseByIsAnObstacleWithinAFewFramesOfTheTurn) {
+  // The turn ends at frame 20; 4 frames later the wall at 0.8 m is in the
+  // occupancy: points on its line (within 0.1 m; the returns are exact) near
+  // its foot. Never in view from farther, it could not be seen first from
+  // 1.4 m (the rule against near clutter refused every return of it).
+  const auto points = turn_toward({}, 24, true, std::nan(""));
+  const double foot = 100.0 * kPiD / 180.0;
+  int on_wall = 0;
+  for (const auto& [x, y] : points) {
+    const double along_normal = x * std::cos(foot) + y * std::sin(foot);
+    if (std::fabs(along_normal - 0.8) < 0.1 && std::hypot(x, y) < 1.0) ++on_wall;
+  }
+  EXPECT_GE(on_wall, 2) << points.size() << " points";
+  // With the key at the old rule (world.occupancy_new_view_min_range_m at or
+  // above world.occupancy_min_new_range_m): nothing.
+  WorldModelConfig off;
+  off.occupancy_new_view_min_range_m = off.occupancy_min_new_range_m;
+  EXPECT_TRUE(turn_toward(off, 24, true, std::nan("")).empty());
+}
+
+TEST(WorldModel, ANearFalseReturnInASectorInViewThroughoutStartsNoPoint) {
+  // A static return at 0.9 m, world bearing 30 deg: in view before, during and
+  // after the turn (body bearing 30 to -30 deg), 60 frames; or hovering with
+  // no turn at bearing 10 deg. Never seen from farther than the near rule's
+  // 1.4 m though in view: clutter (the floor, the leakage), no point. The
+  // wall turned toward still becomes one in the first case.
+  const auto turned = turn_toward({}, 60, true, 30.0);
+  for (const auto& [x, y] : turned) {
+    EXPECT_GT(std::hypot(x - 0.9 * std::cos(kPiD / 6.0), y - 0.9 * std::sin(kPiD / 6.0)), 0.35)
+        << "a point at the false return";
+  }
+  EXPECT_FALSE(turned.empty()) << "the wall";
+  EXPECT_TRUE(turn_toward({}, 60, false, 10.0, false).empty());
 }
 
 TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {

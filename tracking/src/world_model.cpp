@@ -30,6 +30,8 @@ constexpr float kMinObjectVar_m2 = 1e-4F;
 constexpr float kUnknownVelVar_m2ps2 = 4.0F;
 /// A near return this close to a neighbouring sector's confirmed point continues it.
 constexpr float kContinuation_m = 0.6F;
+/// A sector in view since the start came into view from this far away (world frame, m).
+constexpr float kFarAway_m = 1e6F;
 /// Margins inside the view for "it should be seen there".
 constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
@@ -161,6 +163,8 @@ void WorldModel::reset() noexcept {
   for (auto& f : free_m_) f = 0.0F;
   for (auto& t : free_s_) t = -1e9F;
   for (auto& b : blind_m_) b = 0.0F;
+  for (auto& e : entry_x_m_) e = kFarAway_m;
+  for (auto& e : entry_y_m_) e = kFarAway_m;
   step_wx_m_ = step_wy_m_ = 0.0F;
 }
 
@@ -756,17 +760,21 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       s = {};
     }
   }
-  // The view was observed this frame.
-  if (in.frame_accepted) {
-    directions_known_ = true;
-    for (std::size_t k = 0; k < kWorldSectors; ++k) {
-      const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-      float rel = a - psi_;
-      if (rel > kPi) rel -= kTwoPi;
-      if (rel < -kPi) rel += kTwoPi;
-      if (std::fabs(rel) < config_.fov_half_angle_rad) observed_s_[k] = t_s_;
+  // The view was observed this frame. A sector out of it (or every sector, the frame refused)
+  // comes into view from here.
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
+    float rel = a - psi_;
+    if (rel > kPi) rel -= kTwoPi;
+    if (rel < -kPi) rel += kTwoPi;
+    if (in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad) {
+      observed_s_[k] = t_s_;
+    } else {
+      entry_x_m_[k] = px_;
+      entry_y_m_[k] = py_;
     }
   }
+  if (in.frame_accepted) directions_known_ = true;
   // New returns that fit a static reflector.
   const std::uint8_t n =
       detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
@@ -909,10 +917,16 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // close; nearer, a point is only refreshed (what is close was seen first
   // from farther).
   // Nearer, a return continuing a confirmed point of a neighbouring sector
-  // (a wall approached) starts one too.
+  // (a wall approached) starts one too; and so does one from at least
+  // occupancy_new_view_min_range_m in a sector that came into view where the
+  // return was already that near (after a turn: a wall turned toward close by
+  // was never in view from farther).
   if (range_m < config_.occupancy_min_new_range_m && !surface) {
     const std::size_t k = sector_of(wx, wy);
-    bool continues = false;
+    const float ex = wx - entry_x_m_[k];
+    const float ey = wy - entry_y_m_[k];
+    bool continues = range_m >= config_.occupancy_new_view_min_range_m &&
+                     ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m;
     for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
       const Sector& n2 = sectors_[j];
       const float dx = wx - n2.x_m;

@@ -65,6 +65,11 @@ struct WorldModelConfig {
   float occupancy_max_range_m = 5.0F;      ///< [world.occupancy_max_range_m] farther returns are left to the tracks
   /// [world.occupancy_min_new_range_m] nearer returns only refresh points (the floor comes back from about the height)
   float occupancy_min_new_range_m = 1.4F;
+  /// [world.occupancy_new_view_min_range_m] a return nearer than occupancy_min_new_range_m starts
+  /// a point from this range in a sector that came into view (a turn, refused frames) where this
+  /// return was already nearer than occupancy_min_new_range_m: never in view from farther, it was
+  /// not seen first from farther. At or above occupancy_min_new_range_m: off.
+  float occupancy_new_view_min_range_m = 0.3F;
   float occupancy_max_age_s = 10.0F;    ///< [world.occupancy_max_age_s] a sector's point unseen this long is dropped
   float occupancy_in_view_s = 1.0F;     ///< in view and not hit again this long: dropped
   float occupancy_merge_m = 0.35F;      ///< a return this close to a sector's point refreshes it
@@ -344,6 +349,10 @@ class WorldModel {
   float step_wy_m_ = 0.0F;
   float blind_m_[kWorldSectors]{};    ///< WorldView::blind_m
   float sector_ux_[kWorldSectors]{};  ///< each sector's centre direction, world frame (init)
+  /// Where the vehicle was (world frame) when each sector was last out of the view or the frame
+  /// refused: it has been in view since from there (far away: in view since the start).
+  float entry_x_m_[kWorldSectors]{};
+  float entry_y_m_[kWorldSectors]{};
   float sector_uy_[kWorldSectors]{};
 };
 

@@ -35,6 +35,10 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "farthest return put into the occupancy, m"),
     keys::float_key("world.occupancy_min_new_range_m", &WorldModelConfig::occupancy_min_new_range_m, 0.0F, false, 50.0F,
                     false, "nearest return that starts an occupancy point, m"),
+    keys::float_key("world.occupancy_new_view_min_range_m", &WorldModelConfig::occupancy_new_view_min_range_m, 0.0F,
+                    false, 50.0F, false,
+                    "nearest return that starts an occupancy point in a sector that came into view (a turn) where "
+                    "the return was already nearer than world.occupancy_min_new_range_m, m; at or above that: off"),
     keys::float_key("world.occupancy_max_age_s", &WorldModelConfig::occupancy_max_age_s, 0.0F, true, 60.0F, false,
                     "an occupancy point unseen this long is dropped, s"),
     keys::integer_key("world.occupancy_min_hits", &WorldModelConfig::occupancy_min_hits, 1, 255,
