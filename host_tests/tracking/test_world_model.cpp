@@ -337,10 +337,12 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
 // random points within 0.35 m of the foot (ranges 0.80 to 0.87 m, all nearer
 // than world.occupancy_min_new_range_m), each while in the detector's view.
 // `false_bearing_deg` (when finite): besides, one static return at 0.9 m at
-// that world bearing every frame (a near false return). Returns the points of
-// the view after `frames` frames as world positions.
+// that world bearing every frame (a near false return); with `ghost`, at 0.8 m
+// and only after the turn. Returns the points of the view after `frames`
+// frames as world positions.
 std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, int frames, bool wall,
-                                                   double false_bearing_deg, bool turn = true) {
+                                                   double false_bearing_deg, bool turn = true,
+                                                   bool ghost = false) {
   WorldModel w;
   EXPECT_EQ(w.init(cfg), WorldModelStatus::kOk);
   std::mt19937 rng(3U);
@@ -365,9 +367,10 @@ std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, 
       const double t = u(rng);
       add(0.8 * nx - t * ny, 0.8 * ny + t * nx);
     }
-    if (std::isfinite(false_bearing_deg)) {
+    if (std::isfinite(false_bearing_deg) && (!ghost || f >= 20)) {
       const double fb = false_bearing_deg * kPiD / 180.0;
-      add(0.9 * std::cos(fb), 0.9 * std::sin(fb));
+      const double fr = ghost ? 0.8 : 0.9;
+      add(fr * std::cos(fb), fr * std::sin(fb));
     }
     WorldInput in;
     in.ego = {0.0F, 0.0F, static_cast<float>(rate), true, 0.05F};
@@ -418,6 +421,14 @@ TEST(WorldModel, ANearFalseReturnInASectorInViewThroughoutStartsNoPoint) {
   }
   EXPECT_FALSE(turned.empty()) << "the wall";
   EXPECT_TRUE(turn_toward({}, 60, false, 10.0, false).empty());
+  // A wall's return at the view's edge whose phase wrapped (a wall at 0.8 m,
+  // 65 deg right, reported 62 deg left: world bearing 122 deg after the turn,
+  // in the sectors the turn brought into view): no point, though new in view.
+  const auto ghosted = turn_toward({}, 60, false, 122.0, true, true);
+  EXPECT_TRUE(ghosted.empty()) << ghosted.size() << " points";
+  WorldModelConfig edge;
+  edge.occupancy_new_view_max_bearing_rad = 1.5F;
+  EXPECT_FALSE(turn_toward(edge, 60, false, 122.0, true, true).empty()) << "the test's ghost is in view";
 }
 
 TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {

@@ -925,8 +925,12 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
     const std::size_t k = sector_of(wx, wy);
     const float ex = wx - entry_x_m_[k];
     const float ey = wy - entry_y_m_[k];
+    float bx = 0.0F;
+    float by = 0.0F;
+    to_body(wx, wy, bx, by);
     bool continues = range_m >= config_.occupancy_new_view_min_range_m &&
-                     ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m;
+                     ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m &&
+                     std::fabs(repeatable::atan2f(by, bx)) <= config_.occupancy_new_view_max_bearing_rad;
     for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
       const Sector& n2 = sectors_[j];
       const float dx = wx - n2.x_m;
