@@ -337,12 +337,14 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
 // random points within 0.35 m of the foot (ranges 0.80 to 0.87 m, all nearer
 // than world.occupancy_min_new_range_m), each while in the detector's view.
 // `false_bearing_deg` (when finite): besides, one static return at 0.9 m at
-// that world bearing every frame (a near false return); with `ghost`, at 0.8 m
-// and only after the turn. Returns the points of the view after `frames`
+// that world bearing every frame (a near false return); with `ghost`, at 1.3 m
+// and only after the turn, and (`with_origin`) a reflector at 1.45 m, world
+// bearing -3 deg, every frame (in view throughout, 63 deg right after the
+// turn: the ghost's origin). Returns the points of the view after `frames`
 // frames as world positions.
 std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, int frames, bool wall,
                                                    double false_bearing_deg, bool turn = true,
-                                                   bool ghost = false) {
+                                                   bool ghost = false, bool with_origin = true) {
   WorldModel w;
   EXPECT_EQ(w.init(cfg), WorldModelStatus::kOk);
   std::mt19937 rng(3U);
@@ -369,9 +371,10 @@ std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, 
     }
     if (std::isfinite(false_bearing_deg) && (!ghost || f >= 20)) {
       const double fb = false_bearing_deg * kPiD / 180.0;
-      const double fr = ghost ? 0.8 : 0.9;
+      const double fr = ghost ? 1.3 : 0.9;
       add(fr * std::cos(fb), fr * std::sin(fb));
     }
+    if (ghost && with_origin) add(1.45 * std::cos(-3.0 * kPiD / 180.0), 1.45 * std::sin(-3.0 * kPiD / 180.0));
     WorldInput in;
     in.ego = {0.0F, 0.0F, static_cast<float>(rate), true, 0.05F};
     in.dt_s = 0.05F;
@@ -421,14 +424,25 @@ TEST(WorldModel, ANearFalseReturnInASectorInViewThroughoutStartsNoPoint) {
   }
   EXPECT_FALSE(turned.empty()) << "the wall";
   EXPECT_TRUE(turn_toward({}, 60, false, 10.0, false).empty());
-  // A wall's return at the view's edge whose phase wrapped (a wall at 0.8 m,
-  // 65 deg right, reported 62 deg left: world bearing 122 deg after the turn,
-  // in the sectors the turn brought into view): no point, though new in view.
+  // A return at the view's edge that may be the wrapped phase of a reflector
+  // at the other edge (the point at 1.45 m, 63 deg right after the turn;
+  // reported 62 deg left at 1.3 m: world bearing 122 deg, in the sectors the
+  // turn brought into view): no point there, though new in view. Without that
+  // reflector, or with the new-view bearing at 86 deg, the same return starts one.
+  const auto near_ghost = [](const std::vector<std::pair<double, double>>& pts) {
+    int n = 0;
+    for (const auto& [x, y] : pts) {
+      if (std::hypot(x - 1.3 * std::cos(122.0 * kPiD / 180.0), y - 1.3 * std::sin(122.0 * kPiD / 180.0)) < 0.35) ++n;
+    }
+    return n;
+  };
   const auto ghosted = turn_toward({}, 60, false, 122.0, true, true);
-  EXPECT_TRUE(ghosted.empty()) << ghosted.size() << " points";
+  EXPECT_EQ(near_ghost(ghosted), 0);
+  EXPECT_EQ(ghosted.size(), 1U) << "the ghost's origin";
+  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 122.0, true, true, false)), 1);
   WorldModelConfig edge;
   edge.occupancy_new_view_max_bearing_rad = 1.5F;
-  EXPECT_FALSE(turn_toward(edge, 60, false, 122.0, true, true).empty()) << "the test's ghost is in view";
+  EXPECT_EQ(near_ghost(turn_toward(edge, 60, false, 122.0, true, true)), 1);
 }
 
 TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {

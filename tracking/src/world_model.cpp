@@ -32,6 +32,8 @@ constexpr float kUnknownVelVar_m2ps2 = 4.0F;
 constexpr float kContinuation_m = 0.6F;
 /// A sector in view since the start came into view from this far away (world frame, m).
 constexpr float kFarAway_m = 1e6F;
+/// A return beyond the new-view bearing this near in range to a point past the other edge may be its wrapped phase.
+constexpr float kWrapRange_m = 0.3F;
 /// Margins inside the view for "it should be seen there".
 constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
@@ -925,12 +927,9 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
     const std::size_t k = sector_of(wx, wy);
     const float ex = wx - entry_x_m_[k];
     const float ey = wy - entry_y_m_[k];
-    float bx = 0.0F;
-    float by = 0.0F;
-    to_body(wx, wy, bx, by);
     bool continues = range_m >= config_.occupancy_new_view_min_range_m &&
                      ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m &&
-                     std::fabs(repeatable::atan2f(by, bx)) <= config_.occupancy_new_view_max_bearing_rad;
+                     !wrap_ghost(wx, wy, range_m);
     for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
       const Sector& n2 = sectors_[j];
       const float dx = wx - n2.x_m;
@@ -962,6 +961,29 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
   s.surface_id = s.surface ? surface_id : std::uint16_t{0};
+}
+
+bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
+  float bx = 0.0F;
+  float by = 0.0F;
+  to_body(wx, wy, bx, by);
+  const float b = repeatable::atan2f(by, bx);
+  const float edge = config_.occupancy_new_view_max_bearing_rad;
+  if (std::fabs(b) <= edge) return false;
+  // Beyond it, the phase of a reflector at the other edge may have wrapped
+  // round: a confirmed point at about this range past the other side's edge.
+  for (const Sector& c : sectors_) {
+    if (!c.used || c.hits < config_.occupancy_min_hits) continue;
+    float cx = 0.0F;
+    float cy = 0.0F;
+    to_body(c.x_m, c.y_m, cx, cy);
+    const float cb = repeatable::atan2f(cy, cx);
+    const float cr = std::sqrt(cx * cx + cy * cy);
+    if ((cb > edge && b < -edge) || (cb < -edge && b > edge)) {
+      if (std::fabs(cr - range_m) < kWrapRange_m) return true;
+    }
+  }
+  return false;
 }
 
 void WorldModel::keep_point(float wx, float wy) noexcept {

@@ -70,9 +70,10 @@ struct WorldModelConfig {
   /// return was already nearer than occupancy_min_new_range_m: never in view from farther, it was
   /// not seen first from farther. At or above occupancy_min_new_range_m: off.
   float occupancy_new_view_min_range_m = 0.3F;
-  /// [world.occupancy_new_view_max_bearing_rad] ... and only within this far off the nose: at the
-  /// view's edge a close wall's phase wraps round (its return at -65 deg reported at +70 deg, on
-  /// the side the nose turns toward, where the sectors come into view).
+  /// [world.occupancy_new_view_max_bearing_rad] ... and farther off the nose than this only with no
+  /// confirmed point at about its range (0.3 m) past this bearing on the other side: at the view's
+  /// edge a close wall's phase wraps round (its return at -65 deg reported at +70 deg, on the side
+  /// the nose turns toward, where the sectors come into view).
   float occupancy_new_view_max_bearing_rad = 0.785F;
   float occupancy_max_age_s = 10.0F;    ///< [world.occupancy_max_age_s] a sector's point unseen this long is dropped
   float occupancy_in_view_s = 1.0F;     ///< in view and not hit again this long: dropped
@@ -317,6 +318,9 @@ class WorldModel {
   [[nodiscard]] bool return_expected(const Object& o, float wx_m, float wy_m) const noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
+  /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the
+  /// wrapped phase of a confirmed point at about its range past that bearing on the other side.
+  [[nodiscard]] bool wrap_ghost(float wx_m, float wy_m, float range_m) const noexcept;
   /// The blind travel of this frame (after the view's directions are marked observed).
   void update_blind(const WorldInput& in) noexcept;
   /// The seen-empty record of this frame (after the occupancy and surfaces).
