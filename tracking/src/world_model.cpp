@@ -34,6 +34,8 @@ constexpr float kContinuation_m = 0.6F;
 constexpr float kFarAway_m = 1e6F;
 /// A return beyond the new-view bearing this near in range to a point past the other edge may be its wrapped phase.
 constexpr float kWrapRange_m = 0.3F;
+/// ... or to a static return of a sector this recent (s).
+constexpr float kWrapMemory_s = 0.5F;
 /// Margins inside the view for "it should be seen there".
 constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
@@ -167,6 +169,7 @@ void WorldModel::reset() noexcept {
   for (auto& b : blind_m_) b = 0.0F;
   for (auto& e : entry_x_m_) e = kFarAway_m;
   for (auto& e : entry_y_m_) e = kFarAway_m;
+  for (auto& t : last_s_) t = -1e9F;
   step_wx_m_ = step_wy_m_ = 0.0F;
 }
 
@@ -814,6 +817,11 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
     }
     if (near_object) continue;
+    // Each sector's latest static return (the wrapped-phase test).
+    const std::size_t kr = sector_of(wx, wy);
+    last_x_m_[kr] = wx;
+    last_y_m_[kr] = wy;
+    last_s_[kr] = t_s_;
     ret_x[returns] = wx;
     ret_y[returns] = wy;
     ret_bin[returns] = d.range_bin;
@@ -971,12 +979,21 @@ bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
   const float edge = config_.occupancy_new_view_max_bearing_rad;
   if (std::fabs(b) <= edge) return false;
   // Beyond it, the phase of a reflector at the other edge may have wrapped
-  // round: a confirmed point at about this range past the other side's edge.
-  for (const Sector& c : sectors_) {
-    if (!c.used || c.hits < config_.occupancy_min_hits) continue;
+  // round: a confirmed point, or a static return of the last kWrapMemory_s (a
+  // wall's near part is seldom a point), at about this range past the other side's edge.
+  for (std::size_t k = 0; k < 2U * kWorldSectors; ++k) {
+    const Sector& c = sectors_[k % kWorldSectors];
+    const bool point = k < kWorldSectors;
+    if (point ? !c.used || c.hits < config_.occupancy_min_hits : t_s_ - last_s_[k - kWorldSectors] > kWrapMemory_s) {
+      continue;
+    }
     float cx = 0.0F;
     float cy = 0.0F;
-    to_body(c.x_m, c.y_m, cx, cy);
+    if (point) {
+      to_body(c.x_m, c.y_m, cx, cy);
+    } else {
+      to_body(last_x_m_[k - kWorldSectors], last_y_m_[k - kWorldSectors], cx, cy);
+    }
     const float cb = repeatable::atan2f(cy, cx);
     const float cr = std::sqrt(cx * cx + cy * cy);
     if ((cb > edge && b < -edge) || (cb < -edge && b > edge)) {

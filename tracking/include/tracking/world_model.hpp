@@ -71,7 +71,8 @@ struct WorldModelConfig {
   /// not seen first from farther. At or above occupancy_min_new_range_m: off.
   float occupancy_new_view_min_range_m = 0.3F;
   /// [world.occupancy_new_view_max_bearing_rad] ... and farther off the nose than this only with no
-  /// confirmed point at about its range (0.3 m) past this bearing on the other side: at the view's
+  /// confirmed point or static return of the last 0.5 s at about its range (0.3 m) past this
+  /// bearing on the other side: at the view's
   /// edge a close wall's phase wraps round (its return at -65 deg reported at +70 deg, on the side
   /// the nose turns toward, where the sectors come into view).
   float occupancy_new_view_max_bearing_rad = 0.785F;
@@ -361,6 +362,10 @@ class WorldModel {
   /// refused: it has been in view since from there (far away: in view since the start).
   float entry_x_m_[kWorldSectors]{};
   float entry_y_m_[kWorldSectors]{};
+  /// Each sector's latest static return (world frame) and its model time (wrap_ghost).
+  float last_x_m_[kWorldSectors]{};
+  float last_y_m_[kWorldSectors]{};
+  float last_s_[kWorldSectors]{};
   float sector_uy_[kWorldSectors]{};
 };
 
