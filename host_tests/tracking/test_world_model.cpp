@@ -424,25 +424,27 @@ TEST(WorldModel, ANearFalseReturnInASectorInViewThroughoutStartsNoPoint) {
   }
   EXPECT_FALSE(turned.empty()) << "the wall";
   EXPECT_TRUE(turn_toward({}, 60, false, 10.0, false).empty());
-  // A return at the view's edge that may be the wrapped phase of a reflector
-  // at the other edge (the point at 1.45 m, 63 deg right after the turn;
-  // reported 62 deg left at 1.3 m: world bearing 122 deg, in the sectors the
-  // turn brought into view): no point there, though new in view. Without that
-  // reflector, or with the new-view bearing at 86 deg, the same return starts one.
-  const auto near_ghost = [](const std::vector<std::pair<double, double>>& pts) {
+  // A return off the nose that may be the wrapped phase of a reflector at the
+  // other edge (the point at 1.45 m, 63 deg right after the turn; reported
+  // 55 deg left at 1.3 m: world bearing 115 deg, in the sectors the turn
+  // brought into view): no point there, though new in view. Without that
+  // reflector the same return starts one; past 60 deg off the nose (world
+  // bearing 122 deg: 62 deg) none, with or without it.
+  const auto near_ghost = [](const std::vector<std::pair<double, double>>& pts, double deg) {
     int n = 0;
     for (const auto& [x, y] : pts) {
-      if (std::hypot(x - 1.3 * std::cos(122.0 * kPiD / 180.0), y - 1.3 * std::sin(122.0 * kPiD / 180.0)) < 0.35) ++n;
+      if (std::hypot(x - 1.3 * std::cos(deg * kPiD / 180.0), y - 1.3 * std::sin(deg * kPiD / 180.0)) < 0.35) ++n;
     }
     return n;
   };
-  const auto ghosted = turn_toward({}, 60, false, 122.0, true, true);
-  EXPECT_EQ(near_ghost(ghosted), 0);
+  const auto ghosted = turn_toward({}, 60, false, 115.0, true, true);
+  EXPECT_EQ(near_ghost(ghosted, 115.0), 0);
   EXPECT_EQ(ghosted.size(), 1U) << "the ghost's origin";
-  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 122.0, true, true, false)), 1);
-  WorldModelConfig edge;
-  edge.occupancy_new_view_max_bearing_rad = 1.5F;
-  EXPECT_EQ(near_ghost(turn_toward(edge, 60, false, 122.0, true, true)), 1);
+  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 115.0, true, true, false), 115.0), 1);
+  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 122.0, true, true, false), 122.0), 0);
+  WorldModelConfig wide;
+  wide.occupancy_new_view_max_bearing_rad = 1.5F;
+  EXPECT_EQ(near_ghost(turn_toward(wide, 60, false, 122.0, true, true, false), 122.0), 1);
 }
 
 TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {

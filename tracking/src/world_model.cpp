@@ -34,6 +34,8 @@ constexpr float kContinuation_m = 0.6F;
 constexpr float kFarAway_m = 1e6F;
 /// A return beyond the new-view bearing this near in range to a point past the other edge may be its wrapped phase.
 constexpr float kWrapRange_m = 0.3F;
+/// Off the nose past this bearing (45 deg), the wrapped-phase test applies (rad).
+constexpr float kWrapCheckBearing_rad = 0.785F;
 /// ... or to a static return of a sector this recent (s).
 constexpr float kWrapMemory_s = 0.5F;
 /// Margins inside the view for "it should be seen there".
@@ -976,7 +978,8 @@ bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
   float by = 0.0F;
   to_body(wx, wy, bx, by);
   const float b = repeatable::atan2f(by, bx);
-  const float edge = config_.occupancy_new_view_max_bearing_rad;
+  if (std::fabs(b) > config_.occupancy_new_view_max_bearing_rad) return true;  // the view's edge: wrapped often
+  const float edge = kWrapCheckBearing_rad;
   if (std::fabs(b) <= edge) return false;
   // Beyond it, the phase of a reflector at the other edge may have wrapped
   // round: a confirmed point, or a static return of the last kWrapMemory_s (a

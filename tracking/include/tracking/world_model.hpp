@@ -70,12 +70,12 @@ struct WorldModelConfig {
   /// return was already nearer than occupancy_min_new_range_m: never in view from farther, it was
   /// not seen first from farther. At or above occupancy_min_new_range_m: off.
   float occupancy_new_view_min_range_m = 0.3F;
-  /// [world.occupancy_new_view_max_bearing_rad] ... and farther off the nose than this only with no
-  /// confirmed point or static return of the last 0.5 s at about its range (0.3 m) past this
-  /// bearing on the other side: at the view's
-  /// edge a close wall's phase wraps round (its return at -65 deg reported at +70 deg, on the side
-  /// the nose turns toward, where the sectors come into view).
-  float occupancy_new_view_max_bearing_rad = 0.785F;
+  /// [world.occupancy_new_view_max_bearing_rad] ... and only within this far off the nose (60 deg),
+  /// past 45 deg only with no confirmed point or static return of the last 0.5 s at about its range
+  /// (0.3 m) past 45 deg on the other side: at the view's edge a close wall's phase wraps round
+  /// (its return at -65 deg reported at +70 deg, on the side the nose turns toward, where the
+  /// sectors come into view).
+  float occupancy_new_view_max_bearing_rad = 1.05F;
   float occupancy_max_age_s = 10.0F;    ///< [world.occupancy_max_age_s] a sector's point unseen this long is dropped
   float occupancy_in_view_s = 1.0F;     ///< in view and not hit again this long: dropped
   float occupancy_merge_m = 0.35F;      ///< a return this close to a sector's point refreshes it

@@ -41,9 +41,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                     "the return was already nearer than world.occupancy_min_new_range_m, m; at or above that: off"),
     keys::float_key("world.occupancy_new_view_max_bearing_rad", &WorldModelConfig::occupancy_new_view_max_bearing_rad,
                     0.0F, false, 3.1416F, false,
-                    "... farther off the nose only with no confirmed point or recent static return at about its "
-                    "range past this bearing on the other side (at the view's edge a close wall's phase wraps "
-                    "round), rad"),
+                    "... only within this far off the nose, past 45 deg only with no confirmed point or recent "
+                    "static return at about its range past 45 deg on the other side (at the view's edge a close "
+                    "wall's phase wraps round), rad"),
     keys::float_key("world.occupancy_max_age_s", &WorldModelConfig::occupancy_max_age_s, 0.0F, true, 60.0F, false,
                     "an occupancy point unseen this long is dropped, s"),
     keys::integer_key("world.occupancy_min_hits", &WorldModelConfig::occupancy_min_hits, 1, 255,
