@@ -343,8 +343,8 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
 // turn: the ghost's origin). Returns the points of the view after `frames`
 // frames as world positions.
 std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, int frames, bool wall,
-                                                   double false_bearing_deg, bool turn = true,
-                                                   bool ghost = false, bool with_origin = true) {
+                                                   double false_bearing_deg, bool turn = true, bool ghost = false,
+                                                   bool with_origin = true) {
   WorldModel w;
   EXPECT_EQ(w.init(cfg), WorldModelStatus::kOk);
   std::mt19937 rng(3U);
