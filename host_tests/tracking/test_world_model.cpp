@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "scenario.hpp"
 #include "tracking/tracker.hpp"
@@ -326,6 +328,123 @@ TEST(WorldModel, ReturnsOfAStaticWallFillTheSectorsAlongItAndStayAfterLeavingThe
   EXPECT_TRUE(v.directions_known);
   EXPECT_LT(v.observed_age_s[0], 0.1F);                  // straight ahead (world x)
   EXPECT_GT(v.observed_age_s[kWorldSectors / 2], 1.0F);  // behind: never seen
+}
+
+// A hovering vehicle turns left by 60 degrees in 1 s (the world model's
+// heading dead-reckoned from the yaw rate); then holds. `wall`: a wall whose
+// foot lies 0.8 m from the vehicle at world bearing 100 degrees (out of the
+// 65 degree half view before the turn, in it after): two returns a frame at
+// random points within 0.35 m of the foot (ranges 0.80 to 0.87 m, all nearer
+// than world.occupancy_min_new_range_m), each while in the detector's view.
+// `false_bearing_deg` (when finite): besides, one static return at 0.9 m at
+// that world bearing every frame (a near false return); with `ghost`, at 1.3 m
+// and only after the turn, and (`with_origin`) a reflector at 1.45 m, world
+// bearing -3 deg, every frame (in view throughout, 63 deg right after the
+// turn: the ghost's origin). Returns the points of the view after `frames`
+// frames as world positions.
+std::vector<std::pair<double, double>> turn_toward(const WorldModelConfig& cfg, int frames, bool wall,
+                                                   double false_bearing_deg, bool turn = true, bool ghost = false,
+                                                   bool with_origin = true) {
+  WorldModel w;
+  EXPECT_EQ(w.init(cfg), WorldModelStatus::kOk);
+  std::mt19937 rng(3U);
+  std::uniform_real_distribution<double> u(-0.35, 0.35);
+  const double foot = 100.0 * kPiD / 180.0;
+  const double nx = std::cos(foot);
+  const double ny = std::sin(foot);
+  WorldView v{};
+  double psi = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    const double rate = turn && f < 20 ? kPiD / 3.0 : 0.0;  // 60 deg in 20 frames of 0.05 s
+    psi += rate * 0.05;
+    dsp::DetectionList d{};
+    const auto add = [&](double wx, double wy) {
+      const double r = std::hypot(wx, wy);
+      double b = std::atan2(wy, wx) - psi;
+      b = std::atan2(std::sin(b), std::cos(b));
+      if (std::fabs(b) > 1.13) return;
+      d.items[d.count++] = {static_cast<float>(r), static_cast<float>(b), 0.0F, 20.0F, 1, 0};
+    };
+    for (int k = 0; wall && k < 2; ++k) {
+      const double t = u(rng);
+      add(0.8 * nx - t * ny, 0.8 * ny + t * nx);
+    }
+    if (std::isfinite(false_bearing_deg) && (!ghost || f >= 20)) {
+      const double fb = false_bearing_deg * kPiD / 180.0;
+      const double fr = ghost ? 1.3 : 0.9;
+      add(fr * std::cos(fb), fr * std::sin(fb));
+    }
+    if (ghost && with_origin) add(1.45 * std::cos(-3.0 * kPiD / 180.0), 1.45 * std::sin(-3.0 * kPiD / 180.0));
+    WorldInput in;
+    in.ego = {0.0F, 0.0F, static_cast<float>(rate), true, 0.05F};
+    in.dt_s = 0.05F;
+    EXPECT_EQ(w.process(TrackList{}, d, in, v), WorldModelStatus::kOk);
+  }
+  EXPECT_NEAR(static_cast<double>(w.heading_rad()), psi, 1e-3);
+  std::vector<std::pair<double, double>> points;
+  for (std::uint8_t i = 0; i < v.count; ++i) {
+    if (v.items[i].kind != WorldObstacleKind::kPoint) continue;
+    const double bx = v.items[i].x_m;
+    const double by = v.items[i].y_m;
+    points.emplace_back(std::cos(psi) * bx - std::sin(psi) * by, std::sin(psi) * bx + std::cos(psi) * by);
+  }
+  return points;
+}
+
+TEST(WorldModel, AWallTurnedTowardCloseByIsAnObstacleWithinAFewFramesOfTheTurn) {
+  // The turn ends at frame 20; 4 frames later the wall at 0.8 m is in the
+  // occupancy: points on its line (within 0.1 m; the returns are exact) near
+  // its foot. Never in view from farther, it could not be seen first from
+  // 1.4 m (the rule against near clutter refused every return of it).
+  const auto points = turn_toward({}, 24, true, std::nan(""));
+  const double foot = 100.0 * kPiD / 180.0;
+  int on_wall = 0;
+  for (const auto& [x, y] : points) {
+    const double along_normal = x * std::cos(foot) + y * std::sin(foot);
+    if (std::fabs(along_normal - 0.8) < 0.1 && std::hypot(x, y) < 1.0) ++on_wall;
+  }
+  EXPECT_GE(on_wall, 2) << points.size() << " points";
+  // With the key at the old rule (world.occupancy_new_view_min_range_m at or
+  // above world.occupancy_min_new_range_m): nothing.
+  WorldModelConfig off;
+  off.occupancy_new_view_min_range_m = off.occupancy_min_new_range_m;
+  EXPECT_TRUE(turn_toward(off, 24, true, std::nan("")).empty());
+}
+
+TEST(WorldModel, ANearFalseReturnInASectorInViewThroughoutStartsNoPoint) {
+  // A static return at 0.9 m, world bearing 30 deg: in view before, during and
+  // after the turn (body bearing 30 to -30 deg), 60 frames; or hovering with
+  // no turn at bearing 10 deg. Never seen from farther than the near rule's
+  // 1.4 m though in view: clutter (the floor, the leakage), no point. The
+  // wall turned toward still becomes one in the first case.
+  const auto turned = turn_toward({}, 60, true, 30.0);
+  for (const auto& [x, y] : turned) {
+    EXPECT_GT(std::hypot(x - 0.9 * std::cos(kPiD / 6.0), y - 0.9 * std::sin(kPiD / 6.0)), 0.35)
+        << "a point at the false return";
+  }
+  EXPECT_FALSE(turned.empty()) << "the wall";
+  EXPECT_TRUE(turn_toward({}, 60, false, 10.0, false).empty());
+  // A return off the nose that may be the wrapped phase of a reflector at the
+  // other edge (the point at 1.45 m, 63 deg right after the turn; reported
+  // 55 deg left at 1.3 m: world bearing 115 deg, in the sectors the turn
+  // brought into view): no point there, though new in view. Without that
+  // reflector the same return starts one; past 60 deg off the nose (world
+  // bearing 122 deg: 62 deg) none, with or without it.
+  const auto near_ghost = [](const std::vector<std::pair<double, double>>& pts, double deg) {
+    int n = 0;
+    for (const auto& [x, y] : pts) {
+      if (std::hypot(x - 1.3 * std::cos(deg * kPiD / 180.0), y - 1.3 * std::sin(deg * kPiD / 180.0)) < 0.35) ++n;
+    }
+    return n;
+  };
+  const auto ghosted = turn_toward({}, 60, false, 115.0, true, true);
+  EXPECT_EQ(near_ghost(ghosted, 115.0), 0);
+  EXPECT_EQ(ghosted.size(), 1U) << "the ghost's origin";
+  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 115.0, true, true, false), 115.0), 1);
+  EXPECT_EQ(near_ghost(turn_toward({}, 60, false, 122.0, true, true, false), 122.0), 0);
+  WorldModelConfig wide;
+  wide.occupancy_new_view_max_bearing_rad = 1.5F;
+  EXPECT_EQ(near_ghost(turn_toward(wide, 60, false, 122.0, true, true, false), 122.0), 1);
 }
 
 TEST(WorldModel, AWallSeenAtAnAngleFromItsExtentCellsIsOneContinuousObstacle) {

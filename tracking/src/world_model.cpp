@@ -30,6 +30,14 @@ constexpr float kMinObjectVar_m2 = 1e-4F;
 constexpr float kUnknownVelVar_m2ps2 = 4.0F;
 /// A near return this close to a neighbouring sector's confirmed point continues it.
 constexpr float kContinuation_m = 0.6F;
+/// A sector in view since the start came into view from this far away (world frame, m).
+constexpr float kFarAway_m = 1e6F;
+/// A return beyond the new-view bearing this near in range to a point past the other edge may be its wrapped phase.
+constexpr float kWrapRange_m = 0.3F;
+/// Off the nose past this bearing (45 deg), the wrapped-phase test applies (rad).
+constexpr float kWrapCheckBearing_rad = 0.785F;
+/// ... or to a static return of a sector this recent (s).
+constexpr float kWrapMemory_s = 0.5F;
 /// Margins inside the view for "it should be seen there".
 constexpr float kViewMargin_rad = 0.2F;
 constexpr float kViewMargin_m = 0.3F;
@@ -161,6 +169,9 @@ void WorldModel::reset() noexcept {
   for (auto& f : free_m_) f = 0.0F;
   for (auto& t : free_s_) t = -1e9F;
   for (auto& b : blind_m_) b = 0.0F;
+  for (auto& e : entry_x_m_) e = kFarAway_m;
+  for (auto& e : entry_y_m_) e = kFarAway_m;
+  for (auto& t : last_s_) t = -1e9F;
   step_wx_m_ = step_wy_m_ = 0.0F;
 }
 
@@ -755,17 +766,21 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       s = {};
     }
   }
-  // The view was observed this frame.
-  if (in.frame_accepted) {
-    directions_known_ = true;
-    for (std::size_t k = 0; k < kWorldSectors; ++k) {
-      const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-      float rel = a - psi_;
-      if (rel > kPi) rel -= kTwoPi;
-      if (rel < -kPi) rel += kTwoPi;
-      if (std::fabs(rel) < config_.fov_half_angle_rad) observed_s_[k] = t_s_;
+  // The view was observed this frame. A sector out of it (or every sector, the frame refused)
+  // comes into view from here.
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
+    float rel = a - psi_;
+    if (rel > kPi) rel -= kTwoPi;
+    if (rel < -kPi) rel += kTwoPi;
+    if (in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad) {
+      observed_s_[k] = t_s_;
+    } else {
+      entry_x_m_[k] = px_;
+      entry_y_m_[k] = py_;
     }
   }
+  if (in.frame_accepted) directions_known_ = true;
   // New returns that fit a static reflector.
   const std::uint8_t n =
       detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
@@ -803,6 +818,11 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
     }
     if (near_object) continue;
+    // Each sector's latest static return (the wrapped-phase test).
+    const std::size_t kr = sector_of(wx, wy);
+    last_x_m_[kr] = wx;
+    last_y_m_[kr] = wy;
+    last_s_[kr] = t_s_;
     ret_x[returns] = wx;
     ret_y[returns] = wy;
     ret_bin[returns] = d.range_bin;
@@ -909,10 +929,17 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // close; nearer, a point is only refreshed (what is close was seen first
   // from farther).
   // Nearer, a return continuing a confirmed point of a neighbouring sector
-  // (a wall approached) starts one too.
+  // (a wall approached) starts one too; and so does one from at least
+  // occupancy_new_view_min_range_m in a sector that came into view where the
+  // return was already that near (after a turn: a wall turned toward close by
+  // was never in view from farther).
   if (range_m < config_.occupancy_min_new_range_m && !surface) {
     const std::size_t k = sector_of(wx, wy);
-    bool continues = false;
+    const float ex = wx - entry_x_m_[k];
+    const float ey = wy - entry_y_m_[k];
+    bool continues = range_m >= config_.occupancy_new_view_min_range_m &&
+                     ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m &&
+                     !wrap_ghost(wx, wy, range_m);
     for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
       const Sector& n2 = sectors_[j];
       const float dx = wx - n2.x_m;
@@ -944,6 +971,39 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
   s.surface_id = s.surface ? surface_id : std::uint16_t{0};
+}
+
+bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
+  float bx = 0.0F;
+  float by = 0.0F;
+  to_body(wx, wy, bx, by);
+  const float b = repeatable::atan2f(by, bx);
+  if (std::fabs(b) > config_.occupancy_new_view_max_bearing_rad) return true;  // the view's edge: wrapped often
+  const float edge = kWrapCheckBearing_rad;
+  if (std::fabs(b) <= edge) return false;
+  // Beyond it, the phase of a reflector at the other edge may have wrapped
+  // round: a confirmed point, or a static return of the last kWrapMemory_s (a
+  // wall's near part is seldom a point), at about this range past the other side's edge.
+  for (std::size_t k = 0; k < 2U * kWorldSectors; ++k) {
+    const Sector& c = sectors_[k % kWorldSectors];
+    const bool point = k < kWorldSectors;
+    if (point ? !c.used || c.hits < config_.occupancy_min_hits : t_s_ - last_s_[k - kWorldSectors] > kWrapMemory_s) {
+      continue;
+    }
+    float cx = 0.0F;
+    float cy = 0.0F;
+    if (point) {
+      to_body(c.x_m, c.y_m, cx, cy);
+    } else {
+      to_body(last_x_m_[k - kWorldSectors], last_y_m_[k - kWorldSectors], cx, cy);
+    }
+    const float cb = repeatable::atan2f(cy, cx);
+    const float cr = std::sqrt(cx * cx + cy * cy);
+    if ((cb > edge && b < -edge) || (cb < -edge && b > edge)) {
+      if (std::fabs(cr - range_m) < kWrapRange_m) return true;
+    }
+  }
+  return false;
 }
 
 void WorldModel::keep_point(float wx, float wy) noexcept {

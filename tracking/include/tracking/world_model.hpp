@@ -65,6 +65,17 @@ struct WorldModelConfig {
   float occupancy_max_range_m = 5.0F;      ///< [world.occupancy_max_range_m] farther returns are left to the tracks
   /// [world.occupancy_min_new_range_m] nearer returns only refresh points (the floor comes back from about the height)
   float occupancy_min_new_range_m = 1.4F;
+  /// [world.occupancy_new_view_min_range_m] a return nearer than occupancy_min_new_range_m starts
+  /// a point from this range in a sector that came into view (a turn, refused frames) where this
+  /// return was already nearer than occupancy_min_new_range_m: never in view from farther, it was
+  /// not seen first from farther. At or above occupancy_min_new_range_m: off.
+  float occupancy_new_view_min_range_m = 0.3F;
+  /// [world.occupancy_new_view_max_bearing_rad] ... and only within this far off the nose (60 deg),
+  /// past 45 deg only with no confirmed point or static return of the last 0.5 s at about its range
+  /// (0.3 m) past 45 deg on the other side: at the view's edge a close wall's phase wraps round
+  /// (its return at -65 deg reported at +70 deg, on the side the nose turns toward, where the
+  /// sectors come into view).
+  float occupancy_new_view_max_bearing_rad = 1.05F;
   float occupancy_max_age_s = 10.0F;    ///< [world.occupancy_max_age_s] a sector's point unseen this long is dropped
   float occupancy_in_view_s = 1.0F;     ///< in view and not hit again this long: dropped
   float occupancy_merge_m = 0.35F;      ///< a return this close to a sector's point refreshes it
@@ -320,6 +331,9 @@ class WorldModel {
   [[nodiscard]] bool return_expected(const Object& o, float wx_m, float wy_m) const noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
+  /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the
+  /// wrapped phase of a confirmed point at about its range past that bearing on the other side.
+  [[nodiscard]] bool wrap_ghost(float wx_m, float wy_m, float range_m) const noexcept;
   /// The blind travel of this frame (after the view's directions are marked observed).
   void update_blind(const WorldInput& in) noexcept;
   /// The seen-empty record of this frame (after the occupancy and surfaces).
@@ -356,6 +370,14 @@ class WorldModel {
   float step_wy_m_ = 0.0F;
   float blind_m_[kWorldSectors]{};    ///< WorldView::blind_m
   float sector_ux_[kWorldSectors]{};  ///< each sector's centre direction, world frame (init)
+  /// Where the vehicle was (world frame) when each sector was last out of the view or the frame
+  /// refused: it has been in view since from there (far away: in view since the start).
+  float entry_x_m_[kWorldSectors]{};
+  float entry_y_m_[kWorldSectors]{};
+  /// Each sector's latest static return (world frame) and its model time (wrap_ghost).
+  float last_x_m_[kWorldSectors]{};
+  float last_y_m_[kWorldSectors]{};
+  float last_s_[kWorldSectors]{};
   float sector_uy_[kWorldSectors]{};
 };
 
