@@ -539,7 +539,7 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
     null_quarters = q;
   }
   // The cells m < the null (null_quarters / 4 cells), at least +-1.
-  guard.doppler_span = std::clamp((null_quarters + 3U) / 4U - 1U, 1U, max_span);
+  guard.doppler_span = std::clamp<std::uint32_t>((null_quarters + 3U) / 4U - 1U, 1U, max_span);
   const std::uint32_t cells = 2U * guard.doppler_span + 1U;
   // The Doppler window's transform at Doppler 0, +1, -1, +2, ...: one pass
   // over the chirps for them all (each sum in the same order as alone: the
