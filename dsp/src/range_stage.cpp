@@ -480,7 +480,7 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   if (!guard.enabled) return true;
   const std::uint32_t n = config.samples_per_chirp;
   const std::uint32_t chirps = config.chirps_per_frame;
-  RADAVOID_ASSERT(range_window.size() >= n && doppler_window.size() >= chirps);
+  RADAVOID_ASSERT(range_window.size() >= n && doppler_window.size() >= chirps && chirps <= kMaxChirpsPerFrame);
   // The window the stages apply: a closed-form kind's float value (its q15
   // table is that value rounded; the guard's bits as designed from it before),
   // a Chebyshev window's q15 table itself (no closed form per sample:
@@ -509,9 +509,13 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   // quarter cell), the cells strictly inside it (Hann at 16 chirps: the null
   // at 2, cells +-1; a Chebyshev window of 60 dB: at 2.53, cells +-1 and +-2,
   // whose leakage the guard missed with +-1 only). Each grid point's sum by a
-  // rotation per chirp (init only; the null needs no more precision).
+  // rotation per chirp (init only; the null needs no more precision). The
+  // window's value per chirp taken once, for the search and the table below.
   const std::uint32_t dn = geom.doppler_fft_points;
   const std::uint32_t max_span = std::min(kLeakageMaxDopplerSpan, dn / 2U - 1U);
+  float doppler_weight[kMaxChirpsPerFrame];
+  for (std::uint32_t c = 0; c < chirps; ++c)
+    doppler_weight[c] = window_at(config.doppler_window, doppler_window, c, chirps);
   const auto doppler_power = [&](std::uint32_t quarter_cells) noexcept {
     const float step = 2.0F * kPi * static_cast<float>(quarter_cells) / (4.0F * static_cast<float>(dn));
     const float step_re = std::cos(step);
@@ -521,7 +525,7 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
     float re = 0.0F;
     float im = 0.0F;
     for (std::uint32_t c = 0; c < chirps; ++c) {
-      const float w = window_at(config.doppler_window, doppler_window, c, chirps);
+      const float w = doppler_weight[c];
       re += w * rot_re;
       im += w * rot_im;
       const float next_re = rot_re * step_re - rot_im * step_im;
@@ -543,18 +547,26 @@ bool design_leakage_guard(const DetectorConfig& config, const DetectorGeometry& 
   const std::uint32_t cells = 2U * guard.doppler_span + 1U;
   // The Doppler window's transform at Doppler 0, +1, -1, +2, ...: one pass
   // over the chirps for them all (each sum in the same order as alone: the
-  // same bits), the window's value once per chirp; at Doppler 0 the angle is
-  // 0 (cos 1, sin 0, as the library gives them).
+  // same bits); at Doppler 0 the angle is 0 (cos 1, sin 0, as the library
+  // gives them).
   float doppler_w[kLeakageDopplerCells][2] = {};
   for (std::uint32_t c = 0; c < chirps; ++c) {
-    const float w = window_at(config.doppler_window, doppler_window, c, chirps);
+    const float w = doppler_weight[c];
     doppler_w[0][0] += w * 1.0F;
     doppler_w[0][1] -= w * 0.0F;
-    for (std::uint32_t m = 1; m < cells; ++m) {
-      const auto cell = static_cast<float>((m + 1U) / 2U);
-      const float f = ((m & 1U) != 0U ? cell : -cell) / static_cast<float>(dn);
-      doppler_w[m][0] += w * std::cos(2.0F * kPi * f * static_cast<float>(c));
-      doppler_w[m][1] -= w * std::sin(2.0F * kPi * f * static_cast<float>(c));
+    // Doppler -m's angle is +m's negated (exactly): one cos and sin serve
+    // both, the same bits (cos even and sin odd bit for bit in glibc and
+    // newlib at every angle here: c < 64, m <= 7, 16 to 64 points).
+    // Not unrolled: init code, 1.4 KB of flash less.
+#pragma GCC unroll 1
+    for (std::uint32_t m = 1; m <= guard.doppler_span; ++m) {
+      const float f = static_cast<float>(m) / static_cast<float>(dn);
+      const float cos_a = std::cos(2.0F * kPi * f * static_cast<float>(c));
+      const float sin_a = std::sin(2.0F * kPi * f * static_cast<float>(c));
+      doppler_w[2U * m - 1U][0] += w * cos_a;
+      doppler_w[2U * m - 1U][1] -= w * sin_a;
+      doppler_w[2U * m][0] += w * cos_a;
+      doppler_w[2U * m][1] += w * sin_a;
     }
   }
   float doppler_gain[kLeakageDopplerCells] = {};
