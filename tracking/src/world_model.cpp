@@ -118,6 +118,13 @@ float wrap_2pi(float a) noexcept {
   return a;
 }
 
+/// A difference of two angles in [0, 2 pi) (a sector's centre less the heading) in [-pi, pi].
+float wrap_pi(float a) noexcept {
+  if (a > kPi) a -= kTwoPi;
+  if (a < -kPi) a += kTwoPi;
+  return a;
+}
+
 /// A surface's plane (WorldModel::Object's normal and offset) and a world
 /// position: the position's place along the plane's tangent (-normal_y,
 /// normal_x), and its distance to the plane along the normal (positive: the
@@ -770,9 +777,7 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   // comes into view from here.
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
     const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    float rel = a - psi_;
-    if (rel > kPi) rel -= kTwoPi;
-    if (rel < -kPi) rel += kTwoPi;
+    const float rel = wrap_pi(a - psi_);
     if (in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad) {
       observed_s_[k] = t_s_;
     } else {
@@ -984,24 +989,19 @@ bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
   // Beyond it, the phase of a reflector at the other edge may have wrapped
   // round: a confirmed point, or a static return of the last kWrapMemory_s (a
   // wall's near part is seldom a point), at about this range past the other side's edge.
-  for (std::size_t k = 0; k < 2U * kWorldSectors; ++k) {
-    const Sector& c = sectors_[k % kWorldSectors];
-    const bool point = k < kWorldSectors;
-    if (point ? !c.used || c.hits < config_.occupancy_min_hits : t_s_ - last_s_[k - kWorldSectors] > kWrapMemory_s) {
-      continue;
-    }
+  const auto wrapped_from = [&](float x_m, float y_m) noexcept {
     float cx = 0.0F;
     float cy = 0.0F;
-    if (point) {
-      to_body(c.x_m, c.y_m, cx, cy);
-    } else {
-      to_body(last_x_m_[k - kWorldSectors], last_y_m_[k - kWorldSectors], cx, cy);
-    }
+    to_body(x_m, y_m, cx, cy);
     const float cb = repeatable::atan2f(cy, cx);
     const float cr = std::sqrt(cx * cx + cy * cy);
-    if ((cb > edge && b < -edge) || (cb < -edge && b > edge)) {
-      if (std::fabs(cr - range_m) < kWrapRange_m) return true;
-    }
+    return ((cb > edge && b < -edge) || (cb < -edge && b > edge)) && std::fabs(cr - range_m) < kWrapRange_m;
+  };
+  for (const Sector& c : sectors_) {
+    if (c.used && c.hits >= config_.occupancy_min_hits && wrapped_from(c.x_m, c.y_m)) return true;
+  }
+  for (std::size_t k = 0; k < kWorldSectors; ++k) {
+    if (t_s_ - last_s_[k] <= kWrapMemory_s && wrapped_from(last_x_m_[k], last_y_m_[k])) return true;
   }
   return false;
 }
@@ -1040,9 +1040,7 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
     free_m_[k] = f > 0.0F ? f : 0.0F;
     // Looked through this frame: the sector's centre well inside the view.
     const float a = (static_cast<float>(k) + 0.5F) * width;
-    float rel = a - psi_;
-    if (rel > kPi) rel -= kTwoPi;
-    if (rel < -kPi) rel += kTwoPi;
+    const float rel = wrap_pi(a - psi_);
     looked[k] = in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad - kViewMargin_rad;
     look_m[k] = config_.free_max_range_m;
   }
