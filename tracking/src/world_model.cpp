@@ -989,21 +989,24 @@ bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {
   // Beyond it, the phase of a reflector at the other edge may have wrapped
   // round: a confirmed point, or a static return of the last kWrapMemory_s (a
   // wall's near part is seldom a point), at about this range past the other side's edge.
-  const auto wrapped_from = [&](float x_m, float y_m) noexcept {
-    float cx = 0.0F;
-    float cy = 0.0F;
-    to_body(x_m, y_m, cx, cy);
-    const float cb = repeatable::atan2f(cy, cx);
-    const float cr = std::sqrt(cx * cx + cy * cy);
-    return ((cb > edge && b < -edge) || (cb < -edge && b > edge)) && std::fabs(cr - range_m) < kWrapRange_m;
-  };
   for (const Sector& c : sectors_) {
-    if (c.used && c.hits >= config_.occupancy_min_hits && wrapped_from(c.x_m, c.y_m)) return true;
+    if (c.used && c.hits >= config_.occupancy_min_hits && wraps_to(c.x_m, c.y_m, b, range_m)) return true;
   }
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
-    if (t_s_ - last_s_[k] <= kWrapMemory_s && wrapped_from(last_x_m_[k], last_y_m_[k])) return true;
+    if (t_s_ - last_s_[k] <= kWrapMemory_s && wraps_to(last_x_m_[k], last_y_m_[k], b, range_m)) return true;
   }
   return false;
+}
+
+bool WorldModel::wraps_to(float wx, float wy, float bearing_rad, float range_m) const noexcept {
+  const float edge = kWrapCheckBearing_rad;
+  float cx = 0.0F;
+  float cy = 0.0F;
+  to_body(wx, wy, cx, cy);
+  const float cb = repeatable::atan2f(cy, cx);
+  const float cr = std::sqrt(cx * cx + cy * cy);
+  return ((cb > edge && bearing_rad < -edge) || (cb < -edge && bearing_rad > edge)) &&
+         std::fabs(cr - range_m) < kWrapRange_m;
 }
 
 void WorldModel::keep_point(float wx, float wy) noexcept {

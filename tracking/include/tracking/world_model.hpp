@@ -334,6 +334,9 @@ class WorldModel {
   /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the
   /// wrapped phase of a confirmed point at about its range past that bearing on the other side.
   [[nodiscard]] bool wrap_ghost(float wx_m, float wy_m, float range_m) const noexcept;
+  /// wrap_ghost's test of one reflector at world (wx_m, wy_m): past kWrapCheckBearing_rad on the other side
+  /// of the return (body bearing bearing_rad), within kWrapRange_m of its range.
+  [[nodiscard]] bool wraps_to(float wx_m, float wy_m, float bearing_rad, float range_m) const noexcept;
   /// The blind travel of this frame (after the view's directions are marked observed).
   void update_blind(const WorldInput& in) noexcept;
   /// The seen-empty record of this frame (after the occupancy and surfaces).
