@@ -695,24 +695,52 @@ inline std::uint32_t cube_word(float re, float im) noexcept {
 }  // namespace
 
 namespace {
-// cancel_leakage for a guard of Doppler span 1 or wider (kWide: as
-// subtract_leakage_cells).
-template <bool kWide>
+// The leakage out of Doppler +-2 .. +-doppler_span (a guard wider than 1) of
+// the bins cancel_leakage_cells cancelled (`cancelled_bins`), with the
+// estimate it left: the same values as in its loop (each bin's estimate is
+// final once its turn is over, and no other cell reads these), so one copy of
+// the learning code serves every span. Out of line: the span-1 path stays as
+// it was.
+[[gnu::noinline]] void cancel_leakage_wide(const DetectorGeometry& geom, const LeakageGuard& guard,
+                                           const LeakageCube& in, const LeakageEstimate& est,
+                                           std::uint32_t cancelled_bins) noexcept {
+  const std::uint32_t dn = geom.doppler_fft_points;
+  const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
+  for (std::uint32_t b = geom.first_bin; b < last; ++b) {
+    const std::uint32_t kb = b - geom.first_bin;
+    if (((cancelled_bins >> kb) & 1U) == 0U) continue;
+    float inv_scale[kNumRx];
+    for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+      inv_scale[rx] = detail::pow2f(-(in.frame_exponent + in.doppler_exponent[kb][rx] - 3));
+    }
+    for (std::uint32_t j = 3U; j < 2U * guard.doppler_span + 1U; ++j) {
+      const std::uint32_t m = (j + 1U) / 2U;
+      const std::uint32_t at = in.doppler_position[(j & 1U) != 0U ? m : dn - m];
+      const float gr = guard.doppler_ratio[j][0];
+      const float gi = guard.doppler_ratio[j][1];
+      for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
+        std::uint32_t& w = in.cube[(static_cast<std::size_t>(kb) * kNumRx + rx) * dn + at];
+        const float lr = est.re[b][rx] * gr - est.im[b][rx] * gi;
+        const float li = est.re[b][rx] * gi + est.im[b][rx] * gr;
+        const float vr = static_cast<float>(simd::portable::lo(w)) - lr * inv_scale[rx];
+        const float vi = static_cast<float>(simd::portable::hi(w)) - li * inv_scale[rx];
+        w = cube_word(vr, vi);
+      }
+    }
+  }
+}
+
+// cancel_leakage at Doppler 0 and +-1 (a guard of Doppler span 1: Hann at 16
+// chirps and more, the default; the same code as before the span was the
+// window's), then cancel_leakage_wide for the cells of a wider span.
 LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGuard& guard,
                                   std::uint32_t chirp_mean_power, bool learn, const LeakageCube& in,
                                   LeakageEstimate& est) noexcept {
   const std::uint32_t dn = geom.doppler_fft_points;
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
-  // The cube positions of the guard's Doppler cells (0, +1, -1, +2, -2, ...).
-  std::uint32_t position[kWide ? kLeakageDopplerCells : 3U] = {in.doppler_position[0], in.doppler_position[1],
-                                                               in.doppler_position[dn - 1U]};
-  const std::uint32_t cells = kWide ? 2U * guard.doppler_span + 1U : 3U;
-  if constexpr (kWide) {
-    for (std::uint32_t m = 2U; m <= guard.doppler_span; ++m) {
-      position[2U * m - 1U] = in.doppler_position[m];
-      position[2U * m] = in.doppler_position[dn - m];
-    }
-  }
+  // The cube positions of the guard's Doppler cells 0, +1, -1.
+  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
+  const std::uint32_t cells = 3U;
   // The Doppler 0 cells of the bins below kLeakageGuardBins, in the power map's unit.
   float xr[kLeakageGuardBins][kNumRx];
   float xi[kLeakageGuardBins][kNumRx];
@@ -804,7 +832,7 @@ LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGua
       }
     }
     if (confidence < kLeakageSeedFrames) continue;
-    // The leakage out of Doppler 0 and +-1 (.. +-span), both RX (a static echo's Doppler ratios).
+    // The leakage out of Doppler 0 and +-1, both RX (a static echo's Doppler ratios).
     for (std::uint32_t j = 0; j < cells; ++j) {
       const float gr = guard.doppler_ratio[j][0];
       const float gi = guard.doppler_ratio[j][1];
@@ -820,6 +848,7 @@ LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGua
     scale.cancelled_bins |= 1U << kb;
   }
   if (learnt) est.mean_power += kLeakageAverageWeight * (power - est.mean_power);
+  if (guard.doppler_span > 1U) cancel_leakage_wide(geom, guard, in, est, scale.cancelled_bins);
   return scale;
 }
 }  // namespace
@@ -827,8 +856,7 @@ LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGua
 LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
                             bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
   if (!guard.enabled) return {};
-  return guard.doppler_span > 1U ? cancel_leakage_cells<true>(geom, guard, chirp_mean_power, learn, in, est)
-                                 : cancel_leakage_cells<false>(geom, guard, chirp_mean_power, learn, in, est);
+  return cancel_leakage_cells(geom, guard, chirp_mean_power, learn, in, est);
 }
 
 }  // namespace radavoid::dsp
