@@ -116,6 +116,14 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
     world_file = std::make_unique<std::ofstream>(dir + "/world.csv");
     *world_file << "frame,t_s,kind,id,x_m,y_m,vx_mps,vy_mps,sigma_m,static,in_view\n";
   }
+  // pose.csv: the world model's dead-reckoned pose (its own world frame) beside
+  // the vehicle's true pose (arena frame) when the frame was taken.
+  std::unique_ptr<std::ofstream> pose_file;
+  if (!dir.empty()) {
+    pose_file = std::make_unique<std::ofstream>(dir + "/pose.csv");
+    *pose_file << "frame,t_s,model_x_m,model_y_m,model_heading_deg,true_x_m,true_y_m,true_yaw_deg\n";
+  }
+  double frame_true[3] = {0.0, 0.0, 0.0};
   if (!dir.empty()) {
     // The configuration the firmware ran with (scenario values included), for
     // `radavoid replay --config DIR/config.cfg`.
@@ -169,6 +177,12 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
         (void)sim::write_ifx_txt_frame(*frames_file, loop->synth().last_frame());
         session->frame(t);
       }
+      {
+        const auto& v = plant.vehicle().state();
+        frame_true[0] = v.x_m;
+        frame_true[1] = v.y_m;
+        frame_true[2] = v.yaw_rad * 57.29577951308232;
+      }
       if (truth) {
         const auto& v = plant.vehicle().state();
         truth->row(t_s, v.x_m, v.y_m, v.vx_mps, v.vy_mps, v.yaw_rad * 57.29577951308232);
@@ -179,6 +193,12 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
       writer->detections(r.detections);
       writer->tracks(r.detections.frame_sequence, r.tracks);
       writer->command(r.detections.frame_sequence, r.sent);
+      if (pose_file) {
+        const tracking::WorldModel& wm = app.world_model();
+        *pose_file << r.detections.frame_sequence << ',' << static_cast<double>(r.world.timestamp_us) * 1e-6 << ','
+                   << wm.pose_x_m() << ',' << wm.pose_y_m() << ',' << wm.heading_rad() * 57.29577951308232F << ','
+                   << frame_true[0] << ',' << frame_true[1] << ',' << frame_true[2] << '\n';
+      }
       for (std::uint8_t i = 0; world_file && i < r.world.count; ++i) {
         const tracking::WorldObstacle& o = r.world.items[i];
         *world_file << r.detections.frame_sequence << ',' << static_cast<double>(r.world.timestamp_us) * 1e-6 << ','
