@@ -1285,5 +1285,89 @@ TEST(WorldModel, WithTheOwnSectorPullAWallsEndSeenFlyingSidewaysTowardItKeepsAPo
   EXPECT_GT(frames_checked, 20);
   EXPECT_LT(worst_m, 0.3) << "the point nearest the wall's end strayed this far from it";
 }
+
+// The occupancy's point nearest a wall's end, the worst over the frames the
+// end is in view after the first 15 (the points confirmed): a wall across the
+// path at x = wall_x_m from y = -4 m to its end at y = end_y_m, returns every
+// 0.2 m along its visible part within 5 m, the end's among them (exact ranges
+// and bearings, as the closed loop's oracle gives them), the vehicle flying
+// from the origin at (vx_mps, vy_mps) without turning for `frames` frames.
+double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end_y_m, double vx_mps, double vy_mps,
+                         int frames, int& frames_checked) {
+  WorldModel w;
+  frames_checked = 0;
+  if (w.init(wc) != WorldModelStatus::kOk) return 1e9;
+  WorldView v{};
+  const TrackList none{};
+  double px = 0.0;
+  double py = 0.0;
+  double worst_m = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    // The world model dead-reckons the frame's motion first, then places the returns.
+    px += vx_mps * 0.05;
+    py += vy_mps * 0.05;
+    struct Ret {
+      double r, b;
+    };
+    Ret rets[64];
+    int n = 0;
+    bool end_in_view = false;
+    for (int i = 0; i <= 30 && n < 64; ++i) {
+      const double bx = wall_x_m - px;
+      const double by = end_y_m - 0.2 * i - py;
+      const double r = std::hypot(bx, by);
+      const double b = std::atan2(by, bx);
+      if (r < 0.5 || r > 5.0 || std::fabs(b) > 1.134) continue;
+      if (i == 0) end_in_view = true;
+      rets[n++] = {r, b};
+    }
+    std::sort(rets, rets + n, [](const Ret& a, const Ret& b) { return a.r < b.r; });
+    dsp::DetectionList d{};
+    for (int i = 0; i < n && d.count < kMaxDetections; ++i) {
+      // A static reflector's radial velocity: minus the own velocity along the line of sight.
+      const double vr = -(vx_mps * std::cos(rets[i].b) + vy_mps * std::sin(rets[i].b));
+      d.items[d.count++] = {
+          static_cast<float>(rets[i].r), static_cast<float>(rets[i].b), static_cast<float>(vr), 30.0F, 0, 0};
+    }
+    WorldInput in;
+    in.ego.valid = true;
+    in.ego.vx_mps = static_cast<float>(vx_mps);
+    in.ego.vy_mps = static_cast<float>(vy_mps);
+    in.dt_s = 0.05F;
+    if (w.process(none, d, in, v) != WorldModelStatus::kOk) return 1e9;
+    if (f < 15 || !end_in_view) continue;
+    // The body frame is the world's shifted by the vehicle's position (no turn).
+    double best_m = 1e9;
+    for (std::uint8_t i = 0; i < v.count; ++i) {
+      if (v.items[i].kind != WorldObstacleKind::kPoint) continue;
+      best_m = std::min(best_m, std::hypot(static_cast<double>(v.items[i].x_m) + px - wall_x_m,
+                                           static_cast<double>(v.items[i].y_m) + py - end_y_m));
+    }
+    worst_m = std::max(worst_m, best_m);
+    ++frames_checked;
+  }
+  return worst_m;
+}
+
+// A wall's end flown past, the vehicle drifting toward the open side (0.8 m/s
+// ahead, 0.2 or 0.4 m/s left; the wall 3 m ahead, its end 0.3 or 0.7 m left):
+// with world.occupancy_end_hold the occupancy keeps a point within 0.2 m of
+// the end in every frame the end is in view. Without it (the old pull, the
+// default) the returns of the wall's neighbouring sector, all on the wall's
+// side of the end point, walk it along the wall: 0.48 m and 0.45 m from the
+// end here (the key: 0.12 m, 0.13 m).
+TEST(WorldModel, WithTheEndHoldAWallsEndFlownPastKeepsAPointAtTheEnd) {
+  WorldModelConfig wc;
+  wc.occupancy_end_hold = true;
+  struct Pass {
+    double end_y_m, vy_mps;
+  };
+  for (const Pass& p : {Pass{0.3, 0.2}, Pass{0.7, 0.4}}) {
+    int frames = 0;
+    const double worst_m = worst_end_point_m(wc, 3.0, p.end_y_m, 0.8, p.vy_mps, 70, frames);
+    EXPECT_GT(frames, 30) << "end at " << p.end_y_m;
+    EXPECT_LT(worst_m, 0.2) << "end at " << p.end_y_m << ": the point nearest the wall's end strayed this far from it";
+  }
+}
 }  // namespace
 }  // namespace radavoid::tracking

@@ -786,6 +786,8 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
   float ret_x[kMaxDetections];
   float ret_y[kMaxDetections];
+  float ret_range[kMaxDetections];
+  std::uint8_t ret_sector[kMaxDetections];
   std::uint16_t ret_bin[kMaxDetections];
   bool ret_extent[kMaxDetections];
   std::size_t returns = 0;
@@ -818,17 +820,24 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
       near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
     }
     if (near_object) continue;
-    // Each sector's latest static return (the wrapped-phase test).
-    const std::size_t kr = sector_of(wx, wy);
-    last_x_m_[kr] = wx;
-    last_y_m_[kr] = wy;
-    last_s_[kr] = t_s_;
     ret_x[returns] = wx;
     ret_y[returns] = wy;
+    ret_range[returns] = d.range_m;
+    ret_sector[returns] = static_cast<std::uint8_t>(sector_of(wx, wy));
     ret_bin[returns] = d.range_bin;
     ret_extent[returns] = d.extent;
     ++returns;
-    add_return(wx, wy, d.range_m, false);
+  }
+  // Into the sectors, in the detections' order, each knowing the frame's
+  // others (the end hold: a return of a point's own sector later in the list).
+  const FrameReturns frame{ret_x, ret_y, ret_sector, returns};
+  for (std::size_t i = 0; i < returns; ++i) {
+    // Each sector's latest static return (the wrapped-phase test).
+    const std::size_t kr = ret_sector[i];
+    last_x_m_[kr] = ret_x[i];
+    last_y_m_[kr] = ret_y[i];
+    last_s_[kr] = t_s_;
+    add_return(ret_x[i], ret_y[i], ret_range[i], false, 0, &frame);
   }
   // An extended reflector (dsp::row_scan's extent cells, one per range cell
   // along it, and its peak) is one continuous obstacle: between the returns of
@@ -877,8 +886,25 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by, std::uint1
   }
 }
 
-void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only,
-                            std::uint16_t surface_id) noexcept {
+bool WorldModel::end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept {
+  const Sector& p = sectors_[k_point];
+  const std::size_t kf = k_point == (ks + 1U) % kWorldSectors ? (k_point + 1U) % kWorldSectors
+                                                              : (k_point + kWorldSectors - 1U) % kWorldSectors;
+  const Sector& beyond = sectors_[kf];
+  const float bx = beyond.x_m - p.x_m;
+  const float by = beyond.y_m - p.y_m;
+  if (beyond.used && bx * bx + by * by <= kContinuation_m * kContinuation_m) return false;  // inside a chain
+  const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
+  for (std::size_t j = 0; j < frame.count; ++j) {
+    const float ox = frame.x_m[j] - p.x_m;
+    const float oy = frame.y_m[j] - p.y_m;
+    if (frame.sector[j] == k_point && ox * ox + oy * oy <= merge2) return true;
+  }
+  return false;
+}
+
+void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only, std::uint16_t surface_id,
+                            const FrameReturns* frame) noexcept {
   const bool surface = surface_id != 0U;
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
   const std::size_t ks = sector_of(wx, wy);
@@ -898,8 +924,11 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   if (same != nullptr) {
     // A surface's point stays on its sector's centre ray (pulled toward a
     // return in the next sector, it would leave its own and merge there);
-    // with occupancy_own_sector_pull only the own sector's returns move a point.
-    if ((!same->surface || surface) && (same == &s || !config_.occupancy_own_sector_pull)) {
+    // with occupancy_own_sector_pull only the own sector's returns move a point;
+    // with occupancy_end_hold not a chain's end point that has returns of its own.
+    const bool held = same != &s && config_.occupancy_end_hold && frame != nullptr &&
+                      end_held(static_cast<std::size_t>(same - sectors_), ks, *frame);
+    if ((!same->surface || surface) && (same == &s || !config_.occupancy_own_sector_pull) && !held) {
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);
     }

@@ -109,10 +109,26 @@ struct WorldModelConfig {
   /// [world.occupancy_own_sector_pull] a return moves only its own sector's point (30 % toward
   /// it); a neighbouring sector's point within the merge distance is refreshed, not moved. Off:
   /// moved too, which walks a wall's end point along the wall away from the end (returns on one
-  /// side of it only: 0.45 to 0.65 m when flying sideways toward a doorway's jamb) but pulls the
-  /// points back onto the returns where the own velocity drifts (the radar's `room` worse with it
-  /// on: 28 % / 22 collisions against 32 % / 18 at seed 1, 25 / 32 against 38 / 21 at seed 7).
+  /// side of it only: 0.45 to 0.65 m when flying sideways toward a doorway's jamb) but draws a
+  /// wall's stray radar points beyond its end back into it (the radar's `room` worse with it on:
+  /// 28 % / 22 collisions against 32 % / 18 at seed 1, 25 / 32 against 38 / 21 at seed 7; the
+  /// dead-reckoning drift it also corrects is 0.2 to 0.6 m in the first second, before the own
+  /// velocity is known, then 0.01 to 0.04 m/s, while the pull moves points 0.1 to 0.6 m/s).
   bool occupancy_own_sector_pull = false;
+  /// [world.occupancy_end_hold] a return does not move a neighbouring sector's point that ends a
+  /// chain (no point within 0.6 m of it in the sector beyond, away from the return's) when that
+  /// point got a return of its own sector this frame: it is refreshed, and its own returns place it.
+  /// At a wall's seen end every return lies on the wall's side, and the pull walked the end point
+  /// along the wall away from the end (0.45 m flying sideways toward a doorway's jamb, 0.65 m in
+  /// 2 s in the oracle's doorway trial 2 of seed 1). A point without a return of its own is pulled
+  /// as before: on the radar that pull draws a wall's stray points beyond its end (bearing noise)
+  /// back into it (without it, as with occupancy_own_sector_pull, the end-most point lay past the
+  /// end in 14 to 20 % of the frames against 8 %, and `room` lost). On the radar it never
+  /// holds (a radar point seldom has a return of its own and a neighbour's within 0.35 m in one
+  /// frame: every trial of the 7 sets the same, 100 trials at seed 1, wall doorway room at 7);
+  /// with the oracle's returns the wall-end collisions go, and openings under 1.2 m stay shut
+  /// (doorway success 69 / 65 % -> 60 / 59 %, seeds 1 / 7; wall 93 / 94 -> 100 / 98).
+  bool occupancy_end_hold = false;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
@@ -299,10 +315,24 @@ class WorldModel {
   [[nodiscard]] Object* continued_object(const bool (&followed)[kMaxWorldObjects], float wx_m, float wy_m,
                                          float track_var_m2) noexcept;
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
+  /// This frame's static returns as update_occupancy keeps them (world position, sector), for the
+  /// end hold's test.
+  struct FrameReturns {
+    const float* x_m = nullptr;
+    const float* y_m = nullptr;
+    const std::uint8_t* sector = nullptr;
+    std::size_t count = 0;
+  };
   /// One static return at a world position into its sector (range_m from the vehicle); it refreshes
   /// a point within the merge distance in its sector or, unless own_sector_only, a neighbouring one.
   /// A surface point (from the plane of the surface object surface_id, 0: none) starts a point at any range.
-  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, std::uint16_t surface_id = 0) noexcept;
+  /// `frame`: this frame's returns (the end hold; nullptr: no hold).
+  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, std::uint16_t surface_id = 0,
+                  const FrameReturns* frame = nullptr) noexcept;
+  /// The end hold (occupancy_end_hold): the point of sector k_point, a neighbour of the return's
+  /// sector ks, ends a chain (no point within kContinuation_m in the sector beyond it, away from
+  /// ks) and a return of `frame` in its own sector lies within the merge distance of it.
+  [[nodiscard]] bool end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept;
   /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
   void fill_between(float ax_m, float ay_m, float bx_m, float by_m, std::uint16_t surface_id = 0) noexcept;
   /// The specular-point test of one object's new world position (update_objects).

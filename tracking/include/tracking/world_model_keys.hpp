@@ -68,6 +68,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
     keys::bool_key("world.occupancy_own_sector_pull", &WorldModelConfig::occupancy_own_sector_pull,
                    "a return moves only its own sector's occupancy point (a neighbouring sector's is refreshed, "
                    "not moved)"),
+    keys::bool_key("world.occupancy_end_hold", &WorldModelConfig::occupancy_end_hold,
+                   "a return does not move a neighbouring sector's occupancy point that ends a chain (no point "
+                   "beyond it) and got a return of its own sector this frame (a wall's end stays at the end)"),
     keys::bool_key("world.static_forget_anchor", &WorldModelConfig::static_forget_anchor,
                    "a static object is forgotten on its anchor's position sigma (as reported), not its last "
                    "track's"),
