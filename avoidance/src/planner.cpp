@@ -132,6 +132,9 @@ constexpr float kFollowCornerSin = 0.866F;
 // Slower than this for kFollowStuck_s in front of a static obstacle: followed as a wall.
 constexpr float kFollowStuckSpeed_mps = 0.1F;
 constexpr float kFollowStuck_s = 2.0F;
+// avoid_wall_follow_blind: a leg ends when the blind travel's stopping rule
+// leaves less than this speed along the way it follows.
+constexpr float kFollowBlindEnd_mps = 0.05F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -1284,7 +1287,11 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   // across the way along it). Going round the wall's end turns it the other
   // way (toward the wall), which is what the follow is for.
   const bool corner = side_f * cross(follow_dir_w_, t_w) > kFollowCornerSin;
-  if (follow_travel_m_ >= follow_leg_limit_m_ || corner) {
+  // With avoid_wall_follow_blind the blind travel spent along the way
+  // followed ends the leg too, as its length does.
+  const bool blind_end =
+      config_.wall_follow_blind && blind_count_ > 0U && dot(limit_blind(s * t), t) < kFollowBlindEnd_mps;
+  if (follow_travel_m_ >= follow_leg_limit_m_ || corner || blind_end) {
     // The leg is spent, or the face turned (a corner): the other side once, then a stop.
     if (follow_leg_ == 1U) {
       ++counters_.follow_reversals;
@@ -1305,7 +1312,9 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   float vn = kFollowStandoffGain_per_s * (face_gap_m - kFollowStandoff_m);
   vn = vn > kFollowStandoffSpeed_mps ? kFollowStandoffSpeed_mps
                                      : (vn < -kFollowBackSpeed_mps ? -kFollowBackSpeed_mps : vn);
-  return limit_unobserved(clamp_speed(s * t + vn * n));
+  const Vec2 v = clamp_speed(s * t + vn * n);
+  // With avoid_wall_follow_blind the blind travel's stopping rule (limit_blind, in plan_vo) bounds it.
+  return config_.wall_follow_blind && config_.blind_travel_m > 0.0F ? v : limit_unobserved(v);
 }
 
 void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {

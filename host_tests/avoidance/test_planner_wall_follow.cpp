@@ -121,6 +121,81 @@ TEST(PlannerWallFollow, AWallWithNoWayRoundIsFollowedBothWaysThenEndsInAStopWith
   EXPECT_LE(r.fastest_unobserved_mps, 0.3 + 1e-3);
 }
 
+// The `room` partition flown at with yaw hold (part `wallside`): a wall 2.5 m
+// ahead from a side wall 2.0 m to the left (parallel to the path, never in
+// the 65 degree half view) to an open end 0.6 m to the right. The radar sees
+// the partition at its specular point only, straight ahead of the vehicle
+// wherever it is (the picture: what has been seen of the wall 0.3 m either
+// side of the vehicle's line, remembered), so the side is a guess; the guess here is the closed one
+// (preferred_side left). The blind travel (1.4 m) is written here: per
+// sector outside the view (never in view, the heading held), the vehicle's
+// displacement along the sector's centre direction. Old code (the follow's
+// legs 3 m, the blind travel on): the slide left is held at 1.4 m by the
+// blind travel and stays there. With avoid_wall_follow_blind the leg ends
+// there, the vehicle goes round the open end, never touches the side wall it
+// never saw nor the partition, and its travel left stays within the blind
+// distance and 0.25 m more: the FC's lag at the follow's 0.8 m/s, and the
+// abeam sector's centre (95 degrees) leaning back, so that the distance
+// flown ahead counts against it.
+TEST(PlannerWallFollow, AWrongGuessEndsWhereTheBlindTravelDoesAndTheWallIsGoneRoundItsOtherEnd) {
+  const double wall_x = 2.5;
+  const double open_end_y = -0.6;
+  const double side_wall_y = 2.0;
+  const double blind_m = 1.4;
+  const std::vector<Segment> walls{{wall_x, open_end_y, wall_x, side_wall_y}, {-5.0, side_wall_y, 8.0, side_wall_y}};
+  const auto run = [&](bool key, Flight& f, double& farthest_left_m, PlannerCounters& counters) {
+    Planner p;
+    PlannerConfig c;
+    c.wall_follow = true;
+    c.wall_follow_blocking = true;
+    c.wall_follow_look_deg = 0.0F;  // the heading held
+    c.wall_follow_leg_m = 3.0F;
+    c.blind_travel_m = static_cast<float>(blind_m);
+    c.preferred_side = PreferredSide::kLeft;
+    c.wall_follow_blind = key;
+    ASSERT_EQ(p.init(c), PlannerStatus::kOk);
+    Vehicle veh;
+    int side = 0;
+    farthest_left_m = 0.0;
+    double lo = 1e9;  // the part seen so far (the world model remembers it)
+    double hi = -1e9;
+    for (int k = 0; k < 800; ++k) {
+      if (veh.px < wall_x && veh.py + 0.3 > open_end_y && veh.py - 0.3 < side_wall_y) {
+        lo = std::fmin(lo, std::fmax(veh.py - 0.3, open_end_y));
+        hi = std::fmax(hi, std::fmin(veh.py + 0.3, side_wall_y));
+      }
+      std::vector<Segment> seen;
+      if (hi > lo) seen.push_back({wall_x, lo, wall_x, hi});
+      tracking::WorldView v = true_view(seen, veh.px, veh.py);
+      for (std::size_t j = 0; j < kWorldSectors; ++j) {
+        if (v.observed_age_s[j] < 1.0F) continue;  // in view: no blind travel
+        const double centre = (static_cast<double>(j) + 0.5) * 2.0 * kPi / kWorldSectors;
+        v.blind_m[j] = static_cast<float>(std::cos(centre) * veh.px + std::sin(centre) * veh.py);
+      }
+      VelocityCommand out;
+      const Vec2 own{static_cast<float>(veh.vx), static_cast<float>(veh.vy)};
+      ASSERT_EQ(p.process(v, own, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+      advance(veh, out, walls, wall_x, static_cast<double>(c.vehicle_radius_m), k, side, f);
+      farthest_left_m = std::fmax(farthest_left_m, veh.py);
+    }
+    counters = p.counters();
+  };
+  Flight f;
+  double left_m = 0.0;
+  PlannerCounters counters{};
+  run(true, f, left_m, counters);
+  EXPECT_GT(f.x_m, 4.0) << "did not get past the partition in 40 s";
+  EXPECT_LT(f.y_at_wall_m, open_end_y - 0.15) << "crossed the partition's line beside its end";
+  EXPECT_GT(f.min_clearance_m, 0.1) << "touched a wall";
+  EXPECT_LT(left_m, blind_m + 0.25) << "flew farther left than the blind distance, the FC's lag and the sector allow";
+  EXPECT_GT(left_m, 0.5) << "the guess (left) was not flown";
+  EXPECT_EQ(counters.follow_reversals, 1U);
+  // The old rule: held at the blind distance, never round.
+  Flight old;
+  run(false, old, left_m, counters);
+  EXPECT_GT(old.y_at_wall_m, 1e8) << "the old code went round: the test does not test the key";
+}
+
 TEST(PlannerWallFollow, TheNoseIsAskedToLookAlongTheWayItFollows) {
   // 0.6 m in front of a wall whose end is 0.6 m to the left (the way on):
   // the request turns the nose left of the wall's normal (ahead), by the

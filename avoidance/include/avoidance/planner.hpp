@@ -156,6 +156,17 @@ struct PlannerConfig {
   /// (the look ends when the travel slows or turns ahead, and the heading
   /// comes back to the held one).
   bool look_travel = false;
+  /// [avoid_wall_follow_blind] (part `wallside`) with blind_travel_m > 0:
+  /// the wall follow's leg also ends where the blind travel stops it (the
+  /// way along the face flown so far into what the radar has not looked at
+  /// that what is left of blind_travel_m stops almost nothing: the other
+  /// side, then a stop), and its speed along the face is the desired one,
+  /// bounded by the blind travel's stopping rule instead of
+  /// unobserved_speed_mps. The radar does not see where a flat wall ends (its
+  /// specular point slides with the vehicle), so the side is a guess: this
+  /// keeps a wrong guess short (a side wall never looked at is not reached)
+  /// and a right one quick.
+  bool wall_follow_blind = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]

@@ -69,6 +69,10 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                    "the wall follow starts only at a wall whose line the desired path crosses within the look-ahead"),
     keys::bool_key("avoid_look_travel", &PlannerConfig::look_travel,
                    "the nose turns toward a travel held slow by an unobserved direction, and stays while it lasts"),
+    // Part "wallside":
+    keys::bool_key(
+        "avoid_wall_follow_blind", &PlannerConfig::wall_follow_blind,
+        "with avoid_blind_travel_m, the wall follow's leg ends where the blind travel stops it, at its speed"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,
