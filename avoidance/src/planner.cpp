@@ -135,6 +135,9 @@ constexpr float kFollowStuck_s = 2.0F;
 // avoid_wall_follow_blind: a leg ends when the blind travel's stopping rule
 // leaves less than this speed along the way it follows.
 constexpr float kFollowBlindEnd_mps = 0.05F;
+// avoid_blind_escape: leaving a grown disc the vehicle is inside, toward a
+// blind-spent sector, at most this fast (or the escape's least speed if higher).
+constexpr float kBlindEscape_mps = 0.2F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -1353,6 +1356,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
       if (!active[i]) continue;
       insert_by_key(gap_m, order, n_active, norm(obstacles_[i].pos_m) - obstacles_[i].radius_outer_m, i);
     }
+    bool escaped = false;  // avoid_blind_escape: from the nearest disc the vehicle is inside only
     for (std::size_t k = 0; k < n_active && k < kMaxPlannerConeObstacles; ++k) {
       const Obstacle& o = obstacles_[order[k]];
       const ConeLegs legs = cone_legs(o.pos_m, o.radius_outer_m * kLegPushFactor + kLegPush_m);
@@ -1379,6 +1383,16 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         const Vec2 w = desired - o.vel_mps;
         add(desired - (dot(w, u) + kLegPushFactor * escape_speed_mps(o) + kLegPush_m) * u);
         add(o.vel_mps - speed_limit_mps_ * u);
+        if (config_.blind_escape && blind_count_ > 0U && !escaped && n < kMaxAvoidanceCandidates) {
+          escaped = true;
+          // The escape from a known obstacle outranks the blind travel:
+          // straight away from it, slow, without its limit (only while inside
+          // the disc, so no farther than out of it; not the least escape
+          // speed, which only nears the edge: depth / horizon_s).
+          const float leave_mps = kLegPushFactor * escape_speed_mps(o) + kLegPush_m;
+          const float s = leave_mps > kBlindEscape_mps ? leave_mps : kBlindEscape_mps;
+          cand[n++] = limit_near(limit_unobserved(clamp_speed(o.vel_mps - s * u)));
+        }
       }
     }
     // Score: admissible candidates by distance to the desired velocity,

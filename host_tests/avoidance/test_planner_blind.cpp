@@ -126,5 +126,59 @@ TEST(PlannerBlind, FlyingSidewaysIntoWhatTheRadarNeverSawStopsWithinTheBlindDist
   EXPECT_LE(farthest, blind_m + 0.01);
 }
 
+// Paper, seed 1, trial 16: the vehicle ends inside a pole's grown disc and
+// the only way out (behind: every sector abeam and behind has 2 m of blind
+// travel, more than the 1.4 m allowed) is blind-spent. A pole 0.4 m ahead,
+// its disc 0.15 + 0.25 + 0.2 = 0.6 m (no sigma), the pilot asking ahead;
+// the vehicle flies each command and the pole stays where it is in the
+// world. With avoid_blind_escape it leaves the disc, slowly (at most
+// 0.2 m/s, the escape's least speed 0.2 m / 3 s being lower), and no
+// farther than the disc's edge plus a stopping distance; without it, it
+// stays inside.
+TEST(PlannerBlind, InsideAPolesDiscWithTheWayOutBlindSpentItStillLeavesTheDisc) {
+  const double pole_x = 0.4;
+  const double disc_m = 0.15 + 0.25 + 0.2;
+  for (const bool escape : {false, true}) {
+    PlannerConfig c;
+    c.blind_travel_m = 1.4F;
+    c.blind_escape = escape;
+    Planner p = make(c);
+    tracking::WorldView v{};
+    v.directions_known = true;
+    for (std::size_t j = 0; j < kWorldSectors; ++j) {
+      v.observed_age_s[j] = 100.0F;
+      v.blind_m[j] = 2.0F;
+    }
+    v.observed_age_s[0] = v.observed_age_s[kWorldSectors - 1U] = 0.0F;
+    v.blind_m[0] = v.blind_m[kWorldSectors - 1U] = 0.0F;
+    v.count = 1;
+    v.items[0].id = 1;
+    v.items[0].is_static = true;
+    v.items[0].in_view = true;
+    double px = 0.0;
+    double py = 0.0;
+    double fastest = 0.0;
+    Vec2 own{};
+    for (int f = 0; f < 200; ++f) {  // 10 s
+      v.items[0].x_m = static_cast<float>(pole_x - px);
+      v.items[0].y_m = static_cast<float>(-py);
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {0.5F, 0.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+      px += 0.05 * static_cast<double>(own.x);
+      py += 0.05 * static_cast<double>(own.y);
+      fastest = std::fmax(fastest, std::hypot(static_cast<double>(own.x), static_cast<double>(own.y)));
+    }
+    const double from_pole = std::hypot(pole_x - px, py);
+    if (escape) {
+      EXPECT_GT(from_pole, disc_m) << "still inside the disc";
+      EXPECT_LT(from_pole, disc_m + 0.1) << "flew on into the blind-spent side";
+      EXPECT_LE(fastest, 0.2 + 1e-3);
+    } else {
+      EXPECT_LT(from_pole, disc_m) << "the old behaviour: held inside";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace radavoid::avoidance

@@ -167,6 +167,14 @@ struct PlannerConfig {
   /// keeps a wrong guess short (a side wall never looked at is not reached)
   /// and a right one quick.
   bool wall_follow_blind = false;
+  /// [avoid_blind_escape] (part `wallside`) with blind_travel_m > 0: inside
+  /// an obstacle's grown disc (the nearest such), the velocity obstacles may
+  /// also leave it straight away from it toward a sector whose blind travel
+  /// is spent (slowly: 0.2 m/s, or the least speed that leaves within the
+  /// horizon if higher; only while inside, so no farther than its edge):
+  /// the escape from a known obstacle outranks the blind-travel limit, which
+  /// otherwise holds the vehicle hovering inside the disc.
+  bool blind_escape = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]

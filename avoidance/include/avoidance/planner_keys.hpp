@@ -73,6 +73,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key(
         "avoid_wall_follow_blind", &PlannerConfig::wall_follow_blind,
         "with avoid_blind_travel_m, the wall follow's leg ends where the blind travel stops it, at its speed"),
+    keys::bool_key("avoid_blind_escape", &PlannerConfig::blind_escape,
+                   "with avoid_blind_travel_m, leaving an obstacle's grown disc the vehicle is inside may go toward "
+                   "a blind-spent direction (slowly)"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

@@ -117,8 +117,9 @@ inline constexpr std::size_t kAvoidanceRingSamples = 16;
 /// Candidate velocities the planner scores per step when the desired one is
 /// not admissible: braking, holding, a speed ladder of 3 along the desired
 /// direction, the ring, and two cone-edge (or escape) velocities for each of
-/// the nearest kMaxPlannerConeObstacles obstacles in the way.
-inline constexpr std::size_t kMaxAvoidanceCandidates = 5 + kAvoidanceRingSamples + 2 * kMaxPlannerConeObstacles;
+/// the nearest kMaxPlannerConeObstacles obstacles in the way, and one blind
+/// escape (avoid_blind_escape) from the nearest one the vehicle is inside.
+inline constexpr std::size_t kMaxAvoidanceCandidates = 5 + kAvoidanceRingSamples + 2 * kMaxPlannerConeObstacles + 1;
 /// Part "plan" (issue 17): directions of the planner's way-round fan on the
 /// world model (the desired direction and 12 either side, 7.5 degrees apart).
 inline constexpr std::size_t kPlannerGuideDirections = 25;
