@@ -138,6 +138,10 @@ constexpr float kFollowBlindEnd_mps = 0.05F;
 // avoid_blind_escape: leaving a grown disc the vehicle is inside, toward a
 // blind-spent sector, at most this fast (or the escape's least speed if higher).
 constexpr float kBlindEscape_mps = 0.2F;
+// ... and no farther than this past avoid_blind_travel_m toward the escape's
+// sector (a disc that moves with the vehicle, a track drifting along, is not
+// left: in room the escape ran into the outer walls).
+constexpr float kBlindEscapeExtra_m = 0.2F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -1383,7 +1387,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         const Vec2 w = desired - o.vel_mps;
         add(desired - (dot(w, u) + kLegPushFactor * escape_speed_mps(o) + kLegPush_m) * u);
         add(o.vel_mps - speed_limit_mps_ * u);
-        if (config_.blind_escape && blind_count_ > 0U && !escaped && n < kMaxAvoidanceCandidates) {
+        if (config_.blind_escape && blind_count_ > 0U && !o.is_point && !escaped && n < kMaxAvoidanceCandidates) {
           escaped = true;
           // The escape from a known obstacle outranks the blind travel:
           // straight away from it, slow, without its limit (only while inside
@@ -1391,7 +1395,10 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
           // speed, which only nears the edge: depth / horizon_s).
           const float leave_mps = kLegPushFactor * escape_speed_mps(o) + kLegPush_m;
           const float s = leave_mps > kBlindEscape_mps ? leave_mps : kBlindEscape_mps;
-          cand[n++] = limit_near(limit_unobserved(clamp_speed(o.vel_mps - s * u)));
+          const Vec2 away = o.vel_mps - s * u;
+          if (blind_m_[sector_toward(away)] < config_.blind_travel_m + kBlindEscapeExtra_m) {
+            cand[n++] = limit_near(limit_unobserved(clamp_speed(away)));
+          }
         }
       }
     }

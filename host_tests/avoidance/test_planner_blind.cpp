@@ -127,27 +127,30 @@ TEST(PlannerBlind, FlyingSidewaysIntoWhatTheRadarNeverSawStopsWithinTheBlindDist
 }
 
 // Paper, seed 1, trial 16: the vehicle ends inside a pole's grown disc and
-// the only way out (behind: every sector abeam and behind has 2 m of blind
+// the only way out (behind: every sector abeam and behind has 1.5 m of blind
 // travel, more than the 1.4 m allowed) is blind-spent. A pole 0.4 m ahead,
 // its disc 0.15 + 0.25 + 0.2 = 0.6 m (no sigma), the pilot asking ahead;
 // the vehicle flies each command and the pole stays where it is in the
 // world. With avoid_blind_escape it leaves the disc, slowly (at most
 // 0.2 m/s, the escape's least speed 0.2 m / 3 s being lower), and no
 // farther than the disc's edge plus a stopping distance; without it, it
-// stays inside.
+// stays inside, and so it does with it when the way out is 0.2 m or more
+// past the blind distance (2 m spent: the escape's own bound).
 TEST(PlannerBlind, InsideAPolesDiscWithTheWayOutBlindSpentItStillLeavesTheDisc) {
   const double pole_x = 0.4;
   const double disc_m = 0.15 + 0.25 + 0.2;
-  for (const bool escape : {false, true}) {
+  for (const int variant : {0, 1, 2}) {
+    const bool escape = variant == 1;
     PlannerConfig c;
     c.blind_travel_m = 1.4F;
-    c.blind_escape = escape;
+    c.blind_escape = variant != 0;
+    const float spent_m = variant == 2 ? 2.0F : 1.5F;
     Planner p = make(c);
     tracking::WorldView v{};
     v.directions_known = true;
     for (std::size_t j = 0; j < kWorldSectors; ++j) {
       v.observed_age_s[j] = 100.0F;
-      v.blind_m[j] = 2.0F;
+      v.blind_m[j] = spent_m;
     }
     v.observed_age_s[0] = v.observed_age_s[kWorldSectors - 1U] = 0.0F;
     v.blind_m[0] = v.blind_m[kWorldSectors - 1U] = 0.0F;
@@ -175,7 +178,7 @@ TEST(PlannerBlind, InsideAPolesDiscWithTheWayOutBlindSpentItStillLeavesTheDisc) 
       EXPECT_LT(from_pole, disc_m + 0.1) << "flew on into the blind-spent side";
       EXPECT_LE(fastest, 0.2 + 1e-3);
     } else {
-      EXPECT_LT(from_pole, disc_m) << "the old behaviour: held inside";
+      EXPECT_LT(from_pole, disc_m) << "held inside (off, or past the escape's bound)";
     }
   }
 }

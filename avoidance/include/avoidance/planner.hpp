@@ -168,10 +168,11 @@ struct PlannerConfig {
   /// and a right one quick.
   bool wall_follow_blind = false;
   /// [avoid_blind_escape] (part `wallside`) with blind_travel_m > 0: inside
-  /// an obstacle's grown disc (the nearest such), the velocity obstacles may
-  /// also leave it straight away from it toward a sector whose blind travel
-  /// is spent (slowly: 0.2 m/s, or the least speed that leaves within the
-  /// horizon if higher; only while inside, so no farther than its edge):
+  /// an obstacle's grown disc (the nearest such, not a point), the velocity
+  /// obstacles may also leave it straight away from it toward a sector whose
+  /// blind travel is spent (slowly: 0.2 m/s, or the least speed that leaves
+  /// within the horizon if higher; only while inside, so no farther than its
+  /// edge, and only up to 0.2 m past blind_travel_m that way):
   /// the escape from a known obstacle outranks the blind-travel limit, which
   /// otherwise holds the vehicle hovering inside the disc.
   bool blind_escape = false;
