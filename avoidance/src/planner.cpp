@@ -132,6 +132,16 @@ constexpr float kFollowCornerSin = 0.866F;
 // Slower than this for kFollowStuck_s in front of a static obstacle: followed as a wall.
 constexpr float kFollowStuckSpeed_mps = 0.1F;
 constexpr float kFollowStuck_s = 2.0F;
+// avoid_wall_follow_blind: a leg ends when the blind travel's stopping rule
+// leaves less than this speed along the way it follows.
+constexpr float kFollowBlindEnd_mps = 0.05F;
+// avoid_blind_escape: leaving a grown disc the vehicle is inside, toward a
+// blind-spent sector, at most this fast (or the escape's least speed if higher).
+constexpr float kBlindEscape_mps = 0.2F;
+// ... and no farther than this past avoid_blind_travel_m toward the escape's
+// sector (a disc that moves with the vehicle, a track drifting along, is not
+// left: in room the escape ran into the outer walls).
+constexpr float kBlindEscapeExtra_m = 0.2F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -1284,7 +1294,11 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   // across the way along it). Going round the wall's end turns it the other
   // way (toward the wall), which is what the follow is for.
   const bool corner = side_f * cross(follow_dir_w_, t_w) > kFollowCornerSin;
-  if (follow_travel_m_ >= follow_leg_limit_m_ || corner) {
+  // With avoid_wall_follow_blind the blind travel spent along the way
+  // followed ends the leg too, as its length does.
+  const bool blind_end =
+      config_.wall_follow_blind && blind_count_ > 0U && dot(limit_blind(s * t), t) < kFollowBlindEnd_mps;
+  if (follow_travel_m_ >= follow_leg_limit_m_ || corner || blind_end) {
     // The leg is spent, or the face turned (a corner): the other side once, then a stop.
     if (follow_leg_ == 1U) {
       ++counters_.follow_reversals;
@@ -1305,7 +1319,9 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   float vn = kFollowStandoffGain_per_s * (face_gap_m - kFollowStandoff_m);
   vn = vn > kFollowStandoffSpeed_mps ? kFollowStandoffSpeed_mps
                                      : (vn < -kFollowBackSpeed_mps ? -kFollowBackSpeed_mps : vn);
-  return limit_unobserved(clamp_speed(s * t + vn * n));
+  const Vec2 v = clamp_speed(s * t + vn * n);
+  // With avoid_wall_follow_blind the blind travel's stopping rule (limit_blind, in plan_vo) bounds it.
+  return config_.wall_follow_blind && config_.blind_travel_m > 0.0F ? v : limit_unobserved(v);
 }
 
 void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
@@ -1344,6 +1360,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
       if (!active[i]) continue;
       insert_by_key(gap_m, order, n_active, norm(obstacles_[i].pos_m) - obstacles_[i].radius_outer_m, i);
     }
+    bool escaped = false;  // avoid_blind_escape: from the nearest disc the vehicle is inside only
     for (std::size_t k = 0; k < n_active && k < kMaxPlannerConeObstacles; ++k) {
       const Obstacle& o = obstacles_[order[k]];
       const ConeLegs legs = cone_legs(o.pos_m, o.radius_outer_m * kLegPushFactor + kLegPush_m);
@@ -1370,6 +1387,19 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         const Vec2 w = desired - o.vel_mps;
         add(desired - (dot(w, u) + kLegPushFactor * escape_speed_mps(o) + kLegPush_m) * u);
         add(o.vel_mps - speed_limit_mps_ * u);
+        if (config_.blind_escape && blind_count_ > 0U && !o.is_point && !escaped && n < kMaxAvoidanceCandidates) {
+          escaped = true;
+          // The escape from a known obstacle outranks the blind travel:
+          // straight away from it, slow, without its limit (only while inside
+          // the disc, so no farther than out of it; not the least escape
+          // speed, which only nears the edge: depth / horizon_s).
+          const float leave_mps = kLegPushFactor * escape_speed_mps(o) + kLegPush_m;
+          const float s = leave_mps > kBlindEscape_mps ? leave_mps : kBlindEscape_mps;
+          const Vec2 away = o.vel_mps - s * u;
+          if (blind_m_[sector_toward(away)] < config_.blind_travel_m + kBlindEscapeExtra_m) {
+            cand[n++] = limit_near(limit_unobserved(clamp_speed(away)));
+          }
+        }
       }
     }
     // Score: admissible candidates by distance to the desired velocity,
