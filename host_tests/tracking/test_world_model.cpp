@@ -1211,89 +1211,14 @@ TEST(WorldModel, AStaticObjectIsForgottenOnItsAnchorsSigmaNotItsCoastingTracks) 
   }
 }
 
-// A doorway's jamb approached sideways, as the closed loop's oracle shows it:
-// a wall across the path 2.5 m ahead, from y = -4 to its end at y = 0.6 (the
-// gap beyond it), returns every 0.2 m along its visible part within 5 m, the
-// end's among them (exact ranges and bearings). The vehicle flies at 0.8 m/s
-// forward and 0.4 m/s left, toward the end's line. The occupancy's point
-// nearest the end stays within 0.3 m of it in every frame the end is in view
-// (the planner's grown disc of a point, 0.6 m, then keeps the vehicle's disc,
-// 0.15 m, 0.15 m off the jamb) with world.occupancy_own_sector_pull on: the
-// points' pull toward the returns of neighbouring sectors (the default) walks
-// the wall's end point along the wall, away from the end (0.45 m here; 0.65 m
-// in the oracle's doorway trial 2 of seed 1, flown into the jamb).
-TEST(WorldModel, WithTheOwnSectorPullAWallsEndSeenFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
-  WorldModel w;
-  WorldModelConfig wc;
-  wc.occupancy_own_sector_pull = true;
-  ASSERT_EQ(w.init(wc), WorldModelStatus::kOk);
-  WorldView v{};
-  const TrackList none{};
-  constexpr double kWallX = 2.5;
-  constexpr double kEndY = 0.6;
-  constexpr double kVx = 0.8;
-  constexpr double kVy = 0.4;
-  double px = 0.0;
-  double py = 0.0;
-  int frames_checked = 0;
-  double worst_m = 0.0;
-  for (int f = 0; f < 45; ++f) {
-    // The world model dead-reckons the frame's motion first, then places the returns.
-    px += kVx * 0.05;
-    py += kVy * 0.05;
-    dsp::DetectionList d{};
-    struct Ret {
-      double r, b;
-    };
-    Ret rets[64];
-    int n = 0;
-    bool end_in_view = false;
-    for (int i = 0; i <= 23 && n < 64; ++i) {
-      const double y = kEndY - 0.2 * i;
-      const double bx = kWallX - px;
-      const double by = y - py;
-      const double r = std::hypot(bx, by);
-      const double b = std::atan2(by, bx);
-      if (r < 0.5 || r > 5.0 || std::fabs(b) > 1.134) continue;
-      if (i == 0) end_in_view = true;
-      rets[n++] = {r, b};
-    }
-    std::sort(rets, rets + n, [](const Ret& a, const Ret& b) { return a.r < b.r; });
-    for (int i = 0; i < n && d.count < kMaxDetections; ++i) {
-      // A static reflector's radial velocity: minus the own velocity along the line of sight.
-      const double vr = -(kVx * std::cos(rets[i].b) + kVy * std::sin(rets[i].b));
-      d.items[d.count++] = {
-          static_cast<float>(rets[i].r), static_cast<float>(rets[i].b), static_cast<float>(vr), 30.0F, 0, 0};
-    }
-    WorldInput in;
-    in.ego.valid = true;
-    in.ego.vx_mps = static_cast<float>(kVx);
-    in.ego.vy_mps = static_cast<float>(kVy);
-    in.dt_s = 0.05F;
-    ASSERT_EQ(w.process(none, d, in, v), WorldModelStatus::kOk);
-    if (f < 10 || !end_in_view) continue;  // the points confirmed first
-    // The body frame is the world's shifted by the vehicle's position (no turn).
-    double best_m = 1e9;
-    for (std::uint8_t i = 0; i < v.count; ++i) {
-      if (v.items[i].kind != WorldObstacleKind::kPoint) continue;
-      best_m = std::min(best_m, std::hypot(static_cast<double>(v.items[i].x_m) + px - kWallX,
-                                           static_cast<double>(v.items[i].y_m) + py - kEndY));
-    }
-    worst_m = std::max(worst_m, best_m);
-    ++frames_checked;
-  }
-  EXPECT_GT(frames_checked, 20);
-  EXPECT_LT(worst_m, 0.3) << "the point nearest the wall's end strayed this far from it";
-}
-
 // The occupancy's point nearest a wall's end, the worst over the frames the
-// end is in view after the first 15 (the points confirmed): a wall across the
-// path at x = wall_x_m from y = -4 m to its end at y = end_y_m, returns every
-// 0.2 m along its visible part within 5 m, the end's among them (exact ranges
+// end is in view after the first settle_frames (the points confirmed): a wall
+// across the path at x = wall_x_m, wall_length_m long to its end at y =
+// end_y_m, returns every 0.2 m along its visible part within 5 m, the end's among them (exact ranges
 // and bearings, as the closed loop's oracle gives them), the vehicle flying
 // from the origin at (vx_mps, vy_mps) without turning for `frames` frames.
 double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end_y_m, double vx_mps, double vy_mps,
-                         int frames, int& frames_checked) {
+                         int frames, int& frames_checked, double wall_length_m = 6.0, int settle_frames = 15) {
   WorldModel w;
   frames_checked = 0;
   if (w.init(wc) != WorldModelStatus::kOk) return 1e9;
@@ -1312,7 +1237,7 @@ double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end
     Ret rets[64];
     int n = 0;
     bool end_in_view = false;
-    for (int i = 0; i <= 30 && n < 64; ++i) {
+    for (int i = 0; i <= static_cast<int>(std::lround(wall_length_m / 0.2)) && n < 64; ++i) {
       const double bx = wall_x_m - px;
       const double by = end_y_m - 0.2 * i - py;
       const double r = std::hypot(bx, by);
@@ -1335,7 +1260,7 @@ double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end
     in.ego.vy_mps = static_cast<float>(vy_mps);
     in.dt_s = 0.05F;
     if (w.process(none, d, in, v) != WorldModelStatus::kOk) return 1e9;
-    if (f < 15 || !end_in_view) continue;
+    if (f < settle_frames || !end_in_view) continue;
     // The body frame is the world's shifted by the vehicle's position (no turn).
     double best_m = 1e9;
     for (std::uint8_t i = 0; i < v.count; ++i) {
@@ -1347,6 +1272,26 @@ double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end
     ++frames_checked;
   }
   return worst_m;
+}
+
+// A doorway's jamb approached sideways, as the closed loop's oracle shows it:
+// a wall across the path 2.5 m ahead, from y = -4 to its end at y = 0.6 (the
+// gap beyond it), returns every 0.2 m along its visible part within 5 m, the
+// end's among them (exact ranges and bearings). The vehicle flies at 0.8 m/s
+// forward and 0.4 m/s left, toward the end's line. The occupancy's point
+// nearest the end stays within 0.3 m of it in every frame the end is in view
+// (the planner's grown disc of a point, 0.6 m, then keeps the vehicle's disc,
+// 0.15 m, 0.15 m off the jamb) with world.occupancy_own_sector_pull on: the
+// points' pull toward the returns of neighbouring sectors (the default) walks
+// the wall's end point along the wall, away from the end (0.45 m here; 0.65 m
+// in the oracle's doorway trial 2 of seed 1, flown into the jamb).
+TEST(WorldModel, WithTheOwnSectorPullAWallsEndSeenFlyingSidewaysTowardItKeepsAPointAtTheEnd) {
+  WorldModelConfig wc;
+  wc.occupancy_own_sector_pull = true;
+  int frames_checked = 0;
+  const double worst_m = worst_end_point_m(wc, 2.5, 0.6, 0.8, 0.4, 45, frames_checked, 4.6, 10);
+  EXPECT_GT(frames_checked, 20);
+  EXPECT_LT(worst_m, 0.3) << "the point nearest the wall's end strayed this far from it";
 }
 
 // A wall's end flown past, the vehicle drifting toward the open side (0.8 m/s
