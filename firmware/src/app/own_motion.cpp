@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/portable_math.hpp"
 #include "firmware/app/application.hpp"
 
 namespace radavoid::fw {
@@ -110,7 +111,15 @@ avoidance::Vec2 OwnMotion::pilot_start_mps(const msp::Telemetry& fc, std::uint64
   // MSP pitch positive nose up (nose down accelerates forward), roll positive right wing down (to the right,
   // body -y).
   const float tau = config_.app.fc_velocity_lag_s;
-  const avoidance::Vec2 accel_mps2{-kGravity_mps2 * std::tan(pitch_rad), -kGravity_mps2 * std::tan(roll_rad)};
+  // tan = sin / cos from the project's own sin/cos (the C library's tanf differs in the last bit between
+  // glibc and newlib; cos > 0.7 inside kMaxTilt_rad).
+  float sin_pitch = 0.0F;
+  float cos_pitch = 1.0F;
+  float sin_roll = 0.0F;
+  float cos_roll = 1.0F;
+  repeatable::sincosf(pitch_rad, sin_pitch, cos_pitch);
+  repeatable::sincosf(roll_rad, sin_roll, cos_roll);
+  const avoidance::Vec2 accel_mps2{-kGravity_mps2 * sin_pitch / cos_pitch, -kGravity_mps2 * sin_roll / cos_roll};
   const avoidance::Vec2 v{setpoint_mps.x - tau * accel_mps2.x, setpoint_mps.y - tau * accel_mps2.y};
   return std::isfinite(v.x) && std::isfinite(v.y) ? v : setpoint_mps;
 }
