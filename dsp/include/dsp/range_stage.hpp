@@ -131,7 +131,7 @@ struct LeakageGuard {
   float doppler_ratio[kLeakageDopplerCells][2] = {};
   /// The Doppler cells +-1 .. +-doppler_span the guard works on besides 0: the
   /// Doppler window's main lobe (a static echo's cells up to the first null of
-  /// the window's transform, found on a half-cell grid), at least 1 and at most
+  /// the window's transform, found on a quarter-cell grid), at least 1 and at most
   /// kLeakageMaxDopplerSpan. Hann and rectangular windows at 16 chirps: 1
   /// (Hann's null at 2); Blackman 2; Blackman-Harris 3; Chebyshev
   /// 60 dB at 16 chirps 2 (its null at 2.5 cells), 100 dB 3. A cleared cell
