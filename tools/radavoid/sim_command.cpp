@@ -177,16 +177,12 @@ bool run_trial(const sim::Scenario& scenario, const fw::config::FirmwareConfig& 
         (void)sim::write_ifx_txt_frame(*frames_file, loop->synth().last_frame());
         session->frame(t);
       }
-      {
-        const auto& v = plant.vehicle().state();
-        frame_true[0] = v.x_m;
-        frame_true[1] = v.y_m;
-        frame_true[2] = v.yaw_rad * 57.29577951308232;
-      }
-      if (truth) {
-        const auto& v = plant.vehicle().state();
-        truth->row(t_s, v.x_m, v.y_m, v.vx_mps, v.vy_mps, v.yaw_rad * 57.29577951308232);
-      }
+      // The true pose when the frame was taken (pose.csv, truth.csv).
+      const auto& v = plant.vehicle().state();
+      frame_true[0] = v.x_m;
+      frame_true[1] = v.y_m;
+      frame_true[2] = v.yaw_rad * 57.29577951308232;
+      if (truth) truth->row(t_s, v.x_m, v.y_m, v.vx_mps, v.vy_mps, frame_true[2]);
     }
     if (loop->step() && writer) {
       const fw::FrameResult& r = app.last();
