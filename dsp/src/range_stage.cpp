@@ -696,7 +696,7 @@ inline std::uint32_t cube_word(float re, float im) noexcept {
 
 namespace {
 // The leakage out of Doppler +-2 .. +-doppler_span (a guard wider than 1) of
-// the bins cancel_leakage_cells cancelled (`cancelled_bins`), with the
+// the bins cancel_leakage cancelled (`cancelled_bins`), with the
 // estimate it left: the same values as in its loop (each bin's estimate is
 // final once its turn is over, and no other cell reads these), so one copy of
 // the learning code serves every span. Out of line: the span-1 path stays as
@@ -729,18 +729,19 @@ namespace {
     }
   }
 }
+}  // namespace
 
-// cancel_leakage at Doppler 0 and +-1 (a guard of Doppler span 1: Hann at 16
-// chirps and more, the default; the same code as before the span was the
+// The leakage out of Doppler 0 and +-1 here (a guard of Doppler span 1: Hann
+// at 16 chirps and more, the default; the same code as before the span was the
 // window's), then cancel_leakage_wide for the cells of a wider span.
-LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGuard& guard,
-                                  std::uint32_t chirp_mean_power, bool learn, const LeakageCube& in,
-                                  LeakageEstimate& est) noexcept {
+LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
+                            bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
+  if (!guard.enabled) return {};
   const std::uint32_t dn = geom.doppler_fft_points;
   const std::uint32_t last = std::min<std::uint32_t>(kLeakageGuardBins, geom.first_bin + geom.range_bins);
   // The cube positions of the guard's Doppler cells 0, +1, -1.
-  const std::uint32_t position[3] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
-  const std::uint32_t cells = 3U;
+  constexpr std::uint32_t kCells = 3U;
+  const std::uint32_t position[kCells] = {in.doppler_position[0], in.doppler_position[1], in.doppler_position[dn - 1U]};
   // The Doppler 0 cells of the bins below kLeakageGuardBins, in the power map's unit.
   float xr[kLeakageGuardBins][kNumRx];
   float xi[kLeakageGuardBins][kNumRx];
@@ -833,7 +834,7 @@ LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGua
     }
     if (confidence < kLeakageSeedFrames) continue;
     // The leakage out of Doppler 0 and +-1, both RX (a static echo's Doppler ratios).
-    for (std::uint32_t j = 0; j < cells; ++j) {
+    for (std::uint32_t j = 0; j < kCells; ++j) {
       const float gr = guard.doppler_ratio[j][0];
       const float gi = guard.doppler_ratio[j][1];
       for (std::uint32_t rx = 0; rx < kNumRx; ++rx) {
@@ -850,13 +851,6 @@ LeakageScale cancel_leakage_cells(const DetectorGeometry& geom, const LeakageGua
   if (learnt) est.mean_power += kLeakageAverageWeight * (power - est.mean_power);
   if (guard.doppler_span > 1U) cancel_leakage_wide(geom, guard, in, est, scale.cancelled_bins);
   return scale;
-}
-}  // namespace
-
-LeakageScale cancel_leakage(const DetectorGeometry& geom, const LeakageGuard& guard, std::uint32_t chirp_mean_power,
-                            bool learn, const LeakageCube& in, LeakageEstimate& est) noexcept {
-  if (!guard.enabled) return {};
-  return cancel_leakage_cells(geom, guard, chirp_mean_power, learn, in, est);
 }
 
 }  // namespace radavoid::dsp
