@@ -696,10 +696,12 @@ void WorldModel::fill_surfaces() noexcept {
     const auto range = [&](float x, float y) { return std::sqrt((x - px_) * (x - px_) + (y - py_) * (y - py_)); };
     if (range(ax, ay) > config_.occupancy_max_range_m && range(bx, by) > config_.occupancy_max_range_m) continue;
     for (Sector& sec : sectors_) sec.surface_end = sec.surface_end && sec.surface_id != o.id;
-    add_return(ax, ay, range(ax, ay), false, o.id);
-    add_return(bx, by, range(bx, by), false, o.id);
+    const std::size_t ka = sector_of(ax, ay);
+    const std::size_t kb = sector_of(bx, by);
+    add_return(ax, ay, ka, range(ax, ay), false, o.id);
+    add_return(bx, by, kb, range(bx, by), false, o.id);
     fill_between(ax, ay, bx, by, o.id);
-    for (const std::size_t k : {sector_of(ax, ay), sector_of(bx, by)}) {
+    for (const std::size_t k : {ka, kb}) {
       sectors_[k].surface_end = sectors_[k].surface_end || (sectors_[k].surface && sectors_[k].surface_id == o.id);
     }
   }
@@ -842,7 +844,7 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
     last_x_m_[kr] = ret_x[i];
     last_y_m_[kr] = ret_y[i];
     last_s_[kr] = t_s_;
-    add_return(ret_x[i], ret_y[i], ret_range[i], false, 0, &frame);
+    add_return(ret_x[i], ret_y[i], kr, ret_range[i], false, 0, &frame);
   }
   // An extended reflector (dsp::row_scan's extent cells, one per range cell
   // along it, and its peak) is one continuous obstacle: between the returns of
@@ -887,7 +889,7 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by, std::uint1
     if (!(t >= 0.0F && t <= 1.0F && r > 0.0F)) continue;
     // A point of its own sector only (the segment's neighbouring points are
     // closer to each other than the merge distance near the vehicle).
-    add_return(ax + t * sx, ay + t * sy, r, true, surface_id);
+    add_return(ax + t * sx, ay + t * sy, k, r, true, surface_id);
   }
 }
 
@@ -908,11 +910,10 @@ bool WorldModel::end_held(std::size_t k_point, std::size_t ks, const FrameReturn
   return false;
 }
 
-void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_only, std::uint16_t surface_id,
-                            const FrameReturns* frame) noexcept {
+void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, bool own_sector_only,
+                            std::uint16_t surface_id, const FrameReturns* frame) noexcept {
   const bool surface = surface_id != 0U;
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
-  const std::size_t ks = sector_of(wx, wy);
   Sector& s = sectors_[ks];
   ++counters_.occupancy_points;
   // A point within merge distance, in this sector or a neighbour (a
@@ -968,13 +969,12 @@ void WorldModel::add_return(float wx, float wy, float range_m, bool own_sector_o
   // return was already that near (after a turn: a wall turned toward close by
   // was never in view from farther).
   if (range_m < config_.occupancy_min_new_range_m && !surface) {
-    const std::size_t k = sector_of(wx, wy);
-    const float ex = wx - entry_x_m_[k];
-    const float ey = wy - entry_y_m_[k];
+    const float ex = wx - entry_x_m_[ks];
+    const float ey = wy - entry_y_m_[ks];
     bool continues = range_m >= config_.occupancy_new_view_min_range_m &&
                      ex * ex + ey * ey < config_.occupancy_min_new_range_m * config_.occupancy_min_new_range_m &&
                      !wrap_ghost(wx, wy, range_m);
-    for (const std::size_t j : {(k + 1U) % kWorldSectors, (k + kWorldSectors - 1U) % kWorldSectors}) {
+    for (const std::size_t j : {(ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors}) {
       const Sector& n2 = sectors_[j];
       const float dx = wx - n2.x_m;
       const float dy = wy - n2.y_m;

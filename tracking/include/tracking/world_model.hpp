@@ -323,12 +323,13 @@ class WorldModel {
     const std::uint8_t* sector = nullptr;
     std::size_t count = 0;
   };
-  /// One static return at a world position into its sector (range_m from the vehicle); it refreshes
-  /// a point within the merge distance in its sector or, unless own_sector_only, a neighbouring one.
+  /// One static return at a world position into its sector ks (sector_of(wx_m, wy_m), which the
+  /// callers have at hand; range_m from the vehicle); it refreshes a point within the merge distance
+  /// in its sector or, unless own_sector_only, a neighbouring one.
   /// A surface point (from the plane of the surface object surface_id, 0: none) starts a point at any range.
   /// `frame`: this frame's returns (the end hold; nullptr: no hold).
-  void add_return(float wx_m, float wy_m, float range_m, bool own_sector_only, std::uint16_t surface_id = 0,
-                  const FrameReturns* frame = nullptr) noexcept;
+  void add_return(float wx_m, float wy_m, std::size_t ks, float range_m, bool own_sector_only,
+                  std::uint16_t surface_id = 0, const FrameReturns* frame = nullptr) noexcept;
   /// The end hold (occupancy_end_hold): the point of sector k_point, a neighbour of the return's
   /// sector ks, ends a chain (no point within kContinuation_m in the sector beyond it, away from
   /// ks) and a return of `frame` in its own sector lies within the merge distance of it.
