@@ -402,17 +402,21 @@ class WorldModel {
   float step_m_ = 0.0F;            ///< distance flown this frame
   float step_wx_m_ = 0.0F;         ///< this frame's displacement, world frame
   float step_wy_m_ = 0.0F;
-  float blind_m_[kWorldSectors]{};    ///< WorldView::blind_m
-  float sector_ux_[kWorldSectors]{};  ///< each sector's centre direction, world frame (init)
-  /// Where the vehicle was (world frame) when each sector was last out of the view or the frame
-  /// refused: it has been in view since from there (far away: in view since the start).
+  /// The blind travel (update_blind): the distance flown toward each sector since it was last in
+  /// view, along the sector's centre direction (world frame, set in init).
+  float blind_m_[kWorldSectors]{};  ///< WorldView::blind_m
+  float sector_ux_[kWorldSectors]{};
+  float sector_uy_[kWorldSectors]{};
+  /// The new-view start (add_return): where the vehicle was (world frame) when each sector was last
+  /// out of the view or the frame refused: it has been in view since from there (far away: in view
+  /// since the start).
   float entry_x_m_[kWorldSectors]{};
   float entry_y_m_[kWorldSectors]{};
-  /// Each sector's latest static return (world frame) and its model time (wrap_ghost).
+  /// The wrapped-phase test (wrap_ghost): each sector's latest static return (world frame) and its
+  /// model time.
   float last_x_m_[kWorldSectors]{};
   float last_y_m_[kWorldSectors]{};
   float last_s_[kWorldSectors]{};
-  float sector_uy_[kWorldSectors]{};
 };
 
 }  // namespace radavoid::tracking
