@@ -666,9 +666,8 @@ void Planner::prepare_blind() noexcept {
     const float room_m = config_.blind_travel_m - blind_m_[k];
     const float allowed_mps = room_m > 0.0F ? std::sqrt(config_.max_accel_mps2 * room_m) : 0.0F;
     if (!(allowed_mps < speed_limit_mps_)) continue;
-    float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors)) - heading_rad_;
-    if (a > kPi) a -= kTwoPi;
-    if (a < -kPi) a += kTwoPi;
+    const float centre_rad = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
+    const float a = repeatable::wrap_pi(centre_rad - heading_rad_);
     if (std::fabs(a) < 0.5F * kPi) continue;
     float sin_a = 0.0F;
     float cos_a = 1.0F;

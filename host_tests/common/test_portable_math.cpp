@@ -1,7 +1,8 @@
 // common/portable_math.hpp: the project's own log, log10, exp, sin, cos,
 // atan, atan2 and asin (the same bits on the host and the Cortex-M4F) against
 // the C library's double functions over their domains, with the largest error
-// in units in the last place stated and asserted.
+// in units in the last place stated and asserted; wrap_pi against a remainder
+// worked out in double.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -201,6 +202,46 @@ TEST(PortableMath, AsinWithinFourTenthsOfAMicroradianAndClamped) {
   EXPECT_LT(worst, 4e-7);
   EXPECT_NEAR(asinf(1.5F), kPiF / 2.0F, 1e-7F);
   EXPECT_NEAR(asinf(-1.5F), -kPiF / 2.0F, 1e-7F);
+}
+
+// wrap_pi against a reference worked out here in double: what is left of a
+// after the nearest whole number of turns of 2 kPiF (std::remainder; at a tie,
+// |a| = kPiF, the even count 0: both ends stay), exact in double and a float
+// for |a| below 3 kPiF, so the bits must match.
+TEST(PortableMath, WrapPiTakesOffTheNearestTurnExactly) {
+  const double turn = 2.0 * static_cast<double>(kPiF);
+  const auto three_pi = static_cast<float>(3.0 * M_PI);  // the float nearest 3 pi, below 3 kPiF
+  int checked = 0;
+  const auto check = [&](float a) {
+    if (!(std::fabs(a) <= three_pi)) return;
+    auto ref = static_cast<float>(std::remainder(static_cast<double>(a), turn));
+    if (ref == 0.0F && a != 0.0F) ref = 0.0F;  // a whole turn: x + -x is +0 in IEEE sums, remainder keeps a's sign
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(wrap_pi(a)), std::bit_cast<std::uint32_t>(ref)) << a;
+    ++checked;
+  };
+  constexpr int kN = 1000000;
+  for (int i = 0; i <= kN; ++i) check(static_cast<float>(-3.0 * M_PI + 6.0 * M_PI * i / kN));
+  // Every float next to the ends, the turns and 0 (and -0).
+  for (const float x : {kPiF, -kPiF, 2.0F * kPiF, -2.0F * kPiF, three_pi, -three_pi, 0.0F}) around(x, 64, check);
+  check(-0.0F);
+  EXPECT_GT(checked, kN);
+  // Both ends kept; past them, the other end.
+  EXPECT_EQ(wrap_pi(kPiF), kPiF);
+  EXPECT_EQ(wrap_pi(-kPiF), -kPiF);
+  EXPECT_LT(wrap_pi(std::nextafter(kPiF, 4.0F)), -kPiF + 1e-6F);
+  EXPECT_GT(wrap_pi(std::nextafter(-kPiF, -4.0F)), kPiF - 1e-6F);
+  // +-3 pi (as a float): +-pi less 2.4e-7, one turn off or on.
+  EXPECT_EQ(wrap_pi(three_pi), static_cast<float>(static_cast<double>(three_pi) - turn));
+  EXPECT_EQ(wrap_pi(-three_pi), static_cast<float>(static_cast<double>(-three_pi) + turn));
+  EXPECT_LT(wrap_pi(three_pi), kPiF);
+  // One turn at most: past 3 kPiF the result stays above pi (the callers' angles are within a turn).
+  const float past = std::nextafter(3.0F * kPiF, 10.0F);
+  EXPECT_EQ(wrap_pi(past), static_cast<float>(static_cast<double>(past) - turn));
+  EXPECT_GT(wrap_pi(past), kPiF);
+  // NaN stays NaN; +-inf stays +-inf.
+  EXPECT_TRUE(std::isnan(wrap_pi(std::numeric_limits<float>::quiet_NaN())));
+  EXPECT_EQ(wrap_pi(std::numeric_limits<float>::infinity()), std::numeric_limits<float>::infinity());
+  EXPECT_EQ(wrap_pi(-std::numeric_limits<float>::infinity()), -std::numeric_limits<float>::infinity());
 }
 
 }  // namespace

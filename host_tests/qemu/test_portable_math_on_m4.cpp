@@ -27,6 +27,16 @@ void values_by_hand() {
   QCHECK_NEAR(repeatable::logf(2.71828183F), 1.0F, 1.2e-7F);
   QCHECK_NEAR(repeatable::atanf(1.0F), repeatable::kPiF / 4.0F, 1e-7F);
   QCHECK(repeatable::cosf(1.0e4F) != repeatable::cosf(1.0e4F));  // outside the domain: NaN
+  // wrap_pi: both ends kept, just past an end the other one a float step inside, +-3 pi one turn off
+  // (exact: the values the host gives, written as hex floats).
+  QCHECK(repeatable::wrap_pi(repeatable::kPiF) == repeatable::kPiF);
+  QCHECK(repeatable::wrap_pi(-repeatable::kPiF) == -repeatable::kPiF);
+  QCHECK(repeatable::wrap_pi(0x1.921fb8p+1F) == -0x1.921fb4p+1F);
+  QCHECK(repeatable::wrap_pi(-0x1.921fb8p+1F) == 0x1.921fb4p+1F);
+  QCHECK(repeatable::wrap_pi(3.0F * repeatable::kPiF) == 0x1.921fb4p+1F);
+  QCHECK(repeatable::wrap_pi(-3.0F * repeatable::kPiF) == -0x1.921fb4p+1F);
+  const float nan = repeatable::cosf(1.0e4F);
+  QCHECK(repeatable::wrap_pi(nan) != repeatable::wrap_pi(nan));
 }
 
 }  // namespace

@@ -118,13 +118,6 @@ float wrap_2pi(float a) noexcept {
   return a;
 }
 
-/// A difference of two angles in [0, 2 pi) (a sector's centre less the heading) in [-pi, pi].
-float wrap_pi(float a) noexcept {
-  if (a > kPi) a -= kTwoPi;
-  if (a < -kPi) a += kTwoPi;
-  return a;
-}
-
 /// A surface's plane (WorldModel::Object's normal and offset) and a world
 /// position: the position's place along the plane's tangent (-normal_y,
 /// normal_x), and its distance to the plane along the normal (positive: the
@@ -779,7 +772,7 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   // comes into view from here.
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
     const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    const float rel = wrap_pi(a - psi_);
+    const float rel = repeatable::wrap_pi(a - psi_);
     if (in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad) {
       observed_s_[k] = t_s_;
     } else {
@@ -1072,7 +1065,7 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
     free_m_[k] = f > 0.0F ? f : 0.0F;
     // Looked through this frame: the sector's centre well inside the view.
     const float a = (static_cast<float>(k) + 0.5F) * width;
-    const float rel = wrap_pi(a - psi_);
+    const float rel = repeatable::wrap_pi(a - psi_);
     looked[k] = in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad - kViewMargin_rad;
     look_m[k] = config_.free_max_range_m;
   }

@@ -22,6 +22,7 @@
 ///   sinf, cosf, sincosf  2.01 / 2.09 ulp, <= 2.5 ulp, |x| <= kMaxTrigArgument (6 400 rad)
 ///   atanf   2.12 ulp, <= 2.5 ulp, every x
 ///   atan2f  within 4e-7 rad, asinf within 4e-7 rad
+///   wrap_pi exact
 /// Out of their domain: NaN in, NaN out; logf/log10f(x < 0) NaN, (+-0) -inf;
 /// expf overflows to +inf above 88.72 and gives 0 below -103.97; sinf and cosf
 /// of |x| > kMaxTrigArgument (and of +-inf) are NaN (the reduction would no
@@ -277,6 +278,16 @@ RADAVOID_REPEATABLE_INLINE float asinf(float s) noexcept {
   if (s > 1.0F) s = 1.0F;
   if (s < -1.0F) s = -1.0F;
   return atan2f(s, std::sqrt((1.0F - s) * (1.0F + s)));
+}
+
+/// An angle within a turn of [-pi, pi] into [-pi, pi]: a turn taken off above pi, or added below
+/// -pi (|a| <= 3 pi: a difference of two angles in [0, 2 pi), or of a heading and a bearing).
+/// Exact (Sterbenz: pi <= |a| <= 4 pi), so the same bits everywhere; pi and -pi both stay as they
+/// are, NaN stays NaN, +-inf stays +-inf, and |a| > 3 pi is left outside [-pi, pi].
+RADAVOID_REPEATABLE_INLINE float wrap_pi(float a) noexcept {
+  if (a > kPiF) a -= 2.0F * kPiF;
+  if (a < -kPiF) a += 2.0F * kPiF;
+  return a;
 }
 
 #undef RADAVOID_REPEATABLE_INLINE
