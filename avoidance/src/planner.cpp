@@ -142,6 +142,10 @@ constexpr float kBlindEscape_mps = 0.2F;
 // sector (a disc that moves with the vehicle, a track drifting along, is not
 // left: in room the escape ran into the outer walls).
 constexpr float kBlindEscapeExtra_m = 0.2F;
+// avoid_blind_near_m: "on that side" is within this angle of the binding
+// sector's direction (cosine; 60 degrees: the sector and a sector's width
+// either side beyond the 90 degrees abeam, not what lies ahead).
+constexpr float kBlindNearCos = 0.5F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -673,10 +677,27 @@ void Planner::prepare_blind() noexcept {
     float sin_a = 0.0F;
     float cos_a = 1.0F;
     repeatable::sincosf(a, sin_a, cos_a);
-    blind_dir_[blind_count_] = {cos_a, sin_a};
+    const Vec2 dir{cos_a, sin_a};
+    if (config_.blind_near_m > 0.0F && !something_near_toward(dir)) continue;
+    blind_dir_[blind_count_] = dir;
     blind_allowed_mps_[blind_count_] = allowed_mps;
     ++blind_count_;
   }
+}
+
+bool Planner::something_near_toward(Vec2 dir) const noexcept {
+  // avoid_blind_near_m: an obstacle the view holds (an object, a remembered
+  // occupancy point or a fill between two) whose centre lies within
+  // blind_near_m of the vehicle and within 60 degrees of the direction.
+  const float near2_m2 = config_.blind_near_m * config_.blind_near_m;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Vec2 p = obstacles_[i].pos_m;
+    const float d2_m2 = dot(p, p);
+    if (!(d2_m2 <= near2_m2)) continue;
+    const float along_m = dot(p, dir);
+    if (along_m > 0.0F && along_m * along_m >= kBlindNearCos * kBlindNearCos * d2_m2) return true;
+  }
+  return false;
 }
 
 Vec2 Planner::limit_blind(Vec2 v) const noexcept {

@@ -183,5 +183,77 @@ TEST(PlannerBlind, InsideAPolesDiscWithTheWayOutBlindSpentItStillLeavesTheDisc) 
   }
 }
 
+// Paper, seed 1 trial 24 and seed 7 trials 9, 40, 68, 75 (part `blindleg`):
+// the vehicle hovers just outside a pole's disc, the goal ahead, because
+// every way round the pole has a component toward an abeam sector whose
+// blind travel is spent, and cutting that component puts the velocity back
+// into the pole's cone. A pole 0.9 m ahead, 0.1 m right of the path, its
+// disc 0.15 + 0.25 + 0.2 = 0.6 m (no sigma); every sector abeam and behind
+// (world 90..270 degrees) 1.5 m spent, more than the 1.4 m allowed; the
+// vehicle flies each command, the pilot asks 0.5 m/s ahead for 20 s.
+// Off: held in front of the pole. With avoid_blind_near_m 2.5 and nothing
+// on either side: it goes round (left, the nearer leg) and past, outside
+// the disc. With a side wall 1.8 m to the left (static objects every 0.5 m):
+// nothing toward the left sector's direction (95 degrees) is flown; it goes
+// round on the right, where nothing is near.
+TEST(PlannerBlind, APoleAheadWithTheAbeamBlindTravelSpentIsPassedWhenNothingIsNearOnThatSide) {
+  const double pole_x = 0.9;
+  const double pole_y = -0.1;
+  const double disc_m = 0.15 + 0.25 + 0.2;
+  const double wall_y = 1.8;
+  const double centre = 95.0 * 3.14159265358979323846 / 180.0;
+  for (const int variant : {0, 1, 2}) {
+    const bool near_key = variant != 0;
+    const bool wall = variant == 2;
+    PlannerConfig c;
+    c.blind_travel_m = 1.4F;
+    c.blind_near_m = near_key ? 2.5F : 0.0F;
+    Planner p = make(c);
+    tracking::WorldView v{};
+    v.directions_known = true;
+    for (std::size_t j = 0; j < kWorldSectors; ++j) v.observed_age_s[j] = 100.0F;
+    v.observed_age_s[0] = v.observed_age_s[1] = v.observed_age_s[kWorldSectors - 1U] =
+        v.observed_age_s[kWorldSectors - 2U] = 0.0F;
+    for (std::size_t j = 9; j < 27; ++j) v.blind_m[j] = 1.5F;
+    double px = 0.0;
+    double py = 0.0;
+    double closest = 1e9;
+    double toward_left = 0.0;
+    Vec2 own{};
+    for (int f = 0; f < 400; ++f) {  // 20 s
+      v.count = 0;
+      const auto put = [&](double x, double y) {
+        tracking::WorldObstacle& o = v.items[v.count++];
+        o = {};
+        o.id = v.count;
+        o.is_static = true;
+        o.in_view = true;
+        o.x_m = static_cast<float>(x - px);
+        o.y_m = static_cast<float>(y - py);
+      };
+      put(pole_x, pole_y);
+      for (int i = 0; wall && i < 12; ++i) put(-2.0 + 0.5 * i, wall_y);
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, {0.5F, 0.0F}, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+      px += 0.05 * static_cast<double>(own.x);
+      py += 0.05 * static_cast<double>(own.y);
+      closest = std::fmin(closest, std::hypot(pole_x - px, pole_y - py));
+      toward_left = std::fmax(
+          toward_left, std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y));
+    }
+    EXPECT_GT(closest, disc_m - 0.01) << "variant " << variant << ": into the disc";
+    if (variant == 1) {
+      EXPECT_GT(px, pole_x + 1.0) << "not past the pole";
+      EXPECT_GT(toward_left, 0.05) << "went round on the left";
+    } else if (variant == 0) {
+      EXPECT_LT(px, pole_x) << "off: held in front of the pole";
+    } else {
+      EXPECT_LT(toward_left, 1e-3) << "the wall beside: nothing toward the spent left sector";
+      EXPECT_GT(px, pole_x + 1.0) << "not past the pole on the right (nothing near there)";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace radavoid::avoidance

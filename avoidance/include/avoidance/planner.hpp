@@ -176,6 +176,14 @@ struct PlannerConfig {
   /// the escape from a known obstacle outranks the blind-travel limit, which
   /// otherwise holds the vehicle hovering inside the disc.
   bool blind_escape = false;
+  /// [avoid_blind_near_m] (part `blindleg`) with blind_travel_m > 0: a
+  /// sector's blind travel binds only while something the view holds (an
+  /// object, a remembered occupancy point, a fill) lies within this distance
+  /// of the vehicle and within 60 degrees of that sector's direction: a
+  /// forward-left leg round a pole, flown in view, is not cut back into the
+  /// pole's cone by an abeam sector with nothing near on that side. 0: every
+  /// spent sector binds (as before).
+  float blind_near_m = 0.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -307,6 +315,8 @@ class Planner {
   void prepare_blind() noexcept;
   /// v with its component toward each binding sector cut to what stops within the rest of the distance.
   [[nodiscard]] Vec2 limit_blind(Vec2 v) const noexcept;
+  /// avoid_blind_near_m: an obstacle within blind_near_m toward `dir` (body frame, unit).
+  [[nodiscard]] bool something_near_toward(Vec2 dir) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
   /// The world sector the body direction v points into.
   [[nodiscard]] std::size_t sector_toward(Vec2 v) const noexcept;

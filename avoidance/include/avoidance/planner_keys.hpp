@@ -76,6 +76,10 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key("avoid_blind_escape", &PlannerConfig::blind_escape,
                    "with avoid_blind_travel_m, leaving an obstacle's grown disc the vehicle is inside may go toward "
                    "a blind-spent direction (slowly)"),
+    // Part "blindleg":
+    keys::float_key("avoid_blind_near_m", &PlannerConfig::blind_near_m, 0.0F, false, 20.0F, false,
+                    "with avoid_blind_travel_m, a direction's blind travel binds only with something within this "
+                    "distance on that side, m; 0: always"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,
