@@ -209,6 +209,11 @@ PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
     repeatable::sincosf(a, sin_a, cos_a);
     ring_dirs_[k] = {cos_a, sin_a};
   }
+  blind_in_view_cos_ = 1.0F;  // off
+  if (c.blind_in_view_deg > 0.0F) {
+    float sin_v = 0.0F;
+    repeatable::sincosf(c.blind_in_view_deg * (kPi / 180.0F), sin_v, blind_in_view_cos_);
+  }
   // The way round's fan: 0, then +-1, +-2 ... steps (left first).
   for (std::size_t k = 0; k < kPlannerGuideDirections; ++k) {
     const float steps = static_cast<float>((k + 1U) / 2U);
@@ -701,6 +706,11 @@ bool Planner::something_near_toward(Vec2 dir) const noexcept {
 }
 
 Vec2 Planner::limit_blind(Vec2 v) const noexcept {
+  // avoid_blind_in_view_deg: a velocity this close to the nose flies into
+  // what is in view (ahead), not into the blind sectors abeam.
+  if (blind_in_view_cos_ < 1.0F && v.x > 0.0F && v.x * v.x >= blind_in_view_cos_ * blind_in_view_cos_ * dot(v, v)) {
+    return v;
+  }
   // The component along each binding sector's direction cut to its allowed
   // speed; a second pass for what cutting one sector gave its neighbours
   // (the cuts only remove speed toward binding sectors: hovering always passes).

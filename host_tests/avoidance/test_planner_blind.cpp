@@ -195,19 +195,23 @@ TEST(PlannerBlind, InsideAPolesDiscWithTheWayOutBlindSpentItStillLeavesTheDisc) 
 // on either side: it goes round (left, the nearer leg) and past, outside
 // the disc. With a side wall 1.8 m to the left (static objects every 0.5 m):
 // nothing toward the left sector's direction (95 degrees) is flown; it goes
-// round on the right, where nothing is near.
+// round on the right, where nothing is near. With avoid_blind_in_view_deg
+// 60 instead: round on the left and past.
 TEST(PlannerBlind, APoleAheadWithTheAbeamBlindTravelSpentIsPassedWhenNothingIsNearOnThatSide) {
   const double pole_x = 0.9;
   const double pole_y = -0.1;
   const double disc_m = 0.15 + 0.25 + 0.2;
   const double wall_y = 1.8;
   const double centre = 95.0 * 3.14159265358979323846 / 180.0;
-  for (const int variant : {0, 1, 2}) {
-    const bool near_key = variant != 0;
+  for (const int variant : {0, 1, 2, 3}) {
+    const bool near_key = variant == 1 || variant == 2;
     const bool wall = variant == 2;
     PlannerConfig c;
     c.blind_travel_m = 1.4F;
     c.blind_near_m = near_key ? 2.5F : 0.0F;
+    // avoid_blind_in_view_deg 60: the way round (about 45 degrees off the
+    // nose: the disc's cone from 0.9 m) is flown uncut.
+    c.blind_in_view_deg = variant == 3 ? 60.0F : 0.0F;
     Planner p = make(c);
     tracking::WorldView v{};
     v.directions_known = true;
@@ -243,7 +247,7 @@ TEST(PlannerBlind, APoleAheadWithTheAbeamBlindTravelSpentIsPassedWhenNothingIsNe
           toward_left, std::cos(centre) * static_cast<double>(own.x) + std::sin(centre) * static_cast<double>(own.y));
     }
     EXPECT_GT(closest, disc_m - 0.01) << "variant " << variant << ": into the disc";
-    if (variant == 1) {
+    if (variant == 1 || variant == 3) {
       EXPECT_GT(px, pole_x + 1.0) << "not past the pole";
       EXPECT_GT(toward_left, 0.05) << "went round on the left";
     } else if (variant == 0) {

@@ -184,6 +184,10 @@ struct PlannerConfig {
   /// pole's cone by an abeam sector with nothing near on that side. 0: every
   /// spent sector binds (as before).
   float blind_near_m = 0.0F;
+  /// [avoid_blind_in_view_deg] (part `blindleg`) with blind_travel_m > 0:
+  /// a velocity within this angle of the nose (flying into what is in view)
+  /// passes the blind-travel limit uncut. 0: off.
+  float blind_in_view_deg = 0.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -395,6 +399,7 @@ class Planner {
   float observed_age_s_[kWorldSectors]{};
   float free_range_m_[kWorldSectors]{};  ///< the view's seen-empty record
   float free_age_s_[kWorldSectors]{};
+  float blind_in_view_cos_ = 1.0F;            ///< cos(blind_in_view_deg); 1: off
   float blind_m_[kWorldSectors]{};            ///< the view's blind travel (WorldView::blind_m)
   Vec2 blind_dir_[kWorldSectors]{};           ///< this step's binding sectors: their direction, body frame
   float blind_allowed_mps_[kWorldSectors]{};  ///< ... and the largest speed along it

@@ -80,6 +80,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::float_key("avoid_blind_near_m", &PlannerConfig::blind_near_m, 0.0F, false, 20.0F, false,
                     "with avoid_blind_travel_m, a direction's blind travel binds only with something within this "
                     "distance on that side, m; 0: always"),
+    keys::float_key("avoid_blind_in_view_deg", &PlannerConfig::blind_in_view_deg, 0.0F, false, 60.0F, false,
+                    "with avoid_blind_travel_m, a velocity within this angle of the nose passes the blind-travel "
+                    "limit, deg; 0: off"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,
