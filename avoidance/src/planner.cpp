@@ -142,6 +142,10 @@ constexpr float kBlindEscape_mps = 0.2F;
 // sector (a disc that moves with the vehicle, a track drifting along, is not
 // left: in room the escape ran into the outer walls).
 constexpr float kBlindEscapeExtra_m = 0.2F;
+// avoid_blind_near_m: "on that side" is within this angle of the binding
+// sector's direction (cosine; 60 degrees: the sector and a sector's width
+// either side beyond the 90 degrees abeam, not what lies ahead).
+constexpr float kBlindNearCos = 0.5F;
 
 // The look toward the travel (avoid_look_travel, part "lookfirst"): it
 // starts for a velocity toward an unobserved direction held at
@@ -204,6 +208,11 @@ PlannerStatus Planner::init(const PlannerConfig& c) noexcept {
     float cos_a = 1.0F;
     repeatable::sincosf(a, sin_a, cos_a);
     ring_dirs_[k] = {cos_a, sin_a};
+  }
+  blind_in_view_cos_ = 1.0F;  // off
+  if (c.blind_in_view_deg > 0.0F) {
+    float sin_v = 0.0F;
+    repeatable::sincosf(c.blind_in_view_deg * (kPi / 180.0F), sin_v, blind_in_view_cos_);
   }
   // The way round's fan: 0, then +-1, +-2 ... steps (left first).
   for (std::size_t k = 0; k < kPlannerGuideDirections; ++k) {
@@ -673,13 +682,35 @@ void Planner::prepare_blind() noexcept {
     float sin_a = 0.0F;
     float cos_a = 1.0F;
     repeatable::sincosf(a, sin_a, cos_a);
-    blind_dir_[blind_count_] = {cos_a, sin_a};
+    const Vec2 dir{cos_a, sin_a};
+    if (config_.blind_near_m > 0.0F && !something_near_toward(dir)) continue;
+    blind_dir_[blind_count_] = dir;
     blind_allowed_mps_[blind_count_] = allowed_mps;
     ++blind_count_;
   }
 }
 
+bool Planner::something_near_toward(Vec2 dir) const noexcept {
+  // avoid_blind_near_m: an obstacle the view holds (an object, a remembered
+  // occupancy point or a fill between two) whose centre lies within
+  // blind_near_m of the vehicle and within 60 degrees of the direction.
+  const float near2_m2 = config_.blind_near_m * config_.blind_near_m;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Vec2 p = obstacles_[i].pos_m;
+    const float d2_m2 = dot(p, p);
+    if (!(d2_m2 <= near2_m2)) continue;
+    const float along_m = dot(p, dir);
+    if (along_m > 0.0F && along_m * along_m >= kBlindNearCos * kBlindNearCos * d2_m2) return true;
+  }
+  return false;
+}
+
 Vec2 Planner::limit_blind(Vec2 v) const noexcept {
+  // avoid_blind_in_view_deg: a velocity this close to the nose flies into
+  // what is in view (ahead), not into the blind sectors abeam.
+  if (blind_in_view_cos_ < 1.0F && v.x > 0.0F && v.x * v.x >= blind_in_view_cos_ * blind_in_view_cos_ * dot(v, v)) {
+    return v;
+  }
   // The component along each binding sector's direction cut to its allowed
   // speed; a second pass for what cutting one sector gave its neighbours
   // (the cuts only remove speed toward binding sectors: hovering always passes).
