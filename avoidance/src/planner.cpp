@@ -115,12 +115,19 @@ constexpr float kGapMinClear_m = 0.05F;
 // kFollowStandoffGain_per_s per metre off, at most kFollowStandoffSpeed_mps),
 // chooses the side whose seen end is kFollowEndMargin_m nearer the desired
 // line, and ends a leg where the face's way on turns toward the side
-// followed by more than asin(kFollowCornerSin) (a corner).
+// followed by more than asin(kFollowCornerSin) (a corner). Not a wall: points
+// with a gap along their line the vehicle could pass (two poles), nor a
+// surface's segment whose specular point is off the foot of the
+// perpendicular from the vehicle (Planner::continuous, specular_at_foot).
 constexpr std::size_t kFollowWallPoints = 4;
 constexpr float kFollowWallReach_m = 1.2F;
 constexpr float kFollowWallThick_m = 0.1F;
 constexpr float kFollowWallLong_m = 0.25F;
 constexpr float kFollowWallAlongCos = 0.7071F;
+// A wall's specular point (Planner::specular_at_foot): within this of the
+// foot of the perpendicular along the line, and of the line across it.
+constexpr float kFollowSpecularFoot_m = 0.3F;
+constexpr float kFollowSpecularOff_m = 0.3F;
 constexpr float kFollowStart_m = 0.8F;
 constexpr float kFollowStandoff_m = 0.1F;
 constexpr float kFollowStandoffGain_per_s = 1.0F;
@@ -421,6 +428,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.id = id;
   o.is_point = is_point;
   o.is_front = false;
+  o.surface = false;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
 }
@@ -476,6 +484,9 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
                       w.radius_m > 0.0F ? w.radius_m : config_.obstacle_radius_m, w.id, false)) {
       return refuse();
     }
+    if (obstacle_count_ > 0U && obstacles_[obstacle_count_ - 1U].id == w.id) {
+      obstacles_[obstacle_count_ - 1U].surface = w.surface;
+    }
   }
   const std::uint8_t objects = obstacle_count_;
   bool have_prev = false;
@@ -519,6 +530,9 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
       inside = norm(p - obstacles_[j].pos_m) < config_.obstacle_radius_m + kPointMergeMargin_m;
     }
     if (!inside && !add_obstacle(p, {w.vx_mps, w.vy_mps}, w.pos_cov_m2, w.radius_m, w.id, true)) return refuse();
+    if (!inside && obstacle_count_ > 0U && obstacles_[obstacle_count_ - 1U].id == w.id) {
+      obstacles_[obstacle_count_ - 1U].surface = w.surface;
+    }
     if (have_prev && !fill(*prev, w)) return refuse();
     if (!have_first) {
       first = &w;
@@ -1117,6 +1131,81 @@ void Planner::look_travel(Vec2 v) noexcept {
   follow_look_rad_ = a > cap ? cap : (a < -cap ? -cap : a);
 }
 
+bool Planner::continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept {
+  // Along the line (unit u through mean): the stretches the occupancy points
+  // within kFollowWallReach_m of p cover (each its own radius either side),
+  // and the static objects on the line (their disc across it). A wall's
+  // points follow one another; two poles' leave a stretch between them
+  // uncovered, wider than the vehicle with its margin either side (and the
+  // points' kPointGapExtra_m, as for an opening): no wall.
+  const float clear_m = config_.vehicle_radius_m + config_.safety_margin_m;
+  const float pass_m = 2.0F * clear_m + kPointGapExtra_m;
+  const auto covers = [&](const Obstacle& o, float& lo, float& hi) {
+    if (o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) return false;
+    if (o.is_point && o.id >= kFillKey) return false;  // the fills: in line with their points whatever they are
+    const float own_m = o.radius_base_m - clear_m;
+    const Vec2 d = o.pos_m - mean;
+    if (o.is_point ? norm(o.pos_m - p) > kFollowWallReach_m : std::fabs(cross(u, d)) > own_m) return false;
+    const float a = dot(d, u);
+    if (!o.is_point && norm(o.pos_m - p) > kFollowWallReach_m + own_m) return false;
+    lo = a - own_m;
+    hi = a + own_m;
+    return true;
+  };
+  float first_m = 0.0F;
+  float last_m = 0.0F;
+  bool any = false;
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    float lo = 0.0F;
+    float hi = 0.0F;
+    if (!covers(obstacles_[j], lo, hi)) continue;
+    first_m = !any || lo < first_m ? lo : first_m;
+    last_m = !any || hi > last_m ? hi : last_m;
+    any = true;
+  }
+  // A gap begins at a stretch's end that no other stretch covers for pass_m on.
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    float lo_j = 0.0F;
+    float hi_j = 0.0F;
+    if (!covers(obstacles_[j], lo_j, hi_j) || !(hi_j < last_m)) continue;
+    bool covered = false;
+    for (std::uint8_t k = 0; k < obstacle_count_ && !covered; ++k) {
+      float lo_k = 0.0F;
+      float hi_k = 0.0F;
+      if (k == j || !covers(obstacles_[k], lo_k, hi_k)) continue;
+      covered = lo_k < hi_j + pass_m && hi_k > hi_j;
+    }
+    if (!covered) return false;
+  }
+  return any && last_m > first_m;
+}
+
+bool Planner::specular_at_foot(Vec2 u, Vec2 mean) const noexcept {
+  // The world model's surface evidence (a surface's segment put into the
+  // occupancy) is one track's: a wall's specular point, which lies at the
+  // foot of the perpendicular from the vehicle to its plane. Two poles in
+  // one range cell give a return whose bearing glints between them; its
+  // track slides as a specular point would and is decided a surface, its
+  // segment joining the poles; but it stays between the poles, off the foot.
+  // With surface points on the line: a surface object on it (within
+  // kFollowSpecularOff_m of the line) within kFollowSpecularFoot_m of the foot along it.
+  bool surface_points = false;
+  for (std::uint8_t j = 0; j < obstacle_count_ && !surface_points; ++j) {
+    const Obstacle& o = obstacles_[j];
+    surface_points =
+        o.is_point && o.surface && o.id < kFillKey && std::fabs(cross(u, o.pos_m - mean)) <= kFollowSpecularOff_m;
+  }
+  if (!surface_points) return true;
+  const Vec2 foot = mean - dot(mean, u) * u;
+  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
+    const Obstacle& o = obstacles_[j];
+    if (o.is_point || !o.surface) continue;
+    const Vec2 d = o.pos_m - foot;
+    if (std::fabs(cross(u, d)) <= kFollowSpecularOff_m && std::fabs(dot(d, u)) <= kFollowSpecularFoot_m) return true;
+  }
+  return false;
+}
+
 bool Planner::is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept {
   // The occupancy points (not the fills: a fill is in line with its two
   // points whatever they are) within kFollowWallReach_m of the obstacle: at
@@ -1160,6 +1249,9 @@ bool Planner::is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept 
   if (!(norm(major) > 1e-6F)) major = {lambda - syy * inv, sxy * inv};
   const float m = norm(major);
   if (m > 1e-6F && std::fabs(dot(major, along)) > kFollowWallAlongCos * m) return false;
+  if (m > 1e-6F && !(continuous(p, (1.0F / m) * major, mean) && specular_at_foot((1.0F / m) * major, mean))) {
+    return false;
+  }
   if (!(reach_m > 0.0F) || !(m > 1e-6F)) return true;
   // It blocks the way (avoid_wall_follow_blocking): the path along `along`
   // crosses the line through the points within reach_m, inside the stretch

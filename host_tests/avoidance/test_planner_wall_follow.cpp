@@ -221,5 +221,81 @@ TEST(PlannerWallFollow, TheNoseIsAskedToLookAlongTheWayItFollows) {
   EXPECT_FALSE(out.look);
 }
 
+// A pole as the radar's picture has it: an octagon of radius r about (x, y).
+void add_pole(std::vector<Segment>& out, double x, double y, double r) {
+  for (int i = 0; i < 8; ++i) {
+    const double a0 = (static_cast<double>(i) + 0.5) * kPi / 4.0;
+    const double a1 = (static_cast<double>(i) + 1.5) * kPi / 4.0;
+    out.push_back({x + r * std::cos(a0), y + r * std::sin(a0), x + r * std::cos(a1), y + r * std::sin(a1)});
+  }
+}
+
+TEST(PlannerWallFollow, TwoPolesWithAPassableGapBetweenThemStartNoFollowAWallOfTheirExtentDoes) {
+  // Two poles 2 m ahead (radius 0.2 m), the path straight at the right one,
+  // the left one's surface 1.1 m beyond it: the gap is wider than the
+  // vehicle with its margin either side (0.7 m) and the points' 0.2 m. Their
+  // occupancy points (each sector's nearest) lie on one line across the
+  // path, four of them within 1.2 m of the one ahead: old code took them for
+  // a wall and followed it. Now no follow starts; the vehicle gets past
+  // them without contact. A wall over the same stretch (y -0.45 .. 1.45)
+  // is followed, as before.
+  std::vector<Segment> poles;
+  add_pole(poles, 2.0, -0.25, 0.2);
+  add_pole(poles, 2.0, 1.2, 0.2);
+  // Their picture: each pole's face, 0.4 m across the path.
+  const std::vector<Segment> faces{{1.8, -0.45, 1.8, -0.05}, {1.8, 1.0, 1.8, 1.4}};
+  const FollowFlight r = fly(poles, faces, 2.0, 0.8F, 400);
+  EXPECT_EQ(r.counters.follow_starts, 0U) << "two poles taken for a wall";
+  EXPECT_GT(r.f.x_m, 4.0) << "not past the poles in 20 s";
+  EXPECT_GT(r.f.min_clearance_m, 0.1);
+  const std::vector<Segment> wall{{1.8, -0.45, 1.8, 1.45}};
+  const FollowFlight w = fly(wall, wall, 1.8, 0.8F, 400);
+  EXPECT_GT(w.counters.follow_starts, 0U) << "a wall not followed";
+  EXPECT_GT(w.f.x_m, 4.0);
+  EXPECT_GT(w.f.min_clearance_m, 0.1);
+}
+
+// The world model's surface evidence as it comes: a track decided a wall's
+// specular point (an object, surface) and the plane's segment put into the
+// occupancy (points, surface), here 1.2 m ahead across the path from 2 m
+// right to 2 m left, the vehicle at rest asking for 0.8 m/s ahead (frames
+// fewer than the 2 s of the follow's stuck rule).
+PlannerCounters surface_ahead(float object_y_m) {
+  tracking::WorldView v = true_view({{1.2, -2.0, 1.2, 2.0}}, 0.0, 0.0);
+  for (std::uint8_t i = 0; i < v.count; ++i) v.items[i].surface = true;
+  tracking::WorldObstacle& o = v.items[v.count++];
+  o.x_m = 1.2F;
+  o.y_m = object_y_m;
+  o.pos_cov_m2[0][0] = o.pos_cov_m2[1][1] = 0.0064F;
+  o.id = 1;
+  o.kind = tracking::WorldObstacleKind::kObject;
+  o.is_static = true;
+  o.in_view = true;
+  o.surface = true;
+  Planner p;
+  PlannerConfig c;
+  c.wall_follow = true;
+  c.wall_follow_look_deg = 0.0F;
+  EXPECT_EQ(p.init(c), PlannerStatus::kOk);
+  VelocityCommand out;
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(p.process(v, {}, {0.8F, 0.0F}, static_cast<float>(kFrameDt_s), out), PlannerStatus::kOk);
+  }
+  return p.counters();
+}
+
+TEST(PlannerWallFollow, ASurfaceIsFollowedOnlyWithItsSpecularPointAtTheFootOfThePerpendicular) {
+  // A flat wall returns at the foot of the perpendicular from the vehicle
+  // (here straight ahead, y = 0); two poles in one range cell give a return
+  // whose bearing glints between them, whose track slides as a specular
+  // point's does and is decided a surface, its segment joining the poles,
+  // but it stays between them: 0.5 m off the foot (paper trial 99 and
+  // slalom trial 66, seed 1, 100 trials: 0.51 m and 0.50 m; the wall set's
+  // starts within 0.12 m but two). Old code followed either.
+  EXPECT_GT(surface_ahead(0.05F).follow_starts, 0U) << "a wall's specular point ahead, not followed";
+  EXPECT_EQ(surface_ahead(0.5F).follow_starts, 0U) << "a surface whose point is off the foot followed";
+  EXPECT_EQ(surface_ahead(-0.5F).follow_starts, 0U) << "a surface whose point is off the foot followed";
+}
+
 }  // namespace
 }  // namespace radavoid::avoidance

@@ -1192,6 +1192,7 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     w.kind = WorldObstacleKind::kObject;
     w.is_static = o.is_static || o.is_surface;
     w.in_view = o.seen_now;
+    w.surface = o.is_surface;
   }
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
     const Sector& sec = sectors_[k];
@@ -1207,6 +1208,7 @@ void WorldModel::write_view(WorldView& out) const noexcept {
     w.kind = WorldObstacleKind::kPoint;
     w.is_static = true;
     w.in_view = sec.unseen_in_view_s == 0.0F && sec.seen_s == t_s_;
+    w.surface = sec.surface;
   }
 }
 

@@ -285,6 +285,7 @@ class Planner {
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
     bool is_front;     ///< a mover's predicted position (add_mover_fronts): blocks, never ranks a collision
+    bool surface;      ///< the world model's surface evidence (tracking::WorldObstacle::surface)
   };
 
   struct SideMemory {
@@ -340,6 +341,13 @@ class Planner {
   /// `along` crosses their line within reach_m, inside the stretch they cover
   /// (grown by the vehicle and its margin).
   [[nodiscard]] bool is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept;
+  /// is_wall: the line's occupancy points within kFollowWallReach_m of p
+  /// (and the static objects on it) leave no gap along it (unit u through
+  /// mean) the vehicle with its margin either side could pass.
+  [[nodiscard]] bool continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept;
+  /// is_wall: with surface points on the line, a surface object at the foot
+  /// of the perpendicular from the vehicle (a specular point, not a glint).
+  [[nodiscard]] bool specular_at_foot(Vec2 u, Vec2 mean) const noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
   /// direction g enters within look_m (-1: none) and that distance (look_m: none).
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;

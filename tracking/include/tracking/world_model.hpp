@@ -181,6 +181,9 @@ struct WorldObstacle {
   WorldObstacleKind kind = WorldObstacleKind::kObject;
   bool is_static = false;
   bool in_view = false;  ///< updated from a track this frame
+  /// A surface's evidence: an object decided a wall's specular point, or a
+  /// point put into the occupancy from such a surface's plane (fill_surfaces).
+  bool surface = false;
 };
 
 struct WorldView {
