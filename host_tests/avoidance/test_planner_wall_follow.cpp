@@ -232,13 +232,14 @@ void add_pole(std::vector<Segment>& out, double x, double y, double r) {
 
 TEST(PlannerWallFollow, TwoPolesWithAPassableGapBetweenThemStartNoFollowAWallOfTheirExtentDoes) {
   // Two poles 2 m ahead (radius 0.2 m), the path straight at the right one,
-  // the left one's surface 1.1 m beyond it: the gap is wider than the
+  // the left one's surface 1.05 m beyond it: the gap is wider than the
   // vehicle with its margin either side (0.7 m) and the points' 0.2 m. Their
-  // occupancy points (each sector's nearest) lie on one line across the
-  // path, four of them within 1.2 m of the one ahead: old code took them for
-  // a wall and followed it. Now no follow starts; the vehicle gets past
-  // them without contact. A wall over the same stretch (y -0.45 .. 1.45)
-  // is followed, as before.
+  // picture, each pole's face 0.4 m across the path, gives occupancy points
+  // (each sector's nearest) on one line across the path, four of them within
+  // 1.2 m of the one ahead: old code took them for a wall and followed it
+  // (1 start). Now no follow starts; the vehicle gets past the poles without
+  // contact. A wall over the same stretch (y -0.45 .. 1.45) is followed, as
+  // before.
   std::vector<Segment> poles;
   add_pole(poles, 2.0, -0.25, 0.2);
   add_pole(poles, 2.0, 1.2, 0.2);
