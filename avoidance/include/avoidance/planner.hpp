@@ -176,6 +176,18 @@ struct PlannerConfig {
   /// the escape from a known obstacle outranks the blind-travel limit, which
   /// otherwise holds the vehicle hovering inside the disc.
   bool blind_escape = false;
+  /// [avoid_blind_near_m] (part `blindleg`) with blind_travel_m > 0: a
+  /// sector's blind travel binds only while something the view holds (an
+  /// object, a remembered occupancy point, a fill) lies within this distance
+  /// of the vehicle and within 60 degrees of that sector's direction: a
+  /// forward-left leg round a pole, flown in view, is not cut back into the
+  /// pole's cone by an abeam sector with nothing near on that side. 0: every
+  /// spent sector binds (as before).
+  float blind_near_m = 0.0F;
+  /// [avoid_blind_in_view_deg] (part `blindleg`) with blind_travel_m > 0:
+  /// a velocity within this angle of the nose (flying into what is in view)
+  /// passes the blind-travel limit uncut. 0: off.
+  float blind_in_view_deg = 0.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -273,6 +285,7 @@ class Planner {
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
     bool is_front;     ///< a mover's predicted position (add_mover_fronts): blocks, never ranks a collision
+    bool surface;      ///< the world model's surface evidence (tracking::WorldObstacle::surface)
   };
 
   struct SideMemory {
@@ -307,6 +320,8 @@ class Planner {
   void prepare_blind() noexcept;
   /// v with its component toward each binding sector cut to what stops within the rest of the distance.
   [[nodiscard]] Vec2 limit_blind(Vec2 v) const noexcept;
+  /// avoid_blind_near_m: an obstacle within blind_near_m toward `dir` (body frame, unit).
+  [[nodiscard]] bool something_near_toward(Vec2 dir) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
   /// The world sector the body direction v points into.
   [[nodiscard]] std::size_t sector_toward(Vec2 v) const noexcept;
@@ -326,6 +341,13 @@ class Planner {
   /// `along` crosses their line within reach_m, inside the stretch they cover
   /// (grown by the vehicle and its margin).
   [[nodiscard]] bool is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept;
+  /// is_wall: the line's occupancy points within kFollowWallReach_m of p
+  /// (and the static objects on it) leave no gap along it (unit u through
+  /// mean) the vehicle with its margin either side could pass.
+  [[nodiscard]] bool continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept;
+  /// is_wall: with surface points on the line, a surface object at the foot
+  /// of the perpendicular from the vehicle (a specular point, not a glint).
+  [[nodiscard]] bool specular_at_foot(Vec2 u, Vec2 mean) const noexcept;
   /// The index of the nearest static obstacle whose grown disc the unit
   /// direction g enters within look_m (-1: none) and that distance (look_m: none).
   [[nodiscard]] int nearest_static_along(Vec2 g, float look_m, float& distance_m) const noexcept;
@@ -385,6 +407,7 @@ class Planner {
   float observed_age_s_[kWorldSectors]{};
   float free_range_m_[kWorldSectors]{};  ///< the view's seen-empty record
   float free_age_s_[kWorldSectors]{};
+  float blind_in_view_cos_ = 1.0F;            ///< cos(blind_in_view_deg); 1: off
   float blind_m_[kWorldSectors]{};            ///< the view's blind travel (WorldView::blind_m)
   Vec2 blind_dir_[kWorldSectors]{};           ///< this step's binding sectors: their direction, body frame
   float blind_allowed_mps_[kWorldSectors]{};  ///< ... and the largest speed along it
