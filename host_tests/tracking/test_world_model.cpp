@@ -809,6 +809,88 @@ TEST(WorldModel, AWallsExtensionEndsWhereItsReturnWasMissingSquareOn) {
   }
 }
 
+// Issue 16 (row scan, wall seed 4 trial 13): a wall flown at whose returns
+// are all marked without a direction. The wall is the plane x = 1.5 m (y from
+// -3 to 3). The vehicle first slides +y at 0.5 m/s for 2 s in front of it
+// (the specular point at bearing 0 slides with it: a surface), then flies at
+// it, +x at 0.05 m/s for 7 s, to 1.15 m from it (longer than world.max_age_s:
+// in the trial the object went after 1.1 s, its velocity's variance from a
+// jump of its last track grown over the time unseen; here it would last 6 s). In that second leg every
+// return is marked (Detection::bearing_ambiguous) and put at -35 degrees, as
+// the row scan gave them in that trial, at the wall's true range
+// (`offset_m` 0), or `offset_m` nearer (nothing the wall gives). How far the
+// nearest occupancy point or object within 0.3 m of the nose line lies from the
+// wall's true place on it in the last frame (1e9: none), and whether a surface
+// was decided in the first leg.
+struct MarkedAhead {
+  double error_m = 1e9;
+  bool surface = false;
+};
+
+MarkedAhead fly_at_marked_wall(bool range_keep, double offset_m, unsigned seed) {
+  const double wall_x = 1.5;
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  WorldModelConfig wc;
+  wc.surface_range_keep = range_keep;
+  EXPECT_EQ(world.init(wc), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  MarkedAhead out;
+  double qx = 0.0;
+  for (int f = 0; f < 180; ++f) {
+    const bool at_it = f >= 40;
+    const double vx = at_it ? 0.05 : 0.0;
+    const double vy = at_it ? 0.0 : 0.5;
+    qx += vx * 0.05;
+    const double r = wall_x - qx;
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    // The specular point straight ahead: its radial velocity is the vehicle's along the nose.
+    dsp::Detection det = noisy_return(r, 0.0, -vx, rng, g);
+    if (at_it) {
+      det = noisy_return(r - offset_m, -0.61, -vx, rng, g);
+      det.bearing_ambiguous = true;
+    }
+    d.items[d.count++] = det;
+    const EgoMotion ego{static_cast<float>(vx), static_cast<float>(vy), 0.0F, true, 0.05F};
+    // The marked returns start no track and fall in no gate of the wall's: its track is gone
+    // (the trial's ended 1.1 s before the contact), the world model gets none.
+    if (!at_it) (void)tracker.process(d, ego, tracks);
+    WorldInput in;
+    in.ego = ego;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(world.process(at_it ? TrackList{} : tracks, d, in, view), WorldModelStatus::kOk);
+    if (f == 39) out.surface = world.counters().surface_decisions >= 1U;
+  }
+  const double ahead = wall_x - qx;  // the wall's place on the nose line, body frame
+  for (std::uint8_t i = 0; i < view.count; ++i) {
+    const WorldObstacle& o = view.items[i];
+    if (std::fabs(o.y_m) > 0.3F) continue;
+    const double e = std::fabs(static_cast<double>(o.x_m) - ahead);
+    out.error_m = std::min(out.error_m, e);
+  }
+  return out;
+}
+
+TEST(WorldModel, AWallAheadWhoseReturnsAreAllMarkedStaysAnObstacleAtItsRange) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const MarkedAhead kept = fly_at_marked_wall(true, 0.0, seed);
+    ASSERT_TRUE(kept.surface) << seed;
+    EXPECT_LT(kept.error_m, 0.1) << seed;
+    // Off, the wall goes with its track (the trial's collision).
+    const MarkedAhead off = fly_at_marked_wall(false, 0.0, seed);
+    ASSERT_TRUE(off.surface) << seed;
+    EXPECT_GT(off.error_m, 0.3) << seed;
+    // Marked returns 0.5 m nearer than the wall are not the wall's: nothing keeps it.
+    const MarkedAhead nearer = fly_at_marked_wall(true, 0.5, seed);
+    EXPECT_GT(nearer.error_m, 0.3) << seed;
+  }
+}
+
 TEST(WorldModel, BadInputIsRefusedAndCounted) {
   WorldModel w;
   WorldView v{};

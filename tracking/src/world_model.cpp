@@ -105,6 +105,9 @@ constexpr float kSurfaceNextPiece_m = 0.05F;
 /// sight is about 0.05 m at 1 m), and within this of the plane, m.
 constexpr float kSurfaceFootTol_m = 0.15F;
 constexpr float kSurfacePlaneTol_m = 0.3F;
+/// (surface_range_keep) A return without a direction this much nearer than a
+/// surface's plane is still taken at the plane (about one range cell), m.
+constexpr float kSurfaceRangeTol_m = 0.2F;
 
 bool finite2(float a, float b) noexcept {
   return std::isfinite(a) && std::isfinite(b);
@@ -283,7 +286,7 @@ WorldModel::Object* WorldModel::continued_object(const bool (&followed)[kMaxWorl
   return best;
 }
 
-void WorldModel::update_objects(const TrackList& tracks) noexcept {
+void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionList& detections) noexcept {
   for (auto& o : objects_) o.seen_now = o.measured_now = false;
   const std::uint8_t n = tracks.count <= kMaxTracks ? tracks.count : static_cast<std::uint8_t>(kMaxTracks);
   // Objects a confirmed track of this frame follows (none of them can be continued by another track).
@@ -445,7 +448,10 @@ void WorldModel::update_objects(const TrackList& tracks) noexcept {
     obj->odo_seen_m = odo_m_;
     obj->drift_var_m2 = 0.0F;
     // A track the tracker only predicts, in view: the object may be gone.
-    obj->unseen_in_view_s = t.misses == 0 || !return_expected(*obj, wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
+    // (surface_range_keep) ... unless a return without a direction may be the surface's.
+    const bool range_kept = config_.surface_range_keep && t.misses > 0 && range_on_surface(*obj, detections);
+    obj->unseen_in_view_s =
+        t.misses == 0 || range_kept || !return_expected(*obj, wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;
     if (t.misses == 0) {
       obj->measured_now = true;
@@ -664,6 +670,71 @@ void WorldModel::update_surface_ends(const dsp::DetectionList& detections, const
   }
 }
 
+void WorldModel::surface_span(const Object& o, float& lo_m, float& hi_m) const noexcept {
+  const float extend = config_.surface_extend_m;
+  float lo = o.extent_lo_m - kSurfaceMargin_m;
+  float hi = o.extent_hi_m + kSurfaceMargin_m;
+  if (extend > 0.0F) {
+    // The end the vehicle's foot is nearer (the one it slides toward) by
+    // surface_lead_m, the other by surface_extend_m.
+    const float along_v = foot_on(o).along_m;
+    const bool hi_leads = o.extent_hi_m - along_v < along_v - o.extent_lo_m;
+    const float lead = config_.surface_lead_m < extend ? config_.surface_lead_m : extend;
+    const float lo_ext = o.extent_lo_m - (hi_leads ? extend : lead);
+    const float hi_ext = o.extent_hi_m + (hi_leads ? lead : extend);
+    lo = lo_ext > o.absent_lo_m ? lo_ext : (o.absent_lo_m < lo ? o.absent_lo_m : lo);
+    hi = hi_ext < o.absent_hi_m ? hi_ext : (o.absent_hi_m > hi ? o.absent_hi_m : hi);
+  }
+  lo_m = lo;
+  hi_m = hi;
+}
+
+bool WorldModel::range_on_surface(const Object& o, const dsp::DetectionList& detections) const noexcept {
+  // A return without a direction (two reflectors in its cell, or a wall at an
+  // angle) still has its range: something is at that range somewhere in the
+  // view. On a surface's plane, at distance d along the normal, the range r
+  // lies at +-sqrt(r^2 - d^2) along the plane from the vehicle's foot; where
+  // that place is on the surface's segment and in view, the return may be the
+  // surface's, and is taken for it.
+  if (!o.used || !o.is_surface || !o.plane_known) return false;
+  const Foot f = foot_on(o);
+  if (!(f.d_m > 0.0F) || f.d_m > config_.occupancy_max_range_m) return false;
+  float lo = 0.0F;
+  float hi = 0.0F;
+  surface_span(o, lo, hi);
+  const float tx = -o.normal_y;
+  const float ty = o.normal_x;
+  const std::uint8_t n =
+      detections.count <= kMaxDetections ? detections.count : static_cast<std::uint8_t>(kMaxDetections);
+  for (std::uint8_t i = 0; i < n; ++i) {
+    const dsp::Detection& det = detections.items[i];
+    if (!std::isfinite(det.range_m) || !std::isfinite(det.bearing_rad)) continue;
+    const float r = det.range_m;
+    if (!det.bearing_ambiguous) {
+      // (surface_range_plane) A return with its direction: on the plane, on the segment, in view.
+      if (!config_.surface_range_plane) continue;
+      float dsin = 0.0F;
+      float dcos = 1.0F;
+      repeatable::sincosf(det.bearing_rad, dsin, dcos);
+      float wx = 0.0F;
+      float wy = 0.0F;
+      to_world(r * dcos, r * dsin, wx, wy);
+      const float along = along_plane(o, wx, wy);
+      if (std::fabs(to_plane(o, wx, wy)) <= kSurfacePlaneTol_m && along >= lo && along <= hi && in_view(wx, wy))
+        return true;
+      continue;
+    }
+    if (r < f.d_m - kSurfaceRangeTol_m) continue;  // nearer than the plane: not the surface's
+    const float h = r > f.d_m ? std::sqrt(r * r - f.d_m * f.d_m) : 0.0F;
+    for (const float s : {-h, h}) {
+      const float along = f.along_m + s;
+      if (along < lo || along > hi) continue;
+      if (in_view(f.x_m + s * tx, f.y_m + s * ty)) return true;
+    }
+  }
+  return false;
+}
+
 void WorldModel::fill_surfaces() noexcept {
   // Each surface (seen this frame, or remembered with surface_extend_m): the
   // segment of its plane the specular points covered, kSurfaceMargin_m beyond
@@ -676,19 +747,9 @@ void WorldModel::fill_surfaces() noexcept {
     const float cy = o.normal_y * o.plane_m;
     const float tx = -o.normal_y;
     const float ty = o.normal_x;
-    float lo = o.extent_lo_m - kSurfaceMargin_m;
-    float hi = o.extent_hi_m + kSurfaceMargin_m;
-    if (extend > 0.0F) {
-      // The end the vehicle's foot is nearer (the one it slides toward) by
-      // surface_lead_m, the other by surface_extend_m.
-      const float along_v = foot_on(o).along_m;
-      const bool hi_leads = o.extent_hi_m - along_v < along_v - o.extent_lo_m;
-      const float lead = config_.surface_lead_m < extend ? config_.surface_lead_m : extend;
-      const float lo_ext = o.extent_lo_m - (hi_leads ? extend : lead);
-      const float hi_ext = o.extent_hi_m + (hi_leads ? lead : extend);
-      lo = lo_ext > o.absent_lo_m ? lo_ext : (o.absent_lo_m < lo ? o.absent_lo_m : lo);
-      hi = hi_ext < o.absent_hi_m ? hi_ext : (o.absent_hi_m > hi ? o.absent_hi_m : hi);
-    }
+    float lo = 0.0F;
+    float hi = 0.0F;
+    surface_span(o, lo, hi);
     const float ax = cx + lo * tx;
     const float ay = cy + lo * ty;
     const float bx = cx + hi * tx;
@@ -1227,12 +1288,20 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     return WorldModelStatus::kInvalidInput;
   }
   dead_reckon(in);
-  update_objects(tracks);
+  update_objects(tracks, detections);
   // Objects not updated: their uncertainty grows; forgotten past the bounds
   // or when in full view with no track for in_view_grace_s.
   for (auto& o : objects_) {
     if (!o.used || o.seen_now) continue;
     o.drift_var_m2 += frame_drift_var_m2_;
+    // (surface_range_keep) A surface whose range a return without a direction gives: seen.
+    const bool range_kept = config_.surface_range_keep && in.frame_accepted && range_on_surface(o, detections);
+    if (range_kept) {
+      // Seen where it is, and a surface stands: no velocity to dead-reckon it with.
+      o.seen_s = t_s_;
+      o.vx_mps = o.vy_mps = 0.0F;
+      o.vel_var_m2ps2 = 0.0F;
+    }
     const float since_m = odo_m_ - o.odo_seen_m;
     const float unseen_s = t_s_ - o.seen_s;
     // A surface (surface_keep) stays where it was last seen, as a static object would.
@@ -1253,7 +1322,9 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     float wy = at_anchor ? o.anchor_y_m : o.y_m + (surface ? 0.0F : o.vy_mps * unseen_s);
     // A surface's last specular point is no return to expect seen obliquely
     // (its end passed): only while the vehicle's foot is on its extent.
-    if (in.frame_accepted && return_expected(o, wx, wy)) {
+    if (range_kept) {
+      o.unseen_in_view_s = 0.0F;
+    } else if (in.frame_accepted && return_expected(o, wx, wy)) {
       o.unseen_in_view_s += in.dt_s;
     }
     if (unseen_s > config_.max_age_s || var > config_.max_sigma_m * config_.max_sigma_m) {

@@ -106,6 +106,17 @@ struct WorldModelConfig {
   /// outlive it as ordinary static points (its ends among them). Off: the surface's points go
   /// with it, its track decides it as before.
   bool surface_keep = false;
+  /// [world.surface_range_keep] a surface object no track measures this frame is kept (as if
+  /// seen: not forgotten, not gone from the view) while a detection without a direction
+  /// (Detection::bearing_ambiguous, the row scan's) has a range whose circle round the vehicle
+  /// crosses the surface's segment in the occupancy inside the view: the range is the
+  /// wall's, wherever in the view the return came from; its points stay with it. Off: such a
+  /// return keeps nothing (a wall flown at whose hits are all marked dies with its track).
+  bool surface_range_keep = false;
+  /// [world.surface_range_plane] ... and so does a return with its direction on the surface's
+  /// plane (within 0.3 m), on its segment, in view (a new track on the wall's specular point
+  /// that no longer follows the surface's object). Only with surface_range_keep.
+  bool surface_range_plane = false;
   /// [world.occupancy_own_sector_pull] a return moves only its own sector's point (30 % toward
   /// it); a neighbouring sector's point within the merge distance is refreshed, not moved. Off:
   /// moved too, which walks a wall's end point along the wall away from the end (returns on one
@@ -311,7 +322,7 @@ class WorldModel {
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
-  void update_objects(const TrackList& tracks) noexcept;
+  void update_objects(const TrackList& tracks, const dsp::DetectionList& detections) noexcept;
   [[nodiscard]] Object* continued_object(const bool (&followed)[kMaxWorldObjects], float wx_m, float wy_m,
                                          float track_var_m2) noexcept;
   void update_occupancy(const dsp::DetectionList& detections, const WorldInput& in) noexcept;
@@ -359,6 +370,11 @@ class WorldModel {
   /// (with surface_extend_m) while the vehicle's foot is on its extent and in view (seen
   /// obliquely, past its end, a wall gives none), any other object's while it is in view.
   [[nodiscard]] bool return_expected(const Object& o, float wx_m, float wy_m) const noexcept;
+  /// A surface's segment along its plane that fill_surfaces puts into the occupancy (as extent_lo_m).
+  void surface_span(const Object& o, float& lo_m, float& hi_m) const noexcept;
+  /// (surface_range_keep) A detection of `detections` without a direction whose range circle
+  /// crosses the surface's segment (surface_span) at a place in view.
+  [[nodiscard]] bool range_on_surface(const Object& o, const dsp::DetectionList& detections) const noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
   /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the

@@ -65,6 +65,12 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                    "a surface stays static (its track on its plane is the surface's) and its points, its ends "
                    "among them, outlive it as static points; the specular-point test then accepts a track following up "
                    "to 2x the vehicle (not 1.5x: a crossing walker can pass for a surface)"),
+    keys::bool_key("world.surface_range_keep", &WorldModelConfig::surface_range_keep,
+                   "a surface no track measures is kept while a return without a direction has a range whose "
+                   "circle crosses the surface's segment in view (its points stay with it)"),
+    keys::bool_key("world.surface_range_plane", &WorldModelConfig::surface_range_plane,
+                   "... and so does a return with its direction on the surface's plane, on its segment, in view "
+                   "(with surface_range_keep)"),
     keys::bool_key("world.occupancy_own_sector_pull", &WorldModelConfig::occupancy_own_sector_pull,
                    "a return moves only its own sector's occupancy point (a neighbouring sector's is refreshed, "
                    "not moved)"),
