@@ -1107,6 +1107,45 @@ TEST(WorldModel, AStaticObjectDecidedMovingLeavesItsPositionAsAPointWhenClose) {
   }
 }
 
+// ... and when the track jumps off it, the position kept is where the object
+// stood, not where the track went (row scan, wall seed 4 trial 14: a wall
+// square on 0.77 m ahead, its track dragged in a few frames to 30 degrees by
+// returns without a direction; the anchor started again at the dragged
+// position in the frame the object was decided moving, and that was the point
+// kept, 0.4 m beside the wall). Here the track stands at (0.8, 0) for 2 s, then
+// at (0.69, 0.4), at rest, for 1 s.
+TEST(WorldModel, AStaticObjectWhoseTrackJumpedOffItLeavesItsOwnPositionAsAPoint) {
+  WorldModel w;
+  WorldModelConfig c;
+  c.keep_anchor_m = 1.5F;
+  ASSERT_EQ(w.init(c), WorldModelStatus::kOk);
+  WorldView v{};
+  TrackList tl{};
+  tl.count = 1;
+  Track& t = tl.items[0];
+  t.id = 5;
+  t.state = TrackState::kConfirmed;
+  t.pos_cov_m2[0][0] = t.pos_cov_m2[1][1] = 0.0025F;
+  t.vel_cov_m2ps2[0][0] = t.vel_cov_m2ps2[1][1] = 0.01F;
+  t.abs_velocity_valid = true;
+  for (int f = 0; f < 60; ++f) {
+    const bool jumped = f >= 40;
+    t.x_m = jumped ? 0.69F : 0.8F;
+    t.y_m = jumped ? 0.4F : 0.0F;
+    WorldInput in;
+    in.ego.valid = true;
+    in.dt_s = 0.05F;
+    ASSERT_EQ(w.process(tl, dsp::DetectionList{}, in, v), WorldModelStatus::kOk);
+  }
+  ASSERT_EQ(w.counters().anchors_kept, 1U);
+  double nearest_point = 1e9;
+  for (std::uint8_t i = 0; i < v.count; ++i) {
+    const WorldObstacle& o = v.items[i];
+    if (o.kind == WorldObstacleKind::kPoint) nearest_point = std::fmin(nearest_point, dist(o, 0.8F, 0.0F));
+  }
+  EXPECT_LT(nearest_point, 0.1);
+}
+
 }  // namespace
 }  // namespace radavoid::tracking
 

@@ -371,6 +371,8 @@ void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionLis
       // "static", the walker was reported standing at its anchor and the
       // planner passed in front of it.
       float dllr = 0.0F;
+      float kept_x = obj->anchor_x_m;
+      float kept_y = obj->anchor_y_m;
       if (t.abs_velocity_valid) {
         const float speed2 = t.vx_abs_mps * t.vx_abs_mps + t.vy_abs_mps * t.vy_abs_mps;
         const float pv = 0.5F * (t.vel_cov_m2ps2[0][0] + t.vel_cov_m2ps2[1][1]);
@@ -399,6 +401,9 @@ void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionLis
         obj->anchor_y_m += gain * (wy - obj->anchor_y_m);
         obj->anchor_n = nn;
       } else if (obj->static_llr < 0.0F) {
+        // (keep_anchor_m) The static position as it stood, before the anchor starts again here.
+        kept_x = obj->anchor_x_m;
+        kept_y = obj->anchor_y_m;
         obj->anchor_x_m = wx;
         obj->anchor_y_m = wy;
         obj->anchor_n = kAnchorRefVar_m2 / (0.5F * (wa + wd) + kMinObjectVar_m2);
@@ -409,10 +414,9 @@ void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionLis
       if (obj->static_llr < 0.0F) obj->is_static = false;
       if (obj->is_static && !was_static) ++counters_.static_decisions;
       if (was_static && !obj->is_static && !obj->is_surface) {
-        const float ax = obj->anchor_x_m - px_;
-        const float ay = obj->anchor_y_m - py_;
-        if (ax * ax + ay * ay < config_.keep_anchor_m * config_.keep_anchor_m)
-          keep_point(obj->anchor_x_m, obj->anchor_y_m);
+        const float ax = kept_x - px_;
+        const float ay = kept_y - py_;
+        if (ax * ax + ay * ay < config_.keep_anchor_m * config_.keep_anchor_m) keep_point(kept_x, kept_y);
       }
     }
     obj->x_m = wx;
@@ -450,6 +454,7 @@ void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionLis
     // A track the tracker only predicts, in view: the object may be gone.
     // (surface_range_keep) ... unless a return without a direction may be the surface's.
     const bool range_kept = config_.surface_range_keep && t.misses > 0 && range_on_surface(*obj, detections);
+    if (range_kept && config_.surface_range_seen) range_seen(*obj);
     obj->unseen_in_view_s =
         t.misses == 0 || range_kept || !return_expected(*obj, wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;
@@ -733,6 +738,24 @@ bool WorldModel::range_on_surface(const Object& o, const dsp::DetectionList& det
     }
   }
   return false;
+}
+
+void WorldModel::range_seen(Object& o) noexcept {
+  // Seen where it is, and a surface stands: no velocity to dead-reckon it with.
+  o.seen_s = t_s_;
+  o.vx_mps = o.vy_mps = 0.0F;
+  o.vel_var_m2ps2 = 0.0F;
+  if (!config_.surface_range_seen) return;
+  // (surface_range_seen) The range measured the vehicle's distance to the plane: the drift
+  // since the last sighting is observed, and the object's sigma is a return's, not a
+  // coasting track's.
+  o.odo_seen_m = odo_m_;
+  o.drift_var_m2 = 0.0F;
+  const float v2 = config_.point_sigma_m * config_.point_sigma_m;
+  if (o.cov_m2[0][0] > v2 || o.cov_m2[1][1] > v2) {
+    o.cov_m2[0][0] = o.cov_m2[1][1] = v2;
+    o.cov_m2[0][1] = o.cov_m2[1][0] = 0.0F;
+  }
 }
 
 void WorldModel::fill_surfaces() noexcept {
@@ -1296,12 +1319,7 @@ WorldModelStatus WorldModel::process(const TrackList& tracks, const dsp::Detecti
     o.drift_var_m2 += frame_drift_var_m2_;
     // (surface_range_keep) A surface whose range a return without a direction gives: seen.
     const bool range_kept = config_.surface_range_keep && in.frame_accepted && range_on_surface(o, detections);
-    if (range_kept) {
-      // Seen where it is, and a surface stands: no velocity to dead-reckon it with.
-      o.seen_s = t_s_;
-      o.vx_mps = o.vy_mps = 0.0F;
-      o.vel_var_m2ps2 = 0.0F;
-    }
+    if (range_kept) range_seen(o);
     const float since_m = odo_m_ - o.odo_seen_m;
     const float unseen_s = t_s_ - o.seen_s;
     // A surface (surface_keep) stays where it was last seen, as a static object would.

@@ -117,6 +117,11 @@ struct WorldModelConfig {
   /// plane (within 0.3 m), on its segment, in view (a new track on the wall's specular point
   /// that no longer follows the surface's object). Only with surface_range_keep.
   bool surface_range_plane = false;
+  /// [world.surface_range_seen] ... and such a return resets the surface's drift and caps its
+  /// position sigma at point_sigma_m (the range measured the distance to its plane; a coasting
+  /// track's covariance is not the wall's), also while its track only predicts. Only with
+  /// surface_range_keep.
+  bool surface_range_seen = false;
   /// [world.occupancy_own_sector_pull] a return moves only its own sector's point (30 % toward
   /// it); a neighbouring sector's point within the merge distance is refreshed, not moved. Off:
   /// moved too, which walks a wall's end point along the wall away from the end (returns on one
@@ -374,6 +379,8 @@ class WorldModel {
   void surface_span(const Object& o, float& lo_m, float& hi_m) const noexcept;
   /// (surface_range_keep) A detection of `detections` without a direction whose range circle
   /// crosses the surface's segment (surface_span) at a place in view.
+  /// (surface_range_keep) A surface kept by a return's range: seen now, standing still.
+  void range_seen(Object& o) noexcept;
   [[nodiscard]] bool range_on_surface(const Object& o, const dsp::DetectionList& detections) const noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;

@@ -71,6 +71,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
     keys::bool_key("world.surface_range_plane", &WorldModelConfig::surface_range_plane,
                    "... and so does a return with its direction on the surface's plane, on its segment, in view "
                    "(with surface_range_keep)"),
+    keys::bool_key("world.surface_range_seen", &WorldModelConfig::surface_range_seen,
+                   "... and such a return resets the surface's drift and caps its sigma at a return's, also "
+                   "while its track only predicts (with surface_range_keep)"),
     keys::bool_key("world.occupancy_own_sector_pull", &WorldModelConfig::occupancy_own_sector_pull,
                    "a return moves only its own sector's occupancy point (a neighbouring sector's is refreshed, "
                    "not moved)"),
