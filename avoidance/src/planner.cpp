@@ -45,6 +45,9 @@ bool valid_covariance(const float c[2][2]) noexcept {
 }
 
 // Outward push of the cone legs, so a projected velocity really tests clear.
+/// avoid_growth_pass: two points are on opposite sides of the vehicle when
+/// the cosine of the angle between their directions is below this (120 deg).
+constexpr float kGrowthOpposite = -0.5F;
 constexpr float kLegPushFactor = 1.002F;
 constexpr float kLegPush_m = 0.002F;
 // Anisotropy (k * (sigma_max - sigma_min)) below which the circle is exact enough.
@@ -293,11 +296,37 @@ float Planner::escape_speed_mps(const Obstacle& o) const noexcept {
   return depth_m > 0.0F ? depth_m / config_.horizon_s : 0.0F;
 }
 
+void Planner::prepare_growth() noexcept {
+  if (!config_.growth_pass) return;
+  std::uint8_t in_growth[kPlannerGrowthPoints];
+  std::size_t n = 0;
+  for (std::uint8_t i = 0; i < obstacle_count_ && n < kPlannerGrowthPoints; ++i) {
+    const Obstacle& o = obstacles_[i];
+    const float d2 = dot(o.pos_m, o.pos_m);
+    if (o.is_point && !o.is_front && d2 > o.radius_base_m * o.radius_base_m &&
+        d2 <= o.radius_outer_m * o.radius_outer_m) {
+      in_growth[n++] = i;
+    }
+  }
+  // Opposite: the angle between their directions over 120 degrees.
+  for (std::size_t a = 0; a < n; ++a) {
+    Obstacle& oa = obstacles_[in_growth[a]];
+    for (std::size_t b = a + 1; b < n; ++b) {
+      Obstacle& ob = obstacles_[in_growth[b]];
+      if (dot(oa.pos_m, ob.pos_m) < kGrowthOpposite * norm(oa.pos_m) * norm(ob.pos_m)) {
+        oa.growth_pass = true;
+        ob.growth_pass = true;
+      }
+    }
+  }
+}
+
 bool Planner::collides_outer(const Obstacle& o, Vec2 v) const noexcept {
   const Vec2 w = v - o.vel_mps;
   const float ttc = time_to_collision_s(o.pos_m, w, o.radius_outer_m);
   if (!(ttc <= config_.horizon_s)) return false;
   if (ttc > 0.0F) return true;
+  if (growth_only(o)) return time_to_collision_s(o.pos_m, w, o.radius_base_m) <= config_.horizon_s;
   return closing_speed_mps(o.pos_m, w) > -escape_speed_mps(o);  // inside: not leaving fast enough
 }
 
@@ -315,7 +344,13 @@ Planner::Evaluation Planner::evaluate(Vec2 v) noexcept {
     const float ttc = time_to_collision_s(o.pos_m, w, o.radius_outer_m);
     if (!(ttc <= config_.horizon_s)) continue;
     float score = ttc;
-    if (ttc <= 0.0F) {
+    if (ttc <= 0.0F && growth_only(o)) {
+      // (avoid_growth_pass) Inside an occupancy point's sigma growth only:
+      // its body + vehicle + margin decides, the growth is not escaped.
+      const float ttc_base = time_to_collision_s(o.pos_m, w, o.radius_base_m);
+      if (!(ttc_base <= config_.horizon_s)) continue;
+      score = ttc_base;
+    } else if (ttc <= 0.0F) {
       // Already inside the grown disc: admissible only when leaving fast
       // enough to be out within the horizon; otherwise a collision, worse
       // the faster it closes.
@@ -412,6 +447,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.id = id;
   o.is_point = is_point;
   o.is_front = false;
+  o.growth_pass = false;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
 }
@@ -722,6 +758,7 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
   } else {
     desired = limit_raised_speed(desired);
     add_mover_fronts(desired);
+    prepare_growth();
     plan_vo(desired, out);
   }
   if (near_obstacle_) {
@@ -1363,7 +1400,9 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     bool escaped = false;  // avoid_blind_escape: from the nearest disc the vehicle is inside only
     for (std::size_t k = 0; k < n_active && k < kMaxPlannerConeObstacles; ++k) {
       const Obstacle& o = obstacles_[order[k]];
-      const ConeLegs legs = cone_legs(o.pos_m, o.radius_outer_m * kLegPushFactor + kLegPush_m);
+      // (avoid_growth_pass) Inside a point's growth only: the cone of its body + margin.
+      const float cone_r_m = growth_only(o) ? o.radius_base_m : o.radius_outer_m;
+      const ConeLegs legs = cone_legs(o.pos_m, cone_r_m * kLegPushFactor + kLegPush_m);
       if (legs.valid) {
         // The closest point of each leg (apex at the obstacle's velocity);
         // past the speed limit, where the leg meets the speed circle.

@@ -176,6 +176,19 @@ struct PlannerConfig {
   /// the escape from a known obstacle outranks the blind-travel limit, which
   /// otherwise holds the vehicle hovering inside the disc.
   bool blind_escape = false;
+  /// [avoid_growth_pass] inside an occupancy point's disc grown by its sigma
+  /// (k_sigma x sigma) but outside its body + vehicle + margin, with another
+  /// such point on the opposite side (more than 120 degrees off: a passage
+  /// between them), a velocity is admissible when its path keeps out of
+  /// that ungrown disc over the horizon: the growth is not escaped. A
+  /// doorway's jambs leave the view as the vehicle reaches the wall and their
+  /// sigma grows with the own-velocity error (0.1 -> 0.37 m in 1.8 s) until
+  /// their grown discs take the vehicle in from both sides; off, only leaving
+  /// one fast enough is admissible: the vehicle backs out of the doorway, the
+  /// jambs come into view, it goes in again, and so on (oracle doorway trial
+  /// 62 of seed 1, 30 s). One point's growth alone (sliding along a wall) is
+  /// escaped as before: there the margin hides a misplaced wall end.
+  bool growth_pass = false;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -273,6 +286,7 @@ class Planner {
     bool anisotropic;  ///< the two differ enough for the exact ellipse check to matter
     bool is_point;     ///< an occupancy point (no side memory of its own)
     bool is_front;     ///< a mover's predicted position (add_mover_fronts): blocks, never ranks a collision
+    bool growth_pass;  ///< avoid_growth_pass this step: only its body + vehicle + margin decides (prepare_growth)
   };
 
   struct SideMemory {
@@ -335,6 +349,11 @@ class Planner {
   [[nodiscard]] Vec2 limit_raised_speed(Vec2 desired) const noexcept;
   [[nodiscard]] Vec2 rate_limit(Vec2 target) const noexcept;
   [[nodiscard]] float escape_speed_mps(const Obstacle& o) const noexcept;
+  /// avoid_growth_pass: marks the occupancy points whose grown disc holds the
+  /// vehicle, their ungrown one not, that have such a point on the opposite
+  /// side (more than kGrowthOpposite off their direction): a passage.
+  void prepare_growth() noexcept;
+  [[nodiscard]] static bool growth_only(const Obstacle& o) noexcept { return o.growth_pass; }
   [[nodiscard]] bool collides_outer(const Obstacle& o, Vec2 v) const noexcept;
   [[nodiscard]] Evaluation evaluate(Vec2 v) noexcept;
   [[nodiscard]] std::int8_t side_of(const Obstacle& o, Vec2 v) const noexcept;

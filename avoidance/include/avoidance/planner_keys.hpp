@@ -76,6 +76,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key("avoid_blind_escape", &PlannerConfig::blind_escape,
                    "with avoid_blind_travel_m, leaving an obstacle's grown disc the vehicle is inside may go toward "
                    "a blind-spent direction (slowly)"),
+    keys::bool_key("avoid_growth_pass", &PlannerConfig::growth_pass,
+                   "between two occupancy points on opposite sides whose sigma growth holds the vehicle (their body "
+                   "and margin not), a velocity that keeps out of their body and margin is admissible"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

@@ -127,6 +127,10 @@ inline constexpr std::size_t kPlannerGuideDirections = 25;
 /// wall's end) the planner's gap guide checks for a clear passage per step,
 /// the best first.
 inline constexpr std::size_t kMaxPlannerGapCandidates = 8;
+/// avoid_growth_pass: occupancy points whose sigma growth holds the vehicle
+/// checked pairwise per step for a passage (two on opposite sides); more are
+/// left out (their growth escaped as without the key).
+inline constexpr std::size_t kPlannerGrowthPoints = 16;
 /// Exact libccd checks per planner step (each a few thousand instructions);
 /// beyond this an undecided check counts as a collision (conservative).
 inline constexpr std::size_t kMaxCcdChecksPerStep = 24;
