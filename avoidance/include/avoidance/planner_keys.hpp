@@ -83,6 +83,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::float_key("avoid_blind_in_view_deg", &PlannerConfig::blind_in_view_deg, 0.0F, false, 60.0F, false,
                     "with avoid_blind_travel_m, a velocity within this angle of the nose passes the blind-travel "
                     "limit, deg; 0: off"),
+    keys::bool_key("avoid_growth_pass", &PlannerConfig::growth_pass,
+                   "between two occupancy points on opposite sides whose sigma growth holds the vehicle (their body "
+                   "and margin not), a velocity that keeps out of their body and margin is admissible"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,
