@@ -67,9 +67,8 @@ TEST(PlannerGrowth, ADoorway1p3mWideStraightAheadIsFlownThroughAsItsJambsLeaveTh
   // at its centre, the body + vehicle + margin of a point 0.4 m. Both jambs
   // are out of view within 0.65 / tan(65 deg) = 0.30 m of the face; 0.6 m
   // on at 0.6 m/s their sigma is about 0.3 m, their grown discs 1.0 m.
-  const std::vector<Segment> walls{{2.45, -6.0, 2.45, -0.65}, {2.45, 0.65, 2.45, 6.0},
-                                   {2.55, -6.0, 2.55, -0.65}, {2.55, 0.65, 2.55, 6.0},
-                                   {2.45, -0.65, 2.55, -0.65}, {2.45, 0.65, 2.55, 0.65}};
+  const std::vector<Segment> walls{{2.45, -6.0, 2.45, -0.65}, {2.45, 0.65, 2.45, 6.0},    {2.55, -6.0, 2.55, -0.65},
+                                   {2.55, 0.65, 2.55, 6.0},   {2.45, -0.65, 2.55, -0.65}, {2.45, 0.65, 2.55, 0.65}};
   for (const bool on : {false, true}) {
     const Flight f = fly(walls, 2.5, 0.6F, 400, on);
     if (on) {
