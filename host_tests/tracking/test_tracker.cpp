@@ -850,6 +850,49 @@ TEST(Tracker, AReturnWithAMoversDopplerIsConfirmedSoonerThanAStaticOneAtTheSameP
   EXPECT_GE(pole, walker + 3);
 }
 
+TEST(Tracker, TheMoversEarlyConfirmationCountsOnlyHitsAtItsOwnRadialSpeed) {
+  // The geometry of the test above (vehicle along x at 0.5 m/s, the return at
+  // 2.5 m and 50 deg, noise-free), mover_confirm_cov_ratio 0.6 on. A walker
+  // crossing at 1 m/s closes at 1 x sin(50 deg) = 0.77 m/s over ground, one
+  // at 0.65 m/s at 0.50 m/s: both movers (tracker.mover_min_radial_speed_mps
+  // 0.4). With tracker.mover_confirm_min_radial_speed_mps 0.6 only the fast
+  // one is confirmed early (the birth and two updates); the slow one's
+  // confirmation waits like a static pole's, at confirm_cov_ratio. With the
+  // key at 0 (every mover hit) both are confirmed early.
+  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+  const auto frames_to_confirm = [&ego](float walker_vy_mps, float confirm_min_mps) {
+    TrackerConfig c{};
+    c.mover_confirm_cov_ratio = 0.6F;
+    c.mover_confirm_min_radial_speed_mps = confirm_min_mps;
+    Tracker tr = make(c);
+    TrackList out;
+    const float b0 = 50.0F * 0.0174533F;
+    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
+    for (int f = 0; f < 40; ++f) {
+      const float r = std::hypot(x, y);
+      const float vr = (-0.5F * x + walker_vy_mps * y) / r;  // relative velocity (-0.5, vy), radially
+      EXPECT_EQ(
+          tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, std::atan2(y, x), vr), ego, out),
+          TrackerStatus::kOk);
+      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f;
+      x -= 0.5F * 0.05F;
+      y += walker_vy_mps * 0.05F;
+    }
+    return -1;
+  };
+  const int early = TrackerConfig{}.mover_confirm_hits - 1;
+  const int pole = frames_to_confirm(0.0F, 0.6F);
+  const int fast = frames_to_confirm(-1.0F, 0.6F);
+  const int slow = frames_to_confirm(-0.65F, 0.6F);
+  const int slow_every_hit = frames_to_confirm(-0.65F, 0.0F);
+  std::printf("confirmed at frame: pole %d, 0.77 m/s walker %d, 0.50 m/s walker %d (key 0: %d)\n", pole, fast, slow,
+              slow_every_hit);
+  ASSERT_GE(pole, early + 3);
+  EXPECT_EQ(fast, early);
+  EXPECT_EQ(slow_every_hit, early);
+  EXPECT_GE(slow, early + 3);
+}
+
 TEST(Tracker, InvalidConfigurationIsRefusedAndProcessReportsIt) {
   Tracker tr;
   TrackList out;

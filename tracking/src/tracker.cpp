@@ -101,7 +101,13 @@ bool Tracker::mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float
   return g2 >= min2 && g2 > kMoverSigmasSq * radial_var;
 }
 
-bool Tracker::mover_state(const Slot& t) const noexcept {
+float Tracker::confirm_min_speed_mps() const noexcept {
+  return config_.mover_confirm_min_radial_speed_mps > config_.mover_min_radial_speed_mps
+             ? config_.mover_confirm_min_radial_speed_mps
+             : config_.mover_min_radial_speed_mps;
+}
+
+bool Tracker::mover_state(const Slot& t, float min_speed_mps) const noexcept {
   if (!frame_ego_known_) return false;
   // The track's radial velocity over ground, u . v_abs, and its variance u^T P_v u: filtered over the
   // track's detections, so one noisy Doppler neither makes nor unmakes a mover.
@@ -112,7 +118,7 @@ bool Tracker::mover_state(const Slot& t) const noexcept {
   const float g = c * t.x(2) + s * t.x(3);
   const float var = c * c * t.P(2, 2) + 2.0F * c * s * t.P(2, 3) + s * s * t.P(3, 3);
   const float g2 = g * g;
-  const float min2 = config_.mover_min_radial_speed_mps * config_.mover_min_radial_speed_mps;
+  const float min2 = min_speed_mps * min_speed_mps;
   return g2 >= min2 && g2 > kMoverSigmasSq * var;
 }
 
@@ -384,7 +390,12 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
     }
     s.misses = hit ? 0U : s.misses + 1U;
     if (hit) {
-      s.mover_hits = mover_state(s) ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U) : 0U;
+      s.mover_hits = mover_state(s, config_.mover_min_radial_speed_mps)
+                         ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U)
+                         : 0U;
+      s.confirm_hits = s.mover_hits > 0U && mover_state(s, confirm_min_speed_mps())
+                           ? static_cast<std::uint8_t>(s.confirm_hits < 255U ? s.confirm_hits + 1U : 255U)
+                           : 0U;
     }
   }
 }
@@ -411,7 +422,7 @@ void Tracker::manage() noexcept {
         in_fov(range, bearing) || (s.mover_hits > 0U && s.misses <= kWideViewMaxMisses && in_mover_fov(range, bearing));
     // Doppler-gated confirmation: a run of mover hits is evidence no static clutter gives.
     const float confirm_ratio =
-        s.mover_hits >= config_.mover_confirm_hits && config_.mover_confirm_cov_ratio > config_.confirm_cov_ratio
+        s.confirm_hits >= config_.mover_confirm_hits && config_.mover_confirm_cov_ratio > config_.confirm_cov_ratio
             ? config_.mover_confirm_cov_ratio
             : config_.confirm_cov_ratio;
     if (!view && !coast) {
@@ -502,6 +513,8 @@ void Tracker::birth(std::uint8_t det, const EgoMotion& ego) noexcept {
   const float v_radial = d.radial_velocity_mps + c * ego.vx_mps + s * ego.vy_mps;
   t.x(2) = v_radial * c;
   t.x(3) = v_radial * s;
+  const float cmin = confirm_min_speed_mps();
+  t.confirm_hits = t.mover_hits > 0U && v_radial * v_radial >= cmin * cmin ? 1U : 0U;
   // Position covariance J diag(sr^2, sb^2) J^T, J = [u, r u_perp].
   const float var_r = R(0, 0);
   const float var_t = r * r * R(1, 1);

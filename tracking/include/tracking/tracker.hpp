@@ -133,6 +133,17 @@ struct TrackerConfig {
   float mover_confirm_cov_ratio = 0.3F;
   /// Consecutive mover hits a tentative track needs for mover_confirm_cov_ratio.
   std::uint8_t mover_confirm_hits = 3;
+  /// The looser confirmation (mover_confirm_cov_ratio) counts only mover hits
+  /// whose radial speed over ground is at least this, m/s (at most
+  /// mover_min_radial_speed_mps: every mover hit, off). The people set's
+  /// walkers close at 0.5 to 1.3 m/s; the room set's mover hits (walls and
+  /// poles, no walker) evidently below 0.6. mover_confirm_cov_ratio 0.6 alone, 100
+  /// trials VO seed 1 / 7: people 95/5 -> 97/3 and 92/8 -> 95/5 but room
+  /// 32 -> 28 % and 38 -> 34 %; with this at 0.6 people 97/3 and 94/6, room
+  /// 32/17 and 38/20 (as before), crossing 100/0 and 98/2 (99/1 and 100/0
+  /// before: an early track of a crossing walker, the planner passes in
+  /// front of it). Off by default. [tracker.mover_confirm_min_radial_speed_mps]
+  float mover_confirm_min_radial_speed_mps = 0.0F;
 
   // --- Ego-motion ----------------------------------------------------------
   /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]
@@ -207,6 +218,9 @@ class Tracker {
     /// Consecutive associated detections after which the track's radial velocity over ground said mover
     /// (mover_state; 0: the last one said static); misses keep it.
     std::uint8_t mover_hits = 0;
+    /// The same run counted at max(mover_min_radial_speed_mps, mover_confirm_min_radial_speed_mps):
+    /// the hits mover_confirm_cov_ratio's confirmation counts.
+    std::uint8_t confirm_hits = 0;
   };
   [[nodiscard]] const Slot& slot(std::uint8_t i) const noexcept { return slots_[i]; }
 
@@ -227,7 +241,9 @@ class Tracker {
   /// Whether a detection's Doppler says it moves over ground (mover_min_radial_speed_mps).
   [[nodiscard]] bool mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float radial_var) const noexcept;
   /// The same test on a track's filtered state: its radial velocity over ground and that velocity's variance.
-  [[nodiscard]] bool mover_state(const Slot& t) const noexcept;
+  [[nodiscard]] bool mover_state(const Slot& t, float min_speed_mps) const noexcept;
+  /// The confirmation's mover threshold: max(mover_min_radial_speed_mps, mover_confirm_min_radial_speed_mps).
+  [[nodiscard]] float confirm_min_speed_mps() const noexcept;
   [[nodiscard]] std::uint16_t next_id() noexcept;
   void clear_tracks() noexcept;
 

@@ -66,6 +66,10 @@ inline constexpr TrackerKey kTrackerKeys[] = {
                     0.5F * kPi, false, "view of movers' births and tracks, rad (the view or more)"),
     keys::float_key("tracker.mover_confirm_cov_ratio", &TrackerConfig::mover_confirm_cov_ratio, 0.0F, true, 1.0F, true,
                     "confirmation of a track with mover hits: trace(P) / trace(R) below this"),
+    keys::float_key("tracker.mover_confirm_min_radial_speed_mps", &TrackerConfig::mover_confirm_min_radial_speed_mps,
+                    0.0F, false, 10.0F, false,
+                    "mover_confirm_cov_ratio counts mover hits at least this fast over ground (radially), m/s "
+                    "(0: every mover hit)"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
