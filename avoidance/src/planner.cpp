@@ -720,13 +720,11 @@ void Planner::prepare_blind() noexcept {
   // back (a sector at 75 degrees gains a quarter of the distance flown
   // straight ahead, which would end with every velocity with a forward part
   // cut); flying sideways or backward, nothing there was.
-  constexpr float kTwoPi = 2.0F * kPi;
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
     const float room_m = config_.blind_travel_m - blind_m_[k];
     const float allowed_mps = room_m > 0.0F ? std::sqrt(config_.max_accel_mps2 * room_m) : 0.0F;
     if (!(allowed_mps < speed_limit_mps_)) continue;
-    const float centre_rad = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    const float a = repeatable::wrap_pi(centre_rad - heading_rad_);
+    const float a = repeatable::wrap_pi(tracking::world_sector_centre_rad(k) - heading_rad_);
     if (std::fabs(a) < 0.5F * kPi) continue;
     float sin_a = 0.0F;
     float cos_a = 1.0F;

@@ -149,8 +149,7 @@ WorldModelStatus WorldModel::init(const WorldModelConfig& c) noexcept {
   if (!ok) return WorldModelStatus::kInvalidConfig;
   config_ = c;
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
-    const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    repeatable::sincosf(a, sector_uy_[k], sector_ux_[k]);
+    repeatable::sincosf(world_sector_centre_rad(k), sector_uy_[k], sector_ux_[k]);
   }
   counters_ = {};
   reset();
@@ -855,8 +854,7 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
   // The view was observed this frame. A sector out of it (or every sector, the frame refused)
   // comes into view from here.
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
-    const float a = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    const float rel = repeatable::wrap_pi(a - psi_);
+    const float rel = repeatable::wrap_pi(world_sector_centre_rad(k) - psi_);
     if (in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad) {
       observed_s_[k] = t_s_;
     } else {
@@ -952,10 +950,8 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by, std::uint1
   const std::size_t steps = up ? fwd : kWorldSectors - fwd;
   for (std::size_t s = 1; s < steps && s < kWorldSectors / 2U; ++s) {
     const std::size_t k = up ? (ka + s) % kWorldSectors : (ka + kWorldSectors - s) % kWorldSectors;
-    const float phi = (static_cast<float>(k) + 0.5F) * (kTwoPi / static_cast<float>(kWorldSectors));
-    float uy = 0.0F;
-    float ux = 1.0F;
-    repeatable::sincosf(phi, uy, ux);
+    const float ux = sector_ux_[k];
+    const float uy = sector_uy_[k];
     // The ray p + r u meets a + t (b - a): r u - t s = a - p.
     const float qx = ax - px_;
     const float qy = ay - py_;
@@ -1148,8 +1144,7 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
     const float f = free_m_[k] - step_m_;
     free_m_[k] = f > 0.0F ? f : 0.0F;
     // Looked through this frame: the sector's centre well inside the view.
-    const float a = (static_cast<float>(k) + 0.5F) * width;
-    const float rel = repeatable::wrap_pi(a - psi_);
+    const float rel = repeatable::wrap_pi(world_sector_centre_rad(k) - psi_);
     looked[k] = in.frame_accepted && std::fabs(rel) < config_.fov_half_angle_rad - kViewMargin_rad;
     look_m[k] = config_.free_max_range_m;
   }

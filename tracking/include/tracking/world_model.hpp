@@ -43,6 +43,7 @@
 #include <cstdint>
 
 #include "common/capacities.hpp"
+#include "common/physics.hpp"
 #include "dsp/detection.hpp"
 #include "tracking/motion.hpp"
 #include "tracking/track.hpp"
@@ -180,6 +181,13 @@ enum class WorldObstacleKind : std::uint8_t {
   kObject = 0,  ///< a remembered track (pole, person)
   kPoint = 1,   ///< an occupancy sector's point (part of something extended)
 };
+
+/// The centre direction of world sector k (world frame, counter-clockwise from
+/// the world x axis), rad in [0, 2 pi): the sectors are kWorldSectors equal
+/// slices of the circle round the vehicle.
+inline float world_sector_centre_rad(std::size_t k) noexcept {
+  return (static_cast<float>(k) + 0.5F) * (2.0F * kPi / static_cast<float>(kWorldSectors));
+}
 
 /// The occupancy points' ids (WorldObstacle::id): this plus their sector;
 /// the objects' ids stay below it.
@@ -429,8 +437,10 @@ class WorldModel {
   float step_wx_m_ = 0.0F;         ///< this frame's displacement, world frame
   float step_wy_m_ = 0.0F;
   /// The blind travel (update_blind): the distance flown toward each sector since it was last in
-  /// view, along the sector's centre direction (world frame, set in init).
+  /// view, along the sector's centre direction.
   float blind_m_[kWorldSectors]{};  ///< WorldView::blind_m
+  /// Each sector's centre direction, a unit vector in the world frame (set in init; the blind
+  /// travel and fill_between's rays).
   float sector_ux_[kWorldSectors]{};
   float sector_uy_[kWorldSectors]{};
   /// The new-view start (add_return): where the vehicle was (world frame) when each sector was last
