@@ -813,6 +813,27 @@ TEST(Tracker, AWalkerOnACollisionCourseFromBeyondTheViewIsTrackedThereAStaticPol
   EXPECT_EQ(tr.counters().births_mover_wide, 1U);
 }
 
+// The vehicle flies along x at 0.5 m/s (noise-free). A return first at 2.5 m
+// and 50 deg, of a walker crossing at walker_vy_mps over ground (0: a static
+// pole): the frame its track is first confirmed with c, -1 if not in 2 s.
+int frames_to_confirm(const TrackerConfig& c, float walker_vy_mps) {
+  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+  Tracker tr = make(c);
+  TrackList out;
+  const float b0 = 50.0F * 0.0174533F;
+  float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
+  for (int f = 0; f < 40; ++f) {
+    const float r = std::hypot(x, y);
+    const float vr = (-0.5F * x + walker_vy_mps * y) / r;  // relative velocity (-0.5, vy), radially
+    EXPECT_EQ(tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, std::atan2(y, x), vr), ego, out),
+              TrackerStatus::kOk);
+    if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f;
+    x -= 0.5F * 0.05F;
+    y += walker_vy_mps * 0.05F;
+  }
+  return -1;
+}
+
 TEST(Tracker, AReturnWithAMoversDopplerIsConfirmedSoonerThanAStaticOneAtTheSamePlace) {
   // The vehicle flies along x at 0.5 m/s. At 2.5 m and 50 deg: once a walker
   // crossing to the right at 1 m/s over ground (radial velocity over ground
@@ -820,29 +841,10 @@ TEST(Tracker, AReturnWithAMoversDopplerIsConfirmedSoonerThanAStaticOneAtTheSameP
   // both in the first frames: only the Doppler differs. The walker's track is
   // confirmed after mover_confirm_hits detections at mover_confirm_cov_ratio,
   // the pole's no sooner than before (confirm_cov_ratio).
-  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
   TrackerConfig c{};
   c.mover_confirm_cov_ratio = 0.6F;  // on (off by default: equal to confirm_cov_ratio)
-  const auto frames_to_confirm = [&ego, &c](float walker_vy_mps) {
-    Tracker tr = make(c);
-    TrackList out;
-    const float b0 = 50.0F * 0.0174533F;
-    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
-    for (int f = 0; f < 40; ++f) {
-      const float r = std::hypot(x, y);
-      // Relative velocity (-0.5, vy): its radial part.
-      const float vr = (-0.5F * x + walker_vy_mps * y) / r;
-      EXPECT_EQ(
-          tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, std::atan2(y, x), vr), ego, out),
-          TrackerStatus::kOk);
-      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f;
-      x -= 0.5F * 0.05F;
-      y += walker_vy_mps * 0.05F;
-    }
-    return -1;
-  };
-  const int walker = frames_to_confirm(-1.0F);
-  const int pole = frames_to_confirm(0.0F);
+  const int walker = frames_to_confirm(c, -1.0F);
+  const int pole = frames_to_confirm(c, 0.0F);
   std::printf("confirmed at frame: walker %d, static pole %d\n", walker, pole);
   ASSERT_GE(walker, 0);
   ASSERT_GE(pole, 0);
@@ -859,32 +861,17 @@ TEST(Tracker, TheMoversEarlyConfirmationCountsOnlyHitsAtItsOwnRadialSpeed) {
   // one is confirmed early (the birth and two updates); the slow one's
   // confirmation waits like a static pole's, at confirm_cov_ratio. With the
   // key at 0 (every mover hit) both are confirmed early.
-  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
-  const auto frames_to_confirm = [&ego](float walker_vy_mps, float confirm_min_mps) {
+  const auto confirm_at = [](float walker_vy_mps, float confirm_min_mps) {
     TrackerConfig c{};
     c.mover_confirm_cov_ratio = 0.6F;
     c.mover_confirm_min_radial_speed_mps = confirm_min_mps;
-    Tracker tr = make(c);
-    TrackList out;
-    const float b0 = 50.0F * 0.0174533F;
-    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
-    for (int f = 0; f < 40; ++f) {
-      const float r = std::hypot(x, y);
-      const float vr = (-0.5F * x + walker_vy_mps * y) / r;  // relative velocity (-0.5, vy), radially
-      EXPECT_EQ(
-          tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, r, std::atan2(y, x), vr), ego, out),
-          TrackerStatus::kOk);
-      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f;
-      x -= 0.5F * 0.05F;
-      y += walker_vy_mps * 0.05F;
-    }
-    return -1;
+    return frames_to_confirm(c, walker_vy_mps);
   };
   const int early = TrackerConfig{}.mover_confirm_hits - 1;
-  const int pole = frames_to_confirm(0.0F, 0.6F);
-  const int fast = frames_to_confirm(-1.0F, 0.6F);
-  const int slow = frames_to_confirm(-0.65F, 0.6F);
-  const int slow_every_hit = frames_to_confirm(-0.65F, 0.0F);
+  const int pole = confirm_at(0.0F, 0.6F);
+  const int fast = confirm_at(-1.0F, 0.6F);
+  const int slow = confirm_at(-0.65F, 0.6F);
+  const int slow_every_hit = confirm_at(-0.65F, 0.0F);
   std::printf("confirmed at frame: pole %d, 0.77 m/s walker %d, 0.50 m/s walker %d (key 0: %d)\n", pole, fast, slow,
               slow_every_hit);
   ASSERT_GE(pole, early + 3);
