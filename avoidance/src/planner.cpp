@@ -1567,6 +1567,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
     // colliding ones by their latest time to collision; switching the side an
     // obstacle is passed on costs hysteresis in either case.
     bool best_admissible = false;
+    bool best_outrun = false;  // avoid_mover_behind: the best so far outruns a faster mover
     float best_cost = 0.0F;
     Evaluation best_ev{};
     Vec2 best{};
@@ -1577,6 +1578,7 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
       float unpreferred = 0.0F;
       bool deferred = false;
       float in_front = 0.0F;
+      bool outrun = false;
       for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
         if (!active[i]) continue;
         const Obstacle& o = obstacles_[i];
@@ -1590,7 +1592,15 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
           const Vec2 w = v - o.vel_mps;
           const float w2 = dot(w, w);
           const float t = w2 > 0.0F ? dot(o.pos_m, w) / w2 : 0.0F;
-          if (t > 0.0F && dot((t > 0.0F ? t : 0.0F) * w - o.pos_m, o.vel_mps) > 0.0F) in_front += 1.0F;
+          const bool ahead = t > 0.0F && dot((t > 0.0F ? t : 0.0F) * w - o.pos_m, o.vel_mps) > 0.0F;
+          if (ahead) in_front += 1.0F;
+          // avoid_mover_behind: ahead of a crossing mover (not one walking
+          // along the desired direction, either way) and slower along its
+          // way than it is: it catches the vehicle up.
+          if (config_.mover_behind && ahead && dot(v, o.vel_mps) < vo2 &&
+              !(std::fabs(dot(o.vel_mps, desired)) > kFrontAlongCos * std::sqrt(vo2) * norm(desired))) {
+            outrun = true;
+          }
         }
         const std::int8_t s = side_of(o, v);
         const SideMemory* m = memory_for(obstacles_[i].id);
@@ -1615,9 +1625,11 @@ void Planner::plan_vo(Vec2 desired_in, VelocityCommand& out) noexcept {
         // Maximise the score: lower cost is better.
         cost = -ev.score_s + config_.hysteresis_s * switches + kPreferenceCost * unpreferred;
       }
-      const bool better =
-          k == 0 || (ev.admissible && !best_admissible) || (ev.admissible == best_admissible && cost < best_cost);
+      const bool better = k == 0 || (!outrun && best_outrun) ||
+                          (outrun == best_outrun && ((ev.admissible && !best_admissible) ||
+                                                     (ev.admissible == best_admissible && cost < best_cost)));
       if (better) {
+        best_outrun = outrun;
         best_admissible = ev.admissible;
         best_cost = cost;
         best = v;

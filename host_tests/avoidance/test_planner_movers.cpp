@@ -215,6 +215,49 @@ TEST(PlannerMovers, ACrossingWalkerIsPassedBehindWithoutWaiting) {
   }
 }
 
+
+// crossing seed 7 trial 93 with the movers' early confirmation (cm06): the
+// vehicle at 0.6 m/s along x, the walker 1.5 m ahead and 3.0 m to its right
+// walking left (+y) at 1.18 m/s, both at the crossing point at 2.5 s; the
+// early track's velocity 0.3 m/s too fast toward the vehicle and 0.15 m/s too
+// slow. Without avoid_mover_behind the planner goes left, ahead of the
+// walker, slower along the walk than it (the trial then has the vehicle
+// caught up and hit); with it, the walker is passed behind.
+Mover trial93_walker() { return {1.5, -3.0, 0.0, 1.18}; }
+constexpr double kTrial93ErrX_mps = -0.3;
+constexpr double kTrial93ErrY_mps = -0.15;
+
+TEST(PlannerMovers, WithMoverBehindAWalkerFasterAlongItsWayIsPassedBehind) {
+  PlannerConfig c;
+  c.mover_behind = true;
+  const Flight f = fly(c, trial93_walker(), 0.6, 10.0, kTrial93ErrX_mps, kTrial93ErrY_mps);
+  const double clear_m = static_cast<double>(c.vehicle_radius_m + c.obstacle_radius_m + c.safety_margin_m);
+  ASSERT_TRUE(f.crossed);
+  EXPECT_GT(f.mover_past_m, clear_m) << "crossed " << -f.mover_past_m << " m ahead of the walker";
+  EXPECT_GT(f.min_distance_m, clear_m);
+  EXPECT_GT(f.vehicle_x_m, 4.0) << "did not go on after the walker";
+}
+
+TEST(PlannerMovers, WithoutMoverBehindTheSameWalkerIsPassedInFront) {
+  // The check above can fail: the defaults cross ahead of the walker.
+  const Flight f = fly(PlannerConfig{}, trial93_walker(), 0.6, 10.0, kTrial93ErrX_mps, kTrial93ErrY_mps);
+  ASSERT_TRUE(f.crossed);
+  EXPECT_LT(f.mover_past_m, 0.0);
+}
+
+TEST(PlannerMovers, MoverBehindLeavesAWalkerAlongTheWayAlone) {
+  // A walker overtaken (ahead on the line, slower, same way) or met (coming
+  // head-on, offset): not crossed, so the key changes no command.
+  for (const Mover m : {Mover{2.0, 0.1, 0.4, 0.0}, Mover{4.0, 0.3, -1.0, 0.0}}) {
+    PlannerConfig on;
+    on.mover_behind = true;
+    const Flight a = fly(PlannerConfig{}, m, 0.8, 6.0);
+    const Flight b = fly(on, m, 0.8, 6.0);
+    EXPECT_EQ(a.vehicle_x_m, b.vehicle_x_m);
+    EXPECT_EQ(a.min_distance_m, b.min_distance_m);
+  }
+}
+
 TEST(PlannerMovers, TheHeadwayKeyIsRangeChecked) {
   PlannerConfig c;
   c.mover_headway_s = -0.1F;

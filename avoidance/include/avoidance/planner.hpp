@@ -82,6 +82,15 @@ struct PlannerConfig {
   /// ahead of it with less headway collides, so it is passed behind (its
   /// velocity obstacle widened on the side toward which it moves). 0: off.
   float mover_headway_s = 1.0F;
+  /// [avoid_mover_behind] a velocity whose component along a crossing
+  /// mover's direction of travel (over 0.3 m/s, more than 45 degrees off the
+  /// desired direction, one the desired velocity runs into) is smaller than
+  /// the mover's speed, and which puts the vehicle ahead of it at closest
+  /// approach, ranks below every other candidate, admissible or not: the
+  /// mover is passed behind or waited for, never outrun by a slower vehicle
+  /// (the front penalty binds among admissible candidates only, and a
+  /// track's velocity error can leave the pass in front the only one).
+  bool mover_behind = false;
   /// [avoid_unobserved_age_s] a direction (world sector) the radar has not
   /// had in view for longer than this is unobserved ...
   float unobserved_age_s = 1.5F;

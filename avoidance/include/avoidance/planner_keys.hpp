@@ -44,6 +44,8 @@ inline constexpr PlannerKey kPlannerKeys[] = {
                     "largest speed toward an unobserved direction, m/s"),
     keys::float_key("avoid_mover_headway_s", &PlannerConfig::mover_headway_s, 0.0F, false, 3.0F, false,
                     "a mover's path ahead of it in this time is avoided too (passed behind), s; 0: off"),
+    keys::bool_key("avoid_mover_behind", &PlannerConfig::mover_behind,
+                   "a velocity slower along a crossing mover's way than it never passes ahead of it (behind or wait)"),
     keys::bool_key("avoid_way_round", &PlannerConfig::way_round,
                    "go round a wall by the open direction farthest along the desired one"),
     keys::bool_key("avoid_gap_guide", &PlannerConfig::gap_guide,
