@@ -215,7 +215,6 @@ TEST(PlannerMovers, ACrossingWalkerIsPassedBehindWithoutWaiting) {
   }
 }
 
-
 // crossing seed 7 trial 93 with the movers' early confirmation (cm06): the
 // vehicle at 0.6 m/s along x, the walker 1.5 m ahead and 3.0 m to its right
 // walking left (+y) at 1.18 m/s, both at the crossing point at 2.5 s; the
@@ -223,7 +222,9 @@ TEST(PlannerMovers, ACrossingWalkerIsPassedBehindWithoutWaiting) {
 // slow. Without avoid_mover_behind the planner goes left, ahead of the
 // walker, slower along the walk than it (the trial then has the vehicle
 // caught up and hit); with it, the walker is passed behind.
-Mover trial93_walker() { return {1.5, -3.0, 0.0, 1.18}; }
+Mover trial93_walker() {
+  return {1.5, -3.0, 0.0, 1.18};
+}
 constexpr double kTrial93ErrX_mps = -0.3;
 constexpr double kTrial93ErrY_mps = -0.15;
 

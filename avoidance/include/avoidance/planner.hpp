@@ -228,9 +228,11 @@ enum class [[nodiscard]] PlannerStatus : std::uint8_t{
 struct VelocityCommand {
   float vx_mps = 0.0F;  ///< body frame
   float vy_mps = 0.0F;
-  bool valid = false;                 ///< false: "no command"
-  bool avoiding = false;              ///< differs from the desired velocity because of an obstacle
-  bool all_colliding = false;         ///< VO: no admissible choice; this one collides latest
+  bool valid = false;     ///< false: "no command"
+  bool avoiding = false;  ///< differs from the desired velocity because of an obstacle
+  /// VO: no admissible choice; this one collides latest (with avoid_mover_behind
+  /// also when the only admissible ones outran a crossing mover)
+  bool all_colliding = false;
   float min_ttc_s = kNoCollision_s;   ///< time to collision of the chosen velocity (inf: none in horizon)
   std::uint16_t threat_track_id = 0;  ///< the track that constrains the choice (when avoiding)
   /// The wall follow asks the nose to look where it goes: the nose's wanted
