@@ -82,6 +82,15 @@ struct PlannerConfig {
   /// ahead of it with less headway collides, so it is passed behind (its
   /// velocity obstacle widened on the side toward which it moves). 0: off.
   float mover_headway_s = 1.0F;
+  /// [avoid_mover_behind] a velocity whose component along a crossing
+  /// mover's direction of travel (over 0.3 m/s, more than 45 degrees off the
+  /// desired direction, one the desired velocity runs into) is smaller than
+  /// the mover's speed, and which puts the vehicle ahead of it at closest
+  /// approach, ranks below every other candidate, admissible or not: the
+  /// mover is passed behind or waited for, never outrun by a slower vehicle
+  /// (the front penalty binds among admissible candidates only, and a
+  /// track's velocity error can leave the pass in front the only one).
+  bool mover_behind = false;
   /// [avoid_unobserved_age_s] a direction (world sector) the radar has not
   /// had in view for longer than this is unobserved ...
   float unobserved_age_s = 1.5F;
@@ -219,9 +228,11 @@ enum class [[nodiscard]] PlannerStatus : std::uint8_t{
 struct VelocityCommand {
   float vx_mps = 0.0F;  ///< body frame
   float vy_mps = 0.0F;
-  bool valid = false;                 ///< false: "no command"
-  bool avoiding = false;              ///< differs from the desired velocity because of an obstacle
-  bool all_colliding = false;         ///< VO: no admissible choice; this one collides latest
+  bool valid = false;     ///< false: "no command"
+  bool avoiding = false;  ///< differs from the desired velocity because of an obstacle
+  /// VO: no admissible choice; this one collides latest (with avoid_mover_behind
+  /// also when the only admissible ones outran a crossing mover)
+  bool all_colliding = false;
   float min_ttc_s = kNoCollision_s;   ///< time to collision of the chosen velocity (inf: none in horizon)
   std::uint16_t threat_track_id = 0;  ///< the track that constrains the choice (when avoiding)
   /// The wall follow asks the nose to look where it goes: the nose's wanted
