@@ -1338,8 +1338,11 @@ TEST(WorldModel, AStaticObjectIsForgottenOnItsAnchorsSigmaNotItsCoastingTracks) 
 // end_y_m, returns every 0.2 m along its visible part within 5 m, the end's among them (exact ranges
 // and bearings, as the closed loop's oracle gives them), the vehicle flying
 // from the origin at (vx_mps, vy_mps) without turning for `frames` frames.
+// With stray_frame >= 0, that frame also has one stray return on the wall's line
+// stray_beyond_m beyond its end (bearing noise: a return placed past the end once).
 double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end_y_m, double vx_mps, double vy_mps,
-                         int frames, int& frames_checked, double wall_length_m = 6.0, int settle_frames = 15) {
+                         int frames, int& frames_checked, double wall_length_m = 6.0, int settle_frames = 15,
+                         int stray_frame = -1, double stray_beyond_m = 0.0) {
   WorldModel w;
   frames_checked = 0;
   if (w.init(wc) != WorldModelStatus::kOk) return 1e9;
@@ -1366,6 +1369,10 @@ double worst_end_point_m(const WorldModelConfig& wc, double wall_x_m, double end
       if (r < 0.5 || r > 5.0 || std::fabs(b) > 1.134) continue;
       if (i == 0) end_in_view = true;
       rets[n++] = {r, b};
+    }
+    if (f == stray_frame && n < 64) {
+      rets[n++] = {std::hypot(wall_x_m - px, end_y_m + stray_beyond_m - py),
+                   std::atan2(end_y_m + stray_beyond_m - py, wall_x_m - px)};
     }
     std::sort(rets, rets + n, [](const Ret& a, const Ret& b) { return a.r < b.r; });
     dsp::DetectionList d{};
@@ -1434,6 +1441,23 @@ TEST(WorldModel, WithTheEndHoldAWallsEndFlownPastKeepsAPointAtTheEnd) {
     EXPECT_GT(frames, 30) << "end at " << p.end_y_m;
     EXPECT_LT(worst_m, 0.2) << "end at " << p.end_y_m << ": the point nearest the wall's end strayed this far from it";
   }
+}
+
+// A wall's end seen over several frames (the vehicle flying at 0.8 m/s toward
+// the wall 3 m ahead and 0.2 m/s left, toward its end 0.5 m left) with one
+// stray return 0.3 m beyond the end in frame 30: with
+// world.occupancy_end_keep_hits 3 the point nearest the end stays within 0.1 m
+// of it in every frame the end is in view (0.08 m). Without it (the default
+// pull) the neighbouring sector's returns walk the end point along the wall
+// (0.68 m; 0.62 m without the stray); with the keep but a stray's point in the
+// sector beyond counted as the chain's continuation, 0.26 m.
+TEST(WorldModel, WithTheEndKeepAWallsEndSeenOverSeveralFramesStaysTherePastAStray) {
+  WorldModelConfig wc;
+  wc.occupancy_end_keep_hits = 3;
+  int frames = 0;
+  const double worst_m = worst_end_point_m(wc, 3.0, 0.5, 0.8, 0.2, 60, frames, 6.0, 15, 30, 0.3);
+  EXPECT_GT(frames, 30);
+  EXPECT_LT(worst_m, 0.1) << "the point nearest the wall's end strayed this far from it";
 }
 }  // namespace
 }  // namespace radavoid::tracking

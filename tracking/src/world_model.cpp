@@ -970,14 +970,20 @@ void WorldModel::fill_between(float ax, float ay, float bx, float by, std::uint1
   }
 }
 
-bool WorldModel::end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept {
+bool WorldModel::chain_end(std::size_t k_point, std::size_t ks, std::uint8_t min_hits_beyond) const noexcept {
   const Sector& p = sectors_[k_point];
   const std::size_t kf = k_point == (ks + 1U) % kWorldSectors ? (k_point + 1U) % kWorldSectors
                                                               : (k_point + kWorldSectors - 1U) % kWorldSectors;
   const Sector& beyond = sectors_[kf];
   const float bx = beyond.x_m - p.x_m;
   const float by = beyond.y_m - p.y_m;
-  if (beyond.used && bx * bx + by * by <= kContinuation_m * kContinuation_m) return false;  // inside a chain
+  return !(beyond.used && beyond.hits >= min_hits_beyond &&
+           bx * bx + by * by <= kContinuation_m * kContinuation_m);  // else inside a chain
+}
+
+bool WorldModel::end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept {
+  const Sector& p = sectors_[k_point];
+  if (!chain_end(k_point, ks, 0U)) return false;
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
   for (std::size_t j = 0; j < frame.count; ++j) {
     const float ox = frame.x_m[j] - p.x_m;
@@ -1009,8 +1015,14 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
     // return in the next sector, it would leave its own and merge there);
     // with occupancy_own_sector_pull only the own sector's returns move a point;
     // with occupancy_end_hold not a chain's end point that has returns of its own.
-    const bool held = same != &s && config_.occupancy_end_hold && frame != nullptr &&
-                      end_held(static_cast<std::size_t>(same - sectors_), ks, *frame);
+    // With occupancy_end_keep_hits not one that its own returns placed over several frames
+    // (the sector beyond holding no confirmed point: a stray there is no continuation).
+    const auto k_same = static_cast<std::size_t>(same - sectors_);
+    const bool held =
+        same != &s &&
+        ((config_.occupancy_end_hold && frame != nullptr && end_held(k_same, ks, *frame)) ||
+         (config_.occupancy_end_keep_hits > 0U && same->own_hits >= config_.occupancy_end_keep_hits &&
+          chain_end(k_same, ks, config_.occupancy_min_hits)));
     if ((!same->surface || surface) && (same == &s || !config_.occupancy_own_sector_pull) && !held) {
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);
@@ -1020,6 +1032,7 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
       same->surface_id = surface_id;
     }
     if (same->hits < 255U) ++same->hits;
+    if (same == &s && same->own_hits < 255U) ++same->own_hits;
     if (surface && same->hits < config_.occupancy_min_hits) same->hits = config_.occupancy_min_hits;
     same->seen_s = t_s_;
     same->drift_var_m2 = 0.0F;
@@ -1074,12 +1087,14 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
     }
     if (s.cand_hits >= config_.occupancy_min_hits) {
       s = {s.cand_x_m, s.cand_y_m, t_s_, 0.0F, 0.0F, s.cand_hits, true};
+      s.own_hits = s.hits;
     }
     return;
   }
   // A surface's point comes from a confirmed track decided a surface: no
   // clutter to wait out (its points change sectors every few frames close by).
   s = {wx, wy, t_s_, 0.0F, 0.0F, surface ? config_.occupancy_min_hits : std::uint8_t{1}, true};
+  s.own_hits = 1;
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
   s.surface_id = s.surface ? surface_id : std::uint16_t{0};
 }

@@ -145,6 +145,13 @@ struct WorldModelConfig {
   /// with the oracle's returns the wall-end collisions go, and openings under 1.2 m stay shut
   /// (doorway success 69 / 65 % -> 60 / 59 %, seeds 1 / 7; wall 93 / 94 -> 100 / 98).
   bool occupancy_end_hold = false;
+  /// [world.occupancy_end_keep_hits] the radar's end hold: a return does not move a neighbouring
+  /// sector's point that ends a chain (no confirmed point within 0.6 m of it in the sector beyond,
+  /// away from the return's) once that point got this many returns of its own sector (over several frames:
+  /// where returns repeatedly came); it is refreshed. A point with fewer (a one-frame stray beyond a
+  /// wall's end) is pulled as before. On the radar a point seldom has a return of its own in the
+  /// same frame as a neighbour's (occupancy_end_hold never holds there). 0: off.
+  std::uint8_t occupancy_end_keep_hits = 0;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
@@ -327,6 +334,7 @@ class WorldModel {
     std::uint8_t cand_hits = 0;
     bool surface = false;      ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
     bool surface_end = false;  ///< ... at one of the ends of its segment
+    std::uint8_t own_hits = 0;  ///< returns of its own sector that refreshed it (occupancy_end_keep_hits)
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
@@ -353,6 +361,9 @@ class WorldModel {
   /// sector ks, ends a chain (no point within kContinuation_m in the sector beyond it, away from
   /// ks) and a return of `frame` in its own sector lies within the merge distance of it.
   [[nodiscard]] bool end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept;
+  /// The point of sector k_point, a neighbour of the return's sector ks, ends a chain: no point
+  /// within kContinuation_m of it in the sector beyond it, away from ks, with min_hits_beyond hits.
+  [[nodiscard]] bool chain_end(std::size_t k_point, std::size_t ks, std::uint8_t min_hits_beyond) const noexcept;
   /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
   void fill_between(float ax_m, float ay_m, float bx_m, float by_m, std::uint16_t surface_id = 0) noexcept;
   /// The specular-point test of one object's new world position (update_objects).
