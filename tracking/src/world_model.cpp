@@ -1010,19 +1010,22 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
     const float dy = wy - c.y_m;
     if (same == nullptr && c.used && dx * dx + dy * dy <= merge2) same = &c;
   }
+  // With occupancy_end_keep_hits a neighbouring sector's chain end that its own returns placed
+  // over several frames (the sector beyond holding no confirmed point: a stray there is no
+  // continuation) is neither moved nor refreshed: the return is its own sector's (a one-frame
+  // stray starts a point that is never confirmed; a wall's next part, its own sector's point).
+  if (same != nullptr && same != &s && config_.occupancy_end_keep_hits > 0U &&
+      same->own_hits >= config_.occupancy_end_keep_hits &&
+      chain_end(static_cast<std::size_t>(same - sectors_), ks, config_.occupancy_min_hits)) {
+    same = nullptr;
+  }
   if (same != nullptr) {
     // A surface's point stays on its sector's centre ray (pulled toward a
     // return in the next sector, it would leave its own and merge there);
     // with occupancy_own_sector_pull only the own sector's returns move a point;
     // with occupancy_end_hold not a chain's end point that has returns of its own.
-    // With occupancy_end_keep_hits not one that its own returns placed over several frames
-    // (the sector beyond holding no confirmed point: a stray there is no continuation).
-    const auto k_same = static_cast<std::size_t>(same - sectors_);
-    const bool held =
-        same != &s &&
-        ((config_.occupancy_end_hold && frame != nullptr && end_held(k_same, ks, *frame)) ||
-         (config_.occupancy_end_keep_hits > 0U && same->own_hits >= config_.occupancy_end_keep_hits &&
-          chain_end(k_same, ks, config_.occupancy_min_hits)));
+    const bool held = same != &s && config_.occupancy_end_hold && frame != nullptr &&
+                      end_held(static_cast<std::size_t>(same - sectors_), ks, *frame);
     if ((!same->surface || surface) && (same == &s || !config_.occupancy_own_sector_pull) && !held) {
       same->x_m += 0.3F * (wx - same->x_m);
       same->y_m += 0.3F * (wy - same->y_m);

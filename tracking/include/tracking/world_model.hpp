@@ -145,12 +145,18 @@ struct WorldModelConfig {
   /// with the oracle's returns the wall-end collisions go, and openings under 1.2 m stay shut
   /// (doorway success 69 / 65 % -> 60 / 59 %, seeds 1 / 7; wall 93 / 94 -> 100 / 98).
   bool occupancy_end_hold = false;
-  /// [world.occupancy_end_keep_hits] the radar's end hold: a return does not move a neighbouring
-  /// sector's point that ends a chain (no confirmed point within 0.6 m of it in the sector beyond,
-  /// away from the return's) once that point got this many returns of its own sector (over several frames:
-  /// where returns repeatedly came); it is refreshed. A point with fewer (a one-frame stray beyond a
-  /// wall's end) is pulled as before. On the radar a point seldom has a return of its own in the
-  /// same frame as a neighbour's (occupancy_end_hold never holds there). 0: off.
+  /// [world.occupancy_end_keep_hits] the radar's end hold: a return neither moves nor refreshes a
+  /// neighbouring sector's point that ends a chain (no confirmed point within 0.6 m of it in the
+  /// sector beyond, away from the return's) once that point got this many returns of its own
+  /// sector (over several frames: where returns repeatedly came); the return is its own sector's (a
+  /// one-frame stray beyond a wall's end starts a point that is never confirmed). A point with
+  /// fewer is pulled as before. On the radar a wall's end has at most one return within 0.7 m of it
+  /// in a frame (doorway seed 1's jamb collisions: 0 or 1 in every frame the end is in view), so
+  /// occupancy_end_hold (a return of its own in the same frame) never holds there. Refreshing the
+  /// held point instead left the return's own sector empty (a hole in a wall ahead: room seed 1
+  /// 30 % / 28 collisions against 32 / 18, most new ones into walls' middles). Measured a trade
+  /// (100 trials, VO, seeds 1 / 7, keep 3: room 34/16 and 38/30 against 32/18 and 38/21,
+  /// doorway 54/4 and 52/6 against 52/7 and 53/3, wall 69/1 and 72/3 against 64/2 and 76/0). 0: off.
   std::uint8_t occupancy_end_keep_hits = 0;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last

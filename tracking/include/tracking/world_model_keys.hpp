@@ -81,9 +81,9 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                    "a return does not move a neighbouring sector's occupancy point that ends a chain (no point "
                    "beyond it) and got a return of its own sector this frame (a wall's end stays at the end)"),
     keys::integer_key("world.occupancy_end_keep_hits", &WorldModelConfig::occupancy_end_keep_hits, 0, 255,
-                      "a return does not move a neighbouring sector's occupancy point that ends a chain (no point "
-                      "beyond it) once it got this many returns of its own sector (a one-frame stray is pulled); "
-                      "0: off"),
+                      "a return neither moves nor refreshes a neighbouring sector's occupancy point that ends a "
+                      "chain (no confirmed point beyond it) once it got this many returns of its own sector (the "
+                      "return is its own sector's); 0: off"),
     keys::bool_key("world.static_forget_anchor", &WorldModelConfig::static_forget_anchor,
                    "a static object is forgotten on its anchor's position sigma (as reported), not its last "
                    "track's"),
