@@ -338,8 +338,8 @@ class WorldModel {
     float cand_x_m = 0.0F;         ///< a nearer return not confirmed yet
     float cand_y_m = 0.0F;
     std::uint8_t cand_hits = 0;
-    bool surface = false;      ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
-    bool surface_end = false;  ///< ... at one of the ends of its segment
+    bool surface = false;       ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
+    bool surface_end = false;   ///< ... at one of the ends of its segment
     std::uint8_t own_hits = 0;  ///< returns of its own sector that refreshed it (occupancy_end_keep_hits)
   };
 
