@@ -146,6 +146,19 @@ struct WorldModelConfig {
   /// with the oracle's returns the wall-end collisions go, and openings under 1.2 m stay shut
   /// (doorway success 69 / 65 % -> 60 / 59 %, seeds 1 / 7; wall 93 / 94 -> 100 / 98).
   bool occupancy_end_hold = false;
+  /// [world.occupancy_end_keep_hits] the radar's end hold: a return neither moves nor refreshes a
+  /// neighbouring sector's point that ends a chain (no confirmed point within 0.6 m of it in the
+  /// sector beyond, away from the return's) once that point got this many returns of its own
+  /// sector (over several frames: where returns repeatedly came); the return is its own sector's (a
+  /// one-frame stray beyond a wall's end starts a point that is never confirmed). A point with
+  /// fewer is pulled as before. On the radar a wall's end has at most one return within 0.7 m of it
+  /// in a frame (doorway seed 1's jamb collisions: 0 or 1 in every frame the end is in view), so
+  /// occupancy_end_hold (a return of its own in the same frame) never holds there. Refreshing the
+  /// held point instead left the return's own sector empty (a hole in a wall ahead: room seed 1
+  /// 30 % / 28 collisions against 32 / 18, most new ones into walls' middles). Measured a trade
+  /// (100 trials, VO, seeds 1 / 7, keep 3: room 34/16 and 38/30 against 32/18 and 38/21,
+  /// doorway 54/4 and 52/6 against 52/7 and 53/3, wall 69/1 and 72/3 against 64/2 and 76/0). 0: off.
+  std::uint8_t occupancy_end_keep_hits = 0;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
@@ -333,8 +346,9 @@ class WorldModel {
     float cand_x_m = 0.0F;         ///< a nearer return not confirmed yet
     float cand_y_m = 0.0F;
     std::uint8_t cand_hits = 0;
-    bool surface = false;      ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
-    bool surface_end = false;  ///< ... at one of the ends of its segment
+    bool surface = false;       ///< put there from a surface's plane (on its centre ray): returns refresh, not move it
+    bool surface_end = false;   ///< ... at one of the ends of its segment
+    std::uint8_t own_hits = 0;  ///< returns of its own sector that refreshed it (occupancy_end_keep_hits)
   };
 
   void dead_reckon(const WorldInput& in) noexcept;
@@ -361,6 +375,9 @@ class WorldModel {
   /// sector ks, ends a chain (no point within kContinuation_m in the sector beyond it, away from
   /// ks) and a return of `frame` in its own sector lies within the merge distance of it.
   [[nodiscard]] bool end_held(std::size_t k_point, std::size_t ks, const FrameReturns& frame) const noexcept;
+  /// The point of sector k_point, a neighbour of the return's sector ks, ends a chain: no point
+  /// within kContinuation_m of it in the sector beyond it, away from ks, with min_hits_beyond hits.
+  [[nodiscard]] bool chain_end(std::size_t k_point, std::size_t ks, std::uint8_t min_hits_beyond) const noexcept;
   /// The points of the segment a-b on the centre rays of the sectors strictly between a's and b's.
   void fill_between(float ax_m, float ay_m, float bx_m, float by_m, std::uint16_t surface_id = 0) noexcept;
   /// The specular-point test of one object's new world position (update_objects).
