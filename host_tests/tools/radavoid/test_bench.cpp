@@ -5,7 +5,8 @@
 // MSP_RC in the internal order roll, pitch, yaw, throttle) and can ignore the
 // values, leave the override box out or say nothing. Every byte it receives
 // and sends is kept, so the test checks the wire itself: whole frames only,
-// neutral frames then silence at the end, and fc.bin equal to what it sent.
+// neutral frames then silence at the end, and fc.bin equal to what it sent (but for
+// answers to the last requests that left after the bench stopped reading).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -281,6 +282,25 @@ void expect_neutral_then_silence(const ScriptedFc& fc) {
   EXPECT_EQ(fc.partial, 0U) << "a frame was cut";
 }
 
+// fc.bin against what the FC sent: the same bytes, but for the FC's answers
+// to the bench's last requests, which can leave it after the bench stopped
+// reading (a pseudo-terminal's master takes them with its slave closed): at
+// most one answer per request of a telemetry turn (101, 105, 108, 109), whole
+// frames.
+void expect_fc_bin_is_what_the_fc_sent(const std::string& fc_bin, const ScriptedFc& fc) {
+  const std::string sent(fc.sent.begin(), fc.sent.end());
+  ASSERT_LE(fc_bin.size(), sent.size());
+  EXPECT_EQ(fc_bin, sent.substr(0, fc_bin.size()));
+  std::size_t at = fc_bin.size();
+  std::size_t late_frames = 0;
+  while (at + 6 <= sent.size() && sent.compare(at, 3, "$M>") == 0) {
+    at += 6U + static_cast<std::uint8_t>(sent[at + 3]);
+    ++late_frames;
+  }
+  EXPECT_EQ(at, sent.size()) << "the bytes fc.bin lacks are not whole frames";
+  EXPECT_LE(late_frames, 4U) << "fc.bin lacks more than the answers to one telemetry turn";
+}
+
 TEST(Bench, AnFcThatAppliesTheValuesGivesExitZeroWithTheHandshakeAndNeutralThenSilence) {
   ScriptedFc fc(FcScript{});
   ASSERT_GT(fc.port(), 0);
@@ -303,7 +323,7 @@ TEST(Bench, AnFcThatAppliesTheValuesGivesExitZeroWithTheHandshakeAndNeutralThenS
   const double rate = static_cast<double>(rc.size() - 1) / (rc.back().t_s - rc.front().t_s);
   EXPECT_NEAR(rate, 50.0, 3.0);
   // The files: every byte the FC sent, every byte the firmware sent.
-  EXPECT_EQ(slurp(b.dir + "/out/fc.bin"), std::string(fc.sent.begin(), fc.sent.end()));
+  expect_fc_bin_is_what_the_fc_sent(slurp(b.dir + "/out/fc.bin"), fc);
   EXPECT_EQ(slurp(b.dir + "/out/msp.bin"), std::string(fc.received.begin(), fc.received.end()));
   EXPECT_FALSE(slurp(b.dir + "/out/commands.csv").empty());
   EXPECT_TRUE(contains(slurp(b.dir + "/out/report.txt"), "APPLIES"));
@@ -377,7 +397,7 @@ TEST(Bench, ASerialDeviceCarriesTheLinkLikeTcp) {
   EXPECT_EQ(r.rc, kBenchApplied) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "the FC APPLIES the values")) << r.out;
   expect_neutral_then_silence(fc);
-  EXPECT_EQ(slurp(b.dir + "/out/fc.bin"), std::string(fc.sent.begin(), fc.sent.end()));
+  expect_fc_bin_is_what_the_fc_sent(slurp(b.dir + "/out/fc.bin"), fc);
 }
 
 TEST(Bench, ARecordingsFramesDriveTheLinkAtTheFramePeriodUntilItEnds) {
