@@ -99,6 +99,15 @@ Flight fly(const PlannerConfig& c, Mover m, double speed, double seconds, double
 PlannerConfig without_fronts() {
   PlannerConfig c;
   c.mover_headway_s = 0.0F;
+  c.mover_behind = false;
+  return c;
+}
+
+// The front discs alone (avoid_mover_behind off, which also ranks the
+// admissible velocities that outrun a walker with the colliding ones).
+PlannerConfig fronts_only() {
+  PlannerConfig c;
+  c.mover_behind = false;
   return c;
 }
 
@@ -115,7 +124,6 @@ void expect_passed_behind(const Flight& f) {
   ASSERT_TRUE(f.crossed) << "never crossed the walker's path";
   // The walker had passed the crossing point by at least the contact distance.
   EXPECT_GT(f.mover_past_m, kContact_m) << "crossed " << -f.mover_past_m << " m ahead of the walker";
-  EXPECT_EQ(f.all_colliding, 0);
   // At most the one back to the line once the walker has passed.
   EXPECT_LE(f.side_switches, 1U);
   EXPECT_GT(f.vehicle_x_m, 4.0) << "did not go on after the walker";
@@ -124,19 +132,26 @@ void expect_passed_behind(const Flight& f) {
 TEST(PlannerMovers, AWalkerCrossingFromLeftToRightIsPassedBehind) {
   // Walking -y (from the vehicle's left to its right), its track's velocity
   // 0.3 m/s too fast toward the vehicle (as the radar's tracks are early on).
+  // The defaults, and the front discs alone (every step an admissible way).
   const Flight f = fly(PlannerConfig{}, crossing_walker(-1.0), 0.6, 10.0, -0.3, 0.0);
   expect_passed_behind(f);
   EXPECT_GT(f.fronts, 0U);
+  const Flight g = fly(fronts_only(), crossing_walker(-1.0), 0.6, 10.0, -0.3, 0.0);
+  expect_passed_behind(g);
+  EXPECT_EQ(g.all_colliding, 0);
 }
 
 TEST(PlannerMovers, AWalkerCrossingFromRightToLeftIsPassedBehind) {
   const Flight f = fly(PlannerConfig{}, crossing_walker(1.0), 0.6, 10.0, -0.3, 0.0);
   expect_passed_behind(f);
+  const Flight g = fly(fronts_only(), crossing_walker(1.0), 0.6, 10.0, -0.3, 0.0);
+  expect_passed_behind(g);
+  EXPECT_EQ(g.all_colliding, 0);
 }
 
 TEST(PlannerMovers, WithoutTheHeadwayTheSameWalkerIsPassedInFront) {
   // The check above can fail: the planner without the front discs (cost
-  // penalty only) crosses ahead of the walker in both cases.
+  // penalty only, avoid_mover_behind off) crosses ahead of the walker in both cases.
   for (const double dir : {-1.0, 1.0}) {
     const Flight f = fly(without_fronts(), crossing_walker(dir), 0.6, 10.0, -0.3, 0.0);
     ASSERT_TRUE(f.crossed);
@@ -240,8 +255,10 @@ TEST(PlannerMovers, WithMoverBehindAWalkerFasterAlongItsWayIsPassedBehind) {
 }
 
 TEST(PlannerMovers, WithoutMoverBehindTheSameWalkerIsPassedInFront) {
-  // The check above can fail: the defaults cross ahead of the walker.
-  const Flight f = fly(PlannerConfig{}, trial93_walker(), 0.6, 10.0, kTrial93ErrX_mps, kTrial93ErrY_mps);
+  // The check above can fail: with the key off the planner crosses ahead of the walker.
+  PlannerConfig off;
+  off.mover_behind = false;
+  const Flight f = fly(off, trial93_walker(), 0.6, 10.0, kTrial93ErrX_mps, kTrial93ErrY_mps);
   ASSERT_TRUE(f.crossed);
   EXPECT_LT(f.mover_past_m, 0.0);
 }
@@ -252,7 +269,9 @@ TEST(PlannerMovers, MoverBehindLeavesAWalkerAlongTheWayAlone) {
   for (const Mover m : {Mover{2.0, 0.1, 0.4, 0.0}, Mover{4.0, 0.3, -1.0, 0.0}}) {
     PlannerConfig on;
     on.mover_behind = true;
-    const Flight a = fly(PlannerConfig{}, m, 0.8, 6.0);
+    PlannerConfig off;
+    off.mover_behind = false;
+    const Flight a = fly(off, m, 0.8, 6.0);
     const Flight b = fly(on, m, 0.8, 6.0);
     EXPECT_EQ(a.vehicle_x_m, b.vehicle_x_m);
     EXPECT_EQ(a.min_distance_m, b.min_distance_m);

@@ -90,7 +90,9 @@ struct PlannerConfig {
   /// mover is passed behind or waited for, never outrun by a slower vehicle
   /// (the front penalty binds among admissible candidates only, and a
   /// track's velocity error can leave the pass in front the only one).
-  bool mover_behind = false;
+  /// On: `crossing` 100 % on three seeds of 100 trials (99 / 100 / 97 off),
+  /// the other sets level (docs/method.md).
+  bool mover_behind = true;
   /// [avoid_unobserved_age_s] a direction (world sector) the radar has not
   /// had in view for longer than this is unobserved ...
   float unobserved_age_s = 1.5F;
