@@ -44,10 +44,10 @@ bool valid_covariance(const float c[2][2]) noexcept {
   return a * d - b * b2 >= -1e-6F * scale * scale;
 }
 
-// Outward push of the cone legs, so a projected velocity really tests clear.
 /// avoid_growth_pass: two points are on opposite sides of the vehicle when
 /// the cosine of the angle between their directions is below this (120 deg).
 constexpr float kGrowthOpposite = -0.5F;
+// Outward push of the cone legs, so a projected velocity really tests clear.
 constexpr float kLegPushFactor = 1.002F;
 constexpr float kLegPush_m = 0.002F;
 // Anisotropy (k * (sigma_max - sigma_min)) below which the circle is exact enough.
@@ -433,8 +433,8 @@ Planner::SideMemory* Planner::memory_for(std::uint16_t id) noexcept {
   return nullptr;
 }
 
-bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
-                           bool is_point) noexcept {
+bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id, bool is_point,
+                           bool surface) noexcept {
   if (!finite(p) || !finite(v) || !valid_covariance(cov) || !std::isfinite(radius_m)) return false;
   if (obstacle_count_ >= kMaxPlannerObstacles) return true;  // capacity: cannot happen with the view's bound
   const float a = cov[0][0];
@@ -463,7 +463,7 @@ bool Planner::add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m
   o.id = id;
   o.is_point = is_point;
   o.is_front = false;
-  o.surface = false;
+  o.surface = surface;
   o.growth_pass = false;
   o.anisotropic = config_.use_exact_ellipse && config_.k_sigma * (sigma_max - sigma_min) > kAnisotropy_m;
   return true;
@@ -517,11 +517,8 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     const tracking::WorldObstacle& w = world.items[i];
     if (w.kind != tracking::WorldObstacleKind::kObject) continue;
     if (!add_obstacle({w.x_m, w.y_m}, {w.vx_mps, w.vy_mps}, w.pos_cov_m2,
-                      w.radius_m > 0.0F ? w.radius_m : config_.obstacle_radius_m, w.id, false)) {
+                      w.radius_m > 0.0F ? w.radius_m : config_.obstacle_radius_m, w.id, false, w.surface)) {
       return refuse();
-    }
-    if (obstacle_count_ > 0U && obstacles_[obstacle_count_ - 1U].id == w.id) {
-      obstacles_[obstacle_count_ - 1U].surface = w.surface;
     }
   }
   const std::uint8_t objects = obstacle_count_;
@@ -565,9 +562,8 @@ PlannerStatus Planner::process(const tracking::WorldView& world, Vec2 own_veloci
     for (std::uint8_t j = 0; j < objects && !inside; ++j) {
       inside = norm(p - obstacles_[j].pos_m) < config_.obstacle_radius_m + kPointMergeMargin_m;
     }
-    if (!inside && !add_obstacle(p, {w.vx_mps, w.vy_mps}, w.pos_cov_m2, w.radius_m, w.id, true)) return refuse();
-    if (!inside && obstacle_count_ > 0U && obstacles_[obstacle_count_ - 1U].id == w.id) {
-      obstacles_[obstacle_count_ - 1U].surface = w.surface;
+    if (!inside && !add_obstacle(p, {w.vx_mps, w.vy_mps}, w.pos_cov_m2, w.radius_m, w.id, true, w.surface)) {
+      return refuse();
     }
     if (have_prev && !fill(*prev, w)) return refuse();
     if (!have_first) {
@@ -1283,8 +1279,9 @@ bool Planner::is_wall(std::uint8_t i, Vec2 along, float reach_m) const noexcept 
   if (!(norm(major) > 1e-6F)) major = {lambda - syy * inv, sxy * inv};
   const float m = norm(major);
   if (m > 1e-6F && std::fabs(dot(major, along)) > kFollowWallAlongCos * m) return false;
-  if (m > 1e-6F && !(continuous(p, (1.0F / m) * major, mean) && specular_at_foot((1.0F / m) * major, mean))) {
-    return false;
+  if (m > 1e-6F) {
+    const Vec2 u = (1.0F / m) * major;  // the points' line
+    if (!(continuous(p, u, mean) && specular_at_foot(u, mean))) return false;
   }
   if (!(reach_m > 0.0F) || !(m > 1e-6F)) return true;
   // It blocks the way (avoid_wall_follow_blocking): the path along `along`

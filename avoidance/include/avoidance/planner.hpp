@@ -335,8 +335,9 @@ class Planner {
     bool front_only = false;  ///< inadmissible only for movers' front discs: score_s = horizon + their ttc
   };
 
+  /// surface: the world model's surface evidence (tracking::WorldObstacle::surface).
   [[nodiscard]] bool add_obstacle(Vec2 p, Vec2 v, const float cov[2][2], float radius_m, std::uint16_t id,
-                                  bool is_point) noexcept;
+                                  bool is_point, bool surface = false) noexcept;
   [[nodiscard]] PlannerStatus refuse() noexcept;
   void add_mover_fronts(Vec2 desired) noexcept;
   [[nodiscard]] PlannerStatus run(Vec2 own, Vec2 desired, float dt_s, std::uint64_t timestamp_us,
