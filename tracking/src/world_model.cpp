@@ -446,7 +446,7 @@ void WorldModel::update_objects(const TrackList& tracks, const dsp::DetectionLis
     // A track the tracker only predicts, in view: the object may be gone.
     // (surface_range_keep) ... unless a return without a direction may be the surface's.
     const bool range_kept = config_.surface_range_keep && t.misses > 0 && range_on_surface(*obj, detections);
-    if (range_kept && config_.surface_range_seen) range_seen(*obj);
+    if (range_kept) range_seen(*obj);
     obj->unseen_in_view_s =
         t.misses == 0 || range_kept || !return_expected(*obj, wx, wy) ? 0.0F : obj->unseen_in_view_s + dt_s_;
     obj->seen_now = true;

@@ -111,8 +111,10 @@ struct WorldModelConfig {
   /// seen: not forgotten, not gone from the view) while a detection without a direction
   /// (Detection::bearing_ambiguous, the row scan's) has a range whose circle round the vehicle
   /// crosses the surface's segment in the occupancy inside the view: the range is the
-  /// wall's, wherever in the view the return came from; its points stay with it. Off: such a
-  /// return keeps nothing (a wall flown at whose hits are all marked dies with its track).
+  /// wall's, wherever in the view the return came from; its points stay with it. The same for a
+  /// surface whose track only predicts: kept, standing still (no velocity from the coasting
+  /// track). Off: such a return keeps nothing (a wall flown at whose hits are all marked dies
+  /// with its track).
   bool surface_range_keep = false;
   /// [world.surface_range_plane] ... and so does a return with its direction on the surface's
   /// plane (within 0.3 m), on its segment, in view (a new track on the wall's specular point
@@ -408,9 +410,10 @@ class WorldModel {
   void surface_span(const Object& o, float& lo_m, float& hi_m) const noexcept;
   /// (surface_range_keep) A detection of `detections` without a direction whose range circle
   /// crosses the surface's segment (surface_span) at a place in view.
-  /// (surface_range_keep) A surface kept by a return's range: seen now, standing still.
-  void range_seen(Object& o) noexcept;
   [[nodiscard]] bool range_on_surface(const Object& o, const dsp::DetectionList& detections) const noexcept;
+  /// (surface_range_keep) A surface kept by a return's range, tracked or not: seen now, standing
+  /// still; with surface_range_seen its drift and sigma a return's too.
+  void range_seen(Object& o) noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
   /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the
