@@ -661,12 +661,7 @@ void Planner::add_mover_fronts(Vec2 desired) noexcept {
 }
 
 std::size_t Planner::sector_toward(Vec2 v) const noexcept {
-  float a = heading_rad_ + repeatable::atan2f(v.y, v.x);
-  constexpr float kTwoPi = 2.0F * kPi;
-  if (a < 0.0F) a += kTwoPi;
-  if (a >= kTwoPi) a -= kTwoPi;
-  auto k = static_cast<std::size_t>(a * (static_cast<float>(kWorldSectors) / kTwoPi));
-  return k < kWorldSectors ? k : kWorldSectors - 1;
+  return tracking::world_sector_of_rad(heading_rad_ + repeatable::atan2f(v.y, v.x));
 }
 
 bool Planner::unobserved(Vec2 v) const noexcept {

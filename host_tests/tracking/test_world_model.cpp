@@ -1461,3 +1461,41 @@ TEST(WorldModel, WithTheEndKeepAWallsEndSeenOverSeveralFramesStaysTherePastAStra
 }
 }  // namespace
 }  // namespace radavoid::tracking
+
+namespace radavoid::tracking {
+namespace {
+
+// The sector of a direction (world_sector_of_rad, used by the world model's
+// occupancy and seen-empty record and by the planner's unobserved and blind
+// directions) against the slice of the circle computed in double here.
+TEST(WorldModel, TheSectorOfADirectionIsItsSliceOfTheCircleOneTurnEitherSide) {
+  constexpr double kTwoPiD = 6.283185307179586;
+  const double width = kTwoPiD / static_cast<double>(kWorldSectors);
+  int checked = 0;
+  for (int i = -7200; i < 14400; ++i) {  // -2 pi .. 4 pi in steps of 0.05 degrees
+    const double a = static_cast<double>(i) * kTwoPiD / 7200.0 + 1e-4;
+    double w = std::fmod(a, kTwoPiD);
+    if (w < 0.0) w += kTwoPiD;
+    const double slice = w / width;
+    const double frac = slice - std::floor(slice);
+    if (frac < 1e-4 || frac > 1.0 - 1e-4) continue;  // on a boundary: float may round either way
+    const auto want = static_cast<std::size_t>(std::floor(slice)) % kWorldSectors;
+    ASSERT_EQ(world_sector_of_rad(static_cast<float>(a)), want) << "a = " << a;
+    ++checked;
+  }
+  EXPECT_GT(checked, 21000);
+  // Each sector's own centre direction is in it.
+  for (std::size_t k = 0; k < kWorldSectors; ++k) EXPECT_EQ(world_sector_of_rad(world_sector_centre_rad(k)), k);
+  // Never an index past the end: NaN, infinities, far out of the turn either side.
+  EXPECT_EQ(world_sector_of_rad(std::nanf("")), 0U);
+  EXPECT_EQ(world_sector_of_rad(INFINITY), 0U);
+  EXPECT_EQ(world_sector_of_rad(-INFINITY), 0U);
+  EXPECT_LT(world_sector_of_rad(1e9F), kWorldSectors);
+  EXPECT_LT(world_sector_of_rad(-1e9F), kWorldSectors);
+  // Just under a full turn is the last sector, just under zero too.
+  EXPECT_EQ(world_sector_of_rad(std::nextafter(static_cast<float>(kTwoPiD), 0.0F)), kWorldSectors - 1U);
+  EXPECT_EQ(world_sector_of_rad(-1e-6F), kWorldSectors - 1U);
+}
+
+}  // namespace
+}  // namespace radavoid::tracking

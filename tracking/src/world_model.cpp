@@ -190,9 +190,7 @@ void WorldModel::to_body(float wx, float wy, float& bx, float& by) const noexcep
 }
 
 std::size_t WorldModel::sector_of(float wx_m, float wy_m) const noexcept {
-  const float a = wrap_2pi(repeatable::atan2f(wy_m - py_, wx_m - px_));
-  auto k = static_cast<std::size_t>(a * (static_cast<float>(kWorldSectors) / kTwoPi));
-  return k < kWorldSectors ? k : kWorldSectors - 1;
+  return world_sector_of_rad(repeatable::atan2f(wy_m - py_, wx_m - px_));
 }
 
 bool WorldModel::in_view(float wx_m, float wy_m) const noexcept {
@@ -1155,7 +1153,6 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
   // flown (seen from elsewhere, the free range along a direction is at
   // least this much shorter), and never past what the model keeps there
   // (a point, an object): behind an obstacle nothing was seen.
-  const float width = kTwoPi / static_cast<float>(kWorldSectors);
   float look_m[kWorldSectors];
   bool looked[kWorldSectors];
   for (std::size_t k = 0; k < kWorldSectors; ++k) {
@@ -1207,8 +1204,7 @@ void WorldModel::update_free(const dsp::DetectionList& detections, const WorldIn
         continue;
       }
       // Its world bearing: the heading plus its bearing (from the vehicle, no atan2 needed).
-      auto k = static_cast<std::size_t>(wrap_2pi(psi_ + d.bearing_rad) / width);
-      cap(k < kWorldSectors ? k : kWorldSectors - 1U, d.range_m);
+      cap(world_sector_of_rad(psi_ + d.bearing_rad), d.range_m);
     }
   }
   for (std::size_t k = 0; k < kWorldSectors; ++k) {

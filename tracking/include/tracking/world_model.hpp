@@ -204,6 +204,19 @@ inline float world_sector_centre_rad(std::size_t k) noexcept {
   return (static_cast<float>(k) + 0.5F) * (2.0F * kPi / static_cast<float>(kWorldSectors));
 }
 
+/// The world sector holding direction a_rad (world frame, counter-clockwise
+/// from the world x axis). a_rad is a heading plus a bearing or an atan2, so
+/// within one turn of [0, 2 pi): wrapped by one turn; anything else (NaN, or
+/// farther out) is sector 0, never an index past the end.
+inline std::size_t world_sector_of_rad(float a_rad) noexcept {
+  constexpr float kTwoPi = 2.0F * kPi;
+  if (a_rad >= kTwoPi) a_rad -= kTwoPi;
+  if (a_rad < 0.0F) a_rad += kTwoPi;
+  if (!(a_rad >= 0.0F && a_rad < kTwoPi)) return 0U;
+  const auto k = static_cast<std::size_t>(a_rad * (static_cast<float>(kWorldSectors) / kTwoPi));
+  return k < kWorldSectors ? k : kWorldSectors - 1U;
+}
+
 /// The occupancy points' ids (WorldObstacle::id): this plus their sector;
 /// the objects' ids stay below it.
 inline constexpr std::uint16_t kWorldPointIdBase = 0x8000U;
