@@ -1177,32 +1177,33 @@ bool Planner::continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept {
     hi = a + own_m;
     return true;
   };
+  // Each obstacle's stretch once (n of them), then the gaps between them.
+  float lo_m[kMaxPlannerObstacles];
+  float hi_m[kMaxPlannerObstacles];
+  std::uint8_t n = 0;
   float first_m = 0.0F;
   float last_m = 0.0F;
-  bool any = false;
   for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
     float lo = 0.0F;
     float hi = 0.0F;
     if (!covers(obstacles_[j], lo, hi)) continue;
-    first_m = !any || lo < first_m ? lo : first_m;
-    last_m = !any || hi > last_m ? hi : last_m;
-    any = true;
+    first_m = n == 0U || lo < first_m ? lo : first_m;
+    last_m = n == 0U || hi > last_m ? hi : last_m;
+    lo_m[n] = lo;
+    hi_m[n] = hi;
+    ++n;
   }
   // A gap begins at a stretch's end that no other stretch covers for pass_m on.
-  for (std::uint8_t j = 0; j < obstacle_count_; ++j) {
-    float lo_j = 0.0F;
-    float hi_j = 0.0F;
-    if (!covers(obstacles_[j], lo_j, hi_j) || !(hi_j < last_m)) continue;
+  for (std::uint8_t j = 0; j < n; ++j) {
+    if (!(hi_m[j] < last_m)) continue;
     bool covered = false;
-    for (std::uint8_t k = 0; k < obstacle_count_ && !covered; ++k) {
-      float lo_k = 0.0F;
-      float hi_k = 0.0F;
-      if (k == j || !covers(obstacles_[k], lo_k, hi_k)) continue;
-      covered = lo_k < hi_j + pass_m && hi_k > hi_j;
+    for (std::uint8_t k = 0; k < n && !covered; ++k) {
+      if (k == j) continue;
+      covered = lo_m[k] < hi_m[j] + pass_m && hi_m[k] > hi_m[j];
     }
     if (!covered) return false;
   }
-  return any && last_m > first_m;
+  return n > 0U && last_m > first_m;
 }
 
 bool Planner::specular_at_foot(Vec2 u, Vec2 mean) const noexcept {
