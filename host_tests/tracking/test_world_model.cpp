@@ -640,6 +640,95 @@ TEST(WorldModel, AWallsSpecularPointSlidingAlongItIsASurfaceNotAMover) {
   }
 }
 
+// (jambkeep, issue 17) A wall-plane object that ends leaves its points. The
+// wall of fly_past (through (3, 0) along (-0.707, 0.707)) flown past at 1 m/s
+// for 1.8 m with its specular point's returns, decided a surface whose plane's
+// segment is in the occupancy; then the vehicle stops there and the returns
+// stop (the specular point lost), its foot on the wall and in view: the
+// surface object is gone after world.in_view_grace_s. With
+// world.surface_points_outlive its points stay on the wall's line (within
+// 0.12 m) as ordinary static points (no surface's) in the frame it ends and
+// the 10 frames after it (0.5 s), and their sigma grows unseen (the own
+// velocity's error); without the key they went in the frame the object ended
+// (doorway seed 1 trials 7 and 76: the wall beside a jamb gone in one frame).
+struct SurfaceEnd {
+  int end_frame = -1;              // the frame the last surface object ended (-1: never)
+  int points_at_end = 0;           // points within 0.12 m of the wall's line in that frame's view
+  int min_points_after = 1 << 20;  // ... fewest over the 10 frames after it
+  int surface_points_after = 0;    // points still flagged a surface's over them
+  double sigma_at_end_m = 0.0;     // the largest sigma of those points in the end frame
+  double sigma_after_m = 0.0;      // ... 10 frames later
+};
+
+SurfaceEnd surface_that_ends(bool outlive, unsigned seed) {
+  const double ax = 3.0, ay = 0.0, ex = -std::sqrt(0.5), ey = std::sqrt(0.5);
+  Tracker tracker;
+  WorldModel world;
+  EXPECT_EQ(tracker.init({}), TrackerStatus::kOk);
+  WorldModelConfig wc;
+  wc.surface_points_outlive = outlive;
+  EXPECT_EQ(world.init(wc), WorldModelStatus::kOk);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  TrackList tracks{};
+  WorldView view{};
+  SurfaceEnd out;
+  const double v = 1.0;
+  bool had_surface = false;
+  for (int f = 0; f < 90; ++f) {
+    dsp::DetectionList d{};
+    d.timestamp_us = static_cast<std::uint64_t>(f + 1) * 50000U;
+    const bool flying = f < 36;
+    const double qx = v * 0.05 * (flying ? f + 1 : 36);
+    if (flying) {
+      const double s = (qx - ax) * ex + (0.0 - ay) * ey;  // the foot's place along the wall
+      const double bx = ax + s * ex - qx, by = ay + s * ey;
+      const double b = std::atan2(by, bx);
+      d.items[d.count++] = noisy_return(std::hypot(bx, by), b, -v * std::cos(b), rng, g);
+    }
+    fly_frame(flying ? v : 0.0, d, tracker, tracks, world, view);
+    bool surface = false;
+    for (std::size_t k = 0; k < kMaxWorldObjects; ++k) surface = surface || (world.object(k).used && world.object(k).is_surface);
+    if (had_surface && !surface && out.end_frame < 0) out.end_frame = f;
+    had_surface = had_surface || surface;
+    if (out.end_frame < 0 || f > out.end_frame + 10) continue;
+    int on_wall = 0;
+    double sigma = 0.0;
+    for (std::uint8_t i = 0; i < view.count; ++i) {
+      const WorldObstacle& o = view.items[i];
+      if (o.kind != WorldObstacleKind::kPoint) continue;
+      const double wx = static_cast<double>(o.x_m) + qx, wy = static_cast<double>(o.y_m);
+      if (std::fabs((wx - ax) * ey - (wy - ay) * ex) >= 0.12) continue;
+      ++on_wall;
+      sigma = std::max(sigma, std::sqrt(static_cast<double>(o.pos_cov_m2[0][0])));
+      if (f > out.end_frame) out.surface_points_after += o.surface ? 1 : 0;
+    }
+    if (f == out.end_frame) {
+      out.points_at_end = on_wall;
+      out.sigma_at_end_m = sigma;
+    } else {
+      out.min_points_after = std::min(out.min_points_after, on_wall);
+      out.sigma_after_m = sigma;
+    }
+  }
+  return out;
+}
+
+TEST(WorldModel, AWallPlaneObjectThatEndsLeavesItsPointsToAgeInTheOccupancy) {
+  for (const unsigned seed : {1U, 2U, 3U}) {
+    const SurfaceEnd kept = surface_that_ends(true, seed);
+    ASSERT_GE(kept.end_frame, 36) << seed << ": the surface object never ended after its returns stopped";
+    ASSERT_LE(kept.end_frame, 79) << seed;
+    EXPECT_GE(kept.points_at_end, 5) << seed;
+    EXPECT_GE(kept.min_points_after, 5) << seed;
+    EXPECT_EQ(kept.surface_points_after, 0) << seed << ": ordinary points, no surface's";
+    EXPECT_GT(kept.sigma_after_m, kept.sigma_at_end_m) << seed << ": unseen, their uncertainty grows";
+    const SurfaceEnd wiped = surface_that_ends(false, seed);
+    ASSERT_GE(wiped.end_frame, 36) << seed;
+    EXPECT_EQ(wiped.points_at_end, 0) << seed << ": without the key its points go with it";
+  }
+}
+
 TEST(WorldModel, APolesGlintPassedTheSameWayIsNoSurface) {
   for (const unsigned seed : {1U, 2U, 3U}) {
     const WallPass p = fly_past(false, seed);
@@ -1105,6 +1194,60 @@ TEST(WorldModel, AStaticObjectDecidedMovingLeavesItsPositionAsAPointWhenClose) {
       EXPECT_GT(nearest_point, 0.3) << "a point without the key";
     }
   }
+}
+
+// (jambkeep, issue 17) A confirmed occupancy point whose returns a static
+// track then takes stays. The vehicle hovers; a static return 1.5 m straight
+// ahead for 1 s makes a confirmed point there; then a confirmed track stands
+// on it (the same place, at rest) for 4 s, the return still there each frame.
+// The return is the object's (kept out of the occupancy); with
+// world.occupancy_object_refresh it still refreshes the point, which is in
+// the view at the end within 0.05 m of (1.5, 0); without the key the point,
+// in view and refreshed by nothing for 3 s, was dropped (doorway seed 1 trial
+// 42: the jamb end's point, right to 0.02 m, dropped while a static track sat
+// on the end; the track then slid off it).
+int point_under_track_frames(bool refresh) {
+  WorldModel w;
+  WorldModelConfig c;
+  c.occupancy_object_refresh = refresh;
+  EXPECT_EQ(w.init(c), WorldModelStatus::kOk);
+  WorldView v{};
+  TrackList tl{};
+  Track& t = tl.items[0];
+  t.id = 3;
+  t.state = TrackState::kConfirmed;
+  t.x_m = 1.5F;
+  t.y_m = 0.0F;
+  t.pos_cov_m2[0][0] = t.pos_cov_m2[1][1] = 0.0025F;
+  t.vel_cov_m2ps2[0][0] = t.vel_cov_m2ps2[1][1] = 0.01F;
+  t.abs_velocity_valid = true;
+  dsp::DetectionList d{};
+  d.count = 1;
+  d.items[0] = {1.5F, 0.0F, 0.0F, 30.0F, 0, 0, false};
+  int frames_with_point = 0;
+  for (int f = 0; f < 100; ++f) {
+    tl.count = f >= 20 ? 1 : 0;
+    WorldInput in;
+    in.ego.valid = true;
+    in.dt_s = 0.05F;
+    EXPECT_EQ(w.process(tl, d, in, v), WorldModelStatus::kOk);
+    bool point = false;
+    for (std::uint8_t i = 0; i < v.count; ++i) {
+      point = point || (v.items[i].kind == WorldObstacleKind::kPoint && dist(v.items[i], 1.5, 0.0) < 0.05);
+    }
+    frames_with_point += point ? 1 : 0;
+    if (f == 19) {
+      EXPECT_TRUE(point) << "the return made no confirmed point";
+    }
+  }
+  return frames_with_point;
+}
+
+TEST(WorldModel, APointWhoseReturnsAStaticTrackTakesIsRefreshedByThem) {
+  // Confirmed from the third frame: 98 frames with the refresh; without it the point goes 3 s after
+  // its last return of its own (frame 19), 20 frames before the end (78).
+  EXPECT_EQ(point_under_track_frames(true), 98);
+  EXPECT_LT(point_under_track_frames(false), 90);
 }
 
 // ... and when the track jumps off it, the position kept is where the object

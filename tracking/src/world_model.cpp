@@ -787,13 +787,14 @@ void WorldModel::fill_surfaces() noexcept {
   // the points at its segment's ends stay ordinary static points (the wall's
   // ends are still there; the points between them went too: kept, the
   // vehicle went round more and met the side walls abeam it never saw,
-  // room seed 1 collisions 19 -> 30 in 100 trials).
+  // room seed 1 collisions 19 -> 30 in 100 trials); with
+  // surface_points_outlive all of them stay, and age from here.
   if (extend > 0.0F) {
     for (Sector& sec : sectors_) {
       if (!sec.used || !sec.surface || sec.seen_s >= t_s_) continue;
       bool alive = false;
       for (const Object& o : objects_) alive = alive || (o.used && o.is_surface && o.id == sec.surface_id);
-      if (config_.surface_keep && !alive && sec.surface_end) {
+      if (!alive && (config_.surface_points_outlive || (config_.surface_keep && sec.surface_end))) {
         sec.surface = false;
         sec.surface_id = 0;
         sec.surface_end = false;
@@ -895,13 +896,20 @@ void WorldModel::update_occupancy(const dsp::DetectionList& detections, const Wo
     // A return near an object tracked this frame is that object's (a person
     // crossing the line of sight has the radial velocity of a static point).
     bool near_object = false;
+    bool near_mover = false;
     for (const Object& o : objects_) {
       if (!o.used || !o.seen_now || o.is_surface) continue;
       const float dx = wx - o.x_m;
       const float dy = wy - o.y_m;
-      near_object = near_object || dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
+      const bool near = dx * dx + dy * dy < kObjectExclusion_m * kObjectExclusion_m;
+      near_object = near_object || near;
+      near_mover = near_mover || (near && !o.is_static);
     }
-    if (near_object) continue;
+    if (near_object) {
+      // (occupancy_object_refresh) A static object's return: what the occupancy keeps there is still there.
+      if (config_.occupancy_object_refresh && !near_mover) refresh_point(wx, wy, sector_of(wx, wy));
+      continue;
+    }
     ret_x[returns] = wx;
     ret_y[returns] = wy;
     ret_range[returns] = d.range_m;
@@ -1096,6 +1104,20 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
   s.own_hits = 1;
   s.surface = surface && (own_sector_only || config_.surface_extend_m > 0.0F);
   s.surface_id = s.surface ? surface_id : std::uint16_t{0};
+}
+
+void WorldModel::refresh_point(float wx, float wy, std::size_t ks) noexcept {
+  const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
+  for (const std::size_t k : {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors}) {
+    Sector& c = sectors_[k];
+    const float dx = wx - c.x_m;
+    const float dy = wy - c.y_m;
+    if (!c.used || c.hits < config_.occupancy_min_hits || dx * dx + dy * dy > merge2) continue;
+    c.seen_s = t_s_;
+    c.drift_var_m2 = 0.0F;
+    c.unseen_in_view_s = 0.0F;
+    return;
+  }
 }
 
 bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {

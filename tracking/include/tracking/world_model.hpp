@@ -159,6 +159,23 @@ struct WorldModelConfig {
   /// (100 trials, VO, seeds 1 / 7, keep 3: room 34/16 and 38/30 against 32/18 and 38/21,
   /// doorway 54/4 and 52/6 against 52/7 and 53/3, wall 69/1 and 72/3 against 64/2 and 76/0). 0: off.
   std::uint8_t occupancy_end_keep_hits = 0;
+  /// [world.surface_points_outlive] a surface object that ends (forgotten on its age or sigma,
+  /// gone from the view, decided no surface, its slot taken) leaves all its occupancy points as
+  /// ordinary static points, which age from there like any other (dropped unseen in view, past
+  /// occupancy_max_age_s or max_sigma_m). Off: they go in the frame it ends (surface_keep keeps
+  /// its ends only). doorway seed 1 trials 7 and 76: the wall beside a jamb, 5 and 6 confirmed
+  /// points, gone in one frame (forgotten on its coasting track's sigma after 1.25 s unseen;
+  /// decided no surface), the vehicle then turned into it. A surface whose segment an end found
+  /// since shortens still loses the points beyond that end.
+  bool surface_points_outlive = false;
+  /// [world.occupancy_object_refresh] a static return near a static object tracked this frame
+  /// (kept out of the occupancy as that object's) still refreshes a confirmed point within the
+  /// merge distance in its sector or a neighbour (not moved, no hit counted): the point is
+  /// not dropped as "in view, nothing confirms it" while the object's track takes its returns.
+  /// doorway seed 1 trial 42: the jamb end's point, right to 0.02 m, got no return for 3 s (a
+  /// static track sat on the end and took them all), was dropped, and the track then slid off
+  /// the end (decided moving): nothing was left at the end. Off: such a return is the object's only.
+  bool occupancy_object_refresh = false;
   /// [world.static_forget_anchor] (part `surfends`) a static object's forgetting bound
   /// (max_sigma_m) is checked on the variance it is reported with, its anchor's, not on its last
   /// track's covariance (which grows as the track coasts out of the view: an obstacle seen for
@@ -411,6 +428,9 @@ class WorldModel {
   /// (surface_range_keep) A surface kept by a return's range: seen now, standing still.
   void range_seen(Object& o) noexcept;
   [[nodiscard]] bool range_on_surface(const Object& o, const dsp::DetectionList& detections) const noexcept;
+  /// (occupancy_object_refresh) A static object's return at world (wx_m, wy_m), sector ks: a confirmed point within
+  /// the merge distance in ks or a neighbour is refreshed (seen now), not moved.
+  void refresh_point(float wx_m, float wy_m, std::size_t ks) noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
   /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the

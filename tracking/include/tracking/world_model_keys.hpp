@@ -84,6 +84,12 @@ inline constexpr WorldModelKey kWorldModelKeys[] = {
                       "a return neither moves nor refreshes a neighbouring sector's occupancy point that ends a "
                       "chain (no confirmed point beyond it) once it got this many returns of its own sector (the "
                       "return is its own sector's); 0: off"),
+    keys::bool_key("world.surface_points_outlive", &WorldModelConfig::surface_points_outlive,
+                   "a surface object that ends (forgotten, gone, no surface any more) leaves all its occupancy "
+                   "points as ordinary static points that age from there (not wiped in that frame)"),
+    keys::bool_key("world.occupancy_object_refresh", &WorldModelConfig::occupancy_object_refresh,
+                   "a static return near a static object tracked this frame (the object's) still refreshes a "
+                   "confirmed occupancy point within the merge distance (not moved)"),
     keys::bool_key("world.static_forget_anchor", &WorldModelConfig::static_forget_anchor,
                    "a static object is forgotten on its anchor's position sigma (as reported), not its last "
                    "track's"),
