@@ -688,7 +688,8 @@ SurfaceEnd surface_that_ends(bool outlive, unsigned seed) {
     }
     fly_frame(flying ? v : 0.0, d, tracker, tracks, world, view);
     bool surface = false;
-    for (std::size_t k = 0; k < kMaxWorldObjects; ++k) surface = surface || (world.object(k).used && world.object(k).is_surface);
+    for (std::size_t k = 0; k < kMaxWorldObjects; ++k)
+      surface = surface || (world.object(k).used && world.object(k).is_surface);
     if (had_surface && !surface && out.end_frame < 0) out.end_frame = f;
     had_surface = had_surface || surface;
     if (out.end_frame < 0 || f > out.end_frame + 10) continue;
