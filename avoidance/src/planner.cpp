@@ -47,6 +47,14 @@ bool valid_covariance(const float c[2][2]) noexcept {
 /// avoid_growth_pass: two points are on opposite sides of the vehicle when
 /// the cosine of the angle between their directions is below this (120 deg).
 constexpr float kGrowthOpposite = -0.5F;
+// avoid_passage_open (Planner::prepare_passage): an opening's least width
+// between its two points' ungrown discs, their greatest distance, and the
+// reach beside either point within which the discs are cut.
+constexpr float kPassageMinOpen_m = 0.1F;
+constexpr float kPassageMaxSpan_m = 2.2F;
+constexpr float kPassageBeside_m = 1.5F;
+// An opening's middle direction seen empty at least this beyond its line.
+constexpr float kPassageBeyond_m = 0.3F;
 // Outward push of the cone legs, so a projected velocity really tests clear.
 constexpr float kLegPushFactor = 1.002F;
 constexpr float kLegPush_m = 0.002F;
@@ -335,6 +343,95 @@ void Planner::prepare_growth() noexcept {
       }
     }
   }
+}
+
+void Planner::prepare_passage() noexcept {
+  if (!(config_.passage_open > 0.0F)) return;
+  // The nearest static occupancy points and fills, by distance.
+  float dist_m[kPlannerPassagePoints];
+  std::uint8_t nearest[kPlannerPassagePoints];
+  std::size_t n = 0;
+  for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (!o.is_point || o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+    const float d = norm(o.pos_m);
+    if (n == kPlannerPassagePoints && !(d < dist_m[n - 1U])) continue;
+    std::size_t j = n < kPlannerPassagePoints ? n++ : n - 1U;
+    for (; j > 0U && dist_m[j - 1U] > d; --j) {
+      dist_m[j] = dist_m[j - 1U];
+      nearest[j] = nearest[j - 1U];
+    }
+    dist_m[j] = d;
+    nearest[j] = i;
+  }
+  // The openings: two points (not fills) whose ungrown discs leave a way
+  // between them that no other near point's or fill's ungrown disc closes
+  // (meets the stretch of the line between them outside their two discs).
+  struct Opening {
+    std::uint8_t a;
+    std::uint8_t b;
+    float cut_a_m;  ///< a's disc at most this
+    float cut_b_m;
+    Vec2 u;  ///< unit, from a to b
+  };
+  Opening openings[kPlannerPassageOpenings];
+  std::size_t n_open = 0;
+  const float keep = 0.5F * (1.0F - config_.passage_open);
+  for (std::size_t ka = 0; ka < n; ++ka) {
+    const Obstacle& oa = obstacles_[nearest[ka]];
+    if (oa.id >= kFillKey) continue;
+    for (std::size_t kb = ka + 1U; kb < n && n_open < kPlannerPassageOpenings; ++kb) {
+      const Obstacle& ob = obstacles_[nearest[kb]];
+      if (ob.id >= kFillKey) continue;
+      const Vec2 ab = ob.pos_m - oa.pos_m;
+      const float span_m = norm(ab);
+      if (!(span_m <= kPassageMaxSpan_m)) continue;
+      const float width_m = span_m - oa.radius_base_m - ob.radius_base_m;
+      if (!(width_m >= kPassageMinOpen_m)) continue;
+      const Vec2 u = (1.0F / span_m) * ab;
+      bool blocked = false;
+      for (std::size_t kc = 0; kc < n && !blocked; ++kc) {
+        if (kc == ka || kc == kb) continue;
+        const Obstacle& oc = obstacles_[nearest[kc]];
+        // On the stretch the two ungrown discs leave free.
+        const float lo_m = oa.radius_base_m;
+        const float hi_m = span_m - ob.radius_base_m;
+        float t = dot(oc.pos_m - oa.pos_m, u);
+        t = t < lo_m ? lo_m : (t > hi_m ? hi_m : t);
+        blocked = norm(oc.pos_m - (oa.pos_m + t * u)) < oc.radius_base_m;
+      }
+      // Looked through: a continuous wall sampled sparsely (one point per
+      // sector, far apart where it is seen at a slant) is not an opening.
+      const Vec2 mid = 0.5F * (oa.pos_m + ob.pos_m);
+      if (blocked || !seen_empty(mid, norm(mid) + kPassageBeyond_m)) continue;
+      openings[n_open++] = {nearest[ka], nearest[kb], oa.radius_base_m + keep * width_m, ob.radius_base_m + keep * width_m, u};
+    }
+  }
+  bool cut = false;
+  // Each point or fill beside an opening reaches no farther into it (along
+  // the line between its two points) than the nearer one's cut disc.
+  for (std::size_t k = 0; k < n_open; ++k) {
+    const Opening& g = openings[k];
+    const Vec2 pa = obstacles_[g.a].pos_m;
+    const Vec2 pb = obstacles_[g.b].pos_m;
+    const Vec2 mid = 0.5F * (pa + pb);
+    for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
+      Obstacle& o = obstacles_[i];
+      if (!o.is_point || o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+      const bool on_a = dot(o.pos_m - mid, g.u) < 0.0F;
+      const Vec2 jamb = on_a ? pa : pb;
+      const Vec2 into = on_a ? g.u : -1.0F * g.u;
+      if (!(norm(o.pos_m - jamb) <= kPassageBeside_m)) continue;
+      float r_m = (on_a ? g.cut_a_m : g.cut_b_m) + dot(jamb - o.pos_m, into);
+      if (r_m < o.radius_base_m) r_m = o.radius_base_m;
+      if (!(r_m < o.radius_outer_m)) continue;
+      o.radius_outer_m = r_m;
+      if (o.radius_inner_m > r_m) o.radius_inner_m = r_m;
+      o.anisotropic = false;
+      cut = true;
+    }
+  }
+  if (cut) ++counters_.passage_steps;
 }
 
 bool Planner::collides_outer(const Obstacle& o, Vec2 v) const noexcept {
@@ -789,6 +886,7 @@ PlannerStatus Planner::run(Vec2 own_velocity_mps, Vec2 desired_velocity_mps, flo
     look_allowed_ =
         !(dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps && norm(o.pos_m) < kLookTravelMoverRange_m);
   }
+  prepare_passage();
   prepare_blind();
   Vec2 desired = limit_blind(limit_near(limit_unobserved(clamp_speed(desired_velocity_mps))));
   if (config_.mode == PlannerMode::kSidestep) {

@@ -212,6 +212,21 @@ struct PlannerConfig {
   /// 62 of seed 1, 30 s). One point's growth alone (sliding along a wall) is
   /// escaped as before: there the margin hides a misplaced wall end.
   bool growth_pass = false;
+  /// [avoid_passage_open] an opening: two occupancy points (not fills) among
+  /// the kPlannerPassagePoints nearest whose bodies + vehicle + margins leave
+  /// at least kPassageMinOpen_m between them, at most kPassageMaxSpan_m
+  /// apart, with no other of those points' or fills' body + vehicle + margin
+  /// on the line between them, its middle's direction seen empty (recently,
+  /// avoid_seen_empty_age_s) to kPassageBeyond_m past it. Of that opening (the width its ungrown discs
+  /// leave) this fraction is kept open as the points grow: the two points'
+  /// grown discs are cut to their body + vehicle + margin + (1 - this) x half
+  /// the opening, and every point or fill within kPassageBeside_m of either
+  /// reaches no farther into the opening than that one's cut disc. The
+  /// opening is found on the ungrown discs, so once found it stays found
+  /// while its points' sigma grows (a doorway's jambs out of view: 0.1 ->
+  /// 0.37 m in 1.8 s, their grown discs and their neighbours' closing the
+  /// gap from both sides). 0: off; 1: only the bodies + margins bind there.
+  float passage_open = 0.0F;
   // Sidestep mode (the paper's values: trigger 2 s, 0.5 m/s, about 1 m).
   float sidestep_trigger_s = 2.0F;   ///< [sidestep_trigger_s] time to collision that triggers
   float sidestep_distance_m = 1.0F;  ///< [sidestep_distance_m]
@@ -261,6 +276,7 @@ struct PlannerCounters {
   std::uint32_t gap_switches = 0;          ///< gap guide: the opening changed while one was followed
   std::uint32_t mover_fronts = 0;          ///< discs added at movers' predicted positions (avoid_mover_headway_s)
   std::uint32_t mover_fronts_full = 0;     ///< movers whose front discs found no room (kMaxPlannerObstacles)
+  std::uint32_t passage_steps = 0;         ///< avoid_passage_open: steps with a disc cut beside an opening
   // Part "wallend" (avoid_wall_follow):
   std::uint32_t follow_steps = 0;      ///< steps flown along a wall blocking the desired direction
   std::uint32_t follow_reversals = 0;  ///< the followed side given up for the other (leg spent, or a corner)
@@ -390,6 +406,9 @@ class Planner {
   /// side (more than kGrowthOpposite off their direction): a passage.
   void prepare_growth() noexcept;
   [[nodiscard]] static bool growth_only(const Obstacle& o) noexcept { return o.growth_pass; }
+  /// avoid_passage_open: finds the openings between occupancy points and
+  /// cuts the grown discs beside them (PlannerConfig::passage_open).
+  void prepare_passage() noexcept;
   [[nodiscard]] bool collides_outer(const Obstacle& o, Vec2 v) const noexcept;
   [[nodiscard]] Evaluation evaluate(Vec2 v) noexcept;
   [[nodiscard]] std::int8_t side_of(const Obstacle& o, Vec2 v) const noexcept;

@@ -88,6 +88,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key("avoid_growth_pass", &PlannerConfig::growth_pass,
                    "between two occupancy points on opposite sides whose sigma growth holds the vehicle (their body "
                    "and margin not), a velocity that keeps out of their body and margin is admissible"),
+    keys::float_key("avoid_passage_open", &PlannerConfig::passage_open, 0.0F, false, 1.0F, false,
+                    "of an opening between two occupancy points (the width their discs without sigma growth "
+                    "leave), the fraction the grown discs of its points and their neighbours may not close; 0: off"),
     keys::float_key("sidestep_trigger_s", &PlannerConfig::sidestep_trigger_s, 0.0F, true, 10.0F, false,
                     "sidestep: time to collision that triggers, s"),
     keys::float_key("sidestep_distance_m", &PlannerConfig::sidestep_distance_m, 0.0F, true, 5.0F, false,

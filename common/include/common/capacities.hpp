@@ -131,6 +131,11 @@ inline constexpr std::size_t kMaxPlannerGapCandidates = 8;
 /// checked pairwise per step for a passage (two on opposite sides); more are
 /// left out (their growth escaped as without the key).
 inline constexpr std::size_t kPlannerGrowthPoints = 16;
+/// avoid_passage_open: the nearest occupancy points (and fills) searched
+/// pairwise per step for openings between two of them; the openings kept
+/// (the first found); the points beyond are not searched (their growth stays).
+inline constexpr std::size_t kPlannerPassagePoints = 16;
+inline constexpr std::size_t kPlannerPassageOpenings = 4;
 /// Exact libccd checks per planner step (each a few thousand instructions);
 /// beyond this an undecided check counts as a collision (conservative).
 inline constexpr std::size_t kMaxCcdChecksPerStep = 24;
