@@ -404,7 +404,8 @@ void Planner::prepare_passage() noexcept {
       // sector, far apart where it is seen at a slant) is not an opening.
       const Vec2 mid = 0.5F * (oa.pos_m + ob.pos_m);
       if (blocked || !seen_empty(mid, norm(mid) + kPassageBeyond_m)) continue;
-      openings[n_open++] = {nearest[ka], nearest[kb], oa.radius_base_m + keep * width_m, ob.radius_base_m + keep * width_m, u};
+      openings[n_open++] = {nearest[ka], nearest[kb], oa.radius_base_m + keep * width_m,
+                            ob.radius_base_m + keep * width_m, u};
     }
   }
   bool cut = false;
