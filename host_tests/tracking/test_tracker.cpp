@@ -880,6 +880,116 @@ TEST(Tracker, TheMoversEarlyConfirmationCountsOnlyHitsAtItsOwnRadialSpeed) {
   EXPECT_GE(slow, early + 3);
 }
 
+// The early confirmation's configuration (tracker.mover_confirm_cov_ratio 0.6,
+// tracker.mover_confirm_min_radial_speed_mps 0.6) with
+// tracker.mover_confirm_ego_frames ego_frames.
+TrackerConfig early_confirmation(std::uint8_t ego_frames) {
+  TrackerConfig c{};
+  c.mover_confirm_cov_ratio = 0.6F;
+  c.mover_confirm_min_radial_speed_mps = 0.6F;
+  c.mover_confirm_ego_frames = ego_frames;
+  return c;
+}
+
+// The closed loop's stream start (doorway seed 7, trials 9 and 42): the
+// vehicle starts from rest toward a wall 3.7 m ahead, the pilot's 1.2 m/s
+// set-point through the FC's velocity lag (tau 0.4 s): v(t) = 1.2 (1 -
+// exp(-t / 0.4)), as the simulator's trials start. The wall's nearest point
+// returns straight ahead (noise-free, radial velocity -v). For the first 10
+// frames the own velocity is unknown; then our stream starts and the command
+// model's lag starts from 0 toward the same 1.2 m/s, claimed at OwnMotion's 0.3
+// m/s sigma: 1.2 (1 - 0.875^(n+1)) in the n-th frame of the stream (0.875 = 1 -
+// 50 ms / 0.4 s). The wall's counters over 40 frames (2 s): confirmations and
+// of them the mover rule's.
+struct StreamStartWall {
+  std::uint32_t confirmations = 0;
+  std::uint32_t confirmations_mover = 0;
+};
+StreamStartWall stream_start_wall(const TrackerConfig& c) {
+  Tracker tr = make(c);
+  TrackList out;
+  constexpr float kSetpoint = 1.2F;
+  constexpr float kTau = 0.4F;
+  float lag = 1.0F;
+  for (int f = 0; f < 40; ++f) {
+    const float t = 0.05F * static_cast<float>(f + 1);
+    const float v = kSetpoint * (1.0F - std::exp(-t / kTau));
+    const float range = 3.7F - kSetpoint * (t - kTau * (1.0F - std::exp(-t / kTau)));
+    EgoMotion ego{};
+    if (f >= 10) {
+      lag *= 0.875F;
+      ego = EgoMotion{kSetpoint * (1.0F - lag), 0.0F, 0.0F, true, 0.3F};
+    }
+    EXPECT_EQ(tr.process(one(1'000'000U + static_cast<std::uint64_t>(f) * 50'000U, range, 0.0F, -v), ego, out),
+              TrackerStatus::kOk);
+  }
+  return {tr.counters().confirmations, tr.counters().confirmations_mover};
+}
+
+TEST(Tracker, AWallAheadAtTheStreamsStartIsNoMoverWhileTheOwnVelocityHasJustStarted) {
+  // The wall above: in the stream's third frame the model's own velocity is
+  // 0.40 m/s against the true 0.96, so the wall closes at 0.57 m/s over ground
+  // (its track's filtered estimate 0.64 m/s, beyond 1.5 sigma of the claimed
+  // noise): three mover hits in a row at 0.6 m/s or more. With
+  // tracker.mover_confirm_ego_frames 0 (the early confirmation as it was) its
+  // track is confirmed there as a mover's (as in the closed loop: 0.66 m/s);
+  // with 5 the hits of the stream's first 4 frames do not count, and by the
+  // fifth the lag is at 0.58 m/s against 1.02 (the wall at 0.43 m/s over
+  // ground, under 0.6). The wall's track is confirmed either way, a frame
+  // later as a static object's.
+  const StreamStartWall old_rule = stream_start_wall(early_confirmation(0));
+  const StreamStartWall settled = stream_start_wall(early_confirmation(5));
+  std::printf("wall at the stream's start: %u/%u confirmations by the mover rule (ego frames 0), %u/%u (5)\n",
+              old_rule.confirmations_mover, old_rule.confirmations, settled.confirmations_mover,
+              settled.confirmations);
+  EXPECT_EQ(old_rule.confirmations_mover, 1U);  // the case this guards against
+  EXPECT_EQ(settled.confirmations, 1U);
+  EXPECT_EQ(settled.confirmations_mover, 0U);
+}
+
+TEST(Tracker, AWalkerCrossingAt1MpsIsStillConfirmedEarlyOnceTheOwnVelocityHasSettled) {
+  // The vehicle flies along x at 0.5 m/s with a valid own velocity (noise-free)
+  // for 20 frames, seeing nothing. Then a walker crossing to the right at 1
+  // m/s over ground is seen first at 2.5 m and 50 deg (radial velocity over
+  // ground -0.77 m/s): with tracker.mover_confirm_ego_frames 5 its track is
+  // confirmed by the birth and two updates (mover_confirm_hits), as without the
+  // key; a static pole at the same place is confirmed at least 3 frames later.
+  const auto confirm_at = [](std::uint8_t ego_frames, float walker_vy_mps) {
+    const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+    Tracker tr = make(early_confirmation(ego_frames));
+    TrackList out;
+    constexpr int kQuiet = 20;
+    const float b0 = 50.0F * 0.0174533F;
+    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
+    for (int f = 0; f < kQuiet + 40; ++f) {
+      const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
+      if (f < kQuiet) {
+        dsp::DetectionList none{};
+        none.timestamp_us = t_us;
+        EXPECT_EQ(tr.process(none, ego, out), TrackerStatus::kOk);
+        continue;
+      }
+      const float r = std::hypot(x, y);
+      const float vr = (-0.5F * x + walker_vy_mps * y) / r;
+      EXPECT_EQ(tr.process(one(t_us, r, std::atan2(y, x), vr), ego, out), TrackerStatus::kOk);
+      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f - kQuiet;
+      x -= 0.5F * 0.05F;
+      y += walker_vy_mps * 0.05F;
+    }
+    return -1;
+  };
+  const int walker = confirm_at(5, -1.0F);
+  const int walker_key_off = confirm_at(0, -1.0F);
+  const int pole = confirm_at(5, 0.0F);
+  std::printf("confirmed at the walker's frame: %d (ego frames 0: %d), static pole %d\n", walker, walker_key_off,
+              pole);
+  ASSERT_GE(walker, 0);
+  ASSERT_GE(pole, 0);
+  EXPECT_EQ(walker, TrackerConfig{}.mover_confirm_hits - 1);
+  EXPECT_EQ(walker, walker_key_off);
+  EXPECT_GE(pole, walker + 3);
+}
+
 TEST(Tracker, InvalidConfigurationIsRefusedAndProcessReportsIt) {
   Tracker tr;
   TrackList out;

@@ -56,6 +56,7 @@ TrackerStatus Tracker::init(const TrackerConfig& c) noexcept {
   clear_tracks();
   last_ego_ = {};
   last_ego_var_ = 0.0F;
+  ego_valid_frames_ = 0;
   initialised_ = true;
   return TrackerStatus::kOk;
 }
@@ -100,6 +101,8 @@ bool Tracker::mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float
   const float min2 = config_.mover_min_radial_speed_mps * config_.mover_min_radial_speed_mps;
   return g2 >= min2 && g2 > kMoverSigmasSq * radial_var;
 }
+
+bool Tracker::ego_settled() const noexcept { return ego_valid_frames_ >= config_.mover_confirm_ego_frames; }
 
 float Tracker::confirm_min_speed_mps() const noexcept {
   return config_.mover_confirm_min_radial_speed_mps > config_.mover_min_radial_speed_mps
@@ -218,6 +221,11 @@ TrackerStatus Tracker::process(const dsp::DetectionList& detections, const EgoMo
   }
   used.valid = ego_known;
   frame_ego_known_ = ego_known;
+  if (!ego_known) {
+    ego_valid_frames_ = 0;
+  } else if (ego_valid_frames_ < 255U) {
+    ++ego_valid_frames_;
+  }
   float sigma = config_.unknown_ego_velocity_sigma_mps;
   if (ego_known) sigma = ego.velocity_sigma_mps > 0.0F ? ego.velocity_sigma_mps : config_.ego_velocity_sigma_mps;
   frame_ego_var_ = sigma * sigma;
@@ -393,7 +401,7 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       s.mover_hits = mover_state(s, config_.mover_min_radial_speed_mps)
                          ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U)
                          : 0U;
-      s.confirm_hits = s.mover_hits > 0U && mover_state(s, confirm_min_speed_mps())
+      s.confirm_hits = s.mover_hits > 0U && ego_settled() && mover_state(s, confirm_min_speed_mps())
                            ? static_cast<std::uint8_t>(s.confirm_hits < 255U ? s.confirm_hits + 1U : 255U)
                            : 0U;
     }
@@ -514,7 +522,7 @@ void Tracker::birth(std::uint8_t det, const EgoMotion& ego) noexcept {
   t.x(2) = v_radial * c;
   t.x(3) = v_radial * s;
   const float cmin = confirm_min_speed_mps();
-  t.confirm_hits = t.mover_hits > 0U && v_radial * v_radial >= cmin * cmin ? 1U : 0U;
+  t.confirm_hits = t.mover_hits > 0U && ego_settled() && v_radial * v_radial >= cmin * cmin ? 1U : 0U;
   // Position covariance J diag(sr^2, sb^2) J^T, J = [u, r u_perp].
   const float var_r = R(0, 0);
   const float var_t = r * r * R(1, 1);

@@ -144,6 +144,16 @@ struct TrackerConfig {
   /// before: an early track of a crossing walker, the planner passes in
   /// front of it). Off by default. [tracker.mover_confirm_min_radial_speed_mps]
   float mover_confirm_min_radial_speed_mps = 0.0F;
+  /// The looser confirmation (mover_confirm_cov_ratio) counts only mover hits
+  /// after the ego velocity has been valid for at least this many frames in a
+  /// row (0: off). A source that has just started is not yet the vehicle's
+  /// velocity: the command model starts its lag from 0 when our stream starts,
+  /// while the vehicle already flies at 0.7 to 1 m/s, and claims 0.3 m/s; a
+  /// wall ahead then closes 0.6 m/s over ground for about 10 frames and its
+  /// track was confirmed as a mover's 3 frames into the stream (doorway seed 7
+  /// trials 9 and 42). The lag forgets its start as (1 - dt/tau)^n: after 15
+  /// frames (tau 0.4 s) 13 % of it is left. [tracker.mover_confirm_ego_frames]
+  std::uint8_t mover_confirm_ego_frames = 0;
 
   // --- Ego-motion ----------------------------------------------------------
   /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]
@@ -244,6 +254,8 @@ class Tracker {
   [[nodiscard]] bool mover_state(const Slot& t, float min_speed_mps) const noexcept;
   /// The confirmation's mover threshold: max(mover_min_radial_speed_mps, mover_confirm_min_radial_speed_mps).
   [[nodiscard]] float confirm_min_speed_mps() const noexcept;
+  /// Whether this frame's mover hits count for the looser confirmation (mover_confirm_ego_frames).
+  [[nodiscard]] bool ego_settled() const noexcept;
   [[nodiscard]] std::uint16_t next_id() noexcept;
   void clear_tracks() noexcept;
 
@@ -257,6 +269,8 @@ class Tracker {
   float last_ego_var_ = 0.0F;
   float frame_ego_var_ = 0.0F;
   bool frame_ego_known_ = false;  ///< ego velocity variance of the current frame, m^2/s^2 per axis
+  /// Consecutive frames with a valid ego velocity, this one included (saturating at 255).
+  std::uint8_t ego_valid_frames_ = 0;
   std::uint8_t count_ = 0;
   std::array<Slot, kMaxTracks> slots_{};
   TrackerCounters counters_{};

@@ -70,6 +70,9 @@ inline constexpr TrackerKey kTrackerKeys[] = {
                     0.0F, false, 10.0F, false,
                     "mover_confirm_cov_ratio counts mover hits at least this fast over ground (radially), m/s "
                     "(0: every mover hit)"),
+    keys::integer_key("tracker.mover_confirm_ego_frames", &TrackerConfig::mover_confirm_ego_frames, 0, 255,
+                      "mover_confirm_cov_ratio counts mover hits only after the ego velocity has been valid this "
+                      "many frames in a row (0: off)"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
