@@ -842,7 +842,10 @@ TEST(Tracker, AReturnWithAMoversDopplerIsConfirmedSoonerThanAStaticOneAtTheSameP
   // confirmed after mover_confirm_hits detections at mover_confirm_cov_ratio,
   // the pole's no sooner than before (confirm_cov_ratio).
   TrackerConfig c{};
-  c.mover_confirm_cov_ratio = 0.6F;  // on (off by default: equal to confirm_cov_ratio)
+  c.mover_confirm_cov_ratio = 0.6F;  // the default
+  // The own velocity is valid from the first frame here: its settling
+  // (tracker.mover_confirm_ego_frames) has its own tests below.
+  c.mover_confirm_ego_frames = 0;
   const int walker = frames_to_confirm(c, -1.0F);
   const int pole = frames_to_confirm(c, 0.0F);
   std::printf("confirmed at frame: walker %d, static pole %d\n", walker, pole);
@@ -865,6 +868,7 @@ TEST(Tracker, TheMoversEarlyConfirmationCountsOnlyHitsAtItsOwnRadialSpeed) {
     TrackerConfig c{};
     c.mover_confirm_cov_ratio = 0.6F;
     c.mover_confirm_min_radial_speed_mps = confirm_min_mps;
+    c.mover_confirm_ego_frames = 0;  // the own velocity valid from the first frame
     return frames_to_confirm(c, walker_vy_mps);
   };
   const int early = TrackerConfig{}.mover_confirm_hits - 1;
@@ -940,8 +944,7 @@ TEST(Tracker, AWallAheadAtTheStreamsStartIsNoMoverWhileTheOwnVelocityHasJustStar
   const StreamStartWall old_rule = stream_start_wall(early_confirmation(0));
   const StreamStartWall settled = stream_start_wall(early_confirmation(5));
   std::printf("wall at the stream's start: %u/%u confirmations by the mover rule (ego frames 0), %u/%u (5)\n",
-              old_rule.confirmations_mover, old_rule.confirmations, settled.confirmations_mover,
-              settled.confirmations);
+              old_rule.confirmations_mover, old_rule.confirmations, settled.confirmations_mover, settled.confirmations);
   EXPECT_EQ(old_rule.confirmations_mover, 1U);  // the case this guards against
   EXPECT_EQ(settled.confirmations, 1U);
   EXPECT_EQ(settled.confirmations_mover, 0U);
@@ -981,13 +984,58 @@ TEST(Tracker, AWalkerCrossingAt1MpsIsStillConfirmedEarlyOnceTheOwnVelocityHasSet
   const int walker = confirm_at(5, -1.0F);
   const int walker_key_off = confirm_at(0, -1.0F);
   const int pole = confirm_at(5, 0.0F);
-  std::printf("confirmed at the walker's frame: %d (ego frames 0: %d), static pole %d\n", walker, walker_key_off,
-              pole);
+  std::printf("confirmed at the walker's frame: %d (ego frames 0: %d), static pole %d\n", walker, walker_key_off, pole);
   ASSERT_GE(walker, 0);
   ASSERT_GE(pole, 0);
   EXPECT_EQ(walker, TrackerConfig{}.mover_confirm_hits - 1);
   EXPECT_EQ(walker, walker_key_off);
   EXPECT_GE(pole, walker + 3);
+}
+
+TEST(Tracker, AMoversReturnNearerThanTheEarlyConfirmationsRangeWaitsForTheStaticRule) {
+  // The vehicle flies along x at 0.5 m/s with a settled own velocity (20
+  // quiet frames). A return first at 0.8 m and 40 deg moving away sideways at
+  // 1.2 m/s over ground (along +y; radial velocity over ground 1.2 sin(40 deg) =
+  // 0.77 m/s), noise-free: the closed loop's near-range returns (0.2 to 1.2 m,
+  // 0.7 to 1.8 m/s over ground, no walker in the set) look like this. With
+  // tracker.mover_confirm_min_range_m 0 it is confirmed by the birth and two
+  // updates; with 1 m (the default) when the early confirmation's ratio is
+  // off as well (mover_confirm_cov_ratio = confirm_cov_ratio), later.
+  const auto confirm_at = [](float min_range_m, bool early_ratio) {
+    const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+    TrackerConfig c = early_confirmation(5);
+    c.mover_confirm_min_range_m = min_range_m;
+    if (!early_ratio) c.mover_confirm_cov_ratio = c.confirm_cov_ratio;
+    Tracker tr = make(c);
+    TrackList out;
+    constexpr int kQuiet = 20;
+    const float b0 = 40.0F * 0.0174533F;
+    float x = 0.8F * std::cos(b0), y = 0.8F * std::sin(b0);
+    for (int f = 0; f < kQuiet + 40; ++f) {
+      const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
+      if (f < kQuiet) {
+        dsp::DetectionList none{};
+        none.timestamp_us = t_us;
+        EXPECT_EQ(tr.process(none, ego, out), TrackerStatus::kOk);
+        continue;
+      }
+      const float r = std::hypot(x, y);
+      const float vr = (-0.5F * x + 1.2F * y) / r;
+      EXPECT_EQ(tr.process(one(t_us, r, std::atan2(y, x), vr), ego, out), TrackerStatus::kOk);
+      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f - kQuiet;
+      x -= 0.5F * 0.05F;
+      y += 1.2F * 0.05F;
+    }
+    return -1;
+  };
+  const int off = confirm_at(0.0F, true);
+  const int gated = confirm_at(TrackerConfig{}.mover_confirm_min_range_m, true);
+  const int static_rule = confirm_at(0.0F, false);
+  std::printf("near mover's return confirmed at frame %d (min range 0), %d (default), %d (static rule)\n", off, gated,
+              static_rule);
+  EXPECT_EQ(off, TrackerConfig{}.mover_confirm_hits - 1);
+  EXPECT_EQ(gated, static_rule);
+  EXPECT_GT(gated, off);
 }
 
 TEST(Tracker, InvalidConfigurationIsRefusedAndProcessReportsIt) {

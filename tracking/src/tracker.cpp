@@ -102,7 +102,9 @@ bool Tracker::mover_doppler(const dsp::Detection& d, const EgoMotion& ego, float
   return g2 >= min2 && g2 > kMoverSigmasSq * radial_var;
 }
 
-bool Tracker::ego_settled() const noexcept { return ego_valid_frames_ >= config_.mover_confirm_ego_frames; }
+bool Tracker::ego_settled() const noexcept {
+  return ego_valid_frames_ >= config_.mover_confirm_ego_frames;
+}
 
 float Tracker::confirm_min_speed_mps() const noexcept {
   return config_.mover_confirm_min_radial_speed_mps > config_.mover_min_radial_speed_mps
@@ -401,7 +403,9 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       s.mover_hits = mover_state(s, config_.mover_min_radial_speed_mps)
                          ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U)
                          : 0U;
-      s.confirm_hits = s.mover_hits > 0U && ego_settled() && mover_state(s, confirm_min_speed_mps())
+      const float range_m = std::sqrt(s.x(0) * s.x(0) + s.x(1) * s.x(1));
+      s.confirm_hits = s.mover_hits > 0U && ego_settled() && range_m >= config_.mover_confirm_min_range_m &&
+                               mover_state(s, confirm_min_speed_mps())
                            ? static_cast<std::uint8_t>(s.confirm_hits < 255U ? s.confirm_hits + 1U : 255U)
                            : 0U;
     }
@@ -522,7 +526,10 @@ void Tracker::birth(std::uint8_t det, const EgoMotion& ego) noexcept {
   t.x(2) = v_radial * c;
   t.x(3) = v_radial * s;
   const float cmin = confirm_min_speed_mps();
-  t.confirm_hits = t.mover_hits > 0U && ego_settled() && v_radial * v_radial >= cmin * cmin ? 1U : 0U;
+  t.confirm_hits =
+      t.mover_hits > 0U && ego_settled() && r >= config_.mover_confirm_min_range_m && v_radial * v_radial >= cmin * cmin
+          ? 1U
+          : 0U;
   // Position covariance J diag(sr^2, sb^2) J^T, J = [u, r u_perp].
   const float var_r = R(0, 0);
   const float var_t = r * r * R(1, 1);

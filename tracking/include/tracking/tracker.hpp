@@ -125,12 +125,15 @@ struct TrackerConfig {
   /// A tentative track that was a mover's after each of its last
   /// mover_confirm_hits hits is confirmed at this looser ratio when it is
   /// above confirm_cov_ratio (0.6: a walker 2.5 m away at 50 deg in 3 frames
-  /// instead of 9; static clutter keeps confirm_cov_ratio). Off by default
-  /// (equal to confirm_cov_ratio): a slow walker's track confirmed that early
-  /// carries too little velocity for the world model's static test (a 0.6 m/s
-  /// walker on a collision course decided static in 13 of 61 frames).
+  /// instead of 9; static clutter keeps confirm_cov_ratio). Equal to
+  /// confirm_cov_ratio: off (until session 31: a slow walker's track confirmed
+  /// that early carries too little velocity for the world model's static test, a
+  /// 0.6 m/s walker on a collision course decided static in 13 of 61 frames; the
+  /// radial gate and the two guards below keep such hits from counting).
+  /// On with them, 100 trials VO seeds 1 / 7 / 3: people 95/5, 92/8, 94/6 ->
+  /// 96/4, 94/6, 96/4, the other sets within one trial (docs/method.md).
   /// [tracker.mover_confirm_cov_ratio]
-  float mover_confirm_cov_ratio = 0.3F;
+  float mover_confirm_cov_ratio = 0.6F;
   /// Consecutive mover hits a tentative track needs for mover_confirm_cov_ratio.
   std::uint8_t mover_confirm_hits = 3;
   /// The looser confirmation (mover_confirm_cov_ratio) counts only mover hits
@@ -142,8 +145,9 @@ struct TrackerConfig {
   /// 32 -> 28 % and 38 -> 34 %; with this at 0.6 people 97/3 and 94/6, room
   /// 32/17 and 38/20 (as before), crossing 100/0 and 98/2 (99/1 and 100/0
   /// before: an early track of a crossing walker, the planner passes in
-  /// front of it). Off by default. [tracker.mover_confirm_min_radial_speed_mps]
-  float mover_confirm_min_radial_speed_mps = 0.0F;
+  /// front of it; avoid_mover_behind, on since session 30, mends that).
+  /// [tracker.mover_confirm_min_radial_speed_mps]
+  float mover_confirm_min_radial_speed_mps = 0.6F;
   /// The looser confirmation (mover_confirm_cov_ratio) counts only mover hits
   /// after the ego velocity has been valid for at least this many frames in a
   /// row (0: off). A source that has just started is not yet the vehicle's
@@ -151,9 +155,17 @@ struct TrackerConfig {
   /// while the vehicle already flies at 0.7 to 1 m/s, and claims 0.3 m/s; a
   /// wall ahead then closes 0.6 m/s over ground for about 10 frames and its
   /// track was confirmed as a mover's 3 frames into the stream (doorway seed 7
-  /// trials 9 and 42). The lag forgets its start as (1 - dt/tau)^n: after 15
-  /// frames (tau 0.4 s) 13 % of it is left. [tracker.mover_confirm_ego_frames]
-  std::uint8_t mover_confirm_ego_frames = 0;
+  /// trials 9 and 42). The lag forgets its start as (1 - dt/tau)^n: after 5
+  /// frames (tau 0.4 s, 50 ms frames) 51 % of it is left, the wall under the
+  /// radial gate's 0.6 m/s. [tracker.mover_confirm_ego_frames]
+  std::uint8_t mover_confirm_ego_frames = 5;
+  /// The looser confirmation counts only mover hits of tracks at least this
+  /// far away, m (0: off). In the closed loop's sets with no walker the mover
+  /// rule's confirmations left after the guard above are tracks 2 or 3 frames
+  /// old at 0.2 to 1.2 m, 0.7 to 1.8 m/s over ground: the near range's
+  /// remainders (as ego.min_range_m's); one at 0.52 m made doorway seed 3
+  /// trial 87 collide. [tracker.mover_confirm_min_range_m]
+  float mover_confirm_min_range_m = 1.0F;
 
   // --- Ego-motion ----------------------------------------------------------
   /// Sigma of a valid ego velocity, m/s. [tracker.ego_velocity_sigma_mps]

@@ -73,6 +73,8 @@ inline constexpr TrackerKey kTrackerKeys[] = {
     keys::integer_key("tracker.mover_confirm_ego_frames", &TrackerConfig::mover_confirm_ego_frames, 0, 255,
                       "mover_confirm_cov_ratio counts mover hits only after the ego velocity has been valid this "
                       "many frames in a row (0: off)"),
+    keys::float_key("tracker.mover_confirm_min_range_m", &TrackerConfig::mover_confirm_min_range_m, 0.0F, false, 20.0F,
+                    false, "mover_confirm_cov_ratio counts mover hits only of tracks at least this far, m (0: off)"),
 };
 
 /// The fields without a configuration key: their ranges (meaning: the struct's comments), checked by
