@@ -403,11 +403,12 @@ void Tracker::run_frame(const EgoMotion& ego, float dt_s) noexcept {
       s.mover_hits = mover_state(s, config_.mover_min_radial_speed_mps)
                          ? static_cast<std::uint8_t>(s.mover_hits < 255U ? s.mover_hits + 1U : 255U)
                          : 0U;
-      const float range_m = std::sqrt(s.x(0) * s.x(0) + s.x(1) * s.x(1));
-      s.confirm_hits = s.mover_hits > 0U && ego_settled() && range_m >= config_.mover_confirm_min_range_m &&
-                               mover_state(s, confirm_min_speed_mps())
-                           ? static_cast<std::uint8_t>(s.confirm_hits < 255U ? s.confirm_hits + 1U : 255U)
-                           : 0U;
+      const float range2_m2 = s.x(0) * s.x(0) + s.x(1) * s.x(1);
+      const float min_range2_m2 = config_.mover_confirm_min_range_m * config_.mover_confirm_min_range_m;
+      s.confirm_hits =
+          s.mover_hits > 0U && ego_settled() && range2_m2 >= min_range2_m2 && mover_state(s, confirm_min_speed_mps())
+              ? static_cast<std::uint8_t>(s.confirm_hits < 255U ? s.confirm_hits + 1U : 255U)
+              : 0U;
     }
   }
 }
