@@ -145,6 +145,8 @@ constexpr float kFollowStuck_s = 2.0F;
 // avoid_wall_follow_blind: a leg ends when the blind travel's stopping rule
 // leaves less than this speed along the way it follows.
 constexpr float kFollowBlindEnd_mps = 0.05F;
+// ... and with avoid_blind_abeam_m when less than this share of its speed.
+constexpr float kFollowAbeamEndShare = 0.5F;
 // avoid_blind_escape: leaving a grown disc the vehicle is inside, toward a
 // blind-spent sector, at most this fast (or the escape's least speed if higher).
 constexpr float kBlindEscape_mps = 0.2F;
@@ -495,6 +497,7 @@ PlannerStatus Planner::process(const tracking::TrackList& tracks, Vec2 own_veloc
   near_obstacle_ = false;
   guide_enabled_ = false;
   blind_count_ = 0;
+  abeam_count_ = 0;
   return run(own_velocity_mps, desired_velocity_mps, dt_s, tracks.timestamp_us, out);
 }
 
@@ -710,6 +713,7 @@ void Planner::prepare_blind() noexcept {
   // blind distance (at half max_accel_mps2, as the seen-empty speed) is below
   // this step's speed limit; nothing binds without the world's directions.
   blind_count_ = 0;
+  abeam_count_ = 0;
   if (!directions_known_ || !(config_.blind_travel_m > 0.0F) || config_.mode != PlannerMode::kVelocityObstacle) return;
   // Only the sectors abeam and behind (more than 90 degrees off the nose):
   // flying forward, what lies ahead to the side was in view from farther
@@ -731,6 +735,41 @@ void Planner::prepare_blind() noexcept {
     blind_allowed_mps_[blind_count_] = allowed_mps;
     ++blind_count_;
   }
+  // avoid_blind_abeam_m: the body's left and right, from the sideways travel
+  // since each was last in view, read exactly abeam (a sector's centre leans
+  // 5 degrees ahead or back: 0.09 m per metre flown ahead); binding only
+  // below this step's limit, and only on what the in-view rule passes.
+  const auto bind_abeam = [&](float world_rad, float budget_m) {
+    const float room_m = budget_m - blind_toward(world_rad);
+    const float allowed_mps = room_m > 0.0F ? std::sqrt(config_.max_accel_mps2 * room_m) : 0.0F;
+    if (!(allowed_mps < speed_limit_mps_) || abeam_count_ >= 2U) return;
+    float sin_a = 0.0F;
+    float cos_a = 1.0F;
+    repeatable::sincosf(world_rad - heading_rad_, sin_a, cos_a);
+    abeam_dir_[abeam_count_] = {cos_a, sin_a};
+    abeam_allowed_mps_[abeam_count_] = allowed_mps;
+    ++abeam_count_;
+  };
+  if (config_.blind_abeam_m > 0.0F) {
+    bind_abeam(heading_rad_ + 0.5F * kPi, config_.blind_abeam_m);
+    bind_abeam(heading_rad_ - 0.5F * kPi, config_.blind_abeam_m);
+  }
+}
+
+float Planner::blind_toward(float a_rad) const noexcept {
+  // Between the two sectors whose centres bracket a_rad, linearly: with both
+  // last seen at once, each holds the displacement along its centre, and the
+  // mean of the two at a sector's edge is that along the edge to within
+  // 1 - cos(half a sector) (0.4 % with 36 sectors).
+  constexpr float kTwoPi = 2.0F * kPi;
+  constexpr float kSectors = static_cast<float>(kWorldSectors);
+  float u = repeatable::wrap_pi(a_rad) * (kSectors / kTwoPi) - 0.5F;
+  if (u < 0.0F) u += kSectors;
+  auto k0 = static_cast<std::size_t>(u);
+  if (k0 >= kWorldSectors) k0 = kWorldSectors - 1U;
+  const float f = u - static_cast<float>(k0);
+  const std::size_t k1 = k0 + 1U < kWorldSectors ? k0 + 1U : 0U;
+  return (1.0F - f) * blind_m_[k0] + f * blind_m_[k1];
 }
 
 bool Planner::something_near_toward(Vec2 dir) const noexcept {
@@ -750,8 +789,16 @@ bool Planner::something_near_toward(Vec2 dir) const noexcept {
 
 Vec2 Planner::limit_blind(Vec2 v) const noexcept {
   // avoid_blind_in_view_deg: a velocity this close to the nose flies into
-  // what is in view (ahead), not into the blind sectors abeam.
+  // what is in view (ahead), not into the blind sectors abeam; with
+  // avoid_blind_abeam_m its sideways part still stops within that distance
+  // of the sideways travel since that side was last in view (a side wall
+  // parallel to the path is seen only abeam, however close to the nose the
+  // velocity points).
   if (blind_in_view_cos_ < 1.0F && v.x > 0.0F && v.x * v.x >= blind_in_view_cos_ * blind_in_view_cos_ * dot(v, v)) {
+    for (std::uint8_t i = 0; i < abeam_count_; ++i) {
+      const float c = dot(v, abeam_dir_[i]);
+      if (c > abeam_allowed_mps_[i]) v = v - (c - abeam_allowed_mps_[i]) * abeam_dir_[i];
+    }
     return v;
   }
   // The component along each binding sector's direction cut to its allowed
@@ -1395,6 +1442,17 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
       side = 1;
     } else if (ext_right_m + kFollowEndMargin_m < ext_left_m) {
       side = -1;
+    } else if (config_.wall_follow_blind_side && config_.wall_follow_blind && config_.blind_travel_m > 0.0F &&
+               directions_known_ &&
+               std::fabs(blind_toward(heading_rad_ + repeatable::atan2f(left.y, left.x)) -
+                         blind_toward(heading_rad_ + repeatable::atan2f(-left.y, -left.x))) > kFollowEndMargin_m) {
+      // avoid_wall_follow_blind_side: no end seen either way; the side with
+      // more of its blind travel left (the vehicle slid toward the other
+      // before: a leg there would end by the blind travel after little).
+      side = blind_toward(heading_rad_ + repeatable::atan2f(left.y, left.x)) <
+                     blind_toward(heading_rad_ + repeatable::atan2f(-left.y, -left.x))
+                 ? 1
+                 : -1;
     } else if (turn_side_ != 0) {
       side = turn_side_;
     }
@@ -1450,8 +1508,12 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   const bool corner = side_f * cross(follow_dir_w_, t_w) > kFollowCornerSin;
   // With avoid_wall_follow_blind the blind travel spent along the way
   // followed ends the leg too, as its length does.
-  const bool blind_end =
-      config_.wall_follow_blind && blind_count_ > 0U && dot(limit_blind(s * t), t) < kFollowBlindEnd_mps;
+  // With avoid_blind_abeam_m, also when the cuts leave less than half its
+  // speed along it: a leg ahead of abeam (round a pole's face) keeps its part
+  // along the nose, which the velocity obstacles then refuse (a hover).
+  const float along_mps = dot(limit_blind(s * t), t);
+  const bool blind_end = config_.wall_follow_blind && (blind_count_ > 0U || abeam_count_ > 0U) &&
+                         (along_mps < kFollowBlindEnd_mps || (abeam_count_ > 0U && along_mps < kFollowAbeamEndShare * s));
   if (follow_travel_m_ >= follow_leg_limit_m_ || corner || blind_end) {
     // The leg is spent, or the face turned (a corner): the other side once, then a stop.
     if (follow_leg_ == 1U) {

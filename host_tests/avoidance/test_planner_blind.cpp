@@ -259,5 +259,60 @@ TEST(PlannerBlind, APoleAheadWithTheAbeamBlindTravelSpentIsPassedWhenNothingIsNe
   }
 }
 
+// Room, seed 3, with the blind leg's configuration (b12): the side walls hit
+// were reached flying 28-44 degrees off the nose, a velocity
+// avoid_blind_in_view_deg passes uncut, after 1.6-2.2 m of sideways travel
+// toward a side never in view. The pilot here asks for 1 m/s at 40 degrees
+// left of the nose for 10 s; a wall parallel to the path 1.6 m to the left,
+// never seen (it returns only square on, abeam: the world model gets no
+// detection). The world model and planner in a closed loop with a vehicle
+// that flies each command. With avoid_blind_abeam_m 1.2 the vehicle gets no
+// farther left than 1.2 m (the travel read abeam: 0.996 of the left
+// displacement from the two sectors' centres at 85 and 95 degrees), most
+// of the way there, never touches the wall, and still flies ahead at the
+// end; off, the same request flies into the wall.
+TEST(PlannerBlind, ADiagonalPassedInViewStopsWithinTheAbeamDistanceOfASideNeverSeen) {
+  const double abeam_m = 1.2;
+  const double wall_y = 1.6;
+  const double kDeg = 3.14159265358979323846 / 180.0;
+  const Vec2 desired{static_cast<float>(std::cos(40.0 * kDeg)), static_cast<float>(std::sin(40.0 * kDeg))};
+  const auto run = [&](float abeam, double& farthest_y, Vec2& own) {
+    PlannerConfig c;
+    c.blind_travel_m = 1.2F;
+    c.blind_in_view_deg = 45.0F;
+    c.blind_abeam_m = abeam;
+    Planner p = make(c);
+    tracking::WorldModel w;
+    ASSERT_EQ(w.init({}), tracking::WorldModelStatus::kOk);
+    double py = 0.0;
+    farthest_y = 0.0;
+    own = {};
+    for (int f = 0; f < 200; ++f) {
+      tracking::WorldInput in;
+      in.ego = {own.x, own.y, 0.0F, true, 0.05F};
+      in.dt_s = 0.05F;
+      tracking::WorldView v{};
+      ASSERT_EQ(w.process({}, {}, in, v), tracking::WorldModelStatus::kOk);
+      VelocityCommand out;
+      ASSERT_EQ(p.process(v, own, desired, 0.05F, out), PlannerStatus::kOk);
+      own = {out.vx_mps, out.vy_mps};
+      py += 0.05 * static_cast<double>(own.y);
+      farthest_y = std::fmax(farthest_y, py);
+    }
+  };
+  double farthest_y = 0.0;
+  Vec2 own{};
+  run(static_cast<float>(abeam_m), farthest_y, own);
+  const double radius_m = static_cast<double>(PlannerConfig{}.vehicle_radius_m);
+  EXPECT_LE(farthest_y, abeam_m / std::cos(5.0 * kDeg) + 0.01);
+  EXPECT_GT(farthest_y, abeam_m - 0.1) << "it should still go most of the way";
+  EXPECT_LT(farthest_y + radius_m, wall_y) << "touched the wall";
+  EXPECT_LT(own.y, 0.02F) << "still flying toward the side";
+  EXPECT_GT(own.x, 0.7F) << "ahead should still be flown";
+  // Off: the in-view rule passes the diagonal uncut, into the wall.
+  run(0.0F, farthest_y, own);
+  EXPECT_GE(farthest_y + radius_m, wall_y);
+}
+
 }  // namespace
 }  // namespace radavoid::avoidance

@@ -178,6 +178,15 @@ struct PlannerConfig {
   /// keeps a wrong guess short (a side wall never looked at is not reached)
   /// and a right one quick.
   bool wall_follow_blind = false;
+  /// [avoid_wall_follow_blind_side] (part `abeam`) with wall_follow_blind:
+  /// no end of the wall seen either way (the side not chosen by its seen
+  /// ends), the follow's side is the one with more of its blind travel left
+  /// (the sideways travel since that side was last in view, read abeam of
+  /// the desired direction), when they differ by more than 0.3 m, before the
+  /// side the manoeuvre turned to: the leg on a side the vehicle slid toward
+  /// before the follow ends by the blind travel after little (b12, seed 1:
+  /// 45 of 49 first legs ended so, after 0.85 m along the face on average).
+  bool wall_follow_blind_side = false;
   /// [avoid_blind_escape] (part `wallside`) with blind_travel_m > 0: inside
   /// an obstacle's grown disc (the nearest such, not a point), the velocity
   /// obstacles may also leave it straight away from it toward a sector whose
@@ -199,6 +208,18 @@ struct PlannerConfig {
   /// a velocity within this angle of the nose (flying into what is in view)
   /// passes the blind-travel limit uncut. 0: off.
   float blind_in_view_deg = 0.0F;
+  /// [avoid_blind_abeam_m] (part `abeam`) with blind_in_view_deg: a velocity
+  /// the in-view rule passes still has its sideways part (along the body's
+  /// left or right) cut to what stops (at half max_accel_mps2) within this
+  /// distance of the sideways travel since that side was last in the
+  /// radar's view (the world model's blind_m read at the heading +-90
+  /// degrees, not at a sector's centre); and a wall follow's leg with
+  /// avoid_wall_follow_blind ends when the cuts leave it less than half its
+  /// speed. A side wall parallel to the path returns only square on, abeam:
+  /// flying forward-diagonally into it is flying into what was never seen,
+  /// however close to the nose the velocity points (room seed 3 with the
+  /// blind leg: side walls hit at 28-44 degrees off the nose). 0: off.
+  float blind_abeam_m = 0.0F;
   /// [avoid_growth_pass] inside an occupancy point's disc grown by its sigma
   /// (k_sigma x sigma) but outside its body + vehicle + margin, with another
   /// such point on the opposite side (more than 120 degrees off: a passage
@@ -348,6 +369,8 @@ class Planner {
   void prepare_blind() noexcept;
   /// v with its component toward each binding sector cut to what stops within the rest of the distance.
   [[nodiscard]] Vec2 limit_blind(Vec2 v) const noexcept;
+  /// avoid_blind_abeam_m: the sideways travel toward body direction angle a_rad (world, rad) since seen.
+  [[nodiscard]] float blind_toward(float a_rad) const noexcept;
   /// avoid_blind_near_m: an obstacle within blind_near_m toward `dir` (body frame, unit).
   [[nodiscard]] bool something_near_toward(Vec2 dir) const noexcept;
   [[nodiscard]] bool unobserved(Vec2 v) const noexcept;
@@ -445,6 +468,9 @@ class Planner {
   Vec2 blind_dir_[kWorldSectors]{};           ///< this step's binding sectors: their direction, body frame
   float blind_allowed_mps_[kWorldSectors]{};  ///< ... and the largest speed along it
   std::uint8_t blind_count_ = 0;
+  Vec2 abeam_dir_[2]{};              ///< avoid_blind_abeam_m: this step's binding sides (left, right), body frame
+  float abeam_allowed_mps_[2]{};     ///< ... and the largest speed toward each
+  std::uint8_t abeam_count_ = 0;
 };
 
 }  // namespace radavoid::avoidance

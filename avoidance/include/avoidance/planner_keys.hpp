@@ -75,6 +75,9 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key(
         "avoid_wall_follow_blind", &PlannerConfig::wall_follow_blind,
         "with avoid_blind_travel_m, the wall follow's leg ends where the blind travel stops it, at its speed"),
+    keys::bool_key("avoid_wall_follow_blind_side", &PlannerConfig::wall_follow_blind_side,
+                   "with avoid_wall_follow_blind, no end seen: the follow's side is the one with more blind travel "
+                   "left"),
     keys::bool_key("avoid_blind_escape", &PlannerConfig::blind_escape,
                    "with avoid_blind_travel_m, leaving an obstacle's grown disc the vehicle is inside may go toward "
                    "a blind-spent direction (slowly)"),
@@ -85,6 +88,10 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::float_key("avoid_blind_in_view_deg", &PlannerConfig::blind_in_view_deg, 0.0F, false, 60.0F, false,
                     "with avoid_blind_travel_m, a velocity within this angle of the nose passes the blind-travel "
                     "limit, deg; 0: off"),
+    // Part "abeam":
+    keys::float_key("avoid_blind_abeam_m", &PlannerConfig::blind_abeam_m, 0.0F, false, 20.0F, false,
+                    "with avoid_blind_in_view_deg, farthest a velocity it passes flies sideways since that side was "
+                    "last in view, m; 0: off"),
     keys::bool_key("avoid_growth_pass", &PlannerConfig::growth_pass,
                    "between two occupancy points on opposite sides whose sigma growth holds the vehicle (their body "
                    "and margin not), a velocity that keeps out of their body and margin is admissible"),

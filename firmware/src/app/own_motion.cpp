@@ -235,7 +235,10 @@ OwnMotionFrame OwnMotion::update(const dsp::DetectionList& detections, bool acce
   if (out.heading_fresh && last_yaw_us_ != 0 && fc.attitude_us > last_yaw_us_) {
     const float dt_yaw_s = static_cast<float>(fc.attitude_us - last_yaw_us_) * 1e-6F;
     // MSP yaw is clockwise from north; the body frame's yaw rate is positive to the left.
-    ego.yaw_rate_rps = -heading_delta_deg(last_yaw_deg_, fc.attitude.yaw_deg) * kDegToRad / dt_yaw_s;
+    // yaw_turn_per_frame: over this frame's interval, which is what the world model and the tracker integrate it
+    // over (the FC's turn since the last sample, all of it, in this frame).
+    const float over_s = config_.app.yaw_turn_per_frame && out.dt_s > 0.0F ? out.dt_s : dt_yaw_s;
+    ego.yaw_rate_rps = -heading_delta_deg(last_yaw_deg_, fc.attitude.yaw_deg) * kDegToRad / over_s;
   }
   if (out.heading_fresh) {
     last_yaw_deg_ = fc.attitude.yaw_deg;

@@ -136,6 +136,32 @@ TEST(OwnMotion, YawRateFromTheHeadingWhileItIsFresh) {
   EXPECT_FALSE(r.at(1'500'000).heading_fresh);
 }
 
+// Part "abeam" (yaw_turn_per_frame): the FC's heading arrives every other
+// frame (the MSP telemetry turns), the vehicle turning left at 30 deg/s for
+// 2 s. What the world model and the tracker integrate (the yaw rate times the
+// frame's interval, summed) is the FC's turn, 60 degrees, written here; off,
+// the rate over the samples' 0.1 s given in one frame of 0.05 s: half of it
+// (room with the nose turned: the world model 44 degrees against 97).
+TEST(OwnMotion, TheYawIntegratedOverTheFramesIsTheFcsTurnWithYawTurnPerFrame) {
+  const auto integrated_deg = [](bool per_frame) {
+    OwnMotionRig r;
+    r.config.app.yaw_turn_per_frame = per_frame;
+    double sum_rad = 0.0;
+    for (int f = 0; f <= 40; ++f) {
+      const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
+      if (f % 2 == 0) {  // a new heading sample: compass, clockwise, so turning left lowers it
+        r.fc.attitude_us = t_us;
+        r.fc.attitude.yaw_deg = std::fmod(360.0F + 10.0F - 30.0F * 0.05F * static_cast<float>(f), 360.0F);
+      }
+      const OwnMotionFrame m = r.at(t_us);
+      sum_rad += static_cast<double>(m.ego.yaw_rate_rps) * static_cast<double>(m.dt_s);
+    }
+    return sum_rad * 180.0 / 3.14159265358979323846;
+  };
+  EXPECT_NEAR(integrated_deg(true), 60.0, 0.1);
+  EXPECT_NEAR(integrated_deg(false), 30.0, 0.1);  // the old rule: half the turn
+}
+
 // Part "lookfirst": the command model while the nose turns. The physics, written here: the FC holds a
 // velocity over ground, v_w' = (R(psi) c - v_w) / tau (its set-point the body command c turned with the
 // nose), integrated in 1 ms steps from rest; the body-frame velocity is R(-psi) v_w. The nose turns left
