@@ -1442,17 +1442,6 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
       side = 1;
     } else if (ext_right_m + kFollowEndMargin_m < ext_left_m) {
       side = -1;
-    } else if (config_.wall_follow_blind_side && config_.wall_follow_blind && config_.blind_travel_m > 0.0F &&
-               directions_known_ &&
-               std::fabs(blind_toward(heading_rad_ + repeatable::atan2f(left.y, left.x)) -
-                         blind_toward(heading_rad_ + repeatable::atan2f(-left.y, -left.x))) > kFollowEndMargin_m) {
-      // avoid_wall_follow_blind_side: no end seen either way; the side with
-      // more of its blind travel left (the vehicle slid toward the other
-      // before: a leg there would end by the blind travel after little).
-      side = blind_toward(heading_rad_ + repeatable::atan2f(left.y, left.x)) <
-                     blind_toward(heading_rad_ + repeatable::atan2f(-left.y, -left.x))
-                 ? 1
-                 : -1;
     } else if (turn_side_ != 0) {
       side = turn_side_;
     }
@@ -1511,9 +1500,10 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   // With avoid_blind_abeam_m, also when the cuts leave less than half its
   // speed along it: a leg ahead of abeam (round a pole's face) keeps its part
   // along the nose, which the velocity obstacles then refuse (a hover).
-  const float along_mps = dot(limit_blind(s * t), t);
-  const bool blind_end = config_.wall_follow_blind && (blind_count_ > 0U || abeam_count_ > 0U) &&
-                         (along_mps < kFollowBlindEnd_mps || (abeam_count_ > 0U && along_mps < kFollowAbeamEndShare * s));
+  const bool blind_cut = config_.wall_follow_blind && (blind_count_ > 0U || abeam_count_ > 0U);
+  const float along_mps = blind_cut ? dot(limit_blind(s * t), t) : 0.0F;
+  const bool blind_end =
+      blind_cut && (along_mps < kFollowBlindEnd_mps || (abeam_count_ > 0U && along_mps < kFollowAbeamEndShare * s));
   if (follow_travel_m_ >= follow_leg_limit_m_ || corner || blind_end) {
     // The leg is spent, or the face turned (a corner): the other side once, then a stop.
     if (follow_leg_ == 1U) {

@@ -178,15 +178,6 @@ struct PlannerConfig {
   /// keeps a wrong guess short (a side wall never looked at is not reached)
   /// and a right one quick.
   bool wall_follow_blind = false;
-  /// [avoid_wall_follow_blind_side] (part `abeam`) with wall_follow_blind:
-  /// no end of the wall seen either way (the side not chosen by its seen
-  /// ends), the follow's side is the one with more of its blind travel left
-  /// (the sideways travel since that side was last in view, read abeam of
-  /// the desired direction), when they differ by more than 0.3 m, before the
-  /// side the manoeuvre turned to: the leg on a side the vehicle slid toward
-  /// before the follow ends by the blind travel after little (b12, seed 1:
-  /// 45 of 49 first legs ended so, after 0.85 m along the face on average).
-  bool wall_follow_blind_side = false;
   /// [avoid_blind_escape] (part `wallside`) with blind_travel_m > 0: inside
   /// an obstacle's grown disc (the nearest such, not a point), the velocity
   /// obstacles may also leave it straight away from it toward a sector whose
@@ -468,8 +459,8 @@ class Planner {
   Vec2 blind_dir_[kWorldSectors]{};           ///< this step's binding sectors: their direction, body frame
   float blind_allowed_mps_[kWorldSectors]{};  ///< ... and the largest speed along it
   std::uint8_t blind_count_ = 0;
-  Vec2 abeam_dir_[2]{};              ///< avoid_blind_abeam_m: this step's binding sides (left, right), body frame
-  float abeam_allowed_mps_[2]{};     ///< ... and the largest speed toward each
+  Vec2 abeam_dir_[2]{};           ///< avoid_blind_abeam_m: this step's binding sides (left, right), body frame
+  float abeam_allowed_mps_[2]{};  ///< ... and the largest speed toward each
   std::uint8_t abeam_count_ = 0;
 };
 

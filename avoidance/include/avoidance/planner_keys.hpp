@@ -75,9 +75,6 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::bool_key(
         "avoid_wall_follow_blind", &PlannerConfig::wall_follow_blind,
         "with avoid_blind_travel_m, the wall follow's leg ends where the blind travel stops it, at its speed"),
-    keys::bool_key("avoid_wall_follow_blind_side", &PlannerConfig::wall_follow_blind_side,
-                   "with avoid_wall_follow_blind, no end seen: the follow's side is the one with more blind travel "
-                   "left"),
     keys::bool_key("avoid_blind_escape", &PlannerConfig::blind_escape,
                    "with avoid_blind_travel_m, leaving an obstacle's grown disc the vehicle is inside may go toward "
                    "a blind-spent direction (slowly)"),
