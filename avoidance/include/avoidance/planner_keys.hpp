@@ -85,6 +85,10 @@ inline constexpr PlannerKey kPlannerKeys[] = {
     keys::float_key("avoid_blind_in_view_deg", &PlannerConfig::blind_in_view_deg, 0.0F, false, 60.0F, false,
                     "with avoid_blind_travel_m, a velocity within this angle of the nose passes the blind-travel "
                     "limit, deg; 0: off"),
+    // Part "abeam":
+    keys::float_key("avoid_blind_abeam_m", &PlannerConfig::blind_abeam_m, 0.0F, false, 20.0F, false,
+                    "with avoid_blind_in_view_deg, farthest a velocity it passes flies sideways since that side was "
+                    "last in view, m; 0: off"),
     keys::bool_key("avoid_growth_pass", &PlannerConfig::growth_pass,
                    "between two occupancy points on opposite sides whose sigma growth holds the vehicle (their body "
                    "and margin not), a velocity that keeps out of their body and margin is admissible"),
