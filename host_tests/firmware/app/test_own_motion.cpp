@@ -129,7 +129,10 @@ TEST(OwnMotion, YawRateFromTheHeadingWhileItIsFresh) {
   r.fc.attitude.yaw_deg = 10.0F;  // 20 deg clockwise in 0.1 s across north: turning right
   m = r.at(1'050'000);
   EXPECT_TRUE(m.heading_fresh);
-  EXPECT_NEAR(m.ego.yaw_rate_rps, -20.0F * 0.017453292F / 0.1F, 1e-4F);
+  // The whole turn since the last sample in this frame (yaw_turn_per_frame, the default): over the
+  // frame's 0.05 s, so that the rate times the frame's interval is the FC's 20 degrees.
+  EXPECT_NEAR(m.dt_s, 0.05F, 1e-6F);
+  EXPECT_NEAR(m.ego.yaw_rate_rps * m.dt_s, -20.0F * 0.017453292F, 1e-5F);
   // The same heading sample again: no new rate.
   EXPECT_EQ(r.at(1'100'000).ego.yaw_rate_rps, 0.0F);
   // Older than 0.5 s: stale.
