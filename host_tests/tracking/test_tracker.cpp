@@ -950,6 +950,35 @@ TEST(Tracker, AWallAheadAtTheStreamsStartIsNoMoverWhileTheOwnVelocityHasJustStar
   EXPECT_EQ(settled.confirmations_mover, 0U);
 }
 
+// The vehicle flies along x at 0.5 m/s with a settled own velocity: 20 quiet
+// frames, then one noise-free return per frame of a reflector first at
+// range0_m and bearing0_deg moving along y at vy_mps over ground. The frame
+// (from the first return, 0) at which its track is confirmed; -1: never in 40.
+int frames_to_confirm(const TrackerConfig& c, float range0_m, float bearing0_deg, float vy_mps) {
+  const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
+  Tracker tr = make(c);
+  TrackList out;
+  constexpr int kQuiet = 20;
+  const float b0 = bearing0_deg * 0.0174533F;
+  float x = range0_m * std::cos(b0), y = range0_m * std::sin(b0);
+  for (int f = 0; f < kQuiet + 40; ++f) {
+    const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
+    if (f < kQuiet) {
+      dsp::DetectionList none{};
+      none.timestamp_us = t_us;
+      EXPECT_EQ(tr.process(none, ego, out), TrackerStatus::kOk);
+      continue;
+    }
+    const float r = std::hypot(x, y);
+    const float vr = (-0.5F * x + vy_mps * y) / r;
+    EXPECT_EQ(tr.process(one(t_us, r, std::atan2(y, x), vr), ego, out), TrackerStatus::kOk);
+    if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f - kQuiet;
+    x -= 0.5F * 0.05F;
+    y += vy_mps * 0.05F;
+  }
+  return -1;
+}
+
 TEST(Tracker, AWalkerCrossingAt1MpsIsStillConfirmedEarlyOnceTheOwnVelocityHasSettled) {
   // The vehicle flies along x at 0.5 m/s with a valid own velocity (noise-free)
   // for 20 frames, seeing nothing. Then a walker crossing to the right at 1
@@ -958,28 +987,7 @@ TEST(Tracker, AWalkerCrossingAt1MpsIsStillConfirmedEarlyOnceTheOwnVelocityHasSet
   // confirmed by the birth and two updates (mover_confirm_hits), as without the
   // key; a static pole at the same place is confirmed at least 3 frames later.
   const auto confirm_at = [](std::uint8_t ego_frames, float walker_vy_mps) {
-    const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
-    Tracker tr = make(early_confirmation(ego_frames));
-    TrackList out;
-    constexpr int kQuiet = 20;
-    const float b0 = 50.0F * 0.0174533F;
-    float x = 2.5F * std::cos(b0), y = 2.5F * std::sin(b0);
-    for (int f = 0; f < kQuiet + 40; ++f) {
-      const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
-      if (f < kQuiet) {
-        dsp::DetectionList none{};
-        none.timestamp_us = t_us;
-        EXPECT_EQ(tr.process(none, ego, out), TrackerStatus::kOk);
-        continue;
-      }
-      const float r = std::hypot(x, y);
-      const float vr = (-0.5F * x + walker_vy_mps * y) / r;
-      EXPECT_EQ(tr.process(one(t_us, r, std::atan2(y, x), vr), ego, out), TrackerStatus::kOk);
-      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f - kQuiet;
-      x -= 0.5F * 0.05F;
-      y += walker_vy_mps * 0.05F;
-    }
-    return -1;
+    return frames_to_confirm(early_confirmation(ego_frames), 2.5F, 50.0F, walker_vy_mps);
   };
   const int walker = confirm_at(5, -1.0F);
   const int walker_key_off = confirm_at(0, -1.0F);
@@ -1002,31 +1010,10 @@ TEST(Tracker, AMoversReturnNearerThanTheEarlyConfirmationsRangeWaitsForTheStatic
   // updates; with 1 m (the default) when the early confirmation's ratio is
   // off as well (mover_confirm_cov_ratio = confirm_cov_ratio), later.
   const auto confirm_at = [](float min_range_m, bool early_ratio) {
-    const EgoMotion ego{0.5F, 0.0F, 0.0F, true};
     TrackerConfig c = early_confirmation(5);
     c.mover_confirm_min_range_m = min_range_m;
     if (!early_ratio) c.mover_confirm_cov_ratio = c.confirm_cov_ratio;
-    Tracker tr = make(c);
-    TrackList out;
-    constexpr int kQuiet = 20;
-    const float b0 = 40.0F * 0.0174533F;
-    float x = 0.8F * std::cos(b0), y = 0.8F * std::sin(b0);
-    for (int f = 0; f < kQuiet + 40; ++f) {
-      const std::uint64_t t_us = 1'000'000U + static_cast<std::uint64_t>(f) * 50'000U;
-      if (f < kQuiet) {
-        dsp::DetectionList none{};
-        none.timestamp_us = t_us;
-        EXPECT_EQ(tr.process(none, ego, out), TrackerStatus::kOk);
-        continue;
-      }
-      const float r = std::hypot(x, y);
-      const float vr = (-0.5F * x + 1.2F * y) / r;
-      EXPECT_EQ(tr.process(one(t_us, r, std::atan2(y, x), vr), ego, out), TrackerStatus::kOk);
-      if (out.count == 1 && out.items[0].state == TrackState::kConfirmed) return f - kQuiet;
-      x -= 0.5F * 0.05F;
-      y += 1.2F * 0.05F;
-    }
-    return -1;
+    return frames_to_confirm(c, 0.8F, 40.0F, 1.2F);
   };
   const int off = confirm_at(0.0F, true);
   const int gated = confirm_at(TrackerConfig{}.mover_confirm_min_range_m, true);
