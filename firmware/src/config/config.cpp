@@ -45,8 +45,8 @@ inline constexpr keys::Key<AppConfig> kAppKeys[] = {
     keys::bool_key("mission_from_engagement", &AppConfig::mission_from_engagement,
                    "the mission's position from the pilot's engagement, the flight before our stream included"),
     keys::bool_key("yaw_turn_per_frame", &AppConfig::yaw_turn_per_frame,
-                   "the own yaw rate is the FC heading's change since the last frame over the frame's interval "
-                   "(off: over the heading samples' interval, given only in the frame a sample arrives)"),
+                   "the own yaw rate is the FC heading's turn since its last sample over this frame's interval, so the "
+                   "frames integrate the whole turn (off: over the samples' interval, which integrates part of it)"),
 };
 
 // Where each stage's configuration lives in FirmwareConfig (each type once).

@@ -63,15 +63,15 @@ struct AppConfig {
   /// the stream's first frame (mission.hpp).
   bool mission_from_engagement = false;
   /// Part "abeam". [yaw_turn_per_frame] the own yaw rate (tracking::EgoMotion)
-  /// is the FC heading's change since the last frame over the frame's
-  /// interval: the world model and the tracker integrate it over that
+  /// is the FC heading's turn since its last sample, given in the frame the
+  /// sample arrives, over that frame's interval: the world model and the tracker integrate it over that
   /// interval, so the turn they integrate is the FC's (on: a correction; off
   /// reproduces the runs measured before it). Off: the change over
   /// the interval between the two heading samples, given only in the frame a
   /// new sample arrives: with a sample every other frame (the MSP telemetry
   /// turns) the world model turned half as far as the vehicle (room: 44
   /// against 97 degrees), which every look of the nose (avoid_wall_follow_look_deg,
-  /// avoid_look_travel, avoid_blind_look_deg) carried into the model.
+  /// avoid_look_travel) carried into the model.
   bool yaw_turn_per_frame = true;
   /// [agc, agc_min_gain_code, agc_hold_frames] gain control of the IF amplifier
   /// (max_gain_code is the radar's pga_gain_code, set by derived()).
