@@ -132,7 +132,7 @@ struct PlannerConfig {
   /// last in the radar's view (the world model's blind_m): the vehicle never
   /// flies farther than this into what it has not looked at (a wall beside it,
   /// parallel to its path, returns only square on, outside the view). 0: off.
-  float blind_travel_m = 0.0F;
+  float blind_travel_m = 1.6F;
   /// [avoid_wall_follow] world path: when a wall (four or more occupancy
   /// points in line about the obstacle blocking the desired direction, or
   /// anything static the vehicle has waited in front of for 2 s) blocks it,
@@ -198,7 +198,7 @@ struct PlannerConfig {
   /// [avoid_blind_in_view_deg] (part `blindleg`) with blind_travel_m > 0:
   /// a velocity within this angle of the nose (flying into what is in view)
   /// passes the blind-travel limit uncut. 0: off.
-  float blind_in_view_deg = 0.0F;
+  float blind_in_view_deg = 45.0F;
   /// [avoid_blind_abeam_m] (part `abeam`) with blind_in_view_deg: a velocity
   /// the in-view rule passes still has its sideways part (along the body's
   /// left or right) cut to what stops (at half max_accel_mps2) within this
