@@ -355,7 +355,7 @@ void Planner::prepare_passage() noexcept {
   std::size_t n = 0;
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
-    if (!o.is_point || o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+    if (!o.is_point || !static_body(o)) continue;
     const float d = norm(o.pos_m);
     if (n == kPlannerPassagePoints && !(d < dist_m[n - 1U])) continue;
     std::size_t j = n < kPlannerPassagePoints ? n++ : n - 1U;
@@ -420,7 +420,7 @@ void Planner::prepare_passage() noexcept {
     const Vec2 mid = 0.5F * (pa + pb);
     for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
       Obstacle& o = obstacles_[i];
-      if (!o.is_point || o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) continue;
+      if (!o.is_point || !static_body(o)) continue;
       const bool on_a = dot(o.pos_m - mid, g.u) < 0.0F;
       const Vec2 jamb = on_a ? pa : pb;
       const Vec2 into = on_a ? g.u : -1.0F * g.u;
@@ -1302,6 +1302,10 @@ void Planner::look_travel(Vec2 v) noexcept {
   follow_look_rad_ = a > cap ? cap : (a < -cap ? -cap : a);
 }
 
+bool Planner::static_body(const Obstacle& o) noexcept {
+  return !o.is_front && !(dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps);
+}
+
 bool Planner::continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept {
   // Along the line (unit u through mean): the stretches the occupancy points
   // within kFollowWallReach_m of p cover (each its own radius either side),
@@ -1312,7 +1316,7 @@ bool Planner::continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept {
   const float clear_m = config_.vehicle_radius_m + config_.safety_margin_m;
   const float pass_m = 2.0F * clear_m + kPointGapExtra_m;
   const auto covers = [&](const Obstacle& o, float& lo, float& hi) {
-    if (o.is_front || dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps) return false;
+    if (!static_body(o)) return false;
     if (o.is_point && o.id >= kFillKey) return false;  // the fills: in line with their points whatever they are
     const float own_m = o.radius_base_m - clear_m;
     const Vec2 d = o.pos_m - mean;
@@ -1515,9 +1519,6 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
     return desired;
   }
   follow_idle_steps_ = 0;
-  const auto is_static = [](const Obstacle& o) {
-    return !o.is_front && !(dot(o.vel_mps, o.vel_mps) > kMoverSpeed_mps * kMoverSpeed_mps);
-  };
   if (follow_side_ == 0) {
     // The seen extent either side of the desired line, over the static
     // obstacles at the blocker's depth (within kFollowWallReach_m of it along g).
@@ -1527,7 +1528,7 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
     float ext_right_m = 0.0F;
     for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
       const Obstacle& o = obstacles_[i];
-      if (!is_static(o) || std::fabs(dot(o.pos_m - pb, g)) > kFollowWallReach_m) continue;
+      if (!static_body(o) || std::fabs(dot(o.pos_m - pb, g)) > kFollowWallReach_m) continue;
       const float l = dot(o.pos_m, left);
       if (l + o.radius_outer_m > ext_left_m) ext_left_m = l + o.radius_outer_m;
       if (o.radius_outer_m - l > ext_right_m) ext_right_m = o.radius_outer_m - l;
@@ -1554,7 +1555,7 @@ Vec2 Planner::wall_follow(Vec2 desired, bool& guided) noexcept {
   float face_gap_m = 0.0F;
   for (std::uint8_t i = 0; i < obstacle_count_; ++i) {
     const Obstacle& o = obstacles_[i];
-    if (!is_static(o)) continue;
+    if (!static_body(o)) continue;
     const float gap_m = norm(o.pos_m) - o.radius_outer_m;
     if (face < 0 || gap_m < face_gap_m) {
       face = i;

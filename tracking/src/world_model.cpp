@@ -1003,15 +1003,7 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
   ++counters_.occupancy_points;
   // A point within merge distance, in this sector or a neighbour (a
   // reflector near a sector boundary): refreshed.
-  Sector* same = nullptr;
-  const std::size_t reach = own_sector_only ? 1U : 3U;
-  const std::size_t near_sectors[3] = {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors};
-  for (std::size_t q = 0; q < reach; ++q) {
-    Sector& c = sectors_[near_sectors[q]];
-    const float dx = wx - c.x_m;
-    const float dy = wy - c.y_m;
-    if (same == nullptr && c.used && dx * dx + dy * dy <= merge2) same = &c;
-  }
+  Sector* same = point_near(wx, wy, ks, own_sector_only ? 1U : 3U, 0U);
   // With occupancy_end_keep_hits a neighbouring sector's chain end that its own returns placed
   // over several frames (the sector beyond holding no confirmed point: a stray there is no
   // continuation) is neither moved nor refreshed: the return is its own sector's (a one-frame
@@ -1104,18 +1096,25 @@ void WorldModel::add_return(float wx, float wy, std::size_t ks, float range_m, b
   s.surface_id = s.surface ? surface_id : std::uint16_t{0};
 }
 
-void WorldModel::refresh_point(float wx, float wy, std::size_t ks) noexcept {
+WorldModel::Sector* WorldModel::point_near(float wx, float wy, std::size_t ks, std::size_t reach,
+                                           std::uint8_t min_hits) noexcept {
   const float merge2 = config_.occupancy_merge_m * config_.occupancy_merge_m;
-  for (const std::size_t k : {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors}) {
-    Sector& c = sectors_[k];
+  const std::size_t near_sectors[3] = {ks, (ks + 1U) % kWorldSectors, (ks + kWorldSectors - 1U) % kWorldSectors};
+  for (std::size_t q = 0; q < reach && q < 3U; ++q) {
+    Sector& c = sectors_[near_sectors[q]];
     const float dx = wx - c.x_m;
     const float dy = wy - c.y_m;
-    if (!c.used || c.hits < config_.occupancy_min_hits || dx * dx + dy * dy > merge2) continue;
-    c.seen_s = t_s_;
-    c.drift_var_m2 = 0.0F;
-    c.unseen_in_view_s = 0.0F;
-    return;
+    if (c.used && c.hits >= min_hits && dx * dx + dy * dy <= merge2) return &c;
   }
+  return nullptr;
+}
+
+void WorldModel::refresh_point(float wx, float wy, std::size_t ks) noexcept {
+  Sector* c = point_near(wx, wy, ks, 3U, config_.occupancy_min_hits);
+  if (c == nullptr) return;
+  c->seen_s = t_s_;
+  c->drift_var_m2 = 0.0F;
+  c->unseen_in_view_s = 0.0F;
 }
 
 bool WorldModel::wrap_ghost(float wx, float wy, float range_m) const noexcept {

@@ -402,6 +402,8 @@ class Planner {
   /// is_wall: the line's occupancy points within kFollowWallReach_m of p
   /// (and the static objects on it) leave no gap along it (unit u through
   /// mean) the vehicle with its margin either side could pass.
+  /// A static obstacle's own disc: not a mover's front disc, not faster than kMoverSpeed_mps.
+  [[nodiscard]] static bool static_body(const Obstacle& o) noexcept;
   [[nodiscard]] bool continuous(Vec2 p, Vec2 u, Vec2 mean) const noexcept;
   /// is_wall: with surface points on the line, a surface object at the foot
   /// of the perpendicular from the vehicle (a specular point, not a glint).

@@ -447,6 +447,9 @@ class WorldModel {
   /// (occupancy_object_refresh) A static object's return at world (wx_m, wy_m), sector ks: a confirmed point within
   /// the merge distance in ks or a neighbour is refreshed (seen now), not moved.
   void refresh_point(float wx_m, float wy_m, std::size_t ks) noexcept;
+  /// The first point within the merge distance of world (wx_m, wy_m) with at least min_hits hits, in
+  /// sector ks or (reach 3) either neighbour, in that order; nullptr if none.
+  Sector* point_near(float wx_m, float wy_m, std::size_t ks, std::size_t reach, std::uint8_t min_hits) noexcept;
   /// A static position kept as a confirmed occupancy point (keep_anchor_m), unless its sector holds a nearer one.
   void keep_point(float wx_m, float wy_m) noexcept;
   /// A return (world position, range) past occupancy_new_view_max_bearing_rad off the nose that may be the
